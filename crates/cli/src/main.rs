@@ -1,0 +1,5 @@
+//! The `nyquist` command line.
+
+fn main() {
+    println!("nyquist: under construction");
+}

@@ -1,0 +1,1 @@
+//! nyquist-lab: point-set metrics, convergence studies, plots and reports.
