@@ -1,0 +1,177 @@
+//! The record of a ray hitting a surface, and robust spawning of rays from it.
+
+use glam::Vec3;
+
+use crate::geometry::Ray;
+
+/// Where and how a ray hit a surface.
+///
+/// `n` is the geometric normal, unit length, pointing to the shape's outside
+/// (flipped when `ReverseOrientation` is in effect or the object-to-world
+/// transform swaps handedness, as in pbrt). `shading_n` is the shading
+/// normal (interpolated mesh normals), unit length, in the same hemisphere
+/// as `n`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceInteraction {
+    /// Hit point in world space.
+    pub p: Vec3,
+    /// Conservative bound on the absolute floating-point error of `p`, per
+    /// axis (see [`SurfaceInteraction::spawn_ray`]).
+    pub p_error: Vec3,
+    /// Ray parameter of the hit.
+    pub t: f32,
+    /// Time of the ray.
+    pub time: f32,
+    /// Direction towards the ray origin (`-ray.d`, normalised).
+    pub wo: Vec3,
+    /// Geometric normal.
+    pub n: Vec3,
+    /// Shading normal.
+    pub shading_n: Vec3,
+    /// Surface parameterisation (u, v).
+    pub uv: [f32; 2],
+    /// ∂p/∂u.
+    pub dpdu: Vec3,
+    /// ∂p/∂v.
+    pub dpdv: Vec3,
+    /// Shading ∂p/∂u (orthogonalised against `shading_n` by whoever builds the BSDF frame).
+    pub shading_dpdu: Vec3,
+    /// Which shape was hit: the index of the shape in the list the
+    /// acceleration structure was built from.
+    pub shape_id: u32,
+    /// Which part of the shape (the triangle index in a mesh; 0 otherwise).
+    pub sub_index: u32,
+}
+
+impl Default for SurfaceInteraction {
+    fn default() -> Self {
+        SurfaceInteraction {
+            p: Vec3::ZERO,
+            p_error: Vec3::ZERO,
+            t: 0.0,
+            time: 0.0,
+            wo: Vec3::ZERO,
+            n: Vec3::Z,
+            shading_n: Vec3::Z,
+            uv: [0.0; 2],
+            dpdu: Vec3::X,
+            dpdv: Vec3::Y,
+            shading_dpdu: Vec3::X,
+            shape_id: 0,
+            sub_index: 0,
+        }
+    }
+}
+
+/// The next `f32` towards +∞ (−0 and +0 go to the smallest positive value).
+#[inline]
+pub fn next_float_up(v: f32) -> f32 {
+    if v.is_infinite() && v > 0.0 {
+        return v;
+    }
+    let v = if v == -0.0 { 0.0 } else { v };
+    let bits = v.to_bits();
+    f32::from_bits(if v >= 0.0 { bits + 1 } else { bits - 1 })
+}
+
+/// The next `f32` towards −∞.
+#[inline]
+pub fn next_float_down(v: f32) -> f32 {
+    if v.is_infinite() && v < 0.0 {
+        return v;
+    }
+    let v = if v == 0.0 { -0.0 } else { v };
+    let bits = v.to_bits();
+    f32::from_bits(if v > 0.0 { bits - 1 } else { bits + 1 })
+}
+
+/// Moves `p` off its surface along `n` far enough that a ray leaving in
+/// direction `w` cannot re-hit the surface it starts on, given the error
+/// bound `p_error` of `p` (the method of pbrt-v3 §3.9.5: offset by the error
+/// box projected on the normal, then round away from the surface).
+#[inline]
+pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
+    let d = n.abs().dot(p_error);
+    let mut offset = n * d;
+    if w.dot(n) < 0.0 {
+        offset = -offset;
+    }
+    let mut po = p + offset;
+    for i in 0..3 {
+        if offset[i] > 0.0 {
+            po[i] = next_float_up(po[i]);
+        } else if offset[i] < 0.0 {
+            po[i] = next_float_down(po[i]);
+        }
+    }
+    po
+}
+
+/// Fraction of a shadow ray's length kept, so that it stops just short of
+/// the point it aims at.
+pub const SHADOW_EPSILON: f32 = 1e-4;
+
+impl SurfaceInteraction {
+    /// A ray leaving the surface in direction `d`.
+    #[inline]
+    pub fn spawn_ray(&self, d: Vec3) -> Ray {
+        let o = offset_ray_origin(self.p, self.p_error, self.n, d);
+        Ray {
+            o,
+            d,
+            t_max: f32::INFINITY,
+            time: self.time,
+        }
+    }
+
+    /// A ray from the surface towards `target`, stopping just short of it
+    /// (`t` in (0, 1 − ε) with the direction `target − origin`).
+    #[inline]
+    pub fn spawn_ray_to(&self, target: Vec3) -> Ray {
+        let o = offset_ray_origin(self.p, self.p_error, self.n, target - self.p);
+        Ray {
+            o,
+            d: target - o,
+            t_max: 1.0 - SHADOW_EPSILON,
+            time: self.time,
+        }
+    }
+
+    /// A shadow ray between this surface and a point on another surface
+    /// (both ends offset by their error bounds).
+    #[inline]
+    pub fn spawn_ray_to_surface(&self, target: Vec3, target_error: Vec3, target_n: Vec3) -> Ray {
+        let o = offset_ray_origin(self.p, self.p_error, self.n, target - self.p);
+        let t = offset_ray_origin(target, target_error, target_n, o - target);
+        Ray {
+            o,
+            d: t - o,
+            t_max: 1.0 - SHADOW_EPSILON,
+            time: self.time,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn next_float_steps_one_ulp() {
+        assert!(next_float_up(1.0) > 1.0);
+        assert_eq!(next_float_up(1.0), 1.0 + f32::EPSILON);
+        assert!(next_float_down(1.0) < 1.0);
+        assert!(next_float_up(0.0) > 0.0);
+        assert!(next_float_down(0.0) < 0.0);
+        assert!(next_float_up(-1.0) > -1.0);
+    }
+
+    #[test]
+    fn offset_moves_to_the_side_of_the_outgoing_direction() {
+        let p = Vec3::new(0.0, 0.0, 0.0);
+        let err = Vec3::splat(1e-6);
+        let n = Vec3::Z;
+        assert!(offset_ray_origin(p, err, n, Vec3::Z).z > 0.0);
+        assert!(offset_ray_origin(p, err, n, -Vec3::Z).z < 0.0);
+    }
+}
