@@ -1,0 +1,1 @@
+//! nyquist-study: rendering studies (sampler × spp × filter grids) with cached references and an HTML report.
