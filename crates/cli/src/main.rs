@@ -1,5 +1,146 @@
-//! The `nyquist` command line.
+//! The `nyquist` command line: render pbrt scenes, look at and measure sample
+//! patterns, run sampling studies.
 
-fn main() {
-    println!("nyquist: under construction");
+mod overrides;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// nyquist: a physically based renderer and laboratory for image sampling and reconstruction.
+#[derive(Parser, Debug)]
+#[command(name = "nyquist", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Render a pbrt scene file to EXR or PNG.
+    Render(RenderArgs),
+    /// List every sampler, filter, integrator, shape, material, light and camera with its parameters.
+    List,
+}
+
+/// Arguments of `nyquist render`.
+#[derive(clap::Args, Debug)]
+struct RenderArgs {
+    /// The scene file (pbrt-v1, v2 or v3 syntax).
+    scene: PathBuf,
+    /// Output image (.exr linear float, .png sRGB); default: the scene's Film filename.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Sampler to use instead of the scene's (see `nyquist list`).
+    #[arg(long)]
+    sampler: Option<String>,
+    /// Samples per pixel.
+    #[arg(long)]
+    spp: Option<u32>,
+    /// Reconstruction filter instead of the scene's.
+    #[arg(long)]
+    filter: Option<String>,
+    /// Integrator instead of the scene's.
+    #[arg(long)]
+    integrator: Option<String>,
+    /// Seed for every randomisation (default 0).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Worker threads (default: all cores). The image does not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Film resolution WxH instead of the scene's.
+    #[arg(long, value_parser = parse_resolution)]
+    resolution: Option<[u32; 2]>,
+    /// Crop window x0,x1,y0,y1 in [0,1] (pbrt's cropwindow).
+    #[arg(long, value_parser = parse_crop)]
+    crop: Option<[f32; 4]>,
+    /// Area-light sample count for every area light, instead of each light's nsamples.
+    #[arg(long)]
+    light_samples: Option<u32>,
+    /// Sampler, filter or integrator parameter: [sampler.|filter.|integrator.]key=value (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// pbrt version of the scene's syntax (1, 2 or 3); default: detected (see README).
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=3))]
+    pbrt_version: Option<u8>,
+    /// No progress bar and no summary.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+fn parse_resolution(s: &str) -> Result<[u32; 2], String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or("expected WxH, e.g. 640x480")?;
+    let w: u32 = w.trim().parse().map_err(|_| format!("bad width {w:?}"))?;
+    let h: u32 = h.trim().parse().map_err(|_| format!("bad height {h:?}"))?;
+    if w == 0 || h == 0 {
+        return Err("width and height must be at least 1".into());
+    }
+    Ok([w, h])
+}
+
+fn parse_crop(s: &str) -> Result<[f32; 4], String> {
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|p| {
+            p.trim()
+                .parse::<f32>()
+                .map_err(|_| format!("bad number {p:?}"))
+        })
+        .collect::<Result<_, _>>()?;
+    if v.len() != 4 {
+        return Err("expected x0,x1,y0,y1".into());
+    }
+    if v.iter().any(|c| !(0.0..=1.0).contains(c)) || v[0] >= v[1] || v[2] >= v[3] {
+        return Err("crop window must satisfy 0 <= x0 < x1 <= 1 and 0 <= y0 < y1 <= 1".into());
+    }
+    Ok([v[0], v[1], v[2], v[3]])
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render(args),
+        Command::List => list(),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn render(args: RenderArgs) -> Result<(), String> {
+    for s in &args.set {
+        overrides::parse_set(s)?;
+    }
+    Err(format!(
+        "rendering {} is not wired up yet",
+        args.scene.display()
+    ))
+}
+
+fn list() -> Result<(), String> {
+    println!("Samplers (Sampler \"name\" ...; --sampler NAME):");
+    for info in nyquist_sampling::sampler_infos() {
+        let aliases = if info.aliases.is_empty() {
+            String::new()
+        } else {
+            format!(" (also: {})", info.aliases.join(", "))
+        };
+        println!("  {}{aliases}: {}", info.name, info.doc);
+        for p in info.params {
+            println!(
+                "      \"{} {}\" default {}  {}",
+                p.ty, p.name, p.default, p.doc
+            );
+        }
+    }
+    Ok(())
 }
