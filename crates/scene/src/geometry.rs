@@ -36,6 +36,33 @@ impl Ray {
     }
 }
 
+/// The origins and directions of the two rays offset by one pixel in raster
+/// x and y from a camera ray (pbrt's ray differentials), in world space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayDifferential {
+    /// Origin of the ray one pixel to the right.
+    pub rx_o: Vec3,
+    /// Direction of the ray one pixel to the right.
+    pub rx_d: Vec3,
+    /// Origin of the ray one pixel down.
+    pub ry_o: Vec3,
+    /// Direction of the ray one pixel down.
+    pub ry_d: Vec3,
+}
+
+impl RayDifferential {
+    /// Scales the offsets from the main ray `r` by `s` (pbrt's
+    /// `ScaleDifferentials`, used with `1/sqrt(samples per pixel)`).
+    pub fn scaled(&self, r: &Ray, s: f32) -> RayDifferential {
+        RayDifferential {
+            rx_o: r.o + (self.rx_o - r.o) * s,
+            rx_d: r.d + (self.rx_d - r.d) * s,
+            ry_o: r.o + (self.ry_o - r.o) * s,
+            ry_d: r.d + (self.ry_d - r.d) * s,
+        }
+    }
+}
+
 /// An axis-aligned bounding box; empty when `min > max`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds3 {

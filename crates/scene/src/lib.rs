@@ -5,15 +5,26 @@
 //! parameter sets with source locations, transforms, shapes and meshes, the
 //! BVH, and cameras. The renderer (`nyquist-render`) adds materials, lights,
 //! integrators and film on top.
+#![warn(missing_docs)]
 
+pub mod accel;
+pub mod camera;
+pub mod fp;
 pub mod geometry;
+pub mod info;
 pub mod interaction;
+pub mod mesh;
 pub mod params;
 pub mod scene_desc;
+pub mod shapes;
 pub mod spectrum;
+pub mod warp;
 
-pub use geometry::{Bounds3, Ray, Transform};
+pub use accel::Bvh;
+pub use camera::{Camera, create_camera};
+pub use geometry::{Bounds3, Ray, RayDifferential, Transform};
 pub use interaction::SurfaceInteraction;
 pub use params::{ParamError, ParamSet, SourceLoc};
 pub use scene_desc::SceneDescription;
+pub use shapes::{BuiltShape, Shape, ShapeSample, TriangleMesh, create_shape};
 pub use spectrum::Rgb;

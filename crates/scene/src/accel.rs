@@ -1,0 +1,433 @@
+//! A bounding volume hierarchy over shapes and mesh triangles: built with
+//! the binned surface-area heuristic, flattened to depth-first order for
+//! traversal, with triangles stored inline in traversal order.
+
+use glam::Vec3;
+
+use crate::fp::gamma;
+use crate::geometry::{Bounds3, Ray};
+use crate::interaction::SurfaceInteraction;
+use crate::shapes::BuiltShape;
+use crate::shapes::{TriRay, intersect_triangle};
+
+/// SAH bins per axis.
+const BINS: usize = 16;
+/// Largest leaf the SAH may choose.
+const MAX_LEAF: usize = 8;
+/// Depth beyond which splits are by count (keeps the traversal stack bounded).
+const MAX_SAH_DEPTH: usize = 48;
+/// Traversal stack size (MAX_SAH_DEPTH + log2 of the largest primitive count).
+const STACK: usize = 96;
+/// Cost of a node visit relative to one primitive test.
+const TRAVERSAL_COST: f32 = 1.0;
+/// Marks a primitive that is a whole shape rather than a mesh triangle.
+const SINGLE: u32 = u32::MAX;
+
+/// A flattened node: a leaf holds `count > 0` primitives from `offset`; an
+/// interior node's first child follows it and its second child is `offset`.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(32))]
+struct Node {
+    min: [f32; 3],
+    offset: u32,
+    max: [f32; 3],
+    count: u16,
+    axis: u16,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct PrimId {
+    shape: u32,
+    sub: u32,
+}
+
+#[derive(Clone, Copy)]
+struct BuildPrim {
+    bounds: Bounds3,
+    centroid: Vec3,
+    id: PrimId,
+}
+
+/// The scene's acceleration structure.
+pub struct Bvh {
+    nodes: Vec<Node>,
+    /// Triangle vertices in traversal order (unused entries for shapes).
+    tris: Vec<[Vec3; 3]>,
+    ids: Vec<PrimId>,
+    shapes: Vec<BuiltShape>,
+}
+
+impl std::fmt::Debug for Bvh {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Bvh")
+            .field("nodes", &self.nodes.len())
+            .field("primitives", &self.ids.len())
+            .finish()
+    }
+}
+
+#[derive(Clone, Copy, Default)]
+struct Bin {
+    bounds: Bounds3,
+    count: usize,
+}
+
+impl Bvh {
+    /// Builds the hierarchy over every triangle of the meshes and every other
+    /// shape. Hits report `shape_id` = index into `shapes` and `sub_index` =
+    /// the triangle index in a mesh (0 otherwise).
+    pub fn build(shapes: &[BuiltShape]) -> Bvh {
+        let mut prims = Vec::with_capacity(shapes.iter().map(|s| s.part_count()).sum());
+        for (si, s) in shapes.iter().enumerate() {
+            match s {
+                BuiltShape::Mesh(m) => {
+                    for t in 0..m.triangle_count() as u32 {
+                        let [a, b, c] = m.triangle_vertices(t);
+                        let bounds = Bounds3::from_point(a).union_point(b).union_point(c);
+                        prims.push(BuildPrim {
+                            bounds,
+                            centroid: bounds.centroid(),
+                            id: PrimId {
+                                shape: si as u32,
+                                sub: t,
+                            },
+                        });
+                    }
+                }
+                BuiltShape::Single(sh) => {
+                    let bounds = sh.bounds();
+                    if bounds.is_empty() {
+                        continue;
+                    }
+                    prims.push(BuildPrim {
+                        bounds,
+                        centroid: bounds.centroid(),
+                        id: PrimId {
+                            shape: si as u32,
+                            sub: SINGLE,
+                        },
+                    });
+                }
+            }
+        }
+        let mut nodes = Vec::with_capacity(2 * prims.len() / MAX_LEAF.max(2) + 1);
+        if !prims.is_empty() {
+            let n = prims.len();
+            build_recursive(&mut prims, 0, n, 0, &mut nodes);
+        }
+        let ids: Vec<PrimId> = prims.iter().map(|p| p.id).collect();
+        let tris = ids
+            .iter()
+            .map(|id| match &shapes[id.shape as usize] {
+                BuiltShape::Mesh(m) => m.triangle_vertices(id.sub),
+                BuiltShape::Single(_) => [Vec3::ZERO; 3],
+            })
+            .collect();
+        Bvh {
+            nodes,
+            tris,
+            ids,
+            shapes: shapes.to_vec(),
+        }
+    }
+
+    /// Bounds of everything.
+    pub fn bounds(&self) -> Bounds3 {
+        match self.nodes.first() {
+            Some(n) => Bounds3 {
+                min: Vec3::from(n.min),
+                max: Vec3::from(n.max),
+            },
+            None => Bounds3::EMPTY,
+        }
+    }
+
+    /// Number of primitives (triangles plus other shapes).
+    pub fn primitive_count(&self) -> usize {
+        self.ids.len()
+    }
+
+    /// Number of nodes of the flattened tree.
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// The shapes it was built from.
+    pub fn shapes(&self) -> &[BuiltShape] {
+        &self.shapes
+    }
+
+    /// The nearest hit with `0 < t < ray.t_max`.
+    pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        if self.nodes.is_empty() {
+            return None;
+        }
+        let tri_ray = TriRay::new(ray);
+        let inv_d = Vec3::ONE / ray.d;
+        let neg = [inv_d.x < 0.0, inv_d.y < 0.0, inv_d.z < 0.0];
+        let mut t_max = ray.t_max;
+        let mut best_tri: Option<(u32, f32, [f32; 3])> = None;
+        let mut best_single: Option<SurfaceInteraction> = None;
+        let mut stack = [0u32; STACK];
+        let mut sp = 0usize;
+        let mut i = 0usize;
+        loop {
+            let node = &self.nodes[i];
+            if hit_box(node, ray.o, inv_d, t_max) {
+                if node.count > 0 {
+                    let start = node.offset as usize;
+                    for k in start..start + node.count as usize {
+                        let id = self.ids[k];
+                        if id.sub != SINGLE {
+                            if let Some((t, b)) = intersect_triangle(&tri_ray, t_max, &self.tris[k])
+                            {
+                                t_max = t;
+                                best_tri = Some((k as u32, t, b));
+                                best_single = None;
+                            }
+                        } else if let BuiltShape::Single(s) = &self.shapes[id.shape as usize] {
+                            let r = Ray { t_max, ..*ray };
+                            if let Some(mut si) = s.intersect(&r) {
+                                t_max = si.t;
+                                si.shape_id = id.shape;
+                                si.sub_index = 0;
+                                best_single = Some(si);
+                                best_tri = None;
+                            }
+                        }
+                    }
+                    if sp == 0 {
+                        break;
+                    }
+                    sp -= 1;
+                    i = stack[sp] as usize;
+                } else if neg[node.axis as usize] {
+                    stack[sp] = (i + 1) as u32;
+                    sp += 1;
+                    i = node.offset as usize;
+                } else {
+                    stack[sp] = node.offset;
+                    sp += 1;
+                    i += 1;
+                }
+            } else {
+                if sp == 0 {
+                    break;
+                }
+                sp -= 1;
+                i = stack[sp] as usize;
+            }
+        }
+        if let Some(si) = best_single {
+            return Some(si);
+        }
+        let (k, t, b) = best_tri?;
+        let id = self.ids[k as usize];
+        let BuiltShape::Mesh(m) = &self.shapes[id.shape as usize] else {
+            unreachable!("triangle primitive of a non-mesh shape");
+        };
+        let mut si = m.interaction(id.sub, ray, t, b);
+        si.shape_id = id.shape;
+        Some(si)
+    }
+
+    /// True if anything is hit with `0 < t < ray.t_max` (shadow rays).
+    pub fn intersect_p(&self, ray: &Ray) -> bool {
+        if self.nodes.is_empty() {
+            return false;
+        }
+        let tri_ray = TriRay::new(ray);
+        let inv_d = Vec3::ONE / ray.d;
+        let neg = [inv_d.x < 0.0, inv_d.y < 0.0, inv_d.z < 0.0];
+        let t_max = ray.t_max;
+        let mut stack = [0u32; STACK];
+        let mut sp = 0usize;
+        let mut i = 0usize;
+        loop {
+            let node = &self.nodes[i];
+            if hit_box(node, ray.o, inv_d, t_max) {
+                if node.count > 0 {
+                    let start = node.offset as usize;
+                    for k in start..start + node.count as usize {
+                        let id = self.ids[k];
+                        if id.sub != SINGLE {
+                            if intersect_triangle(&tri_ray, t_max, &self.tris[k]).is_some() {
+                                return true;
+                            }
+                        } else if let BuiltShape::Single(s) = &self.shapes[id.shape as usize]
+                            && s.intersect_p(ray)
+                        {
+                            return true;
+                        }
+                    }
+                    if sp == 0 {
+                        break;
+                    }
+                    sp -= 1;
+                    i = stack[sp] as usize;
+                } else if neg[node.axis as usize] {
+                    stack[sp] = (i + 1) as u32;
+                    sp += 1;
+                    i = node.offset as usize;
+                } else {
+                    stack[sp] = node.offset;
+                    sp += 1;
+                    i += 1;
+                }
+            } else {
+                if sp == 0 {
+                    break;
+                }
+                sp -= 1;
+                i = stack[sp] as usize;
+            }
+        }
+        false
+    }
+}
+
+/// Slab test with the far distance widened by 2γ₃ (pbrt-v3 §3.9.6) so that
+/// rounding never culls a box the ray touches.
+#[inline(always)]
+fn hit_box(node: &Node, o: Vec3, inv_d: Vec3, t_max: f32) -> bool {
+    let t0 = (Vec3::from(node.min) - o) * inv_d;
+    let t1 = (Vec3::from(node.max) - o) * inv_d;
+    let near = t0.min(t1);
+    let far = t0.max(t1) * (1.0 + 2.0 * gamma(3));
+    // NaN (0 * inf) components fall out of max/min as the other operand.
+    let t_near = near.x.max(near.y).max(near.z).max(0.0);
+    let t_far = far.x.min(far.y).min(far.z).min(t_max);
+    t_near <= t_far
+}
+
+fn push_leaf(nodes: &mut Vec<Node>, bounds: Bounds3, start: usize, count: usize) {
+    nodes.push(Node {
+        min: bounds.min.to_array(),
+        offset: start as u32,
+        max: bounds.max.to_array(),
+        count: count as u16,
+        axis: 0,
+    });
+}
+
+/// Builds the subtree over `prims[start..end]` (reordering them) and
+/// appends its nodes in depth-first order.
+fn build_recursive(
+    prims: &mut [BuildPrim],
+    start: usize,
+    end: usize,
+    depth: usize,
+    nodes: &mut Vec<Node>,
+) {
+    let slice = &mut prims[start..end];
+    let n = slice.len();
+    let bounds = slice.iter().fold(Bounds3::EMPTY, |b, p| b.union(p.bounds));
+    if n == 1 {
+        push_leaf(nodes, bounds, start, n);
+        return;
+    }
+    let cbounds = slice
+        .iter()
+        .fold(Bounds3::EMPTY, |b, p| b.union_point(p.centroid));
+    let extent = cbounds.diagonal();
+    let mut split: Option<(usize, usize)> = None; // (axis, mid)
+    if depth < MAX_SAH_DEPTH {
+        // Binned SAH over all three axes.
+        let mut best = (f32::INFINITY, 0usize, 0usize);
+        for axis in 0..3 {
+            if extent[axis] <= 0.0 {
+                continue;
+            }
+            let mut bins = [Bin::default(); BINS];
+            let scale = BINS as f32 / extent[axis];
+            for p in slice.iter() {
+                let b = (((p.centroid[axis] - cbounds.min[axis]) * scale) as usize).min(BINS - 1);
+                bins[b].count += 1;
+                bins[b].bounds = bins[b].bounds.union(p.bounds);
+            }
+            // Sweep from the right to get suffix areas, then from the left.
+            let mut right_area = [0.0f32; BINS];
+            let mut right_count = [0usize; BINS];
+            let mut acc = Bounds3::EMPTY;
+            let mut cnt = 0;
+            for b in (1..BINS).rev() {
+                acc = acc.union(bins[b].bounds);
+                cnt += bins[b].count;
+                right_area[b] = acc.surface_area();
+                right_count[b] = cnt;
+            }
+            let mut acc = Bounds3::EMPTY;
+            let mut cnt = 0;
+            for b in 0..BINS - 1 {
+                acc = acc.union(bins[b].bounds);
+                cnt += bins[b].count;
+                if cnt == 0 || right_count[b + 1] == 0 {
+                    continue;
+                }
+                let cost =
+                    cnt as f32 * acc.surface_area() + right_count[b + 1] as f32 * right_area[b + 1];
+                if cost < best.0 {
+                    best = (cost, axis, b);
+                }
+            }
+        }
+        let area = bounds.surface_area();
+        if best.0.is_finite() {
+            let cost = TRAVERSAL_COST + if area > 0.0 { best.0 / area } else { n as f32 };
+            if n <= MAX_LEAF && cost >= n as f32 {
+                push_leaf(nodes, bounds, start, n);
+                return;
+            }
+            let (axis, b) = (best.1, best.2);
+            let scale = BINS as f32 / extent[axis];
+            let min = cbounds.min[axis];
+            let mid = partition(slice, |p| {
+                (((p.centroid[axis] - min) * scale) as usize).min(BINS - 1) <= b
+            });
+            if mid > 0 && mid < n {
+                split = Some((axis, mid));
+            }
+        }
+    }
+    let (axis, mid) = match split {
+        Some(s) => s,
+        None => {
+            if n <= MAX_LEAF && extent.max_element() <= 0.0 {
+                push_leaf(nodes, bounds, start, n);
+                return;
+            }
+            if n <= MAX_LEAF.min(u16::MAX as usize) && depth >= MAX_SAH_DEPTH {
+                push_leaf(nodes, bounds, start, n);
+                return;
+            }
+            // Equal counts along the widest centroid axis.
+            let axis = cbounds.max_extent();
+            let mid = n / 2;
+            slice.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
+            (axis, mid)
+        }
+    };
+    let me = nodes.len();
+    nodes.push(Node {
+        min: bounds.min.to_array(),
+        offset: 0,
+        max: bounds.max.to_array(),
+        count: 0,
+        axis: axis as u16,
+    });
+    build_recursive(prims, start, start + mid, depth + 1, nodes);
+    nodes[me].offset = nodes.len() as u32;
+    build_recursive(prims, start + mid, end, depth + 1, nodes);
+}
+
+/// In-place partition; returns the number of elements satisfying `pred`.
+fn partition<T>(s: &mut [T], pred: impl Fn(&T) -> bool) -> usize {
+    let mut i = 0;
+    for j in 0..s.len() {
+        if pred(&s[j]) {
+            s.swap(i, j);
+            i += 1;
+        }
+    }
+    i
+}

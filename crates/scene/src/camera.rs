@@ -1,0 +1,381 @@
+//! Cameras with pbrt-v3's conventions: camera space is left-handed, looking
+//! down +z with +y up; raster space has x to the right and y down, in pixels
+//! of the full film; screen space is the `screenwindow` rectangle, whose
+//! shorter side spans [-1, 1] by default.
+
+use glam::Vec3;
+use nyquist_sampling::CameraSample;
+
+use crate::geometry::{Ray, RayDifferential, Transform};
+use crate::info::{ComponentInfo, ParamDoc, param_doc};
+use crate::params::{ParamError, ParamSet};
+use crate::scene_desc::CameraDesc;
+use crate::warp::concentric_sample_disk;
+
+/// Generates the rays of a camera.
+pub trait Camera: Send + Sync {
+    /// The world-space ray through raster position `film` (pixel coordinates,
+    /// continuous, x right, y down), using the sample's lens position and
+    /// time, with normalised direction, and its differentials for one-pixel
+    /// offsets in x and y. `None` if there is no ray.
+    fn generate_ray(&self, film: [f32; 2], sample: &CameraSample)
+    -> Option<(Ray, RayDifferential)>;
+}
+
+/// What perspective and orthographic cameras share: the raster-to-screen
+/// map, the thin lens and the shutter.
+#[derive(Clone, Debug)]
+struct Projection {
+    camera_to_world: Transform,
+    /// Screen window (x0, x1, y0, y1).
+    window: [f32; 4],
+    resolution: [f32; 2],
+    lens_radius: f32,
+    focal_distance: f32,
+    shutter: [f32; 2],
+}
+
+impl Projection {
+    /// Screen-space point of a raster position (y flipped: raster y down).
+    #[inline]
+    fn screen(&self, film: [f32; 2]) -> [f32; 2] {
+        let [x0, x1, y0, y1] = self.window;
+        [
+            x0 + film[0] / self.resolution[0] * (x1 - x0),
+            y1 - film[1] / self.resolution[1] * (y1 - y0),
+        ]
+    }
+
+    /// Screen units per raster pixel in x and y.
+    #[inline]
+    fn pixel_size(&self) -> [f32; 2] {
+        let [x0, x1, y0, y1] = self.window;
+        [
+            (x1 - x0) / self.resolution[0],
+            (y1 - y0) / self.resolution[1],
+        ]
+    }
+
+    #[inline]
+    fn time(&self, s: &CameraSample) -> f32 {
+        self.shutter[0] + s.time * (self.shutter[1] - self.shutter[0])
+    }
+
+    /// Refocuses a camera-space ray (origin `o`, direction `d` with d.z > 0)
+    /// through the thin lens: origin on the lens, through the point of the
+    /// original ray on the plane of focus.
+    #[inline]
+    fn through_lens(&self, o: Vec3, d: Vec3, lens: [f32; 2]) -> (Vec3, Vec3) {
+        if self.lens_radius <= 0.0 {
+            return (o, d);
+        }
+        let l = concentric_sample_disk(lens);
+        let p_lens = Vec3::new(l[0] * self.lens_radius, l[1] * self.lens_radius, 0.0);
+        let ft = self.focal_distance / d.z;
+        let p_focus = o + d * ft;
+        // The lens is centred on the unperturbed origin (for the orthographic
+        // camera, pbrt-v4's correction of pbrt-v3, whose rays all left
+        // around the lens centre).
+        let origin = Vec3::new(o.x + p_lens.x, o.y + p_lens.y, 0.0);
+        (origin, (p_focus - origin).normalize())
+    }
+
+    fn to_world(&self, o: Vec3, d: Vec3, time: f32) -> Ray {
+        Ray {
+            o: self.camera_to_world.point(o),
+            d: self.camera_to_world.vector(d).normalize(),
+            t_max: f32::INFINITY,
+            time,
+        }
+    }
+}
+
+/// pbrt's perspective camera (pinhole or thin lens).
+#[derive(Clone, Debug)]
+pub struct PerspectiveCamera {
+    proj: Projection,
+    /// tan(fov / 2): screen units to camera-space units on the z = 1 plane.
+    tan_half_fov: f32,
+}
+
+impl PerspectiveCamera {
+    #[inline]
+    fn camera_dir(&self, s: [f32; 2]) -> Vec3 {
+        Vec3::new(s[0] * self.tan_half_fov, s[1] * self.tan_half_fov, 1.0)
+    }
+}
+
+impl Camera for PerspectiveCamera {
+    fn generate_ray(
+        &self,
+        film: [f32; 2],
+        sample: &CameraSample,
+    ) -> Option<(Ray, RayDifferential)> {
+        let p = &self.proj;
+        let s = p.screen(film);
+        let [px, py] = p.pixel_size();
+        let time = p.time(sample);
+        let d = self.camera_dir(s);
+        let dx = self.camera_dir([s[0] + px, s[1]]);
+        let dy = self.camera_dir([s[0], s[1] - py]);
+        let (o, d) = p.through_lens(Vec3::ZERO, d, sample.lens);
+        let (ox, dx) = p.through_lens(Vec3::ZERO, dx, sample.lens);
+        let (oy, dy) = p.through_lens(Vec3::ZERO, dy, sample.lens);
+        let ray = p.to_world(o, d.normalize(), time);
+        if !ray.d.is_finite() {
+            return None;
+        }
+        let rx = p.to_world(ox, dx.normalize(), time);
+        let ry = p.to_world(oy, dy.normalize(), time);
+        Some((
+            ray,
+            RayDifferential {
+                rx_o: rx.o,
+                rx_d: rx.d,
+                ry_o: ry.o,
+                ry_d: ry.d,
+            },
+        ))
+    }
+}
+
+/// pbrt's orthographic camera (optionally with a thin lens).
+#[derive(Clone, Debug)]
+pub struct OrthographicCamera {
+    proj: Projection,
+}
+
+impl Camera for OrthographicCamera {
+    fn generate_ray(
+        &self,
+        film: [f32; 2],
+        sample: &CameraSample,
+    ) -> Option<(Ray, RayDifferential)> {
+        let p = &self.proj;
+        let s = p.screen(film);
+        let [px, py] = p.pixel_size();
+        let time = p.time(sample);
+        let o = Vec3::new(s[0], s[1], 0.0);
+        let ox = Vec3::new(s[0] + px, s[1], 0.0);
+        let oy = Vec3::new(s[0], s[1] - py, 0.0);
+        let (o, d) = p.through_lens(o, Vec3::Z, sample.lens);
+        let (ox, dx) = p.through_lens(ox, Vec3::Z, sample.lens);
+        let (oy, dy) = p.through_lens(oy, Vec3::Z, sample.lens);
+        let ray = p.to_world(o, d, time);
+        let rx = p.to_world(ox, dx, time);
+        let ry = p.to_world(oy, dy, time);
+        Some((
+            ray,
+            RayDifferential {
+                rx_o: rx.o,
+                rx_d: rx.d,
+                ry_o: ry.o,
+                ry_d: ry.d,
+            },
+        ))
+    }
+}
+
+const COMMON: [ParamDoc; 6] = [
+    param_doc!(
+        "lensradius",
+        "float",
+        "0",
+        "thin-lens aperture radius (0 = pinhole)"
+    ),
+    param_doc!(
+        "focaldistance",
+        "float",
+        "1e6",
+        "distance of the plane in focus"
+    ),
+    param_doc!(
+        "frameaspectratio",
+        "float",
+        "xres / yres",
+        "aspect ratio of the screen window"
+    ),
+    param_doc!(
+        "screenwindow",
+        "float[4]",
+        "shorter axis [-1, 1]",
+        "x0 x1 y0 y1 of the screen window"
+    ),
+    param_doc!("shutteropen", "float", "0", "shutter open time"),
+    param_doc!("shutterclose", "float", "1", "shutter close time"),
+];
+const HITHER_YON: [ParamDoc; 2] = [
+    param_doc!(
+        "hither",
+        "float",
+        "1e-3",
+        "near clip (pbrt-v1/v2; accepted, no effect)"
+    ),
+    param_doc!(
+        "yon",
+        "float",
+        "1e30",
+        "far clip (pbrt-v1/v2; accepted, no effect)"
+    ),
+];
+const PERSPECTIVE: &[ParamDoc] = &[
+    param_doc!(
+        "fov",
+        "float",
+        "90",
+        "field of view in degrees, spanning the shorter image axis"
+    ),
+    param_doc!(
+        "halffov",
+        "float",
+        "",
+        "half of fov (pbrt-v2/v3 alternative)"
+    ),
+    COMMON[0],
+    COMMON[1],
+    COMMON[2],
+    COMMON[3],
+    COMMON[4],
+    COMMON[5],
+    HITHER_YON[0],
+    HITHER_YON[1],
+];
+const ORTHOGRAPHIC: &[ParamDoc] = &[
+    COMMON[0],
+    COMMON[1],
+    COMMON[2],
+    COMMON[3],
+    COMMON[4],
+    COMMON[5],
+    HITHER_YON[0],
+    HITHER_YON[1],
+];
+static CAMERA_INFOS: [ComponentInfo; 2] = [
+    ComponentInfo {
+        name: "perspective",
+        doc: "pinhole or thin-lens perspective projection",
+        params: PERSPECTIVE,
+    },
+    ComponentInfo {
+        name: "orthographic",
+        doc: "parallel projection of the screen window",
+        params: ORTHOGRAPHIC,
+    },
+];
+
+/// The cameras [`create_camera`] knows, with their parameters.
+pub fn camera_infos() -> &'static [ComponentInfo] {
+    &CAMERA_INFOS
+}
+
+fn read_projection(
+    ps: &ParamSet,
+    desc: &CameraDesc,
+    full_resolution: [u32; 2],
+) -> Result<Projection, ParamError> {
+    if full_resolution[0] == 0 || full_resolution[1] == 0 {
+        return Err(ps.error_at(
+            "",
+            format!("film resolution {full_resolution:?} has a zero side"),
+        ));
+    }
+    let res = [full_resolution[0] as f32, full_resolution[1] as f32];
+    let lens_radius = ps.float("lensradius", 0.0)?;
+    if !(lens_radius >= 0.0 && lens_radius.is_finite()) {
+        return Err(ps.error_at(
+            "lensradius",
+            format!("\"lensradius\" must be >= 0, got {lens_radius}"),
+        ));
+    }
+    let focal_distance = ps.float("focaldistance", 1e6)?;
+    if !(focal_distance > 0.0) {
+        return Err(ps.error_at(
+            "focaldistance",
+            format!("\"focaldistance\" must be > 0, got {focal_distance}"),
+        ));
+    }
+    let frame = ps.float("frameaspectratio", res[0] / res[1])?;
+    if !(frame > 0.0 && frame.is_finite()) {
+        return Err(ps.error_at(
+            "frameaspectratio",
+            format!("\"frameaspectratio\" must be > 0, got {frame}"),
+        ));
+    }
+    let window = match ps.floats("screenwindow")? {
+        Some(w) if w.len() == 4 => {
+            let w = [w[0] as f32, w[1] as f32, w[2] as f32, w[3] as f32];
+            if w[0] == w[1] || w[2] == w[3] {
+                return Err(
+                    ps.error_at("screenwindow", "\"screenwindow\" has zero width or height")
+                );
+            }
+            w
+        }
+        Some(w) => {
+            return Err(ps.error_at(
+                "screenwindow",
+                format!("\"screenwindow\" needs 4 values, got {}", w.len()),
+            ));
+        }
+        None if frame > 1.0 => [-frame, frame, -1.0, 1.0],
+        None => [-1.0, 1.0, -1.0 / frame, 1.0 / frame],
+    };
+    let shutter = [
+        ps.float("shutteropen", 0.0)?,
+        ps.float("shutterclose", 1.0)?,
+    ];
+    if shutter[1] < shutter[0] {
+        return Err(ps.error_at("shutterclose", "\"shutterclose\" is before \"shutteropen\""));
+    }
+    for n in ["hither", "yon"] {
+        ps.float(n, 0.0)?;
+    }
+    Ok(Projection {
+        camera_to_world: desc.camera_to_world,
+        window,
+        resolution: res,
+        lens_radius,
+        focal_distance,
+        shutter,
+    })
+}
+
+/// Builds the camera of `desc` for a film of `full_resolution` pixels
+/// (before any crop window): `perspective` or `orthographic`.
+pub fn create_camera(
+    desc: &CameraDesc,
+    full_resolution: [u32; 2],
+) -> Result<Box<dyn Camera>, ParamError> {
+    let ps = &desc.desc.params;
+    match desc.desc.kind.as_str() {
+        "perspective" => {
+            let proj = read_projection(ps, desc, full_resolution)?;
+            let mut fov = ps.float("fov", 90.0)?;
+            if ps.contains("halffov") {
+                fov = 2.0 * ps.float("halffov", 45.0)?;
+            }
+            if !(fov > 0.0 && fov < 180.0) {
+                return Err(ps.error_at(
+                    "fov",
+                    format!("\"fov\" must be in (0, 180) degrees, got {fov}"),
+                ));
+            }
+            let names: Vec<&str> = PERSPECTIVE.iter().map(|p| p.name).collect();
+            ps.check_all_used("Camera \"perspective\"", &names)?;
+            Ok(Box::new(PerspectiveCamera {
+                proj,
+                tan_half_fov: (fov.to_radians() * 0.5).tan(),
+            }))
+        }
+        "orthographic" => {
+            let proj = read_projection(ps, desc, full_resolution)?;
+            let names: Vec<&str> = ORTHOGRAPHIC.iter().map(|p| p.name).collect();
+            ps.check_all_used("Camera \"orthographic\"", &names)?;
+            Ok(Box::new(OrthographicCamera { proj }))
+        }
+        other => Err(ParamError {
+            loc: desc.desc.loc.clone().or_else(|| ps.loc.clone()),
+            message: format!("unknown camera \"{other}\" (known: perspective, orthographic)"),
+        }),
+    }
+}

@@ -1,0 +1,401 @@
+//! Triangle meshes in world space, the watertight ray–triangle test, and
+//! single triangles as [`Shape`]s (for area lights).
+
+use std::sync::Arc;
+
+use glam::Vec3;
+
+use super::{Shape, ShapeSample};
+use crate::fp::gamma;
+use crate::geometry::{Bounds3, Ray, Transform};
+use crate::interaction::SurfaceInteraction;
+use crate::mesh::{MeshData, MeshError};
+use crate::warp::{coordinate_system, uniform_sample_triangle};
+
+/// A triangle mesh with its vertices transformed to world space.
+#[derive(Clone, Debug)]
+pub struct TriangleMesh {
+    positions: Vec<Vec3>,
+    normals: Option<Vec<Vec3>>,
+    tangents: Option<Vec<Vec3>>,
+    uvs: Option<Vec<[f32; 2]>>,
+    indices: Vec<u32>,
+    /// ReverseOrientation XOR the transform swaps handedness.
+    flip: bool,
+    bounds: Bounds3,
+}
+
+impl TriangleMesh {
+    /// Validates `data` and transforms it to world space.
+    pub fn new(
+        data: MeshData,
+        object_to_world: &Transform,
+        reverse_orientation: bool,
+    ) -> Result<TriangleMesh, MeshError> {
+        data.validate()?;
+        let MeshData {
+            mut positions,
+            mut normals,
+            mut tangents,
+            uvs,
+            indices,
+        } = data;
+        if !object_to_world.is_identity() {
+            for p in &mut positions {
+                *p = object_to_world.point(*p);
+            }
+            if let Some(ns) = normals.as_mut() {
+                for n in ns {
+                    *n = object_to_world.normal(*n);
+                }
+            }
+            if let Some(ss) = tangents.as_mut() {
+                for s in ss {
+                    *s = object_to_world.vector(*s);
+                }
+            }
+        }
+        if let Some(i) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(MeshError::Invalid(format!(
+                "vertex {i} is not finite after the transform"
+            )));
+        }
+        let bounds = indices
+            .iter()
+            .fold(Bounds3::EMPTY, |b, &i| b.union_point(positions[i as usize]));
+        Ok(TriangleMesh {
+            positions,
+            normals,
+            tangents,
+            uvs,
+            indices,
+            flip: reverse_orientation ^ object_to_world.swaps_handedness(),
+            bounds,
+        })
+    }
+
+    /// Number of triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// World-space vertex positions.
+    pub fn positions(&self) -> &[Vec3] {
+        &self.positions
+    }
+
+    /// World-space per-vertex normals, if given.
+    pub fn normals(&self) -> Option<&[Vec3]> {
+        self.normals.as_deref()
+    }
+
+    /// Per-vertex (u, v), if given.
+    pub fn uvs(&self) -> Option<&[[f32; 2]]> {
+        self.uvs.as_deref()
+    }
+
+    /// Three indices per triangle.
+    pub fn indices(&self) -> &[u32] {
+        &self.indices
+    }
+
+    /// True if normals are flipped (ReverseOrientation XOR handedness swap);
+    /// only used when the mesh has no per-vertex normals.
+    pub fn reverse_orientation(&self) -> bool {
+        self.flip
+    }
+
+    /// Bounds of all triangles.
+    pub fn bounds(&self) -> Bounds3 {
+        self.bounds
+    }
+
+    /// The vertex indices of triangle `i`.
+    #[inline]
+    pub fn triangle_indices(&self, i: u32) -> [usize; 3] {
+        let b = 3 * i as usize;
+        [
+            self.indices[b] as usize,
+            self.indices[b + 1] as usize,
+            self.indices[b + 2] as usize,
+        ]
+    }
+
+    /// The world-space vertices of triangle `i`.
+    #[inline]
+    pub fn triangle_vertices(&self, i: u32) -> [Vec3; 3] {
+        let [a, b, c] = self.triangle_indices(i);
+        [self.positions[a], self.positions[b], self.positions[c]]
+    }
+
+    /// Area of triangle `i`.
+    pub fn triangle_area(&self, i: u32) -> f32 {
+        let [p0, p1, p2] = self.triangle_vertices(i);
+        0.5 * (p1 - p0).cross(p2 - p0).length()
+    }
+
+    fn vertex_uvs(&self, v: [usize; 3]) -> [[f32; 2]; 3] {
+        match &self.uvs {
+            Some(uv) => [uv[v[0]], uv[v[1]], uv[v[2]]],
+            None => [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]],
+        }
+    }
+
+    /// Geometric normal of triangle `i` at barycentrics `b`, oriented by
+    /// pbrt-v3's rule (towards the interpolated shading normal if the mesh
+    /// has normals, else flipped by the reverse/handedness rule); also
+    /// returns the interpolated shading normal.
+    #[inline]
+    fn oriented_normals(&self, v: [usize; 3], p: [Vec3; 3], b: [f32; 3]) -> (Vec3, Option<Vec3>) {
+        let mut n = (p[0] - p[2]).cross(p[1] - p[2]).normalize_or_zero();
+        match &self.normals {
+            Some(ns) => {
+                let s = (ns[v[0]] * b[0] + ns[v[1]] * b[1] + ns[v[2]] * b[2]).normalize_or_zero();
+                if s == Vec3::ZERO {
+                    if self.flip {
+                        n = -n;
+                    }
+                    return (n, None);
+                }
+                if n.dot(s) < 0.0 {
+                    n = -n;
+                }
+                (n, Some(s))
+            }
+            None => {
+                if self.flip {
+                    n = -n;
+                }
+                (n, None)
+            }
+        }
+    }
+
+    /// The full surface interaction of triangle `i` hit by `ray` at `t`
+    /// with barycentrics `b` (from [`intersect_triangle`]).
+    pub fn interaction(&self, i: u32, ray: &Ray, t: f32, b: [f32; 3]) -> SurfaceInteraction {
+        let v = self.triangle_indices(i);
+        let p = [
+            self.positions[v[0]],
+            self.positions[v[1]],
+            self.positions[v[2]],
+        ];
+        let uv = self.vertex_uvs(v);
+        // Partial derivatives from the uv parameterisation.
+        let duv02 = [uv[0][0] - uv[2][0], uv[0][1] - uv[2][1]];
+        let duv12 = [uv[1][0] - uv[2][0], uv[1][1] - uv[2][1]];
+        let dp02 = p[0] - p[2];
+        let dp12 = p[1] - p[2];
+        let det = duv02[0] * duv12[1] - duv02[1] * duv12[0];
+        let mut dpdu = Vec3::ZERO;
+        let mut dpdv = Vec3::ZERO;
+        let mut ok = det.abs() >= 1e-8;
+        if ok {
+            let inv = 1.0 / det;
+            dpdu = (dp02 * duv12[1] - dp12 * duv02[1]) * inv;
+            dpdv = (dp12 * duv02[0] - dp02 * duv12[0]) * inv;
+            ok = dpdu.cross(dpdv).length_squared() > 0.0 && dpdu.is_finite() && dpdv.is_finite();
+        }
+        if !ok {
+            let ng = (p[2] - p[0]).cross(p[1] - p[0]).normalize_or_zero();
+            let (a, c) = coordinate_system(if ng == Vec3::ZERO { Vec3::Z } else { ng });
+            dpdu = a;
+            dpdv = c;
+        }
+        let p_hit = p[0] * b[0] + p[1] * b[1] + p[2] * b[2];
+        let abs_sum = (p[0] * b[0]).abs() + (p[1] * b[1]).abs() + (p[2] * b[2]).abs();
+        let p_error = abs_sum * gamma(7);
+        let uv_hit = [
+            b[0] * uv[0][0] + b[1] * uv[1][0] + b[2] * uv[2][0],
+            b[0] * uv[0][1] + b[1] * uv[1][1] + b[2] * uv[2][1],
+        ];
+        let (n, ns) = self.oriented_normals(v, p, b);
+        let shading_n = ns.unwrap_or(n);
+        let shading_dpdu = match &self.tangents {
+            Some(ss) => {
+                let s = ss[v[0]] * b[0] + ss[v[1]] * b[1] + ss[v[2]] * b[2];
+                if s.length_squared() > 0.0 { s } else { dpdu }
+            }
+            None => dpdu,
+        };
+        SurfaceInteraction {
+            p: p_hit,
+            p_error,
+            t,
+            time: ray.time,
+            wo: (-ray.d).normalize_or_zero(),
+            n,
+            shading_n,
+            uv: uv_hit,
+            dpdu,
+            dpdv,
+            shading_dpdu,
+            shape_id: 0,
+            sub_index: i,
+        }
+    }
+
+    /// A point uniform in area on triangle `i`.
+    pub fn sample_triangle(&self, i: u32, u: [f32; 2]) -> ShapeSample {
+        let v = self.triangle_indices(i);
+        let p = [
+            self.positions[v[0]],
+            self.positions[v[1]],
+            self.positions[v[2]],
+        ];
+        let [b0, b1] = uniform_sample_triangle(u);
+        let b = [b0, b1, (1.0 - b0 - b1).max(0.0)];
+        let pt = p[0] * b[0] + p[1] * b[1] + p[2] * b[2];
+        let abs_sum = (p[0] * b[0]).abs() + (p[1] * b[1]).abs() + (p[2] * b[2]).abs();
+        let (n, _) = self.oriented_normals(v, p, b);
+        ShapeSample {
+            p: pt,
+            n,
+            p_error: abs_sum * gamma(6),
+            pdf: 1.0 / self.triangle_area(i),
+        }
+    }
+}
+
+/// A ray prepared for the watertight ray–triangle test (Woop, Benthin and
+/// Wald 2013): the axis permutation that makes z the dominant direction and
+/// the shear that maps the ray to +z.
+#[derive(Clone, Copy, Debug)]
+pub struct TriRay {
+    o: Vec3,
+    k: [usize; 3],
+    shear: Vec3,
+}
+
+impl TriRay {
+    /// Prepares `ray` (its direction must be non-zero).
+    #[inline]
+    pub fn new(ray: &Ray) -> TriRay {
+        let a = ray.d.abs();
+        let kz = if a.x > a.y && a.x > a.z {
+            0
+        } else if a.y > a.z {
+            1
+        } else {
+            2
+        };
+        let kx = (kz + 1) % 3;
+        let ky = (kx + 1) % 3;
+        let d = Vec3::new(ray.d[kx], ray.d[ky], ray.d[kz]);
+        TriRay {
+            o: ray.o,
+            k: [kx, ky, kz],
+            shear: Vec3::new(-d.x / d.z, -d.y / d.z, 1.0 / d.z),
+        }
+    }
+}
+
+/// Watertight ray–triangle intersection: `Some((t, [b0, b1, b2]))` for a hit
+/// with a conservatively positive `t < t_max` (the `t` error bound of
+/// pbrt-v3 §3.9.6 keeps spawned rays from re-hitting their own triangle).
+#[inline(always)]
+pub fn intersect_triangle(r: &TriRay, t_max: f32, p: &[Vec3; 3]) -> Option<(f32, [f32; 3])> {
+    let [kx, ky, kz] = r.k;
+    let perm = |v: Vec3| {
+        let w = v - r.o;
+        Vec3::new(w[kx], w[ky], w[kz])
+    };
+    let mut p0 = perm(p[0]);
+    let mut p1 = perm(p[1]);
+    let mut p2 = perm(p[2]);
+    let s = r.shear;
+    p0.x += s.x * p0.z;
+    p0.y += s.y * p0.z;
+    p1.x += s.x * p1.z;
+    p1.y += s.y * p1.z;
+    p2.x += s.x * p2.z;
+    p2.y += s.y * p2.z;
+    let mut e0 = p1.x * p2.y - p1.y * p2.x;
+    let mut e1 = p2.x * p0.y - p2.y * p0.x;
+    let mut e2 = p0.x * p1.y - p0.y * p1.x;
+    if e0 == 0.0 || e1 == 0.0 || e2 == 0.0 {
+        // Edge exactly through the ray: decide in double precision.
+        e0 = (p1.x as f64 * p2.y as f64 - p1.y as f64 * p2.x as f64) as f32;
+        e1 = (p2.x as f64 * p0.y as f64 - p2.y as f64 * p0.x as f64) as f32;
+        e2 = (p0.x as f64 * p1.y as f64 - p0.y as f64 * p1.x as f64) as f32;
+    }
+    if (e0 < 0.0 || e1 < 0.0 || e2 < 0.0) && (e0 > 0.0 || e1 > 0.0 || e2 > 0.0) {
+        return None;
+    }
+    let det = e0 + e1 + e2;
+    if det == 0.0 {
+        return None;
+    }
+    p0.z *= s.z;
+    p1.z *= s.z;
+    p2.z *= s.z;
+    let t_scaled = e0 * p0.z + e1 * p1.z + e2 * p2.z;
+    if det < 0.0 && (t_scaled >= 0.0 || t_scaled < t_max * det) {
+        return None;
+    }
+    if det > 0.0 && (t_scaled <= 0.0 || t_scaled > t_max * det) {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    let t = t_scaled * inv_det;
+    // Conservative lower bound on t (error analysis of pbrt-v3 §3.9.6).
+    let max_zt = p0.z.abs().max(p1.z.abs()).max(p2.z.abs());
+    let delta_z = gamma(3) * max_zt;
+    let max_xt = p0.x.abs().max(p1.x.abs()).max(p2.x.abs());
+    let max_yt = p0.y.abs().max(p1.y.abs()).max(p2.y.abs());
+    let delta_x = gamma(5) * (max_xt + max_zt);
+    let delta_y = gamma(5) * (max_yt + max_zt);
+    let delta_e = 2.0 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+    let max_e = e0.abs().max(e1.abs()).max(e2.abs());
+    let delta_t =
+        3.0 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * inv_det.abs();
+    if t <= delta_t || t >= t_max {
+        return None;
+    }
+    Some((t, [e0 * inv_det, e1 * inv_det, e2 * inv_det]))
+}
+
+/// One triangle of a mesh as a [`Shape`] (what area lights on meshes use).
+#[derive(Clone, Debug)]
+pub struct Triangle {
+    mesh: Arc<TriangleMesh>,
+    index: u32,
+}
+
+impl Triangle {
+    /// Triangle `index` of `mesh`.
+    pub fn new(mesh: Arc<TriangleMesh>, index: u32) -> Triangle {
+        Triangle { mesh, index }
+    }
+
+    /// Its index in the mesh.
+    pub fn index(&self) -> u32 {
+        self.index
+    }
+}
+
+impl Shape for Triangle {
+    fn bounds(&self) -> Bounds3 {
+        let [a, b, c] = self.mesh.triangle_vertices(self.index);
+        Bounds3::from_point(a).union_point(b).union_point(c)
+    }
+
+    fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        let p = self.mesh.triangle_vertices(self.index);
+        let (t, b) = intersect_triangle(&TriRay::new(ray), ray.t_max, &p)?;
+        Some(self.mesh.interaction(self.index, ray, t, b))
+    }
+
+    fn intersect_p(&self, ray: &Ray) -> bool {
+        let p = self.mesh.triangle_vertices(self.index);
+        intersect_triangle(&TriRay::new(ray), ray.t_max, &p).is_some()
+    }
+
+    fn area(&self) -> f32 {
+        self.mesh.triangle_area(self.index)
+    }
+
+    fn sample_area(&self, u: [f32; 2]) -> ShapeSample {
+        self.mesh.sample_triangle(self.index, u)
+    }
+}
