@@ -1,0 +1,232 @@
+//! Which pbrt version a file is written for, and the one rule that differs
+//! in geometry between them (pbrt-v1's `LookAt`).
+//!
+//! The version is chosen, in order, by:
+//! 1. an explicit choice ([`crate::ParseOptions::version`], the CLI's
+//!    `--pbrt-version`);
+//! 2. an ancestor folder of the main file named `pbrt-v1`, `pbrt-v2` or
+//!    `pbrt-v3` (the layout of pbrt's scene collections);
+//! 3. syntax of the main file that only some versions have: `Integrator`,
+//!    `MakeNamedMedium`, `MediumInterface`, `Filter` or a pbrt-v3 parameter
+//!    type (`point3`, `vector3`, `normal3`, `point2`, `vector2`) → pbrt-v3;
+//!    else `SurfaceIntegrator`/`VolumeIntegrator`/`Renderer` → pbrt-v2
+//!    (pbrt-v1 and pbrt-v2 share these spellings; pbrt-v2's `LookAt` is the
+//!    modern one, so a pbrt-v1 file outside a `pbrt-v1` folder needs rule 1);
+//! 4. otherwise pbrt-v3.
+
+use std::fmt;
+use std::path::Path;
+
+use glam::DMat4;
+
+use crate::lexer::{Lexer, Tok};
+
+/// A pbrt release whose conventions a file follows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PbrtVersion {
+    /// pbrt-v1 (2004): mirrored `LookAt`, its own defaults and quirks.
+    V1,
+    /// pbrt-v2 (2010).
+    V2,
+    /// pbrt-v3 (2016).
+    V3,
+}
+
+impl PbrtVersion {
+    /// Parses `1`, `v1`, `pbrt-v1` (and likewise 2, 3).
+    pub fn from_name(s: &str) -> Option<Self> {
+        match s.trim().to_ascii_lowercase().trim_start_matches("pbrt-") {
+            "1" | "v1" => Some(PbrtVersion::V1),
+            "2" | "v2" => Some(PbrtVersion::V2),
+            "3" | "v3" => Some(PbrtVersion::V3),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for PbrtVersion {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            PbrtVersion::V1 => "pbrt-v1",
+            PbrtVersion::V2 => "pbrt-v2",
+            PbrtVersion::V3 => "pbrt-v3",
+        })
+    }
+}
+
+/// Why a version was chosen.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum VersionReason {
+    /// Given by the caller (option / `--pbrt-version`).
+    Explicit,
+    /// The main file lies under a folder of that name.
+    Folder(String),
+    /// The main file uses syntax of that version (the directive or type, and
+    /// its line).
+    Syntax(String, u32),
+    /// Nothing decided: pbrt-v3 is the default.
+    Default,
+}
+
+impl fmt::Display for VersionReason {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            VersionReason::Explicit => f.write_str("chosen explicitly"),
+            VersionReason::Folder(d) => write!(f, "the file is under a folder named {d}"),
+            VersionReason::Syntax(what, line) => {
+                write!(f, "the file uses {what} (line {line})")
+            }
+            VersionReason::Default => {
+                f.write_str("nothing in the file or its path says otherwise (default)")
+            }
+        }
+    }
+}
+
+/// Rule 2: the nearest ancestor folder named `pbrt-v1`/`pbrt-v2`/`pbrt-v3`
+/// of `path` (as given, then canonicalised).
+pub(crate) fn version_from_path(path: &Path) -> Option<(PbrtVersion, String)> {
+    let check = |p: &Path| {
+        p.parent()?.ancestors().find_map(|a| {
+            let name = a.file_name()?.to_str()?;
+            let v = match name {
+                "pbrt-v1" => PbrtVersion::V1,
+                "pbrt-v2" => PbrtVersion::V2,
+                "pbrt-v3" => PbrtVersion::V3,
+                _ => return None,
+            };
+            Some((v, name.to_string()))
+        })
+    };
+    check(path).or_else(|| check(&std::fs::canonicalize(path).ok()?))
+}
+
+/// Rule 3: syntax of one version in the main file's tokens. Tokenizing
+/// errors end the scan (the real parse reports them).
+pub(crate) fn version_from_syntax(lexer: &mut Lexer) -> Option<(PbrtVersion, String, u32)> {
+    let mut older: Option<(String, u32)> = None;
+    while let Ok(Some(t)) = lexer.next_token() {
+        match &t.tok {
+            Tok::Ident(d)
+                if matches!(
+                    d.as_str(),
+                    "Integrator" | "MakeNamedMedium" | "MediumInterface" | "Filter"
+                ) =>
+            {
+                return Some((PbrtVersion::V3, d.clone(), t.pos.line));
+            }
+            Tok::Ident(d)
+                if older.is_none()
+                    && matches!(
+                        d.as_str(),
+                        "SurfaceIntegrator" | "VolumeIntegrator" | "Renderer"
+                    ) =>
+            {
+                older = Some((d.clone(), t.pos.line));
+            }
+            Tok::Str(s) => {
+                let ty = s.split_whitespace().next().unwrap_or("");
+                if matches!(ty, "point3" | "vector3" | "normal3" | "point2" | "vector2")
+                    && s.split_whitespace().count() == 2
+                {
+                    return Some((PbrtVersion::V3, format!("the type \"{ty}\""), t.pos.line));
+                }
+            }
+            _ => {}
+        }
+    }
+    older.map(|(d, line)| (PbrtVersion::V2, d, line))
+}
+
+/// The world-to-camera matrix of `LookAt eye look up` as `version` reads it,
+/// or `None` if the up vector is parallel to the view direction (or a
+/// vector is zero).
+///
+/// pbrt-v2 and later build a left-handed camera frame: right = up × dir.
+/// pbrt-v1 took right = dir × up, the opposite handedness: its camera x
+/// axis points the other way, so its images are mirrored left to right
+/// compared with pbrt-v2's. pbrt-v2's notes give the equivalent: put
+/// `Scale -1 1 1` before the `LookAt`. That is exactly what this does for
+/// [`PbrtVersion::V1`]: it returns `Scale(-1, 1, 1) * LookAt_v2`, which
+/// equals pbrt-v1's matrix. Scenes that place the camera without `LookAt`
+/// are read identically by all versions.
+pub fn look_at_for_version(
+    version: PbrtVersion,
+    eye: [f64; 3],
+    look: [f64; 3],
+    up: [f64; 3],
+) -> Option<DMat4> {
+    let world_to_camera = look_at_v2(eye, look, up)?;
+    Some(match version {
+        PbrtVersion::V1 => DMat4::from_scale(glam::DVec3::new(-1.0, 1.0, 1.0)) * world_to_camera,
+        PbrtVersion::V2 | PbrtVersion::V3 => world_to_camera,
+    })
+}
+
+/// pbrt-v2/v3's `LookAt` (world to camera), in f64.
+fn look_at_v2(eye: [f64; 3], look: [f64; 3], up: [f64; 3]) -> Option<DMat4> {
+    use glam::DVec3;
+    let eye = DVec3::from_array(eye);
+    let dir = (DVec3::from_array(look) - eye).try_normalize()?;
+    let up = DVec3::from_array(up).try_normalize()?;
+    let right = up.cross(dir);
+    if right.length() < 1e-9 {
+        return None;
+    }
+    let right = right.normalize();
+    let new_up = dir.cross(right);
+    let camera_to_world = DMat4::from_cols(
+        right.extend(0.0),
+        new_up.extend(0.0),
+        dir.extend(0.0),
+        eye.extend(1.0),
+    );
+    Some(camera_to_world.inverse())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+    use std::sync::Arc;
+
+    #[test]
+    fn v3_look_at_frame_is_left_handed_and_v1_mirrors_x() {
+        let eye = [1.0, 2.0, 3.0];
+        let look = [1.0, 2.0, 10.0];
+        let w2c = look_at_for_version(PbrtVersion::V3, eye, look, [0.0, 1.0, 0.0]).unwrap();
+        // Eye to origin, look point on +z, world +y stays +y.
+        assert!(w2c.transform_point3(DVec3::from_array(eye)).length() < 1e-12);
+        let p = w2c.transform_point3(DVec3::from_array(look));
+        assert!((p - DVec3::new(0.0, 0.0, 7.0)).length() < 1e-12);
+        // camera +x = up × dir = y × z = +x (world).
+        assert!((w2c.transform_vector3(DVec3::X) - DVec3::X).length() < 1e-12);
+        let v1 = look_at_for_version(PbrtVersion::V1, eye, look, [0.0, 1.0, 0.0]).unwrap();
+        assert!((v1.transform_vector3(DVec3::X) + DVec3::X).length() < 1e-12);
+        assert!((v1.transform_vector3(DVec3::Y) - DVec3::Y).length() < 1e-12);
+        assert!(
+            look_at_for_version(PbrtVersion::V3, eye, [1.0, 5.0, 3.0], [0.0, 1.0, 0.0]).is_none()
+        );
+    }
+
+    #[test]
+    fn folder_and_syntax_rules() {
+        let p = Path::new("/x/scenes/pbrt-v1/sub/a.pbrt");
+        assert_eq!(version_from_path(p).unwrap().0, PbrtVersion::V1);
+        assert!(version_from_path(Path::new("/x/pbrt-v9/a.pbrt")).is_none());
+        let mut l = Lexer::new(
+            Arc::from(&b"SurfaceIntegrator \"x\"\nIntegrator \"path\""[..]),
+            1000,
+        );
+        assert_eq!(
+            version_from_syntax(&mut l),
+            Some((PbrtVersion::V3, "Integrator".to_string(), 2))
+        );
+        let mut l = Lexer::new(Arc::from(&b"SurfaceIntegrator \"x\""[..]), 1000);
+        assert_eq!(version_from_syntax(&mut l).unwrap().0, PbrtVersion::V2);
+        let mut l = Lexer::new(Arc::from(&b"Shape \"s\" \"point3 P\" [0 0 0]"[..]), 1000);
+        assert_eq!(version_from_syntax(&mut l).unwrap().0, PbrtVersion::V3);
+        assert_eq!(PbrtVersion::from_name("pbrt-v1"), Some(PbrtVersion::V1));
+        assert_eq!(PbrtVersion::from_name("3"), Some(PbrtVersion::V3));
+    }
+}
