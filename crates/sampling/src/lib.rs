@@ -7,12 +7,18 @@
 //!
 //! See [`sampler`] for the contract and the fixed dimension layout, and
 //! [`registry`] to create a sampler by its pbrt name.
+#![warn(missing_docs)]
 
+pub mod base2;
+pub mod owen;
 pub mod params;
+pub mod primes;
+pub mod radical_inverse;
 pub mod random;
 pub mod registry;
 pub mod rng;
 pub mod sampler;
+pub mod sobol;
 
 pub use params::{ParamValue, SamplerParams};
 pub use registry::{SamplerContext, SamplerError, SamplerInfo, create_sampler, sampler_infos};
