@@ -107,3 +107,37 @@ pub fn material() -> NamedDesc {
         ParamSet::new().with("Kd", ParamData::Rgb(vec![[0.5, 0.5, 0.5]])),
     )
 }
+
+/// Adds the sample counts the file's version defaults to, where a `Sampler`
+/// directive names a sampler but not its count (these differ by version):
+/// `pixelsamples` 4 in pbrt-v1/v2 and 16 in pbrt-v3 for the
+/// low-discrepancy and best-candidate samplers; `xsamples` = `ysamples` = 2
+/// in pbrt-v1/v2 and 4 in pbrt-v3 for `stratified`.
+pub fn complete_sampler(version: PbrtVersion, sampler: &mut NamedDesc) {
+    let old = version != PbrtVersion::V3;
+    let add: &[(&str, i64)] = match sampler.kind.as_str() {
+        "bestcandidate" | "lowdiscrepancy" | "halton" | "sobol" | "zerotwosequence"
+        | "02sequence" | "maxmindist" => {
+            if old {
+                &[("pixelsamples", 4)]
+            } else {
+                &[("pixelsamples", 16)]
+            }
+        }
+        "stratified" => {
+            if old {
+                &[("xsamples", 2), ("ysamples", 2)]
+            } else {
+                &[("xsamples", 4), ("ysamples", 4)]
+            }
+        }
+        _ => &[],
+    };
+    for &(name, v) in add {
+        if !sampler.params.contains(name) {
+            sampler
+                .params
+                .add(nyquist_scene::params::Param::new(name, int(v), None));
+        }
+    }
+}

@@ -714,6 +714,13 @@ impl<'o> Parser<'o> {
                 Ok(())
             }
             "WorldBegin" => {
+                if self.block == Block::World {
+                    return Err(self.err(
+                        pos,
+                        ErrorKind::Semantic,
+                        "a second WorldBegin: the world block has already begun",
+                    ));
+                }
                 self.require_block(pos, name, Block::Options)?;
                 self.block = Block::World;
                 self.ctm = DMat4::IDENTITY;
@@ -1362,7 +1369,9 @@ impl<'o> Parser<'o> {
         } else {
             self.scene.film = defaults::film();
         }
-        if !self.seen.sampler {
+        if self.seen.sampler {
+            defaults::complete_sampler(v, &mut self.scene.sampler);
+        } else {
             self.scene.sampler = defaults::sampler(v);
         }
         if !self.seen.filter {
