@@ -4,5 +4,18 @@
 //! sampling and reconstruction. It turns a [`nyquist_scene::SceneDescription`]
 //! into a renderable scene and renders it with any sampler of
 //! `nyquist-sampling` and any reconstruction filter.
+#![warn(missing_docs)]
 
 pub use nyquist_scene as scene;
+
+pub mod differentials;
+pub mod error;
+pub mod film;
+pub mod filter;
+pub mod image_io;
+pub mod textures;
+
+pub use error::RenderError;
+pub use film::{Film, FilmLimits, FilmSettings};
+pub use filter::{Filter, create_filter, filter_infos};
+pub use image_io::{Image, read_image, write_image};

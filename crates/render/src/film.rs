@@ -1,0 +1,572 @@
+//! The film: pbrt's image film with filter-weighted splatting.
+//!
+//! A sample at continuous raster position `p` (pixel `(x, y)` covers
+//! `[x, x+1) × [y, y+1)`, its centre is at `(x + ½, y + ½)`) adds
+//! `w · L` and `w` to every pixel whose centre lies within the filter's
+//! radius, with `w = filter(centre − p)`; a pixel's value is
+//! `Σ w L / Σ w`. Rendering happens in tiles: each tile accumulates into its
+//! own [`FilmTile`] (covering the pixels its samples can reach), and the
+//! tiles are merged into the [`Film`] in a fixed order (tile index), so the
+//! floating-point sums, and so the image, do not depend on the number of
+//! threads.
+//!
+//! The crop window follows pbrt: the rendered pixels are
+//! `ceil(xres · x0) .. ceil(xres · x1)` (at least one pixel), likewise in y.
+//! Samples are taken over the crop's pixels grown by the filter radius
+//! ([`Film::sample_bounds`]), so that the border pixels get their full
+//! filter support, as in pbrt.
+
+use nyquist_scene::Rgb;
+use nyquist_scene::info::{ComponentInfo, ParamDoc};
+use nyquist_scene::scene_desc::NamedDesc;
+
+use crate::error::RenderError;
+use crate::filter::Filter;
+use crate::image_io::Image;
+
+/// Limits checked before any image memory is allocated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FilmLimits {
+    /// Largest accepted resolution along either axis.
+    pub max_axis: u32,
+    /// Largest accepted pixel count (width × height of the full film).
+    pub max_pixels: u64,
+}
+
+impl Default for FilmLimits {
+    fn default() -> Self {
+        FilmLimits {
+            max_axis: 16384,
+            max_pixels: 1 << 28,
+        }
+    }
+}
+
+/// An integer pixel rectangle `[x0, x1) × [y0, y1)`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelBounds {
+    /// Lower corner (inclusive).
+    pub min: [i32; 2],
+    /// Upper corner (exclusive).
+    pub max: [i32; 2],
+}
+
+impl PixelBounds {
+    /// Width in pixels (0 if empty).
+    pub fn width(&self) -> usize {
+        (self.max[0] - self.min[0]).max(0) as usize
+    }
+    /// Height in pixels (0 if empty).
+    pub fn height(&self) -> usize {
+        (self.max[1] - self.min[1]).max(0) as usize
+    }
+    /// Number of pixels.
+    pub fn area(&self) -> usize {
+        self.width() * self.height()
+    }
+    /// The overlap of two rectangles (possibly empty).
+    pub fn intersect(&self, o: &PixelBounds) -> PixelBounds {
+        PixelBounds {
+            min: [self.min[0].max(o.min[0]), self.min[1].max(o.min[1])],
+            max: [self.max[0].min(o.max[0]), self.max[1].min(o.max[1])],
+        }
+    }
+}
+
+/// The `Film` directive's settings (pbrt's `image` film).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FilmSettings {
+    /// Full resolution (before the crop window).
+    pub resolution: [u32; 2],
+    /// Crop window `[x0, x1, y0, y1]` in NDC (0..1).
+    pub crop_window: [f32; 4],
+    /// Output file name as written in the scene (default `pbrt.exr`).
+    pub filename: String,
+    /// Factor applied to every pixel on output (pbrt-v3's `scale`).
+    pub scale: f32,
+    /// Samples whose luminance exceeds this are scaled down to it
+    /// (pbrt-v3's `maxsampleluminance`; infinite by default).
+    pub max_sample_luminance: f32,
+}
+
+impl Default for FilmSettings {
+    fn default() -> Self {
+        FilmSettings {
+            resolution: [640, 480],
+            crop_window: [0.0, 1.0, 0.0, 1.0],
+            filename: "pbrt.exr".into(),
+            scale: 1.0,
+            max_sample_luminance: f32::INFINITY,
+        }
+    }
+}
+
+/// The films nyquist knows, with their parameters.
+pub fn film_infos() -> &'static [ComponentInfo] {
+    &[ComponentInfo {
+        name: "image",
+        doc: "float RGB film with filter-weighted splatting; output by extension: .exr (linear float) or .png (sRGB 8-bit)",
+        params: &[
+            ParamDoc {
+                name: "xresolution",
+                ty: "integer",
+                default: "640",
+                doc: "width in pixels",
+            },
+            ParamDoc {
+                name: "yresolution",
+                ty: "integer",
+                default: "480",
+                doc: "height in pixels",
+            },
+            ParamDoc {
+                name: "cropwindow",
+                ty: "float[4]",
+                default: "0 1 0 1",
+                doc: "x0 x1 y0 y1 in NDC",
+            },
+            ParamDoc {
+                name: "filename",
+                ty: "string",
+                default: "pbrt.exr",
+                doc: "output file",
+            },
+            ParamDoc {
+                name: "scale",
+                ty: "float",
+                default: "1",
+                doc: "output scale (pbrt-v3)",
+            },
+            ParamDoc {
+                name: "maxsampleluminance",
+                ty: "float",
+                default: "inf",
+                doc: "clamp sample luminance (pbrt-v3)",
+            },
+            ParamDoc {
+                name: "diagonal",
+                ty: "float",
+                default: "35",
+                doc: "accepted, unused (pbrt-v3 realistic camera)",
+            },
+            ParamDoc {
+                name: "writefrequency",
+                ty: "integer",
+                default: "-1",
+                doc: "accepted, unused (pbrt-v1)",
+            },
+            ParamDoc {
+                name: "premultiplyalpha",
+                ty: "bool",
+                default: "true",
+                doc: "accepted, unused (pbrt-v1)",
+            },
+        ],
+    }]
+}
+
+impl FilmSettings {
+    /// Reads a `Film` directive (`image` film; pbrt-v3's `rgb` and v4's
+    /// `rgb`/`gbuffer` are read the same way).
+    pub fn from_desc(desc: &NamedDesc) -> Result<Self, RenderError> {
+        let p = &desc.params;
+        let loc = desc.loc.clone().or_else(|| p.loc.clone());
+        if !matches!(desc.kind.as_str(), "image" | "rgb" | "") {
+            return Err(RenderError::scene(
+                loc,
+                format!("unknown film \"{}\" (known: image)", desc.kind),
+            ));
+        }
+        let mut s = FilmSettings::default();
+        for (i, name) in ["xresolution", "yresolution"].iter().enumerate() {
+            let v = p.int(name, s.resolution[i] as i64)?;
+            if v <= 0 || v > u32::MAX as i64 {
+                return Err(p
+                    .error_at(
+                        name,
+                        format!("Film \"{name}\" must be a positive number of pixels, got {v}"),
+                    )
+                    .into());
+            }
+            s.resolution[i] = v as u32;
+        }
+        if let Some(c) = p.floats("cropwindow")? {
+            if c.len() != 4 {
+                return Err(p
+                    .error_at(
+                        "cropwindow",
+                        format!("\"cropwindow\" needs 4 values, got {}", c.len()),
+                    )
+                    .into());
+            }
+            let c = [c[0] as f32, c[1] as f32, c[2] as f32, c[3] as f32];
+            s.crop_window =
+                check_crop(c).map_err(|m| RenderError::from(p.error_at("cropwindow", m)))?;
+        }
+        s.filename = p.string("filename", &s.filename)?;
+        s.scale = p.float("scale", 1.0)?;
+        s.max_sample_luminance = p.float("maxsampleluminance", f32::INFINITY)?;
+        for n in ["diagonal", "writefrequency", "premultiplyalpha"] {
+            p.mark_used(n);
+        }
+        let known: Vec<&str> = film_infos()[0].params.iter().map(|d| d.name).collect();
+        p.check_all_used(&format!("Film \"{}\"", desc.kind), &known)?;
+        Ok(s)
+    }
+}
+
+/// Checks a crop window: four finite values with `x0 < x1`, `y0 < y1`,
+/// clamped into [0, 1] (as pbrt does).
+pub fn check_crop(c: [f32; 4]) -> Result<[f32; 4], String> {
+    if c.iter().any(|v| !v.is_finite()) {
+        return Err(format!("crop window {c:?} has a non-finite value"));
+    }
+    let c = [
+        c[0].min(c[1]).clamp(0.0, 1.0),
+        c[0].max(c[1]).clamp(0.0, 1.0),
+        c[2].min(c[3]).clamp(0.0, 1.0),
+        c[2].max(c[3]).clamp(0.0, 1.0),
+    ];
+    if c[0] >= c[1] || c[2] >= c[3] {
+        return Err(format!("crop window {c:?} is empty"));
+    }
+    Ok(c)
+}
+
+/// Checks a resolution against the limits; the error names the limit.
+pub fn check_resolution(res: [u32; 2], limits: &FilmLimits) -> Result<(), String> {
+    if res[0] == 0 || res[1] == 0 {
+        return Err(format!("film resolution {}x{} is empty", res[0], res[1]));
+    }
+    if res[0] > limits.max_axis || res[1] > limits.max_axis {
+        return Err(format!(
+            "film resolution {}x{} exceeds the limit of {} pixels per axis (raise RenderOptions::limits.max_axis, or the CLI's resolution limit, to allow it)",
+            res[0], res[1], limits.max_axis
+        ));
+    }
+    let n = res[0] as u64 * res[1] as u64;
+    if n > limits.max_pixels {
+        return Err(format!(
+            "film resolution {}x{} = {n} pixels exceeds the limit of {} pixels (raise RenderOptions::limits.max_pixels, or the CLI's resolution limit, to allow it)",
+            res[0], res[1], limits.max_pixels
+        ));
+    }
+    Ok(())
+}
+
+/// Accumulated sums of one pixel: Σ w·L (rgb) and Σ w.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FilmPixel {
+    /// Σ w · L.
+    pub sum: [f32; 3],
+    /// Σ w.
+    pub weight: f32,
+}
+
+/// The whole film: the crop window's pixels.
+#[derive(Debug)]
+pub struct Film<'f> {
+    /// Full resolution.
+    pub resolution: [u32; 2],
+    /// The pixels being rendered (the crop window).
+    pub pixel_bounds: PixelBounds,
+    filter: &'f dyn Filter,
+    pixels: Vec<FilmPixel>,
+}
+
+impl<'f> Film<'f> {
+    /// A black film; checks the resolution against `limits` first.
+    pub fn new(
+        resolution: [u32; 2],
+        crop_window: [f32; 4],
+        filter: &'f dyn Filter,
+        limits: &FilmLimits,
+    ) -> Result<Self, String> {
+        check_resolution(resolution, limits)?;
+        let crop = check_crop(crop_window)?;
+        // In f32, as pbrt computes it (200 * 0.23f rounds to 46 exactly).
+        let (rx, ry) = (resolution[0] as f32, resolution[1] as f32);
+        let x0 = (rx * crop[0]).ceil() as i32;
+        let x1 = ((rx * crop[1]).ceil() as i32).max(x0 + 1);
+        let y0 = (ry * crop[2]).ceil() as i32;
+        let y1 = ((ry * crop[3]).ceil() as i32).max(y0 + 1);
+        let pixel_bounds = PixelBounds {
+            min: [x0, y0],
+            max: [
+                x1.min(resolution[0] as i32).max(x0 + 1),
+                y1.min(resolution[1] as i32).max(y0 + 1),
+            ],
+        };
+        Ok(Film {
+            resolution,
+            pixel_bounds,
+            filter,
+            pixels: vec![FilmPixel::default(); pixel_bounds.area()],
+        })
+    }
+
+    /// The filter.
+    pub fn filter(&self) -> &'f dyn Filter {
+        self.filter
+    }
+
+    /// The pixels whose samples can reach the crop window: the crop grown by
+    /// the filter radius (pbrt's `GetSampleBounds`).
+    pub fn sample_bounds(&self) -> PixelBounds {
+        let r = self.filter.radius();
+        let b = &self.pixel_bounds;
+        PixelBounds {
+            min: [
+                (b.min[0] as f32 + 0.5 - r[0]).floor() as i32,
+                (b.min[1] as f32 + 0.5 - r[1]).floor() as i32,
+            ],
+            max: [
+                (b.max[0] as f32 - 0.5 + r[0]).ceil() as i32,
+                (b.max[1] as f32 - 0.5 + r[1]).ceil() as i32,
+            ],
+        }
+    }
+
+    /// A tile for samples taken in the pixels `sample_pixels`: it covers
+    /// every film pixel those samples can reach.
+    pub fn tile(&self, sample_pixels: PixelBounds) -> FilmTile<'f> {
+        let r = self.filter.radius();
+        let reach = PixelBounds {
+            min: [
+                (sample_pixels.min[0] as f32 - 0.5 - r[0]).ceil() as i32,
+                (sample_pixels.min[1] as f32 - 0.5 - r[1]).ceil() as i32,
+            ],
+            max: [
+                (sample_pixels.max[0] as f32 - 0.5 + r[0]).floor() as i32 + 1,
+                (sample_pixels.max[1] as f32 - 0.5 + r[1]).floor() as i32 + 1,
+            ],
+        };
+        FilmTile::new(reach.intersect(&self.pixel_bounds), self.filter)
+    }
+
+    /// Adds a tile's sums (call in a fixed tile order for reproducible images).
+    pub fn merge_tile(&mut self, tile: &FilmTile<'_>) {
+        let b = tile.bounds;
+        let w = self.pixel_bounds.width();
+        for y in b.min[1]..b.max[1] {
+            for x in b.min[0]..b.max[0] {
+                let src =
+                    tile.pixels[(y - b.min[1]) as usize * b.width() + (x - b.min[0]) as usize];
+                let dst = &mut self.pixels[(y - self.pixel_bounds.min[1]) as usize * w
+                    + (x - self.pixel_bounds.min[0]) as usize];
+                for c in 0..3 {
+                    dst.sum[c] += src.sum[c];
+                }
+                dst.weight += src.weight;
+            }
+        }
+    }
+
+    /// The accumulated sums of pixel `(x, y)` (absolute raster coordinates).
+    pub fn pixel(&self, x: i32, y: i32) -> FilmPixel {
+        let b = &self.pixel_bounds;
+        self.pixels[(y - b.min[1]) as usize * b.width() + (x - b.min[0]) as usize]
+    }
+
+    /// The image of the crop window: `Σ wL / Σ w` per pixel (black where no
+    /// sample reached), times `scale`.
+    pub fn image(&self, scale: f32) -> Image {
+        let mut img = Image::new(self.pixel_bounds.width(), self.pixel_bounds.height(), false);
+        for (dst, src) in img.pixels.iter_mut().zip(&self.pixels) {
+            if src.weight != 0.0 {
+                let inv = scale / src.weight;
+                *dst = [src.sum[0] * inv, src.sum[1] * inv, src.sum[2] * inv, 1.0];
+            } else {
+                *dst = [0.0, 0.0, 0.0, 1.0];
+            }
+        }
+        img
+    }
+}
+
+/// One tile's share of the film.
+#[derive(Debug)]
+pub struct FilmTile<'f> {
+    /// The film pixels this tile covers.
+    pub bounds: PixelBounds,
+    filter: &'f dyn Filter,
+    pixels: Vec<FilmPixel>,
+    wx: Vec<f32>,
+    wy: Vec<f32>,
+}
+
+impl<'f> FilmTile<'f> {
+    fn new(bounds: PixelBounds, filter: &'f dyn Filter) -> Self {
+        let r = filter.radius();
+        FilmTile {
+            bounds,
+            filter,
+            pixels: vec![FilmPixel::default(); bounds.area()],
+            wx: Vec::with_capacity(2 * r[0].ceil() as usize + 2),
+            wy: Vec::with_capacity(2 * r[1].ceil() as usize + 2),
+        }
+    }
+
+    /// Splats radiance `l` taken at continuous raster position `p`.
+    pub fn add_sample(&mut self, p: [f32; 2], l: Rgb) {
+        let r = self.filter.radius();
+        let pd = [p[0] - 0.5, p[1] - 0.5];
+        let x0 = ((pd[0] - r[0]).ceil() as i32).max(self.bounds.min[0]);
+        let x1 = ((pd[0] + r[0]).floor() as i32 + 1).min(self.bounds.max[0]);
+        let y0 = ((pd[1] - r[1]).ceil() as i32).max(self.bounds.min[1]);
+        let y1 = ((pd[1] + r[1]).floor() as i32 + 1).min(self.bounds.max[1]);
+        if x0 >= x1 || y0 >= y1 {
+            return;
+        }
+        self.wx.clear();
+        self.wx
+            .extend((x0..x1).map(|x| self.filter.eval_x(x as f32 - pd[0])));
+        self.wy.clear();
+        self.wy
+            .extend((y0..y1).map(|y| self.filter.eval_y(y as f32 - pd[1])));
+        let w = self.bounds.width();
+        for (j, y) in (y0..y1).enumerate() {
+            let fy = self.wy[j];
+            if fy == 0.0 {
+                continue;
+            }
+            let row = (y - self.bounds.min[1]) as usize * w;
+            for (i, x) in (x0..x1).enumerate() {
+                let wgt = self.wx[i] * fy;
+                if wgt == 0.0 {
+                    continue;
+                }
+                let px = &mut self.pixels[row + (x - self.bounds.min[0]) as usize];
+                px.sum[0] += wgt * l.r;
+                px.sum[1] += wgt * l.g;
+                px.sum[2] += wgt * l.b;
+                px.weight += wgt;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::filter::{BoxFilter, MitchellFilter};
+
+    #[test]
+    fn crop_window_rounds_as_pbrt() {
+        let f = BoxFilter::new([0.5, 0.5]);
+        let film = Film::new(
+            [200, 200],
+            [0.25, 0.75, 0.23, 0.58],
+            &f,
+            &FilmLimits::default(),
+        )
+        .unwrap();
+        // ceil(50)=50, ceil(150)=150, ceil(46)=46, ceil(116)=116
+        assert_eq!(
+            film.pixel_bounds,
+            PixelBounds {
+                min: [50, 46],
+                max: [150, 116]
+            }
+        );
+        let film = Film::new([10, 10], [0.21, 0.22, 0.0, 1.0], &f, &FilmLimits::default()).unwrap();
+        // ceil(2.1)=3, ceil(2.2)=3 -> at least one pixel.
+        assert_eq!(film.pixel_bounds.min[0], 3);
+        assert_eq!(film.pixel_bounds.width(), 1);
+    }
+
+    #[test]
+    fn sample_bounds_grow_by_the_radius() {
+        let f = MitchellFilter::new([2.0, 2.0], 1.0 / 3.0, 1.0 / 3.0);
+        let film = Film::new([8, 4], [0.0, 1.0, 0.0, 1.0], &f, &FilmLimits::default()).unwrap();
+        assert_eq!(
+            film.sample_bounds(),
+            PixelBounds {
+                min: [-2, -2],
+                max: [10, 6]
+            }
+        );
+        let b = BoxFilter::new([0.5, 0.5]);
+        let film = Film::new([8, 4], [0.0, 1.0, 0.0, 1.0], &b, &FilmLimits::default()).unwrap();
+        assert_eq!(film.sample_bounds(), film.pixel_bounds);
+    }
+
+    #[test]
+    fn absurd_resolutions_are_refused_naming_the_limit() {
+        let f = BoxFilter::new([0.5, 0.5]);
+        let e = Film::new(
+            [100000, 100000],
+            [0.0, 1.0, 0.0, 1.0],
+            &f,
+            &FilmLimits::default(),
+        )
+        .unwrap_err();
+        assert!(e.contains("16384 pixels per axis"), "{e}");
+        let small = FilmLimits {
+            max_axis: 16384,
+            max_pixels: 1 << 20,
+        };
+        let e = Film::new([2048, 1024], [0.0, 1.0, 0.0, 1.0], &f, &small).unwrap_err();
+        assert!(
+            e.contains("2097152 pixels exceeds the limit of 1048576 pixels"),
+            "{e}"
+        );
+        assert!(check_resolution([16384, 16384], &FilmLimits::default()).is_ok());
+        let e = check_resolution([16384, 16385], &FilmLimits::default()).unwrap_err();
+        assert!(e.contains("16384 pixels per axis"), "{e}");
+        assert!(Film::new([0, 10], [0.0, 1.0, 0.0, 1.0], &f, &FilmLimits::default()).is_err());
+    }
+
+    #[test]
+    fn one_sample_per_pixel_through_the_box_filter_reproduces_the_sample() {
+        let f = BoxFilter::new([0.5, 0.5]);
+        let mut film = Film::new([5, 3], [0.0, 1.0, 0.0, 1.0], &f, &FilmLimits::default()).unwrap();
+        let mut tile = film.tile(film.sample_bounds());
+        for y in 0..3 {
+            for x in 0..5 {
+                let v = Rgb::new(x as f32, y as f32, (x * y) as f32 + 0.25);
+                // anywhere inside the pixel
+                tile.add_sample([x as f32 + 0.3, y as f32 + 0.9], v);
+            }
+        }
+        film.merge_tile(&tile);
+        let img = film.image(1.0);
+        for y in 0..3 {
+            for x in 0..5 {
+                let p = img.pixels[y * 5 + x];
+                assert_eq!(p[..3], [x as f32, y as f32, (x * y) as f32 + 0.25]);
+            }
+        }
+    }
+
+    #[test]
+    fn splat_weights_are_filter_values_and_tiles_merge_to_the_whole() {
+        let f = MitchellFilter::new([2.0, 2.0], 1.0 / 3.0, 1.0 / 3.0);
+        let mut film = Film::new([6, 6], [0.0, 1.0, 0.0, 1.0], &f, &FilmLimits::default()).unwrap();
+        // A sample exactly at the centre of pixel (2, 3).
+        let sb = film.sample_bounds();
+        let mut t = film.tile(sb);
+        t.add_sample([2.5, 3.5], Rgb::splat(2.0));
+        film.merge_tile(&t);
+        let c = film.pixel(2, 3);
+        assert!((c.weight - 64.0 / 81.0).abs() < 1e-6);
+        assert!((c.sum[0] - 2.0 * 64.0 / 81.0).abs() < 1e-6);
+        // One pixel over: k(0) k(1) with k(1) = 1/18 at radius 2 (offset 1 -> t = 1).
+        let n = film.pixel(3, 3);
+        assert!((n.weight - (8.0 / 9.0) * (1.0 / 18.0)).abs() < 1e-6);
+        // Two pixels over: zero weight.
+        assert_eq!(film.pixel(4, 3).weight, 0.0);
+        // A tile of sample pixels near the corner covers the reach of its samples.
+        let t = film.tile(PixelBounds {
+            min: [0, 0],
+            max: [2, 2],
+        });
+        assert_eq!(
+            t.bounds,
+            PixelBounds {
+                min: [0, 0],
+                max: [4, 4]
+            }
+        );
+    }
+}

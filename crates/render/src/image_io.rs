@@ -1,0 +1,385 @@
+//! Float images and their files: OpenEXR (linear float) and PNG (sRGB 8-bit).
+//!
+//! [`write_image`] picks the format by extension and writes atomically: the
+//! bytes go to a temporary file in the same folder, which is then renamed
+//! over the destination, so a reader never sees a half-written image.
+//! [`read_image`] reads EXR (any of half/float/uint channels; R, G, B
+//! required, A optional: pbrt-v1's references are half-float RGBA with
+//! premultiplied alpha) and PNG (8 or 16 bit; values are returned as stored,
+//! in [0, 1], *not* linearised: see [`srgb_to_linear`]). Image headers are
+//! checked against a size limit before any pixel memory is allocated.
+
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+
+use crate::error::RenderError;
+
+/// A float RGB(A) image, rows top to bottom.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+    /// RGBA per pixel, row-major from the top-left; alpha is 1 when the
+    /// source had none.
+    pub pixels: Vec<[f32; 4]>,
+    /// True if the source had an alpha channel.
+    pub has_alpha: bool,
+}
+
+impl Image {
+    /// A black image (alpha 1).
+    pub fn new(width: usize, height: usize, has_alpha: bool) -> Self {
+        Image {
+            width,
+            height,
+            pixels: vec![[0.0, 0.0, 0.0, 1.0]; width * height],
+            has_alpha,
+        }
+    }
+
+    /// Pixel (x, y).
+    #[inline]
+    pub fn get(&self, x: usize, y: usize) -> [f32; 4] {
+        self.pixels[y * self.width + x]
+    }
+
+    /// Mean RGB over the rectangle `[x0, x1) × [y0, y1)` (f64 sums).
+    pub fn block_mean(&self, x0: usize, y0: usize, x1: usize, y1: usize) -> [f64; 3] {
+        let mut s = [0.0f64; 3];
+        let mut n = 0usize;
+        for y in y0..y1.min(self.height) {
+            for x in x0..x1.min(self.width) {
+                let p = self.get(x, y);
+                for c in 0..3 {
+                    s[c] += p[c] as f64;
+                }
+                n += 1;
+            }
+        }
+        if n > 0 {
+            for v in &mut s {
+                *v /= n as f64;
+            }
+        }
+        s
+    }
+}
+
+/// Largest image read from a file, in pixels (512 Mi pixels would need 8 GiB).
+pub const MAX_READ_PIXELS: u64 = 1 << 27;
+
+/// sRGB transfer function: linear value to encoded value in [0, 1] (clamped).
+pub fn linear_to_srgb(v: f32) -> f32 {
+    let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
+    if v <= 0.003_130_8 {
+        12.92 * v
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// Inverse sRGB transfer function: encoded value in [0, 1] to linear.
+pub fn srgb_to_linear(v: f32) -> f32 {
+    if v <= 0.040_45 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase()
+}
+
+/// Encodes the image as an RGB float OpenEXR file in memory.
+pub fn encode_exr(img: &Image) -> Result<Vec<u8>, String> {
+    use exr::prelude::*;
+    let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
+        let p = img.pixels[y * img.width + x];
+        (p[0], p[1], p[2])
+    });
+    let image = exr::image::Image::from_channels((img.width, img.height), channels);
+    let mut buf = Cursor::new(Vec::new());
+    image
+        .write()
+        .to_buffered(&mut buf)
+        .map_err(|e| e.to_string())?;
+    Ok(buf.into_inner())
+}
+
+/// Encodes the image as an 8-bit sRGB PNG in memory (values clamped to [0, 1]).
+pub fn encode_png(img: &Image) -> Result<Vec<u8>, String> {
+    use image::ImageEncoder;
+    let mut bytes = Vec::with_capacity(img.width * img.height * 3);
+    for p in &img.pixels {
+        for &c in &p[..3] {
+            bytes.push((linear_to_srgb(c) * 255.0 + 0.5) as u8);
+        }
+    }
+    let mut out = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(
+            &bytes,
+            img.width as u32,
+            img.height as u32,
+            image::ExtendedColorType::Rgb8,
+        )
+        .map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder,
+/// flushed, then renamed over `path`.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
+    use std::io::Write;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = path
+        .file_name()
+        .ok_or_else(|| RenderError::io(path, "not a file name"))?
+        .to_string_lossy()
+        .into_owned();
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = (|| -> std::io::Result<()> {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        drop(f);
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(RenderError::io(path, format!("cannot write image: {e}")));
+    }
+    Ok(())
+}
+
+/// Writes an image, choosing the format by extension: `.exr` (linear float
+/// RGB) or `.png` (sRGB 8-bit, clamped). Written atomically.
+pub fn write_image(img: &Image, path: &Path) -> Result<(), RenderError> {
+    let bytes = match extension(path).as_str() {
+        "exr" => encode_exr(img),
+        "png" => encode_png(img),
+        other => {
+            return Err(RenderError::io(
+                path,
+                format!("unsupported image format \".{other}\" (nyquist writes .exr and .png)"),
+            ));
+        }
+    }
+    .map_err(|e| RenderError::io(path, format!("cannot encode image: {e}")))?;
+    write_atomically(path, &bytes)
+}
+
+/// The name under which an interrupted render's partial image is written:
+/// `name.partial.ext` beside `path`.
+pub fn partial_output_path(path: &Path) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let ext = path.extension().map(|s| s.to_string_lossy().into_owned());
+    let name = match ext {
+        Some(e) => format!("{stem}.partial.{e}"),
+        None => format!("{stem}.partial"),
+    };
+    path.with_file_name(name)
+}
+
+fn check_size(path: &Path, w: u64, h: u64) -> Result<(), RenderError> {
+    if w == 0 || h == 0 || w * h > MAX_READ_PIXELS {
+        return Err(RenderError::io(
+            path,
+            format!(
+                "image of {w}x{h} pixels is empty or exceeds the read limit of {MAX_READ_PIXELS} pixels"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Reads an EXR or PNG file (by extension) as a float RGBA image. PNG
+/// values are returned as stored (sRGB-encoded, in [0, 1]).
+pub fn read_image(path: &Path) -> Result<Image, RenderError> {
+    match extension(path).as_str() {
+        "exr" => read_exr(path),
+        "png" => read_png(path),
+        other => Err(RenderError::io(
+            path,
+            format!("unsupported image format \".{other}\" (nyquist reads .exr and .png)"),
+        )),
+    }
+}
+
+/// Reads the first RGB(A) layer of an OpenEXR file.
+pub fn read_exr(path: &Path) -> Result<Image, RenderError> {
+    use exr::prelude::*;
+    let bytes =
+        std::fs::read(path).map_err(|e| RenderError::io(path, format!("cannot read: {e}")))?;
+    let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(&bytes), false)
+        .map_err(|e| RenderError::io(path, format!("not a valid OpenEXR file: {e}")))?;
+    let header = meta
+        .headers
+        .first()
+        .ok_or_else(|| RenderError::io(path, "OpenEXR file has no layer"))?;
+    let size = header.layer_size;
+    check_size(path, size.width() as u64, size.height() as u64)?;
+    let has_alpha = header
+        .channels
+        .list
+        .iter()
+        .any(|c| c.name.eq_case_insensitive("A"));
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .rgba_channels(
+            |res, _| crate::image_io::Image::new(res.width(), res.height(), false),
+            |img: &mut crate::image_io::Image,
+             pos: Vec2<usize>,
+             (r, g, b, a): (f32, f32, f32, f32)| {
+                let w = img.width;
+                img.pixels[pos.y() * w + pos.x()] = [r, g, b, a];
+            },
+        )
+        .first_valid_layer()
+        .all_attributes()
+        .from_buffered(Cursor::new(&bytes))
+        .map_err(|e| RenderError::io(path, format!("cannot decode OpenEXR: {e}")))?;
+    let mut img = image.layer_data.channel_data.pixels;
+    img.has_alpha = has_alpha;
+    Ok(img)
+}
+
+/// Reads a PNG file (grey, grey-alpha, RGB or RGBA; 8 or 16 bit).
+pub fn read_png(path: &Path) -> Result<Image, RenderError> {
+    let bytes =
+        std::fs::read(path).map_err(|e| RenderError::io(path, format!("cannot read: {e}")))?;
+    let mut reader = image::ImageReader::with_format(Cursor::new(&bytes), image::ImageFormat::Png);
+    let mut limits = image::Limits::default();
+    limits.max_alloc = Some(MAX_READ_PIXELS * 16);
+    reader.limits(limits);
+    let (w, h) = image::ImageReader::with_format(Cursor::new(&bytes), image::ImageFormat::Png)
+        .into_dimensions()
+        .map_err(|e| RenderError::io(path, format!("not a valid PNG file: {e}")))?;
+    check_size(path, w as u64, h as u64)?;
+    let dynimg = reader
+        .decode()
+        .map_err(|e| RenderError::io(path, format!("cannot decode PNG: {e}")))?;
+    let has_alpha = dynimg.color().has_alpha();
+    let rgba = dynimg.to_rgba32f();
+    let mut img = Image::new(w as usize, h as usize, has_alpha);
+    for (dst, src) in img.pixels.iter_mut().zip(rgba.pixels()) {
+        *dst = src.0;
+    }
+    Ok(img)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample_image() -> Image {
+        let mut img = Image::new(7, 3, false);
+        for y in 0..3 {
+            for x in 0..7 {
+                img.pixels[y * 7 + x] = [x as f32 * 0.25, y as f32 * 1.5, 0.125, 1.0];
+            }
+        }
+        img
+    }
+
+    #[test]
+    fn exr_round_trip_is_exact() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.exr");
+        let img = sample_image();
+        write_image(&img, &path).unwrap();
+        let back = read_image(&path).unwrap();
+        assert_eq!(back.width, 7);
+        assert_eq!(back.height, 3);
+        assert_eq!(back.pixels, img.pixels);
+        // No temporary file is left behind.
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn png_is_srgb_encoded_and_clamped() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.png");
+        let mut img = Image::new(3, 1, false);
+        img.pixels = vec![
+            [0.0, 0.5, 2.0, 1.0],
+            [0.2159, 1.0, -1.0, 1.0],
+            [f32::NAN, 0.0, 0.0, 1.0],
+        ];
+        write_image(&img, &path).unwrap();
+        let back = read_image(&path).unwrap();
+        let b = |v: f32| (v * 255.0).round() as u32;
+        // linear 0.5 -> sRGB 0.7354 -> 188; 0.2159 -> 0.5020 -> 128
+        assert_eq!(
+            [
+                b(back.pixels[0][0]),
+                b(back.pixels[0][1]),
+                b(back.pixels[0][2])
+            ],
+            [0, 188, 255]
+        );
+        assert_eq!(
+            [
+                b(back.pixels[1][0]),
+                b(back.pixels[1][1]),
+                b(back.pixels[1][2])
+            ],
+            [128, 255, 0]
+        );
+        assert_eq!(b(back.pixels[2][0]), 0);
+        assert!((srgb_to_linear(linear_to_srgb(0.3)) - 0.3).abs() < 1e-6);
+    }
+
+    #[test]
+    fn errors_name_the_path() {
+        let dir = tempfile::tempdir().unwrap();
+        let e = write_image(&sample_image(), &dir.path().join("a.tiff"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a.tiff") && e.contains("unsupported"), "{e}");
+        let e = write_image(&sample_image(), &dir.path().join("no/such/dir/a.exr"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("no/such/dir/a.exr"), "{e}");
+        let bad = dir.path().join("bad.exr");
+        std::fs::write(&bad, b"this is not an exr file").unwrap();
+        let e = read_image(&bad).unwrap_err().to_string();
+        assert!(e.contains("bad.exr"), "{e}");
+        // A truncated real file.
+        let good = dir.path().join("good.exr");
+        write_image(&sample_image(), &good).unwrap();
+        let bytes = std::fs::read(&good).unwrap();
+        let cut = dir.path().join("cut.exr");
+        std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+        assert!(read_image(&cut).is_err());
+        let badpng = dir.path().join("bad.png");
+        std::fs::write(&badpng, b"\x89PNG\r\n\x1a\nbroken").unwrap();
+        assert!(
+            read_image(&badpng)
+                .unwrap_err()
+                .to_string()
+                .contains("bad.png")
+        );
+    }
+
+    #[test]
+    fn partial_name_is_marked() {
+        assert_eq!(
+            partial_output_path(Path::new("out/x.exr")),
+            PathBuf::from("out/x.partial.exr")
+        );
+    }
+}

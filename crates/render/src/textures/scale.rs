@@ -1,0 +1,20 @@
+//! The product of two textures.
+
+use std::sync::Arc;
+
+use super::{TexValue, Texture, TextureEvalContext};
+
+/// `tex1 * tex2` (component-wise).
+#[derive(Debug)]
+pub struct ScaleTexture<T> {
+    /// First factor.
+    pub tex1: Arc<dyn Texture<T>>,
+    /// Second factor.
+    pub tex2: Arc<dyn Texture<T>>,
+}
+
+impl<T: TexValue> Texture<T> for ScaleTexture<T> {
+    fn evaluate(&self, ctx: &TextureEvalContext) -> T {
+        self.tex1.evaluate(ctx).times(self.tex2.evaluate(ctx))
+    }
+}
