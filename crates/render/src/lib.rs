@@ -8,6 +8,7 @@
 
 pub use nyquist_scene as scene;
 
+pub mod bxdf;
 pub mod differentials;
 pub mod error;
 pub mod film;

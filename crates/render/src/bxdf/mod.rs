@@ -1,0 +1,341 @@
+//! BxDFs and the BSDF that combines them at a surface point.
+//!
+//! Directions are in the local shading frame (`z` = shading normal) inside
+//! BxDFs, in world space at the [`Bsdf`] interface. A [`Bsdf`] holds up to
+//! [`MAX_BXDFS`] lobes by value (no allocation per hit); dispatch is a
+//! `match` over the closed set [`Bxdf`].
+
+mod fresnel;
+mod fresnel_blend;
+mod lambertian;
+mod microfacet;
+mod oren_nayar;
+mod specular;
+mod torrance_sparrow;
+
+pub use fresnel::{Fresnel, fr_conductor, fr_dielectric};
+pub use fresnel_blend::FresnelBlend;
+pub use lambertian::Lambertian;
+pub use microfacet::{MicrofacetDistribution, roughness_to_alpha};
+pub use oren_nayar::OrenNayar;
+pub use specular::{SpecularReflection, SpecularTransmission, reflect, refract};
+pub use torrance_sparrow::TorranceSparrow;
+
+use std::f32::consts::{FRAC_1_PI, PI};
+
+use glam::Vec3;
+use nyquist_scene::Rgb;
+use nyquist_scene::warp::{concentric_sample_disk, coordinate_system};
+
+/// Lobe kinds (pbrt's `BxDFType`), combined as bits.
+pub mod flags {
+    /// Reflects (wi on wo's side).
+    pub const REFLECTION: u8 = 1;
+    /// Transmits (wi on the other side).
+    pub const TRANSMISSION: u8 = 2;
+    /// Diffuse.
+    pub const DIFFUSE: u8 = 4;
+    /// Glossy.
+    pub const GLOSSY: u8 = 8;
+    /// Perfectly specular (a delta distribution).
+    pub const SPECULAR: u8 = 16;
+    /// Every lobe.
+    pub const ALL: u8 = 31;
+}
+
+/// `cos θ` of a local direction.
+#[inline]
+pub fn cos_theta(w: Vec3) -> f32 {
+    w.z
+}
+
+/// True if both local directions are on the same side of the surface.
+#[inline]
+pub fn same_hemisphere(a: Vec3, b: Vec3) -> bool {
+    a.z * b.z > 0.0
+}
+
+/// Cosine-weighted direction on the +z hemisphere (Malley's method).
+#[inline]
+pub fn cosine_sample_hemisphere(u: [f32; 2]) -> Vec3 {
+    let d = concentric_sample_disk(u);
+    let z = (1.0 - d[0] * d[0] - d[1] * d[1]).max(0.0).sqrt();
+    Vec3::new(d[0], d[1], z)
+}
+
+/// A sampled direction with its BSDF value and density.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BsdfSample {
+    /// The incident direction (world space from [`Bsdf`], local from a BxDF).
+    pub wi: Vec3,
+    /// The BSDF value for (wo, wi).
+    pub f: Rgb,
+    /// Solid-angle density (1 for specular lobes, by convention).
+    pub pdf: f32,
+    /// The kind of lobe that was sampled.
+    pub sampled: u8,
+}
+
+/// One lobe.
+#[derive(Clone, Copy, Debug)]
+pub enum Bxdf {
+    /// Lambertian reflection.
+    Lambertian(Lambertian),
+    /// Oren–Nayar rough diffuse reflection.
+    OrenNayar(OrenNayar),
+    /// Torrance–Sparrow microfacet reflection.
+    TorranceSparrow(TorranceSparrow),
+    /// Perfect specular reflection.
+    SpecularReflection(SpecularReflection),
+    /// Perfect specular transmission.
+    SpecularTransmission(SpecularTransmission),
+    /// Ashikhmin–Shirley diffuse + glossy coat (pbrt's `FresnelBlend`).
+    FresnelBlend(FresnelBlend),
+}
+
+impl Bxdf {
+    /// The lobe's kind bits.
+    pub fn flags(&self) -> u8 {
+        use flags::*;
+        match self {
+            Bxdf::Lambertian(_) | Bxdf::OrenNayar(_) => REFLECTION | DIFFUSE,
+            Bxdf::TorranceSparrow(_) => REFLECTION | GLOSSY,
+            Bxdf::SpecularReflection(_) => REFLECTION | SPECULAR,
+            Bxdf::SpecularTransmission(_) => TRANSMISSION | SPECULAR,
+            Bxdf::FresnelBlend(_) => REFLECTION | GLOSSY,
+        }
+    }
+
+    /// `f(wo, wi)` (0 for specular lobes).
+    pub fn f(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        match self {
+            Bxdf::Lambertian(b) => b.f(wo, wi),
+            Bxdf::OrenNayar(b) => b.f(wo, wi),
+            Bxdf::TorranceSparrow(b) => b.f(wo, wi),
+            Bxdf::FresnelBlend(b) => b.f(wo, wi),
+            Bxdf::SpecularReflection(_) | Bxdf::SpecularTransmission(_) => Rgb::BLACK,
+        }
+    }
+
+    /// Samples wi for wo.
+    pub fn sample_f(&self, wo: Vec3, u: [f32; 2]) -> Option<BsdfSample> {
+        match self {
+            Bxdf::Lambertian(_) | Bxdf::OrenNayar(_) => {
+                let mut wi = cosine_sample_hemisphere(u);
+                if wo.z < 0.0 {
+                    wi.z = -wi.z;
+                }
+                let pdf = self.pdf(wo, wi);
+                (pdf > 0.0).then(|| BsdfSample {
+                    wi,
+                    f: self.f(wo, wi),
+                    pdf,
+                    sampled: self.flags(),
+                })
+            }
+            Bxdf::TorranceSparrow(b) => b.sample_f(wo, u),
+            Bxdf::FresnelBlend(b) => b.sample_f(wo, u),
+            Bxdf::SpecularReflection(b) => b.sample_f(wo),
+            Bxdf::SpecularTransmission(b) => b.sample_f(wo),
+        }
+    }
+
+    /// Density of [`Bxdf::sample_f`] (0 for specular lobes).
+    pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        match self {
+            Bxdf::Lambertian(_) | Bxdf::OrenNayar(_) => {
+                if same_hemisphere(wo, wi) {
+                    wi.z.abs() * FRAC_1_PI
+                } else {
+                    0.0
+                }
+            }
+            Bxdf::TorranceSparrow(b) => b.pdf(wo, wi),
+            Bxdf::FresnelBlend(b) => b.pdf(wo, wi),
+            Bxdf::SpecularReflection(_) | Bxdf::SpecularTransmission(_) => 0.0,
+        }
+    }
+}
+
+/// Most lobes a [`Bsdf`] holds (uber has five).
+pub const MAX_BXDFS: usize = 6;
+
+/// The BSDF at a surface point: a shading frame and its lobes.
+#[derive(Clone, Copy, Debug)]
+pub struct Bsdf {
+    ng: Vec3,
+    ns: Vec3,
+    ss: Vec3,
+    ts: Vec3,
+    bxdfs: [Option<Bxdf>; MAX_BXDFS],
+    n: usize,
+}
+
+impl Bsdf {
+    /// An empty BSDF with the frame of shading normal `ns` (tangent from
+    /// `dpdu`, Gram–Schmidt) and geometric normal `ng`.
+    pub fn new(ng: Vec3, ns: Vec3, dpdu: Vec3) -> Self {
+        let t = dpdu - ns * ns.dot(dpdu);
+        let ss = t.try_normalize().unwrap_or_else(|| coordinate_system(ns).0);
+        let ts = ns.cross(ss);
+        Bsdf {
+            ng,
+            ns,
+            ss,
+            ts,
+            bxdfs: [None; MAX_BXDFS],
+            n: 0,
+        }
+    }
+
+    /// Adds a lobe (ignored beyond [`MAX_BXDFS`]).
+    pub fn add(&mut self, b: Bxdf) {
+        if self.n < MAX_BXDFS {
+            self.bxdfs[self.n] = Some(b);
+            self.n += 1;
+        }
+    }
+
+    /// Number of lobes.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// True if there is no lobe.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    /// Number of lobes matching `flags`.
+    pub fn num_components(&self, f: u8) -> usize {
+        self.lobes().filter(|b| b.flags() & f == b.flags()).count()
+    }
+
+    fn lobes(&self) -> impl Iterator<Item = &Bxdf> {
+        self.bxdfs[..self.n].iter().flatten()
+    }
+
+    /// World to local.
+    #[inline]
+    pub fn to_local(&self, v: Vec3) -> Vec3 {
+        Vec3::new(v.dot(self.ss), v.dot(self.ts), v.dot(self.ns))
+    }
+
+    /// Local to world.
+    #[inline]
+    pub fn to_world(&self, v: Vec3) -> Vec3 {
+        self.ss * v.x + self.ts * v.y + self.ns * v.z
+    }
+
+    /// The shading normal.
+    pub fn shading_normal(&self) -> Vec3 {
+        self.ns
+    }
+
+    /// `f(wo, wi)` summed over the lobes matching `f` whose kind
+    /// (reflection or transmission, by the geometric normal) fits.
+    pub fn f(&self, wo_w: Vec3, wi_w: Vec3, f: u8) -> Rgb {
+        let wo = self.to_local(wo_w);
+        let wi = self.to_local(wi_w);
+        if wo.z == 0.0 {
+            return Rgb::BLACK;
+        }
+        let reflect = wi_w.dot(self.ng) * wo_w.dot(self.ng) > 0.0;
+        let mut sum = Rgb::BLACK;
+        for b in self.lobes() {
+            let bf = b.flags();
+            if bf & f == bf
+                && ((reflect && bf & flags::REFLECTION != 0)
+                    || (!reflect && bf & flags::TRANSMISSION != 0))
+            {
+                sum += b.f(wo, wi);
+            }
+        }
+        sum
+    }
+
+    /// Density of [`Bsdf::sample_f`] with the same `f`.
+    pub fn pdf(&self, wo_w: Vec3, wi_w: Vec3, f: u8) -> f32 {
+        let wo = self.to_local(wo_w);
+        let wi = self.to_local(wi_w);
+        if wo.z == 0.0 {
+            return 0.0;
+        }
+        let mut pdf = 0.0;
+        let mut n = 0;
+        for b in self.lobes() {
+            let bf = b.flags();
+            if bf & f == bf {
+                n += 1;
+                pdf += b.pdf(wo, wi);
+            }
+        }
+        if n > 0 { pdf / n as f32 } else { 0.0 }
+    }
+
+    /// Samples a lobe matching `f` with `u[0]` (re-scaled for reuse), then a
+    /// direction from it; for non-specular lobes the value and density
+    /// include every matching lobe (pbrt's `BSDF::Sample_f`).
+    pub fn sample_f(&self, wo_w: Vec3, u: [f32; 2], f: u8) -> Option<BsdfSample> {
+        let n = self.num_components(f);
+        if n == 0 {
+            return None;
+        }
+        let comp = ((u[0] * n as f32).floor() as usize).min(n - 1);
+        let (chosen_idx, chosen) = self
+            .lobes()
+            .enumerate()
+            .filter(|(_, b)| b.flags() & f == b.flags())
+            .nth(comp)?;
+        let chosen = *chosen;
+        let u_remapped = [
+            (u[0] * n as f32 - comp as f32).min(1.0 - f32::EPSILON / 2.0),
+            u[1],
+        ];
+        let wo = self.to_local(wo_w);
+        if wo.z == 0.0 {
+            return None;
+        }
+        let s = chosen.sample_f(wo, u_remapped)?;
+        if s.pdf == 0.0 {
+            return None;
+        }
+        let wi_w = self.to_world(s.wi);
+        let mut out = BsdfSample { wi: wi_w, ..s };
+        let cf = chosen.flags();
+        if cf & flags::SPECULAR == 0 && n > 1 {
+            let mut pdf = s.pdf;
+            for (i, b) in self.lobes().enumerate() {
+                if i != chosen_idx && b.flags() & f == b.flags() {
+                    pdf += b.pdf(wo, s.wi);
+                }
+            }
+            out.pdf = pdf / n as f32;
+        } else if n > 1 {
+            out.pdf = s.pdf / n as f32;
+        }
+        if cf & flags::SPECULAR == 0 {
+            let reflect = wi_w.dot(self.ng) * wo_w.dot(self.ng) > 0.0;
+            let mut sum = Rgb::BLACK;
+            for b in self.lobes() {
+                let bf = b.flags();
+                if bf & f == bf
+                    && ((reflect && bf & flags::REFLECTION != 0)
+                        || (!reflect && bf & flags::TRANSMISSION != 0))
+                {
+                    sum += b.f(wo, s.wi);
+                }
+            }
+            out.f = sum;
+        }
+        Some(out)
+    }
+}
+
+/// `1/π`, for lobes.
+pub(crate) const INV_PI: f32 = FRAC_1_PI;
+/// `π`.
+pub(crate) const PI_F: f32 = PI;
+
+#[cfg(test)]
+mod tests;
