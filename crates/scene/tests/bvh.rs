@@ -1,0 +1,229 @@
+//! The BVH returns exactly what a brute-force loop over all primitives
+//! returns, on random scenes and on the bunny and Buddha scans.
+
+mod common;
+
+use std::sync::Arc;
+
+use common::{Pcg, scenes};
+use glam::Vec3;
+use nyquist_scene::mesh::{MeshData, obj::read_obj, ply::read_ply};
+use nyquist_scene::shapes::{
+    BuiltShape, Disk, Shape, Sphere, TriRay, TriangleMesh, intersect_triangle,
+};
+use nyquist_scene::{Bvh, Ray, SurfaceInteraction, Transform};
+
+/// Nearest hit over every part of every shape.
+fn brute(shapes: &[BuiltShape], ray: &Ray) -> Option<SurfaceInteraction> {
+    let mut best: Option<SurfaceInteraction> = None;
+    let mut r = *ray;
+    let tr = TriRay::new(ray);
+    for (si, s) in shapes.iter().enumerate() {
+        match s {
+            BuiltShape::Mesh(m) => {
+                let mut tri = None;
+                for k in 0..m.triangle_count() as u32 {
+                    if let Some((t, b)) = intersect_triangle(&tr, r.t_max, &m.triangle_vertices(k))
+                    {
+                        r.t_max = t;
+                        tri = Some((k, t, b));
+                    }
+                }
+                if let Some((k, t, b)) = tri {
+                    let mut h = m.interaction(k, ray, t, b);
+                    h.shape_id = si as u32;
+                    best = Some(h);
+                }
+            }
+            BuiltShape::Single(sh) => {
+                if let Some(mut h) = sh.intersect(&r) {
+                    h.shape_id = si as u32;
+                    r.t_max = h.t;
+                    best = Some(h);
+                }
+            }
+        }
+    }
+    best
+}
+
+fn check_against_brute(shapes: &[BuiltShape], rays: &[Ray]) -> usize {
+    let bvh = Bvh::build(shapes);
+    assert_eq!(
+        bvh.primitive_count(),
+        shapes.iter().map(|s| s.part_count()).sum::<usize>()
+    );
+    let mut hits = 0;
+    for ray in rays {
+        let a = bvh.intersect(ray);
+        let b = brute(shapes, ray);
+        assert_eq!(bvh.intersect_p(ray), b.is_some());
+        match (a, b) {
+            (None, None) => {}
+            (Some(a), Some(b)) => {
+                hits += 1;
+                assert_eq!(a.t, b.t, "nearest t differs for {ray:?}");
+                if a.shape_id != b.shape_id || a.sub_index != b.sub_index {
+                    // A tie on a shared edge: same t, same point.
+                    assert!((a.p - b.p).length() <= 1e-5 * (1.0 + a.p.length()));
+                } else {
+                    assert_eq!(a.p, b.p);
+                    assert_eq!(a.n, b.n);
+                }
+            }
+            (a, b) => panic!(
+                "bvh {:?} vs brute {:?} for {ray:?}",
+                a.map(|h| h.t),
+                b.map(|h| h.t)
+            ),
+        }
+        // A shadow ray stopping before the nearest hit sees nothing.
+        if let Some(h) = a {
+            let short = Ray {
+                t_max: h.t * 0.999,
+                ..*ray
+            };
+            assert!(!bvh.intersect_p(&short));
+        }
+    }
+    hits
+}
+
+/// Rays from a sphere around the bounds towards random points inside them.
+fn rays_at(b: nyquist_scene::Bounds3, n: usize, seed: u64) -> Vec<Ray> {
+    let mut rng = Pcg::new(seed);
+    let (c, r) = b.bounding_sphere();
+    (0..n)
+        .map(|_| {
+            let o = c + rng.dir() * r * 1.5;
+            let target = rng.in_box(b.min, b.max);
+            Ray::new(o, (target - o).normalize())
+        })
+        .collect()
+}
+
+fn mesh(data: MeshData, xf: Transform) -> BuiltShape {
+    BuiltShape::Mesh(Arc::new(TriangleMesh::new(data, &xf, false).unwrap()))
+}
+
+#[test]
+fn random_scene_matches_brute_force() {
+    let mut rng = Pcg::new(11);
+    let mut positions = Vec::new();
+    let mut indices = Vec::new();
+    for t in 0..3000u32 {
+        let c = rng.in_box(Vec3::splat(-10.0), Vec3::splat(10.0));
+        let s = rng.range(0.05, 2.0);
+        for _ in 0..3 {
+            positions.push(c + rng.dir() * s);
+        }
+        indices.extend_from_slice(&[3 * t, 3 * t + 1, 3 * t + 2]);
+    }
+    let mut shapes = vec![mesh(
+        MeshData {
+            positions,
+            indices,
+            ..Default::default()
+        },
+        Transform::IDENTITY,
+    )];
+    for _ in 0..40 {
+        let c = rng.in_box(Vec3::splat(-10.0), Vec3::splat(10.0));
+        let xf = Transform::translate(c);
+        let s: Arc<dyn Shape> = if rng.f32() < 0.5 {
+            Arc::new(Sphere::new(
+                &xf,
+                false,
+                rng.range(0.2, 1.5),
+                -2.0,
+                2.0,
+                360.0,
+            ))
+        } else {
+            Arc::new(Disk::new(&xf, false, 0.0, rng.range(0.2, 1.5), 0.0, 360.0))
+        };
+        shapes.push(BuiltShape::Single(s));
+    }
+    let b = shapes
+        .iter()
+        .fold(nyquist_scene::Bounds3::EMPTY, |b, s| b.union(s.bounds()));
+    let rays = rays_at(b, 3000, 12);
+    let hits = check_against_brute(&shapes, &rays);
+    assert!(hits > 1000, "only {hits} hits");
+    let bvh = Bvh::build(&shapes);
+    assert!(bvh.bounds().min.cmple(b.min).all() && bvh.bounds().max.cmpge(b.max).all());
+}
+
+#[test]
+fn empty_and_degenerate_scenes() {
+    let bvh = Bvh::build(&[]);
+    assert!(bvh.intersect(&Ray::new(Vec3::ZERO, Vec3::Z)).is_none());
+    assert!(!bvh.intersect_p(&Ray::new(Vec3::ZERO, Vec3::Z)));
+    assert_eq!(bvh.primitive_count(), 0);
+    // Many coincident triangles (identical centroids) still build and hit.
+    let data = MeshData {
+        positions: vec![
+            Vec3::new(-1.0, -1.0, 5.0),
+            Vec3::new(1.0, -1.0, 5.0),
+            Vec3::new(0.0, 1.0, 5.0),
+        ],
+        indices: [0u32, 1, 2].repeat(100),
+        ..Default::default()
+    };
+    let bvh = Bvh::build(&[mesh(data, Transform::IDENTITY)]);
+    let h = bvh.intersect(&Ray::new(Vec3::ZERO, Vec3::Z)).unwrap();
+    assert_eq!(h.t, 5.0);
+}
+
+#[test]
+fn bunny_matches_brute_force() {
+    let data = read_ply(&scenes().join("meshes/bunny.ply")).unwrap();
+    assert_eq!(data.positions.len(), 35_947);
+    assert_eq!(data.triangle_count(), 69_451);
+    let shapes = vec![mesh(data, Transform::IDENTITY)];
+    let rays = rays_at(shapes[0].bounds(), 1500, 21);
+    let hits = check_against_brute(&shapes, &rays);
+    assert!(hits > 500, "only {hits} hits");
+}
+
+#[test]
+fn buddha_matches_brute_force() {
+    let data = read_obj(&scenes().join("meshes/buddha.obj")).unwrap();
+    assert_eq!(data.triangle_count(), 100_000);
+    let xf = Transform::rotate(30.0, Vec3::Y).unwrap();
+    let shapes = vec![mesh(data, xf)];
+    let rays = rays_at(shapes[0].bounds(), 1000, 31);
+    let hits = check_against_brute(&shapes, &rays);
+    assert!(hits > 300, "only {hits} hits");
+}
+
+#[test]
+fn no_self_intersection_on_the_buddha() {
+    // Rays spawned from hits in random directions never report a hit at
+    // t ≈ 0 on the triangle they left.
+    let data = read_obj(&scenes().join("meshes/buddha.obj")).unwrap();
+    let shapes = vec![mesh(data, Transform::scale(Vec3::splat(0.1)).unwrap())];
+    let bvh = Bvh::build(&shapes);
+    let mut rng = Pcg::new(41);
+    let rays = rays_at(bvh.bounds(), 4000, 42);
+    let mut checked = 0;
+    for ray in &rays {
+        let Some(h) = bvh.intersect(ray) else {
+            continue;
+        };
+        let mut d = rng.dir();
+        if d.dot(h.n) * h.wo.dot(h.n) < 0.0 {
+            d = -d; // leave on the side the ray came from (reflection)
+        }
+        let r = h.spawn_ray(d);
+        if let Some(h2) = bvh.intersect(&r) {
+            assert!(
+                !(h2.sub_index == h.sub_index && h2.shape_id == h.shape_id),
+                "re-hit its own triangle at t = {}",
+                h2.t
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked > 1000);
+}
