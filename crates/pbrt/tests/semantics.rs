@@ -1,0 +1,390 @@
+//! The graphics state, version rule, defaults and warnings, on small texts.
+
+use glam::Vec3;
+use nyquist_pbrt::{ParseOptions, ParsedScene, PbrtVersion, VersionReason, parse_str};
+use nyquist_scene::params::ParamData;
+
+fn parse(text: &str) -> ParsedScene {
+    parse_as(text, None)
+}
+
+fn parse_as(text: &str, version: Option<PbrtVersion>) -> ParsedScene {
+    let opts = ParseOptions {
+        version,
+        ..Default::default()
+    };
+    parse_str(text, "mem/scene.pbrt", &opts).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn close(a: Vec3, b: Vec3) -> bool {
+    (a - b).length() < 1e-5
+}
+
+#[test]
+fn attribute_blocks_scope_transform_material_and_orientation() {
+    let p = parse(
+        "WorldBegin
+         Material \"plastic\"
+         AttributeBegin
+           Translate 1 0 0
+           Material \"glass\"
+           ReverseOrientation
+           Shape \"sphere\"
+           TransformBegin
+             Translate 0 5 0
+             Material \"mirror\"
+             Shape \"sphere\"
+           TransformEnd
+           Shape \"sphere\"
+         AttributeEnd
+         Shape \"sphere\"
+         WorldEnd",
+    );
+    let s = &p.scene;
+    let kinds: Vec<&str> = s
+        .shapes
+        .iter()
+        .map(|sh| s.materials[sh.material].desc.kind.as_str())
+        .collect();
+    // TransformEnd restores only the transform: the mirror stays.
+    assert_eq!(kinds, ["glass", "mirror", "mirror", "plastic"]);
+    let at: Vec<Vec3> = s
+        .shapes
+        .iter()
+        .map(|sh| sh.object_to_world.point(Vec3::ZERO))
+        .collect();
+    assert!(close(at[0], Vec3::X));
+    assert!(close(at[1], Vec3::new(1.0, 5.0, 0.0)));
+    assert!(close(at[2], Vec3::X));
+    assert!(close(at[3], Vec3::ZERO));
+    let rev: Vec<bool> = s.shapes.iter().map(|sh| sh.reverse_orientation).collect();
+    assert_eq!(rev, [true, true, true, false]);
+    assert_eq!(s.materials[0].desc.kind, "matte");
+    assert!(p.warnings.is_empty(), "{:?}", p.warnings);
+}
+
+#[test]
+fn transforms_compose_like_pbrt() {
+    let p = parse(
+        "WorldBegin
+         Rotate 90 0 0 1
+         Shape \"sphere\"
+         Identity
+         Transform [1 0 0 0  0 1 0 0  0 0 1 0  1 2 3 1]
+         Shape \"sphere\"
+         ConcatTransform [2 0 0 0  0 2 0 0  0 0 2 0  0 0 0 1]
+         CoordinateSystem \"here\"
+         Identity
+         Shape \"sphere\"
+         CoordSysTransform \"here\"
+         Shape \"sphere\"
+         WorldEnd",
+    );
+    let s = &p.scene.shapes;
+    // Rotate 90 about z takes x to y.
+    assert!(close(s[0].object_to_world.vector(Vec3::X), Vec3::Y));
+    // Transform's 16 numbers are column-major: translation last.
+    assert!(close(
+        s[1].object_to_world.point(Vec3::ZERO),
+        Vec3::new(1.0, 2.0, 3.0)
+    ));
+    // ConcatTransform post-multiplies: the scale applies in object space.
+    assert!(close(
+        s[3].object_to_world.point(Vec3::X),
+        Vec3::new(3.0, 2.0, 3.0)
+    ));
+    assert!(s[2].object_to_world.is_identity());
+}
+
+#[test]
+fn named_materials_objects_and_instances() {
+    let p = parse(
+        "WorldBegin
+         MakeNamedMaterial \"gold\" \"string type\" \"metal\" \"float roughness\" [0.1]
+         Material \"plastic\"
+         NamedMaterial \"gold\"
+         ObjectBegin \"pair\"
+           Translate 0 0 1
+           Shape \"sphere\"
+           Shape \"disk\"
+         ObjectEnd
+         Shape \"cylinder\"
+         Translate 5 0 0
+         ObjectInstance \"pair\"
+         Translate 5 0 0
+         ObjectInstance \"pair\"
+         WorldEnd",
+    );
+    let s = &p.scene;
+    let gold = &s.materials[s.shapes[0].material];
+    assert_eq!(gold.name.as_deref(), Some("gold"));
+    assert_eq!(gold.desc.kind, "metal");
+    assert!(!gold.desc.params.contains("type"));
+    assert!(gold.desc.params.contains("roughness"));
+    assert_eq!(s.shapes.len(), 1, "object shapes are not world shapes");
+    assert_eq!(s.objects.len(), 1);
+    let obj = &s.objects[0];
+    assert_eq!(obj.name, "pair");
+    assert_eq!(obj.shapes.len(), 2);
+    assert!(close(
+        obj.shapes[0].object_to_world.point(Vec3::ZERO),
+        Vec3::Z
+    ));
+    // ObjectEnd restores the transform: the cylinder is at the origin.
+    assert!(s.shapes[0].object_to_world.is_identity());
+    assert_eq!(s.instances.len(), 2);
+    assert!(close(
+        s.instances[1].instance_to_world.point(Vec3::ZERO),
+        Vec3::new(10.0, 0.0, 0.0)
+    ));
+    assert_eq!(s.instances[1].loc.as_ref().unwrap().line, 14);
+}
+
+#[test]
+fn locations_are_recorded_per_directive_and_parameter() {
+    let p = parse("WorldBegin\n  Shape \"sphere\"\n     \"float radius\" [2]\nWorldEnd\n");
+    let sh = &p.scene.shapes[0];
+    let dloc = sh.desc.loc.as_ref().unwrap();
+    assert_eq!((dloc.line, dloc.column), (2, 3));
+    assert!(dloc.file.ends_with("mem/scene.pbrt"));
+    let param = sh.desc.params.iter().next().unwrap();
+    let ploc = param.loc.as_ref().unwrap();
+    assert_eq!((ploc.line, ploc.column), (3, 6));
+    assert_eq!(sh.desc.params.loc, sh.desc.loc);
+    // Unknown-parameter errors from the renderer will point there.
+    let e = sh
+        .desc
+        .params
+        .check_all_used("Shape \"sphere\"", &[])
+        .unwrap_err();
+    assert_eq!(e.loc.unwrap().line, 3);
+}
+
+#[test]
+fn version_rule_option_then_folder_then_syntax_then_v3() {
+    let text = "Integrator \"path\"\nWorldBegin\nWorldEnd\n";
+    let opts = ParseOptions::default();
+    let p = parse_str(text, "x/scene.pbrt", &opts).unwrap();
+    assert_eq!(p.version, PbrtVersion::V3);
+    assert_eq!(
+        p.version_reason,
+        VersionReason::Syntax("Integrator".into(), 1)
+    );
+    let p = parse_str(text, "x/pbrt-v1/scene.pbrt", &opts).unwrap();
+    assert_eq!(p.version, PbrtVersion::V1);
+    assert_eq!(p.version_reason, VersionReason::Folder("pbrt-v1".into()));
+    assert_eq!(
+        p.version_note(),
+        "read as pbrt-v1: the file is under a folder named pbrt-v1"
+    );
+    let forced = ParseOptions {
+        version: Some(PbrtVersion::V2),
+        ..Default::default()
+    };
+    let p = parse_str(text, "x/pbrt-v1/scene.pbrt", &forced).unwrap();
+    assert_eq!(
+        (p.version, p.version_reason),
+        (PbrtVersion::V2, VersionReason::Explicit)
+    );
+    let p = parse_str(
+        "SurfaceIntegrator \"directlighting\"\nWorldBegin\nWorldEnd",
+        "s.pbrt",
+        &opts,
+    )
+    .unwrap();
+    assert_eq!(p.version, PbrtVersion::V2);
+    let p = parse_str("WorldBegin\nWorldEnd", "s.pbrt", &opts).unwrap();
+    assert_eq!(
+        (p.version, p.version_reason),
+        (PbrtVersion::V3, VersionReason::Default)
+    );
+}
+
+#[test]
+fn defaults_follow_the_version() {
+    let text = "WorldBegin\nWorldEnd\n";
+    let v1 = parse_as(text, Some(PbrtVersion::V1)).scene;
+    let v3 = parse_as(text, Some(PbrtVersion::V3)).scene;
+    let v2 = parse_as(text, Some(PbrtVersion::V2)).scene;
+    assert_eq!(
+        [
+            v1.sampler.kind.as_str(),
+            v1.filter.kind.as_str(),
+            v1.integrator.kind.as_str()
+        ],
+        ["bestcandidate", "mitchell", "directlighting"]
+    );
+    assert_eq!(
+        [
+            v2.sampler.kind.as_str(),
+            v2.filter.kind.as_str(),
+            v2.integrator.kind.as_str()
+        ],
+        ["lowdiscrepancy", "box", "directlighting"]
+    );
+    assert_eq!(
+        [
+            v3.sampler.kind.as_str(),
+            v3.filter.kind.as_str(),
+            v3.integrator.kind.as_str()
+        ],
+        ["halton", "box", "path"]
+    );
+    let ps = |d: &nyquist_scene::scene_desc::NamedDesc, n: &str| {
+        d.params
+            .iter()
+            .find(|p| p.name == n)
+            .map(|p| p.data.clone())
+    };
+    assert_eq!(
+        ps(&v3.sampler, "pixelsamples"),
+        Some(ParamData::Int(vec![16]))
+    );
+    assert_eq!(
+        ps(&v1.sampler, "pixelsamples"),
+        Some(ParamData::Int(vec![4]))
+    );
+    for s in [&v1, &v3] {
+        assert_eq!(ps(&s.film, "xresolution"), Some(ParamData::Int(vec![640])));
+        assert_eq!(ps(&s.film, "yresolution"), Some(ParamData::Int(vec![480])));
+        assert_eq!(
+            ps(&s.film, "filename"),
+            Some(ParamData::Str(vec!["pbrt.exr".into()]))
+        );
+        assert_eq!(s.camera.desc.kind, "perspective");
+        assert!(s.camera.camera_to_world.is_identity());
+        assert_eq!(s.materials.len(), 1);
+    }
+    // A named sampler without a count gets its version's count.
+    let st = parse_as(
+        "Sampler \"stratified\"\nWorldBegin\nWorldEnd",
+        Some(PbrtVersion::V1),
+    )
+    .scene;
+    assert_eq!(ps(&st.sampler, "xsamples"), Some(ParamData::Int(vec![2])));
+    let st = parse_as(
+        "Sampler \"stratified\"\nWorldBegin\nWorldEnd",
+        Some(PbrtVersion::V3),
+    )
+    .scene;
+    assert_eq!(ps(&st.sampler, "xsamples"), Some(ParamData::Int(vec![4])));
+}
+
+#[test]
+fn pbrt_v1_ignores_unbracketed_bools_with_a_warning() {
+    let text = "Sampler \"stratified\" \"bool jitter\" \"false\"\nWorldBegin\nWorldEnd\n";
+    let v1 = parse_as(text, Some(PbrtVersion::V1));
+    assert!(!v1.scene.sampler.params.contains("jitter"));
+    assert_eq!(v1.warnings.len(), 1);
+    assert!(v1.scene.warnings[0].starts_with("mem/scene.pbrt:1:22: warning: pbrt-v1 ignores"));
+    let v3 = parse_as(text, Some(PbrtVersion::V3));
+    assert!(v3.scene.sampler.params.contains("jitter"));
+    let bracketed = parse_as(
+        "Sampler \"stratified\" \"bool jitter\" [\"false\"]\nWorldBegin\nWorldEnd\n",
+        Some(PbrtVersion::V1),
+    );
+    assert!(bracketed.scene.sampler.params.contains("jitter"));
+}
+
+#[test]
+fn harmless_unsupported_features_warn_with_location_and_carry_on() {
+    let p = parse(
+        "Option \"bool disablepixeljitter\" true
+         ColorSpace \"aces2065-1\"
+         VolumeIntegrator \"emission\"
+         MakeNamedMedium \"fog\" \"string type\" \"homogeneous\"
+         MediumInterface \"fog\" \"\"
+         TransformTimes 0 1
+         WorldBegin
+         ActiveTransform EndTime
+         Translate 100 0 0
+         ActiveTransform All
+         Shape \"sphere\"
+         AttributeBegin
+         Volume \"homogeneous\"
+         WorldEnd",
+    );
+    let w: Vec<(u32, &str)> = p
+        .warnings
+        .iter()
+        .map(|w| (w.loc.as_ref().unwrap().line, w.message.as_str()))
+        .collect();
+    let lines: Vec<u32> = w.iter().map(|x| x.0).collect();
+    assert_eq!(lines, [1, 2, 3, 4, 5, 6, 9, 13, 12], "{w:?}");
+    assert!(w[6].1.contains("ActiveTransform EndTime is ignored"));
+    assert!(
+        w[8].1
+            .contains("AttributeBegin has no matching AttributeEnd")
+    );
+    // The end-time Translate did not move the sphere.
+    assert!(p.scene.shapes[0].object_to_world.is_identity());
+    assert!(
+        p.scene
+            .warnings
+            .iter()
+            .all(|s| s.contains("mem/scene.pbrt:"))
+    );
+}
+
+#[test]
+fn missing_worldend_is_a_warning_and_repeated_warnings_are_capped() {
+    let mut text = String::from("WorldBegin\n");
+    for _ in 0..20 {
+        text.push_str("Volume \"x\"\n");
+    }
+    let p = parse(&text);
+    assert_eq!(p.warnings.len(), 6, "{:#?}", p.warnings);
+    assert!(p.warnings[4].message.contains("not shown"));
+    assert!(p.warnings[5].message.contains("without WorldEnd"));
+}
+
+#[test]
+fn textures_by_value_type_and_redefinition() {
+    let p = parse(
+        "WorldBegin
+         Texture \"t\" \"float\" \"constant\" \"float value\" 1
+         Texture \"t\" \"rgb\" \"constant\" \"rgb value\" [1 0 0]
+         Texture \"t\" \"color\" \"checkerboard\"
+         Material \"matte\" \"texture Kd\" \"t\" \"texture sigma\" \"t\"
+         WorldEnd",
+    );
+    let t = &p.scene.textures;
+    assert_eq!(t.len(), 2);
+    assert_eq!(
+        (t[0].value_type.as_str(), t[0].desc.kind.as_str()),
+        ("float", "constant")
+    );
+    assert_eq!(
+        (t[1].value_type.as_str(), t[1].desc.kind.as_str()),
+        ("spectrum", "checkerboard")
+    );
+    assert_eq!(p.warnings.len(), 1);
+    assert!(p.warnings[0].message.contains("redefined"));
+}
+
+#[test]
+fn includes_resolve_against_the_including_file() {
+    let dir = std::env::temp_dir().join(format!("nyquist-pbrt-inc-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("a/b")).unwrap();
+    std::fs::write(dir.join("a/one.pbrt"), "Include \"b/two.pbrt\"\n").unwrap();
+    std::fs::write(
+        dir.join("a/b/two.pbrt"),
+        "Shape \"plymesh\" \"string filename\" \"mesh.ply\"\n",
+    )
+    .unwrap();
+    let p = parse_str(
+        "WorldBegin\nInclude \"a/one.pbrt\"\nWorldEnd\n",
+        dir.join("main.pbrt"),
+        &ParseOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(p.files.len(), 3);
+    let f = p.scene.shapes[0]
+        .desc
+        .params
+        .filename("filename")
+        .unwrap()
+        .unwrap();
+    assert_eq!(f, dir.join("a/b/mesh.ply"));
+    std::fs::remove_dir_all(&dir).ok();
+}
