@@ -1,0 +1,53 @@
+//! The matte material.
+
+use nyquist_scene::params::ParamSet;
+use nyquist_scene::{Rgb, SurfaceInteraction};
+
+use super::{Material, frame};
+use crate::bxdf::{Bsdf, Bxdf, Lambertian, OrenNayar};
+use crate::error::RenderError;
+use crate::textures::{
+    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable, float_param, spectrum_param,
+};
+
+/// Diffuse reflection: Lambert, or Oren–Nayar where `sigma` > 0.
+#[derive(Debug)]
+pub struct Matte {
+    kd: SpectrumTexture,
+    sigma: FloatTexture,
+}
+
+impl Matte {
+    /// Reads `Kd` (0.5) and `sigma` (0).
+    pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
+        Ok(Matte {
+            kd: spectrum_param(p, "Kd", Rgb::splat(0.5), t)?,
+            sigma: float_param(p, "sigma", 0.0, t)?,
+        })
+    }
+
+    /// A Lambertian matte of constant reflectance (for tests and examples).
+    pub fn constant(kd: Rgb) -> Self {
+        use std::sync::Arc;
+        Matte {
+            kd: Arc::new(crate::textures::ConstantTexture(kd)),
+            sigma: Arc::new(crate::textures::ConstantTexture(0.0)),
+        }
+    }
+}
+
+impl Material for Matte {
+    fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
+        let mut b = frame(si);
+        let r = self.kd.evaluate(ctx).map(|c| c.clamp(0.0, f32::INFINITY));
+        if !r.is_black() {
+            let sigma = self.sigma.evaluate(ctx).clamp(0.0, 90.0);
+            b.add(if sigma == 0.0 {
+                Bxdf::Lambertian(Lambertian { r })
+            } else {
+                Bxdf::OrenNayar(OrenNayar::new(r, sigma))
+            });
+        }
+        Some(b)
+    }
+}

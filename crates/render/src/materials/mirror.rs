@@ -1,0 +1,38 @@
+//! The mirror material.
+
+use nyquist_scene::params::ParamSet;
+use nyquist_scene::{Rgb, SurfaceInteraction};
+
+use super::{Material, frame};
+use crate::bxdf::{Bsdf, Bxdf, Fresnel, SpecularReflection};
+use crate::error::RenderError;
+use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, spectrum_param};
+
+/// A perfect mirror of reflectance Kr (no Fresnel falloff).
+#[derive(Debug)]
+pub struct Mirror {
+    kr: SpectrumTexture,
+}
+
+impl Mirror {
+    /// Reads `Kr` (0.9).
+    pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
+        Ok(Mirror {
+            kr: spectrum_param(p, "Kr", Rgb::splat(0.9), t)?,
+        })
+    }
+}
+
+impl Material for Mirror {
+    fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
+        let mut b = frame(si);
+        let r = self.kr.evaluate(ctx);
+        if !r.is_black() {
+            b.add(Bxdf::SpecularReflection(SpecularReflection {
+                r,
+                fresnel: Fresnel::NoOp,
+            }));
+        }
+        Some(b)
+    }
+}

@@ -1,0 +1,126 @@
+use super::*;
+use glam::Vec3;
+use nyquist_scene::Rgb;
+use nyquist_scene::params::{ParamData, ParamSet, SourceLoc};
+use nyquist_scene::scene_desc::NamedDesc;
+use std::path::PathBuf;
+
+fn desc(kind: &str, params: ParamSet) -> MaterialDesc {
+    let loc = SourceLoc {
+        file: std::sync::Arc::new(PathBuf::from("scene.pbrt")),
+        line: 12,
+        column: 1,
+    };
+    let mut d = NamedDesc::new(kind).with_params(params);
+    d.loc = Some(loc);
+    MaterialDesc {
+        name: None,
+        desc: d,
+    }
+}
+
+fn si() -> SurfaceInteraction {
+    SurfaceInteraction {
+        n: Vec3::Z,
+        shading_n: Vec3::Z,
+        dpdu: Vec3::X,
+        shading_dpdu: Vec3::X,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn unknown_material_falls_back_to_matte_with_a_located_warning() {
+    let mut w = Vec::new();
+    let m = create_material(
+        &desc("bluepaint", ParamSet::new()),
+        &TextureTable::new(),
+        &mut w,
+    )
+    .unwrap();
+    assert_eq!(w.len(), 1);
+    assert!(
+        w[0].starts_with("scene.pbrt:12:1: unknown material \"bluepaint\""),
+        "{}",
+        w[0]
+    );
+    let s = si();
+    let b = m
+        .bsdf(&s, &TextureEvalContext::from_interaction(&s))
+        .unwrap();
+    let wo = Vec3::new(0.2, 0.1, 0.9).normalize();
+    let wi = Vec3::new(-0.5, 0.3, 0.6).normalize();
+    assert!((b.f(wo, wi, crate::bxdf::flags::ALL).g - 0.5 / std::f32::consts::PI).abs() < 1e-6);
+}
+
+#[test]
+fn unknown_parameter_of_a_known_material_is_an_error() {
+    let mut w = Vec::new();
+    let e = create_material(
+        &desc(
+            "matte",
+            ParamSet::new().with("Kx", ParamData::Rgb(vec![[1.0, 1.0, 1.0]])),
+        ),
+        &TextureTable::new(),
+        &mut w,
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("unknown parameter \"rgb Kx\" for Material \"matte\""),
+        "{e}"
+    );
+}
+
+#[test]
+fn glass_reflects_four_percent_at_normal_incidence() {
+    let mut w = Vec::new();
+    let m = create_material(
+        &desc("glass", ParamSet::new()),
+        &TextureTable::new(),
+        &mut w,
+    )
+    .unwrap();
+    let s = si();
+    let b = m
+        .bsdf(&s, &TextureEvalContext::from_interaction(&s))
+        .unwrap();
+    use crate::bxdf::flags::*;
+    let r = b
+        .sample_f(Vec3::Z, [0.1, 0.5], REFLECTION | SPECULAR)
+        .unwrap();
+    assert!((r.f.r * r.wi.z - 0.04).abs() < 1e-6);
+    let t = b
+        .sample_f(Vec3::Z, [0.1, 0.5], TRANSMISSION | SPECULAR)
+        .unwrap();
+    assert!((t.wi - -Vec3::Z).length() < 1e-6);
+    assert!((t.f.r * t.wi.z.abs() - 0.96 / 2.25).abs() < 1e-6);
+}
+
+#[test]
+fn metal_and_plastic_reflect_plausibly() {
+    let mut w = Vec::new();
+    let t = TextureTable::new();
+    let m = create_material(
+        &desc(
+            "metal",
+            ParamSet::new().with("roughness", ParamData::Float(vec![0.2])),
+        ),
+        &t,
+        &mut w,
+    )
+    .unwrap();
+    let s = si();
+    let ctx = TextureEvalContext::from_interaction(&s);
+    let b = m.bsdf(&s, &ctx).unwrap();
+    let wo = Vec3::new(0.3, 0.0, 1.0).normalize();
+    let spec = crate::bxdf::reflect(wo, Vec3::Z);
+    // Copper: red reflects more than blue.
+    let f = b.f(wo, spec, crate::bxdf::flags::ALL);
+    assert!(f.r > f.b && f.b > 0.0, "{f:?}");
+    let p = create_material(&desc("plastic", ParamSet::new()), &t, &mut w).unwrap();
+    let b = p.bsdf(&s, &ctx).unwrap();
+    assert_eq!(b.len(), 2);
+    assert!(w.is_empty());
+    let _ = Rgb::BLACK;
+}

@@ -1,0 +1,89 @@
+//! The uber material.
+
+use nyquist_scene::params::ParamSet;
+use nyquist_scene::{Rgb, SurfaceInteraction};
+
+use super::{Material, Roughness, frame};
+use crate::bxdf::{
+    Bsdf, Bxdf, Fresnel, Lambertian, SpecularReflection, SpecularTransmission, TorranceSparrow,
+};
+use crate::error::RenderError;
+use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, spectrum_param};
+
+/// pbrt's catch-all: Lambert(Kd) + glossy(Ks) + specular reflection (Kr)
+/// + specular transmission (Kt), all scaled by `opacity`, plus a
+/// pass-through transmission of `1 − opacity`.
+#[derive(Debug)]
+pub struct Uber {
+    kd: SpectrumTexture,
+    ks: SpectrumTexture,
+    kr: SpectrumTexture,
+    kt: SpectrumTexture,
+    opacity: SpectrumTexture,
+    rough: Roughness,
+    eta: f32,
+}
+
+impl Uber {
+    /// Reads pbrt-v3's uber parameters with index `eta`.
+    pub fn new(p: &ParamSet, t: &TextureTable, eta: f32) -> Result<Self, RenderError> {
+        Ok(Uber {
+            kd: spectrum_param(p, "Kd", Rgb::splat(0.25), t)?,
+            ks: spectrum_param(p, "Ks", Rgb::splat(0.25), t)?,
+            kr: spectrum_param(p, "Kr", Rgb::BLACK, t)?,
+            kt: spectrum_param(p, "Kt", Rgb::BLACK, t)?,
+            opacity: spectrum_param(p, "opacity", Rgb::WHITE, t)?,
+            rough: Roughness::read(p, 0.1, true, t)?,
+            eta,
+        })
+    }
+}
+
+impl Material for Uber {
+    fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
+        let mut b = frame(si);
+        let op = self.opacity.evaluate(ctx);
+        let pass = Rgb::WHITE - op;
+        if !pass.is_black() {
+            b.add(Bxdf::SpecularTransmission(SpecularTransmission {
+                t: pass,
+                eta_a: 1.0,
+                eta_b: 1.0,
+            }));
+        }
+        let kd = op * self.kd.evaluate(ctx);
+        if !kd.is_black() {
+            b.add(Bxdf::Lambertian(Lambertian { r: kd }));
+        }
+        let ks = op * self.ks.evaluate(ctx);
+        if !ks.is_black() {
+            b.add(Bxdf::TorranceSparrow(TorranceSparrow {
+                r: ks,
+                distribution: self.rough.at(ctx),
+                fresnel: Fresnel::Dielectric {
+                    eta_i: 1.0,
+                    eta_t: self.eta,
+                },
+            }));
+        }
+        let kr = op * self.kr.evaluate(ctx);
+        if !kr.is_black() {
+            b.add(Bxdf::SpecularReflection(SpecularReflection {
+                r: kr,
+                fresnel: Fresnel::Dielectric {
+                    eta_i: 1.0,
+                    eta_t: self.eta,
+                },
+            }));
+        }
+        let kt = op * self.kt.evaluate(ctx);
+        if !kt.is_black() {
+            b.add(Bxdf::SpecularTransmission(SpecularTransmission {
+                t: kt,
+                eta_a: 1.0,
+                eta_b: self.eta,
+            }));
+        }
+        Some(b)
+    }
+}
