@@ -191,10 +191,13 @@ pub struct PointTable {
 
 /// Creates a sampler by registry name with a requested sample count.
 ///
-/// The count goes to the sampler's own parameter: `pixelsamples` when it has
-/// one, otherwise `xsamples` and `ysamples` set to `s = round(√spp)` (at
-/// least 1), i.e. the nearest square `s²`. A count the user set explicitly
-/// in `params` wins. The sampler may round further (e.g. to a power of two):
+/// The count goes to the sampler's own parameters: a sampler with strata
+/// parameters (`xsamples` and `ysamples`, e.g. `stratified`) gets
+/// `xsamples = ysamples = s` with `s = round(√spp)` (at least 1), i.e. the
+/// nearest square `s²` — a square grid stratifies both axes equally, which
+/// pbrt's factoring of `pixelsamples` (32 → 8 × 4) does not; any other
+/// sampler gets `pixelsamples = spp`. Counts the user set explicitly in
+/// `params` win. The sampler may round further (e.g. up to a power of two):
 /// read [`Sampler::samples_per_pixel`] for the count it really takes.
 pub fn create_with_spp(
     name: &str,
@@ -213,16 +216,16 @@ pub fn create_with_spp(
             .is_some_and(|i| i.params.iter().any(|q| q.name == p))
     };
     let user_set = |params: &SamplerParams, p: &str| params.iter().any(|(n, _)| n == p);
-    if has("pixelsamples") {
-        if !user_set(&params, "pixelsamples") {
+    let count_given = ["pixelsamples", "xsamples", "ysamples"]
+        .iter()
+        .any(|p| user_set(&params, p));
+    if !count_given {
+        if has("xsamples") && has("ysamples") {
+            let s = nearest_square_root(spp);
+            params.set("xsamples", ParamValue::Int(s as i64));
+            params.set("ysamples", ParamValue::Int(s as i64));
+        } else if has("pixelsamples") {
             params.set("pixelsamples", ParamValue::Int(spp as i64));
-        }
-    } else if has("xsamples") && has("ysamples") {
-        let s = nearest_square_root(spp);
-        for p in ["xsamples", "ysamples"] {
-            if !user_set(&params, p) {
-                params.set(p, ParamValue::Int(s as i64));
-            }
         }
     }
     Ok(create_sampler(name, &params, ctx)?)

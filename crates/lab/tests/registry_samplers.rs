@@ -1,0 +1,115 @@
+//! The lab's metrics applied to the samplers of the registry.
+
+use nyquist_lab::PointSet;
+use nyquist_lab::metrics::{check_net_base2, l2_star, pearson, periodogram};
+use nyquist_lab::points::{
+    CollectSpec, Coords, PixelBlock, RequestPattern, collect_points, create_with_spp,
+};
+use nyquist_lab::source::{PointSource, SamplerSource};
+use nyquist_sampling::{ParamValue, SamplerContext, SamplerParams};
+
+fn hammersley_table(
+    decorrelate: &str,
+    spp: u32,
+    block: PixelBlock,
+    dims: u32,
+) -> nyquist_lab::points::PointTable {
+    let params = SamplerParams::new().with("decorrelate", ParamValue::Str(decorrelate.into()));
+    let mut s = create_with_spp("hammersley", &params, spp, SamplerContext::default()).unwrap();
+    collect_points(
+        s.as_mut(),
+        &CollectSpec {
+            pixels: block,
+            dims,
+            pattern: RequestPattern::pairs(),
+        },
+    )
+    .unwrap()
+}
+
+#[test]
+fn lowdiscrepancy_film_samples_are_0m2_nets() {
+    for variant in ["study", "net"] {
+        let params = SamplerParams::new().with("variant", ParamValue::Str(variant.into()));
+        let src = SamplerSource::new("lowdiscrepancy", params).unwrap();
+        for m in 0..=8 {
+            for r in 0..4 {
+                let pts = src.points(1 << m, r).unwrap();
+                assert_eq!(pts.len(), 1 << m);
+                assert_eq!(
+                    check_net_base2(&pts).unwrap(),
+                    None,
+                    "{variant} m={m} r={r}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn offset_hammersley_pixel_zero_is_the_hammersley_set() {
+    // With decorrelate = offset, pixel (0,0) uses indices 0..N: dims 0,1 are
+    // (i/N, φ₂(i)), whose L2-star discrepancy has Halton & Zaremba's closed form.
+    for m in [4u32, 6, 8] {
+        let n = (1u32 << m) as f64;
+        let t = hammersley_table("offset", 1 << m, PixelBlock::pixel([0, 0]), 2);
+        let d = l2_star(&t.point_set(&[0, 1], Coords::Unit).unwrap());
+        let mf = m as f64;
+        let formula = mf * mf / 64.0 + 29.0 * mf / 192.0 + 3.0 / 8.0 - mf / (16.0 * n)
+            + 1.0 / (4.0 * n)
+            - 1.0 / (72.0 * n * n);
+        assert!(((n * d).powi(2) - formula).abs() < 1e-9, "m={m}");
+    }
+}
+
+#[test]
+fn study_correlation_of_high_hammersley_dimensions() {
+    // The study: with the index advancing per pixel, dims 8 and 9 (bases 23
+    // and 29) of the first pixel are Φ₂₃(i), Φ₂₉(i) = i/23, i/29 for i < 16: a line.
+    let t = hammersley_table("offset", 16, PixelBlock::block(16, 16), 10);
+    let p0 = t
+        .pixel_rows([0, 0])
+        .point_set(&[8, 9], Coords::Unit)
+        .unwrap();
+    assert!(pearson(&p0, 0, 1).unwrap() > 0.9999);
+    // Pooled over 16×16 pixels, dims 7, 8 lie on a lattice of lines: the
+    // periodogram has a peak near N (4096 points) where independent points
+    // reach only ~10; Cranley–Patterson rotation per pixel breaks it up.
+    let max_peak = |t: &nyquist_lab::points::PointTable| {
+        let s = periodogram(&t.projection(7, 8, Coords::Unit).unwrap(), 32);
+        let dc = s.power.len() / 2;
+        s.power
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| *k != dc)
+            .map(|(_, v)| *v)
+            .fold(0.0, f64::max)
+    };
+    let offset = max_peak(&t);
+    let cp = max_peak(&hammersley_table(
+        "cranley-patterson",
+        16,
+        PixelBlock::block(16, 16),
+        10,
+    ));
+    println!("max spectral peak, dims 7,8: offset {offset:.1}, cranley-patterson {cp:.1}");
+    assert!(offset > 1000.0, "{offset}");
+    assert!(cp < 300.0, "{cp}");
+}
+
+#[test]
+fn seeded_samplers_change_with_the_seed() {
+    for name in [
+        "random",
+        "stratified",
+        "lowdiscrepancy",
+        "bestcandidate",
+        "hammersley",
+    ] {
+        let s = SamplerSource::new(name, SamplerParams::new()).unwrap();
+        let a = s.points(64, 0).unwrap();
+        assert_ne!(a, s.points(64, 1).unwrap(), "{name}");
+        assert_eq!(a, s.points(64, 0).unwrap(), "{name} must be deterministic");
+        assert!(PointSet::from_2d(&a).is_ok());
+    }
+}
