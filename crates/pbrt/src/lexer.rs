@@ -146,10 +146,10 @@ impl Lexer {
         if let Some(b) = self.byte() {
             self.pos.offset += 1;
             if b == b'\n' {
-                self.pos.line += 1;
+                self.pos.line = self.pos.line.saturating_add(1);
                 self.pos.col = 1;
             } else if b & 0xC0 != 0x80 {
-                self.pos.col += 1;
+                self.pos.col = self.pos.col.saturating_add(1);
             }
         }
     }
@@ -197,7 +197,7 @@ impl Lexer {
                     // Comments may hold any bytes: skip to the end of the line.
                     let rest = &self.src[self.pos.offset..];
                     let n = rest.iter().position(|&c| c == b'\n').unwrap_or(rest.len());
-                    // Column counting is irrelevant past the newline; jump.
+                    // Columns inside a comment never appear in a message.
                     self.pos.offset += n;
                 }
                 _ => break,
@@ -378,7 +378,7 @@ impl Lexer {
         {
             let mut at = start;
             at.offset += i;
-            at.col += i as u32;
+            at.col = at.col.saturating_add(i as u32);
             return Err(self.err(
                 at,
                 ErrorKind::Syntax,

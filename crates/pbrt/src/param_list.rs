@@ -397,7 +397,9 @@ mod tests {
     use super::*;
     use std::sync::Arc;
 
-    fn parse(s: &str, v: PbrtVersion) -> Result<(Vec<RawParam>, Vec<(Pos, String)>), PosError> {
+    type Parsed = (Vec<RawParam>, Vec<(Pos, String)>);
+
+    fn parse(s: &str, v: PbrtVersion) -> Result<Parsed, PosError> {
         let mut lex = Lexer::new(Arc::from(s.as_bytes()), 1 << 20);
         let mut w = Vec::new();
         let p = parse_param_list(&mut lex, v, &mut w)?;

@@ -234,7 +234,7 @@ impl<'o> Parser<'o> {
         self.err_loc(self.loc(pos), kind, msg)
     }
 
-    fn from_pos(&self, e: PosError) -> PbrtError {
+    fn located(&self, e: PosError) -> PbrtError {
         self.err(e.pos, e.kind, e.message)
     }
 
@@ -262,14 +262,14 @@ impl<'o> Parser<'o> {
     fn next(&mut self) -> Result<Option<Token>, PbrtError> {
         match self.top().lexer.next_token() {
             Ok(t) => Ok(t),
-            Err(e) => Err(self.from_pos(e)),
+            Err(e) => Err(self.located(e)),
         }
     }
 
     fn peek_tok(&mut self) -> Result<Option<Tok>, PbrtError> {
         match self.top().lexer.peek() {
             Ok(t) => Ok(t.map(|t| t.tok.clone())),
-            Err(e) => Err(self.from_pos(e)),
+            Err(e) => Err(self.located(e)),
         }
     }
 
@@ -379,7 +379,7 @@ impl<'o> Parser<'o> {
         for (pos, w) in warnings {
             self.warn_at(pos, w);
         }
-        let raw = raw.map_err(|e| self.from_pos(e))?;
+        let raw = raw.map_err(|e| self.located(e))?;
         let mut ps = ParamSet::new();
         ps.loc = Some(self.loc(directive_pos));
         for p in raw {
@@ -762,6 +762,7 @@ impl<'o> Parser<'o> {
             _ => {
                 let best = DIRECTIVES
                     .iter()
+                    .filter(|_| name.len() <= 40)
                     .map(|d| (edit_distance(name, d), *d))
                     .min()
                     .filter(|(d, _)| *d <= 2);

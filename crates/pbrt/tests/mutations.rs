@@ -142,7 +142,7 @@ fn random_mutations_never_panic_and_errors_are_located() {
     let opts = ParseOptions::default();
     let dirs = ["pbrt-v1", "pbrt-v2", "pbrt-v3", "plain"];
     let (mut ok, mut err) = (0u32, 0u32);
-    for iter in 0..4000 {
+    for iter in 0..10_000 {
         let (name, base) = &bases[iter % bases.len()];
         let text = mutate(&mut rng, base);
         // A folder that does not exist: Includes fail fast with an error.
@@ -173,5 +173,5 @@ fn random_mutations_never_panic_and_errors_are_located() {
         }
     }
     // The corpus exercises both outcomes.
-    assert!(ok > 100 && err > 1000, "ok {ok}, err {err}");
+    assert!(ok > 250 && err > 2500, "ok {ok}, err {err}");
 }
