@@ -206,11 +206,12 @@ fn parse_header(bytes: &[u8]) -> Result<(Format, Vec<Element>, usize), String> {
             return None;
         }
         let rest = &bytes[*pos..];
-        let len = rest.iter().position(|&b| b == b'\n').unwrap_or(rest.len());
+        // A header line without its newline means the file was cut short.
+        let len = rest.iter().position(|&b| b == b'\n')?;
         let line = String::from_utf8_lossy(&rest[..len])
             .trim_end_matches('\r')
             .to_string();
-        *pos += (len + 1).min(rest.len());
+        *pos += len + 1;
         line_no += 1;
         Some((line_no, line))
     };

@@ -261,6 +261,13 @@ pub fn create_shape(
             } else {
                 "nlevels"
             };
+            if ps.contains("levels") && ps.contains("nlevels") {
+                ps.mark_used("nlevels");
+                warnings.push(format!(
+                    "{}both \"levels\" and \"nlevels\" given: using \"levels\"",
+                    at(ps)
+                ));
+            }
             if levels < 0 {
                 return Err(ps.error_at(lname, format!("\"{lname}\" must be >= 0, got {levels}")));
             }
