@@ -1,0 +1,235 @@
+//! The real backend: nyquist-pbrt reads the scene, the job's settings are
+//! written into the scene description (sampler, spp, filter, integrator,
+//! area-light sample count, resolution, crop window), and nyquist-render
+//! renders it. Sample patterns come from nyquist-sampling's registry.
+//!
+//! Status: nyquist-render does not yet expose a scene renderer (building a
+//! renderable scene from a `SceneDescription` and rendering it); until it
+//! does, [`NyquistBackend::render`] reads and overrides the scene and then
+//! reports that the renderer is missing, so the study report lists those
+//! renders as failed instead of showing invented images.
+
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use nyquist_scene::SceneDescription;
+use nyquist_scene::params::{Param, ParamData};
+use nyquist_scene::scene_desc::NamedDesc;
+
+use crate::backend::{PatternRequest, RenderBackend};
+use crate::error::StudyError;
+use crate::job::{
+    ParamValue, Params, PluginConfig, RenderJob, RenderedImage, sampler_params_for_spp,
+};
+
+/// The backend that renders with nyquist itself.
+#[derive(Debug, Default)]
+pub struct NyquistBackend {
+    parsed: RefCell<HashMap<(PathBuf, u32), Rc<SceneDescription>>>,
+}
+
+impl NyquistBackend {
+    /// A backend with an empty cache of parsed scenes.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The scene description of `path` read as pbrt `version`, parsed once
+    /// per backend and shared.
+    pub fn description(
+        &self,
+        path: &Path,
+        version: u32,
+    ) -> Result<Rc<SceneDescription>, StudyError> {
+        let key = (path.to_path_buf(), version);
+        if let Some(d) = self.parsed.borrow().get(&key) {
+            return Ok(d.clone());
+        }
+        let d = Rc::new(load_description(path, version)?);
+        self.parsed.borrow_mut().insert(key, d.clone());
+        Ok(d)
+    }
+}
+
+/// Reads a scene file as the given pbrt version (1, 2 or 3).
+pub fn load_description(path: &Path, version: u32) -> Result<SceneDescription, StudyError> {
+    let opts = nyquist_pbrt::ParseOptions {
+        version: match version {
+            1 => Some(nyquist_pbrt::PbrtVersion::V1),
+            2 => Some(nyquist_pbrt::PbrtVersion::V2),
+            3 => Some(nyquist_pbrt::PbrtVersion::V3),
+            _ => None,
+        },
+        ..Default::default()
+    };
+    nyquist_pbrt::parse_file(path, &opts)
+        .map(|p| p.scene)
+        .map_err(|e| StudyError::Render {
+            job: path.display().to_string(),
+            message: e.to_string(),
+        })
+}
+
+fn param_data(v: &ParamValue) -> ParamData {
+    match v {
+        ParamValue::Bool(b) => ParamData::Bool(vec![*b]),
+        ParamValue::Int(i) => ParamData::Int(vec![*i]),
+        ParamValue::Float(x) => ParamData::Float(vec![*x]),
+        ParamValue::Str(s) => ParamData::Str(vec![s.clone()]),
+    }
+}
+
+fn named(name: &str, params: &Params) -> NamedDesc {
+    let mut d = NamedDesc::new(name);
+    for (k, v) in params {
+        d.params.add(Param::new(k.clone(), param_data(v), None));
+    }
+    d
+}
+
+fn plugin(p: &PluginConfig) -> NamedDesc {
+    named(&p.name, &p.params)
+}
+
+/// Writes a job's settings into a scene description: the sampler (with the
+/// spp as its own parameters, see [`sampler_params_for_spp`]), the filter
+/// and integrator if given, `nsamples` of every area light (world shapes and
+/// object shapes) if given, the film's `xresolution`/`yresolution` and
+/// `cropwindow` if given.
+pub fn apply_overrides(desc: &mut SceneDescription, job: &RenderJob) {
+    desc.sampler = named(
+        &job.sampler.name,
+        &sampler_params_for_spp(&job.sampler.name, &job.sampler.params, job.spp),
+    );
+    if let Some(f) = &job.filter {
+        desc.filter = plugin(f);
+    }
+    if let Some(i) = &job.integrator {
+        desc.integrator = plugin(i);
+    }
+    if let Some(n) = job.light_samples {
+        let set = |a: &mut NamedDesc| {
+            a.params
+                .add(Param::new("nsamples", ParamData::Int(vec![n as i64]), None))
+        };
+        for s in &mut desc.shapes {
+            if let Some(a) = &mut s.area_light {
+                set(a);
+            }
+        }
+        for o in &mut desc.objects {
+            for s in &mut o.shapes {
+                if let Some(a) = &mut s.area_light {
+                    set(a);
+                }
+            }
+        }
+    }
+    if let Some([w, h]) = job.resolution {
+        desc.film.params.add(Param::new(
+            "xresolution",
+            ParamData::Int(vec![w as i64]),
+            None,
+        ));
+        desc.film.params.add(Param::new(
+            "yresolution",
+            ParamData::Int(vec![h as i64]),
+            None,
+        ));
+    }
+    if let Some(c) = job.crop_window {
+        desc.film
+            .params
+            .add(Param::new("cropwindow", ParamData::Float(c.to_vec()), None));
+    }
+}
+
+fn sampler_params(p: &Params) -> nyquist_sampling::SamplerParams {
+    let mut out = nyquist_sampling::SamplerParams::new();
+    for (k, v) in p {
+        let v = match v {
+            ParamValue::Bool(b) => nyquist_sampling::ParamValue::Bool(*b),
+            ParamValue::Int(i) => nyquist_sampling::ParamValue::Int(*i),
+            ParamValue::Float(x) => nyquist_sampling::ParamValue::Float(*x),
+            ParamValue::Str(s) => nyquist_sampling::ParamValue::Str(s.clone()),
+        };
+        out.set(k, v);
+    }
+    out
+}
+
+/// Sample-pattern points from nyquist-sampling (see
+/// [`RenderBackend::sample_points`]): dimensions 0 and 1 are the film
+/// position of the camera sample; other dimensions are read with `get_1d`
+/// in order (no arrays are requested, so dimension d is the d-th value).
+pub fn sampler_points(r: &PatternRequest) -> Result<Vec<[f32; 2]>, String> {
+    let params = sampler_params(&sampler_params_for_spp(
+        &r.sampler.name,
+        &r.sampler.params,
+        r.spp,
+    ));
+    let ctx = nyquist_sampling::SamplerContext {
+        resolution: r.pixels,
+        seed: r.seed,
+    };
+    let mut s = nyquist_sampling::create_sampler(&r.sampler.name, &params, ctx)
+        .map_err(|e| e.to_string())?;
+    let spp = s.samples_per_pixel();
+    let [a, b] = r.dimensions;
+    let mut out = Vec::with_capacity((r.pixels[0] * r.pixels[1] * spp) as usize);
+    for py in 0..r.pixels[1] {
+        for px in 0..r.pixels[0] {
+            s.start_pixel([px as i32, py as i32]);
+            for i in 0..spp {
+                s.start_sample(i);
+                let v = if [a, b] == [0, 1] {
+                    s.camera_sample().film
+                } else {
+                    let mut vals = [0.0f32; 2];
+                    for (k, &d) in [a, b].iter().enumerate() {
+                        if s.current_dimension() > d {
+                            s.start_sample(i);
+                        }
+                        while s.current_dimension() < d {
+                            s.get_1d();
+                        }
+                        vals[k] = s.get_1d();
+                    }
+                    vals
+                };
+                out.push([px as f32 + v[0], py as f32 + v[1]]);
+            }
+        }
+    }
+    Ok(out)
+}
+
+impl RenderBackend for NyquistBackend {
+    fn id(&self) -> String {
+        format!("nyquist/{}", env!("CARGO_PKG_VERSION"))
+    }
+
+    fn render(&self, job: &RenderJob) -> Result<RenderedImage, StudyError> {
+        let mut desc = (*self.description(&job.scene, job.pbrt_version)?).clone();
+        apply_overrides(&mut desc, job);
+        render_description(&desc, job)
+    }
+
+    fn sample_points(&self, request: &PatternRequest) -> Result<Vec<[f32; 2]>, String> {
+        sampler_points(request)
+    }
+}
+
+/// Renders a prepared description. Waits for nyquist-render's scene
+/// renderer (see the module documentation).
+fn render_description(
+    _desc: &SceneDescription,
+    job: &RenderJob,
+) -> Result<RenderedImage, StudyError> {
+    Err(StudyError::Render {
+        job: job.describe(),
+        message: "nyquist-render does not provide a scene renderer yet (needed: build a scene from a SceneDescription and render it with a seed)".into(),
+    })
+}

@@ -1,0 +1,194 @@
+//! The render cache: every finished render is stored as
+//! `<dir>/<key>.exr` (32-bit float linear RGB) with `<dir>/<key>.json`
+//! beside it (the job, the backend, seconds, samples, image statistics).
+//! A study that stops can resume: jobs whose key is present are not
+//! rendered again.
+//!
+//! The key ([`cache_key`]) is FNV-1a (see [`crate::hash`]) over a canonical
+//! serialisation of everything that determines the image: a schema tag, the
+//! backend's id, the scene file's name and digest ([`crate::hash::scene_digest`]),
+//! and the [`RenderJob`] with its parameter maps in sorted order.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::StudyError;
+use crate::hash::fnv1a;
+use crate::image_io::{read_exr, write_exr};
+use crate::job::{RenderJob, RenderedImage};
+
+/// Bumped when the meaning of a cached file changes.
+const SCHEMA: &str = "nyquist-study-cache/1";
+
+/// What [`cache_key`] hashes, serialised as compact JSON.
+#[derive(Serialize)]
+struct KeyMaterial<'a> {
+    schema: &'a str,
+    backend: &'a str,
+    scene_file: String,
+    scene_digest: &'a str,
+    job: RenderJob,
+}
+
+/// The canonical text [`cache_key`] hashes (exposed for inspection and tests).
+pub fn canonical_job_text(job: &RenderJob, scene_digest: &str, backend_id: &str) -> String {
+    // The scene's folder differs between checkouts; its content does not.
+    let scene_file = job
+        .scene
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut j = job.clone();
+    j.scene = PathBuf::from(&scene_file);
+    let material = KeyMaterial {
+        schema: SCHEMA,
+        backend: backend_id,
+        scene_file,
+        scene_digest,
+        job: j,
+    };
+    serde_json::to_string(&material).expect("a job always serialises")
+}
+
+/// The cache key of a job: 16 hex digits of FNV-1a over
+/// [`canonical_job_text`].
+pub fn cache_key(job: &RenderJob, scene_digest: &str, backend_id: &str) -> String {
+    format!(
+        "{:016x}",
+        fnv1a(canonical_job_text(job, scene_digest, backend_id).as_bytes())
+    )
+}
+
+/// The metadata stored beside each cached image.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct CacheMeta {
+    /// The cache key (the file stem).
+    pub key: String,
+    /// The backend's id.
+    pub backend: String,
+    /// The scene digest used in the key.
+    pub scene_digest: String,
+    /// The job.
+    pub job: RenderJob,
+    /// The exact text the key was hashed from ([`canonical_job_text`]);
+    /// [`Cache::load`] compares it, so a hash collision re-renders instead of
+    /// returning the wrong image.
+    pub canonical: String,
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// Render seconds.
+    pub seconds: f64,
+    /// Camera samples taken.
+    pub samples: u64,
+    /// Mean of each channel over the image.
+    pub mean_rgb: [f64; 3],
+}
+
+/// A folder of cached renders.
+#[derive(Clone, Debug)]
+pub struct Cache {
+    dir: PathBuf,
+}
+
+impl Cache {
+    /// Opens (creating if needed) the cache folder.
+    pub fn open(dir: &Path) -> Result<Cache, StudyError> {
+        std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
+        // The standard cache-directory tag: backup tools skip the folder, and
+        // so does the scene digest if a cache sits inside a scene folder.
+        let tag = dir.join("CACHEDIR.TAG");
+        if !tag.exists() {
+            std::fs::write(
+                &tag,
+                "Signature: 8a477f597d28d172789f06886806bc55\n# nyquist study render cache\n",
+            )
+            .map_err(|e| StudyError::io(&tag, e))?;
+        }
+        Ok(Cache {
+            dir: dir.to_path_buf(),
+        })
+    }
+
+    /// The cache folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Where the image of `key` is stored.
+    pub fn image_path(&self, key: &str) -> PathBuf {
+        self.dir.join(format!("{key}.exr"))
+    }
+
+    /// Where the metadata of `key` is stored.
+    pub fn meta_path(&self, key: &str) -> PathBuf {
+        self.dir.join(format!("{key}.json"))
+    }
+
+    /// The cached image of `key`, if both files exist and the metadata's
+    /// canonical text equals `canonical`. A damaged entry counts as absent.
+    pub fn load(&self, key: &str, canonical: &str) -> Option<(RenderedImage, CacheMeta)> {
+        let meta_text = std::fs::read_to_string(self.meta_path(key)).ok()?;
+        let meta: CacheMeta = serde_json::from_str(&meta_text).ok()?;
+        if meta.key != key || meta.canonical != canonical {
+            return None;
+        }
+        let (w, h, pixels) = read_exr(&self.image_path(key)).ok()?;
+        if (w, h) != (meta.width, meta.height) {
+            return None;
+        }
+        let image = RenderedImage {
+            width: w,
+            height: h,
+            pixels,
+            seconds: meta.seconds,
+            samples: meta.samples,
+        };
+        Some((image, meta))
+    }
+
+    /// Stores an image and its metadata. Files are written under temporary
+    /// names and renamed, image first, so an interrupted write never leaves
+    /// an entry that [`Cache::load`] accepts.
+    pub fn store(
+        &self,
+        key: &str,
+        canonical: &str,
+        job: &RenderJob,
+        scene_digest: &str,
+        backend_id: &str,
+        image: &RenderedImage,
+    ) -> Result<CacheMeta, StudyError> {
+        let n = image.pixels.len().max(1) as f64;
+        let mut mean = [0.0f64; 3];
+        for p in &image.pixels {
+            for c in 0..3 {
+                mean[c] += p[c] as f64 / n;
+            }
+        }
+        let meta = CacheMeta {
+            key: key.to_string(),
+            backend: backend_id.to_string(),
+            scene_digest: scene_digest.to_string(),
+            job: job.clone(),
+            canonical: canonical.to_string(),
+            width: image.width,
+            height: image.height,
+            seconds: image.seconds,
+            samples: image.samples,
+            mean_rgb: mean,
+        };
+        let img_tmp = self.dir.join(format!("{key}.tmp.exr"));
+        write_exr(&img_tmp, image.width, image.height, &image.pixels)?;
+        let img = self.image_path(key);
+        std::fs::rename(&img_tmp, &img).map_err(|e| StudyError::io(&img, e))?;
+        let meta_tmp = self.dir.join(format!("{key}.json.tmp"));
+        let text = serde_json::to_string_pretty(&meta).expect("metadata serialises");
+        std::fs::write(&meta_tmp, text).map_err(|e| StudyError::io(&meta_tmp, e))?;
+        let mp = self.meta_path(key);
+        std::fs::rename(&meta_tmp, &mp).map_err(|e| StudyError::io(&mp, e))?;
+        Ok(meta)
+    }
+}

@@ -1,0 +1,619 @@
+//! The study file: its TOML format ([`StudySpec`]), loading with errors that
+//! name the file and the key, validation, and the `--quick` reduction.
+//!
+//! Every table rejects keys it does not know. See `studies/seed.toml` and the
+//! crate documentation for an annotated example.
+
+use std::collections::{BTreeMap, HashSet};
+use std::path::{Path, PathBuf};
+
+use serde::Deserialize;
+
+use crate::error::StudyError;
+use crate::job::{Params, PluginConfig};
+
+/// A whole study file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySpec {
+    /// `[study]`: name and texts.
+    pub study: StudyHeader,
+    /// `[quick]`: how `--quick` shrinks the study.
+    #[serde(default)]
+    pub quick: QuickSpec,
+    /// `[[sampler]]`: the sampler configurations, by label.
+    #[serde(rename = "sampler", default)]
+    pub samplers: Vec<SamplerSpec>,
+    /// `[[filter]]`: the reconstruction filters, by label.
+    #[serde(rename = "filter", default)]
+    pub filters: Vec<FilterSpec>,
+    /// `[[scene]]`: the scenes.
+    #[serde(rename = "scene", default)]
+    pub scenes: Vec<SceneSpec>,
+    /// `[[experiment]]`: the comparisons, one report section each.
+    #[serde(rename = "experiment", default)]
+    pub experiments: Vec<ExperimentSpec>,
+    /// `[timing]`: the timing table (optional).
+    pub timing: Option<TimingSpec>,
+    /// `[patterns]`: sample-pattern plots (optional).
+    pub patterns: Option<PatternSpec>,
+}
+
+/// `[study]`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyHeader {
+    /// Short name, used for the default output folder (`out/<name>`).
+    pub name: String,
+    /// Title of the report.
+    pub title: String,
+    /// Introduction of the report (plain text; blank lines separate paragraphs).
+    #[serde(default)]
+    pub description: String,
+}
+
+/// `[quick]`: the reductions `--quick` applies to the same study.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuickSpec {
+    /// Factor on every resolution given in the study (default 0.25).
+    #[serde(default = "default_quick_scale")]
+    pub resolution_scale: f64,
+    /// Largest spp kept in experiments and the timing table (default 16);
+    /// an spp list with nothing at or below it keeps its smallest entry.
+    #[serde(default = "default_quick_max_spp")]
+    pub max_spp: u32,
+    /// Cap on the references' spp (default 64).
+    #[serde(default = "default_quick_reference_spp")]
+    pub reference_spp: u32,
+    /// How many seeds of each experiment are kept (default 1).
+    #[serde(default = "default_quick_seeds")]
+    pub max_seeds: usize,
+    /// Cap on light samples (default: none).
+    #[serde(default)]
+    pub max_light_samples: Option<u32>,
+}
+
+fn default_quick_scale() -> f64 {
+    0.25
+}
+fn default_quick_max_spp() -> u32 {
+    16
+}
+fn default_quick_reference_spp() -> u32 {
+    64
+}
+fn default_quick_seeds() -> usize {
+    1
+}
+
+impl Default for QuickSpec {
+    fn default() -> Self {
+        QuickSpec {
+            resolution_scale: default_quick_scale(),
+            max_spp: default_quick_max_spp(),
+            reference_spp: default_quick_reference_spp(),
+            max_seeds: default_quick_seeds(),
+            max_light_samples: None,
+        }
+    }
+}
+
+/// `[[sampler]]`: one sampler configuration.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SamplerSpec {
+    /// The label experiments refer to (`jittered`, `hammersley-cp`, …).
+    pub label: String,
+    /// The sampler's registry name (`stratified`, `hammersley`, …).
+    pub name: String,
+    /// Its parameters by pbrt name, without the sample count.
+    #[serde(default)]
+    pub params: Params,
+    /// What it is, for the report.
+    #[serde(default)]
+    pub description: String,
+}
+
+impl SamplerSpec {
+    /// The plugin configuration for a render job.
+    pub fn plugin(&self) -> PluginConfig {
+        PluginConfig {
+            name: self.name.clone(),
+            params: self.params.clone(),
+        }
+    }
+}
+
+/// `[[filter]]`: one reconstruction filter.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FilterSpec {
+    /// The label experiments refer to.
+    pub label: String,
+    /// The filter's pbrt name (`box`, `mitchell`, `gaussian`, …).
+    pub name: String,
+    /// Its parameters by pbrt name.
+    #[serde(default)]
+    pub params: Params,
+}
+
+/// `[[scene]]`: a scene file and what belongs to it.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneSpec {
+    /// The id experiments refer to.
+    pub id: String,
+    /// The scene file, relative to the study file.
+    pub path: PathBuf,
+    /// Its pbrt version (1, 2 or 3).
+    pub pbrt_version: u32,
+    /// Film resolution override (width, height); `--quick` scales it.
+    #[serde(default)]
+    pub resolution: Option<[u32; 2]>,
+    /// Exposure in stops for the report's PNGs (default 0).
+    #[serde(default)]
+    pub exposure: f32,
+    /// Named regions to zoom and measure.
+    #[serde(default)]
+    pub crops: BTreeMap<String, CropSpec>,
+    /// How the reference image is rendered.
+    pub reference: ReferenceSpec,
+}
+
+/// A named region of a scene's image.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CropSpec {
+    /// `[x0, x1, y0, y1]` in fractions of the image width and height (pbrt's
+    /// crop-window convention, y down), so it survives resolution changes.
+    pub window: [f64; 4],
+    /// What to look at, for the report.
+    #[serde(default)]
+    pub caption: String,
+}
+
+/// How a scene's reference is rendered. Everything not listed here (filter,
+/// integrator, resolution) is taken from the experiment it serves, so one
+/// reference is shared by every experiment of the scene with the same
+/// non-sampling settings.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSpec {
+    /// Label of a `[[sampler]]`.
+    pub sampler: String,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Light samples (area-light `nsamples`); default: the scene's.
+    #[serde(default)]
+    pub light_samples: Option<u32>,
+    /// Seed (default 0x5eed).
+    #[serde(default = "default_reference_seed")]
+    pub seed: u64,
+}
+
+fn default_reference_seed() -> u64 {
+    0x5eed
+}
+
+/// How spp and light-sample lists combine.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Pairing {
+    /// Every spp with every light-sample count.
+    #[default]
+    Product,
+    /// `spp[i]` with `light_samples[i]` (lists of equal length).
+    Zip,
+}
+
+/// `[[experiment]]`: one comparison, one section of the report.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExperimentSpec {
+    /// Id (file names, anchors).
+    pub id: String,
+    /// Section title.
+    pub title: String,
+    /// The scene's id.
+    pub scene: String,
+    /// What the comparison shows (plain text).
+    #[serde(default)]
+    pub caption: String,
+    /// Sampler labels.
+    pub samplers: Vec<String>,
+    /// Samples per pixel.
+    pub spp: Vec<u32>,
+    /// Filter labels; empty = the scene's own filter.
+    #[serde(default)]
+    pub filters: Vec<String>,
+    /// Seeds; default `[0]`.
+    #[serde(default = "default_seeds")]
+    pub seeds: Vec<u64>,
+    /// Light-sample counts (area-light `nsamples`); empty = the scene's.
+    #[serde(default)]
+    pub light_samples: Vec<u32>,
+    /// How `spp` and `light_samples` combine.
+    #[serde(default)]
+    pub pairing: Pairing,
+    /// Surface-integrator override.
+    #[serde(default)]
+    pub integrator: Option<PluginConfig>,
+    /// Crop names of the scene to show; empty = all.
+    #[serde(default)]
+    pub crops: Vec<String>,
+    /// Notes per sampler label, shown under its images.
+    #[serde(default)]
+    pub notes: BTreeMap<String, String>,
+}
+
+fn default_seeds() -> Vec<u64> {
+    vec![0]
+}
+
+/// `[timing]`: rows = samplers, columns = spp, cells = render seconds.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimingSpec {
+    /// The scene's id.
+    pub scene: String,
+    /// Resolution (width, height); default: the scene's.
+    #[serde(default)]
+    pub resolution: Option<[u32; 2]>,
+    /// Sampler labels (rows).
+    pub samplers: Vec<String>,
+    /// Samples per pixel (columns).
+    pub spp: Vec<u32>,
+    /// Filter label; default: the scene's own.
+    #[serde(default)]
+    pub filter: Option<String>,
+    /// Seed (default 0).
+    #[serde(default)]
+    pub seed: u64,
+    /// Caption.
+    #[serde(default)]
+    pub caption: String,
+}
+
+/// `[patterns]`: scatter plots of the samplers' points.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PatternSpec {
+    /// Sampler labels.
+    pub samplers: Vec<String>,
+    /// Samples per pixel.
+    pub spp: u32,
+    /// A block of `[nx, ny]` pixels whose samples are drawn together (default `[1, 1]`).
+    #[serde(default = "default_pattern_pixels")]
+    pub pixels: [u32; 2],
+    /// Dimension pairs to plot (default `[[0, 1]]`, the film position).
+    #[serde(default = "default_pattern_dims")]
+    pub dimensions: Vec<[u32; 2]>,
+    /// Seed (default 0).
+    #[serde(default)]
+    pub seed: u64,
+    /// Caption.
+    #[serde(default)]
+    pub caption: String,
+}
+
+fn default_pattern_pixels() -> [u32; 2] {
+    [1, 1]
+}
+fn default_pattern_dims() -> Vec<[u32; 2]> {
+    vec![[0, 1]]
+}
+
+/// A loaded, validated study: the spec and where its file is.
+#[derive(Clone, Debug)]
+pub struct Study {
+    /// The study file.
+    pub path: PathBuf,
+    /// Its content.
+    pub spec: StudySpec,
+    /// True if [`Study::quick`] produced it.
+    pub quick: bool,
+}
+
+impl Study {
+    /// Reads and validates a study file.
+    pub fn load(path: &Path) -> Result<Study, StudyError> {
+        let text = std::fs::read_to_string(path).map_err(|source| StudyError::ReadStudy {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Study::from_toml(path, &text)
+    }
+
+    /// Parses and validates study text; `path` names the file in errors and
+    /// is the base of relative scene paths.
+    pub fn from_toml(path: &Path, text: &str) -> Result<Study, StudyError> {
+        let spec: StudySpec = toml::from_str(text).map_err(|e| StudyError::Parse {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        })?;
+        let study = Study {
+            path: path.to_path_buf(),
+            spec,
+            quick: false,
+        };
+        study.validate()?;
+        Ok(study)
+    }
+
+    /// The folder relative paths are resolved against.
+    pub fn base_dir(&self) -> PathBuf {
+        self.path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| PathBuf::from("."))
+    }
+
+    /// The scene with id `id`.
+    pub fn scene(&self, id: &str) -> Option<&SceneSpec> {
+        self.spec.scenes.iter().find(|s| s.id == id)
+    }
+
+    /// The sampler with label `label`.
+    pub fn sampler(&self, label: &str) -> Option<&SamplerSpec> {
+        self.spec.samplers.iter().find(|s| s.label == label)
+    }
+
+    /// The filter with label `label`.
+    pub fn filter(&self, label: &str) -> Option<&FilterSpec> {
+        self.spec.filters.iter().find(|s| s.label == label)
+    }
+
+    /// The scene file of `scene`, resolved against the study's folder.
+    pub fn scene_path(&self, scene: &SceneSpec) -> PathBuf {
+        self.base_dir().join(&scene.path)
+    }
+
+    fn invalid(&self, message: String) -> StudyError {
+        StudyError::Invalid {
+            path: self.path.clone(),
+            message,
+        }
+    }
+
+    /// Checks cross references and ranges; errors name the key.
+    pub fn validate(&self) -> Result<(), StudyError> {
+        let s = &self.spec;
+        unique(self, "sampler", s.samplers.iter().map(|x| &x.label))?;
+        unique(self, "filter", s.filters.iter().map(|x| &x.label))?;
+        unique(self, "scene", s.scenes.iter().map(|x| &x.id))?;
+        unique(self, "experiment", s.experiments.iter().map(|x| &x.id))?;
+        for id in s
+            .scenes
+            .iter()
+            .map(|x| &x.id)
+            .chain(s.experiments.iter().map(|x| &x.id))
+        {
+            if id.is_empty()
+                || !id
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+            {
+                return Err(self.invalid(format!(
+                    "id \"{id}\": use letters, digits, '-' and '_' only"
+                )));
+            }
+        }
+        for scene in &s.scenes {
+            let at = format!("scene \"{}\"", scene.id);
+            if !(1..=4).contains(&scene.pbrt_version) {
+                return Err(self.invalid(format!(
+                    "{at}: pbrt_version = {}: expected 1, 2, 3 or 4",
+                    scene.pbrt_version
+                )));
+            }
+            if let Some([w, h]) = scene.resolution
+                && (w == 0 || h == 0)
+            {
+                return Err(self.invalid(format!("{at}: resolution must be positive")));
+            }
+            self.check_sampler(
+                &format!("{at}: reference.sampler"),
+                &scene.reference.sampler,
+            )?;
+            if scene.reference.spp == 0 {
+                return Err(self.invalid(format!("{at}: reference.spp must be at least 1")));
+            }
+            for (name, crop) in &scene.crops {
+                let [x0, x1, y0, y1] = crop.window;
+                let ok = (0.0..=1.0).contains(&x0)
+                    && (0.0..=1.0).contains(&x1)
+                    && (0.0..=1.0).contains(&y0)
+                    && (0.0..=1.0).contains(&y1)
+                    && x0 < x1
+                    && y0 < y1;
+                if !ok {
+                    return Err(self.invalid(format!(
+                        "{at}: crops.{name}.window = {:?}: expected [x0, x1, y0, y1] with 0 <= x0 < x1 <= 1 and 0 <= y0 < y1 <= 1",
+                        crop.window
+                    )));
+                }
+            }
+        }
+        for e in &s.experiments {
+            let at = format!("experiment \"{}\"", e.id);
+            let scene = self.scene(&e.scene).ok_or_else(|| {
+                self.invalid(format!(
+                    "{at}: scene = \"{}\" is not a [[scene]] id",
+                    e.scene
+                ))
+            })?;
+            if e.samplers.is_empty() {
+                return Err(self.invalid(format!("{at}: samplers is empty")));
+            }
+            for l in &e.samplers {
+                self.check_sampler(&format!("{at}: samplers"), l)?;
+            }
+            for l in &e.filters {
+                self.check_filter(&format!("{at}: filters"), l)?;
+            }
+            if e.spp.is_empty() || e.spp.contains(&0) {
+                return Err(self.invalid(format!(
+                    "{at}: spp must be a non-empty list of positive counts"
+                )));
+            }
+            if e.seeds.is_empty() {
+                return Err(self.invalid(format!("{at}: seeds is empty")));
+            }
+            if e.light_samples.contains(&0) {
+                return Err(self.invalid(format!("{at}: light_samples must be positive")));
+            }
+            if e.pairing == Pairing::Zip && e.light_samples.len() != e.spp.len() {
+                return Err(self.invalid(format!(
+                    "{at}: pairing = \"zip\" needs spp and light_samples of equal length ({} vs {})",
+                    e.spp.len(),
+                    e.light_samples.len()
+                )));
+            }
+            for c in &e.crops {
+                if !scene.crops.contains_key(c) {
+                    return Err(self.invalid(format!(
+                        "{at}: crops: \"{c}\" is not a crop of scene \"{}\"",
+                        scene.id
+                    )));
+                }
+            }
+            for l in e.notes.keys() {
+                if !e.samplers.contains(l) {
+                    return Err(self.invalid(format!(
+                        "{at}: notes.{l}: not one of this experiment's samplers"
+                    )));
+                }
+            }
+        }
+        if let Some(t) = &s.timing {
+            if self.scene(&t.scene).is_none() {
+                return Err(self.invalid(format!(
+                    "timing: scene = \"{}\" is not a [[scene]] id",
+                    t.scene
+                )));
+            }
+            for l in &t.samplers {
+                self.check_sampler("timing: samplers", l)?;
+            }
+            if let Some(f) = &t.filter {
+                self.check_filter("timing: filter", f)?;
+            }
+            if t.spp.is_empty() || t.spp.contains(&0) {
+                return Err(
+                    self.invalid("timing: spp must be a non-empty list of positive counts".into())
+                );
+            }
+        }
+        if let Some(p) = &s.patterns {
+            for l in &p.samplers {
+                self.check_sampler("patterns: samplers", l)?;
+            }
+            if p.spp == 0 || p.pixels[0] == 0 || p.pixels[1] == 0 {
+                return Err(self.invalid("patterns: spp and pixels must be positive".into()));
+            }
+        }
+        Ok(())
+    }
+
+    fn check_sampler(&self, at: &str, label: &str) -> Result<(), StudyError> {
+        if self.sampler(label).is_none() {
+            let known: Vec<&str> = self
+                .spec
+                .samplers
+                .iter()
+                .map(|s| s.label.as_str())
+                .collect();
+            return Err(self.invalid(format!(
+                "{at}: \"{label}\" is not a [[sampler]] label (labels: {})",
+                known.join(", ")
+            )));
+        }
+        Ok(())
+    }
+
+    fn check_filter(&self, at: &str, label: &str) -> Result<(), StudyError> {
+        if self.filter(label).is_none() {
+            let known: Vec<&str> = self.spec.filters.iter().map(|s| s.label.as_str()).collect();
+            return Err(self.invalid(format!(
+                "{at}: \"{label}\" is not a [[filter]] label (labels: {})",
+                known.join(", ")
+            )));
+        }
+        Ok(())
+    }
+
+    /// The reduced study `--quick` runs: resolutions scaled by
+    /// `quick.resolution_scale` (at least 8 pixels a side), spp lists cut at
+    /// `quick.max_spp`, references capped at `quick.reference_spp`, the first
+    /// `quick.max_seeds` seeds, light samples capped at
+    /// `quick.max_light_samples`.
+    pub fn quick(&self) -> Study {
+        let q = self.spec.quick.clone();
+        let mut spec = self.spec.clone();
+        let scale = |r: [u32; 2]| -> [u32; 2] {
+            [
+                ((r[0] as f64 * q.resolution_scale).round() as u32).max(8),
+                ((r[1] as f64 * q.resolution_scale).round() as u32).max(8),
+            ]
+        };
+        let cap_light = |n: u32| q.max_light_samples.map_or(n, |m| n.min(m));
+        for scene in &mut spec.scenes {
+            scene.resolution = scene.resolution.map(scale);
+            scene.reference.spp = scene.reference.spp.min(q.reference_spp);
+            scene.reference.light_samples = scene.reference.light_samples.map(cap_light);
+        }
+        for e in &mut spec.experiments {
+            match e.pairing {
+                Pairing::Product => e.spp = cut_spp(&e.spp, q.max_spp),
+                Pairing::Zip => {
+                    let keep: Vec<(u32, u32)> = e
+                        .spp
+                        .iter()
+                        .copied()
+                        .zip(e.light_samples.iter().copied())
+                        .filter(|&(s, _)| s <= q.max_spp)
+                        .collect();
+                    if !keep.is_empty() {
+                        e.spp = keep.iter().map(|p| p.0).collect();
+                        e.light_samples = keep.iter().map(|p| p.1).collect();
+                    }
+                }
+            }
+            e.light_samples = e.light_samples.iter().map(|&n| cap_light(n)).collect();
+            e.seeds.truncate(q.max_seeds.max(1));
+        }
+        if let Some(t) = &mut spec.timing {
+            t.resolution = t.resolution.map(scale);
+            t.spp = cut_spp(&t.spp, q.max_spp);
+        }
+        Study {
+            path: self.path.clone(),
+            spec,
+            quick: true,
+        }
+    }
+}
+
+fn cut_spp(list: &[u32], max: u32) -> Vec<u32> {
+    let kept: Vec<u32> = list.iter().copied().filter(|&s| s <= max).collect();
+    if kept.is_empty() {
+        list.iter().copied().min().into_iter().collect()
+    } else {
+        kept
+    }
+}
+
+fn unique<'a>(
+    study: &Study,
+    what: &str,
+    ids: impl Iterator<Item = &'a String>,
+) -> Result<(), StudyError> {
+    let mut seen = HashSet::new();
+    for id in ids {
+        if !seen.insert(id.as_str()) {
+            return Err(study.invalid(format!("[[{what}]] \"{id}\" is defined twice")));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,91 @@
+//! The real backend's pieces that work today: reading the shared scenes and
+//! writing a job's settings into their descriptions; sample patterns from
+//! nyquist-sampling.
+#![cfg(feature = "nyquist")]
+
+mod common;
+
+use nyquist_study::backend_nyquist::{apply_overrides, load_description, sampler_points};
+use nyquist_study::{ParamValue, PatternRequest, PluginConfig, RenderJob};
+
+fn job(scene: std::path::PathBuf) -> RenderJob {
+    RenderJob {
+        scene,
+        pbrt_version: 1,
+        sampler: PluginConfig::new("hammersley")
+            .with("decorrelate", ParamValue::Str("cranley-patterson".into())),
+        spp: 4,
+        filter: Some(PluginConfig::new("mitchell").with("B", ParamValue::Float(0.5))),
+        integrator: None,
+        light_samples: Some(16),
+        resolution: Some([64, 128]),
+        crop_window: Some([0.0, 0.5, 0.25, 1.0]),
+        seed: 3,
+    }
+}
+
+#[test]
+fn overrides_reach_the_killeroo_description() {
+    let path = common::shared_dir().join("scenes/killeroo/pbrt-v1/killeroo-simple.pbrt");
+    let mut desc = load_description(&path, 1).expect("the shared scene parses");
+    let lights_before: Vec<i64> = desc
+        .shapes
+        .iter()
+        .filter_map(|s| s.area_light.as_ref())
+        .map(|a| a.params.int("nsamples", 1).unwrap())
+        .collect();
+    assert_eq!(
+        lights_before,
+        vec![8],
+        "the scene's own area light takes 8 samples"
+    );
+    apply_overrides(&mut desc, &job(path));
+    assert_eq!(desc.sampler.kind, "hammersley");
+    assert_eq!(desc.sampler.params.int("pixelsamples", 0).unwrap(), 4);
+    assert_eq!(
+        desc.sampler.params.string("decorrelate", "").unwrap(),
+        "cranley-patterson"
+    );
+    assert_eq!(desc.filter.kind, "mitchell");
+    assert_eq!(desc.filter.params.float("B", 0.0).unwrap(), 0.5);
+    assert_eq!(desc.film.params.int("xresolution", 0).unwrap(), 64);
+    assert_eq!(desc.film.params.int("yresolution", 0).unwrap(), 128);
+    assert_eq!(
+        desc.film.params.floats("cropwindow").unwrap(),
+        Some(vec![0.0, 0.5, 0.25, 1.0])
+    );
+    let lights_after: Vec<i64> = desc
+        .shapes
+        .iter()
+        .filter_map(|s| s.area_light.as_ref())
+        .map(|a| a.params.int("nsamples", 1).unwrap())
+        .collect();
+    assert_eq!(lights_after, vec![16]);
+}
+
+#[test]
+fn stratified_pattern_has_one_point_per_stratum() {
+    let req = PatternRequest {
+        sampler: PluginConfig::new("stratified").with("jitter", ParamValue::Bool(true)),
+        spp: 16,
+        pixels: [2, 1],
+        dimensions: [0, 1],
+        seed: 7,
+    };
+    let pts = match sampler_points(&req) {
+        Ok(p) => p,
+        Err(e) => panic!("nyquist-sampling's stratified sampler: {e}"),
+    };
+    assert_eq!(pts.len(), 32);
+    // each pixel holds 16 points, one in each cell of its 4 × 4 grid
+    for px in 0..2 {
+        let mut cells = [false; 16];
+        for p in pts.iter().filter(|p| p[0].floor() as i32 == px) {
+            let (fx, fy) = (p[0] - px as f32, p[1]);
+            let c = (fy * 4.0) as usize * 4 + (fx * 4.0) as usize;
+            assert!(!cells[c], "two points in one stratum");
+            cells[c] = true;
+        }
+        assert!(cells.iter().all(|&c| c));
+    }
+}

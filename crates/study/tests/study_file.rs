@@ -1,0 +1,200 @@
+//! The study file format: errors name the file and the key; the shipped seed
+//! study loads and expands into the expected renders.
+
+mod common;
+
+use std::path::Path;
+
+use nyquist_study::{Study, StudyError, plan::plan};
+
+const BASE: &str = r#"
+[study]
+name = "t"
+title = "T"
+[[sampler]]
+label = "jittered"
+name = "stratified"
+params = { jitter = true }
+[[scene]]
+id = "board"
+path = "board.pbrt"
+pbrt_version = 1
+reference = { sampler = "jittered", spp = 64 }
+[scene.crops.top]
+window = [0.0, 1.0, 0.0, 0.5]
+"#;
+
+fn err(text: &str) -> String {
+    match Study::from_toml(Path::new("studies/t.toml"), text) {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn unknown_key_names_file_and_key() {
+    let msg = err(&format!(
+        "{BASE}\n[[experiment]]\nid = \"e\"\ntitle = \"E\"\nscene = \"board\"\nsamplers = [\"jittered\"]\nspp = [1]\nsppp = [2]\n"
+    ));
+    assert!(msg.starts_with("studies/t.toml"), "{msg}");
+    assert!(msg.contains("sppp"), "{msg}");
+    assert!(msg.contains("unknown field"), "{msg}");
+}
+
+#[test]
+fn unknown_key_in_nested_table() {
+    let msg = err(&BASE.replace(
+        "window = [0.0, 1.0, 0.0, 0.5]",
+        "window = [0.0, 1.0, 0.0, 0.5]\nzoom = 4",
+    ));
+    assert!(
+        msg.contains("studies/t.toml") && msg.contains("zoom"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn unknown_top_level_table() {
+    let msg = err(&format!("{BASE}\n[report]\nx = 1\n"));
+    assert!(msg.contains("report"), "{msg}");
+}
+
+#[test]
+fn syntax_error_has_line() {
+    let msg = err("[study\nname = 1");
+    assert!(
+        msg.contains("studies/t.toml") && msg.contains("line 1"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn undefined_references_are_named() {
+    let e = |body: &str| {
+        err(&format!(
+            "{BASE}\n[[experiment]]\nid = \"e\"\ntitle = \"E\"\n{body}"
+        ))
+    };
+    let msg = e("scene = \"nowhere\"\nsamplers = [\"jittered\"]\nspp = [1]");
+    assert!(
+        msg.contains("experiment \"e\"") && msg.contains("\"nowhere\""),
+        "{msg}"
+    );
+    let msg = e("scene = \"board\"\nsamplers = [\"sobol\"]\nspp = [1]");
+    assert!(
+        msg.contains("\"sobol\" is not a [[sampler]] label") && msg.contains("jittered"),
+        "{msg}"
+    );
+    let msg = e("scene = \"board\"\nsamplers = [\"jittered\"]\nspp = [1]\ncrops = [\"bottom\"]");
+    assert!(msg.contains("\"bottom\" is not a crop"), "{msg}");
+    let msg = e(
+        "scene = \"board\"\nsamplers = [\"jittered\"]\nspp = [1, 16]\nlight_samples = [16]\npairing = \"zip\"",
+    );
+    assert!(msg.contains("equal length"), "{msg}");
+    let msg = e("scene = \"board\"\nsamplers = [\"jittered\"]\nspp = [0]");
+    assert!(msg.contains("spp"), "{msg}");
+}
+
+#[test]
+fn bad_crop_window_is_rejected() {
+    let msg = err(&BASE.replace("[0.0, 1.0, 0.0, 0.5]", "[0.5, 0.2, 0.0, 0.5]"));
+    assert!(msg.contains("crops.top.window"), "{msg}");
+}
+
+#[test]
+fn missing_file_is_an_error() {
+    let e = Study::load(Path::new("/nonexistent/study.toml")).unwrap_err();
+    assert!(matches!(e, StudyError::ReadStudy { .. }));
+    assert!(e.to_string().contains("/nonexistent/study.toml"));
+}
+
+#[test]
+fn seed_study_loads_and_expands() {
+    let path = common::studies_dir().join("seed.toml");
+    let study = Study::load(&path).expect("seed.toml is valid");
+    let s = &study.spec;
+    assert_eq!(s.scenes.len(), 3);
+    for scene in &s.scenes {
+        assert!(
+            study.scene_path(scene).is_file(),
+            "scene file of {} exists",
+            scene.id
+        );
+    }
+    let p = plan(&study);
+    let count = |id: &str| p.runs.iter().filter(|r| r.experiment == id).count();
+    assert_eq!(count("checker-uniform-vs-jittered"), 2 * 3);
+    assert_eq!(count("checker-supersampling"), 3 * 2 * 3);
+    assert_eq!(count("checker-hammersley"), 4 * 2 * 3);
+    assert_eq!(count("buddha-hammersley-rotation"), 3);
+    assert_eq!(count("image-vs-light-samples"), 2 * 2);
+    assert_eq!(count("filters"), 2);
+    // 1 image × 16 light and 16 image × 1 light, paired
+    let pairs: Vec<(u32, Option<u32>)> = p
+        .runs
+        .iter()
+        .filter(|r| r.experiment == "image-vs-light-samples" && r.sampler == "jittered")
+        .map(|r| (r.spp, r.light_samples))
+        .collect();
+    assert_eq!(pairs, vec![(1, Some(16)), (16, Some(1))]);
+    // the timing table: 6 samplers × 1, 4, 16, 64 spp at 600x600
+    assert_eq!(p.timing.len(), 6 * 4);
+    assert!(
+        p.timing
+            .iter()
+            .all(|t| t.job.resolution == Some([600, 600]))
+    );
+    // references are shared: the checkerboard experiments use the scene's filter,
+    // so all of them share one reference; the two filters get one each.
+    let refs = |scene: &str| {
+        let mut v: Vec<_> = p
+            .runs
+            .iter()
+            .filter(|r| r.job.scene.ends_with(scene))
+            .map(|r| r.reference.clone())
+            .collect();
+        v.dedup();
+        let mut u = Vec::new();
+        for r in v {
+            if !u.contains(&r) {
+                u.push(r);
+            }
+        }
+        u.len()
+    };
+    assert_eq!(refs("checkerboard.pbrt"), 1);
+    assert_eq!(refs("buddha.pbrt"), 3); // scene filter, box, mitchell
+    assert_eq!(refs("killeroo-simple.pbrt"), 1);
+}
+
+#[test]
+fn quick_reduces_the_same_study() {
+    let study = Study::load(&common::studies_dir().join("seed.toml")).unwrap();
+    let q = study.quick();
+    assert!(q.quick);
+    let board = q.scene("checkerboard").unwrap();
+    assert_eq!(board.resolution, Some([70, 70]));
+    assert_eq!(board.reference.spp, 32);
+    let t = q.spec.timing.as_ref().unwrap();
+    assert_eq!(t.spp, vec![1, 4, 16]);
+    assert_eq!(t.resolution, Some([210, 210]));
+    assert!(q.spec.experiments.iter().all(|e| e.seeds.len() == 1));
+    assert_eq!(q.spec.experiments.len(), study.spec.experiments.len());
+    let zip = q
+        .spec
+        .experiments
+        .iter()
+        .find(|e| e.id == "image-vs-light-samples")
+        .unwrap();
+    assert_eq!(
+        (zip.spp.clone(), zip.light_samples.clone()),
+        (vec![1, 16], vec![16, 1])
+    );
+    let filters = q
+        .spec
+        .experiments
+        .iter()
+        .find(|e| e.id == "filters")
+        .unwrap();
+    assert_eq!(filters.light_samples, vec![16]);
+}
