@@ -14,6 +14,7 @@ pub mod error;
 pub mod film;
 pub mod filter;
 pub mod image_io;
+pub mod lights;
 pub mod materials;
 pub mod textures;
 

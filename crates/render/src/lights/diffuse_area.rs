@@ -1,0 +1,72 @@
+//! Diffuse area lights.
+
+use std::sync::Arc;
+
+use glam::Vec3;
+use nyquist_scene::{Rgb, Shape};
+
+use super::{Light, LightSample, Visibility};
+
+/// Uniform emitted radiance `L` from one shape (or one mesh triangle), on
+/// the side its normal points to unless two-sided. Sampled with the
+/// shape's [`Shape::sample_toward`] (solid-angle density).
+#[derive(Clone)]
+pub struct DiffuseAreaLight {
+    /// The emitter.
+    pub shape: Arc<dyn Shape>,
+    /// Emitted radiance.
+    pub l: Rgb,
+    /// Emits on both sides.
+    pub two_sided: bool,
+    /// Samples per shading point.
+    pub n_samples: u32,
+}
+
+impl std::fmt::Debug for DiffuseAreaLight {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("DiffuseAreaLight")
+            .field("l", &self.l)
+            .field("two_sided", &self.two_sided)
+            .field("n_samples", &self.n_samples)
+            .field("area", &self.shape.area())
+            .finish()
+    }
+}
+
+impl Light for DiffuseAreaLight {
+    fn is_delta(&self) -> bool {
+        false
+    }
+    fn n_samples(&self) -> u32 {
+        self.n_samples
+    }
+    fn sample_li(&self, p: Vec3, u: [f32; 2]) -> Option<LightSample> {
+        let s = self.shape.sample_toward(p, u)?;
+        let d = s.p - p;
+        let len = d.length();
+        if !(s.pdf > 0.0) || len == 0.0 || !s.pdf.is_finite() {
+            return None;
+        }
+        let wi = d / len;
+        Some(LightSample {
+            wi,
+            li: self.l_emit(s.n, -wi),
+            pdf: s.pdf,
+            vis: Visibility::Point {
+                p: s.p,
+                p_error: s.p_error,
+                n: s.n,
+            },
+        })
+    }
+    fn pdf_li(&self, p: Vec3, wi: Vec3) -> f32 {
+        self.shape.pdf_toward(p, wi)
+    }
+    fn l_emit(&self, n: Vec3, w: Vec3) -> Rgb {
+        if self.two_sided || n.dot(w) > 0.0 {
+            self.l
+        } else {
+            Rgb::BLACK
+        }
+    }
+}
