@@ -33,6 +33,10 @@ pub enum Randomisation {
 
 /// The samples of one pixel of a registry sampler, projected onto two
 /// dimensions (film dims 0, 1 by default): `N` = samples per pixel.
+///
+/// A `seed` parameter set in `params` overrides the context seed, so with
+/// [`Randomisation::Seed`] every randomisation would be the same: leave it
+/// out, or use [`Randomisation::Pixel`].
 #[derive(Clone, Debug)]
 pub struct SamplerSource {
     /// Registry name.
@@ -160,6 +164,17 @@ impl<F: Fn(u32, u32) -> Vec<[f64; 2]>> PointSource for FnSource<F> {
         }
         Ok(p)
     }
+}
+
+/// The mean periodogram of `m` randomisations of about `n` points of a
+/// source, for `|k_x|, |k_y| ≤ k_max` (see [`crate::metrics::spectrum`]).
+pub fn source_spectrum(
+    src: &dyn PointSource,
+    n: u32,
+    m: u32,
+    k_max: u32,
+) -> Result<crate::metrics::Spectrum2d> {
+    crate::metrics::average_periodogram(&point_sets(src, n, m)?, k_max)
 }
 
 /// `M` point sets (randomisations `0..m`) of about `n` points each.

@@ -66,6 +66,34 @@ impl Spectrum2d {
     }
 }
 
+impl Spectrum2d {
+    /// CSV lines `kx,ky,power` over the whole grid.
+    pub fn to_csv(&self) -> String {
+        let k = self.k_max as i32;
+        let mut s = String::from("kx,ky,power\n");
+        for ky in -k..=k {
+            for kx in -k..=k {
+                s.push_str(&format!("{kx},{ky},{:e}\n", self.at(kx, ky)));
+            }
+        }
+        s
+    }
+}
+
+impl RadialSpectrum {
+    /// CSV lines `radius,power,frequencies`.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::from("radius,power,frequencies\n");
+        for i in 0..self.radius.len() {
+            s.push_str(&format!(
+                "{},{:e},{}\n",
+                self.radius[i], self.power[i], self.count[i]
+            ));
+        }
+        s
+    }
+}
+
 /// A radially averaged power spectrum.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RadialSpectrum {
@@ -179,5 +207,7 @@ mod tests {
         }
         // Annulus 1 holds the 4 axis frequencies and 4 diagonals (|k| = √2 rounds to 1).
         assert_eq!(r.count[0], 8);
+        assert_eq!(r.to_csv().lines().count(), 17);
+        assert_eq!(s.to_csv().lines().count(), 1 + 33 * 33);
     }
 }

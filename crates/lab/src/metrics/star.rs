@@ -64,6 +64,24 @@ pub fn star_discrepancy_2d(points: &[[f64; 2]]) -> f64 {
     best
 }
 
+/// Exact star discrepancy of a 1D point set (Niederreiter 1992, Thm. 2.6):
+/// with the points sorted, `x_(1) ≤ … ≤ x_(N)`,
+/// `D*_N = 1/(2N) + max_i | x_(i) − (2i − 1)/(2N) |`.
+pub fn star_discrepancy_1d(points: &[f64]) -> f64 {
+    if points.is_empty() {
+        return 0.0;
+    }
+    let mut x = points.to_vec();
+    x.sort_by(f64::total_cmp);
+    let n = x.len() as f64;
+    let m = x
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| (v - (2 * i + 1) as f64 / (2.0 * n)).abs())
+        .fold(0.0, f64::max);
+    1.0 / (2.0 * n) + m
+}
+
 /// Lower and upper bounds on the star discrepancy.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StarBounds {
@@ -85,8 +103,8 @@ pub struct StarBounds {
 /// `A(a)/N − vol(b) ≤ A(t)/N − vol(t) ≤ A(b)/N − vol(a)`, so
 /// `D*_N ≤ max over cells of max(A(b)/N − vol(a), vol(b) − A(a)/N)`;
 /// the gap to the truth is at most `vol(b) − vol(a) ≤ s/m`.
-/// Lower bound: the largest `|A(t)/N − vol(t)|` at the grid corners and at
-/// the boxes `[0, x_i]` and `[0, x_i)` of every point.
+/// Lower bound: the largest `|A(t)/N − vol(t)|` at the grid corners and, for
+/// N ≤ 4096, at the boxes `[0, x_i]` and `[0, x_i)` of every point.
 pub fn star_discrepancy_bounds(p: &PointSet, m: u32) -> Result<StarBounds> {
     let s = p.dim();
     if m == 0 {
@@ -161,8 +179,9 @@ pub fn star_discrepancy_bounds(p: &PointSet, m: u32) -> Result<StarBounds> {
             upper = upper.max(ab - vol_a).max(vol_b - aa);
         }
     }
-    // Boxes at the points themselves: [0, x_i] closed (count ≤) and open.
-    for x in p.iter() {
+    // Boxes at the points themselves: [0, x_i] closed (count ≤) and open
+    // (O(N² s), so only for N ≤ 4096).
+    for x in p.iter().take(if p.len() <= 4096 { p.len() } else { 0 }) {
         let vol: f64 = x.iter().product();
         let closed = p
             .iter()
@@ -202,6 +221,23 @@ mod tests {
             }
         }
         best
+    }
+
+    #[test]
+    fn one_dimensional_formula() {
+        // Midpoints (2i−1)/(2N) are optimal: D* = 1/(2N).
+        let mid: Vec<f64> = (0..8).map(|i| (2 * i + 1) as f64 / 16.0).collect();
+        assert!((star_discrepancy_1d(&mid) - 1.0 / 16.0).abs() < 1e-15);
+        // One point x: D* = max(x, 1 − x).
+        assert!((star_discrepancy_1d(&[0.3]) - 0.7).abs() < 1e-15);
+        // Random points: the exact value lies within the grid bounds.
+        let x: Vec<f64> = crate::reference::random_points(40, 3)
+            .iter()
+            .map(|p| p[0])
+            .collect();
+        let b = star_discrepancy_bounds(&PointSet::new(1, x.clone()).unwrap(), 4096).unwrap();
+        let d = star_discrepancy_1d(&x);
+        assert!(b.lower <= d + 1e-15 && d <= b.upper + 1e-15);
     }
 
     #[test]
