@@ -915,10 +915,29 @@ impl<'o> Parser<'o> {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_default();
+        // Relative to the including file; pbrt-v3 resolved against the main
+        // file's folder instead, so that is the fallback when the first
+        // does not exist.
         let path = if Path::new(&name).is_absolute() {
             PathBuf::from(&name)
         } else {
-            dir.join(&name)
+            let own = dir.join(&name);
+            let main_dir = self.files[0].path.parent().map(Path::to_path_buf);
+            match main_dir.map(|d| d.join(&name)) {
+                Some(alt) if !own.exists() && alt.is_file() => {
+                    self.warn_at(
+                        npos,
+                        format!(
+                            "\"{}\" is not beside the including file; using {} (relative to \
+                             the main file, as pbrt-v3 resolves it)",
+                            shorten(&name),
+                            alt.display()
+                        ),
+                    );
+                    alt
+                }
+                _ => own,
+            }
         };
         if self.files.len() > self.opts.max_include_depth {
             return Err(self.err(

@@ -388,3 +388,23 @@ fn includes_resolve_against_the_including_file() {
     assert_eq!(f, dir.join("a/b/mesh.ply"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn an_include_missing_beside_its_includer_falls_back_to_the_main_folder() {
+    let dir = std::env::temp_dir().join(format!("nyquist-pbrt-inc2-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("geometry")).unwrap();
+    // pbrt-v3 style: the nested include names a path relative to the main file.
+    std::fs::write(dir.join("geometry/a.pbrt"), "Include \"geometry/b.pbrt\"\n").unwrap();
+    std::fs::write(dir.join("geometry/b.pbrt"), "Shape \"sphere\"\n").unwrap();
+    let p = parse_str(
+        "WorldBegin\nInclude \"geometry/a.pbrt\"\nWorldEnd\n",
+        dir.join("main.pbrt"),
+        &ParseOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(p.scene.shapes.len(), 1);
+    assert_eq!(p.warnings.len(), 1);
+    assert!(p.warnings[0].message.contains("relative to the main file"));
+    assert_eq!(p.warnings[0].loc.as_ref().unwrap().line, 1);
+    std::fs::remove_dir_all(&dir).ok();
+}
