@@ -167,8 +167,8 @@ impl Lexer {
             start,
             ErrorKind::Limit,
             format!(
-                "{what} is longer than the limit of {} bytes (raise ParseOptions::max_token_bytes, \
-                 or the CLI's --max-token-bytes, if the file is genuine)",
+                "{what} is longer than the limit of {} bytes (raise ParseOptions::max_token_bytes \
+                 if the file is genuine)",
                 self.max_token
             ),
         )

@@ -238,11 +238,22 @@ fn read_values(
                 ));
             }
             (Tok::RBracket | Tok::Ident(_), _) => {
+                let hint = match &tok.tok {
+                    Tok::Ident(w)
+                        if matches!(
+                            w.to_ascii_lowercase().as_str(),
+                            "nan" | "inf" | "infinity"
+                        ) =>
+                    {
+                        ": NaN and infinity are not allowed in scene files"
+                    }
+                    _ => "",
+                };
                 return Err(syntax(
                     tok.pos,
                     format!(
                         "parameter \"{}\" has no value: expected `[`, a number or a quoted \
-                         string, found {}",
+                         string, found {}{hint}",
                         shorten(decl),
                         tok.tok.describe()
                     ),
