@@ -119,6 +119,42 @@ pub fn sobol_owen_shuffled(index: u32, dim: u32, seed: u32) -> u32 {
     laine_karras_permutation(rev, hash32(seed ^ dim.wrapping_mul(0x9e37_79b9))).reverse_bits()
 }
 
+/// How a base-2 sample value is randomised (pbrt-v4's `RandomizeStrategy`,
+/// with its scene-file names).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Randomization {
+    /// `none`: the plain value.
+    None,
+    /// `permutedigits`: a random permutation of each digit, which in base 2
+    /// is an XOR with random bits (a digital shift).
+    PermuteDigits,
+    /// `fastowen`: the hash-based Owen scramble [`fast_owen_scramble`].
+    FastOwen,
+    /// `owen`: the exact nested uniform scramble [`exact_owen_scramble`].
+    Owen,
+}
+
+impl Randomization {
+    /// The scene-file names, in enum order.
+    pub const NAMES: [&'static str; 4] = ["none", "permutedigits", "fastowen", "owen"];
+
+    /// From an index into [`Randomization::NAMES`].
+    pub fn from_index(i: usize) -> Self {
+        [Self::None, Self::PermuteDigits, Self::FastOwen, Self::Owen][i.min(3)]
+    }
+
+    /// Randomises the 32-bit fraction `x` with `seed`.
+    #[inline]
+    pub fn apply(self, x: u32, seed: u32) -> u32 {
+        match self {
+            Randomization::None => x,
+            Randomization::PermuteDigits => x ^ hash32(seed ^ 0x2545_f491),
+            Randomization::FastOwen => fast_owen_scramble(x, seed),
+            Randomization::Owen => exact_owen_scramble(x, seed as u64),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -158,10 +158,32 @@ pub fn folded_radical_inverse(base_index: usize, i: u64) -> f64 {
     bits_to_f64(folded_radical_inverse_bits(base_index, i))
 }
 
-/// `⌊Ψ_b(i) · 2^32⌋`.
+/// `⌊Ψ_b(i) · 2^32⌋`, the tail summed until the rest is below 2^-40 (so the
+/// result is exact or one unit of 2^-32 low).
 #[inline]
-pub fn folded_radical_inverse_u32(base_index: usize, i: u64) -> u32 {
-    (folded_radical_inverse_bits(base_index, i) >> 32) as u32
+pub fn folded_radical_inverse_u32(base_index: usize, mut i: u64) -> u32 {
+    if i >= 1 << 50 {
+        return (folded_radical_inverse_bits(base_index, i) >> 32) as u32;
+    }
+    let b = PRIMES[base_index] as u64;
+    // d stays below max(b · i, 2^40 · b) < 2^63.
+    let (mut r, mut d) = (0u64, 1u64);
+    let mut j = 0u64;
+    while i != 0 || d < 1 << 40 {
+        let next = i / b;
+        let mut digit = i - next * b + j;
+        if digit >= b {
+            digit -= b;
+        }
+        r = r * b + digit;
+        d *= b;
+        i = next;
+        j += 1;
+        if j == b {
+            j = 0;
+        }
+    }
+    (((r as u128) << 32) / d as u128) as u32
 }
 
 /// `⌊Φ_b^σ(i) · 2^64⌋` for the digit permutation `perm` (σ, of length b),
@@ -238,7 +260,7 @@ impl DigitPermutations {
             (PRIME_SUMS[n_bases - 1] + PRIMES[n_bases - 1]) as usize
         };
         let mut table = Vec::with_capacity(total);
-        let mut rng = Pcg32::new(seed, 0x0d16_1e5);
+        let mut rng = Pcg32::new(seed, 0x00d1_61e5);
         for &b in &PRIMES[..n_bases] {
             let start = table.len();
             table.extend(0..b as u16);
@@ -352,6 +374,17 @@ mod tests {
         // Ψ_3(2) = digits (2+0)%3=2, then 1, 2, 0, 1, 2, … = 0.2 + 0.0(120)…₃
         // = 2/3 + (1/3)·( (1·9 + 2·3 + 0) / 26 ) = 2/3 + 15/78 = 67/78.
         assert!((folded_radical_inverse(1, 2) - 67.0 / 78.0).abs() < 2.5e-16);
+    }
+
+    #[test]
+    fn folded_u32_agrees_with_bits() {
+        for bi in [0usize, 1, 3, 200, 999] {
+            for i in (0..3000u64).chain([1 << 40, (1 << 49) + 12345]) {
+                let a = folded_radical_inverse_u32(bi, i) as i64;
+                let b = (folded_radical_inverse_bits(bi, i) >> 32) as i64;
+                assert!((a - b).abs() <= 1, "base index {bi}, i {i}: {a} vs {b}");
+            }
+        }
     }
 
     #[test]

@@ -94,6 +94,16 @@ pub trait Sampler: Send + Sync {
     /// Begins pixel `pixel` (integer raster coordinates).
     fn start_pixel(&mut self, pixel: [i32; 2]);
 
+    /// How many samples the current pixel really receives (call after
+    /// [`Sampler::start_pixel`]). Equal to [`Sampler::samples_per_pixel`]
+    /// except for samplers whose pattern is not tied to pixels (the
+    /// best-candidate sampler tiles the image with a precomputed pattern, so a
+    /// pixel receives `samples_per_pixel` only on average). Loop
+    /// `0..pixel_sample_count()` to get exactly the sampler's pattern.
+    fn pixel_sample_count(&self) -> u32 {
+        self.samples_per_pixel()
+    }
+
     /// Begins sample `index` (0 ≤ index < samples_per_pixel) of the current
     /// pixel and resets the dimension counter to 0.
     fn start_sample(&mut self, index: u32);
