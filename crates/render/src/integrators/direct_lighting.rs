@@ -1,0 +1,184 @@
+//! The direct-lighting integrator (pbrt's `directlighting`).
+
+use nyquist_sampling::{ArrayId, Sampler};
+use nyquist_scene::{Ray, RayDifferential, Rgb};
+
+use super::{
+    Integrator, MAX_PASS_THROUGH, MAX_REQUESTED_ARRAYS, RayCounts, escaped, estimate_direct,
+    sample_one_light, specular_bounce,
+};
+use crate::bxdf::flags;
+use crate::scene::Scene;
+
+/// How lights are sampled at each shading point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightStrategy {
+    /// Every light, with its `nsamples` samples (from sampler arrays).
+    All,
+    /// One light chosen uniformly, one sample.
+    One,
+}
+
+/// Emission + direct lighting + specular reflection/refraction to `maxdepth`.
+/// See the [module docs](super) for the sample arrays it requests.
+#[derive(Debug)]
+pub struct DirectLighting {
+    max_depth: u32,
+    strategy: LightStrategy,
+    /// Per depth, per light: (light array, BSDF array, count).
+    arrays: Vec<Vec<(ArrayId, ArrayId, u32)>>,
+    /// Samples per light where no arrays are requested.
+    n_samples: Vec<u32>,
+}
+
+impl DirectLighting {
+    /// `maxdepth` and strategy.
+    pub fn new(max_depth: u32, strategy: LightStrategy) -> Self {
+        DirectLighting {
+            max_depth,
+            strategy,
+            arrays: Vec::new(),
+            n_samples: Vec::new(),
+        }
+    }
+
+    fn li_depth(
+        &self,
+        ray: &Ray,
+        rd: Option<&RayDifferential>,
+        depth: u32,
+        scene: &Scene,
+        sampler: &mut dyn Sampler,
+        counts: &mut RayCounts,
+    ) -> Rgb {
+        let mut ray = *ray;
+        let mut passes = 0;
+        let (si, bsdf) = loop {
+            let Some(si) = scene.intersect(&ray) else {
+                return escaped(scene, ray.d);
+            };
+            match scene.bsdf(&si, rd) {
+                Some(b) => break (si, b),
+                None => {
+                    passes += 1;
+                    if passes > MAX_PASS_THROUGH {
+                        return Rgb::BLACK;
+                    }
+                    ray = si.spawn_ray(ray.d);
+                    counts.secondary += 1;
+                }
+            }
+        };
+        let wo = si.wo;
+        let mut l = scene.emitted(&si, wo);
+        if !scene.lights.is_empty() && bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
+            match self.strategy {
+                LightStrategy::All => {
+                    if let Some(arrays) = self.arrays.get(depth as usize) {
+                        for (j, &(la, ba, n)) in arrays.iter().enumerate() {
+                            let light = scene.lights[j].as_ref();
+                            let mut sum = Rgb::BLACK;
+                            for k in 0..n as usize {
+                                let ul = sampler.array_2d(la)[k];
+                                let us = sampler.array_2d(ba)[k];
+                                sum += estimate_direct(
+                                    &si, &bsdf, wo, j, light, ul, us, scene, counts,
+                                );
+                            }
+                            l += sum / n as f32;
+                        }
+                    } else {
+                        for (j, light) in scene.lights.iter().enumerate() {
+                            let n = self.n_samples.get(j).copied().unwrap_or(1).max(1);
+                            let mut sum = Rgb::BLACK;
+                            for _ in 0..n {
+                                let ul = sampler.get_2d();
+                                let us = sampler.get_2d();
+                                sum += estimate_direct(
+                                    &si,
+                                    &bsdf,
+                                    wo,
+                                    j,
+                                    light.as_ref(),
+                                    ul,
+                                    us,
+                                    scene,
+                                    counts,
+                                );
+                            }
+                            l += sum / n as f32;
+                        }
+                    }
+                }
+                LightStrategy::One => l += sample_one_light(&si, &bsdf, wo, scene, sampler, counts),
+            }
+        }
+        if depth + 1 < self.max_depth {
+            for kind in [flags::REFLECTION, flags::TRANSMISSION] {
+                if bsdf.num_components(kind | flags::SPECULAR) == 0 {
+                    continue;
+                }
+                let u = sampler.get_2d();
+                if let Some((r, t)) = specular_bounce(&si, &bsdf, wo, kind, u) {
+                    counts.secondary += 1;
+                    l += t * self.li_depth(&r, None, depth + 1, scene, sampler, counts);
+                }
+            }
+        }
+        l
+    }
+}
+
+impl Integrator for DirectLighting {
+    fn name(&self) -> &'static str {
+        "directlighting"
+    }
+
+    fn preprocess(&mut self, scene: &Scene, sampler: &mut dyn Sampler) {
+        self.arrays.clear();
+        self.n_samples = scene
+            .lights
+            .iter()
+            .map(|l| sampler.round_count(l.n_samples()).max(1))
+            .collect();
+        if self.strategy != LightStrategy::All || scene.lights.is_empty() {
+            return;
+        }
+        let mut requested = 0;
+        for _ in 0..self.max_depth.max(1) {
+            if requested + 2 * scene.lights.len() > MAX_REQUESTED_ARRAYS {
+                break;
+            }
+            let per_light: Vec<_> = self
+                .n_samples
+                .iter()
+                .map(|&n| {
+                    let la = sampler.request_2d_array(n);
+                    let ba = sampler.request_2d_array(n);
+                    (la, ba, n)
+                })
+                .collect();
+            requested += 2 * per_light.len();
+            self.arrays.push(per_light);
+        }
+    }
+
+    fn requested_arrays(&self) -> Vec<ArrayId> {
+        self.arrays
+            .iter()
+            .flatten()
+            .flat_map(|&(la, ba, _)| [la, ba])
+            .collect()
+    }
+
+    fn li(
+        &self,
+        ray: &Ray,
+        rd: Option<&RayDifferential>,
+        scene: &Scene,
+        sampler: &mut dyn Sampler,
+        counts: &mut RayCounts,
+    ) -> Rgb {
+        self.li_depth(ray, rd, 0, scene, sampler, counts)
+    }
+}

@@ -1,0 +1,423 @@
+//! Surface integrators: radiance along a camera ray.
+//!
+//! | name | what |
+//! |---|---|
+//! | `directlighting` | emission + direct light at the first hit (MIS of light and BSDF samples, pbrt's `EstimateDirect`), perfect specular reflection and refraction followed to `maxdepth`; `strategy` `all` (every light, `nsamples` each, from sampler arrays) or `one` (one light chosen uniformly) |
+//! | `whitted` | emission + one sample per light at each hit (no MIS), specular recursion to `maxdepth` |
+//! | `path` | unidirectional path tracing with next-event estimation (one light chosen uniformly, MIS), Russian roulette after 3 bounces, `maxdepth` |
+//!
+//! ## Sample dimensions
+//! The sampler's layout (see `nyquist_sampling::sampler`): dimensions 0–1
+//! film position, 2 time, 3–4 lens, then the requested arrays in request
+//! order, then `get_1d`/`get_2d` values in call order.
+//!
+//! `directlighting` with strategy `all` requests, before rendering, for
+//! each depth `d = 0 … maxdepth−1` (while fewer than
+//! [`MAX_REQUESTED_ARRAYS`] arrays have been requested) and for each light
+//! `j` in scene order: a 2D array of `round_count(nsamples_j)` light-position
+//! samples, then a 2D array of as many BSDF samples. So in the default
+//! layout **the first light's position samples are dimensions 5 and 6 and
+//! its BSDF samples dimensions 7 and 8**; light 2 uses 9–12, and so on.
+//! (A sampler that gives every array element its own dimensions, such as
+//! the n-dimensional Hammersley sampler, reports its own numbers through
+//! `Sampler::array_dimensions`.) Depths beyond the requested arrays use
+//! `get_2d` (light, then BSDF, per light sample).
+//!
+//! `directlighting` with `one`, `whitted` and `path` request no arrays:
+//! at each depth, `one`/`path` call `get_1d` (light choice), `get_2d`
+//! (light position), `get_2d` (BSDF sample for MIS), then `path` calls
+//! `get_2d` (the BSDF direction to continue) and, after 3 bounces, `get_1d`
+//! (Russian roulette); `whitted` calls `get_2d` once per light.
+
+mod direct_lighting;
+mod path;
+mod whitted;
+
+pub use direct_lighting::{DirectLighting, LightStrategy};
+pub use path::PathIntegrator;
+pub use whitted::Whitted;
+
+use glam::Vec3;
+use nyquist_sampling::Sampler;
+use nyquist_scene::info::{ComponentInfo, ParamDoc};
+use nyquist_scene::scene_desc::NamedDesc;
+use nyquist_scene::{Ray, RayDifferential, Rgb, SurfaceInteraction};
+
+use crate::bxdf::{Bsdf, flags};
+use crate::error::RenderError;
+use crate::lights::{Light, Visibility};
+use crate::scene::Scene;
+
+/// Most sample arrays `directlighting` requests (deeper bounces then use
+/// `get_2d`), so that scenes with many light-emitting triangles stay bounded.
+pub const MAX_REQUESTED_ARRAYS: usize = 512;
+
+/// Rays traced, counted per kind.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RayCounts {
+    /// Camera rays.
+    pub camera: u64,
+    /// Other nearest-hit rays (bounces, MIS BSDF rays).
+    pub secondary: u64,
+    /// Shadow (any-hit) rays.
+    pub shadow: u64,
+}
+
+impl RayCounts {
+    /// Sum of counts.
+    pub fn add(&mut self, o: &RayCounts) {
+        self.camera += o.camera;
+        self.secondary += o.secondary;
+        self.shadow += o.shadow;
+    }
+    /// All rays.
+    pub fn total(&self) -> u64 {
+        self.camera + self.secondary + self.shadow
+    }
+}
+
+/// Computes radiance along camera rays.
+pub trait Integrator: Send + Sync + std::fmt::Debug {
+    /// Registry name.
+    fn name(&self) -> &'static str;
+    /// Requests sample arrays from the prototype sampler (before it is cloned per tile).
+    fn preprocess(&mut self, scene: &Scene, sampler: &mut dyn Sampler);
+    /// The arrays requested in [`Integrator::preprocess`], in request order.
+    fn requested_arrays(&self) -> Vec<nyquist_sampling::ArrayId> {
+        Vec::new()
+    }
+    /// Radiance arriving along `ray` (the camera ray, whose differentials are `rd`).
+    fn li(
+        &self,
+        ray: &Ray,
+        rd: Option<&RayDifferential>,
+        scene: &Scene,
+        sampler: &mut dyn Sampler,
+        counts: &mut RayCounts,
+    ) -> Rgb;
+}
+
+/// The integrators nyquist knows, with their parameters.
+pub fn integrator_infos() -> &'static [ComponentInfo] {
+    &[
+        ComponentInfo {
+            name: "directlighting",
+            doc: "direct lighting with MIS, specular reflection/refraction to maxdepth (pbrt-v1's default)",
+            params: &[
+                ParamDoc {
+                    name: "maxdepth",
+                    ty: "integer",
+                    default: "5",
+                    doc: "specular bounces",
+                },
+                ParamDoc {
+                    name: "strategy",
+                    ty: "string",
+                    default: "all",
+                    doc: "all (every light, nsamples each, sampler arrays) or one",
+                },
+            ],
+        },
+        ComponentInfo {
+            name: "whitted",
+            doc: "Whitted ray tracing: one sample per light, specular recursion",
+            params: &[ParamDoc {
+                name: "maxdepth",
+                ty: "integer",
+                default: "5",
+                doc: "specular bounces",
+            }],
+        },
+        ComponentInfo {
+            name: "path",
+            doc: "path tracing with next-event estimation, MIS and Russian roulette after 3 bounces (pbrt-v3's default)",
+            params: &[
+                ParamDoc {
+                    name: "maxdepth",
+                    ty: "integer",
+                    default: "5",
+                    doc: "path length",
+                },
+                ParamDoc {
+                    name: "rrthreshold",
+                    ty: "float",
+                    default: "1",
+                    doc: "roulette when the throughput's max component is below this",
+                },
+                ParamDoc {
+                    name: "lightsamplestrategy",
+                    ty: "string",
+                    default: "uniform",
+                    doc: "accepted; nyquist always picks lights uniformly",
+                },
+            ],
+        },
+    ]
+}
+
+fn max_depth(desc: &NamedDesc) -> Result<u32, RenderError> {
+    let d = desc.params.int("maxdepth", 5)?;
+    if !(0..=10_000).contains(&d) {
+        return Err(desc
+            .params
+            .error_at(
+                "maxdepth",
+                format!("\"maxdepth\" must be in 0..=10000, got {d}"),
+            )
+            .into());
+    }
+    Ok(d as u32)
+}
+
+/// Creates an integrator (`SurfaceIntegrator`/`Integrator`). Unknown names
+/// and unknown parameters are errors located at the directive.
+pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, RenderError> {
+    let p = &desc.params;
+    let kind = desc.kind.as_str();
+    let i: Box<dyn Integrator> = match kind {
+        "directlighting" => {
+            let strategy = match p.string("strategy", "all")?.as_str() {
+                "all" => LightStrategy::All,
+                "one" => LightStrategy::One,
+                other => {
+                    return Err(p
+                        .error_at(
+                            "strategy",
+                            format!("unknown strategy \"{other}\" (all or one)"),
+                        )
+                        .into());
+                }
+            };
+            Box::new(DirectLighting::new(max_depth(desc)?, strategy))
+        }
+        "whitted" => Box::new(Whitted::new(max_depth(desc)?)),
+        "path" => {
+            let _ = p.string("lightsamplestrategy", "uniform")?;
+            Box::new(PathIntegrator::new(
+                max_depth(desc)?,
+                p.float("rrthreshold", 1.0)?,
+            ))
+        }
+        other => {
+            return Err(RenderError::scene(
+                desc.loc.clone().or_else(|| p.loc.clone()),
+                format!("unknown integrator \"{other}\" (known: directlighting, whitted, path)"),
+            ));
+        }
+    };
+    let known: Vec<&str> = integrator_infos()
+        .iter()
+        .find(|x| x.name == kind)
+        .map(|x| x.params.iter().map(|d| d.name).collect())
+        .unwrap_or_default();
+    // pbrt-v3's "pixelbounds" restricts rendering to a window: accepted, ignored.
+    p.mark_used("pixelbounds");
+    p.check_all_used(&format!("Integrator \"{kind}\""), &known)?;
+    Ok(i)
+}
+
+/// The power heuristic with exponent 2 (Veach).
+#[inline]
+pub fn power_heuristic(nf: f32, f_pdf: f32, ng: f32, g_pdf: f32) -> f32 {
+    let f = nf * f_pdf;
+    let g = ng * g_pdf;
+    if f.is_infinite() {
+        return 1.0;
+    }
+    let d = f * f + g * g;
+    if d == 0.0 { 0.0 } else { f * f / d }
+}
+
+/// True if the shadow ray for a light sample is unblocked.
+pub(crate) fn unoccluded(
+    si: &SurfaceInteraction,
+    wi: Vec3,
+    vis: &Visibility,
+    scene: &Scene,
+    counts: &mut RayCounts,
+) -> bool {
+    counts.shadow += 1;
+    let ray = match *vis {
+        Visibility::Point { p, p_error, n } => {
+            if n == Vec3::ZERO {
+                si.spawn_ray_to(p)
+            } else {
+                si.spawn_ray_to_surface(p, p_error, n)
+            }
+        }
+        Visibility::Infinite => si.spawn_ray(wi),
+    };
+    !scene.intersect_p(&ray)
+}
+
+/// Direct light from light `light_index` at `si` by one light sample and
+/// (for non-delta lights) one BSDF sample, combined by MIS (pbrt-v3's
+/// `EstimateDirect`). Specular lobes are excluded.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn estimate_direct(
+    si: &SurfaceInteraction,
+    bsdf: &Bsdf,
+    wo: Vec3,
+    light_index: usize,
+    light: &dyn Light,
+    u_light: [f32; 2],
+    u_scatter: [f32; 2],
+    scene: &Scene,
+    counts: &mut RayCounts,
+) -> Rgb {
+    let bf = flags::ALL & !flags::SPECULAR;
+    let ns = bsdf.shading_normal();
+    let mut ld = Rgb::BLACK;
+    if let Some(ls) = light.sample_li(si.p, u_light) {
+        if ls.pdf > 0.0 && !ls.li.is_black() {
+            let f = bsdf.f(wo, ls.wi, bf) * ls.wi.dot(ns).abs();
+            if !f.is_black() && unoccluded(si, ls.wi, &ls.vis, scene, counts) {
+                if light.is_delta() {
+                    ld += f * ls.li / ls.pdf;
+                } else {
+                    let sp = bsdf.pdf(wo, ls.wi, bf);
+                    let w = power_heuristic(1.0, ls.pdf, 1.0, sp);
+                    ld += f * ls.li * (w / ls.pdf);
+                }
+            }
+        }
+    }
+    if !light.is_delta() {
+        if let Some(bs) = bsdf.sample_f(wo, u_scatter, bf) {
+            let f = bs.f * bs.wi.dot(ns).abs();
+            if !f.is_black() && bs.pdf > 0.0 {
+                let mut weight = 1.0;
+                if bs.sampled & flags::SPECULAR == 0 {
+                    let lp = light.pdf_li(si.p, bs.wi);
+                    if lp == 0.0 {
+                        return ld;
+                    }
+                    weight = power_heuristic(1.0, bs.pdf, 1.0, lp);
+                }
+                let ray = si.spawn_ray(bs.wi);
+                counts.secondary += 1;
+                let li = match scene.intersect(&ray) {
+                    Some(hit) => {
+                        if scene.area_light_index(&hit) == Some(light_index) {
+                            light.l_emit(hit.n, -bs.wi)
+                        } else {
+                            Rgb::BLACK
+                        }
+                    }
+                    None => light.le(bs.wi),
+                };
+                if !li.is_black() {
+                    ld += f * li * (weight / bs.pdf);
+                }
+            }
+        }
+    }
+    ld
+}
+
+/// One light chosen uniformly with `get_1d`, then [`estimate_direct`] with
+/// two `get_2d` values, scaled by the number of lights.
+pub(crate) fn sample_one_light(
+    si: &SurfaceInteraction,
+    bsdf: &Bsdf,
+    wo: Vec3,
+    scene: &Scene,
+    sampler: &mut dyn Sampler,
+    counts: &mut RayCounts,
+) -> Rgb {
+    let n = scene.lights.len();
+    if n == 0 {
+        return Rgb::BLACK;
+    }
+    let u = sampler.get_1d();
+    let i = ((u * n as f32) as usize).min(n - 1);
+    let ul = sampler.get_2d();
+    let us = sampler.get_2d();
+    estimate_direct(
+        si,
+        bsdf,
+        wo,
+        i,
+        scene.lights[i].as_ref(),
+        ul,
+        us,
+        scene,
+        counts,
+    ) * n as f32
+}
+
+/// The continuation ray of a perfect specular bounce (reflection or
+/// transmission, by `kind`) and its throughput `f |cos| / pdf`.
+pub(crate) fn specular_bounce(
+    si: &SurfaceInteraction,
+    bsdf: &Bsdf,
+    wo: Vec3,
+    kind: u8,
+    u: [f32; 2],
+) -> Option<(Ray, Rgb)> {
+    let bs = bsdf.sample_f(wo, u, kind | flags::SPECULAR)?;
+    let ns = bsdf.shading_normal();
+    let c = bs.wi.dot(ns).abs();
+    if bs.pdf == 0.0 || bs.f.is_black() || c == 0.0 {
+        return None;
+    }
+    Some((si.spawn_ray(bs.wi), bs.f * (c / bs.pdf)))
+}
+
+/// Radiance of infinite lights along an escaping ray.
+pub(crate) fn escaped(scene: &Scene, d: Vec3) -> Rgb {
+    let mut l = Rgb::BLACK;
+    for &i in &scene.infinite_lights {
+        l += scene.lights[i].le(d);
+    }
+    l
+}
+
+/// Limit on consecutive pass-through hits of `none` surfaces.
+pub(crate) const MAX_PASS_THROUGH: u32 = 64;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nyquist_scene::params::{ParamData, ParamSet};
+
+    #[test]
+    fn power_heuristic_values() {
+        assert_eq!(power_heuristic(1.0, 1.0, 1.0, 1.0), 0.5);
+        assert!((power_heuristic(1.0, 3.0, 1.0, 1.0) - 0.9).abs() < 1e-6);
+        assert_eq!(power_heuristic(1.0, f32::INFINITY, 1.0, 1.0), 1.0);
+        assert_eq!(power_heuristic(1.0, 0.0, 1.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn integrator_parameters_are_checked() {
+        let d = NamedDesc::new("directlighting")
+            .with_params(ParamSet::new().with("strategy", ParamData::Str(vec!["some".into()])));
+        assert!(
+            create_integrator(&d)
+                .unwrap_err()
+                .to_string()
+                .contains("unknown strategy")
+        );
+        let d = NamedDesc::new("path")
+            .with_params(ParamSet::new().with("maxdepht", ParamData::Int(vec![3])));
+        assert!(
+            create_integrator(&d)
+                .unwrap_err()
+                .to_string()
+                .contains("unknown parameter \"integer maxdepht\"")
+        );
+        assert!(
+            create_integrator(&NamedDesc::new("bdpt"))
+                .unwrap_err()
+                .to_string()
+                .contains("unknown integrator")
+        );
+        assert_eq!(
+            create_integrator(&NamedDesc::new("whitted"))
+                .unwrap()
+                .name(),
+            "whitted"
+        );
+    }
+}

@@ -1,0 +1,117 @@
+//! Scene-file parameters to sampler parameters, and the creation of the
+//! render's sampler.
+
+use nyquist_sampling::{
+    ParamValue, Sampler, SamplerContext, SamplerParams, create_sampler, sampler_infos,
+};
+use nyquist_scene::params::{ParamData, ParamSet};
+use nyquist_scene::scene_desc::NamedDesc;
+
+use crate::error::RenderError;
+
+/// Converts a `Sampler` directive's parameters (single integer, float, bool
+/// or string values) to [`SamplerParams`].
+pub fn to_sampler_params(p: &ParamSet) -> Result<SamplerParams, RenderError> {
+    let mut out = SamplerParams::new();
+    for q in p.iter() {
+        let v = match &q.data {
+            ParamData::Int(v) if v.len() == 1 => ParamValue::Int(v[0]),
+            ParamData::Float(v) if v.len() == 1 => ParamValue::Float(v[0]),
+            ParamData::Bool(v) if v.len() == 1 => ParamValue::Bool(v[0]),
+            ParamData::Str(v) if v.len() == 1 => ParamValue::Str(v[0].clone()),
+            other => {
+                return Err(p
+                    .error_at(
+                        &q.name,
+                        format!(
+                            "sampler parameter \"{}\" must be a single integer, float, bool or string (got {} value(s) of type {})",
+                            q.name,
+                            other.len(),
+                            other.type_name()
+                        ),
+                    )
+                    .into());
+            }
+        };
+        p.mark_used(&q.name);
+        out.set(&q.name, v);
+    }
+    Ok(out)
+}
+
+/// Sets the samples per pixel of sampler `name` to `spp`: `pixelsamples`
+/// where the sampler has it, else `xsamples` × `ysamples` as the most
+/// nearly square factorisation of `spp`.
+pub fn set_spp(name: &str, params: &mut SamplerParams, spp: u32) {
+    let info = sampler_infos()
+        .iter()
+        .find(|i| i.name == name || i.aliases.contains(&name));
+    let has = |n: &str| info.is_some_and(|i| i.params.iter().any(|p| p.name == n));
+    if has("xsamples") && has("ysamples") && !has("pixelsamples") {
+        let mut x = (spp as f64).sqrt().floor().max(1.0) as u32;
+        while spp % x != 0 {
+            x -= 1;
+        }
+        params.set("xsamples", ParamValue::Int(x as i64));
+        params.set("ysamples", ParamValue::Int((spp / x) as i64));
+    } else {
+        params.set("pixelsamples", ParamValue::Int(spp as i64));
+    }
+}
+
+/// Creates the sampler of `desc` (spp overridden if given); errors carry the directive's location.
+pub fn make_sampler(
+    desc: &NamedDesc,
+    spp: Option<u32>,
+    ctx: SamplerContext,
+) -> Result<Box<dyn Sampler>, RenderError> {
+    let mut params = to_sampler_params(&desc.params)?;
+    if let Some(n) = spp {
+        set_spp(&desc.kind, &mut params, n);
+    }
+    create_sampler(&desc.kind, &params, ctx).map_err(|e| RenderError::Sampler {
+        loc: desc.loc.clone().or_else(|| desc.params.loc.clone()),
+        message: e.to_string(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn conversion_and_spp_override() {
+        let p = ParamSet::new()
+            .with("pixelsamples", ParamData::Int(vec![4]))
+            .with("jitter", ParamData::Bool(vec![false]));
+        let sp = to_sampler_params(&p).unwrap();
+        assert_eq!(sp.get("pixelsamples"), Some(&ParamValue::Int(4)));
+        assert_eq!(sp.get("jitter"), Some(&ParamValue::Bool(false)));
+        let bad = ParamSet::new().with("pixelsamples", ParamData::Int(vec![4, 5]));
+        assert!(
+            to_sampler_params(&bad)
+                .unwrap_err()
+                .to_string()
+                .contains("single")
+        );
+        let s = make_sampler(
+            &NamedDesc::new("random"),
+            Some(7),
+            SamplerContext::default(),
+        )
+        .unwrap();
+        assert_eq!(s.samples_per_pixel(), 7);
+        let e =
+            make_sampler(&NamedDesc::new("nonesuch"), None, SamplerContext::default()).unwrap_err();
+        assert!(e.to_string().contains("unknown sampler"), "{e}");
+        if sampler_infos().iter().any(|i| i.name == "stratified") {
+            let s = make_sampler(
+                &NamedDesc::new("stratified"),
+                Some(12),
+                SamplerContext::default(),
+            )
+            .unwrap();
+            assert_eq!(s.samples_per_pixel(), 12);
+        }
+    }
+}

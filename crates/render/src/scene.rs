@@ -1,0 +1,228 @@
+//! The renderable scene: geometry in a BVH, materials, lights, and the
+//! render settings of the description.
+
+use std::sync::{Arc, Mutex};
+
+use glam::Vec3;
+use nyquist_scene::scene_desc::{CameraDesc, NamedDesc, ShapeDesc};
+use nyquist_scene::{
+    Bounds3, BuiltShape, Bvh, Ray, RayDifferential, Rgb, SceneDescription, SurfaceInteraction,
+    create_camera, create_shape,
+};
+
+use crate::bxdf::Bsdf;
+use crate::differentials::TextureEvalContext;
+use crate::error::RenderError;
+use crate::film::FilmSettings;
+use crate::lights::{AreaLightSettings, Light, create_light};
+use crate::materials::{Material, Matte, create_material};
+use crate::textures::TextureTable;
+
+const NO_LIGHT: u32 = u32::MAX;
+
+/// The render-setting directives of a description.
+#[derive(Clone, Debug)]
+pub struct Directives {
+    /// The camera (created per render with the final resolution).
+    pub camera: CameraDesc,
+    /// `Film` (for its location in errors).
+    pub film: NamedDesc,
+    /// `Sampler`.
+    pub sampler: NamedDesc,
+    /// `PixelFilter`.
+    pub filter: NamedDesc,
+    /// `SurfaceIntegrator` / `Integrator`.
+    pub integrator: NamedDesc,
+}
+
+/// A scene ready to render.
+pub struct Scene {
+    /// Every shape (world shapes, then flattened instances), in BVH id order.
+    pub shapes: Vec<BuiltShape>,
+    /// The acceleration structure over `shapes`.
+    pub bvh: Bvh,
+    shape_material: Vec<u32>,
+    materials: Vec<Arc<dyn Material>>,
+    /// All lights: `LightSource`s first, then one per area-light shape part.
+    pub lights: Vec<Arc<dyn Light>>,
+    /// Indices into `lights` of infinite lights.
+    pub infinite_lights: Vec<usize>,
+    area_light_base: Vec<u32>,
+    /// The film settings of the description.
+    pub film: FilmSettings,
+    /// The directives read at render time (behind a mutex because parameter
+    /// sets track use with `Cell`s and the scene is shared between threads).
+    directives: Mutex<Directives>,
+    /// Warnings from reading and building (file:line: message).
+    pub warnings: Vec<String>,
+}
+
+impl std::fmt::Debug for Scene {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Scene")
+            .field("shapes", &self.shapes.len())
+            .field("primitives", &self.bvh.primitive_count())
+            .field("lights", &self.lights.len())
+            .finish()
+    }
+}
+
+impl Scene {
+    /// Builds the scene: textures and materials in declaration order,
+    /// shapes (instances flattened by composing their transforms), area
+    /// lights (one per shape part: each mesh triangle is a light), the
+    /// other lights, and the BVH. Errors carry the file:line of the
+    /// directive or parameter at fault.
+    pub fn build(desc: &SceneDescription) -> Result<Scene, RenderError> {
+        let mut warnings = desc.warnings.clone();
+        let film = FilmSettings::from_desc(&desc.film)?;
+        // Check the camera now, so that its errors come with the scene's.
+        create_camera(&desc.camera, film.resolution)?;
+
+        let mut textures = TextureTable::new();
+        for t in &desc.textures {
+            textures.add(t, &mut warnings)?;
+        }
+        let mut materials: Vec<Arc<dyn Material>> = Vec::with_capacity(desc.materials.len().max(1));
+        for m in &desc.materials {
+            materials.push(create_material(m, &textures, &mut warnings)?);
+        }
+        if materials.is_empty() {
+            materials.push(Arc::new(Matte::constant(Rgb::splat(0.5))));
+        }
+
+        let mut lights: Vec<Arc<dyn Light>> = Vec::new();
+        for l in &desc.lights {
+            lights.push(create_light(l, &mut warnings)?);
+        }
+
+        let mut shapes = Vec::new();
+        let mut shape_material = Vec::new();
+        let mut area_light_base = Vec::new();
+        let mut add = |sd: &ShapeDesc,
+                       warnings: &mut Vec<String>,
+                       lights: &mut Vec<Arc<dyn Light>>|
+         -> Result<(), RenderError> {
+            let built = create_shape(sd, warnings)?;
+            if sd.material >= materials.len() {
+                return Err(RenderError::scene(
+                    sd.desc.loc.clone(),
+                    format!(
+                        "shape refers to material {} of {}",
+                        sd.material,
+                        materials.len()
+                    ),
+                ));
+            }
+            let base = match &sd.area_light {
+                Some(al) => {
+                    let s = AreaLightSettings::from_desc(al)?;
+                    let base = lights.len() as u32;
+                    for i in 0..built.part_count() {
+                        lights.push(Arc::new(s.light(built.part(i))));
+                    }
+                    base
+                }
+                None => NO_LIGHT,
+            };
+            shapes.push(built);
+            shape_material.push(sd.material as u32);
+            area_light_base.push(base);
+            Ok(())
+        };
+        for sd in &desc.shapes {
+            add(sd, &mut warnings, &mut lights)?;
+        }
+        for inst in &desc.instances {
+            let obj = desc.objects.get(inst.object).ok_or_else(|| {
+                RenderError::scene(
+                    inst.loc.clone(),
+                    format!(
+                        "object instance refers to object {} of {}",
+                        inst.object,
+                        desc.objects.len()
+                    ),
+                )
+            })?;
+            for sd in &obj.shapes {
+                let mut s = sd.clone();
+                s.object_to_world = inst.instance_to_world.then_after(&sd.object_to_world);
+                add(&s, &mut warnings, &mut lights)?;
+            }
+        }
+        let infinite_lights = lights
+            .iter()
+            .enumerate()
+            .filter(|(_, l)| l.is_infinite())
+            .map(|(i, _)| i)
+            .collect();
+        let bvh = Bvh::build(&shapes);
+        Ok(Scene {
+            shapes,
+            bvh,
+            shape_material,
+            materials,
+            lights,
+            infinite_lights,
+            area_light_base,
+            film,
+            directives: Mutex::new(Directives {
+                camera: desc.camera.clone(),
+                film: desc.film.clone(),
+                sampler: desc.sampler.clone(),
+                filter: desc.filter.clone(),
+                integrator: desc.integrator.clone(),
+            }),
+            warnings,
+        })
+    }
+
+    /// A copy of the render-setting directives (camera, film, sampler, filter, integrator).
+    pub fn directives(&self) -> Directives {
+        match self.directives.lock() {
+            Ok(d) => d.clone(),
+            Err(p) => p.into_inner().clone(),
+        }
+    }
+
+    /// World bounds of the geometry.
+    pub fn bounds(&self) -> Bounds3 {
+        self.bvh.bounds()
+    }
+
+    /// Nearest hit.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        self.bvh.intersect(ray)
+    }
+
+    /// Any hit.
+    #[inline]
+    pub fn intersect_p(&self, ray: &Ray) -> bool {
+        self.bvh.intersect_p(ray)
+    }
+
+    /// The BSDF at a hit (`None` for pass-through surfaces); textures are
+    /// filtered with the footprint of `rd` when given.
+    pub fn bsdf(&self, si: &SurfaceInteraction, rd: Option<&RayDifferential>) -> Option<Bsdf> {
+        let m = &self.materials[self.shape_material[si.shape_id as usize] as usize];
+        let ctx = TextureEvalContext::with_differentials(si, rd);
+        m.bsdf(si, &ctx)
+    }
+
+    /// Index into [`Scene::lights`] of the area light of the hit surface.
+    #[inline]
+    pub fn area_light_index(&self, si: &SurfaceInteraction) -> Option<usize> {
+        let base = *self.area_light_base.get(si.shape_id as usize)?;
+        (base != NO_LIGHT).then(|| base as usize + si.sub_index as usize)
+    }
+
+    /// Radiance emitted by the hit surface towards `w`.
+    #[inline]
+    pub fn emitted(&self, si: &SurfaceInteraction, w: Vec3) -> Rgb {
+        match self.area_light_index(si) {
+            Some(i) => self.lights[i].l_emit(si.n, w),
+            None => Rgb::BLACK,
+        }
+    }
+}
