@@ -182,12 +182,44 @@ impl Frame {
             vertical: true,
             color: Color::BLACK,
         });
-        c.text(
-            [self.left + self.width / 2.0, self.top - 14.0],
-            title.to_string(),
-            16.0,
-            Anchor::Middle,
-        );
+        let cx = self.left + self.width / 2.0;
+        let room = 2.0 * cx.min(c.width as f64 - cx) - 10.0;
+        let (lines, size) = fit_title(title, room);
+        let step = size + 3.0;
+        for (k, l) in lines.iter().enumerate() {
+            let y = self.top - 10.0 - step * (lines.len() - 1 - k) as f64;
+            c.text([cx, y], l.clone(), size, Anchor::Middle);
+        }
+    }
+}
+
+/// Widest a character can be drawn at `size` (the PNG bitmap font is
+/// wider than proportional SVG fonts, so it decides).
+fn char_width(size: f64) -> f64 {
+    6.0 * super::font::scale_for(size) as f64
+}
+
+/// Splits a title into at most two lines and picks a font size (16 or 12)
+/// so that it fits in `room` pixels.
+fn fit_title(title: &str, room: f64) -> (Vec<String>, f64) {
+    let n = title.chars().count() as f64;
+    for size in [16.0, 12.0] {
+        if n * char_width(size) <= room {
+            return (vec![title.to_string()], size);
+        }
+    }
+    // Break at the space nearest the middle.
+    let chars: Vec<char> = title.chars().collect();
+    let mid = chars.len() / 2;
+    let split = (0..chars.len())
+        .filter(|&i| chars[i] == ' ')
+        .min_by_key(|&i| (i as i64 - mid as i64).abs());
+    match split {
+        Some(i) => (
+            vec![chars[..i].iter().collect(), chars[i + 1..].iter().collect()],
+            12.0,
+        ),
+        None => (vec![title.to_string()], 12.0),
     }
 }
 
@@ -210,5 +242,8 @@ mod tests {
         assert_eq!(p.last().unwrap().0, 4096.0);
         assert_eq!(p[1].1, "32");
         assert!((Axis::log(1.0, 100.0, "").fraction(10.0) - 0.5).abs() < 1e-12);
+        assert_eq!(fit_title("short", 400.0), (vec!["short".to_string()], 16.0));
+        let (l, s) = fit_title("a fairly long title that cannot fit at all", 200.0);
+        assert_eq!((l.len(), s), (2, 12.0));
     }
 }

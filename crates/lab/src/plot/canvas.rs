@@ -95,7 +95,7 @@ pub enum Shape {
         /// Outline colour and width, if outlined.
         stroke: Option<(Color, f64)>,
     },
-    /// Text (SVG only).
+    /// Text (SVG text; in PNG the crate's bitmap font).
     Text {
         /// Anchor point (baseline).
         at: [f64; 2],
@@ -285,7 +285,7 @@ impl Canvas {
         s
     }
 
-    /// The picture rasterised (shapes only; text is left out).
+    /// The picture rasterised (text in the 5 × 7 bitmap font).
     pub fn to_png(&self) -> image::RgbImage {
         super::raster::rasterise(self)
     }

@@ -1,5 +1,5 @@
-//! Figures written by hand: SVG (with text) and PNG (rasterised shapes,
-//! without text).
+//! Figures written by hand: SVG, and PNG rasterised by this crate (shapes
+//! plus text in a small bitmap font).
 //!
 //! Every plot function builds a [`Canvas`], a list of shapes in pixel
 //! coordinates (y down); [`Canvas::to_svg`] writes it as SVG and
@@ -8,6 +8,7 @@
 
 pub mod axes;
 pub mod canvas;
+pub mod font;
 pub mod heatmap;
 pub mod lines;
 mod raster;

@@ -1,9 +1,56 @@
 //! Rasterising a [`Canvas`] into an RGB image: anti-aliased discs and
-//! lines by distance coverage, rectangles by pixel centres. Text is skipped.
+//! lines by distance coverage, rectangles by pixel centres, text in the
+//! crate's 5 × 7 bitmap font ([`super::font`]).
 
 use image::{Rgb, RgbImage};
 
-use super::canvas::{Canvas, Color, Shape};
+use super::canvas::{Anchor, Canvas, Color, Shape};
+use super::font::{glyph, scale_for, text_width};
+
+/// Draws `text` with its baseline at `at` (rotated to read upwards when
+/// `vertical`).
+fn text(
+    img: &mut RgbImage,
+    at: [f64; 2],
+    s: &str,
+    size: f64,
+    anchor: Anchor,
+    vertical: bool,
+    c: Color,
+) {
+    let k = scale_for(size) as i64;
+    let w = text_width(s, k as u32) as f64;
+    let shift = match anchor {
+        Anchor::Start => 0.0,
+        Anchor::Middle => -w / 2.0,
+        Anchor::End => -w,
+    };
+    let (x0, y0) = (at[0].round() as i64, at[1].round() as i64);
+    let shift = shift.round() as i64;
+    for (ci, ch) in s.chars().enumerate() {
+        let g = glyph(ch);
+        for (row, bits) in g.iter().enumerate() {
+            for col in 0..5 {
+                if bits >> (4 - col) & 1 == 0 {
+                    continue;
+                }
+                // Glyph pixel (u along the text, v up from the baseline).
+                let u = shift + (ci as i64 * 6 + col) * k;
+                let v = (7 - row as i64) * k;
+                for dy in 0..k {
+                    for dx in 0..k {
+                        let (x, y) = if vertical {
+                            (x0 - v + dy, y0 - u - dx)
+                        } else {
+                            (x0 + u + dx, y0 - v + dy)
+                        };
+                        blend(img, x, y, c, 1.0);
+                    }
+                }
+            }
+        }
+    }
+}
 
 fn blend(img: &mut RgbImage, x: i64, y: i64, c: Color, alpha: f64) {
     if x < 0 || y < 0 || x >= img.width() as i64 || y >= img.height() as i64 || alpha <= 0.0 {
@@ -107,7 +154,14 @@ pub(crate) fn rasterise(canvas: &Canvas) -> RgbImage {
                     segment(&mut img, [a[0], b[1]], a, *c, *w, false);
                 }
             }
-            Shape::Text { .. } => {}
+            Shape::Text {
+                at,
+                text: t,
+                size,
+                anchor,
+                vertical,
+                color,
+            } => text(&mut img, *at, t, *size, *anchor, *vertical, *color),
         }
     }
     img
