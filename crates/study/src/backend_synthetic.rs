@@ -67,7 +67,7 @@ fn radical_inverse_2(mut i: u32) -> f32 {
 /// The procedural radiance at film position (u, v) ∈ [0,1]², y down, with
 /// light-sample values `xi` for the penumbra.
 fn radiance(u: f32, v: f32, light: &[f32]) -> [f32; 3] {
-    let horizon = 0.35;
+    let horizon = 0.2;
     if v < horizon {
         let t = v / horizon;
         return [0.35 + 0.3 * t, 0.5 + 0.3 * t, 0.9];

@@ -57,6 +57,9 @@ pub struct Plan {
     pub runs: Vec<ExperimentRun>,
     /// Timing-table renders, row by row.
     pub timing: Vec<TimingRun>,
+    /// (scene id, reference at the scene's own settings) for scenes with an
+    /// external reference to compare against.
+    pub external_checks: Vec<(String, RenderJob)>,
 }
 
 impl Plan {
@@ -72,6 +75,7 @@ impl Plan {
         self.runs.iter().for_each(|r| push(&r.reference));
         self.runs.iter().for_each(|r| push(&r.job));
         self.timing.iter().for_each(|t| push(&t.job));
+        self.external_checks.iter().for_each(|(_, j)| push(j));
         out
     }
 }
@@ -183,6 +187,12 @@ pub fn plan(study: &Study) -> Plan {
     let mut p = Plan::default();
     for e in &study.spec.experiments {
         p.runs.extend(experiment_runs(study, e));
+    }
+    for scene in &study.spec.scenes {
+        if scene.external_reference.is_some() {
+            p.external_checks
+                .push((scene.id.clone(), reference_job(study, scene, None, None)));
+        }
     }
     if let Some(t) = &study.spec.timing
         && let Some(scene) = study.scene(&t.scene)

@@ -49,8 +49,8 @@ fn nice_decades(lo: f64, hi: f64) -> (f64, f64) {
 /// markers per series, the least-squares slope of each in the legend.
 /// Points with non-positive coordinates are skipped.
 pub fn convergence_svg(title: &str, x_label: &str, y_label: &str, series: &[Series]) -> String {
-    let (w, h) = (640.0, 420.0);
-    let (ml, mr, mt, mb) = (70.0, 230.0, 36.0, 50.0);
+    let (w, h) = (760.0, 420.0);
+    let (ml, mr, mt, mb) = (70.0, 330.0, 36.0, 50.0);
     let pw = w - ml - mr;
     let ph = h - mt - mb;
     let pts = || {

@@ -222,6 +222,12 @@ fn zoom_factor(rect: PixelRect) -> u32 {
     (200 / rect.width().max(1)).clamp(1, 16)
 }
 
+/// On-page width of an image: small images are shown enlarged by an
+/// integer factor (pixelated) so that they are at least about 240 pixels wide.
+fn display_width(width: u32) -> u32 {
+    width * (240 / width.max(1)).max(1)
+}
+
 fn fmt_opt(v: Option<f64>, digits: usize) -> String {
     match v {
         Some(x) if x.abs() < 1e-3 && x != 0.0 => format!("{x:.3e}"),
@@ -393,7 +399,8 @@ fn experiment_section(
             w.png(&rel, *iw, *ih, &error_map_rgb8(pe, scale))?;
             let _ = writeln!(
                 html,
-                "<figure><img class=\"px\" src=\"{rel}\" alt=\"error map\"><figcaption>{}</figcaption></figure>",
+                "<figure><img class=\"px\" src=\"{rel}\" alt=\"error map\" width=\"{}\"><figcaption>{}</figcaption></figure>",
+                display_width(*iw),
                 escape(&r.label())
             );
             compare
@@ -499,7 +506,7 @@ fn figure(
             format!(
                 "<figure><img class=\"px\" src=\"{src}\" alt=\"{}\" width=\"{}\"><figcaption><b>{}</b>{m}<br>{:.2} s {note}<br><button onclick=\"cmpPick('{}','{src}',0)\">A</button><button onclick=\"cmpPick('{}','{src}',1)\">B</button></figcaption></figure>\n",
                 escape(label),
-                img.width,
+                display_width(img.width),
                 escape(label),
                 img.seconds,
                 escape(scene),
@@ -726,6 +733,143 @@ fn timing_html(study: &Study, t: &TimingTable) -> String {
     s
 }
 
+fn mean_rgb(px: &[[f32; 3]]) -> [f64; 3] {
+    let n = px.len().max(1) as f64;
+    let mut m = [0.0; 3];
+    for p in px {
+        for c in 0..3 {
+            m[c] += p[c] as f64 / n;
+        }
+    }
+    m
+}
+
+/// Compares each scene's reference with an external render of the scene
+/// (e.g. pbrt-v1's): means per channel, and when the sizes agree RMSE and
+/// relative MSE directly and against the left-right mirror of the external
+/// image (a much smaller mirrored error means the handedness is wrong).
+fn external_section(
+    study: &Study,
+    plan: &Plan,
+    renders: &RenderSet,
+    w: &mut Writer,
+) -> Result<String, StudyError> {
+    if plan.external_checks.is_empty() {
+        return Ok(String::new());
+    }
+    let mut html = String::from(
+        "<section id=\"external\"><h2>Check against another renderer</h2>\n<p>Each scene's reference at the scene file's own settings next to another renderer's image of the same scene: mean radiance per channel, and where the sizes agree the error between the two directly and against the left-right mirror image of the other render (if the mirrored error is much smaller, one of the two is mirrored). Both carry sampling noise, so only clear differences matter.</p>\n<table class=\"sortable\"><thead><tr><th>scene</th><th>other image</th><th>mean RGB (nyquist)</th><th>mean RGB (other)</th><th>ratio of means (R, G, B)</th><th>RMSE</th><th>relMSE</th><th>RMSE vs mirrored</th></tr></thead><tbody>\n",
+    );
+    let mut figures = String::new();
+    for (scene_id, job) in &plan.external_checks {
+        let Some(scene) = study.scene(scene_id) else {
+            continue;
+        };
+        let Some(ext) = &scene.external_reference else {
+            continue;
+        };
+        let ext_path = study.base_dir().join(&ext.path);
+        let other = match crate::image_io::read_exr(&ext_path) {
+            Ok((ew, eh, px)) => RenderedImage {
+                width: ew,
+                height: eh,
+                pixels: px,
+                seconds: 0.0,
+                samples: 0,
+            },
+            Err(e) => {
+                let _ = writeln!(
+                    html,
+                    "<tr><td>{}</td><td colspan=\"7\" class=\"failed\">{}</td></tr>",
+                    escape(scene_id),
+                    escape(&e.to_string())
+                );
+                continue;
+            }
+        };
+        let mine = image_of(renders, job);
+        let rel = format!("img/external-{scene_id}.png");
+        w.png(
+            &rel,
+            other.width,
+            other.height,
+            &tonemap(&other.pixels, scene.exposure),
+        )?;
+        let _ = writeln!(
+            figures,
+            "<figure><img class=\"px\" src=\"{rel}\" alt=\"external\"><figcaption><b>{}</b>: {}</figcaption></figure>",
+            escape(scene_id),
+            escape(&ext.label)
+        );
+        let mo = mean_rgb(&other.pixels);
+        let fmt3 = |m: [f64; 3]| format!("{:.4}, {:.4}, {:.4}", m[0], m[1], m[2]);
+        match mine {
+            Ok((key, img)) => {
+                let src = format!("img/{key}.png");
+                if !w.files.contains(&src) {
+                    w.png(
+                        &src,
+                        img.width,
+                        img.height,
+                        &tonemap(&img.pixels, scene.exposure),
+                    )?;
+                }
+                let _ = writeln!(
+                    figures,
+                    "<figure><img class=\"px\" src=\"{src}\" alt=\"nyquist\"><figcaption><b>{}</b>: nyquist, {} {} spp</figcaption></figure>",
+                    escape(scene_id),
+                    escape(&scene.reference.sampler),
+                    job.spp
+                );
+                let mm = mean_rgb(&img.pixels);
+                let ratio = [0, 1, 2].map(|c| if mo[c] > 0.0 { mm[c] / mo[c] } else { f64::NAN });
+                let (rmse, relmse, mirrored) =
+                    if (img.width, img.height) == (other.width, other.height) {
+                        let full = PixelRect::full(img.width, img.height);
+                        let m = error_metrics(img, &other, full)?;
+                        let mut flipped = other.clone();
+                        for y in 0..other.height {
+                            for x in 0..other.width {
+                                flipped.pixels[(y * other.width + x) as usize] =
+                                    other.pixel(other.width - 1 - x, y);
+                            }
+                        }
+                        let f = error_metrics(img, &flipped, full)?;
+                        (Some(m.rmse), Some(m.rel_mse), Some(f.rmse))
+                    } else {
+                        (None, None, None)
+                    };
+                let _ = writeln!(
+                    html,
+                    "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                    escape(scene_id),
+                    escape(&ext.label),
+                    fmt3(mm),
+                    fmt3(mo),
+                    fmt3(ratio),
+                    fmt_opt(rmse, 4),
+                    fmt_opt(relmse, 4),
+                    fmt_opt(mirrored, 4)
+                );
+            }
+            Err(e) => {
+                let _ = writeln!(
+                    html,
+                    "<tr><td>{}</td><td>{}</td><td>not rendered: {}</td><td>{}</td><td>—</td><td>—</td><td>—</td><td>—</td></tr>",
+                    escape(scene_id),
+                    escape(&ext.label),
+                    escape(&e),
+                    fmt3(mo)
+                );
+            }
+        }
+    }
+    html.push_str("</tbody></table>\n<div class=\"grid\">\n");
+    html.push_str(&figures);
+    html.push_str("</div></section>\n");
+    Ok(html)
+}
+
 fn patterns_section(
     study: &Study,
     backend: &dyn RenderBackend,
@@ -840,6 +984,7 @@ pub fn write_report(
         None => String::new(),
     };
     let patterns = patterns_section(study, backend, &mut w)?;
+    let external = external_section(study, plan, renders, &mut w)?;
     let results = serde_json::json!({
         "study": study.spec.study.name,
         "quick": study.quick,
@@ -862,6 +1007,7 @@ pub fn write_report(
                 .map(|e| format!("{}: {e}", j.describe()))
         })
         .collect();
+    let patterns = format!("{patterns}{external}");
     let html = page(
         study,
         backend,
@@ -905,8 +1051,11 @@ fn page(
     if !timing.is_empty() {
         toc.push_str("<li><a href=\"#timing\">Render times</a></li>");
     }
-    if !patterns.is_empty() {
+    if patterns.contains("id=\"patterns\"") {
         toc.push_str("<li><a href=\"#patterns\">Sample patterns</a></li>");
+    }
+    if patterns.contains("id=\"external\"") {
+        toc.push_str("<li><a href=\"#external\">Check against another renderer</a></li>");
     }
     toc.push_str("<li><a href=\"#compare\">Compare two images</a></li>");
     let fail_html = if failures.is_empty() {

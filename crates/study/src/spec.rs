@@ -159,6 +159,21 @@ pub struct SceneSpec {
     pub crops: BTreeMap<String, CropSpec>,
     /// How the reference image is rendered.
     pub reference: ReferenceSpec,
+    /// Another renderer's image of the same scene (an EXR, relative to the
+    /// study file, e.g. pbrt-v1's own render), compared in the report with
+    /// this scene's reference at the scene's own settings.
+    #[serde(default)]
+    pub external_reference: Option<ExternalReference>,
+}
+
+/// `external_reference = { path = "...", label = "pbrt-v1, lowdiscrepancy 64 spp" }`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ExternalReference {
+    /// The EXR file, relative to the study file.
+    pub path: PathBuf,
+    /// What it is.
+    pub label: String,
 }
 
 /// A named region of a scene's image.
