@@ -238,3 +238,25 @@ pub fn hashed_uniform(key: u64, index: u32, dim: u32) -> f32 {
 pub fn shift_to_f32(x: u32, shift: u32) -> f32 {
     crate::radical_inverse::bits_to_f32(x.wrapping_add(shift))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn conversions_stay_below_one_at_the_top() {
+        for n in [1u32, 2, 3, 7, 16, 1000, 4096, 1 << 20, u32::MAX] {
+            let v = stratum_value(n - 1, n, u32::MAX);
+            assert!(v < 1.0, "n {n}: {v}");
+            assert!(v >= ((n - 1) as f64 / n as f64) as f32 - f32::EPSILON);
+        }
+        assert!(shift_to_f32(u32::MAX, 0) < 1.0);
+        assert!(shift_to_f32(u32::MAX - 5, 3) < 1.0);
+        assert_eq!(shift_to_f32(u32::MAX, 1), 0.0); // exact wrap-around
+        assert_eq!(shift_to_f32(1 << 31, 1 << 31), 0.0);
+        for k in 0..1000 {
+            let v = hashed_uniform(k, 3, 4);
+            assert!((0.0..1.0).contains(&v));
+        }
+    }
+}
