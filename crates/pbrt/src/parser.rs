@@ -1115,8 +1115,12 @@ impl<'o> Parser<'o> {
 
     fn material(&mut self, pos: Pos) -> Result<(), PbrtError> {
         self.require_block(pos, "Material", Block::World)?;
-        let desc = self.named_desc("Material", pos)?;
+        let mut desc = self.named_desc("Material", pos)?;
         self.check_texture_refs(&desc.params)?;
+        if let Some(note) = crate::version::pbrt_v1_measured_material(self.version, &desc.kind) {
+            self.warn_at(pos, note);
+            desc.kind = "matte".into();
+        }
         self.scene.materials.push(MaterialDesc { name: None, desc });
         self.gs.material = self.scene.materials.len() - 1;
         Ok(())

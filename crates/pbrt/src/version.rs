@@ -163,6 +163,20 @@ pub fn look_at_for_version(
     })
 }
 
+/// pbrt-v1 shipped materials made from measured data (`bluepaint`, `clay`,
+/// `felt`, `primer`, `skin`) that later versions dropped. In a pbrt-v1 file
+/// the reader replaces them by `matte`; this returns the warning to give, or
+/// `None` if `kind` is not one of them (or the file is not pbrt-v1).
+pub fn pbrt_v1_measured_material(version: PbrtVersion, kind: &str) -> Option<String> {
+    let measured = matches!(kind, "bluepaint" | "clay" | "felt" | "primer" | "skin");
+    (version == PbrtVersion::V1 && measured).then(|| {
+        format!(
+            "pbrt-v1's measured material \"{kind}\" is not available: it is rendered as \
+             \"matte\" with its parameters"
+        )
+    })
+}
+
 /// pbrt-v2/v3's `LookAt` (world to camera), in f64.
 fn look_at_v2(eye: [f64; 3], look: [f64; 3], up: [f64; 3]) -> Option<DMat4> {
     use glam::DVec3;
