@@ -195,6 +195,16 @@ fn read_values(
                 };
                 v.push(i);
             }
+            (Tok::Str(s), Values::Strs(_)) if ty == "bool" && s != "true" && s != "false" => {
+                return Err(syntax(
+                    tok.pos,
+                    format!(
+                        "\"{}\" expects \"true\" or \"false\", found \"{}\"",
+                        shorten(decl),
+                        shorten(s)
+                    ),
+                ));
+            }
             (Tok::Str(s), Values::Strs(v)) => v.push(s.clone()),
             (Tok::Str(_) | Tok::Num { .. }, _) => {
                 let expected = if matches!(values, Values::Strs(_)) {
