@@ -8,6 +8,7 @@
 
 pub use nyquist_scene;
 
+pub mod builder;
 pub mod bxdf;
 pub mod differentials;
 pub mod error;

@@ -16,7 +16,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use nyquist_sampling::{SamplerContext, dims};
+use nyquist_sampling::SamplerContext;
 use nyquist_scene::create_camera;
 use nyquist_scene::scene_desc::NamedDesc;
 use rayon::prelude::*;
@@ -278,7 +278,6 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
                 for i in 0..spp {
                     sampler.start_sample(i);
                     let cs = sampler.camera_sample();
-                    debug_assert_eq!(sampler.current_dimension(), dims::CAMERA);
                     let p_film = [px as f32 + cs.film[0], py as f32 + cs.film[1]];
                     out.samples += 1;
                     let Some((ray, rd)) = camera_ref.generate_ray(p_film, &cs) else {

@@ -287,14 +287,15 @@ pub(crate) fn estimate_direct(
             let f = bs.f * bs.wi.dot(ns).abs();
             if !f.is_black() && bs.pdf > 0.0 {
                 let mut weight = 1.0;
+                let ray = si.spawn_ray(bs.wi);
                 if bs.sampled & flags::SPECULAR == 0 {
-                    let lp = light.pdf_li(si.p, bs.wi);
+                    // From the offset origin, so the density's ray cannot hit the surface it starts on.
+                    let lp = light.pdf_li(ray.o, bs.wi);
                     if lp == 0.0 {
                         return ld;
                     }
                     weight = power_heuristic(1.0, bs.pdf, 1.0, lp);
                 }
-                let ray = si.spawn_ray(bs.wi);
                 counts.secondary += 1;
                 let li = match scene.intersect(&ray) {
                     Some(hit) => {

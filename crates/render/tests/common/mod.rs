@@ -1,0 +1,17 @@
+//! Shared helpers of the integration tests.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+/// The shared folder (scenes, references).
+pub fn shared() -> PathBuf {
+    std::env::var("NYQUIST_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|_| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared")))
+}
+
+/// Mean of all pixels' RGB average.
+pub fn mean(img: &nyquist_render::Image) -> f64 {
+    let m = img.block_mean(0, 0, img.width, img.height);
+    (m[0] + m[1] + m[2]) / 3.0
+}
