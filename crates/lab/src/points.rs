@@ -1,44 +1,63 @@
 //! Collecting the samples a sampler produces, and writing them out exactly.
 //!
 //! A sampler is driven as a renderer drives it ([`nyquist_sampling::sampler`]):
-//! for every pixel of a block, `start_pixel`, then for every sample index
-//! `start_sample`, the camera sample (dimensions 0–1 film, 2 time, 3–4 lens),
-//! then a [`RequestPattern`] of `get_1d` / `get_2d` calls. Which calls are
-//! made matters: many samplers draw a `get_2d` pair from a 2D pattern and a
-//! `get_1d` value from a separate 1D pattern, so "dimensions 8 and 9" are a
+//! arrays are requested first, then for every pixel of a block
+//! `start_pixel`, and for each of its `pixel_sample_count()` samples
+//! `start_sample`, the camera sample (dimensions 0–1 film, 2 time, 3–4
+//! lens), the arrays, then the `get_1d` / `get_2d` calls of a
+//! [`RequestPattern`]. Which calls are made matters: many samplers draw a
+//! `get_2d` pair from a 2D pattern and a `get_1d` value from a separate 1D
+//! pattern, and arrays from yet another, so "dimensions 8 and 9" are a
 //! different point set when reached by `2,2,1,1` than by `2,2,2`.
 //! Every value is stored under the dimension number the sampler reports
-//! ([`Sampler::current_dimension`] before the call), so the table's columns
-//! are exactly the documented dimension numbers.
+//! ([`Sampler::current_dimension`] before a call,
+//! [`Sampler::array_dimensions`] for arrays), so the table's columns are
+//! exactly the documented dimension numbers.
+//!
+//! Arrays come in two layouts. When each element has its own dimensions
+//! (the n-dimensional Hammersley sampler: element `e` of a 2D array at
+//! `first + 2e`, `first + 2e + 1`) the values are ordinary columns. When all
+//! `n` elements share the array's one or two dimensions (the default
+//! layout), those dimensions are *multi-valued*: each sample holds `n`
+//! values there ([`ArrayColumn`]), the plain column holds element 0, and a
+//! projection onto them yields `n` points per sample.
 //!
 //! Values are kept as the sampler's `f32`; [`PointTable::to_csv`] and
 //! [`PointTable::to_json`] print them with Rust's shortest round-trip
 //! formatting, so parsing a written value gives back the identical `f32`.
 
 use std::fmt::Write as _;
+use std::ops::Range;
 
 use nyquist_sampling::{
-    ParamValue, Sampler, SamplerContext, SamplerParams, create_sampler, dims, sampler_infos,
+    ArrayId, ParamValue, Sampler, SamplerContext, SamplerParams, create_sampler, sampler_infos,
 };
 
 use crate::error::{Result, invalid};
 use crate::pointset::PointSet;
 
-/// One call made after the camera sample.
+/// One request of the pattern.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Call {
     /// `get_1d`: one dimension.
     Get1d,
     /// `get_2d`: two consecutive dimensions.
     Get2d,
+    /// `request_1d_array(n)` before rendering, read after the camera sample.
+    Array1d(u32),
+    /// `request_2d_array(n)` before rendering, read after the camera sample.
+    Array2d(u32),
 }
 
-/// The sequence of `get_1d`/`get_2d` calls made after the camera sample;
-/// once it is exhausted, `get_2d` calls continue until every requested
-/// dimension is covered (a final `get_1d` when one dimension is left).
+/// The requests made after the camera sample: arrays (requested before
+/// the first pixel, in pattern order, and occupying the dimensions right
+/// after the camera sample whatever their position in the pattern), then
+/// the `get_1d`/`get_2d` calls in pattern order. Once the calls are
+/// exhausted, `get_2d` calls continue until every requested dimension is
+/// covered (a final `get_1d` when one dimension is left).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct RequestPattern {
-    /// The calls, in order.
+    /// The requests, in order.
     pub calls: Vec<Call>,
 }
 
@@ -48,55 +67,51 @@ impl RequestPattern {
         RequestPattern::default()
     }
 
-    /// Parses a comma-separated list of call widths, `1` for `get_1d` and `2`
-    /// for `get_2d` (also accepted: `1d`, `2d`). The empty string is
-    /// [`RequestPattern::pairs`]. Example: `"1,2,2"`.
+    /// Parses a comma-separated list: `1` (or `1d`) for `get_1d`, `2` (or
+    /// `2d`) for `get_2d`, `a1xN` / `a2xN` for a 1D / 2D array of `N`
+    /// values. The empty string is [`RequestPattern::pairs`].
+    /// Example: `"a2x16,1,2"`.
     pub fn parse(text: &str) -> Result<Self> {
         let mut calls = Vec::new();
         for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-            calls.push(match item.to_ascii_lowercase().as_str() {
+            let lower = item.to_ascii_lowercase();
+            let call = match lower.as_str() {
                 "1" | "1d" => Call::Get1d,
                 "2" | "2d" => Call::Get2d,
-                other => {
+                a if a.starts_with("a1x") || a.starts_with("a2x") => {
+                    let n: u32 = a[3..].parse().ok().filter(|n| *n > 0).ok_or_else(|| {
+                        invalid(format!(
+                            "request pattern: \"{item}\" needs a positive array length, e.g. a2x16"
+                        ))
+                    })?;
+                    if a.starts_with("a1x") {
+                        Call::Array1d(n)
+                    } else {
+                        Call::Array2d(n)
+                    }
+                }
+                _ => {
                     return Err(invalid(format!(
-                        "request pattern: \"{other}\" is not 1 (get_1d) or 2 (get_2d)"
+                        "request pattern: \"{item}\" is not 1 (get_1d), 2 (get_2d), a1xN or a2xN (arrays)"
                     )));
                 }
-            });
+            };
+            calls.push(call);
         }
         Ok(RequestPattern { calls })
-    }
-
-    /// The calls needed to cover dimensions `CAMERA..end`: the pattern,
-    /// then `get_2d` pairs (the pattern is cut short if `end` is reached).
-    fn calls_until(&self, end: u32) -> Vec<Call> {
-        let mut out = Vec::new();
-        let mut d = dims::CAMERA;
-        let mut it = self.calls.iter();
-        while d < end {
-            let c = it.next().copied().unwrap_or(if end - d == 1 {
-                Call::Get1d
-            } else {
-                Call::Get2d
-            });
-            d += match c {
-                Call::Get1d => 1,
-                Call::Get2d => 2,
-            };
-            out.push(c);
-        }
-        out
     }
 }
 
 impl std::fmt::Display for RequestPattern {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let s: Vec<&str> = self
+        let s: Vec<String> = self
             .calls
             .iter()
             .map(|c| match c {
-                Call::Get1d => "1",
-                Call::Get2d => "2",
+                Call::Get1d => "1".to_string(),
+                Call::Get2d => "2".to_string(),
+                Call::Array1d(n) => format!("a1x{n}"),
+                Call::Array2d(n) => format!("a2x{n}"),
             })
             .collect();
         f.write_str(&s.join(","))
@@ -150,7 +165,7 @@ pub struct CollectSpec {
     /// Dimensions `0..dims` are recorded (at least 1; the camera sample
     /// always takes dimensions 0–4 even when fewer are recorded).
     pub dims: u32,
-    /// The calls after the camera sample.
+    /// The requests after the camera sample.
     pub pattern: RequestPattern,
 }
 
@@ -167,17 +182,46 @@ pub enum Coords {
     Block,
 }
 
+/// The values of an array whose elements share its dimensions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArrayColumn {
+    /// `true` for a 2D array.
+    pub two_d: bool,
+    /// Elements per sample.
+    pub len: u32,
+    /// The one or two dimensions all elements occupy.
+    pub dims: Range<u32>,
+    /// Values, row after row, `len × width` per row (element-major).
+    pub values: Vec<f32>,
+}
+
+impl ArrayColumn {
+    fn width(&self) -> usize {
+        if self.two_d { 2 } else { 1 }
+    }
+
+    /// The `len` values of dimension `dim` in row `r`.
+    fn dim_values(&self, r: usize, dim: u32) -> impl Iterator<Item = f32> + '_ {
+        let w = self.width();
+        let c = (dim - self.dims.start) as usize;
+        let row = &self.values[r * self.len as usize * w..(r + 1) * self.len as usize * w];
+        row.chunks_exact(w).map(move |e| e[c])
+    }
+}
+
 /// The samples of one sampler over a block of pixels: one row per
-/// (pixel, sample index), one column per dimension `0..dims`.
+/// (pixel, sample index), one column per dimension `0..dims`, plus the
+/// multi-valued dimensions of shared-layout arrays.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointTable {
     /// The sampler's name.
     pub sampler: String,
-    /// Samples per pixel the sampler actually takes.
+    /// Nominal samples per pixel ([`Sampler::samples_per_pixel`]; a pixel
+    /// may receive a different count, see [`Sampler::pixel_sample_count`]).
     pub spp: u32,
     /// The pixels visited.
     pub block: PixelBlock,
-    /// The calls made after the camera sample.
+    /// The requests after the camera sample.
     pub pattern: RequestPattern,
     /// Number of recorded dimensions (columns).
     pub dims: u32,
@@ -185,8 +229,11 @@ pub struct PointTable {
     pub pixel: Vec<[i32; 2]>,
     /// Sample index of each row.
     pub index: Vec<u32>,
-    /// Values, row after row, `dims` per row.
+    /// Values, row after row, `dims` per row (element 0 in multi-valued
+    /// dimensions).
     pub values: Vec<f32>,
+    /// Arrays whose elements share their dimensions.
+    pub arrays: Vec<ArrayColumn>,
 }
 
 /// Creates a sampler by registry name with a requested sample count.
@@ -236,11 +283,20 @@ pub fn nearest_square_root(n: u32) -> u32 {
     ((n as f64).sqrt().round() as u32).max(1)
 }
 
-/// Runs `sampler` over the pixels of `spec` and records dimensions
-/// `0..spec.dims` of every sample.
+/// How the values of one requested array are stored.
+enum ArrayLayout {
+    /// Element `e`, component `c` at dimension `first + e·w + c`.
+    PerElement { first: u32 },
+    /// All elements in `arrays[k]`.
+    Shared(usize),
+}
+
+/// Runs `sampler` (freshly created: arrays are requested here) over the
+/// pixels of `spec` and records dimensions `0..spec.dims` of every sample.
 ///
-/// Errors when `spec.dims` is 0 or the sampler skips a dimension (so that a
-/// column would have no value).
+/// Errors when `spec.dims` is 0, the block is empty, an array layout is not
+/// one of the two documented ones, or the sampler skips a dimension (so
+/// that a column would have no value).
 pub fn collect_points(sampler: &mut dyn Sampler, spec: &CollectSpec) -> Result<PointTable> {
     if spec.dims == 0 {
         return Err(invalid("collect at least one dimension"));
@@ -249,39 +305,116 @@ pub fn collect_points(sampler: &mut dyn Sampler, spec: &CollectSpec) -> Result<P
         return Err(invalid("the pixel block is empty"));
     }
     let d = spec.dims as usize;
+    let name = sampler.name().to_string();
+    // Requests before the first pixel.
+    let mut requests: Vec<(ArrayId, bool, u32)> = Vec::new();
+    for c in &spec.pattern.calls {
+        match *c {
+            Call::Array1d(n) => requests.push((sampler.request_1d_array(n), false, n)),
+            Call::Array2d(n) => requests.push((sampler.request_2d_array(n), true, n)),
+            _ => {}
+        }
+    }
+    let mut arrays = Vec::new();
+    let mut layouts = Vec::new();
+    for &(id, two_d, n) in &requests {
+        let r = sampler.array_dimensions(id);
+        let w = if two_d { 2 } else { 1 };
+        let len = r.end.saturating_sub(r.start);
+        if len == w * n && n > 1 {
+            layouts.push(ArrayLayout::PerElement { first: r.start });
+        } else if len == w {
+            layouts.push(ArrayLayout::Shared(arrays.len()));
+            arrays.push(ArrayColumn {
+                two_d,
+                len: n,
+                dims: r,
+                values: Vec::new(),
+            });
+        } else {
+            return Err(invalid(format!(
+                "sampler \"{name}\" places an array of {n} {}D values on dimensions {}..{}: neither one set of dimensions per element nor one shared set",
+                w, r.start, r.end
+            )));
+        }
+    }
+    let gets: Vec<Call> = spec
+        .pattern
+        .calls
+        .iter()
+        .copied()
+        .filter(|c| matches!(c, Call::Get1d | Call::Get2d))
+        .collect();
     let spp = sampler.samples_per_pixel();
-    let calls = spec.pattern.calls_until(spec.dims);
-    let rows = spec.pixels.count() * spp as usize;
     let mut table = PointTable {
-        sampler: sampler.name().to_string(),
+        sampler: name,
         spp,
         block: spec.pixels,
         pattern: spec.pattern.clone(),
         dims: spec.dims,
-        pixel: Vec::with_capacity(rows),
-        index: Vec::with_capacity(rows),
-        values: Vec::with_capacity(rows * d),
+        pixel: Vec::new(),
+        index: Vec::new(),
+        values: Vec::new(),
+        arrays,
     };
     let mut row = vec![f32::NAN; d];
+    let put = |row: &mut Vec<f32>, at: u32, v: f32| {
+        if (at as usize) < d {
+            row[at as usize] = v;
+        }
+    };
     for p in spec.pixels.pixels() {
         sampler.start_pixel(p);
-        for i in 0..spp {
+        for i in 0..sampler.pixel_sample_count() {
             sampler.start_sample(i);
             row.iter_mut().for_each(|v| *v = f32::NAN);
             let cs = sampler.camera_sample();
-            let camera = [cs.film[0], cs.film[1], cs.time, cs.lens[0], cs.lens[1]];
-            for (k, v) in camera.iter().enumerate().take(d) {
-                row[k] = *v;
+            for (k, v) in [cs.film[0], cs.film[1], cs.time, cs.lens[0], cs.lens[1]]
+                .into_iter()
+                .enumerate()
+            {
+                put(&mut row, k as u32, v);
             }
-            for c in &calls {
-                let at = sampler.current_dimension() as usize;
-                let vals: &[f32] = match c {
-                    Call::Get1d => &[sampler.get_1d()],
-                    Call::Get2d => &sampler.get_2d(),
+            for (&(id, two_d, _), layout) in requests.iter().zip(&layouts) {
+                let vals: Vec<f32> = if two_d {
+                    sampler.array_2d(id).iter().flatten().copied().collect()
+                } else {
+                    sampler.array_1d(id).to_vec()
                 };
-                for (k, v) in vals.iter().enumerate() {
-                    if at + k < d {
-                        row[at + k] = *v;
+                match layout {
+                    ArrayLayout::PerElement { first } => {
+                        for (k, v) in vals.iter().enumerate() {
+                            put(&mut row, first + k as u32, *v);
+                        }
+                    }
+                    ArrayLayout::Shared(a) => {
+                        let col = &mut table.arrays[*a];
+                        for (k, v) in vals.iter().take(col.width()).enumerate() {
+                            put(&mut row, col.dims.start + k as u32, *v);
+                        }
+                        col.values.extend_from_slice(&vals);
+                    }
+                }
+            }
+            let mut calls = gets.iter();
+            // Each call advances at least one dimension, so d + gets calls suffice.
+            for _ in 0..d + gets.len() {
+                let at = sampler.current_dimension();
+                let c = match calls.next() {
+                    Some(c) => *c,
+                    None if (at as usize) >= d => break,
+                    None if d - at as usize == 1 => Call::Get1d,
+                    None => Call::Get2d,
+                };
+                match c {
+                    Call::Get1d => {
+                        let v = sampler.get_1d();
+                        put(&mut row, at, v);
+                    }
+                    _ => {
+                        let v = sampler.get_2d();
+                        put(&mut row, at, v[0]);
+                        put(&mut row, at + 1, v[1]);
                     }
                 }
             }
@@ -310,7 +443,7 @@ impl PointTable {
         self.index.is_empty()
     }
 
-    /// The values of row `r`.
+    /// The values of row `r` (element 0 in multi-valued dimensions).
     pub fn row(&self, r: usize) -> &[f32] {
         let d = self.dims as usize;
         &self.values[r * d..(r + 1) * d]
@@ -326,9 +459,18 @@ impl PointTable {
         Ok(())
     }
 
-    /// Value of dimension `k` in row `r`, mapped to `coords`.
-    fn coord(&self, r: usize, k: u32, coords: Coords) -> f64 {
-        let v = self.row(r)[k as usize] as f64;
+    /// The shared-layout array holding dimension `k`, if any.
+    pub fn array_of(&self, k: u32) -> Option<&ArrayColumn> {
+        self.arrays.iter().find(|a| a.dims.contains(&k))
+    }
+
+    /// Values per sample in dimension `k` (1, or the array length).
+    pub fn multiplicity(&self, k: u32) -> u32 {
+        self.array_of(k).map_or(1, |a| a.len)
+    }
+
+    /// Maps value `v` of dimension `k` in row `r` to `coords`.
+    fn map(&self, r: usize, k: u32, v: f64, coords: Coords) -> f64 {
         if k > 1 || coords == Coords::Unit {
             return v;
         }
@@ -340,12 +482,46 @@ impl PointTable {
         }
     }
 
-    /// The 2D projection onto dimensions `i` and `j` (one point per row).
+    /// Points of the projection onto `dims`: one per row, or one per array
+    /// element when some of `dims` are multi-valued (all multi-valued
+    /// dimensions must have the same length; single-valued ones repeat).
+    fn gather(&self, dims: &[u32], coords: Coords) -> Result<Vec<f64>> {
+        for &k in dims {
+            self.check_dim(k)?;
+        }
+        let mult: Vec<u32> = dims.iter().map(|&k| self.multiplicity(k)).collect();
+        let m = mult.iter().copied().max().unwrap_or(1);
+        if mult.iter().any(|&x| x != 1 && x != m) {
+            return Err(invalid(format!(
+                "dimensions {dims:?} hold {mult:?} values per sample; multi-valued dimensions must come from arrays of one length"
+            )));
+        }
+        let mut out = Vec::with_capacity(self.len() * m as usize * dims.len());
+        let mut cols: Vec<Vec<f32>> = vec![Vec::new(); dims.len()];
+        for r in 0..self.len() {
+            for (c, &k) in dims.iter().enumerate() {
+                cols[c].clear();
+                match self.array_of(k) {
+                    Some(a) => cols[c].extend(a.dim_values(r, k)),
+                    None => cols[c].resize(m as usize, self.row(r)[k as usize]),
+                }
+            }
+            for e in 0..m as usize {
+                for (col, &k) in cols.iter().zip(dims) {
+                    out.push(self.map(r, k, col[e] as f64, coords));
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The 2D projection onto dimensions `i` and `j` (one point per row, or
+    /// per array element for multi-valued dimensions).
     pub fn projection(&self, i: u32, j: u32, coords: Coords) -> Result<Vec<[f64; 2]>> {
-        self.check_dim(i)?;
-        self.check_dim(j)?;
-        Ok((0..self.len())
-            .map(|r| [self.coord(r, i, coords), self.coord(r, j, coords)])
+        Ok(self
+            .gather(&[i, j], coords)?
+            .chunks_exact(2)
+            .map(|p| [p[0], p[1]])
             .collect())
     }
 
@@ -357,14 +533,10 @@ impl PointTable {
                 "metrics need unit-cube coordinates (Unit or Block)",
             ));
         }
-        for &k in dims {
-            self.check_dim(k)?;
+        if dims.is_empty() {
+            return Err(invalid("project onto at least one dimension"));
         }
-        let mut c = Vec::with_capacity(self.len() * dims.len());
-        for r in 0..self.len() {
-            c.extend(dims.iter().map(|&k| self.coord(r, k, coords)));
-        }
-        PointSet::new(dims.len(), c)
+        PointSet::new(dims.len(), self.gather(dims, coords)?)
     }
 
     /// The samples of one pixel as a new table.
@@ -382,15 +554,55 @@ impl PointTable {
                 .iter()
                 .flat_map(|&r| self.row(r).iter().copied())
                 .collect(),
+            arrays: self
+                .arrays
+                .iter()
+                .map(|a| {
+                    let per = a.len as usize * a.width();
+                    ArrayColumn {
+                        values: keep
+                            .iter()
+                            .flat_map(|&r| a.values[r * per..(r + 1) * per].iter().copied())
+                            .collect(),
+                        ..a.clone()
+                    }
+                })
+                .collect(),
         }
     }
 
-    /// CSV with a header `pixel_x,pixel_y,sample,d0,d1,…`; values printed
-    /// with the shortest representation that parses back to the same `f32`.
+    /// Column names: `d{k}` per dimension, `d{k}[e]` for each element of a
+    /// multi-valued dimension.
+    fn headers(&self) -> Vec<String> {
+        let mut h = Vec::new();
+        for k in 0..self.dims {
+            match self.multiplicity(k) {
+                1 => h.push(format!("d{k}")),
+                n => h.extend((0..n).map(|e| format!("d{k}[{e}]"))),
+            }
+        }
+        h
+    }
+
+    /// All values of row `r` in [`PointTable::headers`] order.
+    fn full_row(&self, r: usize) -> Vec<f32> {
+        let mut v = Vec::new();
+        for k in 0..self.dims {
+            match self.array_of(k) {
+                Some(a) => v.extend(a.dim_values(r, k)),
+                None => v.push(self.row(r)[k as usize]),
+            }
+        }
+        v
+    }
+
+    /// CSV with a header `pixel_x,pixel_y,sample,d0,d1,…` (multi-valued
+    /// dimensions as `d5[0],d5[1],…`); values printed with the shortest
+    /// representation that parses back to the same `f32`.
     pub fn to_csv(&self) -> String {
         let mut s = String::from("pixel_x,pixel_y,sample");
-        for k in 0..self.dims {
-            let _ = write!(s, ",d{k}");
+        for h in self.headers() {
+            let _ = write!(s, ",{h}");
         }
         s.push('\n');
         for r in 0..self.len() {
@@ -399,7 +611,7 @@ impl PointTable {
                 "{},{},{}",
                 self.pixel[r][0], self.pixel[r][1], self.index[r]
             );
-            for v in self.row(r) {
+            for v in self.full_row(r) {
                 let _ = write!(s, ",{v:?}");
             }
             s.push('\n');
@@ -408,13 +620,15 @@ impl PointTable {
     }
 
     /// JSON: `{"sampler", "spp", "block": {"origin", "size"}, "pattern",
-    /// "dims", "samples": [{"pixel": [x, y], "sample": i, "values": [...]}]}`;
-    /// values printed as in [`PointTable::to_csv`].
+    /// "dims", "columns": [names], "samples": [{"pixel": [x, y], "sample": i,
+    /// "values": [...]}]}` with `values` in `columns` order (as in
+    /// [`PointTable::to_csv`]) and printed the same way.
     pub fn to_json(&self) -> String {
         let mut s = String::new();
+        let cols: Vec<String> = self.headers().iter().map(|h| format!("\"{h}\"")).collect();
         let _ = write!(
             s,
-            "{{\n  \"sampler\": \"{}\",\n  \"spp\": {},\n  \"block\": {{\"origin\": [{}, {}], \"size\": [{}, {}]}},\n  \"pattern\": \"{}\",\n  \"dims\": {},\n  \"samples\": [",
+            "{{\n  \"sampler\": \"{}\",\n  \"spp\": {},\n  \"block\": {{\"origin\": [{}, {}], \"size\": [{}, {}]}},\n  \"pattern\": \"{}\",\n  \"dims\": {},\n  \"columns\": [{}],\n  \"samples\": [",
             json_escape(&self.sampler),
             self.spp,
             self.block.origin[0],
@@ -422,7 +636,8 @@ impl PointTable {
             self.block.size[0],
             self.block.size[1],
             self.pattern,
-            self.dims
+            self.dims,
+            cols.join(", ")
         );
         for r in 0..self.len() {
             let _ = write!(
@@ -433,7 +648,7 @@ impl PointTable {
                 self.pixel[r][1],
                 self.index[r]
             );
-            for (k, v) in self.row(r).iter().enumerate() {
+            for (k, v) in self.full_row(r).iter().enumerate() {
                 let _ = write!(s, "{}{v:?}", if k == 0 { "" } else { ", " });
             }
             s.push_str("]}");
@@ -486,17 +701,14 @@ mod tests {
         let p = RequestPattern::parse("1, 2d,1").unwrap();
         assert_eq!(p.calls, vec![Call::Get1d, Call::Get2d, Call::Get1d]);
         assert_eq!(p.to_string(), "1,2,1");
-        // Dimensions 5..12: 1 + 2 + 1 from the pattern, then 2 + 1.
+        let a = RequestPattern::parse("a2x16, 1, A1x4").unwrap();
         assert_eq!(
-            p.calls_until(12),
-            vec![
-                Call::Get1d,
-                Call::Get2d,
-                Call::Get1d,
-                Call::Get2d,
-                Call::Get1d
-            ]
+            a.calls,
+            vec![Call::Array2d(16), Call::Get1d, Call::Array1d(4)]
         );
+        assert_eq!(a.to_string(), "a2x16,1,a1x4");
+        assert!(RequestPattern::parse("a2x0").is_err());
+        assert!(RequestPattern::parse("a3x4").is_err());
         assert!(RequestPattern::parse("3").is_err());
         assert_eq!(RequestPattern::parse("").unwrap(), RequestPattern::pairs());
     }
@@ -552,6 +764,87 @@ mod tests {
             &[
                 cs.film[0], cs.film[1], cs.time, cs.lens[0], cs.lens[1], a, b, c
             ]
+        );
+    }
+
+    #[test]
+    fn pattern_then_pairs_cover_the_requested_dimensions() {
+        // 1 + 2 + 1 from the pattern (dims 5..9), then get_2d (9, 10) and a
+        // final get_1d (11) for 12 dimensions: compare with a direct run.
+        let t = random_table(PixelBlock::pixel([0, 0]), 2, 12, "1,2,1");
+        let mut s = create_with_spp(
+            "random",
+            &SamplerParams::new(),
+            2,
+            SamplerContext::default(),
+        )
+        .unwrap();
+        s.start_pixel([0, 0]);
+        s.start_sample(1);
+        let cs = s.camera_sample();
+        let a = s.get_1d();
+        let b = s.get_2d();
+        let c = s.get_1d();
+        let d = s.get_2d();
+        let e = s.get_1d();
+        assert_eq!(
+            t.row(1),
+            &[
+                cs.film[0], cs.film[1], cs.time, cs.lens[0], cs.lens[1], a, b[0], b[1], c, d[0],
+                d[1], e
+            ]
+        );
+    }
+
+    #[test]
+    fn shared_layout_arrays_are_multi_valued_dimensions() {
+        // The random sampler's default layout: a 2D array of 4 on dims 5–6,
+        // then a 1D array of 3 on dim 7, then get calls from dim 8.
+        let t = random_table(PixelBlock::pixel([3, 1]), 2, 9, "a2x4,a1x3");
+        assert_eq!(t.multiplicity(5), 4);
+        assert_eq!(t.multiplicity(7), 3);
+        assert_eq!(t.multiplicity(8), 1);
+        let mut s = create_with_spp(
+            "random",
+            &SamplerParams::new(),
+            2,
+            SamplerContext::default(),
+        )
+        .unwrap();
+        let a = s.request_2d_array(4);
+        let b = s.request_1d_array(3);
+        s.start_pixel([3, 1]);
+        s.start_sample(0);
+        s.camera_sample();
+        let arr: Vec<[f32; 2]> = s.array_2d(a).to_vec();
+        let arr1: Vec<f32> = s.array_1d(b).to_vec();
+        assert_eq!(s.current_dimension(), 8);
+        let g = s.get_1d();
+        // Projection onto the array's dims: 4 points per sample.
+        let proj = t.projection(5, 6, Coords::Unit).unwrap();
+        assert_eq!(proj.len(), 8);
+        for e in 0..4 {
+            assert_eq!(proj[e], [arr[e][0] as f64, arr[e][1] as f64]);
+        }
+        // A single-valued dimension repeats alongside a multi-valued one.
+        let mixed = t.projection(8, 7, Coords::Unit).unwrap();
+        assert_eq!(mixed.len(), 6);
+        assert_eq!(mixed[2], [g as f64, arr1[2] as f64]);
+        // Arrays of different lengths cannot be paired.
+        assert!(t.projection(5, 7, Coords::Unit).is_err());
+        // CSV names every element.
+        let header = t.to_csv().lines().next().unwrap().to_string();
+        assert!(
+            header
+                .ends_with(",d5[0],d5[1],d5[2],d5[3],d6[0],d6[1],d6[2],d6[3],d7[0],d7[1],d7[2],d8")
+        );
+        let csv = t.to_csv();
+        let line: Vec<&str> = csv.lines().nth(1).unwrap().split(',').collect();
+        assert_eq!(line.len(), 3 + 5 + 8 + 3 + 1);
+        assert_eq!(line[3 + 5 + 1].parse::<f32>().unwrap(), arr[1][0]);
+        assert_eq!(
+            t.pixel_rows([3, 1]).projection(5, 6, Coords::Unit).unwrap(),
+            proj
         );
     }
 

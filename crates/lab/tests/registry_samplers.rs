@@ -5,7 +5,7 @@ use nyquist_lab::metrics::{check_net_base2, l2_star, pearson, periodogram};
 use nyquist_lab::points::{
     CollectSpec, Coords, PixelBlock, RequestPattern, collect_points, create_with_spp,
 };
-use nyquist_lab::source::{PointSource, SamplerSource};
+use nyquist_lab::source::{PointSource, Randomisation, SamplerSource};
 use nyquist_sampling::{ParamValue, SamplerContext, SamplerParams};
 
 fn hammersley_table(
@@ -41,6 +41,21 @@ fn lowdiscrepancy_film_samples_are_0m2_nets() {
                     None,
                     "{variant} m={m} r={r}"
                 );
+            }
+        }
+    }
+}
+
+#[test]
+fn film_samples_of_net_samplers_are_0m2_nets() {
+    // The registry documents these film patterns as (0, m, 2)-nets per pixel.
+    for name in ["maxmindist", "paddedsobol", "pmj02"] {
+        let src = SamplerSource::new(name, SamplerParams::new()).unwrap();
+        for m in 0..=8 {
+            for r in 0..3 {
+                let pts = src.points(1 << m, r).unwrap();
+                assert_eq!(pts.len(), 1 << m, "{name}");
+                assert_eq!(check_net_base2(&pts).unwrap(), None, "{name} m={m} r={r}");
             }
         }
     }
@@ -99,12 +114,32 @@ fn study_correlation_of_high_hammersley_dimensions() {
 
 #[test]
 fn seeded_samplers_change_with_the_seed() {
+    // Not listed: sobol (unscrambled, seed-free by design) and halton (its
+    // film dimensions are the plain radical inverses over the image).
+    // The best-candidate film pattern is one fixed table tiled over the
+    // image: the seed changes its time and lens shifts, the pixel its film
+    // positions (and their count, spp only on average).
+    let bc = SamplerSource::new("bestcandidate", SamplerParams::new()).unwrap();
+    assert_eq!(bc.points(16, 0).unwrap(), bc.points(16, 1).unwrap());
+    let bc_lens = bc.clone().with_dims(2, 3);
+    assert_ne!(
+        bc_lens.points(16, 0).unwrap(),
+        bc_lens.points(16, 1).unwrap()
+    );
+    let bc_pix = bc.with_randomisation(Randomisation::Pixel);
+    let counts: Vec<usize> = (0..32)
+        .map(|r| bc_pix.points(16, r).unwrap().len())
+        .collect();
+    let mean = counts.iter().sum::<usize>() as f64 / 32.0;
+    assert!((mean - 16.0).abs() < 3.0, "{counts:?}");
     for name in [
         "random",
         "stratified",
         "lowdiscrepancy",
-        "bestcandidate",
         "hammersley",
+        "zsobol",
+        "paddedsobol",
+        "pmj02",
     ] {
         let s = SamplerSource::new(name, SamplerParams::new()).unwrap();
         let a = s.points(64, 0).unwrap();
