@@ -62,6 +62,30 @@ fn film_samples_of_net_samplers_are_0m2_nets() {
 }
 
 #[test]
+fn per_element_arrays_use_their_own_dimensions() {
+    // The Hammersley sampler gives element e of a 2D array dimensions
+    // 5 + 2e, 6 + 2e: collecting the array must give the same columns as
+    // reading those dimensions with get_2d calls.
+    let params = SamplerParams::new();
+    let collect = |pattern: &str| {
+        let mut s = create_with_spp("hammersley", &params, 8, SamplerContext::default()).unwrap();
+        collect_points(
+            s.as_mut(),
+            &CollectSpec {
+                pixels: PixelBlock::block(2, 2),
+                dims: 13,
+                pattern: RequestPattern::parse(pattern).unwrap(),
+            },
+        )
+        .unwrap()
+    };
+    let with_array = collect("a2x4");
+    let with_gets = collect("");
+    assert!(with_array.arrays.is_empty());
+    assert_eq!(with_array.values, with_gets.values);
+}
+
+#[test]
 fn offset_hammersley_pixel_zero_is_the_hammersley_set() {
     // With decorrelate = offset, pixel (0,0) uses indices 0..N: dims 0,1 are
     // (i/N, φ₂(i)), whose L2-star discrepancy has Halton & Zaremba's closed form.

@@ -141,6 +141,68 @@ pub fn measure(p: &PointSet, opts: &MetricOptions) -> Result<MetricReport> {
     })
 }
 
+/// The mean report of several point sets (e.g. `M` randomisations of one
+/// sampler): every metric averaged (star bounds bound by bound; an exact
+/// star value stays exact only if all are exact), the net `t` the largest
+/// seen, its violation the first one seen. `None` for an empty slice.
+pub fn mean_report(reports: &[MetricReport]) -> Option<MetricReport> {
+    let first = reports.first()?;
+    let m = reports.len() as f64;
+    let mean = |f: &dyn Fn(&MetricReport) -> f64| reports.iter().map(f).sum::<f64>() / m;
+    let mean_opt = |f: &dyn Fn(&MetricReport) -> Option<f64>| {
+        let v: Vec<f64> = reports.iter().filter_map(f).collect();
+        (v.len() == reports.len()).then(|| v.iter().sum::<f64>() / m)
+    };
+    let exact: Option<Vec<f64>> = reports
+        .iter()
+        .map(|r| match r.star {
+            StarValue::Exact(v) => Some(v),
+            StarValue::Bounds(_) => None,
+        })
+        .collect();
+    let star = match exact {
+        Some(v) => StarValue::Exact(v.iter().sum::<f64>() / m),
+        None => {
+            let lu = |r: &MetricReport| match r.star {
+                StarValue::Exact(v) => (v, v, 0),
+                StarValue::Bounds(b) => (b.lower, b.upper, b.cells),
+            };
+            StarValue::Bounds(StarBounds {
+                lower: mean(&|r| lu(r).0),
+                upper: mean(&|r| lu(r).1),
+                cells: reports.iter().map(|r| lu(r).2).max().unwrap_or(0),
+            })
+        }
+    };
+    let net = if reports.iter().all(|r| r.net.is_some()) {
+        first.net.map(|n0| NetVerdict {
+            m: n0.m,
+            violation: reports.iter().find_map(|r| r.net.and_then(|n| n.violation)),
+            t: reports
+                .iter()
+                .filter_map(|r| r.net.map(|n| n.t))
+                .max()
+                .unwrap_or(0),
+        })
+    } else {
+        None
+    };
+    Some(MetricReport {
+        n: (mean(&|r| r.n as f64)).round() as usize,
+        dim: first.dim,
+        l2_star: mean(&|r| r.l2_star),
+        centered_l2: mean(&|r| r.centered_l2),
+        wrap_around_l2: mean(&|r| r.wrap_around_l2),
+        symmetric_l2: mean(&|r| r.symmetric_l2),
+        star,
+        min_distance: mean(&|r| r.min_distance),
+        min_distance_toroidal: mean(&|r| r.min_distance_toroidal),
+        relative_radius: mean_opt(&|r| r.relative_radius),
+        net,
+        correlation: mean_opt(&|r| r.correlation),
+    })
+}
+
 fn opt(v: Option<f64>) -> String {
     v.map_or("–".into(), |v| format!("{v:.4}"))
 }
@@ -316,6 +378,11 @@ mod tests {
         let rg = measure(&g, &MetricOptions::default()).unwrap();
         assert!(rg.to_markdown().contains("not a (0,4,2)-net"));
         assert!((rg.min_distance - 0.25).abs() < 1e-15);
+        let mean = mean_report(&[r.clone(), rg.clone()]).unwrap();
+        assert!((mean.l2_star - (r.l2_star + rg.l2_star) / 2.0).abs() < 1e-15);
+        assert_eq!(mean.net.unwrap().t, rg.net.unwrap().t);
+        assert!(mean.net.unwrap().violation.is_some());
+        assert!(mean_report(&[]).is_none());
         let rows = vec![("hammersley".to_string(), r), ("grid".to_string(), rg)];
         assert_eq!(reports_markdown(&rows).lines().count(), 4);
         assert_eq!(reports_csv(&rows).lines().count(), 3);

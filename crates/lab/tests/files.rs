@@ -1,0 +1,90 @@
+//! Figures and tables written to disk open as what they claim to be.
+
+use std::path::PathBuf;
+
+use nyquist_lab::convergence::{ConvergenceConfig, Integrand, run_convergence};
+use nyquist_lab::metrics::periodogram;
+use nyquist_lab::plot::{Grid, ScatterPlot, save_convergence_plots, spectrum_heatmap};
+use nyquist_lab::reference::{random_points, sobol_2d};
+use nyquist_lab::source::FnSource;
+
+fn out_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("nyquist-lab-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Checks that every element opened is closed, in order (the writer emits
+/// only `<svg>`, `<text>` and self-closing elements).
+fn assert_well_formed(svg: &str) {
+    let mut stack: Vec<String> = Vec::new();
+    let mut rest = svg;
+    while let Some(i) = rest.find('<') {
+        let j = rest[i..].find('>').expect("unclosed tag") + i;
+        let tag = &rest[i + 1..j];
+        if let Some(name) = tag.strip_prefix('/') {
+            assert_eq!(stack.pop().as_deref(), Some(name), "mismatched </{name}>");
+        } else if !tag.ends_with('/') {
+            stack.push(tag.split_whitespace().next().unwrap().to_string());
+        }
+        // Text content must not contain raw '<' or '&' (escaped by the writer).
+        let next = rest[j + 1..].find('<').map_or(rest.len(), |k| k + j + 1);
+        let content = &rest[j + 1..next];
+        assert!(
+            !content.contains('&')
+                || content.contains("&amp;")
+                || content.contains("&lt;")
+                || content.contains("&gt;")
+        );
+        rest = &rest[next..];
+    }
+    assert!(stack.is_empty(), "unclosed elements {stack:?}");
+}
+
+#[test]
+fn scatter_and_heatmap_files() {
+    let dir = out_dir("scatter");
+    let plot = ScatterPlot::unit(sobol_2d(5), "x", "y", "Sobol' <net> & grid")
+        .with_grid(Grid::Elementary { m: 5, k: 2 })
+        .render()
+        .unwrap();
+    for ext in ["svg", "png"] {
+        plot.save(&dir.join(format!("s.{ext}"))).unwrap();
+    }
+    let svg = std::fs::read_to_string(dir.join("s.svg")).unwrap();
+    assert_well_formed(&svg);
+    assert!(svg.contains("Sobol' &lt;net&gt; &amp; grid"));
+    let png = image::open(dir.join("s.png")).unwrap();
+    assert_eq!((png.width(), png.height()), (plot.width, plot.height));
+    assert!(plot.save(&dir.join("s.jpg")).is_err());
+
+    let h = spectrum_heatmap(&periodogram(&random_points(100, 1), 10), "random", None);
+    h.save(&dir.join("h.svg")).unwrap();
+    assert_well_formed(&std::fs::read_to_string(dir.join("h.svg")).unwrap());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn convergence_plot_files_per_integrand() {
+    let dir = out_dir("conv");
+    let src = FnSource::new("random", |n, r| random_points(n as usize, r as u64));
+    let cfg = ConvergenceConfig {
+        sizes: vec![16, 32, 64],
+        randomisations: 8,
+        integrands: vec![Integrand::Disk, Integrand::Gaussian],
+    };
+    let curves = run_convergence(&[&src], &cfg).unwrap();
+    let files = save_convergence_plots(&curves, &dir.join("conv.png")).unwrap();
+    assert_eq!(
+        files,
+        vec![dir.join("conv_disk.png"), dir.join("conv_gaussian.png")]
+    );
+    for f in &files {
+        assert!(image::open(f).is_ok());
+    }
+    let files = save_convergence_plots(&curves, &dir.join("conv.svg")).unwrap();
+    for f in &files {
+        assert_well_formed(&std::fs::read_to_string(f).unwrap());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
