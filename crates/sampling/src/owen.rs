@@ -103,13 +103,18 @@ pub fn sobol_owen_f32(index: u32, dim: u32, seed: u32) -> f32 {
 
 /// Owen-scrambled Sobol' with the sequence order shuffled too (Burley 2020
 /// §4: the index is itself Owen-scrambled, so that different seeds give
-/// different point orders, as `sobol_burley::sample` does): an aligned block
-/// of 2^k indices maps to an aligned block of 2^k Sobol' indices.
+/// different point orders, as `sobol_burley::sample` does). Only the low 16
+/// index bits are scrambled (index bits ≥ 16 pass unchanged; still a nested
+/// scramble, hence a bijection): indices are shuffled within aligned blocks
+/// of 2^16, which map to aligned blocks of 2^16 Sobol' indices, so every
+/// aligned power-of-two block of shuffled indices is still a net.
 #[inline]
 pub fn sobol_owen_shuffled(index: u32, dim: u32, seed: u32) -> u32 {
     let cols = &SOBOL_REVERSED[dim as usize];
     // Shuffled index, kept in reversed bit order: bit 31 - j of `x` is bit j.
-    let mut x = laine_karras_permutation(index.reverse_bits(), hash32(seed ^ 0x5bd1_e995));
+    let rev_index = index.reverse_bits();
+    let scrambled = laine_karras_permutation(rev_index, hash32(seed ^ 0x5bd1_e995));
+    let mut x = (scrambled & 0xffff_0000) | (rev_index & 0x0000_ffff);
     let mut rev = 0u32;
     while x != 0 {
         let lz = x.leading_zeros();
@@ -211,6 +216,20 @@ mod tests {
                     })
                     .collect();
                 assert!(is_02_net(&shuf, m), "shuffled, m = {m}");
+                // The shuffle maps indices 0 … 2^m - 1 onto one aligned block of
+                // 2^m Sobol' indices (the same values as sobol_owen there).
+                let mut block: Vec<u32> = (0..1u32 << m)
+                    .map(|i| sobol_owen_shuffled(i, 0, seed))
+                    .collect();
+                block.sort();
+                let found = (0..1u32 << (16 - m)).any(|b| {
+                    let mut plain: Vec<u32> = (0..1u32 << m)
+                        .map(|i| sobol_owen((b << m) | i, 0, seed))
+                        .collect();
+                    plain.sort();
+                    plain == block
+                });
+                assert!(found, "m = {m}: shuffled indices are not an aligned block");
             }
         }
         for m in [4u32, 8, 12] {

@@ -31,7 +31,7 @@ use crate::owen::Randomization;
 use crate::pattern::{ArrayLayout, PixelPattern};
 use crate::permute::permutation_element;
 use crate::radical_inverse::bits_to_f32;
-use crate::rng::hash_keys;
+use crate::rng::{hash_keys, mix64};
 use crate::sobol::sobol_u32;
 
 /// The 24 permutations of {0, 1, 2, 3}.
@@ -116,18 +116,21 @@ impl ZSobolPattern {
         let odd = self.log2_spp & 1 == 1;
         let mut out = 0u64;
         let last = if odd { 1 } else { 0 };
+        let dim_key = hash_keys(self.seed, &[dim as u64]);
         let mut digit_pos = self.n_base4_digits;
         while digit_pos > last {
             digit_pos -= 1;
             let shift = 2 * digit_pos - odd as u32;
             let digit = (z >> shift) & 3;
+            // The digits above this one, tagged with their count so that
+            // different levels draw different permutations.
             let higher = z.checked_shr(shift + 2).unwrap_or(0);
-            let h = hash_keys(self.seed, &[higher, dim as u64, digit_pos as u64]);
+            let h = mix64(higher.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ dim_key ^ digit_pos as u64);
             let p = &PERMUTATIONS_4[((h >> 32) % 24) as usize];
             out |= (p[digit as usize] as u64) << shift;
         }
         if odd {
-            let h = hash_keys(self.seed, &[z >> 1, dim as u64, u64::MAX]);
+            let h = mix64((z >> 1).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ dim_key ^ 0xff);
             out |= (z & 1) ^ (h >> 63);
         }
         out
