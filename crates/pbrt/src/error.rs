@@ -5,7 +5,7 @@
 //! lists the chain of `Include`s that led to the file:
 //!
 //! ```text
-//! error: unknown directive "Shap"; expected a directive such as Shape, Material, ...
+//! error: unknown directive `Shap`; did you mean Shape?
 //!   --> scenes/a.pbrt:12:3
 //!    |
 //! 12 |   Shap "sphere"

@@ -10,7 +10,7 @@
 //! # Ok::<(), nyquist_pbrt::PbrtError>(())
 //! ```
 //!
-//! Modules: [`lexer`](crate) (tokens with line and column), `param_list`
+//! Modules: `lexer` (tokens with line and column), `param_list`
 //! (typed parameter lists), `parser` (directives, graphics state, `Include`),
 //! [`version`] (which pbrt version, pbrt-v1's `LookAt`), [`defaults`] (what
 //! each version renders when a file is silent), [`error`] (diagnostics).
