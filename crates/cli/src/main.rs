@@ -1,6 +1,7 @@
 //! The `nyquist` command line: render pbrt scenes, look at and measure sample
 //! patterns, run sampling studies.
 
+mod cmd_render;
 mod overrides;
 
 use std::path::PathBuf;
@@ -117,13 +118,7 @@ fn main() -> ExitCode {
 }
 
 fn render(args: RenderArgs) -> Result<(), String> {
-    for s in &args.set {
-        overrides::parse_set(s)?;
-    }
-    Err(format!(
-        "rendering {} is not wired up yet",
-        args.scene.display()
-    ))
+    cmd_render::run(args)
 }
 
 fn list() -> Result<(), String> {

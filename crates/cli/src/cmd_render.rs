@@ -1,0 +1,273 @@
+//! `nyquist render`: read a pbrt scene, apply the command line's overrides,
+//! render, write the image atomically.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use nyquist_pbrt::{ParseOptions, PbrtVersion, parse_file};
+use nyquist_render::image_io::partial_output_path;
+use nyquist_render::{RenderOptions, Scene, filter_infos, integrator_infos, render, write_image};
+use nyquist_scene::params::{Param, ParamData};
+use nyquist_scene::scene_desc::{NamedDesc, SceneDescription};
+
+use crate::RenderArgs;
+use crate::overrides::{SetArg, Target, TypedValue, parse_set, typed_value};
+
+/// Runs `nyquist render`.
+pub fn run(args: RenderArgs) -> Result<(), String> {
+    let sets = args
+        .set
+        .iter()
+        .map(|s| parse_set(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let parse_opts = ParseOptions {
+        version: args.pbrt_version.map(|v| match v {
+            1 => PbrtVersion::V1,
+            2 => PbrtVersion::V2,
+            _ => PbrtVersion::V3,
+        }),
+        ..ParseOptions::default()
+    };
+    let parsed = parse_file(&args.scene, &parse_opts).map_err(|e| e.to_string())?;
+    if !args.quiet {
+        eprintln!("{}: {}", args.scene.display(), parsed.version_note());
+    }
+    let mut desc = parsed.scene;
+    for w in &desc.warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(n) = args.light_samples {
+        set_light_samples(&mut desc, n)?;
+    }
+
+    let output = match &args.output {
+        Some(p) => p.clone(),
+        None => PathBuf::from(
+            desc.film
+                .params
+                .string("filename", "pbrt.exr")
+                .map_err(|e| e.to_string())?,
+        ),
+    };
+    check_output(&output)?;
+
+    let mut opts = RenderOptions {
+        sampler: args.sampler.as_deref().map(NamedDesc::new),
+        spp: args.spp,
+        filter: args.filter.as_deref().map(NamedDesc::new),
+        integrator: args.integrator.as_deref().map(NamedDesc::new),
+        seed: args.seed.unwrap_or(0),
+        resolution: args.resolution,
+        crop_window: args.crop,
+        threads: args.threads,
+        progress: !args.quiet && std::io::stderr().is_terminal(),
+        ..RenderOptions::default()
+    };
+    if args.spp == Some(0) {
+        return Err("--spp must be at least 1".into());
+    }
+    if args.threads == Some(0) {
+        return Err("--threads must be at least 1".into());
+    }
+    apply_sets(&sets, &desc, &mut opts)?;
+
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let cancel = cancel.clone();
+        // A second Ctrl-C while the partial image is being written falls through to the default.
+        let _ = ctrlc::set_handler(move || {
+            if cancel.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+            eprintln!(
+                "\ninterrupted: finishing the tiles in progress, then writing the partial image"
+            );
+        });
+    }
+    opts.cancel = Some(cancel);
+
+    let scene = Scene::build(&desc).map_err(|e| e.to_string())?;
+    let result = render(&scene, &opts).map_err(|e| e.to_string())?;
+    if result.partial {
+        let partial = partial_output_path(&output);
+        write_image(&result.image, &partial).map_err(|e| e.to_string())?;
+        return Err(format!(
+            "render interrupted ({}); the image so far is in {}",
+            result.stats.summary(),
+            partial.display()
+        ));
+    }
+    write_image(&result.image, &output).map_err(|e| e.to_string())?;
+    if !args.quiet {
+        eprintln!(
+            "{}: {}x{} {} spp, sampler {}, filter {}, integrator {}",
+            output.display(),
+            result.image.width,
+            result.image.height,
+            result.spp,
+            result.sampler,
+            result.filter,
+            result.integrator
+        );
+        eprintln!("{}", result.stats.summary());
+    }
+    Ok(())
+}
+
+/// Refuses an output path that cannot be written, before any rendering.
+fn check_output(path: &Path) -> Result<(), String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("exr") | Some("png") => {}
+        _ => {
+            return Err(format!(
+                "output {}: unsupported image format (use a .exr or .png file name)",
+                path.display()
+            ));
+        }
+    }
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !dir.is_dir() {
+        return Err(format!(
+            "output {}: the folder {} does not exist",
+            path.display(),
+            dir.display()
+        ));
+    }
+    let md = std::fs::metadata(&dir).map_err(|e| format!("output {}: {e}", path.display()))?;
+    if md.permissions().readonly() {
+        return Err(format!(
+            "output {}: the folder {} is read-only",
+            path.display(),
+            dir.display()
+        ));
+    }
+    if path.is_dir() {
+        return Err(format!("output {}: is a folder", path.display()));
+    }
+    Ok(())
+}
+
+/// Sets `nsamples` of every area light (the study's "light samples").
+fn set_light_samples(desc: &mut SceneDescription, n: u32) -> Result<(), String> {
+    if n == 0 {
+        return Err("--light-samples must be at least 1".into());
+    }
+    let shapes = desc
+        .shapes
+        .iter_mut()
+        .chain(desc.objects.iter_mut().flat_map(|o| o.shapes.iter_mut()));
+    for shape in shapes {
+        if let Some(light) = &mut shape.area_light {
+            light
+                .params
+                .add(Param::new("nsamples", ParamData::Int(vec![n as i64]), None));
+        }
+    }
+    Ok(())
+}
+
+/// The parameter types of a component, by name.
+fn param_type<'a>(target: Target, name: &str, key: &str) -> Option<&'a str> {
+    match target {
+        Target::Sampler => nyquist_sampling::sampler_infos()
+            .iter()
+            .find(|i| i.name == name || i.aliases.contains(&name))
+            .and_then(|i| i.params.iter().find(|p| p.name == key))
+            .map(|p| p.ty),
+        Target::Filter => filter_infos()
+            .iter()
+            .find(|i| i.name == name)
+            .and_then(|i| i.params.iter().find(|p| p.name == key))
+            .map(|p| p.ty),
+        Target::Integrator => integrator_infos()
+            .iter()
+            .find(|i| i.name == name)
+            .and_then(|i| i.params.iter().find(|p| p.name == key))
+            .map(|p| p.ty),
+    }
+}
+
+/// Applies `--set` overrides: each goes to the chosen (or the scene's)
+/// sampler, filter or integrator, typed by that component's declaration.
+fn apply_sets(
+    sets: &[SetArg],
+    desc: &SceneDescription,
+    opts: &mut RenderOptions,
+) -> Result<(), String> {
+    for set in sets {
+        let kind_of = |t: Target, opts: &RenderOptions| -> String {
+            match t {
+                Target::Sampler => opts.sampler.as_ref().unwrap_or(&desc.sampler).kind.clone(),
+                Target::Filter => opts.filter.as_ref().unwrap_or(&desc.filter).kind.clone(),
+                Target::Integrator => opts
+                    .integrator
+                    .as_ref()
+                    .unwrap_or(&desc.integrator)
+                    .kind
+                    .clone(),
+            }
+        };
+        let targets: Vec<Target> = match set.target {
+            Some(t) => vec![t],
+            None => [Target::Sampler, Target::Filter, Target::Integrator]
+                .into_iter()
+                .filter(|&t| param_type(t, &kind_of(t, opts), &set.key).is_some())
+                .collect(),
+        };
+        let target = match targets.as_slice() {
+            [t] => *t,
+            [] => {
+                return Err(format!(
+                    "--set {}={}: neither the sampler \"{}\", the filter \"{}\" nor the integrator \"{}\" takes a parameter \"{}\" (see `nyquist list`)",
+                    set.key,
+                    set.value,
+                    kind_of(Target::Sampler, opts),
+                    kind_of(Target::Filter, opts),
+                    kind_of(Target::Integrator, opts),
+                    set.key
+                ));
+            }
+            _ => {
+                return Err(format!(
+                    "--set {}={}: several components take \"{}\"; write sampler.{}, filter.{} or integrator.{}",
+                    set.key, set.value, set.key, set.key, set.key, set.key
+                ));
+            }
+        };
+        let kind = kind_of(target, opts);
+        let ty = param_type(target, &kind, &set.key).ok_or_else(|| {
+            format!(
+                "--set {}={}: the {target} \"{kind}\" has no parameter \"{}\" (see `nyquist list`)",
+                set.key, set.value, set.key
+            )
+        })?;
+        let base_ty = ty.trim_end_matches("[]");
+        let data = match typed_value(&set.key, base_ty, &set.value)? {
+            TypedValue::Int(v) => ParamData::Int(vec![v]),
+            TypedValue::Float(v) => ParamData::Float(vec![v]),
+            TypedValue::Bool(v) => ParamData::Bool(vec![v]),
+            TypedValue::Str(v) => ParamData::Str(vec![v]),
+        };
+        let slot = match target {
+            Target::Sampler => &mut opts.sampler,
+            Target::Filter => &mut opts.filter,
+            Target::Integrator => &mut opts.integrator,
+        };
+        let current = slot.get_or_insert_with(|| match target {
+            Target::Sampler => desc.sampler.clone(),
+            Target::Filter => desc.filter.clone(),
+            Target::Integrator => desc.integrator.clone(),
+        });
+        current.params.add(Param::new(set.key.clone(), data, None));
+    }
+    Ok(())
+}
