@@ -2,7 +2,7 @@
 //! the binned surface-area heuristic, flattened to depth-first order for
 //! traversal, with triangles stored inline in traversal order.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use crate::fp::gamma;
 use crate::geometry::{Bounds3, Ray};
@@ -163,8 +163,8 @@ impl Bvh {
             return None;
         }
         let tri_ray = TriRay::new(ray);
-        let inv_d = Vec3::ONE / ray.d;
-        let neg = [inv_d.x < 0.0, inv_d.y < 0.0, inv_d.z < 0.0];
+        let br = BoxRay::new(ray);
+        let neg = br.neg;
         let mut t_max = ray.t_max;
         let mut best_tri: Option<(u32, f32, [f32; 3])> = None;
         let mut best_single: Option<SurfaceInteraction> = None;
@@ -173,7 +173,7 @@ impl Bvh {
         let mut i = 0usize;
         loop {
             let node = &self.nodes[i];
-            if hit_box(node, ray.o, inv_d, t_max) {
+            if hit_box(node, &br, t_max) {
                 if node.count > 0 {
                     let start = node.offset as usize;
                     for k in start..start + node.count as usize {
@@ -231,21 +231,78 @@ impl Bvh {
         Some(si)
     }
 
+    /// Work of one nearest-hit query: (nodes visited, primitives tested),
+    /// for diagnostics and studies of traversal cost.
+    pub fn traversal_cost(&self, ray: &Ray) -> (u32, u32) {
+        if self.nodes.is_empty() {
+            return (0, 0);
+        }
+        let tri_ray = TriRay::new(ray);
+        let br = BoxRay::new(ray);
+        let neg = br.neg;
+        let mut t_max = ray.t_max;
+        let (mut nodes, mut prims) = (0u32, 0u32);
+        let mut stack = [0u32; STACK];
+        let mut sp = 0usize;
+        let mut i = 0usize;
+        loop {
+            nodes += 1;
+            let node = &self.nodes[i];
+            if hit_box(node, &br, t_max) {
+                if node.count > 0 {
+                    let start = node.offset as usize;
+                    for k in start..start + node.count as usize {
+                        prims += 1;
+                        if self.ids[k].sub != SINGLE {
+                            if let Some((t, _)) = intersect_triangle(&tri_ray, t_max, &self.tris[k])
+                            {
+                                t_max = t;
+                            }
+                        } else if let BuiltShape::Single(s) =
+                            &self.shapes[self.ids[k].shape as usize]
+                        {
+                            let r = Ray { t_max, ..*ray };
+                            if let Some(si) = s.intersect(&r) {
+                                t_max = si.t;
+                            }
+                        }
+                    }
+                } else if neg[node.axis as usize] {
+                    stack[sp] = (i + 1) as u32;
+                    sp += 1;
+                    i = node.offset as usize;
+                    continue;
+                } else {
+                    stack[sp] = node.offset;
+                    sp += 1;
+                    i += 1;
+                    continue;
+                }
+            }
+            if sp == 0 {
+                break;
+            }
+            sp -= 1;
+            i = stack[sp] as usize;
+        }
+        (nodes, prims)
+    }
+
     /// True if anything is hit with `0 < t < ray.t_max` (shadow rays).
     pub fn intersect_p(&self, ray: &Ray) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
         let tri_ray = TriRay::new(ray);
-        let inv_d = Vec3::ONE / ray.d;
-        let neg = [inv_d.x < 0.0, inv_d.y < 0.0, inv_d.z < 0.0];
+        let br = BoxRay::new(ray);
+        let neg = br.neg;
         let t_max = ray.t_max;
         let mut stack = [0u32; STACK];
         let mut sp = 0usize;
         let mut i = 0usize;
         loop {
             let node = &self.nodes[i];
-            if hit_box(node, ray.o, inv_d, t_max) {
+            if hit_box(node, &br, t_max) {
                 if node.count > 0 {
                     let start = node.offset as usize;
                     for k in start..start + node.count as usize {
@@ -286,17 +343,44 @@ impl Bvh {
     }
 }
 
+/// A ray prepared for slab tests: origin and reciprocal direction, with
+/// zero direction components mapped to ±`f32::MAX` rather than ±∞ so that
+/// an origin on a slab plane gives 0, not NaN.
+struct BoxRay {
+    o: Vec3A,
+    inv_d: Vec3A,
+    neg: [bool; 3],
+}
+
+impl BoxRay {
+    #[inline(always)]
+    fn new(ray: &Ray) -> BoxRay {
+        let inv = |d: f32| {
+            if d == 0.0 {
+                f32::MAX.copysign(d)
+            } else {
+                1.0 / d
+            }
+        };
+        let inv_d = Vec3A::new(inv(ray.d.x), inv(ray.d.y), inv(ray.d.z));
+        BoxRay {
+            o: Vec3A::from(ray.o),
+            inv_d,
+            neg: [inv_d.x < 0.0, inv_d.y < 0.0, inv_d.z < 0.0],
+        }
+    }
+}
+
 /// Slab test with the far distance widened by 2γ₃ (pbrt-v3 §3.9.6) so that
 /// rounding never culls a box the ray touches.
 #[inline(always)]
-fn hit_box(node: &Node, o: Vec3, inv_d: Vec3, t_max: f32) -> bool {
-    let t0 = (Vec3::from(node.min) - o) * inv_d;
-    let t1 = (Vec3::from(node.max) - o) * inv_d;
+fn hit_box(node: &Node, r: &BoxRay, t_max: f32) -> bool {
+    let t0 = (Vec3A::from(node.min) - r.o) * r.inv_d;
+    let t1 = (Vec3A::from(node.max) - r.o) * r.inv_d;
     let near = t0.min(t1);
     let far = t0.max(t1) * (1.0 + 2.0 * gamma(3));
-    // NaN (0 * inf) components fall out of max/min as the other operand.
-    let t_near = near.x.max(near.y).max(near.z).max(0.0);
-    let t_far = far.x.min(far.y).min(far.z).min(t_max);
+    let t_near = near.max_element().max(0.0);
+    let t_far = far.min_element().min(t_max);
     t_near <= t_far
 }
 

@@ -288,7 +288,7 @@ fn read_projection(
         ));
     }
     let focal_distance = ps.float("focaldistance", 1e6)?;
-    if !(focal_distance > 0.0) {
+    if focal_distance.is_nan() || focal_distance <= 0.0 {
         return Err(ps.error_at(
             "focaldistance",
             format!("\"focaldistance\" must be > 0, got {focal_distance}"),

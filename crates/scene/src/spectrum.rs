@@ -203,7 +203,7 @@ pub fn xyz_to_linear_srgb(xyz: [f64; 3]) -> Rgb {
 /// against the CIE functions and divided by ∫ȳ.
 pub fn blackbody_rgb(kelvin: f32) -> Rgb {
     let t = kelvin as f64;
-    if !(t > 0.0) {
+    if t.is_nan() || t <= 0.0 {
         return Rgb::BLACK;
     }
     // Wien's displacement law gives the peak; clamp it to the range.

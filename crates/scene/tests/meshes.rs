@@ -317,8 +317,8 @@ fn loop_level_zero_gives_limit_positions() {
     assert_eq!(m.indices, i);
     // Valence 3: β = 3/16, γ = 1/(3 + 3/(8β)) = 1/5: limit = 2/5 v + 1/5 Σ others.
     let sum: Vec3 = p.iter().copied().sum();
-    for k in 0..4 {
-        let want = 0.4 * p[k] + 0.2 * (sum - p[k]);
+    for (k, &pk) in p.iter().enumerate() {
+        let want = 0.4 * pk + 0.2 * (sum - pk);
         assert!(
             (m.positions[k] - want).length() < 1e-6,
             "{k}: {:?} vs {want:?}",
@@ -326,7 +326,7 @@ fn loop_level_zero_gives_limit_positions() {
         );
         // Symmetry: the limit normal is radial and outward.
         let n = m.normals.as_ref().unwrap()[k];
-        assert!((n - p[k].normalize()).length() < 1e-5, "{n:?}");
+        assert!((n - pk.normalize()).length() < 1e-5, "{n:?}");
     }
 }
 
@@ -409,7 +409,7 @@ fn loop_levels_beyond_the_limit_are_refused() {
     let e = subdivide(&p, &i, 12).unwrap_err().to_string();
     assert!(e.contains("MAX_LOOP_TRIANGLES = 16777216"), "{e}");
     assert!(e.contains("would make 67108864 triangles"), "{e}");
-    assert!(MAX_LOOP_TRIANGLES == 1 << 24);
+    assert_eq!(MAX_LOOP_TRIANGLES, 1 << 24);
     let e = subdivide(&p, &[0, 1, 7], 1).unwrap_err().to_string();
     assert!(e.contains("vertex index 7"), "{e}");
 }
@@ -629,3 +629,75 @@ fn plymesh_and_objmesh_resolve_relative_names_and_report_errors() {
 }
 
 use std::sync::Arc;
+
+/// The numbers in the `[ … ]` after `key` in a pbrt file.
+fn bracket_numbers(text: &str, key: &str) -> Vec<f64> {
+    let start = text.find(key).expect("key") + key.len();
+    let open = start + text[start..].find('[').unwrap() + 1;
+    let close = open + text[open..].find(']').unwrap();
+    text[open..close]
+        .split_ascii_whitespace()
+        .map(|w| w.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn killeroo_subdivides_and_spawned_rays_do_not_rehit() {
+    let text =
+        std::fs::read_to_string(common::scenes().join("killeroo/pbrt-v3/geometry/killeroo.pbrt"))
+            .unwrap();
+    let idx: Vec<i64> = bracket_numbers(&text, "\"integer indices\"")
+        .iter()
+        .map(|&v| v as i64)
+        .collect();
+    let p = bracket_numbers(&text, "\"point P\"");
+    assert_eq!(p.len() % 3, 0);
+    let ps = ParamSet::new()
+        .with("nlevels", ParamData::Int(vec![1]))
+        .with("indices", ParamData::Int(idx.clone()))
+        .with(
+            "P",
+            ParamData::Point3(p.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()),
+        );
+    let s = create_shape(&shape_desc("loopsubdiv", ps), &mut vec![]).unwrap();
+    assert_eq!(s.part_count(), 4 * idx.len() / 3);
+    let BuiltShape::Mesh(m) = &s else { panic!() };
+    // Limit normals agree with the faces around them.
+    let n = m.normals().unwrap();
+    let mut agree = 0;
+    for t in 0..m.triangle_count() as u32 {
+        let [a, b, c] = m.triangle_vertices(t);
+        let fnorm = (b - a).cross(c - a).normalize_or_zero();
+        let [i0, _, _] = m.triangle_indices(t);
+        if fnorm.dot(n[i0]) > 0.0 {
+            agree += 1;
+        }
+    }
+    assert!(
+        agree as f64 > 0.99 * m.triangle_count() as f64,
+        "{agree} of {}",
+        m.triangle_count()
+    );
+    let bvh = nyquist_scene::Bvh::build(std::slice::from_ref(&s));
+    let mut rng = common::Pcg::new(77);
+    let (c, r) = bvh.bounds().bounding_sphere();
+    let light = c + Vec3::new(0.0, 0.0, 3.0 * r);
+    let mut hits = 0;
+    for _ in 0..4000 {
+        let o = c + rng.dir() * 2.0 * r;
+        let target = rng.in_box(bvh.bounds().min, bvh.bounds().max);
+        let Some(h) = bvh.intersect(&Ray::new(o, target - o)) else {
+            continue;
+        };
+        hits += 1;
+        let shadow = h.spawn_ray_to(light);
+        if let Some(h2) = bvh.intersect(&shadow) {
+            assert!(
+                h2.sub_index != h.sub_index,
+                "shadow ray re-hit its triangle at t = {}",
+                h2.t
+            );
+        }
+    }
+    assert!(hits > 1000);
+}

@@ -197,13 +197,11 @@ fn rays_leaving_the_surface_do_not_rehit_it() {
                     continue;
                 };
                 let mut d = rng.dir();
-                match outward(kind, &xf, hit.p) {
-                    Some(out) => {
-                        if d.dot(out) < 0.0 {
-                            d = -d;
-                        }
-                    }
-                    None => {} // planar: both sides must be clean
+                // Planar shapes: both sides must be clean.
+                if let Some(out) = outward(kind, &xf, hit.p)
+                    && d.dot(out) < 0.0
+                {
+                    d = -d;
                 }
                 let r = hit.spawn_ray(d);
                 assert!(

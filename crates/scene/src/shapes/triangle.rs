@@ -295,10 +295,16 @@ impl TriRay {
 /// pbrt-v3 §3.9.6 keeps spawned rays from re-hitting their own triangle).
 #[inline(always)]
 pub fn intersect_triangle(r: &TriRay, t_max: f32, p: &[Vec3; 3]) -> Option<(f32, [f32; 3])> {
-    let [kx, ky, kz] = r.k;
+    // The cyclic permutation (kx, ky, kz) = (kz+1, kz+2, kz) mod 3, as a
+    // branch that is the same for every triangle of the ray.
+    let kz = r.k[2];
     let perm = |v: Vec3| {
         let w = v - r.o;
-        Vec3::new(w[kx], w[ky], w[kz])
+        match kz {
+            0 => Vec3::new(w.y, w.z, w.x),
+            1 => Vec3::new(w.z, w.x, w.y),
+            _ => w,
+        }
     };
     let mut p0 = perm(p[0]);
     let mut p1 = perm(p[1]);
