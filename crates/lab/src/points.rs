@@ -157,6 +157,59 @@ impl PixelBlock {
     }
 }
 
+impl std::str::FromStr for PixelBlock {
+    type Err = crate::LabError;
+
+    /// `"x,y"` is one pixel; `"WxH"` the block of W × H pixels from (0, 0);
+    /// `"WxH+X+Y"` the block from (X, Y) (negative origins as `+-3`).
+    fn from_str(text: &str) -> Result<Self> {
+        let t = text.trim();
+        let bad = || {
+            invalid(format!(
+                "pixels \"{text}\": expected x,y (one pixel), WxH or WxH+X+Y (a block)"
+            ))
+        };
+        if let Some((x, y)) = t.split_once(',') {
+            let x: i32 = x.trim().parse().map_err(|_| bad())?;
+            let y: i32 = y.trim().parse().map_err(|_| bad())?;
+            return Ok(PixelBlock::pixel([x, y]));
+        }
+        let mut parts = t.split('+');
+        let size = parts.next().ok_or_else(bad)?;
+        let (w, h) = size.split_once(['x', 'X']).ok_or_else(bad)?;
+        let w: u32 = w.parse().map_err(|_| bad())?;
+        let h: u32 = h.parse().map_err(|_| bad())?;
+        if w == 0 || h == 0 {
+            return Err(invalid(format!("pixels \"{text}\": the block is empty")));
+        }
+        let origin = match (parts.next(), parts.next(), parts.next()) {
+            (None, None, None) => [0, 0],
+            (Some(x), Some(y), None) => {
+                [x.parse().map_err(|_| bad())?, y.parse().map_err(|_| bad())?]
+            }
+            _ => return Err(bad()),
+        };
+        Ok(PixelBlock {
+            origin,
+            size: [w, h],
+        })
+    }
+}
+
+/// Parses a pair of dimension numbers `"i,j"`.
+pub fn parse_dims(text: &str) -> Result<(u32, u32)> {
+    let bad = || {
+        invalid(format!(
+            "dims \"{text}\": expected two dimension numbers i,j"
+        ))
+    };
+    let (i, j) = text.split_once(',').ok_or_else(bad)?;
+    Ok((
+        i.trim().parse().map_err(|_| bad())?,
+        j.trim().parse().map_err(|_| bad())?,
+    ))
+}
+
 /// What to collect: which pixels, how many dimensions, with which calls.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct CollectSpec {
@@ -711,6 +764,30 @@ mod tests {
         assert!(RequestPattern::parse("a3x4").is_err());
         assert!(RequestPattern::parse("3").is_err());
         assert_eq!(RequestPattern::parse("").unwrap(), RequestPattern::pairs());
+    }
+
+    #[test]
+    fn pixel_and_dims_parsing() {
+        assert_eq!(
+            "3,7".parse::<PixelBlock>().unwrap(),
+            PixelBlock::pixel([3, 7])
+        );
+        assert_eq!(
+            "4x2".parse::<PixelBlock>().unwrap(),
+            PixelBlock::block(4, 2)
+        );
+        assert_eq!(
+            "4x2+10+-3".parse::<PixelBlock>().unwrap(),
+            PixelBlock {
+                origin: [10, -3],
+                size: [4, 2]
+            }
+        );
+        assert!("0x2".parse::<PixelBlock>().is_err());
+        assert!("4x".parse::<PixelBlock>().is_err());
+        assert!("4x2+1".parse::<PixelBlock>().is_err());
+        assert_eq!(parse_dims("7, 8").unwrap(), (7, 8));
+        assert!(parse_dims("7").is_err());
     }
 
     #[test]

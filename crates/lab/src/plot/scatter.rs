@@ -28,6 +28,44 @@ pub enum Grid {
     },
 }
 
+impl std::str::FromStr for Grid {
+    type Err = crate::LabError;
+
+    /// `"none"`, `"strata:NXxNY"` (e.g. `strata:4x4`) or `"elementary:M,K"`
+    /// (e.g. `elementary:6,2` for 2² columns × 2⁴ rows).
+    fn from_str(text: &str) -> Result<Self> {
+        let bad = || {
+            invalid(format!(
+                "grid \"{text}\": expected none, strata:NXxNY or elementary:M,K"
+            ))
+        };
+        let t = text.trim().to_ascii_lowercase();
+        if t == "none" {
+            return Ok(Grid::None);
+        }
+        let (kind, arg) = t.split_once(':').ok_or_else(bad)?;
+        match kind {
+            "strata" => {
+                let (a, b) = arg.split_once('x').ok_or_else(bad)?;
+                Ok(Grid::Strata {
+                    nx: a.parse().map_err(|_| bad())?,
+                    ny: b.parse().map_err(|_| bad())?,
+                })
+            }
+            "elementary" => {
+                let (m, k) = arg.split_once(',').ok_or_else(bad)?;
+                let (m, k): (u32, u32) =
+                    (m.parse().map_err(|_| bad())?, k.parse().map_err(|_| bad())?);
+                if k > m {
+                    return Err(invalid(format!("grid \"{text}\": k must not exceed m")));
+                }
+                Ok(Grid::Elementary { m, k })
+            }
+            _ => Err(bad()),
+        }
+    }
+}
+
 /// A scatter plot of 2D points.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScatterPlot {
@@ -256,6 +294,21 @@ mod tests {
                 .render()
                 .is_err()
         );
+    }
+
+    #[test]
+    fn grid_parsing() {
+        assert_eq!(
+            "strata:4x2".parse::<Grid>().unwrap(),
+            Grid::Strata { nx: 4, ny: 2 }
+        );
+        assert_eq!(
+            "elementary:6,2".parse::<Grid>().unwrap(),
+            Grid::Elementary { m: 6, k: 2 }
+        );
+        assert_eq!("none".parse::<Grid>().unwrap(), Grid::None);
+        assert!("elementary:2,6".parse::<Grid>().is_err());
+        assert!("lines:3".parse::<Grid>().is_err());
     }
 
     #[test]
