@@ -1,13 +1,12 @@
-//! The real backend: nyquist-pbrt reads the scene, the job's settings are
-//! written into the scene description (sampler, spp, filter, integrator,
-//! area-light sample count, resolution, crop window), and nyquist-render
-//! renders it. Sample patterns come from nyquist-sampling's registry.
+//! The real backend: nyquist-pbrt reads the scene, nyquist-render builds
+//! and renders it with the job's sampler, spp, filter, integrator,
+//! area-light sample count, resolution, crop window and seed. Sample
+//! patterns come from nyquist-sampling's registry.
 //!
-//! Status: nyquist-render does not yet expose a scene renderer (building a
-//! renderable scene from a `SceneDescription` and rendering it); until it
-//! does, [`NyquistBackend::render`] reads and overrides the scene and then
-//! reports that the renderer is missing, so the study report lists those
-//! renders as failed instead of showing invented images.
+//! The area-light sample count has no render option, so it is written into
+//! the description before the scene is built; everything else goes through
+//! `nyquist_render::RenderOptions`. Parsed descriptions and built scenes are
+//! kept for reuse (a study renders the same scene many times).
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -25,10 +24,19 @@ use crate::job::{
 };
 
 /// The backend that renders with nyquist itself.
-#[derive(Debug, Default)]
+#[derive(Default)]
 pub struct NyquistBackend {
     parsed: RefCell<HashMap<(PathBuf, u32), Rc<SceneDescription>>>,
+    built: RefCell<Vec<(SceneKey, Rc<nyquist_render::Scene>)>>,
+    /// Worker threads per render (`None`: one per core).
+    pub threads: Option<usize>,
 }
+
+/// What a built scene depends on: file, pbrt version, light-sample override.
+type SceneKey = (PathBuf, u32, Option<u32>);
+
+/// Built scenes kept at once (each holds its BVH).
+const BUILT_SCENES_KEPT: usize = 3;
 
 impl NyquistBackend {
     /// A backend with an empty cache of parsed scenes.
@@ -50,6 +58,29 @@ impl NyquistBackend {
         let d = Rc::new(load_description(path, version)?);
         self.parsed.borrow_mut().insert(key, d.clone());
         Ok(d)
+    }
+
+    /// The built scene of a job (its file, version and light-sample count).
+    pub fn scene(&self, job: &RenderJob) -> Result<Rc<nyquist_render::Scene>, StudyError> {
+        let key: SceneKey = (job.scene.clone(), job.pbrt_version, job.light_samples);
+        if let Some((_, s)) = self.built.borrow().iter().find(|(k, _)| *k == key) {
+            return Ok(s.clone());
+        }
+        let mut desc = (*self.description(&job.scene, job.pbrt_version)?).clone();
+        if let Some(n) = job.light_samples {
+            set_area_light_samples(&mut desc, n);
+        }
+        let scene = nyquist_render::Scene::build(&desc).map_err(|e| StudyError::Render {
+            job: job.describe(),
+            message: e.to_string(),
+        })?;
+        let scene = Rc::new(scene);
+        let mut built = self.built.borrow_mut();
+        if built.len() >= BUILT_SCENES_KEPT {
+            built.remove(0);
+        }
+        built.push((key, scene.clone()));
+        Ok(scene)
     }
 }
 
@@ -110,22 +141,7 @@ pub fn apply_overrides(desc: &mut SceneDescription, job: &RenderJob) {
         desc.integrator = plugin(i);
     }
     if let Some(n) = job.light_samples {
-        let set = |a: &mut NamedDesc| {
-            a.params
-                .add(Param::new("nsamples", ParamData::Int(vec![n as i64]), None))
-        };
-        for s in &mut desc.shapes {
-            if let Some(a) = &mut s.area_light {
-                set(a);
-            }
-        }
-        for o in &mut desc.objects {
-            for s in &mut o.shapes {
-                if let Some(a) = &mut s.area_light {
-                    set(a);
-                }
-            }
-        }
+        set_area_light_samples(desc, n);
     }
     if let Some([w, h]) = job.resolution {
         desc.film.params.add(Param::new(
@@ -143,6 +159,45 @@ pub fn apply_overrides(desc: &mut SceneDescription, job: &RenderJob) {
         desc.film
             .params
             .add(Param::new("cropwindow", ParamData::Float(c.to_vec()), None));
+    }
+}
+
+/// Sets `nsamples` of every area light (world and object shapes) to `n`.
+pub fn set_area_light_samples(desc: &mut SceneDescription, n: u32) {
+    let set = |a: &mut NamedDesc| {
+        a.params
+            .add(Param::new("nsamples", ParamData::Int(vec![n as i64]), None))
+    };
+    for s in &mut desc.shapes {
+        if let Some(a) = &mut s.area_light {
+            set(a);
+        }
+    }
+    for o in &mut desc.objects {
+        for s in &mut o.shapes {
+            if let Some(a) = &mut s.area_light {
+                set(a);
+            }
+        }
+    }
+}
+
+/// The render options of a job (everything but the area-light samples,
+/// which [`NyquistBackend::scene`] writes into the description).
+pub fn render_options(job: &RenderJob, threads: Option<usize>) -> nyquist_render::RenderOptions {
+    nyquist_render::RenderOptions {
+        sampler: Some(named(
+            &job.sampler.name,
+            &sampler_params_for_spp(&job.sampler.name, &job.sampler.params, job.spp),
+        )),
+        spp: None,
+        filter: job.filter.as_ref().map(plugin),
+        integrator: job.integrator.as_ref().map(plugin),
+        seed: job.seed,
+        resolution: job.resolution,
+        crop_window: job.crop_window.map(|c| c.map(|v| v as f32)),
+        threads,
+        ..Default::default()
     }
 }
 
@@ -212,24 +267,31 @@ impl RenderBackend for NyquistBackend {
     }
 
     fn render(&self, job: &RenderJob) -> Result<RenderedImage, StudyError> {
-        let mut desc = (*self.description(&job.scene, job.pbrt_version)?).clone();
-        apply_overrides(&mut desc, job);
-        render_description(&desc, job)
+        let scene = self.scene(job)?;
+        let result =
+            nyquist_render::render(&scene, &render_options(job, self.threads)).map_err(|e| {
+                StudyError::Render {
+                    job: job.describe(),
+                    message: e.to_string(),
+                }
+            })?;
+        if result.partial {
+            return Err(StudyError::Render {
+                job: job.describe(),
+                message: "the render was interrupted".into(),
+            });
+        }
+        let img = &result.image;
+        Ok(RenderedImage {
+            width: img.width as u32,
+            height: img.height as u32,
+            pixels: img.pixels.iter().map(|p| [p[0], p[1], p[2]]).collect(),
+            seconds: result.stats.time.as_secs_f64(),
+            samples: result.stats.samples,
+        })
     }
 
     fn sample_points(&self, request: &PatternRequest) -> Result<Vec<[f32; 2]>, String> {
         sampler_points(request)
     }
-}
-
-/// Renders a prepared description. Waits for nyquist-render's scene
-/// renderer (see the module documentation).
-fn render_description(
-    _desc: &SceneDescription,
-    job: &RenderJob,
-) -> Result<RenderedImage, StudyError> {
-    Err(StudyError::Render {
-        job: job.describe(),
-        message: "nyquist-render does not provide a scene renderer yet (needed: build a scene from a SceneDescription and render it with a seed)".into(),
-    })
 }

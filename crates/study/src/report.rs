@@ -504,7 +504,7 @@ fn figure(
                 format!("<br><span class=\"note\">{}</span>", escape(note))
             };
             format!(
-                "<figure><img class=\"px\" src=\"{src}\" alt=\"{}\" width=\"{}\"><figcaption><b>{}</b>{m}<br>{:.2} s {note}<br><button onclick=\"cmpPick('{}','{src}',0)\">A</button><button onclick=\"cmpPick('{}','{src}',1)\">B</button></figcaption></figure>\n",
+                "<figure><img class=\"px\" src=\"{src}\" alt=\"{}\" width=\"{}\"><figcaption><b>{}</b>{m}<br>{:.3} s {note}<br><button onclick=\"cmpPick('{}','{src}',0)\">A</button><button onclick=\"cmpPick('{}','{src}',1)\">B</button></figcaption></figure>\n",
                 escape(label),
                 display_width(img.width),
                 escape(label),
@@ -558,7 +558,7 @@ fn metric_table(rows: &[MetricRow], crops: &[String]) -> String {
             s.push_str(&num(m.map(|m| m.rmse), 5));
             s.push_str(&num(m.map(|m| m.rel_mse), 5));
         }
-        s.push_str(&num(r.seconds, 2));
+        s.push_str(&num(r.seconds, 3));
         let _ = writeln!(
             s,
             "<td>{}</td></tr>",

@@ -72,6 +72,9 @@ pub struct QuickSpec {
     /// Cap on light samples (default: none).
     #[serde(default)]
     pub max_light_samples: Option<u32>,
+    /// Cap on the references' light samples (default: none).
+    #[serde(default)]
+    pub reference_light_samples: Option<u32>,
 }
 
 fn default_quick_scale() -> f64 {
@@ -95,6 +98,7 @@ impl Default for QuickSpec {
             reference_spp: default_quick_reference_spp(),
             max_seeds: default_quick_seeds(),
             max_light_samples: None,
+            reference_light_samples: None,
         }
     }
 }
@@ -562,7 +566,8 @@ impl Study {
     /// `quick.resolution_scale` (at least 8 pixels a side), spp lists cut at
     /// `quick.max_spp`, references capped at `quick.reference_spp`, the first
     /// `quick.max_seeds` seeds, light samples capped at
-    /// `quick.max_light_samples`.
+    /// `quick.max_light_samples` (and the references' at
+    /// `quick.reference_light_samples`).
     pub fn quick(&self) -> Study {
         let q = self.spec.quick.clone();
         let mut spec = self.spec.clone();
@@ -576,7 +581,11 @@ impl Study {
         for scene in &mut spec.scenes {
             scene.resolution = scene.resolution.map(scale);
             scene.reference.spp = scene.reference.spp.min(q.reference_spp);
-            scene.reference.light_samples = scene.reference.light_samples.map(cap_light);
+            scene.reference.light_samples = scene
+                .reference
+                .light_samples
+                .map(cap_light)
+                .map(|n| q.reference_light_samples.map_or(n, |m| n.min(m)));
         }
         for e in &mut spec.experiments {
             match e.pairing {

@@ -89,3 +89,80 @@ fn stratified_pattern_has_one_point_per_stratum() {
         assert!(cells.iter().all(|&c| c));
     }
 }
+
+#[test]
+fn tiny_study_with_the_real_renderer() {
+    use nyquist_study::{NyquistBackend, Progress, Study, StudyOptions, run_loaded_study};
+    let dir = tempfile::tempdir().unwrap();
+    let scene = common::shared_dir().join("scenes/checkerboard/pbrt-v1/checkerboard.pbrt");
+    let text = format!(
+        r#"
+[study]
+name = "tiny"
+title = "Tiny real study"
+[[sampler]]
+label = "jittered"
+name = "stratified"
+params = {{ jitter = true }}
+[[sampler]]
+label = "uniform"
+name = "uniform"
+[[sampler]]
+label = "random"
+name = "random"
+[[scene]]
+id = "checkerboard"
+path = "{}"
+pbrt_version = 1
+resolution = [32, 32]
+reference = {{ sampler = "random", spp = 64 }}
+[scene.crops.horizon]
+window = [0.2, 0.8, 0.18, 0.34]
+[[experiment]]
+id = "e"
+title = "E"
+scene = "checkerboard"
+samplers = ["jittered", "uniform"]
+spp = [1, 16]
+[timing]
+scene = "checkerboard"
+resolution = [16, 16]
+samplers = ["jittered"]
+spp = [1, 4]
+[patterns]
+samplers = ["jittered"]
+spp = 4
+"#,
+        scene.display()
+    );
+    let path = dir.path().join("tiny.toml");
+    std::fs::write(&path, text).unwrap();
+    let study = Study::load(&path).unwrap();
+    let opts = StudyOptions {
+        output_dir: Some(dir.path().join("out")),
+        progress: Progress::Never,
+        ..Default::default()
+    };
+    let backend = NyquistBackend::new();
+    let outcome = run_loaded_study(&study, &opts, &backend).unwrap();
+    assert!(outcome.failures.is_empty(), "{:?}", outcome.failures);
+    assert_eq!(outcome.rendered, 1 + 4 + 2);
+    let rows = &outcome.summary.experiments[0].rows;
+    let rmse = |sampler: &str, spp: u32| {
+        rows.iter()
+            .find(|r| r.sampler == sampler && r.spp == spp)
+            .and_then(|r| r.rmse)
+            .unwrap()
+    };
+    // more samples, less error, for both samplers
+    assert!(rmse("jittered", 16) < rmse("jittered", 1));
+    assert!(rmse("uniform", 16) < rmse("uniform", 1));
+    let report = dir.path().join("out/report");
+    assert!(report.join("index.html").is_file());
+    assert!(report.join("plots/pattern-jittered-d0-1.svg").is_file());
+    assert!(report.join("timing.md").is_file());
+    // resuming renders nothing
+    let again = NyquistBackend::new();
+    let outcome2 = run_loaded_study(&study, &opts, &again).unwrap();
+    assert_eq!((outcome2.rendered, outcome2.cached), (0, 7));
+}

@@ -127,6 +127,9 @@ fn quick_seed_study_writes_the_report() {
     // the page works offline: no external resources
     assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
     assert!(html.contains("table class=\"sortable\"") && html.contains("id=\"cmp-view\""));
+    // the check against pbrt-v1's render of the checkerboard
+    assert!(report.join("img/external-checkerboard.png").is_file());
+    assert!(html.contains("id=\"external\""));
     let results: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(report.join("results.json")).unwrap())
             .unwrap();

@@ -175,6 +175,7 @@ fn quick_reduces_the_same_study() {
     let board = q.scene("checkerboard").unwrap();
     assert_eq!(board.resolution, Some([70, 70]));
     assert_eq!(board.reference.spp, 32);
+    assert_eq!(q.scene("buddha").unwrap().reference.light_samples, Some(4));
     let t = q.spec.timing.as_ref().unwrap();
     assert_eq!(t.spp, vec![1, 4, 16]);
     assert_eq!(t.resolution, Some([210, 210]));
