@@ -1,0 +1,151 @@
+//! The shared pbrt-v1 scenes, read by nyquist-pbrt and rendered here,
+//! against pbrt-v1's own renders (`shared/references/pbrt-v1`, 64 spp):
+//! block means, and the orientation of the image (pbrt-v1's LookAt is
+//! mirrored relative to pbrt-v2 and later).
+
+mod common;
+
+use std::path::Path;
+
+use nyquist_render::nyquist_scene::scene_desc::NamedDesc;
+use nyquist_render::nyquist_scene::{SceneDescription, Transform};
+use nyquist_render::{Image, RenderOptions, Scene, read_image, render};
+
+fn load(scene: &str) -> Option<(SceneDescription, Image)> {
+    let shared = common::shared();
+    let path = shared.join("scenes").join(scene);
+    let reference = shared.join("references/pbrt-v1").join(format!(
+        "{}-ld64.exr",
+        Path::new(scene).file_stem().unwrap().to_string_lossy()
+    ));
+    if !path.exists() || !reference.exists() {
+        eprintln!("shared scenes not found; skipping");
+        return None;
+    }
+    let parsed = nyquist_pbrt::parse_file(&path, &nyquist_pbrt::ParseOptions::default()).unwrap();
+    Some((parsed.scene, read_image(&reference).unwrap()))
+}
+
+/// Mean of (r+g+b)/3 over `block`×`block` blocks of `img`, each channel
+/// clamped to [0, 1] first (as displayed: the visible emitters, e.g. the
+/// Killeroo's light at L = 2000, would otherwise decide the comparison).
+fn blocks(img: &Image, block: usize) -> Vec<f64> {
+    let mut clamped = img.clone();
+    for p in clamped.pixels.iter_mut() {
+        for c in p.iter_mut().take(3) {
+            *c = c.clamp(0.0, 1.0);
+        }
+    }
+    let mut out = Vec::new();
+    for by in 0..img.height / block {
+        for bx in 0..img.width / block {
+            let m = clamped.block_mean(bx * block, by * block, (bx + 1) * block, (by + 1) * block);
+            out.push((m[0] + m[1] + m[2]) / 3.0);
+        }
+    }
+    out
+}
+
+/// Relative RMS difference of block means and the ratio of the image means.
+fn compare(ours: &Image, reference: &Image, block_ours: usize, block_ref: usize) -> (f64, f64) {
+    let a = blocks(ours, block_ours);
+    let b = blocks(reference, block_ref);
+    assert_eq!(a.len(), b.len());
+    let mb = b.iter().sum::<f64>() / b.len() as f64;
+    let ma = a.iter().sum::<f64>() / a.len() as f64;
+    let rms = (a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        / a.len() as f64)
+        .sqrt();
+    (rms / mb, ma / mb)
+}
+
+fn mirrored(mut d: SceneDescription) -> SceneDescription {
+    let s = Transform::scale(glam::Vec3::new(-1.0, 1.0, 1.0)).unwrap();
+    d.camera.camera_to_world = d.camera.camera_to_world.then_after(&s);
+    d
+}
+
+fn opts(scale: u32, full: [u32; 2], spp: u32) -> RenderOptions {
+    RenderOptions {
+        sampler: Some(NamedDesc::new("random")),
+        spp: Some(spp),
+        resolution: Some([full[0] / scale, full[1] / scale]),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn checkerboard_matches_pbrt_v1_and_its_orientation() {
+    let Some((desc, reference)) = load("checkerboard/pbrt-v1/checkerboard.pbrt") else {
+        return;
+    };
+    let scene = Scene::build(&desc).unwrap();
+    let r = render(&scene, &opts(1, [200, 200], 16)).unwrap();
+    let (rms, ratio) = compare(&r.image, &reference, 20, 20);
+    let m = Scene::build(&mirrored(desc)).unwrap();
+    let rm = render(&m, &opts(1, [200, 200], 16)).unwrap();
+    let (rms_m, ratio_m) = compare(&rm.image, &reference, 20, 20);
+    eprintln!(
+        "checkerboard: block rel. RMS {rms:.4}, mean ratio {ratio:.4}; mirrored: {rms_m:.4}, {ratio_m:.4}"
+    );
+    assert!(rms < 0.05, "block means differ from pbrt-v1 by {rms}");
+    assert!((ratio - 1.0).abs() < 0.02, "mean ratio {ratio}");
+    assert!(
+        rms_m > 3.0 * rms,
+        "the mirrored image should not match: {rms_m} vs {rms}"
+    );
+}
+
+#[test]
+fn killeroo_matches_pbrt_v1() {
+    let Some((desc, reference)) = load("killeroo/pbrt-v1/killeroo-simple.pbrt") else {
+        return;
+    };
+    let scene = Scene::build(&desc).unwrap();
+    let r = render(&scene, &opts(2, [300, 300], 4)).unwrap();
+    let (rms, ratio) = compare(&r.image, &reference, 15, 30);
+    let m = Scene::build(&mirrored(desc)).unwrap();
+    let rm = render(&m, &opts(2, [300, 300], 4)).unwrap();
+    let (rms_m, ratio_m) = compare(&rm.image, &reference, 15, 30);
+    eprintln!(
+        "killeroo: block rel. RMS {rms:.4}, mean ratio {ratio:.4}; mirrored: {rms_m:.4}, {ratio_m:.4}"
+    );
+    // 4 spp at half resolution: about 3% of the block RMS is noise.
+    assert!(rms < 0.07, "block means differ from pbrt-v1 by {rms}");
+    assert!((ratio - 1.0).abs() < 0.03, "mean ratio {ratio}");
+    assert!(
+        rms_m > 3.0 * rms,
+        "the mirrored image should not match: {rms_m} vs {rms}"
+    );
+}
+
+#[test]
+fn spheres_over_plane_matches_pbrt_v1() {
+    let Some((desc, reference)) = load("spheres/pbrt-v1/spheres-over-plane.pbrt") else {
+        return;
+    };
+    let scene = Scene::build(&desc).unwrap();
+    // 638x383 -> 319x191 (the reference's last row is left out of the blocks).
+    let r = render(&scene, &opts(2, [638, 383], 4)).unwrap();
+    let (rms, ratio) = compare(&r.image, &reference, 11, 22);
+    let m = Scene::build(&mirrored(desc)).unwrap();
+    let rm = render(&m, &opts(2, [638, 383], 4)).unwrap();
+    let (rms_m, _) = compare(&rm.image, &reference, 11, 22);
+    eprintln!(
+        "spheres-over-plane: block rel. RMS {rms:.4}, mean ratio {ratio:.4}; mirrored: {rms_m:.4}"
+    );
+    // Known difference: pbrt-v1's render shows grey, noisy light under the
+    // glass spheres where nyquist (and pbrt-v3's direct lighting) has black
+    // shadows; mirror-sphere shadows, reflections, refractions and the
+    // texture agree. Hence the wider tolerance here.
+    assert!(rms < 0.30, "block means differ from pbrt-v1 by {rms}");
+    assert!((ratio - 1.0).abs() < 0.08, "mean ratio {ratio}");
+    assert!(
+        rms_m > 1.5 * rms,
+        "the mirrored image should not match: {rms_m} vs {rms}"
+    );
+}
