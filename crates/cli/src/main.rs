@@ -122,20 +122,69 @@ fn render(args: RenderArgs) -> Result<(), String> {
 }
 
 fn list() -> Result<(), String> {
-    println!("Samplers (Sampler \"name\" ...; --sampler NAME):");
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    use nyquist_render::{
+        film::film_infos, filter_infos, integrator_infos, light_infos, material_infos,
+        texture_infos,
+    };
+    use nyquist_scene::{camera::camera_infos, shapes::shape_infos};
+    writeln!(out, "Samplers (Sampler \"name\" ...; --sampler NAME):").expect("writing to a String");
     for info in nyquist_sampling::sampler_infos() {
         let aliases = if info.aliases.is_empty() {
             String::new()
         } else {
             format!(" (also: {})", info.aliases.join(", "))
         };
-        println!("  {}{aliases}: {}", info.name, info.doc);
+        writeln!(out, "  {}{aliases}: {}", info.name, info.doc).expect("writing to a String");
         for p in info.params {
-            println!(
-                "      \"{} {}\" default {}  {}",
+            writeln!(
+                out,
+                "      \"{} {}\" [{}]  {}",
                 p.ty, p.name, p.default, p.doc
-            );
+            )
+            .expect("writing to a String");
         }
     }
+    let groups: [(&str, &[nyquist_scene::info::ComponentInfo]); 8] = [
+        ("Filters (PixelFilter; --filter NAME)", filter_infos()),
+        (
+            "Integrators (Integrator / SurfaceIntegrator; --integrator NAME)",
+            integrator_infos(),
+        ),
+        ("Shapes (Shape)", shape_infos()),
+        ("Materials (Material)", material_infos()),
+        ("Textures (Texture)", texture_infos()),
+        ("Lights (LightSource, AreaLightSource)", light_infos()),
+        ("Cameras (Camera)", camera_infos()),
+        ("Film (Film)", film_infos()),
+    ];
+    for (title, infos) in groups {
+        writeln!(out, "\n{title}:").expect("writing to a String");
+        for info in infos {
+            writeln!(out, "  {}: {}", info.name, info.doc).expect("writing to a String");
+            for p in info.params {
+                let default = if p.default.is_empty() {
+                    "required"
+                } else {
+                    p.default
+                };
+                writeln!(
+                    out,
+                    "      \"{} {}\" [{}]  {}",
+                    p.ty, p.name, default, p.doc
+                )
+                .expect("writing to a String");
+            }
+        }
+    }
+    print_stdout(&out);
     Ok(())
+}
+
+/// Prints to stdout, ending quietly if the reader went away (e.g. `| head`).
+fn print_stdout(text: &str) {
+    use std::io::Write as _;
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(text.as_bytes()).and_then(|()| out.flush());
 }
