@@ -85,12 +85,12 @@ fn main() {
     ));
     rows.push((
         "base2::van_der_corput".into(),
-        block(budget, |i, d| van_der_corput(i, d)),
+        block(budget, van_der_corput),
     ));
-    rows.push(("base2::sobol2".into(), block(budget, |i, d| sobol2(i, d))));
+    rows.push(("base2::sobol2".into(), block(budget, sobol2)));
     rows.push((
         "base2::larcher_pillichshammer".into(),
-        block(budget, |i, d| larcher_pillichshammer(i, d)),
+        block(budget, larcher_pillichshammer),
     ));
     rows.push((
         "radical_inverse_u32, bases 2, 3, 5, 7".into(),

@@ -1,12 +1,51 @@
 //! # nyquist-sampling
 //!
 //! Sample generators for Monte Carlo rendering, standing alone (no renderer
-//! dependency): low-level building blocks (radical inverses, base-2
-//! generator matrices, scramblers) and pixel samplers behind the one
-//! [`Sampler`] trait that nyquist's renderer, its lab, and your own code share.
+//! dependency): building blocks — exact radical inverses ([`radical_inverse`],
+//! [`primes`]), base-2 generators and the (0,2)-sequence ([`base2`]), Joe–Kuo
+//! Sobol' matrices ([`sobol`]), Owen scrambling ([`owen`]), hashed
+//! permutations ([`permute`]) — and pixel samplers behind the one [`Sampler`]
+//! trait that nyquist's renderer, its lab and your own code share.
 //!
-//! See [`sampler`] for the contract and the fixed dimension layout, and
-//! [`registry`] to create a sampler by its pbrt name.
+//! Create a sampler by its pbrt name with [`create_sampler`] (the list, with
+//! parameters, is [`sampler_infos`]); [`sampler`] documents the protocol and
+//! the fixed dimension layout, and each sampler's module says which
+//! dimensions its values (e.g. the area-light samples) land on:
+//!
+//! | name | module |
+//! |---|---|
+//! | `random` | [`random`] |
+//! | `stratified`, `uniform` | [`stratified`] |
+//! | `bestcandidate` | [`best_candidate`] |
+//! | `lowdiscrepancy` (`02sequence`), `maxmindist` | [`low_discrepancy`] |
+//! | `hammersley` | [`hammersley`] |
+//! | `halton` | [`halton`] |
+//! | `sobol` | [`sobol_sampler`] |
+//! | `zsobol` | [`zsobol`] |
+//! | `paddedsobol` | [`padded_sobol`] |
+//! | `pmj02` | [`pmj02`] |
+//!
+//! ```
+//! use nyquist_sampling::{create_sampler, ParamValue, SamplerContext, SamplerParams};
+//! let params = SamplerParams::new()
+//!     .with("pixelsamples", ParamValue::Int(4))
+//!     .with("decorrelate", ParamValue::Str("cranley-patterson".into()));
+//! let ctx = SamplerContext { resolution: [640, 480], seed: 1 };
+//! let mut sampler = create_sampler("hammersley", &params, ctx).unwrap();
+//! let light = sampler.request_2d_array(16);
+//! // n-dimensional Hammersley gives each array element its own dimensions:
+//! assert_eq!(sampler.array_dimensions(light), 5..37);
+//! sampler.start_pixel([10, 20]);
+//! for i in 0..sampler.pixel_sample_count() {
+//!     sampler.start_sample(i);
+//!     let camera = sampler.camera_sample();
+//!     assert!(camera.film[0] < 1.0 && camera.lens[1] < 1.0);
+//!     for u in sampler.array_2d(light) {
+//!         assert!(u[0] < 1.0 && u[1] < 1.0);
+//!     }
+//!     let _bsdf_choice = sampler.get_1d(); // dimension 37
+//! }
+//! ```
 #![warn(missing_docs)]
 #![allow(clippy::needless_range_loop)]
 
@@ -35,3 +74,8 @@ pub mod zsobol;
 pub use params::{ParamValue, SamplerParams};
 pub use registry::{SamplerContext, SamplerError, SamplerInfo, create_sampler, sampler_infos};
 pub use sampler::{ArrayId, CameraSample, Sampler, dims};
+
+/// The crate README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
