@@ -21,7 +21,7 @@ use nyquist_lab::points::{
 use nyquist_lab::reference::{jittered, sobol_2d};
 use nyquist_lab::source::{FnSource, PointSource, SamplerSource, point_sets};
 use nyquist_lab::{PointSet, Result};
-use nyquist_sampling::{ParamValue, SamplerContext, SamplerParams};
+use nyquist_sampling::{ParamValue, SamplerParams};
 
 fn save(c: &nyquist_lab::plot::Canvas, dir: &Path, name: &str) -> Result<()> {
     c.save(&dir.join(format!("{name}.svg")))?;
@@ -43,11 +43,12 @@ fn main() -> Result<()> {
     // The study's Hammersley dims 7, 8 (bases 17, 19) and 8, 9 over a block.
     for (decor, tag) in [("offset", "offset"), ("cranley-patterson", "cp")] {
         let params = SamplerParams::new().with("decorrelate", ParamValue::Str(decor.into()));
-        let mut s = create_with_spp("hammersley", &params, 16, SamplerContext::default())?;
+        let block = PixelBlock::block(16, 16);
+        let mut s = create_with_spp("hammersley", &params, 16, block.context(0))?;
         let t = collect_points(
             s.as_mut(),
             &CollectSpec {
-                pixels: PixelBlock::block(16, 16),
+                pixels: block,
                 dims: 10,
                 pattern: RequestPattern::pairs(),
             },
@@ -87,19 +88,15 @@ fn main() -> Result<()> {
     save(&p.render()?, &dir, "sobol_net")?;
 
     // A block of pixels of the stratified sampler.
-    let mut s = create_with_spp(
-        "stratified",
-        &SamplerParams::new(),
-        16,
-        SamplerContext::default(),
-    )?;
+    let block = PixelBlock {
+        origin: [8, 4],
+        size: [4, 3],
+    };
+    let mut s = create_with_spp("stratified", &SamplerParams::new(), 16, block.context(0))?;
     let t = collect_points(
         s.as_mut(),
         &CollectSpec {
-            pixels: PixelBlock {
-                origin: [8, 4],
-                size: [4, 3],
-            },
+            pixels: block,
             dims: 2,
             pattern: RequestPattern::pairs(),
         },

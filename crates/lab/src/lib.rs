@@ -17,9 +17,11 @@
 //! use nyquist_lab::plot::{Grid, ScatterPlot};
 //! use nyquist_sampling::{SamplerContext, SamplerParams};
 //!
-//! let mut s = create_with_spp("random", &SamplerParams::new(), 16, SamplerContext::default())?;
+//! let block: PixelBlock = "2x2".parse()?; // or "x,y" for one pixel
+//! // The context's film resolution covers the block (samplers index pixels by it).
+//! let mut s = create_with_spp("random", &SamplerParams::new(), 16, block.context(0))?;
 //! let table = collect_points(s.as_mut(), &CollectSpec {
-//!     pixels: PixelBlock::block(2, 2),
+//!     pixels: block,
 //!     dims: 9,
 //!     pattern: RequestPattern::parse("2,1")?,
 //! })?;

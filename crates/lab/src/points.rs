@@ -155,6 +155,21 @@ impl PixelBlock {
     pub fn count(&self) -> usize {
         self.size[0] as usize * self.size[1] as usize
     }
+
+    /// A sampler context whose film resolution covers the block (from pixel
+    /// (0, 0) to the block's far corner). Samplers that index the whole image
+    /// (`hammersley` with `decorrelate = offset`, `sobol`, `zsobol`, `halton`)
+    /// number pixels by `y · width + x`; with a smaller resolution distinct
+    /// pixels of the block would share indices.
+    pub fn context(&self, seed: u64) -> SamplerContext {
+        let far = |k: usize| {
+            (self.origin[k].max(0) as i64 + self.size[k] as i64).clamp(1, u32::MAX as i64) as u32
+        };
+        SamplerContext {
+            resolution: [far(0), far(1)],
+            seed,
+        }
+    }
 }
 
 impl std::str::FromStr for PixelBlock {
@@ -346,6 +361,8 @@ enum ArrayLayout {
 
 /// Runs `sampler` (freshly created: arrays are requested here) over the
 /// pixels of `spec` and records dimensions `0..spec.dims` of every sample.
+/// Create the sampler with [`PixelBlock::context`] so that its film
+/// resolution covers the block.
 ///
 /// Errors when `spec.dims` is 0, the block is empty, an array layout is not
 /// one of the two documented ones, or the sampler skips a dimension (so

@@ -6,7 +6,7 @@ use nyquist_lab::points::{
     CollectSpec, Coords, PixelBlock, RequestPattern, collect_points, create_with_spp,
 };
 use nyquist_lab::source::{PointSource, Randomisation, SamplerSource};
-use nyquist_sampling::{ParamValue, SamplerContext, SamplerParams};
+use nyquist_sampling::{ParamValue, SamplerParams};
 
 fn hammersley_table(
     decorrelate: &str,
@@ -15,7 +15,7 @@ fn hammersley_table(
     dims: u32,
 ) -> nyquist_lab::points::PointTable {
     let params = SamplerParams::new().with("decorrelate", ParamValue::Str(decorrelate.into()));
-    let mut s = create_with_spp("hammersley", &params, spp, SamplerContext::default()).unwrap();
+    let mut s = create_with_spp("hammersley", &params, spp, block.context(0)).unwrap();
     collect_points(
         s.as_mut(),
         &CollectSpec {
@@ -68,7 +68,8 @@ fn per_element_arrays_use_their_own_dimensions() {
     // reading those dimensions with get_2d calls.
     let params = SamplerParams::new();
     let collect = |pattern: &str| {
-        let mut s = create_with_spp("hammersley", &params, 8, SamplerContext::default()).unwrap();
+        let mut s =
+            create_with_spp("hammersley", &params, 8, PixelBlock::block(2, 2).context(0)).unwrap();
         collect_points(
             s.as_mut(),
             &CollectSpec {
