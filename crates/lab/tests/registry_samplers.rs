@@ -5,6 +5,7 @@ use nyquist_lab::metrics::{check_net_base2, l2_star, pearson, periodogram};
 use nyquist_lab::points::{
     CollectSpec, Coords, PixelBlock, RequestPattern, collect_points, create_with_spp,
 };
+use nyquist_lab::reference::radical_inverse;
 use nyquist_lab::source::{PointSource, Randomisation, SamplerSource};
 use nyquist_sampling::{ParamValue, SamplerParams};
 
@@ -99,6 +100,27 @@ fn offset_hammersley_pixel_zero_is_the_hammersley_set() {
             + 1.0 / (4.0 * n)
             - 1.0 / (72.0 * n * n);
         assert!(((n * d).powi(2) - formula).abs() < 1e-9, "m={m}");
+    }
+}
+
+#[test]
+fn offset_hammersley_dims_7_8_are_the_halton_components_of_the_study_figure() {
+    // g = p·N + i with p = y·width + x: dimension 7 is Φ₁₇(g), 8 is Φ₁₉(g)
+    // (checked against the lab's own exact radical inverse).
+    let block = PixelBlock::block(4, 4);
+    let t = hammersley_table("offset", 16, block, 9);
+    for r in 0..t.len() {
+        let [x, y] = t.pixel[r];
+        let g = ((y * 4 + x) * 16) as u64 + t.index[r] as u64;
+        let row = t.row(r);
+        assert!(
+            (row[7] as f64 - radical_inverse(17, g)).abs() < 1e-6,
+            "g={g}"
+        );
+        assert!(
+            (row[8] as f64 - radical_inverse(19, g)).abs() < 1e-6,
+            "g={g}"
+        );
     }
 }
 
