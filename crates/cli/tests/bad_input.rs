@@ -1,0 +1,554 @@
+//! The command line on bad and hostile input: every case must end with a
+//! clear error (naming file:line where it applies), a non-zero exit status,
+//! no panic, and no output file.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// A scene that renders in a blink; `{WORLD}` is replaced by each case.
+const TEMPLATE: &str = r#"LookAt 0 1 -4  0 0 0  0 1 0
+Camera "perspective" "float fov" [40]
+Film "image" "integer xresolution" [16] "integer yresolution" [12]
+Sampler "random" "integer pixelsamples" [1]
+Integrator "directlighting"
+WorldBegin
+LightSource "point" "point from" [0 4 -2] "rgb I" [10 10 10]
+{WORLD}
+WorldEnd
+"#;
+
+struct Outcome {
+    code: i32,
+    stderr: String,
+    output: PathBuf,
+}
+
+fn nyquist(dir: &Path, scene: &str, extra: &[&str]) -> Outcome {
+    let scene_path = dir.join("scene.pbrt");
+    std::fs::write(&scene_path, scene).unwrap();
+    run_on(dir, &scene_path, extra)
+}
+
+fn run_on(dir: &Path, scene_path: &Path, extra: &[&str]) -> Outcome {
+    let output = dir.join("out.exr");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_nyquist"));
+    cmd.arg("render")
+        .arg(scene_path)
+        .arg("-o")
+        .arg(&output)
+        .arg("--quiet");
+    cmd.args(extra);
+    let out = cmd.output().expect("run nyquist");
+    Outcome {
+        code: out.status.code().unwrap_or(-1),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        output,
+    }
+}
+
+fn world(w: &str) -> String {
+    TEMPLATE.replace("{WORLD}", w)
+}
+
+/// Asserts a clean failure whose message contains every fragment.
+fn assert_fails(o: &Outcome, fragments: &[&str]) {
+    assert_ne!(o.code, 0, "expected failure, stderr: {}", o.stderr);
+    assert!(!o.stderr.contains("panicked"), "panic: {}", o.stderr);
+    for f in fragments {
+        assert!(o.stderr.contains(f), "expected {f:?} in: {}", o.stderr);
+    }
+    assert!(
+        !o.output.exists(),
+        "an output file was written despite the error"
+    );
+    let partial = o.output.with_file_name("out.partial.exr");
+    assert!(
+        !partial.exists(),
+        "a partial output file was written despite the error"
+    );
+}
+
+fn tmp() -> tempfile::TempDir {
+    tempfile::tempdir().unwrap()
+}
+
+#[test]
+fn good_scene_renders_and_writes_the_file() {
+    let d = tmp();
+    let o = nyquist(d.path(), &world(r#"Shape "sphere""#), &[]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(o.output.exists());
+}
+
+#[test]
+fn missing_scene_file() {
+    let d = tmp();
+    let o = run_on(d.path(), &d.path().join("nope.pbrt"), &[]);
+    assert_fails(&o, &["nope.pbrt"]);
+}
+
+#[test]
+fn unknown_directive_is_located() {
+    let d = tmp();
+    let o = nyquist(d.path(), &world("Sphere 1"), &[]);
+    assert_fails(&o, &["scene.pbrt:8:1"]);
+}
+
+#[test]
+fn unknown_shape_parameter_is_located() {
+    let d = tmp();
+    let o = nyquist(d.path(), &world(r#"Shape "sphere" "float radiu" [1]"#), &[]);
+    assert_fails(&o, &["scene.pbrt:8:", "radiu"]);
+}
+
+#[test]
+fn wrong_parameter_type_is_located() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "sphere" "integer radius" [1]"#),
+        &[],
+    );
+    assert_fails(&o, &["scene.pbrt:8:", "radius"]);
+}
+
+#[test]
+fn unknown_shape_kind() {
+    let d = tmp();
+    let o = nyquist(d.path(), &world(r#"Shape "teapot""#), &[]);
+    assert_fails(&o, &["scene.pbrt:8:", "teapot"]);
+}
+
+#[test]
+fn missing_ply_mesh() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "plymesh" "string filename" "missing.ply""#),
+        &[],
+    );
+    assert_fails(&o, &["missing.ply"]);
+}
+
+#[test]
+fn truncated_binary_ply() {
+    let d = tmp();
+    let mut ply = b"ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n".to_vec();
+    ply.extend_from_slice(&[0u8; 20]); // 3 vertices need 36 bytes
+    std::fs::write(d.path().join("cut.ply"), ply).unwrap();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "plymesh" "string filename" "cut.ply""#),
+        &[],
+    );
+    assert_fails(&o, &["cut.ply"]);
+}
+
+#[test]
+fn corrupt_ply_header() {
+    let d = tmp();
+    std::fs::write(
+        d.path().join("bad.ply"),
+        b"ply\nformat ascii 1.0\nelement vertex lots\nend_header\n",
+    )
+    .unwrap();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "plymesh" "string filename" "bad.ply""#),
+        &[],
+    );
+    assert_fails(&o, &["bad.ply"]);
+}
+
+#[test]
+fn ply_face_index_out_of_range() {
+    let d = tmp();
+    std::fs::write(
+        d.path().join("idx.ply"),
+        b"ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n",
+    )
+    .unwrap();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "plymesh" "string filename" "idx.ply""#),
+        &[],
+    );
+    assert_fails(&o, &["idx.ply"]);
+}
+
+#[test]
+fn ply_with_absurd_vertex_count_is_refused_before_allocating() {
+    let d = tmp();
+    std::fs::write(
+        d.path().join("huge.ply"),
+        b"ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
+    )
+    .unwrap();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "plymesh" "string filename" "huge.ply""#),
+        &[],
+    );
+    assert_fails(&o, &["huge.ply"]);
+}
+
+#[test]
+fn trianglemesh_index_out_of_range() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "trianglemesh" "integer indices" [0 1 5] "point P" [0 0 0 1 0 0 0 1 0]"#),
+        &[],
+    );
+    assert_fails(&o, &["scene.pbrt:8:"]);
+}
+
+#[test]
+fn absurd_loop_subdivision_level() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(
+            r#"Shape "loopsubdiv" "integer levels" [40] "integer indices" [0 1 2] "point P" [0 0 0 1 0 0 0 1 0]"#,
+        ),
+        &[],
+    );
+    assert_fails(&o, &["scene.pbrt:8:", "limit"]);
+}
+
+#[test]
+fn missing_texture_image() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(
+            r#"Texture "t" "spectrum" "imagemap" "string filename" "nothere.exr"
+Material "matte" "texture Kd" "t"
+Shape "sphere""#,
+        ),
+        &[],
+    );
+    assert_fails(&o, &["nothere.exr"]);
+}
+
+#[test]
+fn corrupt_exr_texture() {
+    let d = tmp();
+    std::fs::write(d.path().join("bad.exr"), b"v/1\x01not really an exr file").unwrap();
+    let o = nyquist(
+        d.path(),
+        &world(
+            r#"Texture "t" "spectrum" "imagemap" "string filename" "bad.exr"
+Material "matte" "texture Kd" "t"
+Shape "sphere""#,
+        ),
+        &[],
+    );
+    assert_fails(&o, &["bad.exr"]);
+}
+
+#[test]
+fn corrupt_png_texture() {
+    let d = tmp();
+    std::fs::write(
+        d.path().join("bad.png"),
+        b"\x89PNG\r\n\x1a\n\0\0\0\x0dIHDRtruncated",
+    )
+    .unwrap();
+    let o = nyquist(
+        d.path(),
+        &world(
+            r#"Texture "t" "spectrum" "imagemap" "string filename" "bad.png"
+Material "matte" "texture Kd" "t"
+Shape "sphere""#,
+        ),
+        &[],
+    );
+    assert_fails(&o, &["bad.png"]);
+}
+
+#[test]
+fn zero_resolution_in_the_scene() {
+    let d = tmp();
+    let scene = world(r#"Shape "sphere""#).replace("[16]", "[0]");
+    let o = nyquist(d.path(), &scene, &[]);
+    assert_fails(&o, &["scene.pbrt:3:", "xresolution"]);
+}
+
+#[test]
+fn negative_resolution_in_the_scene() {
+    let d = tmp();
+    let scene = world(r#"Shape "sphere""#).replace("[12]", "[-5]");
+    let o = nyquist(d.path(), &scene, &[]);
+    assert_fails(&o, &["scene.pbrt:3:", "yresolution"]);
+}
+
+#[test]
+fn huge_film_is_refused_before_allocating() {
+    let d = tmp();
+    let scene = world(r#"Shape "sphere""#)
+        .replace("[16]", "[100000]")
+        .replace("[12]", "[100000]");
+    let o = nyquist(d.path(), &scene, &[]);
+    assert_fails(&o, &["limit"]);
+}
+
+#[test]
+fn huge_resolution_override_is_refused() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "sphere""#),
+        &["--resolution", "100000x100000"],
+    );
+    assert_fails(&o, &["limit"]);
+}
+
+#[test]
+fn zero_pixel_samples_in_the_scene() {
+    let d = tmp();
+    let scene = world(r#"Shape "sphere""#).replace(
+        r#""integer pixelsamples" [1]"#,
+        r#""integer pixelsamples" [0]"#,
+    );
+    let o = nyquist(d.path(), &scene, &[]);
+    assert_fails(&o, &["scene.pbrt:4:", "pixelsamples"]);
+}
+
+#[test]
+fn negative_pixel_samples_in_the_scene() {
+    let d = tmp();
+    let scene = world(r#"Shape "sphere""#).replace(
+        r#""integer pixelsamples" [1]"#,
+        r#""integer pixelsamples" [-3]"#,
+    );
+    let o = nyquist(d.path(), &scene, &[]);
+    assert_fails(&o, &["scene.pbrt:4:", "pixelsamples"]);
+}
+
+#[test]
+fn zero_spp_on_the_command_line() {
+    let d = tmp();
+    let o = nyquist(d.path(), &world(r#"Shape "sphere""#), &["--spp", "0"]);
+    assert_fails(&o, &["spp"]);
+}
+
+#[test]
+fn unknown_sampler_on_the_command_line() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "sphere""#),
+        &["--sampler", "bogus"],
+    );
+    assert_fails(&o, &["bogus"]);
+}
+
+#[test]
+fn unknown_sampler_in_the_scene_is_located() {
+    let d = tmp();
+    let scene = world(r#"Shape "sphere""#).replace(r#"Sampler "random""#, r#"Sampler "bogus""#);
+    let o = nyquist(d.path(), &scene, &[]);
+    assert_fails(&o, &["scene.pbrt:4:", "bogus"]);
+}
+
+#[test]
+fn unknown_filter_on_the_command_line() {
+    let d = tmp();
+    let o = nyquist(d.path(), &world(r#"Shape "sphere""#), &["--filter", "blur"]);
+    assert_fails(&o, &["blur"]);
+}
+
+#[test]
+fn unknown_integrator_on_the_command_line() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "sphere""#),
+        &["--integrator", "photonmap"],
+    );
+    assert_fails(&o, &["photonmap"]);
+}
+
+#[test]
+fn unknown_set_parameter() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "sphere""#),
+        &["--set", "wobble=3"],
+    );
+    assert_fails(&o, &["wobble"]);
+}
+
+#[test]
+fn badly_typed_set_value() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "sphere""#),
+        &["--sampler", "stratified", "--set", "jitter=maybe"],
+    );
+    assert_fails(&o, &["jitter", "true or false"]);
+}
+
+#[test]
+fn bad_sampler_string_value() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "sphere""#),
+        &["--sampler", "hammersley", "--set", "decorrelate=sideways"],
+    );
+    assert_fails(&o, &["sideways"]);
+}
+
+#[test]
+fn output_folder_missing() {
+    let d = tmp();
+    let scene_path = d.path().join("scene.pbrt");
+    std::fs::write(&scene_path, world(r#"Shape "sphere""#)).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_nyquist"))
+        .args(["render", "--quiet", "-o"])
+        .arg(d.path().join("no/such/dir/out.exr"))
+        .arg(&scene_path)
+        .output()
+        .unwrap();
+    assert_ne!(out.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("does not exist"), "{err}");
+    assert!(!d.path().join("no").exists());
+}
+
+#[test]
+fn output_format_unknown() {
+    let d = tmp();
+    let scene_path = d.path().join("scene.pbrt");
+    std::fs::write(&scene_path, world(r#"Shape "sphere""#)).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_nyquist"))
+        .args(["render", "--quiet", "-o"])
+        .arg(d.path().join("out.jpg"))
+        .arg(&scene_path)
+        .output()
+        .unwrap();
+    assert_ne!(out.status.code(), Some(0));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains(".exr or .png"), "{err}");
+    assert!(!d.path().join("out.jpg").exists());
+}
+
+#[test]
+fn non_utf8_bytes_in_the_scene() {
+    let d = tmp();
+    // Bytes that are not UTF-8 inside a string (in a comment they are harmless and skipped).
+    let mut bytes = world(r#"Shape "sphere""#).into_bytes();
+    bytes.splice(0..0, b"Camera \"persp\xff\xfective\"\n".iter().copied());
+    let scene_path = d.path().join("scene.pbrt");
+    std::fs::write(&scene_path, bytes).unwrap();
+    let o = run_on(d.path(), &scene_path, &[]);
+    assert_fails(&o, &["scene.pbrt:1:"]);
+}
+
+#[test]
+fn nan_in_a_number() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "sphere" "float radius" [nan]"#),
+        &[],
+    );
+    assert_fails(&o, &["scene.pbrt:8:"]);
+}
+
+#[test]
+fn infinite_number() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "sphere" "float radius" [1e999]"#),
+        &[],
+    );
+    assert_fails(&o, &["scene.pbrt:8:"]);
+}
+
+#[test]
+fn unterminated_string() {
+    let d = tmp();
+    let o = nyquist(d.path(), &world(r#"Shape "sphere"#), &[]);
+    assert_fails(&o, &["scene.pbrt:8:"]);
+}
+
+#[test]
+fn missing_include() {
+    let d = tmp();
+    let o = nyquist(d.path(), &world(r#"Include "geometry/none.pbrt""#), &[]);
+    assert_fails(&o, &["scene.pbrt:8:", "none.pbrt"]);
+}
+
+#[test]
+fn cyclic_include() {
+    let d = tmp();
+    std::fs::write(d.path().join("a.pbrt"), "Include \"b.pbrt\"\n").unwrap();
+    std::fs::write(d.path().join("b.pbrt"), "Include \"a.pbrt\"\n").unwrap();
+    let o = nyquist(d.path(), &world(r#"Include "a.pbrt""#), &[]);
+    assert_fails(&o, &["a.pbrt"]);
+}
+
+#[test]
+fn shape_before_world_begin() {
+    let d = tmp();
+    let scene = format!("Shape \"sphere\"\n{}", world(""));
+    let o = nyquist(d.path(), &scene, &[]);
+    assert_fails(&o, &["scene.pbrt:1:1"]);
+}
+
+#[test]
+fn unbalanced_attribute_end() {
+    let d = tmp();
+    let o = nyquist(d.path(), &world("AttributeEnd"), &[]);
+    assert_fails(&o, &["scene.pbrt:8:1"]);
+}
+
+#[test]
+fn huge_single_token() {
+    let d = tmp();
+    let token = "x".repeat(10 << 20);
+    let o = nyquist(d.path(), &world(&format!("Shape \"{token}\"")), &[]);
+    assert_fails(&o, &["scene.pbrt:8:"]);
+}
+
+#[test]
+fn light_samples_zero() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "sphere""#),
+        &["--light-samples", "0"],
+    );
+    assert_fails(&o, &["light-samples"]);
+}
+
+#[test]
+fn object_instance_of_unknown_object() {
+    let d = tmp();
+    let o = nyquist(d.path(), &world(r#"ObjectInstance "ghost""#), &[]);
+    assert_fails(&o, &["scene.pbrt:8:", "ghost"]);
+}
+
+#[test]
+fn named_material_unknown() {
+    let d = tmp();
+    let o = nyquist(
+        d.path(),
+        &world("NamedMaterial \"nothing\"\nShape \"sphere\""),
+        &[],
+    );
+    assert_fails(&o, &["scene.pbrt:8:", "nothing"]);
+}
+
+#[test]
+fn empty_scene_file() {
+    let d = tmp();
+    let o = nyquist(d.path(), "", &[]);
+    assert_fails(&o, &["scene.pbrt"]);
+}
