@@ -816,7 +816,8 @@ fn external_section(
                 }
                 let _ = writeln!(
                     figures,
-                    "<figure><img class=\"px\" src=\"{src}\" alt=\"nyquist\"><figcaption><b>{}</b>: nyquist, {} {} spp</figcaption></figure>",
+                    "<figure><img class=\"px\" src=\"{src}\" alt=\"nyquist\" width=\"{}\"><figcaption><b>{}</b>: nyquist, {} {} spp</figcaption></figure>",
+                    other.width,
                     escape(scene_id),
                     escape(&scene.reference.sampler),
                     job.spp
