@@ -101,8 +101,10 @@ mod tests {
         )
         .unwrap();
         assert_eq!(s.samples_per_pixel(), 7);
-        let e =
-            make_sampler(&NamedDesc::new("nonesuch"), None, SamplerContext::default()).unwrap_err();
+        let Err(e) = make_sampler(&NamedDesc::new("nonesuch"), None, SamplerContext::default())
+        else {
+            panic!("an unknown sampler must be an error")
+        };
         assert!(e.to_string().contains("unknown sampler"), "{e}");
         if sampler_infos().iter().any(|i| i.name == "stratified") {
             let s = make_sampler(
