@@ -211,10 +211,14 @@ pub fn pixel_key(seed: u64, pixel: [i32; 2]) -> u64 {
     hash_keys(seed, &[pixel[0] as u32 as u64, pixel[1] as u32 as u64])
 }
 
-/// A 64-bit hash of a key and two integers.
+/// A 64-bit hash of a (random) key and two integers: one SplitMix64
+/// finaliser of the key mixed with the integers by odd multipliers.
 #[inline]
 pub fn key2(key: u64, a: u64, b: u64) -> u64 {
-    hash_keys(key, &[a, b])
+    crate::rng::mix64(
+        key ^ a.wrapping_mul(0x9e37_79b9_7f4a_7c15)
+            ^ b.wrapping_mul(0xc2b2_ae3d_27d4_eb4f).rotate_left(31),
+    )
 }
 
 /// `(stratum + u) / n` as `f32` in [0, 1), with `u = jitter / 2^32`.

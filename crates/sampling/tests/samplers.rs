@@ -430,3 +430,45 @@ fn registry_checks_names_and_parameters() {
     assert!(create_sampler("uniform", &p, ctx).is_err());
     assert_eq!(dims::CAMERA, 5);
 }
+
+/// Correlation of the per-pixel integration errors of horizontally adjacent
+/// pixels over a 64 × 64 image (film integrand sin(6x) cos(5y) + xy).
+fn neighbour_error_correlation(name: &str, spp: i64) -> f64 {
+    let mut s = make(name, &[], spp, [64, 64], 5);
+    let exact = ((1.0 - 6.0f64.cos()) / 6.0) * (5.0f64.sin() / 5.0) + 0.25;
+    let mut e = vec![0f64; 64 * 64];
+    for y in 0..64 {
+        for x in 0..64 {
+            s.start_pixel([x, y]);
+            let n = s.pixel_sample_count();
+            let mut est = 0.0;
+            for i in 0..n {
+                s.start_sample(i);
+                let f = s.camera_sample().film;
+                let (a, b) = (f[0] as f64, f[1] as f64);
+                est += (a * 6.0).sin() * (b * 5.0).cos() + a * b;
+            }
+            e[(y * 64 + x) as usize] = est / n as f64 - exact;
+        }
+    }
+    let num: f64 = (0..64)
+        .flat_map(|y| (0..63).map(move |x| (y, x)))
+        .map(|(y, x)| e[y * 64 + x] * e[y * 64 + x + 1])
+        .sum();
+    let den: f64 = e.iter().map(|v| v * v).sum();
+    num / den * 64.0 / 63.0
+}
+
+#[test]
+fn zsobol_spreads_error_as_blue_noise() {
+    // Ahmed & Wonka's Morton ordering gives neighbouring pixels complementary
+    // blocks of one sequence: their errors are anti-correlated. Padded Sobol'
+    // randomises each pixel independently: no correlation (standard error of
+    // r over 4032 pairs ≈ 0.016).
+    for spp in [4, 16] {
+        let z = neighbour_error_correlation("zsobol", spp);
+        assert!(z < -0.06, "zsobol spp {spp}: r = {z:.3}");
+        let p = neighbour_error_correlation("paddedsobol", spp);
+        assert!(p.abs() < 0.06, "paddedsobol spp {spp}: r = {p:.3}");
+    }
+}
