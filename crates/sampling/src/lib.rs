@@ -60,6 +60,7 @@ pub mod params;
 pub mod pattern;
 pub mod permute;
 pub mod pmj02;
+pub mod points;
 pub mod primes;
 pub mod radical_inverse;
 pub mod random;

@@ -107,7 +107,7 @@ mod tests {
             let u = r.uniform_f32();
             assert!((0.0..1.0).contains(&u));
         }
-        assert!(ONE_MINUS_EPSILON_F32 < 1.0);
+        assert!(std::hint::black_box(ONE_MINUS_EPSILON_F32) < 1.0);
         assert_eq!(f32::from_bits(ONE_MINUS_EPSILON_F32.to_bits() + 1), 1.0);
     }
 }
