@@ -35,7 +35,7 @@ fn scene() -> (Vec<BuiltShape>, Vec<Ray>, Vec<Ray>) {
     let shapes = vec![BuiltShape::Mesh(Arc::new(mesh))];
     // A camera framing the statue from the front.
     let c = b.centroid();
-    let eye = c + Vec3::new(0.0, 0.0, 2.6 * b.diagonal().y);
+    let eye = c + Vec3::new(0.0, 0.0, 2.0 * b.diagonal().y);
     let w2c = Transform::look_at(eye, c, Vec3::Y).unwrap();
     let desc = CameraDesc {
         desc: NamedDesc::new("perspective")

@@ -1,4 +1,8 @@
-//! Prints BVH traversal statistics on the Buddha (diagnostics).
+//! BVH diagnostics on a mesh (e.g. the Buddha): build time, nodes and
+//! primitives visited per ray, and single-thread rays per second measured in
+//! thread CPU time (less disturbed by other processes than wall-clock time).
+//!
+//! `cargo run --release -p nyquist-scene --example bvh_stats -- ../shared/scenes/meshes/buddha.obj`
 use std::sync::Arc;
 
 use glam::Vec3;
@@ -57,9 +61,14 @@ fn main() {
         }
     }
     // CPU time of this thread (ns), robust to other processes on the machine.
+    // (Linux: /proc/thread-self/schedstat; elsewhere wall-clock time.)
+    let start = std::time::Instant::now();
     let cpu = || -> f64 {
-        let s = std::fs::read_to_string("/proc/thread-self/schedstat").unwrap();
-        s.split_whitespace().next().unwrap().parse::<f64>().unwrap() * 1e-9
+        std::fs::read_to_string("/proc/thread-self/schedstat")
+            .ok()
+            .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+            .map(|ns| ns * 1e-9)
+            .unwrap_or_else(|| start.elapsed().as_secs_f64())
     };
     for _ in 0..3 {
         let t = cpu();
