@@ -129,7 +129,14 @@ impl PointSource for SamplerSource {
                 pattern: self.pattern.clone(),
             },
         )?;
-        table.projection(self.dims[0], self.dims[1], Coords::Unit)
+        let pts = table.projection(self.dims[0], self.dims[1], Coords::Unit)?;
+        if pts.is_empty() {
+            return Err(invalid(format!(
+                "sampler \"{}\" gave pixel ({}, {}) no samples for n = {n} (a sampler with spp only on average, e.g. bestcandidate: use more samples or randomise by pixel)",
+                self.name, pixel[0], pixel[1]
+            )));
+        }
+        Ok(pts)
     }
 }
 

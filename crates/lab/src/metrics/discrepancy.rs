@@ -32,24 +32,35 @@ impl CompensatedSum {
 }
 
 /// Sum over all ordered pairs `(i, j)` of `Π_k kernel(x_ik, x_jk)`, using the
-/// symmetry of the kernel (each unordered pair once, doubled).
-fn pair_sum(p: &PointSet, kernel: impl Fn(f64, f64) -> f64) -> f64 {
+/// symmetry of the kernel (each unordered pair once, doubled). Rows `i` are
+/// summed in parallel, each with its own compensated sum, and the row sums
+/// are then added in row order: the result does not depend on the number of
+/// threads.
+fn pair_sum(p: &PointSet, kernel: impl Fn(f64, f64) -> f64 + Sync) -> f64 {
+    use rayon::prelude::*;
     let n = p.len();
+    let rows: Vec<(f64, f64)> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let a = p.point(i);
+            let diag = a.iter().map(|&u| kernel(u, u)).product::<f64>();
+            let mut row = CompensatedSum::default();
+            for j in i + 1..n {
+                let b = p.point(j);
+                let mut prod = 1.0;
+                for k in 0..a.len() {
+                    prod *= kernel(a[k], b[k]);
+                }
+                row.add(prod);
+            }
+            (diag, row.value())
+        })
+        .collect();
     let mut off = CompensatedSum::default();
     let mut diag = CompensatedSum::default();
-    for i in 0..n {
-        let a = p.point(i);
-        diag.add(a.iter().map(|&u| kernel(u, u)).product::<f64>());
-        let mut row = CompensatedSum::default();
-        for j in i + 1..n {
-            let b = p.point(j);
-            let mut prod = 1.0;
-            for k in 0..a.len() {
-                prod *= kernel(a[k], b[k]);
-            }
-            row.add(prod);
-        }
-        off.add(row.value());
+    for (d, r) in rows {
+        diag.add(d);
+        off.add(r);
     }
     diag.value() + 2.0 * off.value()
 }

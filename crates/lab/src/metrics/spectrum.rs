@@ -147,16 +147,19 @@ pub fn periodogram(points: &[[f64; 2]], k_max: u32) -> Spectrum2d {
 }
 
 /// The mean periodogram of several point sets (e.g. `M` randomisations or
-/// seeds of one sampler), which estimates the expected power spectrum.
+/// seeds of one sampler), which estimates the expected power spectrum. Sets
+/// are transformed in parallel and summed in order.
 pub fn average_periodogram(sets: &[Vec<[f64; 2]>], k_max: u32) -> Result<Spectrum2d> {
     if sets.is_empty() {
         return Err(invalid("average over at least one point set"));
     }
+    use rayon::prelude::*;
     let side = 2 * k_max as usize + 1;
+    // One periodogram per set in parallel, summed in set order (deterministic).
+    let each: Vec<Spectrum2d> = sets.par_iter().map(|s| periodogram(s, k_max)).collect();
     let mut acc = vec![0.0; side * side];
     let mut pts = 0.0;
-    for s in sets {
-        let p = periodogram(s, k_max);
+    for (s, p) in sets.iter().zip(&each) {
         acc.iter_mut().zip(&p.power).for_each(|(a, b)| *a += b);
         pts += s.len() as f64;
     }
