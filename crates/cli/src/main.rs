@@ -1,6 +1,7 @@
 //! The `nyquist` command line: render pbrt scenes, look at and measure sample
 //! patterns, run sampling studies.
 
+mod cmd_compare;
 mod cmd_render;
 mod overrides;
 
@@ -22,6 +23,8 @@ struct Cli {
 enum Command {
     /// Render a pbrt scene file to EXR or PNG.
     Render(RenderArgs),
+    /// Compare an image with a reference: RMSE, relative MSE, mirrored check, error map.
+    Compare(cmd_compare::CompareArgs),
     /// List every sampler, filter, integrator, shape, material, light and camera with its parameters.
     List,
 }
@@ -107,6 +110,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render(args),
         Command::List => list(),
+        Command::Compare(args) => cmd_compare::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,164 @@
+//! Every shared scene (../shared/scenes) and every shipped scene (scenes/)
+//! parses, builds and renders at a small resolution with sane statistics:
+//! no NaN or infinite pixel, and a mean radiance within a stated band of the
+//! value recorded when this test was written (so a change in orientation,
+//! light units, materials or textures shows up).
+
+use std::path::PathBuf;
+
+use nyquist_pbrt::{ParseOptions, parse_file};
+use nyquist_render::{RenderOptions, Scene, render};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn shared() -> PathBuf {
+    std::env::var_os("NYQUIST_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo().join("../shared"))
+}
+
+/// Renders `path` at `res` with 4 random samples per pixel and seed 7;
+/// returns the mean of each channel.
+fn mean_radiance(path: &PathBuf, res: [u32; 2]) -> [f64; 3] {
+    let parsed = parse_file(path, &ParseOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let scene = Scene::build(&parsed.scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let opts = RenderOptions {
+        resolution: Some(res),
+        spp: Some(4),
+        sampler: Some(nyquist_scene::scene_desc::NamedDesc::new("random")),
+        seed: 7,
+        ..RenderOptions::default()
+    };
+    let result = render(&scene, &opts).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let img = &result.image;
+    let mut sum = [0.0f64; 3];
+    for y in 0..img.height {
+        for x in 0..img.width {
+            let p = img.get(x, y);
+            for c in 0..3 {
+                assert!(
+                    p[c].is_finite(),
+                    "{}: pixel ({x},{y}) is {:?}",
+                    path.display(),
+                    p
+                );
+                assert!(
+                    p[c] >= 0.0,
+                    "{}: negative pixel ({x},{y}) {:?}",
+                    path.display(),
+                    p
+                );
+                sum[c] += p[c] as f64;
+            }
+        }
+    }
+    let n = (img.width * img.height) as f64;
+    [sum[0] / n, sum[1] / n, sum[2] / n]
+}
+
+/// Asserts each channel mean is within `rel` (relative) of `expected`,
+/// with an absolute floor of 0.002 for nearly black channels.
+fn assert_band(name: &str, got: [f64; 3], expected: [f64; 3], rel: f64) {
+    for c in 0..3 {
+        let tol = (expected[c].abs() * rel).max(0.002);
+        assert!(
+            (got[c] - expected[c]).abs() <= tol,
+            "{name}: channel {c} mean {:.5} outside {:.5} ± {:.5} (all: {got:?})",
+            got[c],
+            expected[c],
+            tol
+        );
+    }
+}
+
+macro_rules! scene_test {
+    ($name:ident, $path:expr, $res:expr, $expected:expr) => {
+        #[test]
+        fn $name() {
+            let got = mean_radiance(&$path, $res);
+            println!("{}: {:?}", stringify!($name), got);
+            assert_band(stringify!($name), got, $expected, 0.08);
+        }
+    };
+}
+
+scene_test!(
+    checkerboard_v1,
+    shared().join("scenes/checkerboard/pbrt-v1/checkerboard.pbrt"),
+    [50, 50],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    simple_v1,
+    shared().join("scenes/checkerboard/pbrt-v1/simple.pbrt"),
+    [50, 50],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    spheres_over_plane_v1,
+    shared().join("scenes/spheres/pbrt-v1/spheres-over-plane.pbrt"),
+    [64, 38],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    spheres_v2,
+    shared().join("scenes/spheres/pbrt-v2/spheres-differentials-texfilt.pbrt"),
+    [60, 30],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    spheres_v3,
+    shared().join("scenes/spheres/pbrt-v3/spheres-differentials-texfilt.pbrt"),
+    [60, 30],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    buddha_v1,
+    shared().join("scenes/buddha/pbrt-v1/buddha.pbrt"),
+    [32, 64],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    arealight_sampling_v1,
+    shared().join("scenes/buddha/pbrt-v1/arealight-sampling.pbrt"),
+    [48, 48],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    buddha_v3,
+    shared().join("scenes/buddha/pbrt-v3/buddha.pbrt"),
+    [30, 60],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    killeroo_v1,
+    shared().join("scenes/killeroo/pbrt-v1/killeroo-simple.pbrt"),
+    [48, 48],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    killeroo_v3,
+    shared().join("scenes/killeroo/pbrt-v3/killeroo-simple.pbrt"),
+    [48, 48],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    shipped_checkerboard_horizon,
+    repo().join("scenes/checkerboard-horizon.pbrt"),
+    [64, 48],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    shipped_glass_mirror_spheres,
+    repo().join("scenes/glass-mirror-spheres.pbrt"),
+    [80, 52],
+    [0.0, 0.0, 0.0]
+);
+scene_test!(
+    shipped_soft_shadow_mesh,
+    repo().join("scenes/soft-shadow-mesh.pbrt"),
+    [64, 48],
+    [0.0, 0.0, 0.0]
+);
