@@ -37,4 +37,10 @@ pub trait RenderBackend {
         let _ = request;
         Err(format!("backend {} cannot draw sample patterns", self.id()))
     }
+
+    /// Warnings collected while reading and building scenes so far (e.g. a
+    /// material the renderer replaced), for the report. Default: none.
+    fn warnings(&self) -> Vec<String> {
+        Vec::new()
+    }
 }

@@ -28,6 +28,7 @@ use crate::job::{
 pub struct NyquistBackend {
     parsed: RefCell<HashMap<(PathBuf, u32), Rc<SceneDescription>>>,
     built: RefCell<Vec<(SceneKey, Rc<nyquist_render::Scene>)>>,
+    warnings: RefCell<Vec<String>>,
     /// Worker threads per render (`None`: one per core).
     pub threads: Option<usize>,
 }
@@ -56,8 +57,18 @@ impl NyquistBackend {
             return Ok(d.clone());
         }
         let d = Rc::new(load_description(path, version)?);
+        self.note_warnings(&d.warnings);
         self.parsed.borrow_mut().insert(key, d.clone());
         Ok(d)
+    }
+
+    fn note_warnings(&self, new: &[String]) {
+        let mut w = self.warnings.borrow_mut();
+        for n in new {
+            if !w.contains(n) {
+                w.push(n.clone());
+            }
+        }
     }
 
     /// The built scene of a job (its file, version and light-sample count).
@@ -74,6 +85,7 @@ impl NyquistBackend {
             job: job.describe(),
             message: e.to_string(),
         })?;
+        self.note_warnings(&scene.warnings);
         let scene = Rc::new(scene);
         let mut built = self.built.borrow_mut();
         if built.len() >= BUILT_SCENES_KEPT {
@@ -293,5 +305,9 @@ impl RenderBackend for NyquistBackend {
 
     fn sample_points(&self, request: &PatternRequest) -> Result<Vec<[f32; 2]>, String> {
         sampler_points(request)
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.borrow().clone()
     }
 }

@@ -1059,14 +1059,28 @@ fn page(
         toc.push_str("<li><a href=\"#external\">Check against another renderer</a></li>");
     }
     toc.push_str("<li><a href=\"#compare\">Compare two images</a></li>");
-    let fail_html = if failures.is_empty() {
+    let warnings = backend.warnings();
+    let warn_html = if warnings.is_empty() {
         String::new()
+    } else {
+        let items: String = warnings
+            .iter()
+            .map(|f| format!("<li>{}</li>", escape(f)))
+            .collect();
+        format!(
+            "<section class=\"note\"><h2>Renderer warnings</h2><p>What the scene reader and the renderer reported while preparing the scenes rendered in this run:</p><ul>{items}</ul></section>"
+        )
+    };
+    let fail_html = if failures.is_empty() {
+        warn_html
     } else {
         let items: String = failures
             .iter()
             .map(|f| format!("<li>{}</li>", escape(f)))
             .collect();
-        format!("<section class=\"failed\"><h2>Renders that failed</h2><ul>{items}</ul></section>")
+        format!(
+            "<section class=\"failed\"><h2>Renders that failed</h2><ul>{items}</ul></section>{warn_html}"
+        )
     };
     // `</` must not appear inside the script element.
     let data = serde_json::to_string(compare)

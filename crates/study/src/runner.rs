@@ -37,6 +37,8 @@ pub struct StudyOptions {
     pub cache_dir: Option<PathBuf>,
     /// Progress bar policy.
     pub progress: Progress,
+    /// Render threads for the real backend (`None`: one per core).
+    pub threads: Option<usize>,
 }
 
 /// A finished render, from the cache or fresh.
@@ -90,7 +92,9 @@ pub struct StudyOutcome {
 /// Runs the study in `path` with the real renderer (feature `nyquist`).
 #[cfg(feature = "nyquist")]
 pub fn run_study(path: &Path, opts: &StudyOptions) -> Result<StudyOutcome, StudyError> {
-    run_study_with(path, opts, &crate::backend_nyquist::NyquistBackend::new())
+    let mut backend = crate::backend_nyquist::NyquistBackend::new();
+    backend.threads = opts.threads;
+    run_study_with(path, opts, &backend)
 }
 
 /// Runs the study in `path` with any backend.
@@ -162,7 +166,8 @@ pub fn render_all(
     progress: Progress,
 ) -> Result<RenderSet, StudyError> {
     let jobs = plan.unique_jobs();
-    let bar = make_bar(jobs.len() as u64, progress);
+    let total: u64 = jobs.iter().map(job_cost).sum();
+    let bar = make_bar(total, progress);
     let backend_id = backend.id();
     let mut digests: HashMap<PathBuf, Result<String, String>> = HashMap::new();
     let mut set = RenderSet::default();
@@ -183,8 +188,8 @@ pub fn render_all(
         if let Err(e) = &record.image {
             bar.println(format!("render failed: {}: {e}", job.describe()));
         }
+        bar.inc(job_cost(&job));
         set.records.push((job, record));
-        bar.inc(1);
     }
     bar.finish_and_clear();
     Ok(set)
@@ -224,15 +229,24 @@ fn render_one(
     }
 }
 
+/// A job's expected cost for the progress bar: pixels × spp × (1 + light
+/// samples), with 256 × 256 pixels and 1 light sample where the job does not
+/// say.
+fn job_cost(job: &RenderJob) -> u64 {
+    let [w, h] = job.resolution.unwrap_or([256, 256]);
+    w as u64 * h as u64 * job.spp as u64 * (1 + job.light_samples.unwrap_or(1) as u64)
+}
+
 fn make_bar(len: u64, progress: Progress) -> indicatif::ProgressBar {
     if progress == Progress::Never || !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
     }
     let bar = indicatif::ProgressBar::new(len);
     if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{elapsed_precise} [{bar:30}] {pos}/{len} renders (eta {eta}) {wide_msg}",
+        "{spinner} {elapsed_precise} [{bar:30}] {percent:>3}% of the study's samples (eta {eta}) {wide_msg}",
     ) {
         bar.set_style(style.progress_chars("=> "));
     }
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
     bar
 }

@@ -1,8 +1,85 @@
 //! The study file: its TOML format ([`StudySpec`]), loading with errors that
 //! name the file and the key, validation, and the `--quick` reduction.
 //!
-//! Every table rejects keys it does not know. See `studies/seed.toml` and the
-//! crate documentation for an annotated example.
+//! Every table rejects keys it does not know (the error names the file, the
+//! line and the key). Relative paths are resolved against the study file's
+//! folder. The shipped example is `studies/seed.toml`.
+//!
+//! ```toml
+//! [study]                      # required
+//! name = "seed"                # default output folder out/<name>
+//! title = "…"                  # report title
+//! description = """…"""        # introduction; blank lines separate paragraphs
+//!
+//! [quick]                      # what --quick changes (all optional)
+//! resolution_scale = 0.35      # factor on every resolution (default 0.25)
+//! max_spp = 16                 # spp lists cut here (default 16)
+//! reference_spp = 32           # references capped here (default 64)
+//! max_seeds = 1                # seeds kept per experiment (default 1)
+//! max_light_samples = 16       # cap on light samples (default none)
+//! reference_light_samples = 4  # cap on the references' light samples (default none)
+//!
+//! [[sampler]]                  # a sampler configuration, referred to by label
+//! label = "hammersley-cp"
+//! name = "hammersley"          # registry name of nyquist-sampling
+//! params = { radicalinverse = "regular", decorrelate = "cranley-patterson" }
+//! description = "…"            # shown as a tooltip in the timing table
+//!                              # (the spp is not a parameter here: see `spp` below)
+//!
+//! [[filter]]                   # a reconstruction filter, referred to by label
+//! label = "mitchell"
+//! name = "mitchell"
+//! params = { xwidth = 2.0, ywidth = 2.0, B = 0.333, C = 0.333 }
+//!
+//! [[scene]]
+//! id = "buddha"
+//! path = "../../shared/scenes/buddha/pbrt-v1/buddha.pbrt"
+//! pbrt_version = 1             # 1, 2 or 3
+//! resolution = [256, 512]      # optional override; --quick scales it
+//! exposure = 0.0               # stops, for the PNGs only (default 0)
+//! reference = { sampler = "lowdiscrepancy", spp = 64, light_samples = 16, seed = 24301 }
+//! external_reference = { path = "…/pbrt-v1/killeroo-simple-ld64.exr", label = "pbrt-v1" }  # optional
+//! [scene.crops.shadow]         # named regions, fractions [x0, x1, y0, y1] (y down)
+//! window = [0.15, 0.85, 0.6, 0.95]
+//! caption = "…"
+//!
+//! [[experiment]]               # one report section
+//! id = "filters"
+//! title = "…"
+//! scene = "buddha"
+//! caption = """…"""
+//! samplers = ["hammersley-cp"] # labels
+//! spp = [1]
+//! filters = ["box", "mitchell"]  # labels; empty or absent = the scene's filter
+//! seeds = [0]                  # default [0]
+//! light_samples = [64]         # area-light nsamples; empty = the scene's
+//! pairing = "product"          # or "zip": spp[i] goes with light_samples[i]
+//! integrator = { name = "directlighting", params = { maxdepth = 5 } }  # optional
+//! crops = ["shadow"]           # crops shown and measured; empty = all of the scene's
+//! notes = { "hammersley-cp" = "…" }  # per sampler label, under its images
+//!
+//! [timing]                     # optional: rows = samplers, columns = spp
+//! scene = "checkerboard"
+//! resolution = [600, 600]
+//! samplers = ["lowdiscrepancy", "hammersley-cp"]
+//! spp = [1, 4, 16, 64]
+//! filter = "box"               # optional label
+//! seed = 0
+//! caption = "…"
+//!
+//! [patterns]                   # optional: scatter plots of sample values
+//! samplers = ["halton"]
+//! spp = 16
+//! pixels = [2, 2]              # block of pixels drawn together (default [1, 1])
+//! dimensions = [[0, 1], [7, 8]]  # dimension pairs (default [[0, 1]])
+//! seed = 0
+//! caption = "…"
+//! ```
+//!
+//! Every experiment image is measured against its scene's reference,
+//! rendered with the reference's sampler, spp, light samples and seed and
+//! the experiment's filter, integrator and resolution: experiments that share
+//! those settings share one (cached) reference.
 
 use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
