@@ -4,6 +4,35 @@
 //! sampling and reconstruction. It turns a [`nyquist_scene::SceneDescription`]
 //! into a renderable scene and renders it with any sampler of
 //! `nyquist-sampling` and any reconstruction filter.
+//!
+//! ## Entry points
+//! - [`Scene::build`]: a [`nyquist_scene::SceneDescription`] (from the pbrt
+//!   reader, or [`builder::SceneBuilder`] in code) to a renderable scene:
+//!   textures, materials, shapes (instances flattened), area lights (one per
+//!   shape part), lights and the BVH. Errors carry file:line:column.
+//! - [`render`] with [`RenderOptions`] (overrides of sampler, spp, filter,
+//!   integrator, seed, resolution, crop window; threads; a cancellation flag;
+//!   a progress bar; resolution limits) returns a [`RenderResult`] (the image,
+//!   whether it is partial, [`RenderStats`], the sample-array dimensions).
+//! - [`write_image`] (`.exr` linear float, `.png` sRGB 8-bit; atomic) and
+//!   [`read_image`] (EXR, PNG); [`image_io::partial_output_path`] names the
+//!   image of an interrupted render.
+//! - Component lists for `nyquist list`: [`filter_infos`],
+//!   [`material_infos`], [`light_infos`], [`integrator_infos`],
+//!   [`texture_infos`], [`film::film_infos`] (shapes and cameras are in
+//!   `nyquist-scene`).
+//!
+//! ## Determinism
+//! Images depend on the scene, the options and the seed only: tiles are
+//! rendered with per-tile sampler clones whose values depend on (seed,
+//! pixel, sample index), and tile sums are merged in tile order, so 1, 2 or
+//! 4 threads give bit-identical images (tested).
+//!
+//! ## Sample dimensions
+//! See [`integrators`] for the arrays each integrator requests; with
+//! `directlighting` (strategy `all`) the first light's samples use
+//! dimensions 5–6 (position on the light) and 7–8 (BSDF), reported per
+//! render in [`RenderResult::array_dimensions`].
 #![warn(missing_docs)]
 
 pub use nyquist_scene;

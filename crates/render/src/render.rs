@@ -294,7 +294,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
                     if max_lum.is_finite() {
                         let y = l.luminance();
                         if y > max_lum {
-                            l = l * (max_lum / y);
+                            l *= max_lum / y;
                         }
                     }
                     out.film.add_sample(p_film, l);

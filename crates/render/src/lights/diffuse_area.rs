@@ -44,7 +44,7 @@ impl Light for DiffuseAreaLight {
         let s = self.shape.sample_toward(p, u)?;
         let d = s.p - p;
         let len = d.length();
-        if !(s.pdf > 0.0) || len == 0.0 || !s.pdf.is_finite() {
+        if s.pdf.is_nan() || s.pdf <= 0.0 || len == 0.0 || !s.pdf.is_finite() {
             return None;
         }
         let wi = d / len;

@@ -10,9 +10,9 @@ use crate::bxdf::{
 use crate::error::RenderError;
 use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, spectrum_param};
 
-/// pbrt's catch-all: Lambert(Kd) + glossy(Ks) + specular reflection (Kr)
-/// + specular transmission (Kt), all scaled by `opacity`, plus a
-/// pass-through transmission of `1 − opacity`.
+/// pbrt's catch-all: Lambert(Kd), glossy(Ks), specular reflection (Kr) and
+/// specular transmission (Kt), all scaled by `opacity`, plus a pass-through
+/// transmission of `1 − opacity`.
 #[derive(Debug)]
 pub struct Uber {
     kd: SpectrumTexture,

@@ -45,7 +45,10 @@ impl MipMap {
     /// false only level 0 is kept.
     pub fn new(width: usize, height: usize, texels: Vec<[f32; 3]>, pyramid: bool) -> Self {
         let mut levels = vec![(width, height, texels)];
-        while pyramid {
+        if !pyramid {
+            return MipMap { levels };
+        }
+        loop {
             let (w, h, prev) = levels.last().expect("non-empty");
             if *w == 1 && *h == 1 {
                 break;
@@ -125,7 +128,7 @@ impl MipMap {
     /// Trilinear lookup for a footprint of `width` in texture space.
     pub fn trilinear(&self, st: [f32; 2], width: f32, wrap: WrapMode) -> [f32; 3] {
         let n = self.levels.len();
-        if n == 1 || !(width > 0.0) {
+        if n == 1 || width.is_nan() || width <= 0.0 {
             return self.bilinear(0, st, wrap);
         }
         // Level 0 has texels of size 1/max(w,h); level l of 2^l times that.
