@@ -65,6 +65,36 @@ fn scatter_and_heatmap_files() {
 }
 
 #[test]
+fn written_points_read_back_for_metrics() {
+    use nyquist_lab::PointSet;
+    use nyquist_lab::points::{
+        CollectSpec, Coords, PixelBlock, RequestPattern, collect_points, create_with_spp,
+    };
+    use nyquist_sampling::SamplerParams;
+    let block = PixelBlock::block(2, 1);
+    let mut s = create_with_spp("random", &SamplerParams::new(), 8, block.context(3)).unwrap();
+    let t = collect_points(
+        s.as_mut(),
+        &CollectSpec {
+            pixels: block,
+            dims: 8,
+            pattern: RequestPattern::parse("a2x4").unwrap(),
+        },
+    )
+    .unwrap();
+    let back = PointSet::from_csv(&t.to_csv(), &["d7", "d2"]).unwrap();
+    // The CSV holds the shortest decimal of each f32: read as f64 and cast
+    // back to f32 it is the sampler's exact value.
+    let exact = t.point_set(&[7, 2], Coords::Unit).unwrap();
+    assert_eq!(back.len(), exact.len());
+    for (a, b) in back.iter().zip(exact.iter()) {
+        assert_eq!([a[0] as f32, a[1] as f32], [b[0] as f32, b[1] as f32]);
+    }
+    let elem = PointSet::from_csv(&t.to_csv(), &["d5[3]", "d6[3]"]).unwrap();
+    assert_eq!(elem.len(), 16);
+}
+
+#[test]
 fn convergence_plot_files_per_integrand() {
     let dir = out_dir("conv");
     let src = FnSource::new("random", |n, r| random_points(n as usize, r as u64));
