@@ -40,20 +40,8 @@ fn main() {
     let start = std::time::Instant::now();
     match run_study_with(&path, &opts, backend) {
         Ok(o) => {
-            for (job, message) in &o.failures {
-                eprintln!("failed: {job}: {message}");
-            }
-            println!(
-                "{} rendered, {} cached, {} failed in {:.1} s; report: {}",
-                o.rendered,
-                o.cached,
-                o.failures.len(),
-                start.elapsed().as_secs_f64(),
-                o.index_html.display()
-            );
-            if let Some(t) = &o.summary.timing {
-                println!("{}", t.markdown());
-            }
+            print!("{}", o.summary_text());
+            println!("({:.1} s)", start.elapsed().as_secs_f64());
         }
         Err(e) => {
             eprintln!("error: {e}");

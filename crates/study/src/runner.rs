@@ -89,6 +89,28 @@ pub struct StudyOutcome {
     pub summary: ReportSummary,
 }
 
+impl StudyOutcome {
+    /// A few lines for the terminal: counts, failures, the report's path and
+    /// the timing table in Markdown.
+    pub fn summary_text(&self) -> String {
+        let mut s = format!(
+            "{} render(s) done, {} from the cache, {} failed\n",
+            self.rendered,
+            self.cached,
+            self.failures.len()
+        );
+        for (job, message) in &self.failures {
+            s.push_str(&format!("  failed: {job}: {message}\n"));
+        }
+        if let Some(t) = &self.summary.timing {
+            s.push_str("\nrender seconds:\n");
+            s.push_str(&t.markdown());
+        }
+        s.push_str(&format!("\nreport: {}\n", self.index_html.display()));
+        s
+    }
+}
+
 /// Runs the study in `path` with the real renderer (feature `nyquist`).
 #[cfg(feature = "nyquist")]
 pub fn run_study(path: &Path, opts: &StudyOptions) -> Result<StudyOutcome, StudyError> {

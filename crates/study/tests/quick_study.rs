@@ -135,6 +135,13 @@ fn quick_seed_study_writes_the_report() {
             .unwrap();
     assert_eq!(results["relmse_epsilon"], 0.01);
 
+    let text = outcome.summary_text();
+    assert!(text.starts_with(&format!(
+        "{} render(s) done, 0 from the cache, 0 failed",
+        outcome.rendered
+    )));
+    assert!(text.contains("| hammersley-cp |") && text.contains("index.html"));
+
     // a second run renders nothing
     let again = SyntheticBackend::new();
     let outcome2 = run_loaded_study(&study, &opts, &again).unwrap();
