@@ -351,6 +351,9 @@ pub fn nearest_square_root(n: u32) -> u32 {
     ((n as f64).sqrt().round() as u32).max(1)
 }
 
+/// The most dimensions [`collect_points`] records.
+pub const MAX_DIMS: u32 = 1 << 16;
+
 /// How the values of one requested array are stored.
 enum ArrayLayout {
     /// Element `e`, component `c` at dimension `first + e·w + c`.
@@ -368,8 +371,11 @@ enum ArrayLayout {
 /// one of the two documented ones, or the sampler skips a dimension (so
 /// that a column would have no value).
 pub fn collect_points(sampler: &mut dyn Sampler, spec: &CollectSpec) -> Result<PointTable> {
-    if spec.dims == 0 {
-        return Err(invalid("collect at least one dimension"));
+    if spec.dims == 0 || spec.dims > MAX_DIMS {
+        return Err(invalid(format!(
+            "collect between 1 and {MAX_DIMS} dimensions (asked for {})",
+            spec.dims
+        )));
     }
     if spec.pixels.size[0] == 0 || spec.pixels.size[1] == 0 {
         return Err(invalid("the pixel block is empty"));
@@ -428,6 +434,7 @@ pub fn collect_points(sampler: &mut dyn Sampler, spec: &CollectSpec) -> Result<P
         arrays,
     };
     let mut row = vec![f32::NAN; d];
+    let mut vals: Vec<f32> = Vec::new();
     let put = |row: &mut Vec<f32>, at: u32, v: f32| {
         if (at as usize) < d {
             row[at as usize] = v;
@@ -446,11 +453,12 @@ pub fn collect_points(sampler: &mut dyn Sampler, spec: &CollectSpec) -> Result<P
                 put(&mut row, k as u32, v);
             }
             for (&(id, two_d, _), layout) in requests.iter().zip(&layouts) {
-                let vals: Vec<f32> = if two_d {
-                    sampler.array_2d(id).iter().flatten().copied().collect()
+                vals.clear();
+                if two_d {
+                    vals.extend(sampler.array_2d(id).iter().flatten());
                 } else {
-                    sampler.array_1d(id).to_vec()
-                };
+                    vals.extend_from_slice(sampler.array_1d(id));
+                }
                 match layout {
                     ArrayLayout::PerElement { first } => {
                         for (k, v) in vals.iter().enumerate() {

@@ -13,6 +13,9 @@
 
 use crate::error::{Result, invalid};
 
+/// The largest `K` [`average_periodogram`] accepts (a grid of 4097² values).
+pub const MAX_FREQUENCY: u32 = 2048;
+
 /// A periodogram on the frequency grid `−K ≤ k_x, k_y ≤ K`, possibly
 /// averaged over several point sets.
 #[derive(Clone, Debug, PartialEq)]
@@ -152,6 +155,11 @@ pub fn periodogram(points: &[[f64; 2]], k_max: u32) -> Spectrum2d {
 pub fn average_periodogram(sets: &[Vec<[f64; 2]>], k_max: u32) -> Result<Spectrum2d> {
     if sets.is_empty() {
         return Err(invalid("average over at least one point set"));
+    }
+    if k_max > MAX_FREQUENCY {
+        return Err(invalid(format!(
+            "largest frequency {k_max} exceeds {MAX_FREQUENCY} (the grid has (2K+1)² frequencies)"
+        )));
     }
     use rayon::prelude::*;
     let side = 2 * k_max as usize + 1;
