@@ -18,11 +18,11 @@ use nyquist_sampling::sobol::sobol_u32;
 use nyquist_sampling::{ParamValue, SamplerContext, SamplerParams, create_sampler};
 
 /// Runs `f` (which returns how many values it produced) repeatedly for about
-/// `budget`, best of 3 rounds; returns values per second.
+/// `budget`, best of 5 rounds; returns values per second.
 fn rate(budget: Duration, mut f: impl FnMut() -> u64) -> f64 {
     f(); // warm up (lazy tables)
     let mut best = 0.0f64;
-    for _ in 0..3 {
+    for _ in 0..5 {
         let start = Instant::now();
         let mut n = 0u64;
         while start.elapsed() < budget {
@@ -57,8 +57,9 @@ fn main() {
     let seed = 1_234_567_890u32;
     let mut rows: Vec<(String, f64)> = Vec::new();
 
-    let baseline = block(budget, |i, d| sobol_burley::sample(i, d, seed).to_bits());
-    rows.push(("sobol_burley::sample (baseline)".into(), baseline));
+    // The machine may be shared: measure the baseline first and last and keep the best.
+    let baseline_first = block(budget, |i, d| sobol_burley::sample(i, d, seed).to_bits());
+    rows.push(("sobol_burley::sample (baseline)".into(), baseline_first));
     rows.push((
         "owen::sobol_owen_f32 (Owen-scrambled Sobol')".into(),
         block(budget, |i, d| sobol_owen_f32(i, d, seed).to_bits()),
@@ -118,6 +119,9 @@ fn main() {
         block(budget, |i, d| permutation_element(i % 1000, 1000, d)),
     ));
 
+    let baseline_last = block(budget, |i, d| sobol_burley::sample(i, d, seed).to_bits());
+    let baseline = baseline_first.max(baseline_last);
+    rows[0].1 = baseline;
     let mut sampler_rows: Vec<(String, f64, f64)> = Vec::new();
     let s = |v: &str| ParamValue::Str(v.into());
     let configs: Vec<(&str, Vec<(&str, ParamValue)>)> = vec![
@@ -204,7 +208,7 @@ fn main() {
     }
 
     println!(
-        "Measured with `cargo bench -p nyquist-sampling` ({} ms per case, best of 3).\n",
+        "Measured with `cargo bench -p nyquist-sampling` ({} ms per case, best of 5).\n",
         budget.as_millis()
     );
     println!("| building block | values / s | ratio to sobol_burley::sample |");

@@ -102,13 +102,65 @@ pub fn radical_inverse_bits(base_index: usize, i: u64) -> u64 {
     fraction_bits64(r, d)
 }
 
-/// `⌊Φ_b(i) · 2^32⌋` with `b = PRIMES[base_index]` (the fast path of the samplers).
+/// Reversed digits and `b^L` for a compile-time base (division by a constant
+/// compiles to a multiplication), for `i < 2^50`.
+#[inline(always)]
+fn digits_const<const B: u64>(mut i: u64) -> (u128, u128) {
+    let (mut r, mut d) = (0u64, 1u64);
+    while i != 0 {
+        let next = i / B;
+        r = r * B + (i - next * B);
+        d *= B;
+        i = next;
+    }
+    (r as u128, d as u128)
+}
+
+/// `⌊Φ_b(i) · 2^32⌋` with `b = PRIMES[base_index]` (the fast path of the
+/// samplers; the first 32 bases divide by compile-time constants).
 #[inline]
 pub fn radical_inverse_u32(base_index: usize, i: u64) -> u32 {
     if base_index == 0 {
         return (i.reverse_bits() >> 32) as u32;
     }
-    let (r, d) = reversed_digits(PRIMES[base_index] as u64, i);
+    let (r, d) = if i < 1 << 50 {
+        match base_index {
+            1 => digits_const::<3>(i),
+            2 => digits_const::<5>(i),
+            3 => digits_const::<7>(i),
+            4 => digits_const::<11>(i),
+            5 => digits_const::<13>(i),
+            6 => digits_const::<17>(i),
+            7 => digits_const::<19>(i),
+            8 => digits_const::<23>(i),
+            9 => digits_const::<29>(i),
+            10 => digits_const::<31>(i),
+            11 => digits_const::<37>(i),
+            12 => digits_const::<41>(i),
+            13 => digits_const::<43>(i),
+            14 => digits_const::<47>(i),
+            15 => digits_const::<53>(i),
+            16 => digits_const::<59>(i),
+            17 => digits_const::<61>(i),
+            18 => digits_const::<67>(i),
+            19 => digits_const::<71>(i),
+            20 => digits_const::<73>(i),
+            21 => digits_const::<79>(i),
+            22 => digits_const::<83>(i),
+            23 => digits_const::<89>(i),
+            24 => digits_const::<97>(i),
+            25 => digits_const::<101>(i),
+            26 => digits_const::<103>(i),
+            27 => digits_const::<107>(i),
+            28 => digits_const::<109>(i),
+            29 => digits_const::<113>(i),
+            30 => digits_const::<127>(i),
+            31 => digits_const::<131>(i),
+            _ => reversed_digits(PRIMES[base_index] as u64, i),
+        }
+    } else {
+        reversed_digits(PRIMES[base_index] as u64, i)
+    };
     fraction_bits32(r, d)
 }
 
@@ -210,9 +262,53 @@ pub fn scrambled_radical_inverse_u32(base_index: usize, i: u64, perm: &[u16]) ->
 
 /// Numerator and denominator of Φ_b^σ(i) = (R (b-1) + σ(0)) / (b^L (b-1)).
 #[inline]
-fn scrambled_parts(base_index: usize, mut i: u64, perm: &[u16]) -> (u128, u128) {
+fn scrambled_parts(base_index: usize, i: u64, perm: &[u16]) -> (u128, u128) {
     let b = PRIMES[base_index] as u64;
     debug_assert_eq!(perm.len(), b as usize);
+    let (r, d) = if i < 1 << 50 {
+        match base_index {
+            0 => permuted_digits_const::<2>(i, perm),
+            1 => permuted_digits_const::<3>(i, perm),
+            2 => permuted_digits_const::<5>(i, perm),
+            3 => permuted_digits_const::<7>(i, perm),
+            4 => permuted_digits_const::<11>(i, perm),
+            5 => permuted_digits_const::<13>(i, perm),
+            6 => permuted_digits_const::<17>(i, perm),
+            7 => permuted_digits_const::<19>(i, perm),
+            8 => permuted_digits_const::<23>(i, perm),
+            9 => permuted_digits_const::<29>(i, perm),
+            10 => permuted_digits_const::<31>(i, perm),
+            11 => permuted_digits_const::<37>(i, perm),
+            12 => permuted_digits_const::<41>(i, perm),
+            13 => permuted_digits_const::<43>(i, perm),
+            14 => permuted_digits_const::<47>(i, perm),
+            15 => permuted_digits_const::<53>(i, perm),
+            16 => permuted_digits_const::<59>(i, perm),
+            17 => permuted_digits_const::<61>(i, perm),
+            18 => permuted_digits_const::<67>(i, perm),
+            19 => permuted_digits_const::<71>(i, perm),
+            20 => permuted_digits_const::<73>(i, perm),
+            21 => permuted_digits_const::<79>(i, perm),
+            22 => permuted_digits_const::<83>(i, perm),
+            23 => permuted_digits_const::<89>(i, perm),
+            24 => permuted_digits_const::<97>(i, perm),
+            25 => permuted_digits_const::<101>(i, perm),
+            26 => permuted_digits_const::<103>(i, perm),
+            27 => permuted_digits_const::<107>(i, perm),
+            28 => permuted_digits_const::<109>(i, perm),
+            29 => permuted_digits_const::<113>(i, perm),
+            30 => permuted_digits_const::<127>(i, perm),
+            31 => permuted_digits_const::<131>(i, perm),
+            _ => permuted_digits(b, i, perm),
+        }
+    } else {
+        permuted_digits(b, i, perm)
+    };
+    (r * (b - 1) as u128 + perm[0] as u128, d * (b - 1) as u128)
+}
+
+#[inline]
+fn permuted_digits(b: u64, mut i: u64, perm: &[u16]) -> (u128, u128) {
     let (mut r, mut d) = (0u128, 1u128);
     while i != 0 {
         let next = i / b;
@@ -220,7 +316,20 @@ fn scrambled_parts(base_index: usize, mut i: u64, perm: &[u16]) -> (u128, u128) 
         d *= b as u128;
         i = next;
     }
-    (r * (b - 1) as u128 + perm[0] as u128, d * (b - 1) as u128)
+    (r, d)
+}
+
+/// [`permuted_digits`] for a compile-time base, `i < 2^50`.
+#[inline(always)]
+fn permuted_digits_const<const B: u64>(mut i: u64, perm: &[u16]) -> (u128, u128) {
+    let (mut r, mut d) = (0u64, 1u64);
+    while i != 0 {
+        let next = i / B;
+        r = r * B + perm[(i - next * B) as usize] as u64;
+        d *= B;
+        i = next;
+    }
+    (r as u128, d as u128)
 }
 
 /// The index whose first `n_digits` base-`b` digits, mirrored, read `digits`:
@@ -383,6 +492,45 @@ mod tests {
                 let a = folded_radical_inverse_u32(bi, i) as i64;
                 let b = (folded_radical_inverse_bits(bi, i) >> 32) as i64;
                 assert!((a - b).abs() <= 1, "base index {bi}, i {i}: {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn fast_paths_match_the_definition() {
+        // Every base with a compile-time divisor and a few beyond, small and huge indices.
+        let perms = DigitPermutations::new(99, 40);
+        let mut rng = Pcg32::new(8, 9);
+        for bi in 0..40usize {
+            let b = PRIMES[bi] as u128;
+            let perm = perms.get(bi);
+            for k in 0..300 {
+                let i = if k % 3 == 0 {
+                    u64::MAX - rng.next_u32() as u64
+                } else {
+                    ((rng.next_u32() as u64) << 32 | rng.next_u32() as u64) >> rng.below(64)
+                };
+                // Definition, digit by digit.
+                let (mut r, mut d, mut rs, mut x) = (0u128, 1u128, 0u128, i as u128);
+                while x > 0 {
+                    r = r * b + x % b;
+                    rs = rs * b + perm[(x % b) as usize] as u128;
+                    d *= b;
+                    x /= b;
+                }
+                let want = (r << 32) / d;
+                assert_eq!(radical_inverse_u32(bi, i) as u128, want, "base {b} i {i}");
+                let (num, den) = (rs * (b - 1) + perm[0] as u128, d * (b - 1));
+                let want_s = if num >= den {
+                    u32::MAX as u128
+                } else {
+                    (num << 32) / den
+                };
+                assert_eq!(
+                    scrambled_radical_inverse_u32(bi, i, perm) as u128,
+                    want_s,
+                    "scrambled base {b} i {i}"
+                );
             }
         }
     }
