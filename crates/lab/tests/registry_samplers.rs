@@ -1,7 +1,7 @@
 //! The lab's metrics applied to the samplers of the registry.
 
 use nyquist_lab::PointSet;
-use nyquist_lab::metrics::{check_net_base2, l2_star, pearson, periodogram};
+use nyquist_lab::metrics::{check_net_base2, check_strata, l2_star, pearson, periodogram};
 use nyquist_lab::points::{
     CollectSpec, Coords, PixelBlock, RequestPattern, collect_points, create_with_spp,
 };
@@ -193,5 +193,37 @@ fn seeded_samplers_change_with_the_seed() {
         assert_ne!(a, s.points(64, 1).unwrap(), "{name}");
         assert_eq!(a, s.points(64, 0).unwrap(), "{name} must be deterministic");
         assert!(PointSet::from_2d(&a).is_ok());
+    }
+}
+
+#[test]
+fn stratified_and_uniform_samplers() {
+    // Jittered strata: one film sample per cell of the s × s grid.
+    let src = SamplerSource::new("stratified", SamplerParams::new()).unwrap();
+    for (n, s) in [(16u32, 4u32), (32, 6), (100, 10)] {
+        for r in 0..3 {
+            let pts = src.points(n, r).unwrap();
+            assert_eq!(pts.len() as u32, s * s);
+            assert_eq!(check_strata(&pts, s, s).unwrap(), None, "n={n}");
+        }
+    }
+    // The study's uniform sampler: cell centres of a 4 × 4 grid, so its
+    // periodogram is N at multiples of 4 in both frequencies and 0 elsewhere.
+    let uni = SamplerSource::new("uniform", SamplerParams::new()).unwrap();
+    let pts = uni.points(16, 0).unwrap();
+    let s = periodogram(&pts, 12);
+    for ky in -12..=12i32 {
+        for kx in -12..=12i32 {
+            let expect = if kx % 4 == 0 && ky % 4 == 0 {
+                16.0
+            } else {
+                0.0
+            };
+            assert!(
+                (s.at(kx, ky) - expect).abs() < 1e-4,
+                "({kx},{ky}): {}",
+                s.at(kx, ky)
+            );
+        }
     }
 }

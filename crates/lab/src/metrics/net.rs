@@ -89,6 +89,37 @@ pub fn t_value_base2(points: &[[f64; 2]]) -> Result<u32> {
     Ok(m)
 }
 
+/// Checks the stratification of a jittered pattern: every cell
+/// `[x/nx, (x+1)/nx) × [y/ny, (y+1)/ny)` of the `nx × ny` grid must hold
+/// exactly `N/(nx·ny)` points (`N` must be a multiple of `nx·ny`). Returns
+/// the first cell (row by row) with another count, as `([x, y], count)`.
+pub fn check_strata(points: &[[f64; 2]], nx: u32, ny: u32) -> Result<Option<([u32; 2], u32)>> {
+    let cells = nx as usize * ny as usize;
+    if cells == 0 || points.is_empty() || points.len() % cells != 0 || cells > 1 << 24 {
+        return Err(invalid(format!(
+            "{} points cannot fill {nx}×{ny} strata equally",
+            points.len()
+        )));
+    }
+    let per = (points.len() / cells) as u32;
+    let mut counts = vec![0u32; cells];
+    for p in points {
+        if !(0.0..1.0).contains(&p[0]) || !(0.0..1.0).contains(&p[1]) {
+            return Err(invalid(format!(
+                "point ({}, {}) is outside [0,1)²",
+                p[0], p[1]
+            )));
+        }
+        let x = ((p[0] * nx as f64) as u32).min(nx - 1);
+        let y = ((p[1] * ny as f64) as u32).min(ny - 1);
+        counts[(y * nx + x) as usize] += 1;
+    }
+    Ok(counts
+        .iter()
+        .position(|&c| c != per)
+        .map(|i| ([i as u32 % nx, i as u32 / nx], counts[i])))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -104,6 +135,17 @@ mod tests {
                 "hammersley m={m}"
             );
         }
+    }
+
+    #[test]
+    fn strata_check() {
+        use crate::reference::jittered;
+        assert_eq!(check_strata(&jittered(5, 3, 1), 5, 3).unwrap(), None);
+        assert_eq!(check_strata(&jittered(4, 4, 1), 2, 2).unwrap(), None);
+        let mut p = jittered(4, 4, 2);
+        p[0] = [0.9, 0.9];
+        assert_eq!(check_strata(&p, 4, 4).unwrap(), Some(([0, 0], 0)));
+        assert!(check_strata(&p, 3, 3).is_err());
     }
 
     #[test]
