@@ -227,3 +227,98 @@ fn no_self_intersection_on_the_buddha() {
     }
     assert!(checked > 1000);
 }
+
+/// A ground quad (the Killeroo scene's, ±1000 units), spheres resting on it
+/// and a small disk light: shadow rays from every camera hit to points on
+/// the light are blocked only by the spheres, never by the surface they
+/// leave (no shadow acne), even at grazing angles.
+#[test]
+fn no_shadow_acne_on_a_study_like_scene() {
+    use nyquist_scene::ParamSet;
+    use nyquist_scene::params::ParamData;
+    use nyquist_scene::scene_desc::{NamedDesc, ShapeDesc};
+    use nyquist_scene::shapes::create_shape;
+    let desc = |kind: &str, ps: ParamSet, xf: Transform| ShapeDesc {
+        desc: NamedDesc::new(kind).with_params(ps),
+        object_to_world: xf,
+        reverse_orientation: false,
+        material: 0,
+        area_light: None,
+    };
+    let mut w = Vec::new();
+    let ground = create_shape(
+        &desc(
+            "trianglemesh",
+            ParamSet::new()
+                .with(
+                    "P",
+                    ParamData::Point3(vec![
+                        [-1000.0, -1000.0, 0.0],
+                        [1000.0, -1000.0, 0.0],
+                        [1000.0, 1000.0, 0.0],
+                        [-1000.0, 1000.0, 0.0],
+                    ]),
+                )
+                .with("indices", ParamData::Int(vec![0, 1, 2, 2, 3, 0]))
+                .with("uv", ParamData::Float(vec![0.0, 0.0, 5.0, 0.0, 5.0, 5.0, 0.0, 5.0])),
+            Transform::IDENTITY,
+        ),
+        &mut w,
+    )
+    .unwrap();
+    let mut shapes = vec![ground];
+    for (x, y, r) in [(0.0, 0.0, 30.0), (80.0, -40.0, 12.0), (-60.0, 50.0, 20.0)] {
+        shapes.push(
+            create_shape(
+                &desc(
+                    "sphere",
+                    ParamSet::new().with("radius", ParamData::Float(vec![r])),
+                    Transform::translate(Vec3::new(x as f32, y as f32, r as f32)),
+                ),
+                &mut w,
+            )
+            .unwrap(),
+        );
+    }
+    let light = create_shape(
+        &desc(
+            "disk",
+            ParamSet::new().with("radius", ParamData::Float(vec![3.0])),
+            Transform::translate(Vec3::new(20.0, 10.0, 150.0))
+                .then_after(&Transform::rotate(180.0, Vec3::X).unwrap()),
+        ),
+        &mut w,
+    )
+    .unwrap();
+    let bvh = Bvh::build(&shapes);
+    let BuiltShape::Single(light) = light else { panic!() };
+    let mut rng = Pcg::new(99);
+    let eye = Vec3::new(400.0, 20.0, 30.0);
+    let mut ground_hits = 0;
+    for _ in 0..20000 {
+        // Directions from the eye towards the ground, many near grazing.
+        let target = Vec3::new(rng.range(-900.0, 900.0), rng.range(-900.0, 900.0), 0.0);
+        let Some(h) = bvh.intersect(&Ray::new(eye, (target - eye).normalize())) else { continue };
+        let l = light.sample_area(rng.u2());
+        let shadow = h.spawn_ray_to_surface(l.p, l.p_error, l.n);
+        let blocked = bvh.intersect(&shadow);
+        if let Some(b) = blocked {
+            // A sphere may shadow itself only where it faces away from the
+            // light (an attached shadow), never by re-hitting at its start.
+            if b.shape_id == h.shape_id {
+                assert!(
+                    h.n.dot(l.p - h.p) < 0.0,
+                    "shadow ray from shape {} re-hit it at t = {} facing the light",
+                    h.shape_id,
+                    b.t
+                );
+            }
+            assert_ne!(b.shape_id, 0, "the ground cannot shadow itself");
+        }
+        assert_eq!(bvh.intersect_p(&shadow), blocked.is_some());
+        if h.shape_id == 0 {
+            ground_hits += 1;
+        }
+    }
+    assert!(ground_hits > 5000, "{ground_hits}");
+}
