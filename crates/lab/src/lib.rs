@@ -9,7 +9,7 @@
 //! | [`convergence`] | RMSE over randomisations on five test integrands with fitted log-log slopes; Markdown/CSV tables |
 //! | [`plot`] | hand-written SVG and PNG: scatter plots with strata / elementary intervals / pixel boundaries, log-log plots, spectrum heat maps, radial spectra |
 //! | [`source`] | "N points of randomisation r" from a registry sampler or a closure |
-//! | [`reference`] | point sets from first principles (Hammersley, Sobol' net, jittered, grid) |
+//! | [`reference`](mod@reference) | point sets from first principles (Hammersley, Sobol' net, jittered, grid) |
 //!
 //! ## The `points` command in a few calls
 //! ```
