@@ -38,6 +38,14 @@ pub trait RenderBackend {
         Err(format!("backend {} cannot draw sample patterns", self.id()))
     }
 
+    /// A sample-pattern plot drawn by the backend's own plotting code (the
+    /// real backend uses nyquist-lab's scatter plots), as SVG. `None` (the
+    /// default): the report draws [`RenderBackend::sample_points`] itself.
+    fn pattern_svg(&self, request: &PatternRequest, label: &str) -> Option<Result<String, String>> {
+        let _ = (request, label);
+        None
+    }
+
     /// Warnings collected while reading and building scenes so far (e.g. a
     /// material the renderer replaced), for the report. Default: none.
     fn warnings(&self) -> Vec<String> {

@@ -273,6 +273,36 @@ pub fn sampler_points(r: &PatternRequest) -> Result<Vec<[f32; 2]>, String> {
     Ok(out)
 }
 
+/// A sample-pattern plot by nyquist-lab: its point collection (camera
+/// sample, then `get_2d` pairs, the lab's default request pattern) over the
+/// pixel block and its scatter plot of the two dimensions (film dimensions
+/// in raster coordinates with pixel boundaries; other dimensions of all
+/// pixels in the unit square).
+pub fn lab_pattern_svg(r: &PatternRequest, label: &str) -> Result<String, String> {
+    use nyquist_lab::plot::ScatterPlot;
+    use nyquist_lab::points::{
+        CollectSpec, PixelBlock, RequestPattern, collect_points, create_with_spp,
+    };
+    let block = PixelBlock::block(r.pixels[0], r.pixels[1]);
+    let params = sampler_params(&sampler_params_for_spp(
+        &r.sampler.name,
+        &r.sampler.params,
+        r.spp,
+    ));
+    let mut s = create_with_spp(&r.sampler.name, &params, r.spp, block.context(r.seed))
+        .map_err(|e| e.to_string())?;
+    let spec = CollectSpec {
+        pixels: block,
+        dims: r.dimensions[0].max(r.dimensions[1]) + 1,
+        pattern: RequestPattern::pairs(),
+    };
+    let table = collect_points(s.as_mut(), &spec).map_err(|e| e.to_string())?;
+    let mut plot = ScatterPlot::from_table(&table, r.dimensions[0], r.dimensions[1])
+        .map_err(|e| e.to_string())?;
+    plot.title = format!("{label}: {}", plot.title);
+    plot.render().map(|c| c.to_svg()).map_err(|e| e.to_string())
+}
+
 impl RenderBackend for NyquistBackend {
     fn id(&self) -> String {
         format!("nyquist/{}", env!("CARGO_PKG_VERSION"))
@@ -305,6 +335,10 @@ impl RenderBackend for NyquistBackend {
 
     fn sample_points(&self, request: &PatternRequest) -> Result<Vec<[f32; 2]>, String> {
         sampler_points(request)
+    }
+
+    fn pattern_svg(&self, request: &PatternRequest, label: &str) -> Option<Result<String, String>> {
+        Some(lab_pattern_svg(request, label))
     }
 
     fn warnings(&self) -> Vec<String> {

@@ -900,14 +900,20 @@ fn patterns_section(
                 seed: p.seed,
             };
             let title = format!("{label}, dimensions {} and {}", dims[0], dims[1]);
-            match backend.sample_points(&req) {
-                Ok(points) => {
+            let svg = backend.pattern_svg(&req, label).unwrap_or_else(|| {
+                backend
+                    .sample_points(&req)
+                    .map(|points| scatter_svg(&title, &points, p.pixels[0], p.pixels[1]))
+            });
+            match svg {
+                Ok(svg) => {
                     let rel = format!("plots/pattern-{label}-d{}-{}.svg", dims[0], dims[1]);
-                    w.text(
-                        &rel,
-                        &scatter_svg(&title, &points, p.pixels[0], p.pixels[1]),
-                    )?;
-                    let _ = writeln!(html, "<img src=\"{rel}\" alt=\"{}\">", escape(&title));
+                    w.text(&rel, &svg)?;
+                    let _ = writeln!(
+                        html,
+                        "<img class=\"pattern\" src=\"{rel}\" alt=\"{}\">",
+                        escape(&title)
+                    );
                 }
                 Err(e) => {
                     let _ = writeln!(
@@ -1138,6 +1144,7 @@ figure { margin: 0; background: white; padding: 6px; border: 1px solid #ddd; max
 figure img { display: block; max-width: 100%; height: auto; }
 figcaption { font-size: 0.85em; margin-top: 4px; max-width: 320px; }
 img.px, #cmp-view img { image-rendering: pixelated; image-rendering: crisp-edges; }
+img.pattern { width: 300px; height: auto; }
 img.bar { vertical-align: middle; height: 10px; width: 128px; }
 .note { color: #555; font-size: 0.9em; }
 .failed { color: #a00; }

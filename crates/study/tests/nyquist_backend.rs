@@ -159,7 +159,9 @@ spp = 4
     assert!(rmse("uniform", 16) < rmse("uniform", 1));
     let report = dir.path().join("out/report");
     assert!(report.join("index.html").is_file());
-    assert!(report.join("plots/pattern-jittered-d0-1.svg").is_file());
+    // the pattern plot is nyquist-lab's, titled with the study's label
+    let svg = std::fs::read_to_string(report.join("plots/pattern-jittered-d0-1.svg")).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("jittered: "), "{}", &svg[..svg.len().min(400)]);
     assert!(report.join("timing.md").is_file());
     // resuming renders nothing
     let again = NyquistBackend::new();
