@@ -2,7 +2,7 @@
 //! the binned surface-area heuristic, flattened to depth-first order for
 //! traversal, with triangles stored inline in traversal order.
 
-use glam::{Vec3, Vec3A};
+use glam::{Vec3, Vec3A, Vec4};
 
 use crate::fp::gamma;
 use crate::geometry::{Bounds3, Ray};
@@ -25,14 +25,39 @@ const SINGLE: u32 = u32::MAX;
 
 /// A flattened node: a leaf holds `count > 0` primitives from `offset`; an
 /// interior node's first child follows it and its second child is `offset`.
+/// The box corners are SIMD lanes 0–2 (one aligned load each); lane 3 of
+/// `lo` holds the bits of `offset`, lane 3 of `hi` those of `count | axis << 16`.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(32))]
 struct Node {
-    min: [f32; 3],
-    offset: u32,
-    max: [f32; 3],
-    count: u16,
-    axis: u16,
+    lo: Vec4,
+    hi: Vec4,
+}
+
+impl Node {
+    fn new(bounds: Bounds3, offset: u32, count: u16, axis: u16) -> Node {
+        Node {
+            lo: bounds.min.extend(f32::from_bits(offset)),
+            hi: bounds
+                .max
+                .extend(f32::from_bits(count as u32 | (axis as u32) << 16)),
+        }
+    }
+    #[inline(always)]
+    fn offset(&self) -> u32 {
+        self.lo.w.to_bits()
+    }
+    #[inline(always)]
+    fn count(&self) -> u16 {
+        self.hi.w.to_bits() as u16
+    }
+    #[inline(always)]
+    fn axis(&self) -> usize {
+        (self.hi.w.to_bits() >> 16) as usize
+    }
+    fn set_offset(&mut self, offset: u32) {
+        self.lo.w = f32::from_bits(offset);
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -135,8 +160,8 @@ impl Bvh {
     pub fn bounds(&self) -> Bounds3 {
         match self.nodes.first() {
             Some(n) => Bounds3 {
-                min: Vec3::from(n.min),
-                max: Vec3::from(n.max),
+                min: n.lo.truncate(),
+                max: n.hi.truncate(),
             },
             None => Bounds3::EMPTY,
         }
@@ -174,9 +199,9 @@ impl Bvh {
         loop {
             let node = &self.nodes[i];
             if hit_box(node, &br, t_max) {
-                if node.count > 0 {
-                    let start = node.offset as usize;
-                    for k in start..start + node.count as usize {
+                if node.count() > 0 {
+                    let start = node.offset() as usize;
+                    for k in start..start + node.count() as usize {
                         let id = self.ids[k];
                         if id.sub != SINGLE {
                             if let Some((t, b)) = intersect_triangle(&tri_ray, t_max, &self.tris[k])
@@ -201,12 +226,12 @@ impl Bvh {
                     }
                     sp -= 1;
                     i = stack[sp] as usize;
-                } else if neg[node.axis as usize] {
+                } else if neg[node.axis()] {
                     stack[sp] = (i + 1) as u32;
                     sp += 1;
-                    i = node.offset as usize;
+                    i = node.offset() as usize;
                 } else {
-                    stack[sp] = node.offset;
+                    stack[sp] = node.offset();
                     sp += 1;
                     i += 1;
                 }
@@ -249,9 +274,9 @@ impl Bvh {
             nodes += 1;
             let node = &self.nodes[i];
             if hit_box(node, &br, t_max) {
-                if node.count > 0 {
-                    let start = node.offset as usize;
-                    for k in start..start + node.count as usize {
+                if node.count() > 0 {
+                    let start = node.offset() as usize;
+                    for k in start..start + node.count() as usize {
                         prims += 1;
                         if self.ids[k].sub != SINGLE {
                             if let Some((t, _)) = intersect_triangle(&tri_ray, t_max, &self.tris[k])
@@ -267,13 +292,13 @@ impl Bvh {
                             }
                         }
                     }
-                } else if neg[node.axis as usize] {
+                } else if neg[node.axis()] {
                     stack[sp] = (i + 1) as u32;
                     sp += 1;
-                    i = node.offset as usize;
+                    i = node.offset() as usize;
                     continue;
                 } else {
-                    stack[sp] = node.offset;
+                    stack[sp] = node.offset();
                     sp += 1;
                     i += 1;
                     continue;
@@ -303,9 +328,9 @@ impl Bvh {
         loop {
             let node = &self.nodes[i];
             if hit_box(node, &br, t_max) {
-                if node.count > 0 {
-                    let start = node.offset as usize;
-                    for k in start..start + node.count as usize {
+                if node.count() > 0 {
+                    let start = node.offset() as usize;
+                    for k in start..start + node.count() as usize {
                         let id = self.ids[k];
                         if id.sub != SINGLE {
                             if intersect_triangle(&tri_ray, t_max, &self.tris[k]).is_some() {
@@ -322,12 +347,12 @@ impl Bvh {
                     }
                     sp -= 1;
                     i = stack[sp] as usize;
-                } else if neg[node.axis as usize] {
+                } else if neg[node.axis()] {
                     stack[sp] = (i + 1) as u32;
                     sp += 1;
-                    i = node.offset as usize;
+                    i = node.offset() as usize;
                 } else {
-                    stack[sp] = node.offset;
+                    stack[sp] = node.offset();
                     sp += 1;
                     i += 1;
                 }
@@ -375,8 +400,8 @@ impl BoxRay {
 /// rounding never culls a box the ray touches.
 #[inline(always)]
 fn hit_box(node: &Node, r: &BoxRay, t_max: f32) -> bool {
-    let t0 = (Vec3A::from(node.min) - r.o) * r.inv_d;
-    let t1 = (Vec3A::from(node.max) - r.o) * r.inv_d;
+    let t0 = (Vec3A::from_vec4(node.lo) - r.o) * r.inv_d;
+    let t1 = (Vec3A::from_vec4(node.hi) - r.o) * r.inv_d;
     let near = t0.min(t1);
     let far = t0.max(t1) * (1.0 + 2.0 * gamma(3));
     let t_near = near.max_element().max(0.0);
@@ -385,13 +410,7 @@ fn hit_box(node: &Node, r: &BoxRay, t_max: f32) -> bool {
 }
 
 fn push_leaf(nodes: &mut Vec<Node>, bounds: Bounds3, start: usize, count: usize) {
-    nodes.push(Node {
-        min: bounds.min.to_array(),
-        offset: start as u32,
-        max: bounds.max.to_array(),
-        count: count as u16,
-        axis: 0,
-    });
+    nodes.push(Node::new(bounds, start as u32, count as u16, 0));
 }
 
 /// Builds the subtree over `prims[start..end]` (reordering them) and
@@ -492,15 +511,10 @@ fn build_recursive(
         }
     };
     let me = nodes.len();
-    nodes.push(Node {
-        min: bounds.min.to_array(),
-        offset: 0,
-        max: bounds.max.to_array(),
-        count: 0,
-        axis: axis as u16,
-    });
+    nodes.push(Node::new(bounds, 0, 0, axis as u16));
     build_recursive(prims, start, start + mid, depth + 1, nodes);
-    nodes[me].offset = nodes.len() as u32;
+    let next = nodes.len() as u32;
+    nodes[me].set_offset(next);
     build_recursive(prims, start + mid, end, depth + 1, nodes);
 }
 

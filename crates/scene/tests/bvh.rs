@@ -260,7 +260,10 @@ fn no_shadow_acne_on_a_study_like_scene() {
                     ]),
                 )
                 .with("indices", ParamData::Int(vec![0, 1, 2, 2, 3, 0]))
-                .with("uv", ParamData::Float(vec![0.0, 0.0, 5.0, 0.0, 5.0, 5.0, 0.0, 5.0])),
+                .with(
+                    "uv",
+                    ParamData::Float(vec![0.0, 0.0, 5.0, 0.0, 5.0, 5.0, 0.0, 5.0]),
+                ),
             Transform::IDENTITY,
         ),
         &mut w,
@@ -291,14 +294,18 @@ fn no_shadow_acne_on_a_study_like_scene() {
     )
     .unwrap();
     let bvh = Bvh::build(&shapes);
-    let BuiltShape::Single(light) = light else { panic!() };
+    let BuiltShape::Single(light) = light else {
+        panic!()
+    };
     let mut rng = Pcg::new(99);
     let eye = Vec3::new(400.0, 20.0, 30.0);
     let mut ground_hits = 0;
     for _ in 0..20000 {
         // Directions from the eye towards the ground, many near grazing.
         let target = Vec3::new(rng.range(-900.0, 900.0), rng.range(-900.0, 900.0), 0.0);
-        let Some(h) = bvh.intersect(&Ray::new(eye, (target - eye).normalize())) else { continue };
+        let Some(h) = bvh.intersect(&Ray::new(eye, (target - eye).normalize())) else {
+            continue;
+        };
         let l = light.sample_area(rng.u2());
         let shadow = h.spawn_ray_to_surface(l.p, l.p_error, l.n);
         let blocked = bvh.intersect(&shadow);
