@@ -138,12 +138,9 @@ impl LowDiscrepancyPattern {
     pub fn point_bits(&self, index: u32, dim: u32) -> [u32; 2] {
         if dim == 0 && self.film == Film::MaxMinDist {
             let c = &max_min_dist_matrices()[self.m as usize];
-            let x = if self.m == 0 {
-                0
-            } else {
-                index << (32 - self.m)
-            };
-            return [x, generator_multiply(c, index as u64)];
+            let j = index & (self.spp - 1); // indices beyond spp repeat the net
+            let x = if self.m == 0 { 0 } else { j << (32 - self.m) };
+            return [x, generator_multiply(c, j as u64)];
         }
         let k = key2(self.key, dim as u64, 0x02);
         let j = permutation_element(index, self.spp, k as u32);

@@ -6,7 +6,7 @@
 //! permutation of the pixel's sample indices and a scramble seed: sample `i`
 //! takes the point `π(i)` of the first `spp` Sobol' points — dimension 0 for
 //! a 1D value, dimensions 0 and 1 for a 2D value — randomised by
-//! `randomization` (`none`, `permutedigits`, `fastowen` [default], `owen`).
+//! `randomization` (`none`, `permutedigits`, `fastowen` (default), `owen`).
 //! Each 2D dimension pair of a pixel is thus a (0, log2 spp, 2)-net (tested),
 //! and different dimensions are decorrelated by the independent permutations.
 //!

@@ -11,7 +11,9 @@
 
 use crate::owen::hash32;
 
-/// Element `i` (`< n`) of the random permutation of `0 … n-1` chosen by `seed`.
+/// Element `i` of the random permutation of `0 … n-1` chosen by `seed`
+/// (`i ≥ n` is taken modulo `n`, so a sample index beyond a sampler's count
+/// repeats its strata instead of failing).
 ///
 /// ```
 /// use nyquist_sampling::permute::permutation_element;
@@ -21,10 +23,10 @@ use crate::owen::hash32;
 /// ```
 #[inline]
 pub fn permutation_element(i: u32, n: u32, seed: u32) -> u32 {
-    debug_assert!(i < n || n == 0);
     if n <= 1 {
         return 0;
     }
+    let i = if i < n { i } else { i % n };
     let bits = 32 - (n - 1).leading_zeros();
     let lo_bits = bits / 2;
     let lo_mask = (1u32 << lo_bits) - 1;

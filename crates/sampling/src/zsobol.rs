@@ -13,7 +13,7 @@
 //! is binary and flipped by a hash). The resulting index `s` selects Sobol'
 //! point `s`: a 1D value is Sobol' dimension 0 of `s`, a 2D value dimensions
 //! 0 and 1, randomised by `randomization` (`none`, `permutedigits` = random
-//! XOR, `fastowen` = hash-based Owen [default], `owen` = exact Owen) with a
+//! XOR, `fastowen` = hash-based Owen (default), `owen` = exact Owen) with a
 //! seed per dimension. So each pixel's `spp` samples are an aligned block of
 //! the (0,2)-sequence — a (0, log2 spp, 2)-net (tested) — and neighbouring
 //! pixels get neighbouring blocks, spreading error as blue noise.

@@ -472,3 +472,31 @@ fn zsobol_spreads_error_as_blue_noise() {
         assert!(p.abs() < 0.06, "paddedsobol spp {spp}: r = {p:.3}");
     }
 }
+
+#[test]
+fn sample_indices_beyond_the_count_still_give_valid_values() {
+    // Progressive renderers may ask for more samples than configured.
+    for (name, params) in configurations() {
+        let lbl = label(name, &params);
+        let mut s = make(name, &params, 4, [16, 16], 2);
+        let a = s.request_2d_array(4);
+        s.start_pixel([3, 3]);
+        for i in [4u32, 5, 17, 1000] {
+            s.start_sample(i);
+            let cs = s.camera_sample();
+            for v in [
+                cs.film[0],
+                cs.film[1],
+                cs.time,
+                cs.lens[0],
+                cs.lens[1],
+                s.get_1d(),
+            ]
+            .into_iter()
+            .chain(s.array_2d(a).iter().flatten().copied())
+            {
+                assert!((0.0..1.0).contains(&v), "{lbl}: index {i}: {v}");
+            }
+        }
+    }
+}
