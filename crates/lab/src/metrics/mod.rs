@@ -16,7 +16,8 @@ pub use discrepancy::{centered_l2, l2_star, symmetric_l2, wrap_around_l2};
 pub use distance::{max_min_distance_2d, min_distance, min_distance_toroidal};
 pub use net::{ElementaryInterval, check_net_base2, check_strata, check_tnet_base2, t_value_base2};
 pub use report::{
-    MetricOptions, MetricReport, NetVerdict, StarValue, measure, reports_csv, reports_markdown,
+    MetricOptions, MetricReport, NetVerdict, StarValue, mean_report, measure, reports_csv,
+    reports_markdown,
 };
 pub use spectrum::{RadialSpectrum, Spectrum2d, average_periodogram, periodogram};
 pub use star::{StarBounds, star_discrepancy_1d, star_discrepancy_2d, star_discrepancy_bounds};

@@ -22,11 +22,12 @@ pub struct MetricOptions {
 }
 
 impl Default for MetricOptions {
-    /// Exact star discrepancy up to 16 384 points; 2²⁰ grid corners.
+    /// Exact star discrepancy up to 16 384 points; 2²² grid corners (in 2D
+    /// 2047 cells per axis, so the bounds are at most 2/2047 apart).
     fn default() -> Self {
         MetricOptions {
             exact_star_limit: 16_384,
-            star_corners: 1 << 20,
+            star_corners: 1 << 22,
         }
     }
 }
