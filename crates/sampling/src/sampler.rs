@@ -8,7 +8,9 @@
 //!    sampler that must know its total dimension count (the n-dimensional
 //!    Hammersley sampler) knows it;
 //! 3. per pixel: [`Sampler::start_pixel`], then for each sample index
-//!    [`Sampler::start_sample`], the camera sample
+//!    `0..`[`Sampler::pixel_sample_count`] (equal to `samples_per_pixel` for
+//!    every sampler but `bestcandidate`, whose pixels receive it only on
+//!    average) [`Sampler::start_sample`], the camera sample
 //!    ([`Sampler::camera_sample`]), the requested arrays
 //!    ([`Sampler::array_1d`], [`Sampler::array_2d`]), then further values
 //!    dimension by dimension ([`Sampler::get_1d`], [`Sampler::get_2d`]).
