@@ -50,6 +50,23 @@ fn main() {
         std::path::Path::new(&format!("{}_ref.png", a[2])),
     )
     .unwrap();
+    if let Ok(c) = std::env::var("CROP") {
+        let v: Vec<usize> = c.split(',').map(|x| x.parse().unwrap()).collect();
+        for (img, tag) in [(&r.image, "ours"), (&reference, "ref")] {
+            let (w, h) = (v[2] - v[0], v[3] - v[1]);
+            let mut out = nyquist_render::Image::new(w * 4, h * 4, false);
+            for y in 0..h * 4 {
+                for x in 0..w * 4 {
+                    out.pixels[y * w * 4 + x] = img.get(v[0] + x / 4, v[1] + y / 4);
+                }
+            }
+            write_image(
+                &out,
+                std::path::Path::new(&format!("{}_{tag}_crop.png", a[2])),
+            )
+            .unwrap();
+        }
+    }
     let b = r.image.width / 8;
     for by in 0..r.image.height / b {
         let mut line = String::new();

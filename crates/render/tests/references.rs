@@ -125,25 +125,61 @@ fn killeroo_matches_pbrt_v1() {
 
 #[test]
 fn spheres_over_plane_matches_pbrt_v1() {
-    let Some((desc, reference)) = load("spheres/pbrt-v1/spheres-over-plane.pbrt") else {
+    let Some((mut desc, reference)) = load("spheres/pbrt-v1/spheres-over-plane.pbrt") else {
         return;
     };
+    // pbrt-v1 puts t = 0 at the image's top row (no flip); see textures::imagemap.
+    for t in desc
+        .textures
+        .iter_mut()
+        .filter(|t| t.desc.kind == "imagemap")
+    {
+        if !t.desc.params.contains("flipy") {
+            t.desc
+                .params
+                .add(nyquist_render::nyquist_scene::params::Param::new(
+                    "flipy",
+                    nyquist_render::nyquist_scene::params::ParamData::Bool(vec![false]),
+                    None,
+                ));
+        }
+    }
     let scene = Scene::build(&desc).unwrap();
     // 638x383 -> 319x191 (the reference's last row is left out of the blocks).
     let r = render(&scene, &opts(2, [638, 383], 4)).unwrap();
     let (rms, ratio) = compare(&r.image, &reference, 11, 22);
-    let m = Scene::build(&mirrored(desc)).unwrap();
+    let m = Scene::build(&mirrored(desc.clone())).unwrap();
     let rm = render(&m, &opts(2, [638, 383], 4)).unwrap();
     let (rms_m, _) = compare(&rm.image, &reference, 11, 22);
+    // The same with pbrt-v3's flipped image textures.
+    for t in desc
+        .textures
+        .iter_mut()
+        .filter(|t| t.desc.kind == "imagemap")
+    {
+        t.desc
+            .params
+            .add(nyquist_render::nyquist_scene::params::Param::new(
+                "flipy",
+                nyquist_render::nyquist_scene::params::ParamData::Bool(vec![true]),
+                None,
+            ));
+    }
+    let rf = render(&Scene::build(&desc).unwrap(), &opts(2, [638, 383], 4)).unwrap();
+    let (rms_f, _) = compare(&rf.image, &reference, 11, 22);
     eprintln!(
-        "spheres-over-plane: block rel. RMS {rms:.4}, mean ratio {ratio:.4}; mirrored: {rms_m:.4}"
+        "spheres-over-plane: block rel. RMS {rms:.4}, mean ratio {ratio:.4}; mirrored: {rms_m:.4}; flipped texture: {rms_f:.4}"
     );
     // Known difference: pbrt-v1's render shows grey, noisy light under the
     // glass spheres where nyquist (and pbrt-v3's direct lighting) has black
     // shadows; mirror-sphere shadows, reflections, refractions and the
     // texture agree. Hence the wider tolerance here.
-    assert!(rms < 0.30, "block means differ from pbrt-v1 by {rms}");
+    assert!(rms < 0.18, "block means differ from pbrt-v1 by {rms}");
     assert!((ratio - 1.0).abs() < 0.08, "mean ratio {ratio}");
+    assert!(
+        rms_f > 1.5 * rms,
+        "pbrt-v1 does not flip image textures: {rms_f} vs {rms}"
+    );
     assert!(
         rms_m > 1.5 * rms,
         "the mirrored image should not match: {rms_m} vs {rms}"

@@ -32,22 +32,36 @@ fn render_small(rel: &str) -> Option<(Scene, nyquist_render::RenderResult)> {
 
 #[test]
 fn buddha_v1_bluepaint_is_matte_with_a_warning() {
-    let Some((scene, r)) = render_small("buddha/pbrt-v1/buddha.pbrt") else { return };
-    assert!(scene.warnings.iter().any(|w| w.contains("bluepaint")), "{:?}", scene.warnings);
+    let Some((scene, r)) = render_small("buddha/pbrt-v1/buddha.pbrt") else {
+        return;
+    };
+    assert!(
+        scene.warnings.iter().any(|w| w.contains("bluepaint")),
+        "{:?}",
+        scene.warnings
+    );
     assert_eq!(r.integrator, "directlighting");
 }
 
 #[test]
 fn buddha_v1_cylinder_area_light() {
-    let Some((scene, _)) = render_small("buddha/pbrt-v1/arealight-sampling.pbrt") else { return };
+    let Some((scene, _)) = render_small("buddha/pbrt-v1/arealight-sampling.pbrt") else {
+        return;
+    };
     assert_eq!(scene.lights.len(), 1);
     assert_eq!(scene.lights[0].n_samples(), 16);
 }
 
 #[test]
 fn buddha_v3_metal_under_a_constant_sky() {
-    let Some((scene, r)) = render_small("buddha/pbrt-v3/buddha.pbrt") else { return };
-    assert!(scene.warnings.iter().any(|w| w.contains("not found")), "{:?}", scene.warnings);
+    let Some((scene, r)) = render_small("buddha/pbrt-v3/buddha.pbrt") else {
+        return;
+    };
+    assert!(
+        scene.warnings.iter().any(|w| w.contains("not found")),
+        "{:?}",
+        scene.warnings
+    );
     assert_eq!(scene.infinite_lights.len(), 1);
     assert_eq!(r.integrator, "path");
 }

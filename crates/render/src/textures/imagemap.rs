@@ -1,7 +1,11 @@
 //! Image textures with bilinear and trilinear (MIP-map) lookups.
 //!
 //! Texture space has (0, 0) at the image's lower-left corner (the image is
-//! flipped on load, as pbrt-v3 does). Lookups are bilinear over texel
+//! flipped on load, as pbrt-v3 and v4 do) unless nyquist's `bool flipy` is
+//! false: pbrt-v1 (and v2) put t = 0 at the image's *top* row, which the
+//! pbrt-v1 reference of `spheres-over-plane` confirms (its line texture
+//! only lines up with `flipy false`); a reader of v1/v2 files should add
+//! `"bool flipy" false` to their `imagemap` textures. Lookups are bilinear over texel
 //! centres at `(s·w − ½, t·h − ½)`. With `trilinear` (or pbrt-v4's
 //! `filter "trilinear"`/`"ewa"`) a box-filtered image pyramid is built and
 //! the level chosen from the footprint width `2 max(|∂s/∂x|, |∂s/∂y|,
@@ -230,6 +234,7 @@ pub(super) fn create<T: TexValue>(
         }
     };
     let scale = p.float("scale", 1.0)?;
+    let flip = p.bool("flipy", true)?;
     let invert = p.bool("invert", false)?;
     let mut trilinear = p.bool("trilinear", false)?;
     let _ = p.float("maxanisotropy", 8.0)?;
@@ -307,8 +312,9 @@ pub(super) fn create<T: TexValue>(
         })?;
         let (w, h) = (img.width, img.height);
         let mut texels = Vec::with_capacity(w * h);
-        // Flip: texture row 0 is the image's bottom row.
-        for y in (0..h).rev() {
+        // Texture row 0 is the image's bottom row (flipy, pbrt-v3) or top row (pbrt-v1/v2).
+        for i in 0..h {
+            let y = if flip { h - 1 - i } else { i };
             for x in 0..w {
                 let px = img.get(x, y);
                 let mut t = [0.0f32; 3];
