@@ -299,7 +299,9 @@ pub fn lab_pattern_svg(r: &PatternRequest, label: &str) -> Result<String, String
     let table = collect_points(s.as_mut(), &spec).map_err(|e| e.to_string())?;
     let mut plot = ScatterPlot::from_table(&table, r.dimensions[0], r.dimensions[1])
         .map_err(|e| e.to_string())?;
-    plot.title = format!("{label}: {}", plot.title);
+    if label != r.sampler.name {
+        plot.title = format!("{label} = {}", plot.title);
+    }
     plot.render().map(|c| c.to_svg()).map_err(|e| e.to_string())
 }
 

@@ -161,7 +161,11 @@ spp = 4
     assert!(report.join("index.html").is_file());
     // the pattern plot is nyquist-lab's, titled with the study's label
     let svg = std::fs::read_to_string(report.join("plots/pattern-jittered-d0-1.svg")).unwrap();
-    assert!(svg.contains("<svg") && svg.contains("jittered: "), "{}", &svg[..svg.len().min(400)]);
+    assert!(
+        svg.contains("<svg") && svg.contains("jittered = stratified"),
+        "{}",
+        &svg[..svg.len().min(400)]
+    );
     assert!(report.join("timing.md").is_file());
     // resuming renders nothing
     let again = NyquistBackend::new();
