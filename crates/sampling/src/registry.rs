@@ -264,7 +264,7 @@ pub fn sampler_infos() -> &'static [SamplerInfo] {
         SamplerInfo {
             name: "pmj02",
             aliases: &["pmj02bn"],
-            doc: "progressive multi-jittered (0,2) tables (Owen-scrambled (0,2)-sequences), pbrt-v4 pmj02bn structure",
+            doc: "progressive multi-jittered (0,2) sequences (Christensen et al. 2018), per pixel and dimension a hashed table, digitally shifted",
             params: &[PIXELSAMPLES_POW2, SEED],
         },
     ]

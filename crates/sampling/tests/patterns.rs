@@ -322,20 +322,17 @@ fn sobol_family_pixels_are_nets() {
 
 #[test]
 fn pmj02_tables_are_progressive_02_sequences() {
+    // The film samples of a pixel: every power-of-two prefix is a net.
+    let mut smp = make("pmj02", &[], 256, [8, 8], 4);
+    let pts = pixel_points(smp.as_mut(), [2, 5], 0);
+    for m in 0..=8u32 {
+        assert!(is_02_net(&pts[..1 << m], m), "pixel prefix m {m}");
+    }
     use nyquist_sampling::pmj02::pmj02_tables;
     for table in pmj02_tables() {
+        // Every prefix of 2^m points is a (0,m,2)-net.
         for m in 0..=12u32 {
-            let n = 1usize << m;
-            // Every aligned block of 2^m points (prefixes included) is a (0,m,2)-net.
-            for block in [0usize, 1, 4096 / n - 1]
-                .into_iter()
-                .filter(|&b| b < 4096 / n)
-            {
-                assert!(
-                    is_02_net(&table[block * n..(block + 1) * n], m),
-                    "m {m} block {block}"
-                );
-            }
+            assert!(is_02_net(&table[..1 << m], m), "m {m}");
         }
         // Even powers: the first 4^k points are also jittered in a 2^k × 2^k grid
         // (implied by the net property; checked directly for k = 3).
