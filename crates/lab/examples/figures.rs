@@ -126,6 +126,27 @@ fn main() -> Result<()> {
         )?;
     }
 
+    // L2-star discrepancy against N.
+    let pmj = SamplerSource::new("pmj02", SamplerParams::new())?;
+    let disc = nyquist_lab::curves::metric_curves(
+        &[&random, &strat, &ld, &pmj],
+        &nyquist_lab::convergence::powers_of_two(16, 1024),
+        16,
+        nyquist_lab::curves::Metric::L2Star,
+    )?;
+    for c in &disc {
+        println!(
+            "L2* slope {}: {:.3}",
+            c.source,
+            c.fit.map_or(f64::NAN, |f| f.slope)
+        );
+    }
+    save(
+        &nyquist_lab::curves::metric_plot(&disc)?,
+        &dir,
+        "discrepancy_l2star",
+    )?;
+
     // Spectra of 64 randomisations of 256 points.
     let mut radial = Vec::new();
     for src in [&random as &dyn PointSource, &strat, &ld] {
