@@ -269,7 +269,15 @@ fn experiment_section(
     w: &mut Writer,
     compare: &mut BTreeMap<String, Vec<CompareImage>>,
 ) -> Result<ExperimentOutput, StudyError> {
-    let scene = study.scene(&e.scene).expect("validated scene id");
+    let Some(scene) = study.scene(&e.scene) else {
+        return Err(StudyError::Invalid {
+            path: study.path.clone(),
+            message: format!(
+                "experiment \"{}\": scene = \"{}\" is not a [[scene]] id",
+                e.id, e.scene
+            ),
+        });
+    };
     let crops: Vec<(&String, &crate::spec::CropSpec)> = if e.crops.is_empty() {
         scene.crops.iter().collect()
     } else {
