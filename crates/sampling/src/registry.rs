@@ -156,7 +156,22 @@ pub fn sampler_infos() -> &'static [SamplerInfo] {
             name: "random",
             aliases: &["independent"],
             doc: "independent uniform random samples",
-            params: &[PIXELSAMPLES, SEED],
+            params: &[
+                PIXELSAMPLES,
+                ParamInfo {
+                    name: "xsamples",
+                    ty: "integer",
+                    default: "(unset)",
+                    doc: "pbrt-v1/v2 form: pixelsamples = xsamples × ysamples",
+                },
+                ParamInfo {
+                    name: "ysamples",
+                    ty: "integer",
+                    default: "(unset)",
+                    doc: "pbrt-v1/v2 form: pixelsamples = xsamples × ysamples",
+                },
+                SEED,
+            ],
         },
         SamplerInfo {
             name: "stratified",
@@ -434,7 +449,11 @@ pub fn create_sampler(
         int_param(info.name, params, "dimensions", 4, 1)?;
     }
     let sampler: Box<dyn Sampler> = match info.name {
-        "random" => Box::new(RandomSampler::new(spp_param(info, params)?, seed)),
+        "random" => {
+            // pixelsamples, or pbrt-v1/v2's xsamples × ysamples (checked to agree).
+            let (xs, ys) = strata_params(info, params)?;
+            Box::new(RandomSampler::new(xs * ys, seed))
+        }
         "stratified" | "uniform" => {
             let (xs, ys) = strata_params(info, params)?;
             let jitter =

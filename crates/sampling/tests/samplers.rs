@@ -418,6 +418,15 @@ fn registry_checks_names_and_parameters() {
             .samples_per_pixel(),
         8
     );
+    let p = SamplerParams::new()
+        .with("xsamples", ParamValue::Int(2))
+        .with("ysamples", ParamValue::Int(3));
+    assert_eq!(
+        create_sampler("random", &p, ctx)
+            .unwrap()
+            .samples_per_pixel(),
+        6
+    );
     let p = SamplerParams::new().with("pixelsamples", ParamValue::Int(5));
     assert_eq!(
         create_sampler("lowdiscrepancy", &p, ctx)
