@@ -10,7 +10,7 @@
 //!   reader, or [`builder::SceneBuilder`] in code) to a renderable scene:
 //!   textures, materials, shapes (instances flattened), area lights (one per
 //!   shape part), lights and the BVH. Errors carry file:line:column.
-//! - [`render`] with [`RenderOptions`] (overrides of sampler, spp, filter,
+//! - [`render()`] with [`RenderOptions`] (overrides of sampler, spp, filter,
 //!   integrator, seed, resolution, crop window; threads; a cancellation flag;
 //!   a progress bar; resolution limits) returns a [`RenderResult`] (the image,
 //!   whether it is partial, [`RenderStats`], the sample-array dimensions).
