@@ -36,12 +36,9 @@ pub fn permutation_element(i: u32, n: u32, seed: u32) -> u32 {
         (1u32 << (bits - lo_bits)) - 1
     };
     let s0 = hash32(seed);
-    let keys = [
-        s0,
-        hash32(s0 ^ 0x68e3_1da4),
-        hash32(s0 ^ 0xb529_7a4d),
-        hash32(s0 ^ 0x1b87_3593),
-    ];
+    // Round keys: the hashed seed XOR fixed odd constants (the round
+    // function hashes again, so related keys are enough).
+    let keys = [s0, s0 ^ 0x68e3_1da5, s0 ^ 0xb529_7a4d, s0 ^ 0x1b87_3593];
     let mut x = i;
     loop {
         // A 4-round Feistel network on (hi, lo): each half XORed with a hash
