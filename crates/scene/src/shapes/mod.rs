@@ -1,6 +1,6 @@
 //! Shapes: the quadrics (sphere, disk, cylinder), triangle meshes and the
 //! mesh sources (`plymesh`, `objmesh`, `loopsubdiv`, `nurbs`), built from a
-//! [`ShapeDesc`] by [`create_shape`].
+//! [`ShapeDesc`](crate::scene_desc::ShapeDesc) by [`create_shape`].
 
 mod cylinder;
 mod disk;
