@@ -20,6 +20,10 @@
 //!   random `r(pixel, k)`: `x'_k = (x_k + r) mod 1` (Cranley & Patterson
 //!   1976), computed exactly in 32-bit fixed point.
 //!
+//! Sample indices `i ≥ spp` (progressive rendering) continue the radical
+//! inverses with `i`, dimension 0 being `i/N mod 1`; with `offset` they run
+//! into the next pixel's indices.
+//!
 //! **Dimension layout.** Film 0–1, time 2, lens 3–4, then every array
 //! *element* gets its own dimensions: a 1D array of `n` values takes `n`
 //! dimensions, a 2D array `2n` ([`crate::Sampler::array_dimensions`] reports

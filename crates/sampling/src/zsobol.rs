@@ -112,7 +112,7 @@ impl ZSobolPattern {
     /// The permuted Sobol' index of sample `i` for dimension `dim`.
     #[inline]
     pub fn sample_index(&self, i: u32, dim: u32) -> u64 {
-        let z = (self.morton_pixel << self.log2_spp) | i as u64;
+        let z = (self.morton_pixel << self.log2_spp) | (i & (self.spp - 1)) as u64;
         let odd = self.log2_spp & 1 == 1;
         let mut out = 0u64;
         let last = if odd { 1 } else { 0 };
@@ -134,6 +134,15 @@ impl ZSobolPattern {
             out |= (z & 1) ^ (h >> 63);
         }
         out
+    }
+
+    /// Sample indices beyond `spp` start new rounds: the same pixel block of
+    /// the sequence, with the permutations and scrambles of another
+    /// "dimension" (so they are fresh, independent randomisations).
+    #[inline]
+    fn round_dim(&self, index: u32, dim: u32) -> u32 {
+        let round = index >> self.log2_spp;
+        dim ^ round.wrapping_mul(0x9e37_79b9)
     }
 
     #[inline]
@@ -169,10 +178,12 @@ impl PixelPattern for ZSobolPattern {
     }
 
     fn value_1d(&self, index: u32, dim: u32) -> f32 {
+        let dim = self.round_dim(index, dim);
         self.sobol(self.sample_index(index, dim), 0, self.dim_seed(dim, 0))
     }
 
     fn value_2d(&self, index: u32, dim: u32) -> [f32; 2] {
+        let dim = self.round_dim(index, dim);
         let s = self.sample_index(index, dim);
         [
             self.sobol(s, 0, self.dim_seed(dim, 0)),
@@ -181,7 +192,7 @@ impl PixelPattern for ZSobolPattern {
     }
 
     fn fill_array_1d(&self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
-        let d = array.first_dim;
+        let d = self.round_dim(index, array.first_dim);
         let base = self.sample_index(index, d) * out.len() as u64;
         let n = out.len() as u32;
         let shuffle = self.dim_seed(d, 2) ^ index;
@@ -192,7 +203,7 @@ impl PixelPattern for ZSobolPattern {
     }
 
     fn fill_array_2d(&self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
-        let d = array.first_dim;
+        let d = self.round_dim(index, array.first_dim);
         let base = self.sample_index(index, d) * out.len() as u64;
         let n = out.len() as u32;
         let shuffle = self.dim_seed(d, 2) ^ index;
