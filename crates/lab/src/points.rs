@@ -304,16 +304,22 @@ pub struct PointTable {
     pub arrays: Vec<ArrayColumn>,
 }
 
+/// Samplers whose pattern is an `xsamples × ysamples` grid of strata
+/// (names and aliases of the registry): [`create_with_spp`] gives them the
+/// nearest square.
+pub const GRID_SAMPLERS: &[&str] = &["stratified", "jittered", "uniform"];
+
 /// Creates a sampler by registry name with a requested sample count.
 ///
-/// The count goes to the sampler's own parameters: a sampler with strata
-/// parameters (`xsamples` and `ysamples`, e.g. `stratified`) gets
-/// `xsamples = ysamples = s` with `s = round(√spp)` (at least 1), i.e. the
-/// nearest square `s²` — a square grid stratifies both axes equally, which
-/// pbrt's factoring of `pixelsamples` (32 → 8 × 4) does not; any other
-/// sampler gets `pixelsamples = spp`. Counts the user set explicitly in
-/// `params` win. The sampler may round further (e.g. up to a power of two):
-/// read [`Sampler::samples_per_pixel`] for the count it really takes.
+/// The count goes to the sampler's own parameters: a grid sampler
+/// ([`GRID_SAMPLERS`]) gets `xsamples = ysamples = s` with `s = round(√spp)`
+/// (at least 1), i.e. the nearest square `s²` — a square grid stratifies both
+/// axes equally, which pbrt's factoring of `pixelsamples` (32 → 8 × 4) does
+/// not; any other sampler with a `pixelsamples` parameter gets
+/// `pixelsamples = spp`. Counts the user set explicitly in `params`
+/// (`pixelsamples`, `xsamples`, `ysamples`) win. The sampler may round
+/// further (e.g. up to a power of two): read [`Sampler::samples_per_pixel`]
+/// for the count it really takes.
 pub fn create_with_spp(
     name: &str,
     params: &SamplerParams,
@@ -324,18 +330,19 @@ pub fn create_with_spp(
         return Err(invalid("the sample count must be at least 1"));
     }
     let mut params = params.clone();
-    let has = |p: &str| {
-        sampler_infos()
-            .iter()
-            .find(|i| i.name == name || i.aliases.contains(&name))
-            .is_some_and(|i| i.params.iter().any(|q| q.name == p))
-    };
+    let info = sampler_infos()
+        .iter()
+        .find(|i| i.name == name || i.aliases.contains(&name));
+    let has = |p: &str| info.is_some_and(|i| i.params.iter().any(|q| q.name == p));
+    let grid = info.is_some_and(|i| {
+        GRID_SAMPLERS.contains(&i.name) || i.aliases.iter().any(|a| GRID_SAMPLERS.contains(a))
+    });
     let user_set = |params: &SamplerParams, p: &str| params.iter().any(|(n, _)| n == p);
     let count_given = ["pixelsamples", "xsamples", "ysamples"]
         .iter()
         .any(|p| user_set(&params, p));
     if !count_given {
-        if has("xsamples") && has("ysamples") {
+        if grid && has("xsamples") && has("ysamples") {
             let s = nearest_square_root(spp);
             params.set("xsamples", ParamValue::Int(s as i64));
             params.set("ysamples", ParamValue::Int(s as i64));

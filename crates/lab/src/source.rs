@@ -80,9 +80,18 @@ impl SamplerSource {
         self
     }
 
-    /// The same source with another randomisation scheme.
+    /// The same source with another randomisation scheme. For
+    /// [`Randomisation::Pixel`] the film resolution becomes at least
+    /// 4096 × 1 pixels past the base pixel, so that image-indexed samplers
+    /// (`sobol`, `halton`, `zsobol`, offset `hammersley`) see every visited
+    /// pixel inside the image; randomisations beyond the width are refused.
     pub fn with_randomisation(mut self, r: Randomisation) -> Self {
         self.randomisation = r;
+        if r == Randomisation::Pixel {
+            let x = (self.pixel[0].max(0) as u32).saturating_add(4096);
+            let y = (self.pixel[1].max(0) as u32).saturating_add(1);
+            self.resolution = [self.resolution[0].max(x), self.resolution[1].max(y)];
+        }
         self
     }
 
@@ -114,7 +123,16 @@ impl PointSource for SamplerSource {
     fn points(&self, n: u32, r: u32) -> Result<Vec<[f64; 2]>> {
         let (seed, pixel) = match self.randomisation {
             Randomisation::Seed => (hash_keys(self.base_seed, &[r as u64]), self.pixel),
-            Randomisation::Pixel => (self.base_seed, [self.pixel[0] + r as i32, self.pixel[1]]),
+            Randomisation::Pixel => {
+                let x = self.pixel[0] as i64 + r as i64;
+                if x >= self.resolution[0] as i64 {
+                    return Err(invalid(format!(
+                        "randomisation {r} by pixel leaves the {}-pixel-wide film",
+                        self.resolution[0]
+                    )));
+                }
+                (self.base_seed, [x as i32, self.pixel[1]])
+            }
         };
         let ctx = SamplerContext {
             resolution: self.resolution,
