@@ -60,6 +60,15 @@ impl Node {
     }
 }
 
+/// A primitive in traversal order: a triangle's world vertices next to
+/// its ids (one cache line or two at most); unused vertices for shapes.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+struct PackedPrim {
+    v: [Vec3; 3],
+    id: PrimId,
+}
+
 #[derive(Clone, Copy, Debug)]
 struct PrimId {
     shape: u32,
@@ -77,8 +86,7 @@ struct BuildPrim {
 pub struct Bvh {
     nodes: Vec<Node>,
     /// Triangle vertices in traversal order (unused entries for shapes).
-    tris: Vec<[Vec3; 3]>,
-    ids: Vec<PrimId>,
+    prims: Vec<PackedPrim>,
     shapes: Vec<BuiltShape>,
 }
 
@@ -86,7 +94,7 @@ impl std::fmt::Debug for Bvh {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Bvh")
             .field("nodes", &self.nodes.len())
-            .field("primitives", &self.ids.len())
+            .field("primitives", &self.prims.len())
             .finish()
     }
 }
@@ -140,18 +148,19 @@ impl Bvh {
             let n = prims.len();
             build_recursive(&mut prims, 0, n, 0, &mut nodes);
         }
-        let ids: Vec<PrimId> = prims.iter().map(|p| p.id).collect();
-        let tris = ids
+        let packed = prims
             .iter()
-            .map(|id| match &shapes[id.shape as usize] {
-                BuiltShape::Mesh(m) => m.triangle_vertices(id.sub),
-                BuiltShape::Single(_) => [Vec3::ZERO; 3],
+            .map(|p| PackedPrim {
+                v: match &shapes[p.id.shape as usize] {
+                    BuiltShape::Mesh(m) => m.triangle_vertices(p.id.sub),
+                    BuiltShape::Single(_) => [Vec3::ZERO; 3],
+                },
+                id: p.id,
             })
             .collect();
         Bvh {
             nodes,
-            tris,
-            ids,
+            prims: packed,
             shapes: shapes.to_vec(),
         }
     }
@@ -169,7 +178,7 @@ impl Bvh {
 
     /// Number of primitives (triangles plus other shapes).
     pub fn primitive_count(&self) -> usize {
-        self.ids.len()
+        self.prims.len()
     }
 
     /// Number of nodes of the flattened tree.
@@ -202,9 +211,10 @@ impl Bvh {
                 if node.count() > 0 {
                     let start = node.offset() as usize;
                     for k in start..start + node.count() as usize {
-                        let id = self.ids[k];
+                        let id = self.prims[k].id;
                         if id.sub != SINGLE {
-                            if let Some((t, b)) = intersect_triangle(&tri_ray, t_max, &self.tris[k])
+                            if let Some((t, b)) =
+                                intersect_triangle(&tri_ray, t_max, &self.prims[k].v)
                             {
                                 t_max = t;
                                 best_tri = Some((k as u32, t, b));
@@ -247,7 +257,7 @@ impl Bvh {
             return Some(si);
         }
         let (k, t, b) = best_tri?;
-        let id = self.ids[k as usize];
+        let id = self.prims[k as usize].id;
         let BuiltShape::Mesh(m) = &self.shapes[id.shape as usize] else {
             unreachable!("triangle primitive of a non-mesh shape");
         };
@@ -278,13 +288,14 @@ impl Bvh {
                     let start = node.offset() as usize;
                     for k in start..start + node.count() as usize {
                         prims += 1;
-                        if self.ids[k].sub != SINGLE {
-                            if let Some((t, _)) = intersect_triangle(&tri_ray, t_max, &self.tris[k])
+                        if self.prims[k].id.sub != SINGLE {
+                            if let Some((t, _)) =
+                                intersect_triangle(&tri_ray, t_max, &self.prims[k].v)
                             {
                                 t_max = t;
                             }
                         } else if let BuiltShape::Single(s) =
-                            &self.shapes[self.ids[k].shape as usize]
+                            &self.shapes[self.prims[k].id.shape as usize]
                         {
                             let r = Ray { t_max, ..*ray };
                             if let Some(si) = s.intersect(&r) {
@@ -331,9 +342,9 @@ impl Bvh {
                 if node.count() > 0 {
                     let start = node.offset() as usize;
                     for k in start..start + node.count() as usize {
-                        let id = self.ids[k];
+                        let id = self.prims[k].id;
                         if id.sub != SINGLE {
-                            if intersect_triangle(&tri_ray, t_max, &self.tris[k]).is_some() {
+                            if intersect_triangle(&tri_ray, t_max, &self.prims[k].v).is_some() {
                                 return true;
                             }
                         } else if let BuiltShape::Single(s) = &self.shapes[id.shape as usize]
