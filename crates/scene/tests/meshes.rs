@@ -701,3 +701,36 @@ fn killeroo_subdivides_and_spawned_rays_do_not_rehit() {
     }
     assert!(hits > 1000);
 }
+
+#[test]
+fn corrupted_mesh_files_never_panic() {
+    use nyquist_scene::mesh::obj::parse_obj;
+    use nyquist_scene::mesh::ply::parse_ply;
+    let mut rng = common::Pcg::new(123);
+    let sources = [ASCII_PLY.as_bytes().to_vec(), binary_ply(false), binary_ply(true)];
+    for _ in 0..3000 {
+        let mut b = sources[rng.next_u32() as usize % 3].clone();
+        for _ in 0..1 + rng.next_u32() % 4 {
+            let i = rng.next_u32() as usize % b.len();
+            b[i] = rng.next_u32() as u8;
+        }
+        if rng.f32() < 0.3 {
+            b.truncate(rng.next_u32() as usize % b.len());
+        }
+        // Any outcome but a panic; a success must be a consistent mesh.
+        if let Ok(m) = parse_ply(&b) {
+            m.validate().unwrap();
+        }
+    }
+    let obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvn 0 0 1\nf 1/1/1 2/1/1 3/1/1\nf -1 -2 -3\n";
+    for _ in 0..3000 {
+        let mut b = obj.as_bytes().to_vec();
+        for _ in 0..1 + rng.next_u32() % 3 {
+            let i = rng.next_u32() as usize % b.len();
+            b[i] = b"0123456789-/ vfnt\n."[rng.next_u32() as usize % 19];
+        }
+        if let Ok(m) = parse_obj(&String::from_utf8_lossy(&b)) {
+            m.validate().unwrap();
+        }
+    }
+}
