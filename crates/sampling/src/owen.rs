@@ -148,6 +148,24 @@ impl Randomization {
         [Self::None, Self::PermuteDigits, Self::FastOwen, Self::Owen][i.min(3)]
     }
 
+    /// Sobol' point `index` of dimension `dim`, randomised with `seed`: the
+    /// same value as `self.apply(sobol_u32(index, dim, 0), seed)`, computed
+    /// for `fastowen` from the bit-reversed tables (one reversal fewer).
+    #[inline]
+    pub fn sobol(self, index: u64, dim: usize, seed: u32) -> u32 {
+        if self == Randomization::FastOwen && index >> 32 == 0 {
+            let cols = &SOBOL_REVERSED[dim];
+            let mut rev = 0u32;
+            let mut i = index as u32;
+            while i != 0 {
+                rev ^= cols[i.trailing_zeros() as usize];
+                i &= i - 1;
+            }
+            return laine_karras_permutation(rev, hash32(seed)).reverse_bits();
+        }
+        self.apply(crate::sobol::sobol_u32(index, dim, 0), seed)
+    }
+
     /// Randomises the 32-bit fraction `x` with `seed`.
     #[inline]
     pub fn apply(self, x: u32, seed: u32) -> u32 {
@@ -263,6 +281,21 @@ mod tests {
                         (ones as i64 - 2000).abs() < 160,
                         "x {x:#x} bit {bit}: {ones}"
                     );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn randomized_sobol_fast_path_matches_the_definition() {
+        for r in [
+            Randomization::None,
+            Randomization::PermuteDigits,
+            Randomization::FastOwen,
+        ] {
+            for dim in [0usize, 1, 9] {
+                for i in [0u64, 1, 5, 1000, (1 << 32) - 1, 1 << 32, (1 << 40) + 3] {
+                    assert_eq!(r.sobol(i, dim, 77), r.apply(sobol_u32(i, dim, 0), 77));
                 }
             }
         }

@@ -22,7 +22,6 @@ use crate::pattern::{ArrayLayout, PixelPattern, pixel_key};
 use crate::permute::permutation_element;
 use crate::radical_inverse::bits_to_f32;
 use crate::rng::hash_keys;
-use crate::sobol::sobol_u32;
 
 /// pbrt-v4-style padded Sobol' pattern.
 #[derive(Clone, Debug)]
@@ -51,7 +50,7 @@ impl PaddedSobolPattern {
 
     #[inline]
     fn sobol(&self, s: u64, sobol_dim: usize, seed: u32) -> f32 {
-        bits_to_f32(self.randomization.apply(sobol_u32(s, sobol_dim, 0), seed))
+        bits_to_f32(self.randomization.sobol(s, sobol_dim, seed))
     }
 }
 

@@ -32,7 +32,6 @@ use crate::pattern::{ArrayLayout, PixelPattern};
 use crate::permute::permutation_element;
 use crate::radical_inverse::bits_to_f32;
 use crate::rng::{hash_keys, mix64};
-use crate::sobol::sobol_u32;
 
 /// The 24 permutations of {0, 1, 2, 3}.
 const PERMUTATIONS_4: [[u8; 4]; 24] = [
@@ -152,7 +151,7 @@ impl ZSobolPattern {
 
     #[inline]
     fn sobol(&self, s: u64, sobol_dim: usize, seed: u32) -> f32 {
-        bits_to_f32(self.randomization.apply(sobol_u32(s, sobol_dim, 0), seed))
+        bits_to_f32(self.randomization.sobol(s, sobol_dim, seed))
     }
 }
 
