@@ -159,6 +159,44 @@ pub fn metric_curves_csv(curves: &[MetricCurve]) -> String {
     s
 }
 
+/// The curves as a Markdown table: one row per size (the mean delivered
+/// N of the first curve), one column per source, and the fitted slopes.
+pub fn metric_curves_markdown(curves: &[MetricCurve]) -> String {
+    let Some(first) = curves.first() else {
+        return String::new();
+    };
+    let mut s = format!("### {}\n\n| N |", first.metric.label());
+    for c in curves {
+        let _ = write!(s, " {} |", c.source.replace('|', "\\|"));
+    }
+    s.push_str("\n|---:|");
+    s.push_str(&"---:|".repeat(curves.len()));
+    s.push('\n');
+    for (k, n) in first.n.iter().enumerate() {
+        let _ = write!(s, "| {} |", n.round());
+        for c in curves {
+            match c.value.get(k) {
+                Some(v) => {
+                    let _ = write!(s, " {v:.4e} |");
+                }
+                None => s.push_str(" |"),
+            }
+        }
+        s.push('\n');
+    }
+    s.push_str("| slope |");
+    for c in curves {
+        match c.fit {
+            Some(f) => {
+                let _ = write!(s, " {:.3} |", f.slope);
+            }
+            None => s.push_str(" – |"),
+        }
+    }
+    s.push('\n');
+    s
+}
+
 /// A log-log plot of the curves with fitted slopes in the legend.
 pub fn metric_plot(curves: &[MetricCurve]) -> Result<Canvas> {
     let first = curves.first().ok_or_else(|| invalid("no curve to plot"))?;
@@ -216,6 +254,9 @@ mod tests {
         let svg = metric_plot(&c).unwrap().to_svg();
         assert!(svg.contains("random (slope"));
         assert_eq!(metric_curves_csv(&c).lines().count(), 1 + 8);
+        let md = metric_curves_markdown(&c);
+        assert_eq!(md.lines().count(), 2 + 2 + 4 + 1);
+        assert!(md.contains("| 1024 |") && md.contains("| slope |"));
         assert_eq!(Metric::parse("star").unwrap(), Metric::Star);
         assert!(Metric::parse("nope").is_err());
     }
