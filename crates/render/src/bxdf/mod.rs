@@ -232,6 +232,15 @@ impl Bsdf {
         self.ns
     }
 
+    /// Relative index of refraction (inside / outside) of the first
+    /// specular transmission lobe, if any.
+    pub fn eta(&self) -> Option<f32> {
+        self.lobes().find_map(|b| match b {
+            Bxdf::SpecularTransmission(t) => Some(t.eta_b / t.eta_a),
+            _ => None,
+        })
+    }
+
     /// `f(wo, wi)` summed over the lobes matching `f` whose kind
     /// (reflection or transmission, by the geometric normal) fits.
     pub fn f(&self, wo_w: Vec3, wi_w: Vec3, f: u8) -> Rgb {

@@ -119,9 +119,11 @@ impl DirectLighting {
                     continue;
                 }
                 let u = sampler.get_2d();
-                if let Some((r, t)) = specular_bounce(&si, &bsdf, wo, kind, u) {
+                if let Some((r, t, rd2)) =
+                    specular_bounce(&si, &bsdf, wo, kind, u, rd, scene, counts)
+                {
                     counts.secondary += 1;
-                    l += t * self.li_depth(&r, None, depth + 1, scene, sampler, counts);
+                    l += t * self.li_depth(&r, rd2.as_ref(), depth + 1, scene, sampler, counts);
                 }
             }
         }

@@ -23,6 +23,14 @@
 //! `Sampler::array_dimensions`.) Depths beyond the requested arrays use
 //! `get_2d` (light, then BSDF, per light sample).
 //!
+//! ## Ray differentials
+//! Camera rays carry differentials (scaled by `max(1/8, 1/√spp)` as in
+//! pbrt-v3); `directlighting` and `whitted` carry them through perfect
+//! specular reflection and refraction (see `specular_bounce`: the offset
+//! rays are traced to the same surface and bounced there), so textures
+//! seen in mirrors and through glass are filtered. `path` uses them at the
+//! camera vertex only.
+//!
 //! `directlighting` with `one`, `whitted` and `path` request no arrays:
 //! at each depth, `one`/`path` call `get_1d` (light choice), `get_2d`
 //! (light position), `get_2d` (BSDF sample for MIS), then `path` calls
@@ -348,21 +356,67 @@ pub(crate) fn sample_one_light(
 }
 
 /// The continuation ray of a perfect specular bounce (reflection or
-/// transmission, by `kind`) and its throughput `f |cos| / pdf`.
+/// transmission, by `kind`), its throughput `f |cos| / pdf`, and, when the
+/// incoming ray has differentials, the outgoing ones.
+///
+/// Differentials are carried through the bounce by tracing the two offset
+/// rays to the same surface and reflecting or refracting them there with
+/// that point's own shading normal: a finite-difference form of pbrt's
+/// ray-differential propagation that needs no normal derivatives (curved
+/// mirrors and lenses widen the footprint as they should). If an offset ray
+/// misses the surface, the bounce has no differentials (point sampling).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn specular_bounce(
     si: &SurfaceInteraction,
     bsdf: &Bsdf,
     wo: Vec3,
     kind: u8,
     u: [f32; 2],
-) -> Option<(Ray, Rgb)> {
+    rd: Option<&RayDifferential>,
+    scene: &Scene,
+    counts: &mut RayCounts,
+) -> Option<(Ray, Rgb, Option<RayDifferential>)> {
     let bs = bsdf.sample_f(wo, u, kind | flags::SPECULAR)?;
     let ns = bsdf.shading_normal();
     let c = bs.wi.dot(ns).abs();
     if bs.pdf == 0.0 || bs.f.is_black() || c == 0.0 {
         return None;
     }
-    Some((si.spawn_ray(bs.wi), bs.f * (c / bs.pdf)))
+    let eta = bsdf.eta();
+    let bounce = |o: Vec3, d: Vec3, counts: &mut RayCounts| -> Option<(Vec3, Vec3)> {
+        counts.secondary += 1;
+        // Start a little along the ray: the origin may lie on the previous surface.
+        let o = o + d.normalize_or_zero() * (1e-4 * (1.0 + o.abs().max_element()));
+        let hit = scene.intersect(&Ray::new(o, d))?;
+        if hit.shape_id != si.shape_id {
+            return None;
+        }
+        let w = -d.normalize();
+        let n = hit.shading_n;
+        let dir = if kind == flags::REFLECTION {
+            crate::bxdf::reflect(w, n)
+        } else {
+            let eta = eta?;
+            let (n, e) = if w.dot(n) > 0.0 {
+                (n, 1.0 / eta)
+            } else {
+                (-n, eta)
+            };
+            crate::bxdf::refract(w, n, e)?
+        };
+        Some((hit.p, dir))
+    };
+    let out_rd = rd.and_then(|rd| {
+        let (rx_o, rx_d) = bounce(rd.rx_o, rd.rx_d, counts)?;
+        let (ry_o, ry_d) = bounce(rd.ry_o, rd.ry_d, counts)?;
+        Some(RayDifferential {
+            rx_o,
+            rx_d,
+            ry_o,
+            ry_d,
+        })
+    });
+    Some((si.spawn_ray(bs.wi), bs.f * (c / bs.pdf), out_rd))
 }
 
 /// Radiance of infinite lights along an escaping ray.
