@@ -12,7 +12,9 @@
 //! film offset is the fractional part `(Φ_2(g) 2^j, Φ_3(g) 3^k) − p`, i.e.
 //! `Φ_2(g >> j)` and `Φ_3(g / 3^k)`. Dimensions `d ≥ 2` use the scrambled
 //! radical inverse with one random digit permutation per base (drawn from
-//! the seed; [`crate::radical_inverse::DigitPermutations`]).
+//! the seed; [`crate::radical_inverse::DigitPermutations`], stored for the
+//! first 256 bases — 1 ms to build — and evaluated as a hashed permutation,
+//! [`crate::permute::permutation_element`], for the bases beyond).
 //!
 //! **Stratification.** Within a pixel, dims 0 and 1 are the radical inverses
 //! of `i` in bases 2 and 3: with `spp = 2^a` samples the film x offsets hit
@@ -29,10 +31,11 @@
 use std::sync::Arc;
 
 use crate::pattern::{ArrayLayout, PixelPattern, hashed_uniform, pixel_key};
-use crate::primes::PRIME_COUNT;
+use crate::permute::permutation_element;
+use crate::primes::{PRIME_COUNT, PRIMES};
 use crate::radical_inverse::{
     DigitPermutations, bits_to_f32, inverse_radical_inverse, radical_inverse_u32,
-    scrambled_radical_inverse_u32,
+    scrambled_radical_inverse_u32, scrambled_radical_inverse_u32_with,
 };
 
 /// Modular inverse of `a` modulo `m` (`gcd(a, m) = 1`).
@@ -46,6 +49,9 @@ fn mod_inverse(a: i64, m: i64) -> i64 {
     }
     old_s.rem_euclid(m)
 }
+
+/// Bases whose digit permutation is stored as a table.
+const STORED_PERMUTATIONS: usize = 256;
 
 /// pbrt-v3-style global Halton pattern.
 #[derive(Clone, Debug)]
@@ -85,7 +91,7 @@ impl HaltonPattern {
         HaltonPattern {
             spp: spp.max(1),
             seed,
-            perms: Arc::new(DigitPermutations::new(seed, PRIME_COUNT)),
+            perms: Arc::new(DigitPermutations::new(seed, STORED_PERMUTATIONS)),
             exp2,
             exp3,
             scale2,
@@ -108,11 +114,18 @@ impl HaltonPattern {
         match dim {
             0 => bits_to_f32(radical_inverse_u32(0, g >> self.exp2)),
             1 => bits_to_f32(radical_inverse_u32(1, g / self.scale3)),
-            d if (d as usize) < PRIME_COUNT => bits_to_f32(scrambled_radical_inverse_u32(
+            d if (d as usize) < STORED_PERMUTATIONS => bits_to_f32(scrambled_radical_inverse_u32(
                 d as usize,
                 g,
                 self.perms.get(d as usize),
             )),
+            d if (d as usize) < PRIME_COUNT => {
+                let b = PRIMES[d as usize];
+                let key = (crate::rng::hash_keys(self.seed, &[0xd161_7e5, d as u64]) >> 32) as u32;
+                bits_to_f32(scrambled_radical_inverse_u32_with(d as usize, g, |digit| {
+                    permutation_element(digit, b, key)
+                }))
+            }
             d => hashed_uniform(self.key, g as u32, d),
         }
     }

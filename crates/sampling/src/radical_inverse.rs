@@ -260,6 +260,30 @@ pub fn scrambled_radical_inverse_u32(base_index: usize, i: u64, perm: &[u16]) ->
     fraction_bits32(r, d)
 }
 
+/// `⌊Φ_b^σ(i) · 2^32⌋` for a digit permutation given as a function (e.g. a
+/// hashed permutation, [`crate::permute::permutation_element`], for bases
+/// without a stored table). Same definition and tail as
+/// [`scrambled_radical_inverse_bits`].
+pub fn scrambled_radical_inverse_u32_with(
+    base_index: usize,
+    mut i: u64,
+    perm: impl Fn(u32) -> u32,
+) -> u32 {
+    let b = PRIMES[base_index] as u64;
+    let (mut r, mut d) = (0u128, 1u128);
+    while i != 0 {
+        let next = i / b;
+        r = r * b as u128 + perm((i - next * b) as u32) as u128;
+        d *= b as u128;
+        i = next;
+    }
+    let (num, den) = (r * (b - 1) as u128 + perm(0) as u128, d * (b - 1) as u128);
+    if num >= den {
+        return u32::MAX;
+    }
+    fraction_bits32(num, den)
+}
+
 /// Numerator and denominator of Φ_b^σ(i) = (R (b-1) + σ(0)) / (b^L (b-1)).
 #[inline]
 fn scrambled_parts(base_index: usize, i: u64, perm: &[u16]) -> (u128, u128) {
@@ -559,6 +583,20 @@ mod tests {
         assert_eq!(scrambled_radical_inverse_bits(1, 0, &p), 1 << 63);
         let v = bits_to_f64(scrambled_radical_inverse_bits(1, 1, &p));
         assert!((v - 5.0 / 6.0).abs() < 2.5e-16);
+    }
+
+    #[test]
+    fn functional_permutation_matches_the_table() {
+        let perms = DigitPermutations::new(3, 30);
+        for bi in [0usize, 1, 7, 29] {
+            let p = perms.get(bi);
+            for i in [0u64, 1, 2, 99, 123_456_789, u64::MAX] {
+                assert_eq!(
+                    scrambled_radical_inverse_u32_with(bi, i, |d| p[d as usize] as u32),
+                    scrambled_radical_inverse_u32(bi, i, p)
+                );
+            }
+        }
     }
 
     #[test]

@@ -432,3 +432,33 @@ fn best_candidate_counts_and_spacing() {
         assert!(d > 0.35 / 64.0, "spp {spp}: min distance {d}");
     }
 }
+
+#[test]
+fn halton_dimensions_beyond_the_stored_permutations_are_uniform() {
+    // Dims ≥ 256 use hashed digit permutations: check dims 300 and 999 over
+    // all samples of 32 × 16 pixels (χ², 32 bins, P(> 70) < 1e-4).
+    let mut h = make("halton", &[], 16, [32, 16], 8);
+    for dim in [300u32, 999] {
+        let mut counts = [0u32; 32];
+        let mut n = 0;
+        for y in 0..16 {
+            for x in 0..32 {
+                h.start_pixel([x, y]);
+                for i in 0..16 {
+                    h.start_sample(i);
+                    h.camera_sample();
+                    while h.current_dimension() < dim {
+                        h.get_1d();
+                    }
+                    let v = h.get_1d();
+                    assert!((0.0..1.0).contains(&v));
+                    counts[(v * 32.0) as usize] += 1;
+                    n += 1;
+                }
+            }
+        }
+        let e = n as f64 / 32.0;
+        let chi2: f64 = counts.iter().map(|&c| (c as f64 - e).powi(2) / e).sum();
+        assert!(chi2 < 70.0, "dim {dim}: χ² {chi2}");
+    }
+}
