@@ -121,7 +121,7 @@ impl HaltonPattern {
             )),
             d if (d as usize) < PRIME_COUNT => {
                 let b = PRIMES[d as usize];
-                let key = (crate::rng::hash_keys(self.seed, &[0xd161_7e5, d as u64]) >> 32) as u32;
+                let key = (crate::rng::hash_keys(self.seed, &[0x0d16_17e5, d as u64]) >> 32) as u32;
                 bits_to_f32(scrambled_radical_inverse_u32_with(d as usize, g, |digit| {
                     permutation_element(digit, b, key)
                 }))
