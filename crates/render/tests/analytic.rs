@@ -213,3 +213,25 @@ fn disk_light_irradiance_on_a_plane_matches_the_closed_form() {
         sum / sum_exact
     );
 }
+
+#[test]
+fn pbrt_v1_sample_layout_requests_a_component_array_per_light() {
+    let mut b = furnace("directlighting", 0.5, 1.0);
+    b.integrator(
+        "directlighting",
+        params(&[("samplelayout", string("pbrt-v1")), ("maxdepth", int(5))]),
+    );
+    let scene = Scene::build(&b.build()).unwrap();
+    let r = render(
+        &scene,
+        &RenderOptions {
+            spp: Some(16),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    // One light (nsamples 1): light 2D at 5-6, BSDF 2D at 7-8, component 1D at 9; requested once.
+    assert_eq!(r.array_dimensions, vec![5..7, 7..9, 9..10]);
+    let m = common::mean(&r.image);
+    assert!((m - 1.5).abs() < 0.01 * 1.5, "mean {m}, expected 1.5");
+}

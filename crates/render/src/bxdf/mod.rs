@@ -291,16 +291,45 @@ impl Bsdf {
             return None;
         }
         let comp = ((u[0] * n as f32).floor() as usize).min(n - 1);
+        let u_remapped = [
+            (u[0] * n as f32 - comp as f32).min(1.0 - f32::EPSILON / 2.0),
+            u[1],
+        ];
+        self.sample_lobe(wo_w, comp, u_remapped, f)
+    }
+
+    /// As [`Bsdf::sample_f`], with the lobe chosen by its own value
+    /// `u_component` (pbrt-v1's separate BSDF-component sample) and `u`
+    /// used whole for the direction.
+    pub fn sample_f_component(
+        &self,
+        wo_w: Vec3,
+        u: [f32; 2],
+        u_component: f32,
+        f: u8,
+    ) -> Option<BsdfSample> {
+        let n = self.num_components(f);
+        if n == 0 {
+            return None;
+        }
+        let comp = ((u_component * n as f32).floor() as usize).min(n - 1);
+        self.sample_lobe(wo_w, comp, u, f)
+    }
+
+    fn sample_lobe(
+        &self,
+        wo_w: Vec3,
+        comp: usize,
+        u_remapped: [f32; 2],
+        f: u8,
+    ) -> Option<BsdfSample> {
+        let n = self.num_components(f);
         let (chosen_idx, chosen) = self
             .lobes()
             .enumerate()
             .filter(|(_, b)| b.flags() & f == b.flags())
             .nth(comp)?;
         let chosen = *chosen;
-        let u_remapped = [
-            (u[0] * n as f32 - comp as f32).min(1.0 - f32::EPSILON / 2.0),
-            u[1],
-        ];
         let wo = self.to_local(wo_w);
         if wo.z == 0.0 {
             return None;

@@ -19,14 +19,28 @@ pub enum LightStrategy {
     One,
 }
 
+/// One light's arrays: light 2D, BSDF 2D, optional component 1D, length.
+type LightArrays = (ArrayId, ArrayId, Option<ArrayId>, u32);
+
+/// Which arrays are requested (see the [module docs](super)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SampleLayout {
+    /// Per depth, per light: a 2D light array and a 2D BSDF array.
+    PbrtV3,
+    /// Once, per light: 2D light, 2D BSDF, 1D BSDF component; reused at every depth.
+    PbrtV1,
+}
+
 /// Emission + direct lighting + specular reflection/refraction to `maxdepth`.
 /// See the [module docs](super) for the sample arrays it requests.
 #[derive(Debug)]
 pub struct DirectLighting {
     max_depth: u32,
     strategy: LightStrategy,
-    /// Per depth, per light: (light array, BSDF array, count).
-    arrays: Vec<Vec<(ArrayId, ArrayId, u32)>>,
+    layout: SampleLayout,
+    /// Per depth (one entry for pbrt-v1's layout), per light: (light array,
+    /// BSDF array, component array, count).
+    arrays: Vec<Vec<LightArrays>>,
     /// Samples per light where no arrays are requested.
     n_samples: Vec<u32>,
 }
@@ -37,9 +51,16 @@ impl DirectLighting {
         DirectLighting {
             max_depth,
             strategy,
+            layout: SampleLayout::PbrtV3,
             arrays: Vec::new(),
             n_samples: Vec::new(),
         }
+    }
+
+    /// With the given sample-array layout.
+    pub fn with_layout(mut self, layout: SampleLayout) -> Self {
+        self.layout = layout;
+        self
     }
 
     fn li_depth(
@@ -74,15 +95,20 @@ impl DirectLighting {
         if !scene.lights.is_empty() && bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
             match self.strategy {
                 LightStrategy::All => {
-                    if let Some(arrays) = self.arrays.get(depth as usize) {
-                        for (j, &(la, ba, n)) in arrays.iter().enumerate() {
+                    let arrays = match self.layout {
+                        SampleLayout::PbrtV3 => self.arrays.get(depth as usize),
+                        SampleLayout::PbrtV1 => self.arrays.first(),
+                    };
+                    if let Some(arrays) = arrays {
+                        for (j, &(la, ba, ca, n)) in arrays.iter().enumerate() {
                             let light = scene.lights[j].as_ref();
                             let mut sum = Rgb::BLACK;
                             for k in 0..n as usize {
                                 let ul = sampler.array_2d(la)[k];
                                 let us = sampler.array_2d(ba)[k];
+                                let uc = ca.map(|c| sampler.array_1d(c)[k]);
                                 sum += estimate_direct(
-                                    &si, &bsdf, wo, j, light, ul, us, scene, counts,
+                                    &si, &bsdf, wo, j, light, ul, us, uc, scene, counts,
                                 );
                             }
                             l += sum / n as f32;
@@ -102,6 +128,7 @@ impl DirectLighting {
                                     light.as_ref(),
                                     ul,
                                     us,
+                                    None,
                                     scene,
                                     counts,
                                 );
@@ -146,6 +173,23 @@ impl Integrator for DirectLighting {
         if self.strategy != LightStrategy::All || scene.lights.is_empty() {
             return;
         }
+        if self.layout == SampleLayout::PbrtV1 {
+            if 3 * scene.lights.len() > MAX_REQUESTED_ARRAYS {
+                return;
+            }
+            let per_light: Vec<_> = self
+                .n_samples
+                .iter()
+                .map(|&n| {
+                    let la = sampler.request_2d_array(n);
+                    let ba = sampler.request_2d_array(n);
+                    let ca = sampler.request_1d_array(n);
+                    (la, ba, Some(ca), n)
+                })
+                .collect();
+            self.arrays.push(per_light);
+            return;
+        }
         let mut requested = 0;
         for _ in 0..self.max_depth.max(1) {
             if requested + 2 * scene.lights.len() > MAX_REQUESTED_ARRAYS {
@@ -157,7 +201,7 @@ impl Integrator for DirectLighting {
                 .map(|&n| {
                     let la = sampler.request_2d_array(n);
                     let ba = sampler.request_2d_array(n);
-                    (la, ba, n)
+                    (la, ba, None, n)
                 })
                 .collect();
             requested += 2 * per_light.len();
@@ -166,11 +210,13 @@ impl Integrator for DirectLighting {
     }
 
     fn requested_arrays(&self) -> Vec<ArrayId> {
-        self.arrays
-            .iter()
-            .flatten()
-            .flat_map(|&(la, ba, _)| [la, ba])
-            .collect()
+        let mut v = Vec::new();
+        for &(la, ba, ca, _) in self.arrays.iter().flatten() {
+            v.push(la);
+            v.push(ba);
+            v.extend(ca);
+        }
+        v
     }
 
     fn li(

@@ -11,7 +11,8 @@
 //! film position, 2 time, 3–4 lens, then the requested arrays in request
 //! order, then `get_1d`/`get_2d` values in call order.
 //!
-//! `directlighting` with strategy `all` requests, before rendering, for
+//! `directlighting` with strategy `all` (and the default `samplelayout
+//! "pbrt-v3"`) requests, before rendering, for
 //! each depth `d = 0 … maxdepth−1` (while fewer than
 //! [`MAX_REQUESTED_ARRAYS`] arrays have been requested) and for each light
 //! `j` in scene order: a 2D array of `round_count(nsamples_j)` light-position
@@ -22,6 +23,11 @@
 //! the n-dimensional Hammersley sampler, reports its own numbers through
 //! `Sampler::array_dimensions`.) Depths beyond the requested arrays use
 //! `get_2d` (light, then BSDF, per light sample).
+//!
+//! With `"string samplelayout" "pbrt-v1"` it requests, once, for each light
+//! a 2D light array, a 2D BSDF array and a 1D BSDF-component array (pbrt-v1's
+//! `DirectLighting::RequestSamples`) and reuses them at every depth, as
+//! pbrt-v1 did: light 1 then uses dimensions 5–6, 7–8 and 9.
 //!
 //! ## Ray differentials
 //! Camera rays carry differentials (scaled by `max(1/8, 1/√spp)` as in
@@ -41,7 +47,7 @@ mod direct_lighting;
 mod path;
 mod whitted;
 
-pub use direct_lighting::{DirectLighting, LightStrategy};
+pub use direct_lighting::{DirectLighting, LightStrategy, SampleLayout};
 pub use path::PathIntegrator;
 pub use whitted::Whitted;
 
@@ -124,6 +130,12 @@ pub fn integrator_infos() -> &'static [ComponentInfo] {
                     default: "all",
                     doc: "all (every light, nsamples each, sampler arrays) or one",
                 },
+                ParamDoc {
+                    name: "samplelayout",
+                    ty: "string",
+                    default: "pbrt-v3",
+                    doc: "nyquist: pbrt-v3 (per depth, per light: 2D light + 2D BSDF arrays) or pbrt-v1 (once, per light: 2D light, 2D BSDF, 1D component; reused at every depth)",
+                },
             ],
         },
         ComponentInfo {
@@ -196,7 +208,19 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
                         .into());
                 }
             };
-            Box::new(DirectLighting::new(max_depth(desc)?, strategy))
+            let layout = match p.string("samplelayout", "pbrt-v3")?.as_str() {
+                "pbrt-v3" | "v3" => SampleLayout::PbrtV3,
+                "pbrt-v1" | "v1" => SampleLayout::PbrtV1,
+                other => {
+                    return Err(p
+                        .error_at(
+                            "samplelayout",
+                            format!("unknown sample layout \"{other}\" (pbrt-v3 or pbrt-v1)"),
+                        )
+                        .into());
+                }
+            };
+            Box::new(DirectLighting::new(max_depth(desc)?, strategy).with_layout(layout))
         }
         "whitted" => Box::new(Whitted::new(max_depth(desc)?)),
         "path" => {
@@ -270,6 +294,7 @@ pub(crate) fn estimate_direct(
     light: &dyn Light,
     u_light: [f32; 2],
     u_scatter: [f32; 2],
+    u_component: Option<f32>,
     scene: &Scene,
     counts: &mut RayCounts,
 ) -> Rgb {
@@ -291,7 +316,11 @@ pub(crate) fn estimate_direct(
         }
     }
     if !light.is_delta() {
-        if let Some(bs) = bsdf.sample_f(wo, u_scatter, bf) {
+        let bs = match u_component {
+            Some(c) => bsdf.sample_f_component(wo, u_scatter, c, bf),
+            None => bsdf.sample_f(wo, u_scatter, bf),
+        };
+        if let Some(bs) = bs {
             let f = bs.f * bs.wi.dot(ns).abs();
             if !f.is_black() && bs.pdf > 0.0 {
                 let mut weight = 1.0;
@@ -350,6 +379,7 @@ pub(crate) fn sample_one_light(
         scene.lights[i].as_ref(),
         ul,
         us,
+        None,
         scene,
         counts,
     ) * n as f32
