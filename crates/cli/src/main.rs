@@ -2,8 +2,10 @@
 //! patterns, run sampling studies.
 
 mod cmd_compare;
+mod cmd_lab;
 mod cmd_render;
 mod overrides;
+mod sampler_spec;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -23,6 +25,14 @@ struct Cli {
 enum Command {
     /// Render a pbrt scene file to EXR or PNG.
     Render(RenderArgs),
+    /// Write (and plot) the samples of a sampler: exact values of every dimension.
+    Points(cmd_lab::PointsArgs),
+    /// Discrepancies, minimum distance, net check and correlation of samplers' points.
+    Discrepancy(cmd_lab::DiscrepancyArgs),
+    /// Power spectrum (periodogram) of samplers' points: 2D heat map and radial average.
+    Spectrum(cmd_lab::SpectrumArgs),
+    /// Integration-error convergence (RMSE vs N, fitted log-log slopes) on test integrands.
+    Convergence(cmd_lab::ConvergenceArgs),
     /// Compare an image with a reference: RMSE, relative MSE, mirrored check, error map.
     Compare(cmd_compare::CompareArgs),
     /// List every sampler, filter, integrator, shape, material, light and camera with its parameters.
@@ -111,6 +121,10 @@ fn main() -> ExitCode {
         Command::Render(args) => render(args),
         Command::List => list(),
         Command::Compare(args) => cmd_compare::run(args),
+        Command::Points(args) => cmd_lab::points(args),
+        Command::Discrepancy(args) => cmd_lab::discrepancy(args),
+        Command::Spectrum(args) => cmd_lab::spectrum(args),
+        Command::Convergence(args) => cmd_lab::convergence(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,370 @@
+//! The sample-pattern lab commands: `points`, `discrepancy`, `spectrum`,
+//! `convergence` (thin wrappers over `nyquist-lab`).
+
+use std::path::{Path, PathBuf};
+
+use nyquist_lab::convergence::{
+    ConvergenceConfig, Integrand, run_convergence, table_csv, table_markdown,
+};
+use nyquist_lab::curves::{
+    Metric, metric_curves, metric_curves_csv, metric_curves_markdown, metric_plot,
+};
+use nyquist_lab::metrics::{MetricOptions, mean_report, measure, reports_csv, reports_markdown};
+use nyquist_lab::plot::{
+    Grid, ScatterPlot, radial_spectrum_plot, save_convergence_plots, spectrum_heatmap,
+};
+use nyquist_lab::points::{
+    CollectSpec, Coords, PixelBlock, RequestPattern, collect_points, create_with_spp, parse_dims,
+};
+use nyquist_lab::source::{PointSource, Randomisation, SamplerSource, source_spectrum};
+use nyquist_render::image_io::write_atomically;
+
+use crate::sampler_spec::{SamplerSpec, parse_spec_list, sampler_params};
+
+fn lab<T>(r: nyquist_lab::Result<T>) -> Result<T, String> {
+    r.map_err(|e| e.to_string())
+}
+
+/// Writes `text` to `path` atomically, or prints it when no path is given.
+fn emit(text: &str, path: Option<&Path>) -> Result<(), String> {
+    match path {
+        Some(p) => {
+            write_atomically(p, text.as_bytes()).map_err(|e| e.to_string())?;
+            eprintln!("wrote {}", p.display());
+            Ok(())
+        }
+        None => {
+            crate::print_stdout(text);
+            Ok(())
+        }
+    }
+}
+
+/// Which pixels: one (`--pixel x,y`) or a block (`--pixels WxH[+X+Y]`).
+#[derive(clap::Args, Debug)]
+pub struct PixelArgs {
+    /// One pixel, `x,y` (default 0,0).
+    #[arg(long, conflicts_with = "pixels")]
+    pub pixel: Option<String>,
+    /// A block of pixels, `WxH` or `WxH+X+Y`.
+    #[arg(long)]
+    pub pixels: Option<String>,
+}
+
+impl PixelArgs {
+    fn block(&self) -> Result<PixelBlock, String> {
+        match (&self.pixel, &self.pixels) {
+            (Some(p), _) => lab(p.parse::<PixelBlock>()),
+            (None, Some(b)) => lab(b.parse::<PixelBlock>()),
+            (None, None) => Ok(PixelBlock::pixel([0, 0])),
+        }
+    }
+}
+
+/// Arguments of `nyquist points`.
+#[derive(clap::Args, Debug)]
+pub struct PointsArgs {
+    /// Sampler name (see `nyquist list`).
+    #[arg(long)]
+    pub sampler: String,
+    /// Sampler parameter key=value (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Samples per pixel.
+    #[arg(long, default_value_t = 16)]
+    pub spp: u32,
+    #[command(flatten)]
+    pub pixels: PixelArgs,
+    /// The two dimensions to plot, `i,j` (all dimensions up to the larger are written).
+    #[arg(long, default_value = "0,1")]
+    pub dims: String,
+    /// Calls after the camera sample: `1` get_1d, `2` get_2d, `a1xN`/`a2xN` arrays (default: get_2d pairs).
+    #[arg(long, default_value = "")]
+    pub pattern: String,
+    /// Seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Output format of the values.
+    #[arg(long, default_value = "csv", value_parser = ["csv", "json"])]
+    pub format: String,
+    /// Write the values here instead of standard output.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Also draw the 2D projection of dims i,j (.svg or .png).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Grid drawn under the points: none, strata:NXxNY or elementary:M,K.
+    #[arg(long, default_value = "none")]
+    pub grid: String,
+}
+
+/// Runs `nyquist points`.
+pub fn points(a: PointsArgs) -> Result<(), String> {
+    let params = sampler_params(&a.sampler, &a.set)?;
+    let block = a.pixels.block()?;
+    let (i, j) = lab(parse_dims(&a.dims))?;
+    let pattern = lab(RequestPattern::parse(&a.pattern))?;
+    let grid: Grid = lab(a.grid.parse())?;
+    let mut sampler = lab(create_with_spp(
+        &a.sampler,
+        &params,
+        a.spp,
+        block.context(a.seed),
+    ))?;
+    let table = lab(collect_points(
+        sampler.as_mut(),
+        &CollectSpec {
+            pixels: block,
+            dims: i.max(j) + 1,
+            pattern,
+        },
+    ))?;
+    if let Some(plot) = &a.plot {
+        let canvas = lab(lab(ScatterPlot::from_table(&table, i, j))?
+            .with_grid(grid)
+            .render())?;
+        lab(canvas.save(plot))?;
+        eprintln!("wrote {}", plot.display());
+    }
+    let text = if a.format == "json" {
+        table.to_json()
+    } else {
+        table.to_csv()
+    };
+    emit(&text, a.output.as_deref())
+}
+
+/// Arguments of `nyquist discrepancy`.
+#[derive(clap::Args, Debug)]
+pub struct DiscrepancyArgs {
+    /// Samplers, comma-separated, each `NAME[:key=value…]`.
+    #[arg(long)]
+    pub samplers: String,
+    /// Samples per pixel.
+    #[arg(long, default_value_t = 256)]
+    pub spp: u32,
+    #[command(flatten)]
+    pub pixels: PixelArgs,
+    /// Dimensions measured, `i,j`.
+    #[arg(long, default_value = "0,1")]
+    pub dims: String,
+    /// Average over this many seeds.
+    #[arg(long, default_value_t = 1)]
+    pub seeds: u32,
+    /// Table format.
+    #[arg(long, default_value = "md", value_parser = ["md", "csv"])]
+    pub format: String,
+    /// Write the table here instead of standard output.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Also plot a metric against N (16 … --spp, powers of two) to this file (.svg/.png).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Metric of the plot: l2star, star, centered, wraparound, symmetric, mindist.
+    #[arg(long, default_value = "l2star")]
+    pub metric: String,
+}
+
+/// Runs `nyquist discrepancy`.
+pub fn discrepancy(a: DiscrepancyArgs) -> Result<(), String> {
+    let specs = parse_spec_list(&a.samplers)?;
+    let block = a.pixels.block()?;
+    let (i, j) = lab(parse_dims(&a.dims))?;
+    if a.seeds == 0 {
+        return Err("--seeds must be at least 1".into());
+    }
+    let coords = if block.count() > 1 {
+        Coords::Block
+    } else {
+        Coords::Unit
+    };
+    let mut rows = Vec::new();
+    for spec in &specs {
+        let mut reports = Vec::new();
+        for seed in 0..a.seeds as u64 {
+            let mut s = lab(create_with_spp(
+                &spec.name,
+                &spec.params,
+                a.spp,
+                block.context(seed),
+            ))?;
+            let t = lab(collect_points(
+                s.as_mut(),
+                &CollectSpec {
+                    pixels: block.clone(),
+                    dims: i.max(j) + 1,
+                    pattern: RequestPattern::pairs(),
+                },
+            ))?;
+            let ps = lab(t.point_set(&[i, j], coords))?;
+            reports.push(lab(measure(&ps, &MetricOptions::default()))?);
+        }
+        let report = mean_report(&reports).ok_or("no report")?;
+        rows.push((spec.label.clone(), report));
+    }
+    let text = if a.format == "csv" {
+        reports_csv(&rows)
+    } else {
+        reports_markdown(&rows)
+    };
+    emit(&text, a.output.as_deref())?;
+    if let Some(plot) = &a.plot {
+        let metric = lab(Metric::parse(&a.metric))?;
+        let sources = sources(&specs, [i, j])?;
+        let refs: Vec<&dyn PointSource> = sources.iter().map(|s| s as &dyn PointSource).collect();
+        let sizes = nyquist_lab::convergence::powers_of_two(16, a.spp.max(16));
+        let curves = lab(metric_curves(&refs, &sizes, a.seeds.max(4), metric))?;
+        lab(lab(metric_plot(&curves))?.save(plot))?;
+        eprintln!("wrote {}", plot.display());
+        eprint!("{}", metric_curves_markdown(&curves));
+        let _ = metric_curves_csv;
+    }
+    Ok(())
+}
+
+fn sources(specs: &[SamplerSpec], dims: [u32; 2]) -> Result<Vec<SamplerSource>, String> {
+    specs
+        .iter()
+        .map(|s| {
+            let deterministic = matches!(s.name.as_str(), "sobol" | "bestcandidate")
+                || s.params.iter().any(|(k, _)| k == "seed");
+            let src =
+                lab(SamplerSource::new(&s.name, s.params.clone()))?.with_dims(dims[0], dims[1]);
+            let mut src = if deterministic {
+                src.with_randomisation(Randomisation::Pixel)
+            } else {
+                src
+            };
+            src.name = s.label.clone();
+            Ok(src)
+        })
+        .collect()
+}
+
+/// Arguments of `nyquist spectrum`.
+#[derive(clap::Args, Debug)]
+pub struct SpectrumArgs {
+    /// Samplers, comma-separated, each `NAME[:key=value…]`.
+    #[arg(long)]
+    pub samplers: String,
+    /// Points per set (samples per pixel).
+    #[arg(long, default_value_t = 1024)]
+    pub spp: u32,
+    /// Dimensions, `i,j`.
+    #[arg(long, default_value = "0,1")]
+    pub dims: String,
+    /// Randomisations averaged.
+    #[arg(long, default_value_t = 16)]
+    pub randomisations: u32,
+    /// Largest frequency |k| on each axis.
+    #[arg(long, default_value_t = 64)]
+    pub kmax: u32,
+    /// Heat map of the 2D spectrum of the first sampler (.svg/.png).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// Radial averages of all samplers (.svg/.png).
+    #[arg(long)]
+    pub radial: Option<PathBuf>,
+    /// Write the radial averages (CSV) here instead of standard output.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+}
+
+/// Runs `nyquist spectrum`.
+pub fn spectrum(a: SpectrumArgs) -> Result<(), String> {
+    let specs = parse_spec_list(&a.samplers)?;
+    let (i, j) = lab(parse_dims(&a.dims))?;
+    if a.randomisations == 0 || a.kmax == 0 {
+        return Err("--randomisations and --kmax must be at least 1".into());
+    }
+    let srcs = sources(&specs, [i, j])?;
+    let mut radials = Vec::new();
+    let mut csv = String::new();
+    for (k, src) in srcs.iter().enumerate() {
+        let s = lab(source_spectrum(src, a.spp, a.randomisations, a.kmax))?;
+        if k == 0 {
+            if let Some(p) = &a.plot {
+                let title = format!("{} ({} points, dims {i},{j})", src.name, a.spp);
+                lab(spectrum_heatmap(&s, &title, None).save(p))?;
+                eprintln!("wrote {}", p.display());
+            }
+        }
+        let r = s.radial_average();
+        csv.push_str(&format!("# {}\n{}", src.name, r.to_csv()));
+        radials.push((src.name.clone(), r));
+    }
+    if let Some(p) = &a.radial {
+        let title = format!("radially averaged power spectrum, {} points", a.spp);
+        lab(lab(radial_spectrum_plot(&radials, &title))?.save(p))?;
+        eprintln!("wrote {}", p.display());
+    }
+    emit(&csv, a.output.as_deref())
+}
+
+/// Arguments of `nyquist convergence`.
+#[derive(clap::Args, Debug)]
+pub struct ConvergenceArgs {
+    /// Samplers, comma-separated, each `NAME[:key=value…]`.
+    #[arg(long)]
+    pub samplers: String,
+    /// Dimensions integrated over, `i,j`.
+    #[arg(long, default_value = "0,1")]
+    pub dims: String,
+    /// Smallest N (rounded to a power of two).
+    #[arg(long, default_value_t = 16)]
+    pub min: u32,
+    /// Largest N.
+    #[arg(long, default_value_t = 4096)]
+    pub max: u32,
+    /// Randomisations M per N.
+    #[arg(long, default_value_t = 64)]
+    pub randomisations: u32,
+    /// Integrands, comma-separated: disk, triangle, gaussian, bilinear, halfplanes (default all).
+    #[arg(long)]
+    pub integrands: Option<String>,
+    /// Table format.
+    #[arg(long, default_value = "md", value_parser = ["md", "csv"])]
+    pub format: String,
+    /// Write the table here instead of standard output.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Log-log plots, one per integrand: FILE.svg becomes FILE_<integrand>.svg.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+/// Runs `nyquist convergence`.
+pub fn convergence(a: ConvergenceArgs) -> Result<(), String> {
+    let specs = parse_spec_list(&a.samplers)?;
+    let (i, j) = lab(parse_dims(&a.dims))?;
+    if a.min == 0 || a.max < a.min || a.randomisations == 0 {
+        return Err("need 1 <= --min <= --max and --randomisations >= 1".into());
+    }
+    let integrands = match &a.integrands {
+        None => Integrand::all(),
+        Some(list) => list
+            .split(',')
+            .map(|s| lab(Integrand::parse(s.trim())))
+            .collect::<Result<_, _>>()?,
+    };
+    let cfg = ConvergenceConfig {
+        sizes: nyquist_lab::convergence::powers_of_two(a.min, a.max),
+        randomisations: a.randomisations,
+        integrands,
+    };
+    let srcs = sources(&specs, [i, j])?;
+    let refs: Vec<&dyn PointSource> = srcs.iter().map(|s| s as &dyn PointSource).collect();
+    let curves = lab(run_convergence(&refs, &cfg))?;
+    let text = if a.format == "csv" {
+        table_csv(&curves)
+    } else {
+        table_markdown(&curves)
+    };
+    emit(&text, a.output.as_deref())?;
+    if let Some(p) = &a.plot {
+        for f in lab(save_convergence_plots(&curves, p))? {
+            eprintln!("wrote {}", f.display());
+        }
+    }
+    Ok(())
+}
