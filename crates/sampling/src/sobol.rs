@@ -181,6 +181,22 @@ mod tests {
     }
 
     #[test]
+    fn pixel_indexer_finds_pixels_of_large_images() {
+        let mut rng = crate::rng::Pcg32::new(1, 2);
+        for m in [8u32, 12, 16] {
+            let ix = SobolPixelIndexer::new(m);
+            for _ in 0..200 {
+                let (px, py) = (rng.below(1 << m), rng.below(1 << m));
+                let k = rng.below(1 << 10) as u64;
+                let i = ix.index(k, px, py);
+                assert_eq!(i >> (2 * m), k);
+                assert_eq!(sobol_u32(i, 0, 0) >> (32 - m), px);
+                assert_eq!(sobol_u32(i, 1, 0) >> (32 - m), py);
+            }
+        }
+    }
+
+    #[test]
     fn pixel_indexer_finds_pixels() {
         for m in [0u32, 1, 3, 5] {
             let ix = SobolPixelIndexer::new(m);
