@@ -707,7 +707,11 @@ fn corrupted_mesh_files_never_panic() {
     use nyquist_scene::mesh::obj::parse_obj;
     use nyquist_scene::mesh::ply::parse_ply;
     let mut rng = common::Pcg::new(123);
-    let sources = [ASCII_PLY.as_bytes().to_vec(), binary_ply(false), binary_ply(true)];
+    let sources = [
+        ASCII_PLY.as_bytes().to_vec(),
+        binary_ply(false),
+        binary_ply(true),
+    ];
     for _ in 0..3000 {
         let mut b = sources[rng.next_u32() as usize % 3].clone();
         for _ in 0..1 + rng.next_u32() % 4 {

@@ -1,6 +1,11 @@
 //! A bounding volume hierarchy over shapes and mesh triangles: built with
 //! the binned surface-area heuristic, flattened to depth-first order for
-//! traversal, with triangles stored inline in traversal order.
+//! traversal, with triangles stored inline in traversal order. Nearest-hit
+//! queries walk the binary tree front to back; any-hit (shadow) queries walk
+//! a 4-wide collapse of it ([`wide`]).
+
+mod build;
+mod wide;
 
 use glam::{Vec3, Vec3A, Vec4};
 
@@ -9,20 +14,13 @@ use crate::geometry::{Bounds3, Ray};
 use crate::interaction::SurfaceInteraction;
 use crate::shapes::BuiltShape;
 use crate::shapes::{TriRay, intersect_triangle};
+use build::{BuildPrim, MAX_LEAF, build_recursive};
+use wide::{Node4, collapse};
 
-/// SAH bins per axis.
-const BINS: usize = 16;
-/// Largest leaf the SAH may choose.
-const MAX_LEAF: usize = 8;
-/// Depth beyond which splits are by count (keeps the traversal stack bounded).
-const MAX_SAH_DEPTH: usize = 48;
 /// Traversal stack size (MAX_SAH_DEPTH + log2 of the largest primitive count).
 const STACK: usize = 96;
-/// Cost of a node visit relative to one primitive test.
-const TRAVERSAL_COST: f32 = 1.0;
 /// Marks a primitive that is a whole shape rather than a mesh triangle.
 const SINGLE: u32 = u32::MAX;
-
 /// A flattened node: a leaf holds `count > 0` primitives from `offset`; an
 /// interior node's first child follows it and its second child is `offset`.
 /// The box corners are SIMD lanes 0–2 (one aligned load each); lane 3 of
@@ -75,16 +73,10 @@ struct PrimId {
     sub: u32,
 }
 
-#[derive(Clone, Copy)]
-struct BuildPrim {
-    bounds: Bounds3,
-    centroid: Vec3,
-    id: PrimId,
-}
-
 /// The scene's acceleration structure.
 pub struct Bvh {
     nodes: Vec<Node>,
+    wide: Vec<Node4>,
     /// Triangle vertices in traversal order (unused entries for shapes).
     prims: Vec<PackedPrim>,
     shapes: Vec<BuiltShape>,
@@ -97,12 +89,6 @@ impl std::fmt::Debug for Bvh {
             .field("primitives", &self.prims.len())
             .finish()
     }
-}
-
-#[derive(Clone, Copy, Default)]
-struct Bin {
-    bounds: Bounds3,
-    count: usize,
 }
 
 impl Bvh {
@@ -158,8 +144,10 @@ impl Bvh {
                 id: p.id,
             })
             .collect();
+        let wide = collapse(&nodes);
         Bvh {
             nodes,
+            wide,
             prims: packed,
             shapes: shapes.to_vec(),
         }
@@ -323,60 +311,6 @@ impl Bvh {
         }
         (nodes, prims)
     }
-
-    /// True if anything is hit with `0 < t < ray.t_max` (shadow rays).
-    pub fn intersect_p(&self, ray: &Ray) -> bool {
-        if self.nodes.is_empty() {
-            return false;
-        }
-        let tri_ray = TriRay::new(ray);
-        let br = BoxRay::new(ray);
-        let neg = br.neg;
-        let t_max = ray.t_max;
-        let mut stack = [0u32; STACK];
-        let mut sp = 0usize;
-        let mut i = 0usize;
-        loop {
-            let node = &self.nodes[i];
-            if hit_box(node, &br, t_max) {
-                if node.count() > 0 {
-                    let start = node.offset() as usize;
-                    for k in start..start + node.count() as usize {
-                        let id = self.prims[k].id;
-                        if id.sub != SINGLE {
-                            if intersect_triangle(&tri_ray, t_max, &self.prims[k].v).is_some() {
-                                return true;
-                            }
-                        } else if let BuiltShape::Single(s) = &self.shapes[id.shape as usize]
-                            && s.intersect_p(ray)
-                        {
-                            return true;
-                        }
-                    }
-                    if sp == 0 {
-                        break;
-                    }
-                    sp -= 1;
-                    i = stack[sp] as usize;
-                } else if neg[node.axis()] {
-                    stack[sp] = (i + 1) as u32;
-                    sp += 1;
-                    i = node.offset() as usize;
-                } else {
-                    stack[sp] = node.offset();
-                    sp += 1;
-                    i += 1;
-                }
-            } else {
-                if sp == 0 {
-                    break;
-                }
-                sp -= 1;
-                i = stack[sp] as usize;
-            }
-        }
-        false
-    }
 }
 
 /// A ray prepared for slab tests: origin and reciprocal direction, with
@@ -418,125 +352,4 @@ fn hit_box(node: &Node, r: &BoxRay, t_max: f32) -> bool {
     let t_near = near.max_element().max(0.0);
     let t_far = far.min_element().min(t_max);
     t_near <= t_far
-}
-
-fn push_leaf(nodes: &mut Vec<Node>, bounds: Bounds3, start: usize, count: usize) {
-    nodes.push(Node::new(bounds, start as u32, count as u16, 0));
-}
-
-/// Builds the subtree over `prims[start..end]` (reordering them) and
-/// appends its nodes in depth-first order.
-fn build_recursive(
-    prims: &mut [BuildPrim],
-    start: usize,
-    end: usize,
-    depth: usize,
-    nodes: &mut Vec<Node>,
-) {
-    let slice = &mut prims[start..end];
-    let n = slice.len();
-    let bounds = slice.iter().fold(Bounds3::EMPTY, |b, p| b.union(p.bounds));
-    if n == 1 {
-        push_leaf(nodes, bounds, start, n);
-        return;
-    }
-    let cbounds = slice
-        .iter()
-        .fold(Bounds3::EMPTY, |b, p| b.union_point(p.centroid));
-    let extent = cbounds.diagonal();
-    let mut split: Option<(usize, usize)> = None; // (axis, mid)
-    if depth < MAX_SAH_DEPTH {
-        // Binned SAH over all three axes.
-        let mut best = (f32::INFINITY, 0usize, 0usize);
-        for axis in 0..3 {
-            if extent[axis] <= 0.0 {
-                continue;
-            }
-            let mut bins = [Bin::default(); BINS];
-            let scale = BINS as f32 / extent[axis];
-            for p in slice.iter() {
-                let b = (((p.centroid[axis] - cbounds.min[axis]) * scale) as usize).min(BINS - 1);
-                bins[b].count += 1;
-                bins[b].bounds = bins[b].bounds.union(p.bounds);
-            }
-            // Sweep from the right to get suffix areas, then from the left.
-            let mut right_area = [0.0f32; BINS];
-            let mut right_count = [0usize; BINS];
-            let mut acc = Bounds3::EMPTY;
-            let mut cnt = 0;
-            for b in (1..BINS).rev() {
-                acc = acc.union(bins[b].bounds);
-                cnt += bins[b].count;
-                right_area[b] = acc.surface_area();
-                right_count[b] = cnt;
-            }
-            let mut acc = Bounds3::EMPTY;
-            let mut cnt = 0;
-            for b in 0..BINS - 1 {
-                acc = acc.union(bins[b].bounds);
-                cnt += bins[b].count;
-                if cnt == 0 || right_count[b + 1] == 0 {
-                    continue;
-                }
-                let cost =
-                    cnt as f32 * acc.surface_area() + right_count[b + 1] as f32 * right_area[b + 1];
-                if cost < best.0 {
-                    best = (cost, axis, b);
-                }
-            }
-        }
-        let area = bounds.surface_area();
-        if best.0.is_finite() {
-            let cost = TRAVERSAL_COST + if area > 0.0 { best.0 / area } else { n as f32 };
-            if n <= MAX_LEAF && cost >= n as f32 {
-                push_leaf(nodes, bounds, start, n);
-                return;
-            }
-            let (axis, b) = (best.1, best.2);
-            let scale = BINS as f32 / extent[axis];
-            let min = cbounds.min[axis];
-            let mid = partition(slice, |p| {
-                (((p.centroid[axis] - min) * scale) as usize).min(BINS - 1) <= b
-            });
-            if mid > 0 && mid < n {
-                split = Some((axis, mid));
-            }
-        }
-    }
-    let (axis, mid) = match split {
-        Some(s) => s,
-        None => {
-            if n <= MAX_LEAF && extent.max_element() <= 0.0 {
-                push_leaf(nodes, bounds, start, n);
-                return;
-            }
-            if n <= MAX_LEAF.min(u16::MAX as usize) && depth >= MAX_SAH_DEPTH {
-                push_leaf(nodes, bounds, start, n);
-                return;
-            }
-            // Equal counts along the widest centroid axis.
-            let axis = cbounds.max_extent();
-            let mid = n / 2;
-            slice.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
-            (axis, mid)
-        }
-    };
-    let me = nodes.len();
-    nodes.push(Node::new(bounds, 0, 0, axis as u16));
-    build_recursive(prims, start, start + mid, depth + 1, nodes);
-    let next = nodes.len() as u32;
-    nodes[me].set_offset(next);
-    build_recursive(prims, start + mid, end, depth + 1, nodes);
-}
-
-/// In-place partition; returns the number of elements satisfying `pred`.
-fn partition<T>(s: &mut [T], pred: impl Fn(&T) -> bool) -> usize {
-    let mut i = 0;
-    for j in 0..s.len() {
-        if pred(&s[j]) {
-            s.swap(i, j);
-            i += 1;
-        }
-    }
-    i
 }

@@ -1,0 +1,150 @@
+//! Binned surface-area-heuristic construction of the binary hierarchy, in
+//! depth-first node order.
+
+use glam::Vec3;
+
+use super::Node;
+use crate::geometry::Bounds3;
+
+/// Cost of a node visit relative to one primitive test.
+const TRAVERSAL_COST: f32 = 1.0;
+/// SAH bins per axis.
+const BINS: usize = 16;
+/// Largest leaf the SAH may choose.
+pub(super) const MAX_LEAF: usize = 8;
+/// Depth beyond which splits are by count (keeps the traversal stack bounded).
+const MAX_SAH_DEPTH: usize = 48;
+/// A primitive being sorted into the tree; `id` is carried along.
+#[derive(Clone, Copy)]
+pub(super) struct BuildPrim {
+    pub(super) bounds: Bounds3,
+    pub(super) centroid: Vec3,
+    pub(super) id: super::PrimId,
+}
+
+#[derive(Clone, Copy, Default)]
+struct Bin {
+    bounds: Bounds3,
+    count: usize,
+}
+
+fn push_leaf(nodes: &mut Vec<Node>, bounds: Bounds3, start: usize, count: usize) {
+    nodes.push(Node::new(bounds, start as u32, count as u16, 0));
+}
+
+/// Builds the subtree over `prims[start..end]` (reordering them) and
+/// appends its nodes in depth-first order.
+pub(super) fn build_recursive(
+    prims: &mut [BuildPrim],
+    start: usize,
+    end: usize,
+    depth: usize,
+    nodes: &mut Vec<Node>,
+) {
+    let slice = &mut prims[start..end];
+    let n = slice.len();
+    let bounds = slice.iter().fold(Bounds3::EMPTY, |b, p| b.union(p.bounds));
+    if n == 1 {
+        push_leaf(nodes, bounds, start, n);
+        return;
+    }
+    let cbounds = slice
+        .iter()
+        .fold(Bounds3::EMPTY, |b, p| b.union_point(p.centroid));
+    let extent = cbounds.diagonal();
+    let mut split: Option<(usize, usize)> = None; // (axis, mid)
+    if depth < MAX_SAH_DEPTH {
+        // Binned SAH over all three axes.
+        let mut best = (f32::INFINITY, 0usize, 0usize);
+        for axis in 0..3 {
+            if extent[axis] <= 0.0 {
+                continue;
+            }
+            let mut bins = [Bin::default(); BINS];
+            let scale = BINS as f32 / extent[axis];
+            for p in slice.iter() {
+                let b = (((p.centroid[axis] - cbounds.min[axis]) * scale) as usize).min(BINS - 1);
+                bins[b].count += 1;
+                bins[b].bounds = bins[b].bounds.union(p.bounds);
+            }
+            // Sweep from the right to get suffix areas, then from the left.
+            let mut right_area = [0.0f32; BINS];
+            let mut right_count = [0usize; BINS];
+            let mut acc = Bounds3::EMPTY;
+            let mut cnt = 0;
+            for b in (1..BINS).rev() {
+                acc = acc.union(bins[b].bounds);
+                cnt += bins[b].count;
+                right_area[b] = acc.surface_area();
+                right_count[b] = cnt;
+            }
+            let mut acc = Bounds3::EMPTY;
+            let mut cnt = 0;
+            for b in 0..BINS - 1 {
+                acc = acc.union(bins[b].bounds);
+                cnt += bins[b].count;
+                if cnt == 0 || right_count[b + 1] == 0 {
+                    continue;
+                }
+                let cost =
+                    cnt as f32 * acc.surface_area() + right_count[b + 1] as f32 * right_area[b + 1];
+                if cost < best.0 {
+                    best = (cost, axis, b);
+                }
+            }
+        }
+        let area = bounds.surface_area();
+        if best.0.is_finite() {
+            let cost = TRAVERSAL_COST + if area > 0.0 { best.0 / area } else { n as f32 };
+            if n <= MAX_LEAF && cost >= n as f32 {
+                push_leaf(nodes, bounds, start, n);
+                return;
+            }
+            let (axis, b) = (best.1, best.2);
+            let scale = BINS as f32 / extent[axis];
+            let min = cbounds.min[axis];
+            let mid = partition(slice, |p| {
+                (((p.centroid[axis] - min) * scale) as usize).min(BINS - 1) <= b
+            });
+            if mid > 0 && mid < n {
+                split = Some((axis, mid));
+            }
+        }
+    }
+    let (axis, mid) = match split {
+        Some(s) => s,
+        None => {
+            if n <= MAX_LEAF && extent.max_element() <= 0.0 {
+                push_leaf(nodes, bounds, start, n);
+                return;
+            }
+            if n <= MAX_LEAF.min(u16::MAX as usize) && depth >= MAX_SAH_DEPTH {
+                push_leaf(nodes, bounds, start, n);
+                return;
+            }
+            // Equal counts along the widest centroid axis.
+            let axis = cbounds.max_extent();
+            let mid = n / 2;
+            slice.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
+            (axis, mid)
+        }
+    };
+    let me = nodes.len();
+    nodes.push(Node::new(bounds, 0, 0, axis as u16));
+    build_recursive(prims, start, start + mid, depth + 1, nodes);
+    let next = nodes.len() as u32;
+    nodes[me].set_offset(next);
+    build_recursive(prims, start + mid, end, depth + 1, nodes);
+}
+
+/// In-place partition; returns the number of elements satisfying `pred`.
+fn partition<T>(s: &mut [T], pred: impl Fn(&T) -> bool) -> usize {
+    let mut i = 0;
+    for j in 0..s.len() {
+        if pred(&s[j]) {
+            s.swap(i, j);
+            i += 1;
+        }
+    }
+    i
+}
