@@ -4,8 +4,8 @@ use nyquist_sampling::{ArrayId, Sampler};
 use nyquist_scene::{Ray, RayDifferential, Rgb};
 
 use super::{
-    Integrator, MAX_PASS_THROUGH, MAX_REQUESTED_ARRAYS, RayCounts, escaped, estimate_direct,
-    sample_one_light, specular_bounce,
+    Integrator, MAX_PASS_THROUGH, MAX_REQUESTED_ARRAYS, MAX_REQUESTED_VALUES, RayCounts, escaped,
+    estimate_direct, sample_one_light, specular_bounce,
 };
 use crate::bxdf::flags;
 use crate::scene::Scene;
@@ -174,7 +174,8 @@ impl Integrator for DirectLighting {
             return;
         }
         if self.layout == SampleLayout::PbrtV1 {
-            if 3 * scene.lights.len() > MAX_REQUESTED_ARRAYS {
+            let values: usize = self.n_samples.iter().map(|&n| 5 * n as usize).sum();
+            if 3 * scene.lights.len() > MAX_REQUESTED_ARRAYS || values > MAX_REQUESTED_VALUES {
                 return;
             }
             let per_light: Vec<_> = self
@@ -191,8 +192,12 @@ impl Integrator for DirectLighting {
             return;
         }
         let mut requested = 0;
+        let mut values = 0;
+        let per_depth: usize = self.n_samples.iter().map(|&n| 4 * n as usize).sum();
         for _ in 0..self.max_depth.max(1) {
-            if requested + 2 * scene.lights.len() > MAX_REQUESTED_ARRAYS {
+            if requested + 2 * scene.lights.len() > MAX_REQUESTED_ARRAYS
+                || values + per_depth > MAX_REQUESTED_VALUES
+            {
                 break;
             }
             let per_light: Vec<_> = self
@@ -205,6 +210,7 @@ impl Integrator for DirectLighting {
                 })
                 .collect();
             requested += 2 * per_light.len();
+            values += per_depth;
             self.arrays.push(per_light);
         }
     }

@@ -14,7 +14,8 @@
 //! `directlighting` with strategy `all` (and the default `samplelayout
 //! "pbrt-v3"`) requests, before rendering, for
 //! each depth `d = 0 … maxdepth−1` (while fewer than
-//! [`MAX_REQUESTED_ARRAYS`] arrays have been requested) and for each light
+//! [`MAX_REQUESTED_ARRAYS`] arrays and [`MAX_REQUESTED_VALUES`] values
+//! have been requested) and for each light
 //! `j` in scene order: a 2D array of `round_count(nsamples_j)` light-position
 //! samples, then a 2D array of as many BSDF samples. So in the default
 //! layout **the first light's position samples are dimensions 5 and 6 and
@@ -65,6 +66,11 @@ use crate::scene::Scene;
 /// Most sample arrays `directlighting` requests (deeper bounces then use
 /// `get_2d`), so that scenes with many light-emitting triangles stay bounded.
 pub const MAX_REQUESTED_ARRAYS: usize = 512;
+
+/// Most array values (summed over the arrays of one sample) `directlighting`
+/// requests: a sampler stores them per sample (some per pixel), so huge
+/// `nsamples` counts fall back to `get_2d` instead of allocating.
+pub const MAX_REQUESTED_VALUES: usize = 1 << 16;
 
 /// Rays traced, counted per kind.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
