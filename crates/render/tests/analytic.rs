@@ -134,6 +134,18 @@ fn disk_irradiance(l: f64, r: f64, h: f64, d: f64) -> f64 {
 
 #[test]
 fn disk_light_irradiance_on_a_plane_matches_the_closed_form() {
+    disk_irradiance_test("directlighting", 1024);
+}
+
+#[test]
+fn path_tracer_reproduces_the_disk_irradiance() {
+    // Nothing else reflects (the disk is black): the path tracer's next-event
+    // estimation with MIS must give the same closed form (one light sample
+    // per camera sample, hence 4x the samples).
+    disk_irradiance_test("path", 4096);
+}
+
+fn disk_irradiance_test(integrator: &str, spp: i64) {
     let (h, radius) = (2.0f64, 1.0f64);
     let half = 3.0f64;
     let n = 24u32;
@@ -147,8 +159,8 @@ fn disk_light_irradiance_on_a_plane_matches_the_closed_form() {
             ParamData::Float(vec![-half, half, -half, half]),
         )]),
     );
-    b.sampler("random", params(&[("pixelsamples", int(1024))]));
-    b.integrator("directlighting", params(&[]));
+    b.sampler("random", params(&[("pixelsamples", int(spp))]));
+    b.integrator(integrator, params(&[]));
     let white = b.material("matte", params(&[("Kd", rgb(1.0, 1.0, 1.0))]));
     b.shape(
         "trianglemesh",
@@ -206,7 +218,10 @@ fn disk_light_irradiance_on_a_plane_matches_the_closed_form() {
     // Centre value: R²/(h² + R²) = 0.2 for a white plane.
     assert!((disk_irradiance(1.0, 1.0, 2.0, 0.0) / std::f64::consts::PI - 0.2).abs() < 1e-12);
     // 1024 spp x 4 light samples: the per-pixel noise is about 1%.
-    assert!(max_rel < 0.04, "largest per-pixel relative error {max_rel}");
+    assert!(
+        max_rel < 0.04,
+        "{integrator}: largest per-pixel relative error {max_rel}"
+    );
     assert!(
         (sum / sum_exact - 1.0).abs() < 0.005,
         "image mean ratio {}",
