@@ -20,8 +20,10 @@
 //!
 //! An unknown material type (pbrt-v1's `bluepaint` in the Buddha scene, or
 //! any other) becomes `matte` with its defaults and a warning naming the
-//! directive's file:line. Bump maps are accepted with a warning and ignored.
+//! directive's file:line. Every material takes a `bumpmap` float texture
+//! ([`Bumped`]).
 
+mod bump;
 mod glass;
 mod matte;
 mod metal;
@@ -30,6 +32,7 @@ mod plastic;
 mod substrate;
 mod uber;
 
+pub use bump::{Bumped, bump_interaction};
 pub use glass::Glass;
 pub use matte::Matte;
 pub use metal::Metal;
@@ -181,7 +184,7 @@ const BUMP: ParamDoc = ParamDoc {
     name: "bumpmap",
     ty: "float texture",
     default: "",
-    doc: "accepted with a warning, ignored",
+    doc: "displacement for bump mapping",
 };
 
 /// The materials nyquist knows, with their parameters.
@@ -467,13 +470,11 @@ pub fn create_material(
     let p = &desc.desc.params;
     let loc = desc.desc.loc.clone().or_else(|| p.loc.clone());
     let kind = desc.desc.kind.as_str();
-    if p.contains("bumpmap") {
-        p.mark_used("bumpmap");
-        warnings.push(warn_at(
-            &loc,
-            format!("material \"{kind}\": bump mapping is not implemented; \"bumpmap\" ignored"),
-        ));
-    }
+    let bump = if p.contains("bumpmap") {
+        Some(float_param(p, "bumpmap", 0.0, textures)?)
+    } else {
+        None
+    };
     let m: Arc<dyn Material> = match kind {
         "matte" => Arc::new(Matte::new(p, textures)?),
         "plastic" => Arc::new(Plastic::new(p, textures)?),
@@ -511,7 +512,10 @@ pub fn create_material(
     // `type` is how named materials carry their kind.
     p.mark_used("type");
     p.check_all_used(&format!("Material \"{kind}\""), &known)?;
-    Ok(m)
+    Ok(match bump {
+        Some(bump) => Arc::new(Bumped { inner: m, bump }),
+        None => m,
+    })
 }
 
 #[cfg(test)]
