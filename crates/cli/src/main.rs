@@ -4,6 +4,7 @@
 mod cmd_compare;
 mod cmd_lab;
 mod cmd_render;
+mod cmd_study;
 mod overrides;
 mod sampler_spec;
 
@@ -33,6 +34,8 @@ enum Command {
     Spectrum(cmd_lab::SpectrumArgs),
     /// Integration-error convergence (RMSE vs N, fitted log-log slopes) on test integrands.
     Convergence(cmd_lab::ConvergenceArgs),
+    /// Run a study file (e.g. studies/seed.toml) and write its HTML report.
+    Study(cmd_study::StudyArgs),
     /// Compare an image with a reference: RMSE, relative MSE, mirrored check, error map.
     Compare(cmd_compare::CompareArgs),
     /// List every sampler, filter, integrator, shape, material, light and camera with its parameters.
@@ -121,6 +124,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render(args),
         Command::List => list(),
         Command::Compare(args) => cmd_compare::run(args),
+        Command::Study(args) => cmd_study::run(args),
         Command::Points(args) => cmd_lab::points(args),
         Command::Discrepancy(args) => cmd_lab::discrepancy(args),
         Command::Spectrum(args) => cmd_lab::spectrum(args),
