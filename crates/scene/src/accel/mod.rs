@@ -169,7 +169,7 @@ impl Bvh {
         self.prims.len()
     }
 
-    /// Number of nodes of the flattened tree.
+    /// Number of nodes of the flattened binary tree.
     pub fn node_count(&self) -> usize {
         self.nodes.len()
     }
