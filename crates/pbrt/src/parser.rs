@@ -1227,8 +1227,14 @@ impl<'o> Parser<'o> {
             }
         };
         let (class, _) = self.string_arg("Texture", "a texture class (e.g. \"checkerboard\")")?;
-        let params = self.params(pos)?;
+        let mut params = self.params(pos)?;
         self.check_texture_refs(&params)?;
+        if class == "imagemap"
+            && !crate::version::imagemap_flips_y(self.version)
+            && !params.contains("flipy")
+        {
+            params.add(Param::new("flipy", ParamData::Bool(vec![false]), None));
+        }
         let texture_to_world = self.current_transform(pos, "Texture")?;
         let desc = TextureDesc {
             name: name.clone(),

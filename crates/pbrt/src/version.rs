@@ -177,6 +177,16 @@ pub fn pbrt_v1_measured_material(version: PbrtVersion, kind: &str) -> Option<Str
     })
 }
 
+/// Whether an `imagemap` texture's image is flipped vertically on load, so
+/// that texture coordinate t = 0 is the image's bottom row. pbrt-v3 flips;
+/// pbrt-v1 does not (t = 0 is the top row): the pbrt-v1 reference render of
+/// `spheres-over-plane` lines up with its line texture only unflipped. pbrt-v2
+/// is taken to behave like v1 (the flip arrived with v3). The reader passes
+/// `"bool flipy" false` to the renderer's imagemap for v1/v2 files.
+pub fn imagemap_flips_y(version: PbrtVersion) -> bool {
+    version == PbrtVersion::V3
+}
+
 /// pbrt-v2/v3's `LookAt` (world to camera), in f64.
 fn look_at_v2(eye: [f64; 3], look: [f64; 3], up: [f64; 3]) -> Option<DMat4> {
     use glam::DVec3;

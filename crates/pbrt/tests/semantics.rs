@@ -408,3 +408,28 @@ fn an_include_missing_beside_its_includer_falls_back_to_the_main_folder() {
     assert_eq!(p.warnings[0].loc.as_ref().unwrap().line, 1);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn imagemap_of_v1_and_v2_files_is_not_flipped() {
+    use nyquist_pbrt::{ParseOptions, PbrtVersion, parse_str};
+    use nyquist_scene::params::ParamData;
+    let text = "WorldBegin\nTexture \"t\" \"color\" \"imagemap\" \"string filename\" \"x.exr\"\nWorldEnd\n";
+    for (v, flip) in [
+        (PbrtVersion::V1, Some(false)),
+        (PbrtVersion::V2, Some(false)),
+        (PbrtVersion::V3, None),
+    ] {
+        let opts = ParseOptions {
+            version: Some(v),
+            ..ParseOptions::default()
+        };
+        let scene = parse_str(text, "t.pbrt", &opts).unwrap().scene;
+        let p = scene.textures[0]
+            .desc
+            .params
+            .iter()
+            .find(|p| p.name == "flipy")
+            .map(|p| p.data.clone());
+        assert_eq!(p, flip.map(|f| ParamData::Bool(vec![f])), "{v:?}");
+    }
+}
