@@ -217,9 +217,9 @@ fn strip(images: &[(u32, u32, Vec<u8>)], gap: u32) -> (u32, u32, Vec<u8>) {
     (w.max(1), h, out)
 }
 
-/// The integer zoom that makes a crop about 200 pixels wide (1 to 16).
+/// The integer zoom that makes a crop about 360 pixels wide (1 to 16).
 fn zoom_factor(rect: PixelRect) -> u32 {
-    (200 / rect.width().max(1)).clamp(1, 16)
+    (360 / rect.width().max(1)).clamp(1, 16)
 }
 
 /// On-page width of an image: small images are shown enlarged by an
@@ -431,7 +431,22 @@ fn experiment_section(
             .iter()
             .map(|r| ("reference".to_string(), *r))
             .collect();
-        entries.extend(shown.iter().map(|r| (r.label(), &r.job)));
+        entries.extend(shown.iter().map(|r| {
+            // the crop's own error under the label
+            let m = rows
+                .iter()
+                .find(|x| x.key == renders.get(&r.job).map(|k| k.key.as_str()).unwrap_or(""))
+                .and_then(|x| x.crops.iter().find(|m| &m.crop == *name))
+                .map(|m| {
+                    format!(
+                        " — RMSE {:.4}, relMSE {}",
+                        m.rmse,
+                        fmt_opt(Some(m.rel_mse), 4)
+                    )
+                })
+                .unwrap_or_default();
+            (format!("{}{m}", r.label()), &r.job)
+        }));
         for (label, job) in entries {
             let Ok((key, img)) = image_of(renders, job) else {
                 continue;
