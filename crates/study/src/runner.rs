@@ -39,6 +39,10 @@ pub struct StudyOptions {
     pub progress: Progress,
     /// Render threads for the real backend (`None`: one per core).
     pub threads: Option<usize>,
+    /// Ignore cached renders: render every job again and overwrite its cache
+    /// entry (e.g. after a change to the renderer, which the cache key cannot
+    /// see).
+    pub rerender: bool,
 }
 
 /// A finished render, from the cache or fresh.
@@ -156,7 +160,7 @@ pub fn run_loaded_study(
         .unwrap_or_else(|| output_dir.join("cache"));
     let cache = Cache::open(&cache_dir)?;
     let plan = plan(study);
-    let renders = render_all(&plan, &cache, backend, opts.progress)?;
+    let renders = render_jobs(&plan, &cache, backend, opts.progress, opts.rerender)?;
     let report_dir = output_dir.join("report");
     let summary = write_report(study, &plan, &renders, backend, &report_dir)?;
     let mut failures = Vec::new();
@@ -187,6 +191,17 @@ pub fn render_all(
     backend: &dyn RenderBackend,
     progress: Progress,
 ) -> Result<RenderSet, StudyError> {
+    render_jobs(plan, cache, backend, progress, false)
+}
+
+/// [`render_all`], optionally ignoring (and overwriting) cached renders.
+pub fn render_jobs(
+    plan: &Plan,
+    cache: &Cache,
+    backend: &dyn RenderBackend,
+    progress: Progress,
+    rerender: bool,
+) -> Result<RenderSet, StudyError> {
     let jobs = plan.unique_jobs();
     let total: u64 = jobs.iter().map(job_cost).sum();
     let bar = make_bar(total, progress);
@@ -205,7 +220,7 @@ pub fn render_all(
                 image: Err(e),
                 cached: false,
             },
-            Ok(digest) => render_one(&job, &digest, cache, backend, &backend_id)?,
+            Ok(digest) => render_one(&job, &digest, cache, backend, &backend_id, rerender)?,
         };
         if let Err(e) = &record.image {
             bar.println(format!("render failed: {}: {e}", job.describe()));
@@ -223,10 +238,13 @@ fn render_one(
     cache: &Cache,
     backend: &dyn RenderBackend,
     backend_id: &str,
+    rerender: bool,
 ) -> Result<RenderRecord, StudyError> {
     let key = cache_key(job, digest, backend_id);
     let canonical = canonical_job_text(job, digest, backend_id);
-    if let Some((image, _meta)) = cache.load(&key, &canonical) {
+    if rerender {
+        // fall through to a fresh render
+    } else if let Some((image, _meta)) = cache.load(&key, &canonical) {
         return Ok(RenderRecord {
             key,
             image: Ok(image),

@@ -177,4 +177,15 @@ fn a_study_resumes_after_an_interruption() {
     assert_eq!(second.calls(), 3);
     assert_eq!((outcome.rendered, outcome.cached), (3, 2));
     assert!(outcome.failures.is_empty());
+    // --rerender-style: everything again, cache overwritten
+    let third = SyntheticBackend::new();
+    let forced = StudyOptions {
+        rerender: true,
+        ..opts.clone()
+    };
+    let outcome = run_loaded_study(&study, &forced, &third).unwrap();
+    assert_eq!((third.calls(), outcome.rendered, outcome.cached), (5, 5, 0));
+    let fourth = SyntheticBackend::new();
+    run_loaded_study(&study, &opts, &fourth).unwrap();
+    assert_eq!(fourth.calls(), 0);
 }
