@@ -7,7 +7,7 @@ use glam::{DVec3, Vec3};
 use super::placement::{Placement, world_area};
 use super::{Shape, ShapeSample, area_to_solid_angle};
 use crate::geometry::{Bounds3, Ray, Transform};
-use crate::interaction::{SurfaceInteraction, offset_ray_origin};
+use crate::interaction::SurfaceInteraction;
 use crate::warp::{coordinate_system, uniform_cone_pdf};
 
 /// A (possibly partial) sphere centred on the object-space origin.
@@ -268,11 +268,4 @@ impl Shape for Sphere {
         let cos_max = (1.0 - r64 * r64 / dc2).max(0.0).sqrt();
         uniform_cone_pdf(cos_max as f32)
     }
-}
-
-/// Helper for tests and lights: a ray leaving `s` towards `d`, offset by its
-/// error bound.
-#[allow(dead_code)]
-pub(crate) fn spawn_from(s: &ShapeSample, d: Vec3) -> Ray {
-    Ray::new(offset_ray_origin(s.p, s.p_error, s.n, d), d)
 }
