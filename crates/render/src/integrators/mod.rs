@@ -395,13 +395,13 @@ pub(crate) fn sample_one_light(
 /// transmission, by `kind`), its throughput `f |cos| / pdf`, and, when the
 /// incoming ray has differentials, the outgoing ones.
 ///
-/// Differentials are carried through the bounce by tracing the two offset
-/// rays to the same surface and reflecting or refracting them there with
-/// that point's own shading normal: a finite-difference form of pbrt's
-/// ray-differential propagation that needs no normal derivatives (curved
-/// mirrors and lenses widen the footprint as they should). If an offset ray
-/// misses the surface, the bounce has no differentials (point sampling).
-#[allow(clippy::too_many_arguments)]
+/// Differentials are carried through the bounce by intersecting the two
+/// offset rays with the same surface and reflecting or refracting them
+/// there with that point's own shading normal: a finite-difference form of
+/// pbrt's ray-differential propagation that needs no normal derivatives
+/// (curved mirrors and lenses widen the footprint as they should). Meshes
+/// use the hit triangle's tangent plane and shading normal. If an offset
+/// ray misses the surface, the bounce has no differentials (point sampling).
 pub(crate) fn specular_bounce(
     si: &SurfaceInteraction,
     bsdf: &Bsdf,
@@ -410,7 +410,6 @@ pub(crate) fn specular_bounce(
     u: [f32; 2],
     rd: Option<&RayDifferential>,
     scene: &Scene,
-    counts: &mut RayCounts,
 ) -> Option<(Ray, Rgb, Option<RayDifferential>)> {
     let bs = bsdf.sample_f(wo, u, kind | flags::SPECULAR)?;
     let ns = bsdf.shading_normal();
@@ -419,16 +418,31 @@ pub(crate) fn specular_bounce(
         return None;
     }
     let eta = bsdf.eta();
-    let bounce = |o: Vec3, d: Vec3, counts: &mut RayCounts| -> Option<(Vec3, Vec3)> {
-        counts.secondary += 1;
-        // Start a little along the ray: the origin may lie on the previous surface.
-        let o = o + d.normalize_or_zero() * (1e-4 * (1.0 + o.abs().max_element()));
-        let hit = scene.intersect(&Ray::new(o, d))?;
-        if hit.shape_id != si.shape_id {
-            return None;
-        }
+    let shape = scene.shapes.get(si.shape_id as usize);
+    let bounce = |o: Vec3, d: Vec3| -> Option<(Vec3, Vec3)> {
+        // The offset ray meets the same surface: a single shape (sphere,
+        // disk, ...) is intersected directly, a mesh triangle by its tangent
+        // plane with the hit's shading normal (no BVH traversal either way).
+        let (p, n) = match shape? {
+            nyquist_scene::BuiltShape::Single(s) => {
+                // Start a little along the ray: the origin may lie on the previous surface.
+                let o = o + d.normalize_or_zero() * (1e-4 * (1.0 + o.abs().max_element()));
+                let hit = s.intersect(&Ray::new(o, d))?;
+                (hit.p, hit.shading_n)
+            }
+            nyquist_scene::BuiltShape::Mesh(_) => {
+                let den = si.n.dot(d);
+                if den == 0.0 {
+                    return None;
+                }
+                let t = si.n.dot(si.p - o) / den;
+                if !(t.is_finite() && t > 0.0) {
+                    return None;
+                }
+                (o + d * t, si.shading_n)
+            }
+        };
         let w = -d.normalize();
-        let n = hit.shading_n;
         let dir = if kind == flags::REFLECTION {
             crate::bxdf::reflect(w, n)
         } else {
@@ -440,11 +454,11 @@ pub(crate) fn specular_bounce(
             };
             crate::bxdf::refract(w, n, e)?
         };
-        Some((hit.p, dir))
+        Some((p, dir))
     };
     let out_rd = rd.and_then(|rd| {
-        let (rx_o, rx_d) = bounce(rd.rx_o, rd.rx_d, counts)?;
-        let (ry_o, ry_d) = bounce(rd.ry_o, rd.ry_d, counts)?;
+        let (rx_o, rx_d) = bounce(rd.rx_o, rd.rx_d)?;
+        let (ry_o, ry_d) = bounce(rd.ry_o, rd.ry_d)?;
         Some(RayDifferential {
             rx_o,
             rx_d,
