@@ -369,13 +369,20 @@ impl<'f> Film<'f> {
     }
 
     /// The image of the crop window: `Σ wL / Σ w` per pixel (black where no
-    /// sample reached), times `scale`.
+    /// sample reached), times `scale`, negative values clamped to 0.
     pub fn image(&self, scale: f32) -> Image {
         let mut img = Image::new(self.pixel_bounds.width(), self.pixel_bounds.height(), false);
         for (dst, src) in img.pixels.iter_mut().zip(&self.pixels) {
             if src.weight != 0.0 {
                 let inv = scale / src.weight;
-                *dst = [src.sum[0] * inv, src.sum[1] * inv, src.sum[2] * inv, 1.0];
+                // Filters with negative lobes (Mitchell, sinc) can make a
+                // pixel negative; like pbrt's film, output clamps it to 0.
+                *dst = [
+                    (src.sum[0] * inv).max(0.0),
+                    (src.sum[1] * inv).max(0.0),
+                    (src.sum[2] * inv).max(0.0),
+                    1.0,
+                ];
             } else {
                 *dst = [0.0, 0.0, 0.0, 1.0];
             }

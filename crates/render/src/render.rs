@@ -275,7 +275,9 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
             }
             for px in tile.min[0]..tile.max[0] {
                 sampler.start_pixel([px, py]);
-                for i in 0..spp {
+                // A best-candidate pixel receives the samples of the tiled
+                // pattern that fall into it: spp on average, not exactly.
+                for i in 0..sampler.pixel_sample_count() {
                     sampler.start_sample(i);
                     let cs = sampler.camera_sample();
                     let p_film = [px as f32 + cs.film[0], py as f32 + cs.film[1]];

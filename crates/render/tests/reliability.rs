@@ -347,3 +347,41 @@ fn crop_window_renders_the_same_pixels() {
         }
     }
 }
+
+/// The best-candidate sampler tiles the image with its pattern, so a pixel
+/// receives `pixel_sample_count()` samples (spp on average): the render loop
+/// must take exactly those, no more and no fewer.
+#[test]
+fn best_candidate_pixels_take_their_real_sample_counts() {
+    use nyquist_sampling::{ParamValue, SamplerContext, SamplerParams, create_sampler};
+    let scene = Scene::build(&spheres("directlighting").build()).unwrap();
+    let opts = RenderOptions {
+        sampler: Some(NamedDesc::new("bestcandidate")),
+        spp: Some(1),
+        ..RenderOptions::default()
+    };
+    let result = render(&scene, &opts).unwrap();
+    // The pixels that were sampled: the film plus the filter's reach.
+    let b = result.pixel_bounds;
+    let r = 2; // mitchell's radius
+    let params = SamplerParams::new().with("pixelsamples", ParamValue::Int(1));
+    let ctx = SamplerContext {
+        resolution: [40, 24],
+        seed: 0,
+    };
+    let mut s = create_sampler("bestcandidate", &params, ctx).unwrap();
+    let mut expected = 0u64;
+    let mut empty = 0;
+    for y in b.min[1] - r..b.max[1] + r {
+        for x in b.min[0] - r..b.max[0] + r {
+            s.start_pixel([x, y]);
+            expected += s.pixel_sample_count() as u64;
+            empty += (s.pixel_sample_count() == 0) as u32;
+        }
+    }
+    assert!(
+        empty > 0,
+        "at 1 spp some best-candidate pixels receive no sample"
+    );
+    assert_eq!(result.stats.samples, expected);
+}
