@@ -22,6 +22,9 @@ pub struct StudyArgs {
     /// Render threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Render everything again, ignoring the cache (e.g. after changing the renderer).
+    #[arg(long)]
+    pub rerender: bool,
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
@@ -42,6 +45,7 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
             Progress::Auto
         },
         threads: a.threads,
+        rerender: a.rerender,
     };
     let outcome = run_study(&a.study, &opts).map_err(|e| e.to_string())?;
     crate::print_stdout(&outcome.summary_text());

@@ -36,6 +36,8 @@ enum Command {
     Convergence(cmd_lab::ConvergenceArgs),
     /// Run a study file (e.g. studies/seed.toml) and write its HTML report.
     Study(cmd_study::StudyArgs),
+    /// Convert an image between EXR and PNG (linear ↔ sRGB), with an exposure scale.
+    Convert(ConvertArgs),
     /// Compare an image with a reference: RMSE, relative MSE, mirrored check, error map.
     Compare(cmd_compare::CompareArgs),
     /// List every sampler, filter, integrator, shape, material, light and camera with its parameters.
@@ -88,6 +90,36 @@ struct RenderArgs {
     quiet: bool,
 }
 
+/// Arguments of `nyquist convert`.
+#[derive(clap::Args, Debug)]
+struct ConvertArgs {
+    /// Input image (.exr linear, .png sRGB).
+    input: PathBuf,
+    /// Output image (.exr or .png).
+    output: PathBuf,
+    /// Multiply linear values by 2^stops before writing.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    exposure: f32,
+}
+
+fn convert(a: ConvertArgs) -> Result<(), String> {
+    use nyquist_render::image_io::srgb_to_linear;
+    let mut img = nyquist_render::read_image(&a.input).map_err(|e| e.to_string())?;
+    let is_png = |p: &std::path::Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let scale = a.exposure.exp2();
+    for p in &mut img.pixels {
+        for c in p.iter_mut().take(3) {
+            let linear = if is_png(&a.input) {
+                srgb_to_linear(*c)
+            } else {
+                *c
+            };
+            *c = linear * scale;
+        }
+    }
+    nyquist_render::write_image(&img, &a.output).map_err(|e| e.to_string())
+}
+
 fn parse_resolution(s: &str) -> Result<[u32; 2], String> {
     let (w, h) = s
         .split_once(['x', 'X'])
@@ -124,6 +156,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render(args),
         Command::List => list(),
         Command::Compare(args) => cmd_compare::run(args),
+        Command::Convert(args) => convert(args),
         Command::Study(args) => cmd_study::run(args),
         Command::Points(args) => cmd_lab::points(args),
         Command::Discrepancy(args) => cmd_lab::discrepancy(args),

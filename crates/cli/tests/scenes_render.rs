@@ -58,7 +58,9 @@ fn mean_radiance(path: &PathBuf, res: [u32; 2]) -> [f64; 3] {
     [sum[0] / n, sum[1] / n, sum[2] / n]
 }
 
-/// Asserts each channel mean is within `rel` (relative) of `expected`,
+/// Asserts each channel mean is within `rel` (relative) of `expected` (values
+/// recorded from nyquist at the commit that added this test; the pbrt-v1
+/// scenes were checked against pbrt-v1's own renders, see README),
 /// with an absolute floor of 0.002 for nearly black channels.
 fn assert_band(name: &str, got: [f64; 3], expected: [f64; 3], rel: f64) {
     for c in 0..3 {
@@ -88,77 +90,77 @@ scene_test!(
     checkerboard_v1,
     shared().join("scenes/checkerboard/pbrt-v1/checkerboard.pbrt"),
     [50, 50],
-    [0.0, 0.0, 0.0]
+    [0.3959, 0.3959, 0.3959]
 );
 scene_test!(
     simple_v1,
     shared().join("scenes/checkerboard/pbrt-v1/simple.pbrt"),
     [50, 50],
-    [0.0, 0.0, 0.0]
+    [0.1294, 0.0000, 0.1297]
 );
 scene_test!(
     spheres_over_plane_v1,
     shared().join("scenes/spheres/pbrt-v1/spheres-over-plane.pbrt"),
     [64, 38],
-    [0.0, 0.0, 0.0]
+    [0.3082, 0.3082, 0.3082]
 );
 scene_test!(
     spheres_v2,
     shared().join("scenes/spheres/pbrt-v2/spheres-differentials-texfilt.pbrt"),
     [60, 30],
-    [0.0, 0.0, 0.0]
+    [0.5503, 0.5503, 0.5503]
 );
 scene_test!(
     spheres_v3,
     shared().join("scenes/spheres/pbrt-v3/spheres-differentials-texfilt.pbrt"),
     [60, 30],
-    [0.0, 0.0, 0.0]
+    [0.5465, 0.5465, 0.5465]
 );
 scene_test!(
     buddha_v1,
     shared().join("scenes/buddha/pbrt-v1/buddha.pbrt"),
     [32, 64],
-    [0.0, 0.0, 0.0]
+    [0.6373, 0.6626, 0.7385]
 );
 scene_test!(
     arealight_sampling_v1,
     shared().join("scenes/buddha/pbrt-v1/arealight-sampling.pbrt"),
     [48, 48],
-    [0.0, 0.0, 0.0]
+    [2.0925, 2.0977, 2.1132]
 );
 scene_test!(
     buddha_v3,
     shared().join("scenes/buddha/pbrt-v3/buddha.pbrt"),
     [30, 60],
-    [0.0, 0.0, 0.0]
+    [0.4042, 0.3399, 0.3584]
 );
 scene_test!(
     killeroo_v1,
     shared().join("scenes/killeroo/pbrt-v1/killeroo-simple.pbrt"),
     [48, 48],
-    [0.0, 0.0, 0.0]
+    [1.7475, 1.7485, 1.7962]
 );
 scene_test!(
     killeroo_v3,
     shared().join("scenes/killeroo/pbrt-v3/killeroo-simple.pbrt"),
     [48, 48],
-    [0.0, 0.0, 0.0]
+    [1.8472, 1.8476, 1.9057]
 );
 scene_test!(
     shipped_checkerboard_horizon,
     repo().join("scenes/checkerboard-horizon.pbrt"),
     [64, 48],
-    [0.0, 0.0, 0.0]
+    [0.5002, 0.5707, 0.7469]
 );
 scene_test!(
     shipped_glass_mirror_spheres,
     repo().join("scenes/glass-mirror-spheres.pbrt"),
     [80, 52],
-    [0.0, 0.0, 0.0]
+    [0.1686, 0.1870, 0.2379]
 );
 scene_test!(
     shipped_soft_shadow_mesh,
     repo().join("scenes/soft-shadow-mesh.pbrt"),
     [64, 48],
-    [0.0, 0.0, 0.0]
+    [0.1177, 0.1041, 0.1022]
 );
