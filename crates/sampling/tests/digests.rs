@@ -1,0 +1,315 @@
+//! Bit-exact regression digests: every registered sampler configuration, at
+//! several sample counts and pixels, hashed (FNV-1a over the `f32` bits) over
+//! all sample indices — camera sample, a 1D array of 3, 2D arrays of 16 and 5, and
+//! 10 `get_1d`/`get_2d` calls each. The digests were computed with the
+//! samplers as they were before the per-pixel caches were introduced, so any
+//! change of a single value (cached study renders depend on them) fails here.
+//!
+//! `NYQUIST_PRINT_DIGESTS=1 cargo test -p nyquist-sampling --test digests -- --nocapture`
+//! prints the current digests in the table's format.
+
+mod common;
+
+use nyquist_sampling::Sampler;
+
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
+
+fn fnv1a(mut h: u64, x: f32) -> u64 {
+    for b in x.to_bits().to_le_bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(FNV_PRIME);
+    }
+    h
+}
+
+/// The digest of one configuration at `spp` samples per pixel.
+fn digest(s: &mut dyn Sampler) -> u64 {
+    let a1 = s.request_1d_array(3);
+    let a2 = s.request_2d_array(16);
+    let a3 = s.request_2d_array(5);
+    let mut h = FNV_OFFSET;
+    for pixel in [[0, 0], [3, 7], [31, 17], [12, 30]] {
+        s.start_pixel(pixel);
+        for i in 0..s.pixel_sample_count() {
+            s.start_sample(i);
+            let cs = s.camera_sample();
+            for v in [cs.film[0], cs.film[1], cs.time, cs.lens[0], cs.lens[1]] {
+                h = fnv1a(h, v);
+            }
+            for &v in s.array_1d(a1) {
+                h = fnv1a(h, v);
+            }
+            for a in [a2, a3] {
+                for &[x, y] in s.array_2d(a) {
+                    h = fnv1a(fnv1a(h, x), y);
+                }
+            }
+            for _ in 0..10 {
+                h = fnv1a(h, s.get_1d());
+                let [x, y] = s.get_2d();
+                h = fnv1a(fnv1a(h, x), y);
+            }
+        }
+    }
+    h
+}
+
+/// Sample counts: 1, a power of two, a non-power of two (cycle walking in
+/// the shuffles, a 3 × 2 stratified grid) and the default 16.
+const SPPS: [i64; 4] = [1, 4, 6, 16];
+
+/// (configuration label, digests for SPPS), computed before the caches.
+const EXPECTED: &[(&str, [u64; 4])] = &[
+    (
+        "random",
+        [
+            0xe42da7ef2f1f23e3,
+            0x846bbd08486b6c12,
+            0xf0474412c3f92c3a,
+            0x20171c10a729e48f,
+        ],
+    ),
+    (
+        "stratified",
+        [
+            0x59a27b771ed7c1de,
+            0x2412907dc92eaed5,
+            0xb1dadbc22964d299,
+            0x723b7232a3fdee8d,
+        ],
+    ),
+    (
+        "stratified jitter=Bool(false)",
+        [
+            0x166f4fffe2f6f339,
+            0x66f9b24a361f0dc9,
+            0xf32497c1249364a1,
+            0x4fea481ced3fd7b5,
+        ],
+    ),
+    (
+        "uniform",
+        [
+            0x166f4fffe2f6f339,
+            0x66f9b24a361f0dc9,
+            0xf32497c1249364a1,
+            0x4fea481ced3fd7b5,
+        ],
+    ),
+    (
+        "bestcandidate",
+        [
+            0x3aa06eedb4251ff1,
+            0x1b30b4778e398fd8,
+            0x66d45c4568bc3044,
+            0x07265d6a5e3bf167,
+        ],
+    ),
+    (
+        "lowdiscrepancy",
+        [
+            0x193965a7361d9f4c,
+            0x9be3c16139722730,
+            0x96765d13b58ab9df,
+            0xd012587c8ff08310,
+        ],
+    ),
+    (
+        "lowdiscrepancy scramble=Str(\"larcher-pillichshammer\")",
+        [
+            0x5cb4899513a07d1c,
+            0x7933e81c58f6c263,
+            0x328e6cc82cd1cece,
+            0xe6229facec431cd0,
+        ],
+    ),
+    (
+        "lowdiscrepancy variant=Str(\"net\")",
+        [
+            0xb58558bf4e0a135c,
+            0x45cf7b7120eb5294,
+            0xa82f8335ace8779d,
+            0xdfb2ca0dc0e454e5,
+        ],
+    ),
+    (
+        "lowdiscrepancy scramble=Str(\"larcher-pillichshammer\") variant=Str(\"net\")",
+        [
+            0x94236d3e350b6628,
+            0xe68cd632e6dc743b,
+            0x934ea4f42a531d7c,
+            0xe92de89d5c9f924d,
+        ],
+    ),
+    (
+        "hammersley decorrelate=Str(\"offset\")",
+        [
+            0x82c2346b24b1c8da,
+            0x2f1d11a8843d1ca1,
+            0xf1c27239f8769ac7,
+            0x5d7d01bfc688c6ed,
+        ],
+    ),
+    (
+        "hammersley decorrelate=Str(\"offset\") radicalinverse=Str(\"folded\")",
+        [
+            0xd8ed219ad8d8526a,
+            0x5e854c4e2caf2944,
+            0x9539d55929360450,
+            0x7c94c5de6944a66a,
+        ],
+    ),
+    (
+        "hammersley decorrelate=Str(\"cranley-patterson\")",
+        [
+            0xcce13f01f6aea80b,
+            0x2a853c193a5c40c7,
+            0x7c15c76ff5d3d484,
+            0xe0b6361e8bd08dec,
+        ],
+    ),
+    (
+        "hammersley decorrelate=Str(\"cranley-patterson\") radicalinverse=Str(\"folded\")",
+        [
+            0x198afcac435719bf,
+            0x9ac08904f4a60d0a,
+            0x0fae820ad9b81177,
+            0x4444d837f85d94d5,
+        ],
+    ),
+    (
+        "halton",
+        [
+            0x94fbab2a1297c283,
+            0x97f6f525d91d8282,
+            0x5d839734ed55cba2,
+            0x5ae037537c945a45,
+        ],
+    ),
+    (
+        "sobol",
+        [
+            0x059c504e8a934362,
+            0x06a7c2f607b49069,
+            0xbadebaa5f8c8a40f,
+            0x43eac888a113eca5,
+        ],
+    ),
+    (
+        "maxmindist",
+        [
+            0xef443e9cf19bdeef,
+            0xd010a83bb1360772,
+            0x9059ca032177797f,
+            0x147a7df79f5417c0,
+        ],
+    ),
+    (
+        "zsobol",
+        [
+            0xcb715e6a8431d0ef,
+            0x730f1b9122f84c68,
+            0x308fa071439cbfc9,
+            0x2b4a98b0da488490,
+        ],
+    ),
+    (
+        "zsobol randomization=Str(\"none\")",
+        [
+            0x9f5b6e3d7739c94d,
+            0x73fd7afb01a7bc05,
+            0x1590c6428cde97d3,
+            0xc5220d1c0138bd38,
+        ],
+    ),
+    (
+        "zsobol randomization=Str(\"permutedigits\")",
+        [
+            0xb8d3d88aaf53da0b,
+            0x9bba043e0abc6b9d,
+            0x065ad4d92d2f4dbf,
+            0x3c0e5b362cc058bb,
+        ],
+    ),
+    (
+        "zsobol randomization=Str(\"owen\")",
+        [
+            0xc30c66c8157b1c70,
+            0xe61bf637e38b36b9,
+            0x0ee3b9e6bcbe1611,
+            0x9263fdc357c2eb4a,
+        ],
+    ),
+    (
+        "paddedsobol",
+        [
+            0x691222444e0b3cda,
+            0x40613b5522831bb1,
+            0xbf068e9d9eea8a94,
+            0x0ea58507d7e405ac,
+        ],
+    ),
+    (
+        "paddedsobol randomization=Str(\"permutedigits\")",
+        [
+            0xec3a18917fc7a07a,
+            0xa2978cf6b14af598,
+            0x08e5168c621f16f8,
+            0x3175c3aefdb3a173,
+        ],
+    ),
+    (
+        "paddedsobol randomization=Str(\"owen\")",
+        [
+            0xc8ea2367e5bd43cd,
+            0x1ed59f4ee3c4ab81,
+            0x05d8b97bea9ea48f,
+            0x0e161b6388ffe0bd,
+        ],
+    ),
+    (
+        "pmj02",
+        [
+            0x5589642bef70a95b,
+            0x33531b076295686d,
+            0x69663ebe7ea6b5d2,
+            0xce5b19240d04fb0d,
+        ],
+    ),
+];
+
+#[test]
+fn sample_values_are_bit_identical_to_the_recorded_digests() {
+    let print = std::env::var_os("NYQUIST_PRINT_DIGESTS").is_some();
+    let mut failures = Vec::new();
+    let configs = common::configurations();
+    for (name, params) in &configs {
+        let lbl = common::label(name, params);
+        let got: Vec<u64> = SPPS
+            .iter()
+            .map(|&spp| digest(&mut *common::make(name, params, spp, [32, 32], 7)))
+            .collect();
+        if print {
+            println!(
+                "    (\"{}\", [{}]),",
+                lbl.replace('"', "\\\""),
+                got.iter()
+                    .map(|d| format!("0x{d:016x}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        match EXPECTED.iter().find(|(l, _)| *l == lbl) {
+            Some((_, want)) if want[..] == got[..] => {}
+            Some((_, want)) => failures.push(format!("{lbl}: got {got:x?}, want {want:x?}")),
+            None => failures.push(format!("{lbl}: no recorded digest")),
+        }
+    }
+    assert_eq!(
+        EXPECTED.len(),
+        configs.len(),
+        "a recorded configuration is gone"
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
