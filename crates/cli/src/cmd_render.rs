@@ -36,7 +36,8 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     }
     let mut desc = parsed.scene;
     for w in &desc.warnings {
-        eprintln!("warning: {w}");
+        // Each warning is already "file:line:col: warning: ...".
+        eprintln!("{w}");
     }
     if let Some(n) = args.light_samples {
         set_light_samples(&mut desc, n)?;

@@ -134,9 +134,23 @@ pub fn encode_png(img: &Image) -> Result<Vec<u8>, String> {
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder,
-/// flushed, then renamed over `path`.
+/// flushed, then renamed over `path`. A destination that exists and is not a
+/// regular file (`/dev/null`, a named pipe, `/dev/stdout`) is written in
+/// place instead: renaming over it would replace the device with a file.
 pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
     use std::io::Write;
+    if let Ok(md) = std::fs::metadata(path) {
+        if md.is_dir() {
+            return Err(RenderError::io(path, "cannot write: it is a folder"));
+        }
+        if !md.is_file() {
+            return std::fs::OpenOptions::new()
+                .write(true)
+                .open(path)
+                .and_then(|mut f| f.write_all(bytes))
+                .map_err(|e| RenderError::io(path, format!("cannot write: {e}")));
+        }
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -381,5 +395,39 @@ mod tests {
             partial_output_path(Path::new("out/x.exr")),
             PathBuf::from("out/x.partial.exr")
         );
+    }
+}
+
+#[cfg(all(test, unix))]
+mod special_file_tests {
+    use super::*;
+    use std::os::unix::fs::FileTypeExt;
+
+    #[test]
+    fn writing_to_dev_null_keeps_the_device() {
+        write_atomically(Path::new("/dev/null"), b"bytes").unwrap();
+        let md = std::fs::metadata("/dev/null").unwrap();
+        assert!(
+            md.file_type().is_char_device(),
+            "/dev/null was replaced by a file"
+        );
+    }
+
+    #[test]
+    fn a_folder_is_refused() {
+        let d = tempfile::tempdir().unwrap();
+        let err = write_atomically(d.path(), b"x").unwrap_err().to_string();
+        assert!(err.contains("folder"), "{err}");
+    }
+
+    #[test]
+    fn regular_files_are_replaced_whole() {
+        let d = tempfile::tempdir().unwrap();
+        let p = d.path().join("a.txt");
+        std::fs::write(&p, b"old old old").unwrap();
+        write_atomically(&p, b"new").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"new");
+        let leftovers = std::fs::read_dir(d.path()).unwrap().count();
+        assert_eq!(leftovers, 1, "temporary file left behind");
     }
 }
