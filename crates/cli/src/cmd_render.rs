@@ -8,7 +8,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use nyquist_pbrt::{ParseOptions, PbrtVersion, parse_file};
 use nyquist_render::image_io::partial_output_path;
-use nyquist_render::{RenderOptions, Scene, filter_infos, integrator_infos, render, write_image};
+use nyquist_render::{
+    FilmLimits, RenderOptions, Scene, filter_infos, integrator_infos, render, write_image,
+};
 use nyquist_scene::params::{Param, ParamData};
 use nyquist_scene::scene_desc::{NamedDesc, SceneDescription};
 
@@ -64,6 +66,10 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         crop_window: args.crop,
         threads: args.threads,
         progress: !args.quiet && std::io::stderr().is_terminal(),
+        limits: FilmLimits {
+            max_axis: args.max_pixels_per_axis,
+            max_pixels: args.max_pixels,
+        },
         ..RenderOptions::default()
     };
     if args.spp == Some(0) {

@@ -85,6 +85,12 @@ struct RenderArgs {
     /// pbrt version of the scene's syntax (1, 2 or 3); default: detected (see README).
     #[arg(long, value_parser = clap::value_parser!(u8).range(1..=3))]
     pbrt_version: Option<u8>,
+    /// Largest film resolution accepted along either axis (refused before allocating).
+    #[arg(long, default_value_t = 16384)]
+    max_pixels_per_axis: u32,
+    /// Largest film pixel count accepted (refused before allocating).
+    #[arg(long, default_value_t = 1 << 28)]
+    max_pixels: u64,
     /// No progress bar and no summary.
     #[arg(short, long)]
     quiet: bool,

@@ -290,7 +290,10 @@ fn huge_film_is_refused_before_allocating() {
         .replace("[16]", "[100000]")
         .replace("[12]", "[100000]");
     let o = nyquist(d.path(), &scene, &[]);
-    assert_fails(&o, &["limit"]);
+    assert_fails(
+        &o,
+        &["scene.pbrt:3:", "limit of 16384", "--max-pixels-per-axis"],
+    );
 }
 
 #[test]
@@ -551,4 +554,18 @@ fn empty_scene_file() {
     let d = tmp();
     let o = nyquist(d.path(), "", &[]);
     assert_fails(&o, &["scene.pbrt"]);
+}
+
+#[test]
+fn pixel_count_limit_is_named_and_can_be_raised() {
+    let d = tmp();
+    let scene = world(r#"Shape "sphere""#);
+    let o = nyquist(d.path(), &scene, &["--max-pixels", "100"]);
+    assert_fails(&o, &["limit of 100 pixels", "--max-pixels"]);
+    let o = nyquist(d.path(), &scene, &["--max-pixels", "192"]);
+    assert_eq!(
+        o.code, 0,
+        "16x12 = 192 pixels is within a limit of 192: {}",
+        o.stderr
+    );
 }

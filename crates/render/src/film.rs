@@ -240,14 +240,14 @@ pub fn check_resolution(res: [u32; 2], limits: &FilmLimits) -> Result<(), String
     }
     if res[0] > limits.max_axis || res[1] > limits.max_axis {
         return Err(format!(
-            "film resolution {}x{} exceeds the limit of {} pixels per axis (raise RenderOptions::limits.max_axis, or the CLI's resolution limit, to allow it)",
+            "film resolution {}x{} exceeds the limit of {} pixels per axis (raise it with `nyquist render --max-pixels-per-axis N`, or RenderOptions::limits.max_axis)",
             res[0], res[1], limits.max_axis
         ));
     }
     let n = res[0] as u64 * res[1] as u64;
     if n > limits.max_pixels {
         return Err(format!(
-            "film resolution {}x{} = {n} pixels exceeds the limit of {} pixels (raise RenderOptions::limits.max_pixels, or the CLI's resolution limit, to allow it)",
+            "film resolution {}x{} = {n} pixels exceeds the limit of {} pixels (raise it with `nyquist render --max-pixels N`, or RenderOptions::limits.max_pixels)",
             res[0], res[1], limits.max_pixels
         ));
     }
