@@ -289,7 +289,7 @@ impl PixelPattern for BestCandidatePattern {
         self.entries.len() as u32
     }
 
-    fn value_1d(&self, index: u32, dim: u32) -> f32 {
+    fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
         let count = self.entries.len() as u32;
         if index >= count {
             return hashed_uniform(self.key, index, dim);
@@ -304,7 +304,7 @@ impl PixelPattern for BestCandidatePattern {
         bits_to_f32(van_der_corput(j, (k >> 32) as u32))
     }
 
-    fn value_2d(&self, index: u32, dim: u32) -> [f32; 2] {
+    fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
         let count = self.entries.len() as u32;
         if index >= count {
             return [
@@ -337,7 +337,7 @@ impl PixelPattern for BestCandidatePattern {
         }
     }
 
-    fn fill_array_1d(&self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
+    fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let h = key2(self.key, array.first_dim as u64, index as u64);
         let n = out.len() as u32;
         for (t, v) in out.iter_mut().enumerate() {
@@ -346,7 +346,7 @@ impl PixelPattern for BestCandidatePattern {
         }
     }
 
-    fn fill_array_2d(&self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
+    fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
         let h = key2(self.key, array.first_dim as u64, index as u64);
         let inner = key2(h, 0, 0) as u32;
         let n = out.len() as u32;

@@ -153,16 +153,16 @@ impl PixelPattern for HaltonPattern {
         self.offset = t as u64;
     }
 
-    fn value_1d(&self, index: u32, dim: u32) -> f32 {
+    fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
         self.value(self.global_index(index as u64), dim)
     }
 
-    fn value_2d(&self, index: u32, dim: u32) -> [f32; 2] {
+    fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
         let g = self.global_index(index as u64);
         [self.value(g, dim), self.value(g, dim + 1)]
     }
 
-    fn fill_array_1d(&self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
+    fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let n = out.len() as u64;
         for (t, v) in out.iter_mut().enumerate() {
             *v = self.value(
@@ -172,7 +172,7 @@ impl PixelPattern for HaltonPattern {
         }
     }
 
-    fn fill_array_2d(&self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
+    fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
         let n = out.len() as u64;
         for (t, v) in out.iter_mut().enumerate() {
             let g = self.global_index(index as u64 * n + t as u64);

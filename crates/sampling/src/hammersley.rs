@@ -143,21 +143,21 @@ impl PixelPattern for HammersleyPattern {
         };
     }
 
-    fn value_1d(&self, index: u32, dim: u32) -> f32 {
+    fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
         self.value(index, dim)
     }
 
-    fn value_2d(&self, index: u32, dim: u32) -> [f32; 2] {
+    fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
         [self.value(index, dim), self.value(index, dim + 1)]
     }
 
-    fn fill_array_1d(&self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
+    fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         for (j, v) in out.iter_mut().enumerate() {
             *v = self.value(index, array.first_dim + j as u32);
         }
     }
 
-    fn fill_array_2d(&self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
+    fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
         for (j, v) in out.iter_mut().enumerate() {
             let d = array.first_dim + 2 * j as u32;
             *v = [self.value(index, d), self.value(index, d + 1)];

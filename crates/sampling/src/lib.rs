@@ -59,6 +59,7 @@ pub mod padded_sobol;
 pub mod params;
 pub mod pattern;
 pub mod permute;
+pub mod pixel_cache;
 pub mod pmj02;
 pub mod points;
 pub mod primes;

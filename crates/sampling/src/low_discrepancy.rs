@@ -41,7 +41,8 @@ use crate::base2::{
     generator_multiply, lp_net_point, sample_02, sample_vdc_lp, sobol_net_point, van_der_corput,
 };
 use crate::pattern::{ArrayLayout, PixelPattern, key2, pixel_key};
-use crate::permute::permutation_element;
+use crate::permute::{Permutation, permutation_element, scratch_len};
+use crate::pixel_cache::ShuffleCache;
 use crate::radical_inverse::bits_to_f32;
 
 /// The second-coordinate generator of the 2D points.
@@ -97,6 +98,12 @@ pub struct LowDiscrepancyPattern {
     seed: u64,
     key: u64,
     name: &'static str,
+    /// The current pixel's shuffles of the `spp` points: slot `2 dim` for a
+    /// 1D dimension or a 1D array at `dim`, `2 dim + 1` for a 2D pair or a
+    /// 2D array.
+    shuffles: ShuffleCache,
+    /// The permutation table of the longest array (filled per sample).
+    scratch: Vec<u32>,
 }
 
 impl LowDiscrepancyPattern {
@@ -112,6 +119,8 @@ impl LowDiscrepancyPattern {
             seed,
             key: 0,
             name: "lowdiscrepancy",
+            shuffles: ShuffleCache::new(spp),
+            scratch: Vec::new(),
         }
     }
 
@@ -147,6 +156,18 @@ impl LowDiscrepancyPattern {
         let h = key2(k, 1, 2);
         self.point(j, self.m, [h as u32, (h >> 32) as u32])
     }
+
+    /// [`Self::point_bits`] with the shuffle taken from the pixel's cache.
+    #[inline]
+    fn point_bits_cached(&mut self, index: u32, dim: u32) -> [u32; 2] {
+        if dim == 0 && self.film == Film::MaxMinDist {
+            return self.point_bits(index, dim);
+        }
+        let k = key2(self.key, dim as u64, 0x02);
+        let j = self.shuffles.element(2 * dim as usize + 1, index, k as u32);
+        let h = key2(k, 1, 2);
+        self.point(j, self.m, [h as u32, (h >> 32) as u32])
+    }
 }
 
 impl PixelPattern for LowDiscrepancyPattern {
@@ -162,39 +183,47 @@ impl PixelPattern for LowDiscrepancyPattern {
         n.max(1).next_power_of_two()
     }
 
-    fn start_pixel(&mut self, pixel: [i32; 2]) {
-        self.key = pixel_key(self.seed, pixel);
+    fn set_layout(&mut self, arrays: &[ArrayLayout]) {
+        let longest = arrays.iter().map(|a| a.len).max().unwrap_or(1);
+        self.scratch.resize(scratch_len(longest), 0);
     }
 
-    fn value_1d(&self, index: u32, dim: u32) -> f32 {
+    fn start_pixel(&mut self, pixel: [i32; 2]) {
+        self.key = pixel_key(self.seed, pixel);
+        self.shuffles.start_pixel();
+    }
+
+    fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
         let k = key2(self.key, dim as u64, 0x01);
-        let j = permutation_element(index, self.spp, k as u32);
+        let j = self.shuffles.element(2 * dim as usize, index, k as u32);
         bits_to_f32(van_der_corput(j, (k >> 32) as u32))
     }
 
-    fn value_2d(&self, index: u32, dim: u32) -> [f32; 2] {
-        let p = self.point_bits(index, dim);
+    fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
+        let p = self.point_bits_cached(index, dim);
         [bits_to_f32(p[0]), bits_to_f32(p[1])]
     }
 
-    fn fill_array_1d(&self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
+    fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let n = out.len() as u32;
         let k = key2(self.key, array.first_dim as u64, 0x11);
         let (block, scr) = match self.variant {
             Variant::Net if n.is_power_of_two() => (0, key2(k, index as u64, 1) as u32),
             _ => (
-                permutation_element(index, self.spp, k as u32),
+                self.shuffles
+                    .element(2 * array.first_dim as usize, index, k as u32),
                 (k >> 32) as u32,
             ),
         };
         let inner = key2(k, block as u64, 2) as u32;
-        for (t, v) in out.iter_mut().enumerate() {
-            let t = permutation_element(t as u32, n, inner);
+        let perm = &mut self.scratch[..scratch_len(n)];
+        Permutation::new(n, inner).fill(perm);
+        for (&t, v) in perm.iter().zip(out.iter_mut()) {
             *v = bits_to_f32(van_der_corput(block.wrapping_mul(n).wrapping_add(t), scr));
         }
     }
 
-    fn fill_array_2d(&self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
+    fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
         let n = out.len() as u32;
         let k = key2(self.key, array.first_dim as u64, 0x12);
         let net = self.variant == Variant::Net && n.is_power_of_two();
@@ -202,15 +231,17 @@ impl PixelPattern for LowDiscrepancyPattern {
             (0, key2(k, index as u64, 1))
         } else {
             (
-                permutation_element(index, self.spp, k as u32),
+                self.shuffles
+                    .element(2 * array.first_dim as usize + 1, index, k as u32),
                 key2(k, 0, 1),
             )
         };
         let scr = [h as u32, (h >> 32) as u32];
         let inner = key2(k, block as u64, index as u64 | 1 << 40) as u32;
         let m = n.trailing_zeros();
-        for (t, v) in out.iter_mut().enumerate() {
-            let t = permutation_element(t as u32, n, inner);
+        let mut perm = std::mem::take(&mut self.scratch);
+        Permutation::new(n, inner).fill(&mut perm);
+        for (&t, v) in perm.iter().zip(out.iter_mut()) {
             let p = if net {
                 self.point(t, m, scr)
             } else {
@@ -222,5 +253,6 @@ impl PixelPattern for LowDiscrepancyPattern {
             };
             *v = [bits_to_f32(p[0]), bits_to_f32(p[1])];
         }
+        self.scratch = perm;
     }
 }

@@ -71,13 +71,13 @@ impl PixelPattern for PaddedSobolPattern {
         self.key = pixel_key(self.seed, pixel);
     }
 
-    fn value_1d(&self, index: u32, dim: u32) -> f32 {
+    fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
         let h = self.dim_hash(dim);
         let s = permutation_element(index, self.spp, h as u32);
         self.sobol(s as u64, 0, (h >> 32) as u32)
     }
 
-    fn value_2d(&self, index: u32, dim: u32) -> [f32; 2] {
+    fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
         let h = self.dim_hash(dim);
         let s = permutation_element(index, self.spp, h as u32) as u64;
         let h2 = hash_keys(h, &[1]);
@@ -87,7 +87,7 @@ impl PixelPattern for PaddedSobolPattern {
         ]
     }
 
-    fn fill_array_1d(&self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
+    fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let h = self.dim_hash(array.first_dim);
         let n = out.len() as u32;
         let base = permutation_element(index, self.spp, h as u32) as u64 * n as u64;
@@ -98,7 +98,7 @@ impl PixelPattern for PaddedSobolPattern {
         }
     }
 
-    fn fill_array_2d(&self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
+    fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
         let h = self.dim_hash(array.first_dim);
         let h2 = hash_keys(h, &[1]);
         let n = out.len() as u32;

@@ -52,13 +52,13 @@ pub trait PixelPattern: Clone + Send + Sync + 'static {
         self.samples_per_pixel()
     }
     /// Value of dimension `dim` of sample `index`.
-    fn value_1d(&self, index: u32, dim: u32) -> f32;
+    fn value_1d(&mut self, index: u32, dim: u32) -> f32;
     /// Values of dimensions `dim`, `dim + 1` of sample `index`.
-    fn value_2d(&self, index: u32, dim: u32) -> [f32; 2];
+    fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2];
     /// Fills a 1D array of sample `index`.
-    fn fill_array_1d(&self, index: u32, array: &ArrayLayout, out: &mut [f32]);
+    fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]);
     /// Fills a 2D array of sample `index`.
-    fn fill_array_2d(&self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]);
+    fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]);
 }
 
 /// A [`Sampler`] built from a [`PixelPattern`].

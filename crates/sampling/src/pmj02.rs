@@ -207,18 +207,18 @@ impl PixelPattern for Pmj02Pattern {
         self.key = pixel_key(self.seed, pixel);
     }
 
-    fn value_1d(&self, index: u32, dim: u32) -> f32 {
+    fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
         let h = key2(self.key, dim as u64, 0x1);
         let s = permutation_element(index, self.spp, h as u32);
         stratum_value(s, self.spp, key2(h, index as u64, 0) as u32)
     }
 
-    fn value_2d(&self, index: u32, dim: u32) -> [f32; 2] {
+    fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
         let p = self.point_bits(index, dim);
         [bits_to_f32(p[0]), bits_to_f32(p[1])]
     }
 
-    fn fill_array_1d(&self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
+    fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let n = out.len() as u32;
         let h = key2(self.key, array.first_dim as u64, index as u64);
         for (t, v) in out.iter_mut().enumerate() {
@@ -227,7 +227,7 @@ impl PixelPattern for Pmj02Pattern {
         }
     }
 
-    fn fill_array_2d(&self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
+    fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
         let tables = pmj02_tables();
         let n = (out.len() as u32).min(TABLE_POINTS as u32);
         let h = key2(self.key, array.first_dim as u64, index as u64);

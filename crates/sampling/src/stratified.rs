@@ -24,7 +24,8 @@
 //! there is no fallback.
 
 use crate::pattern::{ArrayLayout, PixelPattern, key2, pixel_key, stratum_value};
-use crate::permute::permutation_element;
+use crate::permute::{Permutation, scratch_len};
+use crate::pixel_cache::ShuffleCache;
 
 /// Stratified (jittered or cell-centred) sampling.
 #[derive(Clone, Debug)]
@@ -35,18 +36,26 @@ pub struct StratifiedPattern {
     seed: u64,
     key: u64,
     name: &'static str,
+    /// The current pixel's shuffles of the `spp` strata, slot `2 dim` for a
+    /// 1D dimension, `2 dim + 1` for a 2D pair.
+    shuffles: ShuffleCache,
+    /// Two permutation tables of the longest array (filled per sample).
+    scratch: Vec<u32>,
 }
 
 impl StratifiedPattern {
     /// `xs × ys` samples per pixel; `jitter` false places samples at cell centres.
     pub fn new(xs: u32, ys: u32, jitter: bool, seed: u64) -> Self {
+        let (xs, ys) = (xs.max(1), ys.max(1));
         StratifiedPattern {
-            xs: xs.max(1),
-            ys: ys.max(1),
+            xs,
+            ys,
             jitter,
             seed,
             key: 0,
             name: if jitter { "stratified" } else { "uniform" },
+            shuffles: ShuffleCache::new(xs * ys),
+            scratch: Vec::new(),
         }
     }
 
@@ -75,21 +84,26 @@ impl PixelPattern for StratifiedPattern {
         self.xs * self.ys
     }
 
-    fn start_pixel(&mut self, pixel: [i32; 2]) {
-        self.key = pixel_key(self.seed, pixel);
+    fn set_layout(&mut self, arrays: &[ArrayLayout]) {
+        let longest = arrays.iter().map(|a| a.len).max().unwrap_or(1);
+        self.scratch.resize(2 * scratch_len(longest), 0);
     }
 
-    fn value_1d(&self, index: u32, dim: u32) -> f32 {
+    fn start_pixel(&mut self, pixel: [i32; 2]) {
+        self.key = pixel_key(self.seed, pixel);
+        self.shuffles.start_pixel();
+    }
+
+    fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
         let spp = self.samples_per_pixel();
         let k = key2(self.key, dim as u64, u64::MAX);
-        let s = permutation_element(index, spp, k as u32);
+        let s = self.shuffles.element(2 * dim as usize, index, k as u32);
         stratum_value(s, spp, self.jitter_bits(key2(k, index as u64, 1)))
     }
 
-    fn value_2d(&self, index: u32, dim: u32) -> [f32; 2] {
-        let spp = self.samples_per_pixel();
+    fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
         let k = key2(self.key, dim as u64, u64::MAX - 1);
-        let s = permutation_element(index, spp, k as u32);
+        let s = self.shuffles.element(2 * dim as usize + 1, index, k as u32);
         let (sx, sy) = (s % self.xs, s / self.xs);
         let h = key2(k, index as u64, 2);
         [
@@ -98,28 +112,36 @@ impl PixelPattern for StratifiedPattern {
         ]
     }
 
-    fn fill_array_1d(&self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
+    fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let n = out.len() as u32;
         let k = key2(self.key, array.first_dim as u64, index as u64);
+        let perm = &mut self.scratch[..scratch_len(n)];
+        Permutation::new(n, k as u32).fill(perm);
         for (j, v) in out.iter_mut().enumerate() {
-            let s = permutation_element(j as u32, n, k as u32);
-            *v = stratum_value(s, n, self.jitter_bits(key2(k, j as u64, 3)));
+            let h = key2(k, j as u64, 3);
+            let bits = if self.jitter {
+                (h >> 32) as u32
+            } else {
+                1 << 31
+            };
+            *v = stratum_value(perm[j], n, bits);
         }
     }
 
-    fn fill_array_2d(&self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
+    fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
         let n = out.len() as u32;
         let k = key2(self.key, array.first_dim as u64, index as u64);
-        let (px, py) = (k as u32, (k >> 32) as u32);
+        let len = scratch_len(n);
+        let (px, py) = self.scratch[..2 * len].split_at_mut(len);
+        Permutation::new(n, k as u32).fill(px);
+        Permutation::new(n, (k >> 32) as u32).fill(py);
+        let jitter = self.jitter;
+        let bits = |h: u64| if jitter { (h >> 32) as u32 } else { 1 << 31 };
         for (j, v) in out.iter_mut().enumerate() {
             let h = key2(k, j as u64, 4);
             *v = [
-                stratum_value(permutation_element(j as u32, n, px), n, self.jitter_bits(h)),
-                stratum_value(
-                    permutation_element(j as u32, n, py),
-                    n,
-                    self.jitter_bits(h << 32),
-                ),
+                stratum_value(px[j], n, bits(h)),
+                stratum_value(py[j], n, bits(h << 32)),
             ];
         }
     }

@@ -176,12 +176,12 @@ impl PixelPattern for ZSobolPattern {
         );
     }
 
-    fn value_1d(&self, index: u32, dim: u32) -> f32 {
+    fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
         let dim = self.round_dim(index, dim);
         self.sobol(self.sample_index(index, dim), 0, self.dim_seed(dim, 0))
     }
 
-    fn value_2d(&self, index: u32, dim: u32) -> [f32; 2] {
+    fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
         let dim = self.round_dim(index, dim);
         let s = self.sample_index(index, dim);
         [
@@ -190,7 +190,7 @@ impl PixelPattern for ZSobolPattern {
         ]
     }
 
-    fn fill_array_1d(&self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
+    fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let d = self.round_dim(index, array.first_dim);
         let base = self.sample_index(index, d) * out.len() as u64;
         let n = out.len() as u32;
@@ -201,7 +201,7 @@ impl PixelPattern for ZSobolPattern {
         }
     }
 
-    fn fill_array_2d(&self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
+    fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
         let d = self.round_dim(index, array.first_dim);
         let base = self.sample_index(index, d) * out.len() as u64;
         let n = out.len() as u32;
