@@ -4,8 +4,8 @@ use nyquist_sampling::{ArrayId, Sampler};
 use nyquist_scene::{Ray, RayDifferential, Rgb};
 
 use super::{
-    Integrator, MAX_PASS_THROUGH, MAX_REQUESTED_ARRAYS, MAX_REQUESTED_VALUES, RayCounts, escaped,
-    estimate_direct, sample_one_light, specular_bounce,
+    Integrator, MAX_REQUESTED_ARRAYS, MAX_REQUESTED_VALUES, RayCounts, estimate_direct,
+    first_scattering_hit, sample_one_light, specular_bounce,
 };
 use crate::bxdf::flags;
 use crate::scene::Scene;
@@ -72,23 +72,9 @@ impl DirectLighting {
         sampler: &mut dyn Sampler,
         counts: &mut RayCounts,
     ) -> Rgb {
-        let mut ray = *ray;
-        let mut passes = 0;
-        let (si, bsdf) = loop {
-            let Some(si) = scene.intersect(&ray) else {
-                return escaped(scene, ray.d);
-            };
-            match scene.bsdf(&si, rd) {
-                Some(b) => break (si, b),
-                None => {
-                    passes += 1;
-                    if passes > MAX_PASS_THROUGH {
-                        return Rgb::BLACK;
-                    }
-                    ray = si.spawn_ray(ray.d);
-                    counts.secondary += 1;
-                }
-            }
+        let (si, bsdf) = match first_scattering_hit(scene, ray, rd, counts) {
+            Ok(hit) => hit,
+            Err(l) => return l,
         };
         let wo = si.wo;
         let mut l = scene.emitted(&si, wo);

@@ -481,6 +481,34 @@ pub(crate) fn escaped(scene: &Scene, d: Vec3) -> Rgb {
 /// Limit on consecutive pass-through hits of `none` surfaces.
 pub(crate) const MAX_PASS_THROUGH: u32 = 64;
 
+/// The first surface along `ray` that scatters light (has a BSDF), passing
+/// through surfaces of material `none`. `Err` carries the radiance to return
+/// instead: the infinite lights' when the ray escapes, black after more than
+/// [`MAX_PASS_THROUGH`] pass-throughs.
+pub(crate) fn first_scattering_hit(
+    scene: &Scene,
+    ray: &Ray,
+    rd: Option<&RayDifferential>,
+    counts: &mut RayCounts,
+) -> Result<(nyquist_scene::SurfaceInteraction, crate::bxdf::Bsdf), Rgb> {
+    let mut ray = *ray;
+    let mut passes = 0;
+    loop {
+        let Some(si) = scene.intersect(&ray) else {
+            return Err(escaped(scene, ray.d));
+        };
+        if let Some(b) = scene.bsdf(&si, rd) {
+            return Ok((si, b));
+        }
+        passes += 1;
+        if passes > MAX_PASS_THROUGH {
+            return Err(Rgb::BLACK);
+        }
+        ray = si.spawn_ray(ray.d);
+        counts.secondary += 1;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,7 +3,7 @@
 use nyquist_sampling::Sampler;
 use nyquist_scene::{Ray, RayDifferential, Rgb};
 
-use super::{Integrator, MAX_PASS_THROUGH, RayCounts, escaped, specular_bounce, unoccluded};
+use super::{Integrator, RayCounts, first_scattering_hit, specular_bounce, unoccluded};
 use crate::bxdf::flags;
 use crate::scene::Scene;
 
@@ -29,23 +29,9 @@ impl Whitted {
         sampler: &mut dyn Sampler,
         counts: &mut RayCounts,
     ) -> Rgb {
-        let mut ray = *ray;
-        let mut passes = 0;
-        let (si, bsdf) = loop {
-            let Some(si) = scene.intersect(&ray) else {
-                return escaped(scene, ray.d);
-            };
-            match scene.bsdf(&si, rd) {
-                Some(b) => break (si, b),
-                None => {
-                    passes += 1;
-                    if passes > MAX_PASS_THROUGH {
-                        return Rgb::BLACK;
-                    }
-                    ray = si.spawn_ray(ray.d);
-                    counts.secondary += 1;
-                }
-            }
+        let (si, bsdf) = match first_scattering_hit(scene, ray, rd, counts) {
+            Ok(hit) => hit,
+            Err(l) => return l,
         };
         let wo = si.wo;
         let ns = bsdf.shading_normal();
