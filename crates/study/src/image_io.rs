@@ -6,7 +6,9 @@ use std::path::Path;
 use crate::error::StudyError;
 use crate::job::RenderedImage;
 
-/// Writes linear RGB as a 32-bit float OpenEXR file.
+/// Writes linear RGB as a 32-bit float OpenEXR file, atomically (a
+/// temporary file beside it, then a rename), so an interrupted study never
+/// leaves a half-written image in its cache.
 pub fn write_exr(
     path: &Path,
     width: u32,
@@ -14,14 +16,24 @@ pub fn write_exr(
     pixels: &[[f32; 3]],
 ) -> Result<(), StudyError> {
     let w = width as usize;
-    exr::prelude::write_rgb_file(path, w, height as usize, |x, y| {
+    let err = |e: String| StudyError::Image {
+        path: path.to_path_buf(),
+        message: e,
+    };
+    let mut tmp_name = path.file_name().unwrap_or_default().to_os_string();
+    tmp_name.push(format!(".{}.tmp.exr", std::process::id()));
+    let tmp = path.with_file_name(tmp_name);
+    let written = exr::prelude::write_rgb_file(&tmp, w, height as usize, |x, y| {
         let p = pixels[y * w + x];
         (p[0], p[1], p[2])
     })
-    .map_err(|e| StudyError::Image {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })
+    .map_err(|e| e.to_string())
+    .and_then(|()| std::fs::rename(&tmp, path).map_err(|e| e.to_string()));
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(err(e));
+    }
+    Ok(())
 }
 
 /// Reads the first RGB(A) layer of an OpenEXR file as linear RGB (alpha is
