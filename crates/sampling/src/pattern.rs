@@ -8,6 +8,18 @@
 //! earlier pixels — so the order of pixels and tiles cannot change a value.
 //! `get_1d`/`get_2d` never allocate; arrays are filled into buffers allocated
 //! when they are requested.
+//!
+//! Arrays are filled lazily: the first [`Sampler::array_1d`] /
+//! [`Sampler::array_2d`] of an array in a sample computes it, so arrays that
+//! an integrator never reads in a sample (the deeper bounces' light arrays
+//! of a ray that left the scene) cost nothing. Since every value is a
+//! function of (seed, pixel, sample index, dimension), when an array is
+//! computed cannot change it. The arrays' reads take `&self`, so the filling
+//! goes through a [`Mutex`] (uncontended: each tile has its own sampler) holding
+//! a second copy of the pattern, and each array's values sit in a
+//! [`OnceLock`] that `start_sample` empties.
+
+use std::sync::{Mutex, OnceLock, PoisonError};
 
 use crate::rng::{ONE_MINUS_EPSILON_F32, hash_keys};
 use crate::sampler::{ArrayId, Sampler, dims};
@@ -67,21 +79,62 @@ pub struct PatternSampler<P> {
     pattern: P,
     arrays: Vec<ArrayLayout>,
     end_dim: u32,
-    values_1d: Vec<Vec<f32>>,
-    values_2d: Vec<Vec<[f32; 2]>>,
+    lazy: LazyArrays<P>,
     index: u32,
     dimension: u32,
+}
+
+/// The requested arrays of the current sample, each computed on first read.
+#[derive(Debug)]
+struct LazyArrays<P> {
+    /// Array `k`'s values in this sample, once computed.
+    values_1d: Vec<OnceLock<Vec<f32>>>,
+    values_2d: Vec<OnceLock<Vec<[f32; 2]>>>,
+    /// The filling pattern and each array's buffer while it is not in use.
+    filler: Mutex<Filler<P>>,
+}
+
+/// What filling an array needs mutably.
+#[derive(Clone, Debug)]
+struct Filler<P> {
+    /// A copy of the sampler's pattern, in the same pixel.
+    pattern: P,
+    spare_1d: Vec<Vec<f32>>,
+    spare_2d: Vec<Vec<[f32; 2]>>,
+}
+
+impl<P: Clone> Clone for LazyArrays<P> {
+    fn clone(&self) -> Self {
+        let filler = self
+            .filler
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner)
+            .clone();
+        LazyArrays {
+            values_1d: self.values_1d.clone(),
+            values_2d: self.values_2d.clone(),
+            filler: Mutex::new(filler),
+        }
+    }
 }
 
 impl<P: PixelPattern> PatternSampler<P> {
     /// Wraps a pattern.
     pub fn new(pattern: P) -> Self {
+        let filler = Filler {
+            pattern: pattern.clone(),
+            spare_1d: Vec::new(),
+            spare_2d: Vec::new(),
+        };
         PatternSampler {
             pattern,
             arrays: Vec::new(),
             end_dim: dims::CAMERA,
-            values_1d: Vec::new(),
-            values_2d: Vec::new(),
+            lazy: LazyArrays {
+                values_1d: Vec::new(),
+                values_2d: Vec::new(),
+                filler: Mutex::new(filler),
+            },
             index: 0,
             dimension: 0,
         }
@@ -101,18 +154,45 @@ impl<P: PixelPattern> PatternSampler<P> {
             width,
         });
         self.end_dim += width;
-        self.values_1d.push(if two_d {
+        self.pattern.set_layout(&self.arrays);
+        let filler = self
+            .lazy
+            .filler
+            .get_mut()
+            .unwrap_or_else(PoisonError::into_inner);
+        filler.pattern = self.pattern.clone();
+        filler.spare_1d.push(if two_d {
             Vec::new()
         } else {
             vec![0.0; n as usize]
         });
-        self.values_2d.push(if two_d {
+        filler.spare_2d.push(if two_d {
             vec![[0.0; 2]; n as usize]
         } else {
             Vec::new()
         });
-        self.pattern.set_layout(&self.arrays);
+        self.lazy.values_1d.push(OnceLock::new());
+        self.lazy.values_2d.push(OnceLock::new());
         ArrayId(self.arrays.len() - 1)
+    }
+
+    /// Gives the arrays computed in the last sample back to the filler.
+    fn recycle_arrays(&mut self) {
+        let filler = self
+            .lazy
+            .filler
+            .get_mut()
+            .unwrap_or_else(PoisonError::into_inner);
+        for (k, cell) in self.lazy.values_1d.iter_mut().enumerate() {
+            if let Some(v) = cell.take() {
+                filler.spare_1d[k] = v;
+            }
+        }
+        for (k, cell) in self.lazy.values_2d.iter_mut().enumerate() {
+            if let Some(v) = cell.take() {
+                filler.spare_2d[k] = v;
+            }
+        }
     }
 
     #[inline]
@@ -154,6 +234,15 @@ impl<P: PixelPattern> Sampler for PatternSampler<P> {
 
     fn start_pixel(&mut self, pixel: [i32; 2]) {
         self.pattern.start_pixel(pixel);
+        self.recycle_arrays();
+        if !self.arrays.is_empty() {
+            let filler = self
+                .lazy
+                .filler
+                .get_mut()
+                .unwrap_or_else(PoisonError::into_inner);
+            filler.pattern.start_pixel(pixel);
+        }
     }
 
     fn pixel_sample_count(&self) -> u32 {
@@ -163,13 +252,7 @@ impl<P: PixelPattern> Sampler for PatternSampler<P> {
     fn start_sample(&mut self, index: u32) {
         self.index = index;
         self.dimension = 0;
-        for (k, a) in self.arrays.iter().enumerate() {
-            if a.two_d {
-                self.pattern.fill_array_2d(index, a, &mut self.values_2d[k]);
-            } else {
-                self.pattern.fill_array_1d(index, a, &mut self.values_1d[k]);
-            }
-        }
+        self.recycle_arrays();
     }
 
     #[inline]
@@ -185,11 +268,37 @@ impl<P: PixelPattern> Sampler for PatternSampler<P> {
     }
 
     fn array_1d(&self, id: ArrayId) -> &[f32] {
-        &self.values_1d[id.0]
+        let k = id.0;
+        self.lazy.values_1d[k].get_or_init(|| {
+            let mut f = self
+                .lazy
+                .filler
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner);
+            let mut out = std::mem::take(&mut f.spare_1d[k]);
+            if !self.arrays[k].two_d {
+                f.pattern
+                    .fill_array_1d(self.index, &self.arrays[k], &mut out);
+            }
+            out
+        })
     }
 
     fn array_2d(&self, id: ArrayId) -> &[[f32; 2]] {
-        &self.values_2d[id.0]
+        let k = id.0;
+        self.lazy.values_2d[k].get_or_init(|| {
+            let mut f = self
+                .lazy
+                .filler
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner);
+            let mut out = std::mem::take(&mut f.spare_2d[k]);
+            if self.arrays[k].two_d {
+                f.pattern
+                    .fill_array_2d(self.index, &self.arrays[k], &mut out);
+            }
+            out
+        })
     }
 
     fn current_dimension(&self) -> u32 {

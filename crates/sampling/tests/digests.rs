@@ -10,7 +10,7 @@
 
 mod common;
 
-use nyquist_sampling::Sampler;
+use nyquist_sampling::{ArrayId, Sampler};
 
 const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
 const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
@@ -312,4 +312,85 @@ fn sample_values_are_bit_identical_to_the_recorded_digests() {
         "a recorded configuration is gone"
     );
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// Values of one pixel sample, read in the canonical order.
+#[derive(PartialEq, Debug)]
+struct SampleValues {
+    camera: [f32; 5],
+    a1: Vec<f32>,
+    a2: Vec<[f32; 2]>,
+    a3: Vec<[f32; 2]>,
+    gets: Vec<f32>,
+}
+
+/// Arrays are computed when first read and shuffles when a pixel first asks
+/// for a dimension: reading arrays late, in another order, twice or not at
+/// all, and visiting pixels in another order must not change any value.
+#[test]
+fn lazy_arrays_and_cached_shuffles_do_not_depend_on_the_call_order() {
+    for (name, params) in &common::configurations() {
+        let lbl = common::label(name, params);
+        let canonical = |s: &mut dyn Sampler, pixel: [i32; 2]| -> Vec<SampleValues> {
+            let (a1, a2, a3) = (ArrayId(0), ArrayId(1), ArrayId(2));
+            s.start_pixel(pixel);
+            (0..s.pixel_sample_count())
+                .map(|i| {
+                    s.start_sample(i);
+                    let cs = s.camera_sample();
+                    SampleValues {
+                        camera: [cs.film[0], cs.film[1], cs.time, cs.lens[0], cs.lens[1]],
+                        a1: s.array_1d(a1).to_vec(),
+                        a2: s.array_2d(a2).to_vec(),
+                        a3: s.array_2d(a3).to_vec(),
+                        gets: (0..6).flat_map(|_| [s.get_1d(), s.get_2d()[1]]).collect(),
+                    }
+                })
+                .collect()
+        };
+        let request = |s: &mut dyn Sampler| {
+            s.request_1d_array(3);
+            s.request_2d_array(16);
+            s.request_2d_array(5);
+        };
+        let pixels = [[0, 0], [3, 7], [31, 17]];
+        let mut a = common::make(name, params, 6, [32, 32], 3);
+        request(&mut *a);
+        let want: Vec<Vec<SampleValues>> = pixels.iter().map(|&p| canonical(&mut *a, p)).collect();
+
+        let mut b = common::make(name, params, 6, [32, 32], 3);
+        request(&mut *b);
+        for (pi, &pixel) in pixels.iter().enumerate().rev() {
+            b.start_pixel(pixel);
+            // Samples backwards; even samples read no array at all.
+            for i in (0..b.pixel_sample_count()).rev() {
+                b.start_sample(i);
+                let w = &want[pi][i as usize];
+                let cs = b.camera_sample();
+                let gets: Vec<f32> = (0..6).flat_map(|_| [b.get_1d(), b.get_2d()[1]]).collect();
+                assert_eq!(gets, w.gets, "{lbl} pixel {pixel:?} sample {i}");
+                assert_eq!(
+                    [cs.film[0], cs.film[1], cs.time, cs.lens[0], cs.lens[1]],
+                    w.camera,
+                    "{lbl}"
+                );
+                if i % 2 == 1 {
+                    assert_eq!(b.array_2d(ArrayId(2)), &w.a3[..], "{lbl}");
+                    assert_eq!(b.array_1d(ArrayId(0)), &w.a1[..], "{lbl}");
+                    assert_eq!(b.array_2d(ArrayId(1)), &w.a2[..], "{lbl}");
+                    assert_eq!(b.array_2d(ArrayId(2)), &w.a3[..], "{lbl}");
+                    // The wrong kind reads as empty.
+                    assert!(b.array_1d(ArrayId(1)).is_empty(), "{lbl}");
+                }
+            }
+        }
+        // A clone in the middle of a pixel continues identically.
+        b.start_pixel(pixels[1]);
+        b.start_sample(2);
+        let _ = b.array_2d(ArrayId(1));
+        let mut c = b.clone_box();
+        assert_eq!(c.array_2d(ArrayId(1)), &want[1][2].a2[..], "{lbl}");
+        c.start_sample(3);
+        assert_eq!(c.array_2d(ArrayId(2)), &want[1][3].a3[..], "{lbl}");
+    }
 }
