@@ -72,6 +72,11 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         },
         ..RenderOptions::default()
     };
+    // Switching sampler keeps the scene's sample count unless --spp says otherwise,
+    // so that `--sampler a` and `--sampler b` compare at the same spp.
+    if args.sampler.is_some() && args.spp.is_none() {
+        opts.spp = scene_sample_count(&desc.sampler);
+    }
     if args.spp == Some(0) {
         return Err("--spp must be at least 1".into());
     }
@@ -121,6 +126,22 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         eprintln!("{}", result.stats.summary());
     }
     Ok(())
+}
+
+/// The samples per pixel a scene's `Sampler` directive asks for, if it says:
+/// `pixelsamples`, or `xsamples` × `ysamples` (pbrt's stratified sampler).
+fn scene_sample_count(sampler: &NamedDesc) -> Option<u32> {
+    let p = &sampler.params;
+    let positive = |v: i64| u32::try_from(v).ok().filter(|&v| v > 0);
+    if p.contains("pixelsamples") {
+        return p.int("pixelsamples", 0).ok().and_then(positive);
+    }
+    if p.contains("xsamples") || p.contains("ysamples") {
+        let x = p.int("xsamples", 2).ok()?;
+        let y = p.int("ysamples", 2).ok()?;
+        return positive(x.checked_mul(y)?);
+    }
+    None
 }
 
 /// Refuses an output path that cannot be written, before any rendering.

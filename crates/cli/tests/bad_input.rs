@@ -569,3 +569,26 @@ fn pixel_count_limit_is_named_and_can_be_raised() {
         o.stderr
     );
 }
+
+#[test]
+fn switching_sampler_keeps_the_scene_sample_count() {
+    let d = tmp();
+    let scene_path = d.path().join("scene.pbrt");
+    let scene = world(r#"Shape "sphere""#).replace(
+        r#""integer pixelsamples" [1]"#,
+        r#""integer pixelsamples" [8]"#,
+    );
+    std::fs::write(&scene_path, scene).unwrap();
+    for (extra, spp) in [(&[][..], "8 spp"), (&["--spp", "2"][..], "2 spp")] {
+        let out = Command::new(env!("CARGO_BIN_EXE_nyquist"))
+            .args(["render", "--sampler", "halton", "-o"])
+            .arg(d.path().join("out.exr"))
+            .arg(&scene_path)
+            .args(extra)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{err}");
+        assert!(err.contains(&format!("{spp}, sampler halton")), "{err}");
+    }
+}
