@@ -19,7 +19,8 @@
 
 use crate::owen::Randomization;
 use crate::pattern::{ArrayLayout, PixelPattern, pixel_key};
-use crate::permute::permutation_element;
+use crate::permute::{Permutation, scratch_len};
+use crate::pixel_cache::ShuffleCache;
 use crate::radical_inverse::bits_to_f32;
 use crate::rng::hash_keys;
 
@@ -30,16 +31,24 @@ pub struct PaddedSobolPattern {
     randomization: Randomization,
     seed: u64,
     key: u64,
+    /// The current pixel's shuffles of the `spp` points: slot `2 dim` for a
+    /// 1D dimension or array, `2 dim + 1` for a 2D one.
+    shuffles: ShuffleCache,
+    /// The permutation table of the longest array (filled per sample).
+    scratch: Vec<u32>,
 }
 
 impl PaddedSobolPattern {
     /// `spp` (rounded up to a power of two) samples per pixel.
     pub fn new(spp: u32, randomization: Randomization, seed: u64) -> Self {
+        let spp = spp.clamp(1, 1 << 24).next_power_of_two();
         PaddedSobolPattern {
-            spp: spp.clamp(1, 1 << 24).next_power_of_two(),
+            spp,
             randomization,
             seed,
             key: 0,
+            shuffles: ShuffleCache::new(spp),
+            scratch: Vec::new(),
         }
     }
 
@@ -67,19 +76,25 @@ impl PixelPattern for PaddedSobolPattern {
         n.max(1).next_power_of_two()
     }
 
+    fn set_layout(&mut self, arrays: &[ArrayLayout]) {
+        let longest = arrays.iter().map(|a| a.len).max().unwrap_or(1);
+        self.scratch.resize(scratch_len(longest), 0);
+    }
+
     fn start_pixel(&mut self, pixel: [i32; 2]) {
         self.key = pixel_key(self.seed, pixel);
+        self.shuffles.start_pixel();
     }
 
     fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
         let h = self.dim_hash(dim);
-        let s = permutation_element(index, self.spp, h as u32);
+        let s = self.shuffles.element(2 * dim as usize, index, h as u32);
         self.sobol(s as u64, 0, (h >> 32) as u32)
     }
 
     fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
         let h = self.dim_hash(dim);
-        let s = permutation_element(index, self.spp, h as u32) as u64;
+        let s = self.shuffles.element(2 * dim as usize + 1, index, h as u32) as u64;
         let h2 = hash_keys(h, &[1]);
         [
             self.sobol(s, 0, (h >> 32) as u32),
@@ -90,11 +105,14 @@ impl PixelPattern for PaddedSobolPattern {
     fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let h = self.dim_hash(array.first_dim);
         let n = out.len() as u32;
-        let base = permutation_element(index, self.spp, h as u32) as u64 * n as u64;
+        let slot = 2 * array.first_dim as usize;
+        let base = self.shuffles.element(slot, index, h as u32) as u64 * n as u64;
         let shuffle = hash_keys(h, &[2, index as u64]) as u32;
-        for (t, v) in out.iter_mut().enumerate() {
-            let t = permutation_element(t as u32, n, shuffle) as u64;
-            *v = self.sobol(base + t, 0, (h >> 32) as u32);
+        let perm = &mut self.scratch[..scratch_len(n)];
+        Permutation::new(n, shuffle).fill(perm);
+        let (randomization, seed) = (self.randomization, (h >> 32) as u32);
+        for (&t, v) in perm.iter().zip(out.iter_mut()) {
+            *v = bits_to_f32(randomization.sobol(base + t as u64, 0, seed));
         }
     }
 
@@ -102,13 +120,18 @@ impl PixelPattern for PaddedSobolPattern {
         let h = self.dim_hash(array.first_dim);
         let h2 = hash_keys(h, &[1]);
         let n = out.len() as u32;
-        let base = permutation_element(index, self.spp, h as u32) as u64 * n as u64;
+        let slot = 2 * array.first_dim as usize + 1;
+        let base = self.shuffles.element(slot, index, h as u32) as u64 * n as u64;
         let shuffle = hash_keys(h, &[2, index as u64]) as u32;
-        for (t, v) in out.iter_mut().enumerate() {
-            let t = permutation_element(t as u32, n, shuffle) as u64;
+        let perm = &mut self.scratch[..scratch_len(n)];
+        Permutation::new(n, shuffle).fill(perm);
+        let r = self.randomization;
+        let (s0, s1) = ((h >> 32) as u32, (h2 >> 32) as u32);
+        for (&t, v) in perm.iter().zip(out.iter_mut()) {
+            let t = base + t as u64;
             *v = [
-                self.sobol(base + t, 0, (h >> 32) as u32),
-                self.sobol(base + t, 1, (h2 >> 32) as u32),
+                bits_to_f32(r.sobol(t, 0, s0)),
+                bits_to_f32(r.sobol(t, 1, s1)),
             ];
         }
     }
