@@ -9,7 +9,7 @@ use nyquist_sampling::base2::{larcher_pillichshammer, sobol2, van_der_corput};
 use nyquist_sampling::owen::{
     exact_owen_scramble, fast_owen_scramble, sobol_owen, sobol_owen_f32, sobol_owen_shuffled,
 };
-use nyquist_sampling::permute::permutation_element;
+use nyquist_sampling::permute::{Permutation, permutation_element, scratch_len};
 use nyquist_sampling::radical_inverse::{
     DigitPermutations, folded_radical_inverse_u32, radical_inverse_u32,
     scrambled_radical_inverse_u32,
@@ -151,6 +151,20 @@ fn main() {
     block(
         "permute::permutation_element (n = 1000)",
         &mut block_fn(|i, d| permutation_element(i % 1000, 1000, d)),
+        &mut base,
+    );
+    let mut table = vec![0u32; scratch_len(1000)];
+    block(
+        "permute::Permutation::fill (n = 1000, whole permutations)",
+        &mut || {
+            let mut acc = 0u32;
+            for seed in 0..262u32 {
+                Permutation::new(1000, black_box(seed)).fill(&mut table);
+                acc ^= table[(seed % 1000) as usize];
+            }
+            black_box(acc);
+            262 * 1000
+        },
         &mut base,
     );
 
