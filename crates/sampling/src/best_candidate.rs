@@ -44,7 +44,7 @@ use std::sync::OnceLock;
 
 use crate::base2::{sample_02, van_der_corput};
 use crate::pattern::{ArrayLayout, PixelPattern, hashed_uniform, key2, pixel_key};
-use crate::permute::permutation_element;
+use crate::permute::{Permutation, permutation_element, scratch_len};
 use crate::radical_inverse::bits_to_f32;
 use crate::rng::{ONE_MINUS_EPSILON_F32, Pcg32};
 
@@ -194,6 +194,8 @@ pub struct BestCandidatePattern {
     key: u64,
     pixel: [i32; 2],
     entries: Vec<Entry>,
+    /// The permutation table of the longest array (filled per sample).
+    scratch: Vec<u32>,
 }
 
 impl BestCandidatePattern {
@@ -207,6 +209,7 @@ impl BestCandidatePattern {
             key: 0,
             pixel: [0, 0],
             entries: Vec::new(),
+            scratch: Vec::new(),
         }
     }
 
@@ -244,6 +247,11 @@ impl PixelPattern for BestCandidatePattern {
 
     fn round_count(&self, n: u32) -> u32 {
         n.max(1).next_power_of_two()
+    }
+
+    fn set_layout(&mut self, arrays: &[ArrayLayout]) {
+        let longest = arrays.iter().map(|a| a.len).max().unwrap_or(1);
+        self.scratch.resize(scratch_len(longest), 0);
     }
 
     fn start_pixel(&mut self, pixel: [i32; 2]) {
@@ -340,8 +348,9 @@ impl PixelPattern for BestCandidatePattern {
     fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let h = key2(self.key, array.first_dim as u64, index as u64);
         let n = out.len() as u32;
-        for (t, v) in out.iter_mut().enumerate() {
-            let t = permutation_element(t as u32, n, (h >> 32) as u32);
+        let perm = &mut self.scratch[..scratch_len(n)];
+        Permutation::new(n, (h >> 32) as u32).fill(perm);
+        for (&t, v) in perm.iter().zip(out.iter_mut()) {
             *v = bits_to_f32(van_der_corput(t, h as u32));
         }
     }
@@ -350,8 +359,9 @@ impl PixelPattern for BestCandidatePattern {
         let h = key2(self.key, array.first_dim as u64, index as u64);
         let inner = key2(h, 0, 0) as u32;
         let n = out.len() as u32;
-        for (t, v) in out.iter_mut().enumerate() {
-            let t = permutation_element(t as u32, n, inner);
+        let perm = &mut self.scratch[..scratch_len(n)];
+        Permutation::new(n, inner).fill(perm);
+        for (&t, v) in perm.iter().zip(out.iter_mut()) {
             let q = sample_02(t, [h as u32, (h >> 32) as u32]);
             *v = [bits_to_f32(q[0]), bits_to_f32(q[1])];
         }

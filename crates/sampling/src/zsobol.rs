@@ -29,7 +29,7 @@
 
 use crate::owen::Randomization;
 use crate::pattern::{ArrayLayout, PixelPattern};
-use crate::permute::permutation_element;
+use crate::permute::{Permutation, scratch_len};
 use crate::radical_inverse::bits_to_f32;
 use crate::rng::{hash_keys, mix64};
 
@@ -85,6 +85,8 @@ pub struct ZSobolPattern {
     randomization: Randomization,
     seed: u64,
     morton_pixel: u64,
+    /// The permutation table of the longest array (filled per sample).
+    scratch: Vec<u32>,
 }
 
 impl ZSobolPattern {
@@ -105,6 +107,7 @@ impl ZSobolPattern {
             randomization,
             seed,
             morton_pixel: 0,
+            scratch: Vec::new(),
         }
     }
 
@@ -168,6 +171,11 @@ impl PixelPattern for ZSobolPattern {
         n.max(1).next_power_of_two()
     }
 
+    fn set_layout(&mut self, arrays: &[ArrayLayout]) {
+        let longest = arrays.iter().map(|a| a.len).max().unwrap_or(1);
+        self.scratch.resize(scratch_len(longest), 0);
+    }
+
     fn start_pixel(&mut self, pixel: [i32; 2]) {
         let side = 1i64 << self.log2_res;
         self.morton_pixel = morton2(
@@ -195,10 +203,13 @@ impl PixelPattern for ZSobolPattern {
         let base = self.sample_index(index, d) * out.len() as u64;
         let n = out.len() as u32;
         let shuffle = self.dim_seed(d, 2) ^ index;
-        for (t, v) in out.iter_mut().enumerate() {
-            let t = permutation_element(t as u32, n, shuffle) as u64;
-            *v = self.sobol(base + t, 0, self.dim_seed(d, 0));
+        let s0 = self.dim_seed(d, 0);
+        let mut perm = std::mem::take(&mut self.scratch);
+        Permutation::new(n, shuffle).fill(&mut perm);
+        for (&t, v) in perm.iter().zip(out.iter_mut()) {
+            *v = self.sobol(base + t as u64, 0, s0);
         }
+        self.scratch = perm;
     }
 
     fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
@@ -207,9 +218,12 @@ impl PixelPattern for ZSobolPattern {
         let n = out.len() as u32;
         let shuffle = self.dim_seed(d, 2) ^ index;
         let (s0, s1) = (self.dim_seed(d, 0), self.dim_seed(d, 1));
-        for (t, v) in out.iter_mut().enumerate() {
-            let t = permutation_element(t as u32, n, shuffle) as u64;
-            *v = [self.sobol(base + t, 0, s0), self.sobol(base + t, 1, s1)];
+        let mut perm = std::mem::take(&mut self.scratch);
+        Permutation::new(n, shuffle).fill(&mut perm);
+        for (&t, v) in perm.iter().zip(out.iter_mut()) {
+            let t = base + t as u64;
+            *v = [self.sobol(t, 0, s0), self.sobol(t, 1, s1)];
         }
+        self.scratch = perm;
     }
 }
