@@ -5,7 +5,7 @@ use std::process::Command;
 
 fn render(scene: &str, out: &std::path::Path, threads: u32, seed: u32) {
     let status = Command::new(env!("CARGO_BIN_EXE_nyquist"))
-        .args(["render", "--quiet", "--resolution", "64x48", "--spp", "4"])
+        .args(["render", "--quiet", "--resolution", "240x160", "--spp", "2"])
         .args([
             "--threads",
             &threads.to_string(),

@@ -105,8 +105,11 @@ pub fn encode_exr(img: &Image) -> Result<Vec<u8>, String> {
     });
     let image = exr::image::Image::from_channels((img.width, img.height), channels);
     let mut buf = Cursor::new(Vec::new());
+    // Chunks compressed in parallel are written in the order they finish,
+    // which would make the bytes differ from run to run: compress in order.
     image
         .write()
+        .non_parallel()
         .to_buffered(&mut buf)
         .map_err(|e| e.to_string())?;
     Ok(buf.into_inner())
@@ -395,6 +398,28 @@ mod tests {
             partial_output_path(Path::new("out/x.exr")),
             PathBuf::from("out/x.partial.exr")
         );
+    }
+}
+
+#[cfg(test)]
+mod exr_bytes_tests {
+    use super::*;
+
+    #[test]
+    fn exr_encoding_is_byte_deterministic() {
+        // Large enough for many compressed chunks, with values that compress unevenly.
+        let mut img = Image::new(640, 480, false);
+        for (i, p) in img.pixels.iter_mut().enumerate() {
+            let v = ((i as u32).wrapping_mul(2654435761) >> 8) as f32 / (1u32 << 24) as f32;
+            *p = [v, v * 0.5, if i % 7 == 0 { 0.0 } else { 1.0 - v }, 1.0];
+        }
+        let first = encode_exr(&img).unwrap();
+        for _ in 0..4 {
+            assert!(
+                encode_exr(&img).unwrap() == first,
+                "EXR bytes differ between encodings"
+            );
+        }
     }
 }
 
