@@ -216,8 +216,12 @@ pub fn discrepancy(a: DiscrepancyArgs) -> Result<(), String> {
         let curves = lab(metric_curves(&refs, &sizes, a.seeds.max(4), metric))?;
         lab(lab(metric_plot(&curves))?.save(plot))?;
         eprintln!("wrote {}", plot.display());
-        eprint!("{}", metric_curves_markdown(&curves));
-        let _ = metric_curves_csv;
+        let table = if a.format == "csv" {
+            metric_curves_csv(&curves)
+        } else {
+            metric_curves_markdown(&curves)
+        };
+        eprint!("{table}");
     }
     Ok(())
 }
@@ -226,17 +230,22 @@ fn sources(specs: &[SamplerSpec], dims: [u32; 2]) -> Result<Vec<SamplerSource>, 
     specs
         .iter()
         .map(|s| {
+            // Samplers whose points do not depend on the seed are randomised by
+            // moving to another pixel instead (see nyquist_lab::source::Randomisation).
+            let offset_hammersley = matches!(s.name.as_str(), "hammersley" | "hammersleyld")
+                && s.params.get("decorrelate")
+                    == Some(&nyquist_sampling::ParamValue::Str("offset".into()));
             let deterministic = matches!(s.name.as_str(), "sobol" | "bestcandidate")
+                || offset_hammersley
                 || s.params.iter().any(|(k, _)| k == "seed");
             let src =
                 lab(SamplerSource::new(&s.name, s.params.clone()))?.with_dims(dims[0], dims[1]);
-            let mut src = if deterministic {
+            // The source's label (name and parameters) names it in tables and legends.
+            Ok(if deterministic {
                 src.with_randomisation(Randomisation::Pixel)
             } else {
                 src
-            };
-            src.name = s.label.clone();
-            Ok(src)
+            })
         })
         .collect()
 }
@@ -284,14 +293,14 @@ pub fn spectrum(a: SpectrumArgs) -> Result<(), String> {
         let s = lab(source_spectrum(src, a.spp, a.randomisations, a.kmax))?;
         if k == 0 {
             if let Some(p) = &a.plot {
-                let title = format!("{} ({} points, dims {i},{j})", src.name, a.spp);
+                let title = format!("{} ({} points, dims {i},{j})", src.label(), a.spp);
                 lab(spectrum_heatmap(&s, &title, None).save(p))?;
                 eprintln!("wrote {}", p.display());
             }
         }
         let r = s.radial_average();
-        csv.push_str(&format!("# {}\n{}", src.name, r.to_csv()));
-        radials.push((src.name.clone(), r));
+        csv.push_str(&format!("# {}\n{}", src.label(), r.to_csv()));
+        radials.push((src.label(), r));
     }
     if let Some(p) = &a.radial {
         let title = format!("radially averaged power spectrum, {} points", a.spp);

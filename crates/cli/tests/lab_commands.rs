@@ -192,3 +192,50 @@ fn lab_commands_reject_bad_input() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn sampler_specs_with_parameters_work_in_every_comparison() {
+    let d = tempfile::tempdir().unwrap();
+    let plot = d.path().join("l2.svg");
+    let runs: [&[&str]; 3] = [
+        &[
+            "convergence",
+            "--samplers",
+            "hammersley:decorrelate=offset,random",
+            "--max",
+            "256",
+            "--integrands",
+            "disk",
+        ],
+        &[
+            "spectrum",
+            "--samplers",
+            "stratified:jitter=false,random",
+            "--spp",
+            "64",
+            "--kmax",
+            "8",
+            "--randomisations",
+            "2",
+        ],
+        &[
+            "discrepancy",
+            "--samplers",
+            "hammersley:decorrelate=offset,random",
+            "--spp",
+            "64",
+            "--plot",
+            plot.to_str().unwrap(),
+        ],
+    ];
+    for args in runs {
+        let (code, out, err) = nyquist(args);
+        assert_eq!(code, 0, "{args:?}: {err}");
+        let both = format!("{out}{err}");
+        assert!(
+            both.contains("decorrelate") || both.contains("jitter"),
+            "{args:?}: labels lost: {both}"
+        );
+    }
+    assert!(plot.exists());
+}
