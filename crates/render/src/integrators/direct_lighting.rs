@@ -5,7 +5,7 @@ use nyquist_scene::{Ray, RayDifferential, Rgb};
 
 use super::{
     Integrator, MAX_REQUESTED_ARRAYS, MAX_REQUESTED_VALUES, RayCounts, estimate_direct,
-    first_scattering_hit, sample_one_light, specular_bounce,
+    first_scattering_hit, sample_one_light, specular_recursion,
 };
 use crate::bxdf::flags;
 use crate::scene::Scene;
@@ -127,16 +127,16 @@ impl DirectLighting {
             }
         }
         if depth + 1 < self.max_depth {
-            for kind in [flags::REFLECTION, flags::TRANSMISSION] {
-                if bsdf.num_components(kind | flags::SPECULAR) == 0 {
-                    continue;
-                }
-                let u = sampler.get_2d();
-                if let Some((r, t, rd2)) = specular_bounce(&si, &bsdf, wo, kind, u, rd, scene) {
-                    counts.secondary += 1;
-                    l += t * self.li_depth(&r, rd2.as_ref(), depth + 1, scene, sampler, counts);
-                }
-            }
+            l += specular_recursion(
+                &si,
+                &bsdf,
+                wo,
+                rd,
+                scene,
+                sampler,
+                counts,
+                |r, rd2, sampler, counts| self.li_depth(r, rd2, depth + 1, scene, sampler, counts),
+            );
         }
         l
     }

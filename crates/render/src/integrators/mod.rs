@@ -469,6 +469,34 @@ pub(crate) fn specular_bounce(
     Some((si.spawn_ray(bs.wi), bs.f * (c / bs.pdf), out_rd))
 }
 
+/// The radiance arriving by perfect specular reflection, then perfect
+/// specular transmission, at `si`: for each lobe the BSDF has, one 2D sample
+/// picks the direction and `trace` follows the ray one level deeper.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn specular_recursion(
+    si: &SurfaceInteraction,
+    bsdf: &Bsdf,
+    wo: Vec3,
+    rd: Option<&RayDifferential>,
+    scene: &Scene,
+    sampler: &mut dyn Sampler,
+    counts: &mut RayCounts,
+    mut trace: impl FnMut(&Ray, Option<&RayDifferential>, &mut dyn Sampler, &mut RayCounts) -> Rgb,
+) -> Rgb {
+    let mut l = Rgb::BLACK;
+    for kind in [flags::REFLECTION, flags::TRANSMISSION] {
+        if bsdf.num_components(kind | flags::SPECULAR) == 0 {
+            continue;
+        }
+        let u = sampler.get_2d();
+        if let Some((r, t, rd2)) = specular_bounce(si, bsdf, wo, kind, u, rd, scene) {
+            counts.secondary += 1;
+            l += t * trace(&r, rd2.as_ref(), sampler, counts);
+        }
+    }
+    l
+}
+
 /// Radiance of infinite lights along an escaping ray.
 pub(crate) fn escaped(scene: &Scene, d: Vec3) -> Rgb {
     let mut l = Rgb::BLACK;

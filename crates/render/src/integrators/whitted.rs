@@ -3,7 +3,7 @@
 use nyquist_sampling::Sampler;
 use nyquist_scene::{Ray, RayDifferential, Rgb};
 
-use super::{Integrator, RayCounts, first_scattering_hit, specular_bounce, unoccluded};
+use super::{Integrator, RayCounts, first_scattering_hit, specular_recursion, unoccluded};
 use crate::bxdf::flags;
 use crate::scene::Scene;
 
@@ -50,16 +50,16 @@ impl Whitted {
             }
         }
         if depth + 1 < self.max_depth {
-            for kind in [flags::REFLECTION, flags::TRANSMISSION] {
-                if bsdf.num_components(kind | flags::SPECULAR) == 0 {
-                    continue;
-                }
-                let u = sampler.get_2d();
-                if let Some((r, t, rd2)) = specular_bounce(&si, &bsdf, wo, kind, u, rd, scene) {
-                    counts.secondary += 1;
-                    l += t * self.li_depth(&r, rd2.as_ref(), depth + 1, scene, sampler, counts);
-                }
-            }
+            l += specular_recursion(
+                &si,
+                &bsdf,
+                wo,
+                rd,
+                scene,
+                sampler,
+                counts,
+                |r, rd2, sampler, counts| self.li_depth(r, rd2, depth + 1, scene, sampler, counts),
+            );
         }
         l
     }
