@@ -99,26 +99,15 @@ impl Shape for Cylinder {
         let v = (p.z - self.z_min) / (self.z_max - self.z_min);
         let dpdu = DVec3::new(-self.phi_max * p.y, self.phi_max * p.x, 0.0);
         let dpdv = DVec3::new(0.0, 0.0, self.z_max - self.z_min);
-        let (pw, p_error) = self.placement.point_to_world(p);
-        let n = self
-            .placement
-            .normal_to_world(DVec3::new(p.x, p.y, 0.0) / self.radius);
-        let dpdu_w = self.placement.vector_to_world(dpdu);
-        Some(SurfaceInteraction {
-            p: pw,
-            p_error,
-            t: t as f32,
-            time: ray.time,
-            wo: (-ray.d).normalize_or_zero(),
-            n,
-            shading_n: n,
-            uv: [u as f32, v as f32],
-            dpdu: dpdu_w,
-            dpdv: self.placement.vector_to_world(dpdv),
-            shading_dpdu: dpdu_w,
-            shape_id: 0,
-            sub_index: 0,
-        })
+        Some(self.placement.interaction(
+            p,
+            DVec3::new(p.x, p.y, 0.0) / self.radius,
+            dpdu,
+            dpdv,
+            [u, v],
+            t,
+            ray,
+        ))
     }
 
     fn intersect_p(&self, ray: &Ray) -> bool {

@@ -97,24 +97,10 @@ impl Shape for Disk {
         } else {
             DVec3::new(self.inner_radius - self.radius, 0.0, 0.0)
         };
-        let (pw, p_error) = self.placement.point_to_world(p);
-        let n = self.placement.normal_to_world(DVec3::Z);
-        let dpdu_w = self.placement.vector_to_world(dpdu);
-        Some(SurfaceInteraction {
-            p: pw,
-            p_error,
-            t: t as f32,
-            time: ray.time,
-            wo: (-ray.d).normalize_or_zero(),
-            n,
-            shading_n: n,
-            uv: [u as f32, v as f32],
-            dpdu: dpdu_w,
-            dpdv: self.placement.vector_to_world(dpdv),
-            shading_dpdu: dpdu_w,
-            shape_id: 0,
-            sub_index: 0,
-        })
+        Some(
+            self.placement
+                .interaction(p, DVec3::Z, dpdu, dpdv, [u, v], t, ray),
+        )
     }
 
     fn intersect_p(&self, ray: &Ray) -> bool {

@@ -5,6 +5,7 @@
 use glam::{DMat3, DMat4, DVec3, Vec3};
 
 use crate::geometry::{Bounds3, Ray, Transform};
+use crate::interaction::SurfaceInteraction;
 
 /// A quadric's transform and orientation rule.
 #[derive(Clone, Debug)]
@@ -22,6 +23,40 @@ pub(crate) struct Placement {
 }
 
 impl Placement {
+    /// The world-space record of a hit found in object space: point `p`
+    /// (with its error bound), normal `n_object` (unit in object space),
+    /// ∂p/∂u and ∂p/∂v, parameters `uv`, at ray parameter `t` of `ray`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn interaction(
+        &self,
+        p: DVec3,
+        n_object: DVec3,
+        dpdu: DVec3,
+        dpdv: DVec3,
+        uv: [f64; 2],
+        t: f64,
+        ray: &Ray,
+    ) -> SurfaceInteraction {
+        let (pw, p_error) = self.point_to_world(p);
+        let n = self.normal_to_world(n_object);
+        let dpdu_w = self.vector_to_world(dpdu);
+        SurfaceInteraction {
+            p: pw,
+            p_error,
+            t: t as f32,
+            time: ray.time,
+            wo: (-ray.d).normalize_or_zero(),
+            n,
+            shading_n: n,
+            uv: [uv[0] as f32, uv[1] as f32],
+            dpdu: dpdu_w,
+            dpdv: self.vector_to_world(dpdv),
+            shading_dpdu: dpdu_w,
+            shape_id: 0,
+            sub_index: 0,
+        }
+    }
+
     pub(crate) fn new(object_to_world: &Transform, reverse_orientation: bool) -> Self {
         let o2w = object_to_world.m.as_dmat4();
         let w2o = o2w.inverse();

@@ -133,24 +133,8 @@ impl Sphere {
         let dpdu = DVec3::new(-self.phi_max * p.y, self.phi_max * p.x, 0.0);
         let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
         let dpdv = dtheta * DVec3::new(p.z * cos_phi, p.z * sin_phi, -self.radius * sin_theta);
-        let (pw, p_error) = self.placement.point_to_world(p);
-        let n = self.placement.normal_to_world(p / self.radius);
-        let dpdu_w = self.placement.vector_to_world(dpdu);
-        SurfaceInteraction {
-            p: pw,
-            p_error,
-            t: t as f32,
-            time: ray.time,
-            wo: (-ray.d).normalize_or_zero(),
-            n,
-            shading_n: n,
-            uv: [u as f32, v as f32],
-            dpdu: dpdu_w,
-            dpdv: self.placement.vector_to_world(dpdv),
-            shading_dpdu: dpdu_w,
-            shape_id: 0,
-            sub_index: 0,
-        }
+        self.placement
+            .interaction(p, p / self.radius, dpdu, dpdv, [u, v], t, ray)
     }
 
     /// World centre and radius if the sphere is whole and uniformly scaled.
