@@ -1,6 +1,8 @@
 //! The `nyquist` command line: render pbrt scenes, look at and measure sample
 //! patterns, run sampling studies.
 
+#![forbid(unsafe_code)]
+
 mod cmd_compare;
 mod cmd_lab;
 mod cmd_render;

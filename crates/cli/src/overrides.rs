@@ -139,16 +139,25 @@ mod tests {
             typed_value("n", "integer", "4").unwrap(),
             TypedValue::Int(4)
         );
-        assert!(typed_value("n", "integer", "4.5").is_err());
+        assert_eq!(
+            typed_value("n", "integer", "4.5").unwrap_err().to_string(),
+            "--set n=4.5: \"n\" takes an integer"
+        );
         assert_eq!(
             typed_value("b", "float", "0.25").unwrap(),
             TypedValue::Float(0.25)
         );
-        assert!(typed_value("b", "float", "nan").is_err());
+        assert_eq!(
+            typed_value("b", "float", "nan").unwrap_err().to_string(),
+            "--set b=nan: \"b\" takes a finite number"
+        );
         assert_eq!(
             typed_value("j", "bool", "true").unwrap(),
             TypedValue::Bool(true)
         );
-        assert!(typed_value("j", "bool", "yes").is_err());
+        assert_eq!(
+            typed_value("j", "bool", "yes").unwrap_err().to_string(),
+            "--set j=yes: \"j\" takes true or false"
+        );
     }
 }

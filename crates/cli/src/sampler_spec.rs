@@ -109,7 +109,12 @@ mod tests {
     fn typed_by_declaration() {
         let p = sampler_params("stratified", &["jitter=false".into()]).unwrap();
         assert_eq!(p.get("jitter"), Some(&ParamValue::Bool(false)));
-        assert!(sampler_params("stratified", &["jitter=3".into()]).is_err());
+        assert_eq!(
+            sampler_params("stratified", &["jitter=3".into()])
+                .unwrap_err()
+                .to_string(),
+            "--set jitter=3: \"jitter\" takes true or false"
+        );
         assert!(
             sampler_params("stratified", &["wobble=3".into()])
                 .unwrap_err()

@@ -258,6 +258,9 @@ mod tests {
         assert_eq!(md.lines().count(), 2 + 2 + 4 + 1);
         assert!(md.contains("| 1024 |") && md.contains("| slope |"));
         assert_eq!(Metric::parse("star").unwrap(), Metric::Star);
-        assert!(Metric::parse("nope").is_err());
+        assert_eq!(
+            Metric::parse("nope").unwrap_err().to_string(),
+            "unknown metric \"nope\" (known: l2star, star, centered, wraparound, symmetric, mindist)"
+        );
     }
 }

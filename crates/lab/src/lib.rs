@@ -55,6 +55,7 @@
 //! assert!(table_markdown(&curves).contains("| slope |"));
 //! # Ok::<(), nyquist_lab::LabError>(())
 //! ```
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod convergence;

@@ -792,9 +792,18 @@ mod tests {
             vec![Call::Array2d(16), Call::Get1d, Call::Array1d(4)]
         );
         assert_eq!(a.to_string(), "a2x16,1,a1x4");
-        assert!(RequestPattern::parse("a2x0").is_err());
-        assert!(RequestPattern::parse("a3x4").is_err());
-        assert!(RequestPattern::parse("3").is_err());
+        assert_eq!(
+            RequestPattern::parse("a2x0").unwrap_err().to_string(),
+            "request pattern: \"a2x0\" needs a positive array length, e.g. a2x16"
+        );
+        assert_eq!(
+            RequestPattern::parse("a3x4").unwrap_err().to_string(),
+            "request pattern: \"a3x4\" is not 1 (get_1d), 2 (get_2d), a1xN or a2xN (arrays)"
+        );
+        assert_eq!(
+            RequestPattern::parse("3").unwrap_err().to_string(),
+            "request pattern: \"3\" is not 1 (get_1d), 2 (get_2d), a1xN or a2xN (arrays)"
+        );
         assert_eq!(RequestPattern::parse("").unwrap(), RequestPattern::pairs());
     }
 
@@ -815,11 +824,23 @@ mod tests {
                 size: [4, 2]
             }
         );
-        assert!("0x2".parse::<PixelBlock>().is_err());
-        assert!("4x".parse::<PixelBlock>().is_err());
-        assert!("4x2+1".parse::<PixelBlock>().is_err());
+        assert_eq!(
+            "0x2".parse::<PixelBlock>().unwrap_err().to_string(),
+            "pixels \"0x2\": the block is empty"
+        );
+        assert_eq!(
+            "4x".parse::<PixelBlock>().unwrap_err().to_string(),
+            "pixels \"4x\": expected x,y (one pixel), WxH or WxH+X+Y (a block)"
+        );
+        assert_eq!(
+            "4x2+1".parse::<PixelBlock>().unwrap_err().to_string(),
+            "pixels \"4x2+1\": expected x,y (one pixel), WxH or WxH+X+Y (a block)"
+        );
         assert_eq!(parse_dims("7, 8").unwrap(), (7, 8));
-        assert!(parse_dims("7").is_err());
+        assert_eq!(
+            parse_dims("7").unwrap_err().to_string(),
+            "dims \"7\": expected two dimension numbers i,j"
+        );
     }
 
     #[test]
@@ -849,7 +870,10 @@ mod tests {
         for (r, p) in block.iter().enumerate() {
             assert!((p[0] * 3.0 - (raster[r][0] - 4.0)).abs() < 1e-12);
         }
-        assert!(t.projection(0, 10, Coords::Unit).is_err());
+        assert_eq!(
+            t.projection(0, 10, Coords::Unit).unwrap_err().to_string(),
+            "dimension 10 was not collected (dimensions 0..10 were)"
+        );
     }
 
     #[test]
@@ -940,7 +964,10 @@ mod tests {
         assert_eq!(mixed.len(), 6);
         assert_eq!(mixed[2], [g as f64, arr1[2] as f64]);
         // Arrays of different lengths cannot be paired.
-        assert!(t.projection(5, 7, Coords::Unit).is_err());
+        assert_eq!(
+            t.projection(5, 7, Coords::Unit).unwrap_err().to_string(),
+            "dimensions [5, 7] hold [4, 3] values per sample; multi-valued dimensions must come from arrays of one length"
+        );
         // CSV names every element.
         let header = t.to_csv().lines().next().unwrap().to_string();
         assert!(

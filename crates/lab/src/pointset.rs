@@ -143,7 +143,12 @@ mod tests {
                 .to_string()
                 .contains("no column \"d2\"")
         );
-        assert!(PointSet::from_csv("a\nx\n", &["a"]).is_err());
+        assert_eq!(
+            PointSet::from_csv("a\nx\n", &["a"])
+                .unwrap_err()
+                .to_string(),
+            "CSV line 2: \"x\" in column a is not a number"
+        );
         // Raster coordinates are outside the unit cube.
         assert!(matches!(
             PointSet::from_csv("a\n3.5\n", &["a"]),

@@ -225,6 +225,12 @@ mod tests {
             .with_dims(5, 6);
         assert_ne!(p.points(8, 0).unwrap(), p.points(8, 1).unwrap());
         assert!(p.label().contains("dims 5,6"));
-        assert!(SamplerSource::new("nosuch", SamplerParams::new()).is_err());
+        let e = SamplerSource::new("nosuch", SamplerParams::new())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("unknown sampler \"nosuch\" (known samplers: random, stratified"),
+            "{e}"
+        );
     }
 }

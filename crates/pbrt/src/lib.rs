@@ -15,6 +15,7 @@
 //! [`version`] (which pbrt version, pbrt-v1's `LookAt`), [`defaults`] (what
 //! each version renders when a file is silent), [`error`] (diagnostics).
 
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod defaults;

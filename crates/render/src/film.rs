@@ -518,10 +518,18 @@ mod tests {
             e.contains("2097152 pixels exceeds the limit of 1048576 pixels"),
             "{e}"
         );
-        assert!(check_resolution([16384, 16384], &FilmLimits::default()).is_ok());
+        assert_eq!(
+            check_resolution([16384, 16384], &FilmLimits::default()),
+            Ok(())
+        );
         let e = check_resolution([16384, 16385], &FilmLimits::default()).unwrap_err();
         assert!(e.contains("16384 pixels per axis"), "{e}");
-        assert!(Film::new([0, 10], [0.0, 1.0, 0.0, 1.0], &f, &FilmLimits::default()).is_err());
+        assert_eq!(
+            Film::new([0, 10], [0.0, 1.0, 0.0, 1.0], &f, &FilmLimits::default())
+                .unwrap_err()
+                .to_string(),
+            "film resolution 0x10 is empty"
+        );
     }
 
     #[test]

@@ -381,7 +381,8 @@ mod tests {
         let bytes = std::fs::read(&good).unwrap();
         let cut = dir.path().join("cut.exr");
         std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
-        assert!(read_image(&cut).is_err());
+        let e = read_image(&cut).unwrap_err().to_string();
+        assert!(e.contains("cut.exr: not a valid OpenEXR file"), "{e}");
         let badpng = dir.path().join("bad.png");
         std::fs::write(&badpng, b"\x89PNG\r\n\x1a\nbroken").unwrap();
         assert!(

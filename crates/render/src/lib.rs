@@ -33,6 +33,7 @@
 //! `directlighting` (strategy `all`) the first light's samples use
 //! dimensions 5–6 (position on the light) and 7–8 (BSDF), reported per
 //! render in [`RenderResult::array_dimensions`].
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub use nyquist_scene;

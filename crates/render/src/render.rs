@@ -282,7 +282,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
                     let cs = sampler.camera_sample();
                     let p_film = [px as f32 + cs.film[0], py as f32 + cs.film[1]];
                     out.samples += 1;
-                    let Some((ray, rd)) = camera_ref.generate_ray(p_film, &cs) else {
+                    let Some((ray, rd)) = camera_ref.generate_ray(p_film, cs.lens, cs.time) else {
                         continue;
                     };
                     let rd = rd.scaled(&ray, diff_scale);

@@ -46,6 +46,7 @@
 //!     let _bsdf_choice = sampler.get_1d(); // dimension 37
 //! }
 //! ```
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 #![allow(clippy::needless_range_loop)]
 

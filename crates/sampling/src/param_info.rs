@@ -140,11 +140,7 @@ impl OptIntParam {
     }
 
     /// The value given for `sampler`, if any.
-    pub fn read(
-        &self,
-        sampler: &str,
-        params: &SamplerParams,
-    ) -> Result<Option<i64>, SamplerError> {
+    pub fn read(&self, sampler: &str, params: &SamplerParams) -> Result<Option<i64>, SamplerError> {
         match params.get(self.name) {
             None => Ok(None),
             Some(ParamValue::Int(v)) if *v >= self.min => Ok(Some(*v)),

@@ -10,7 +10,6 @@ use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::Vec3;
-use nyquist_sampling::CameraSample;
 use nyquist_scene::camera::create_camera;
 use nyquist_scene::mesh::obj::read_obj;
 use nyquist_scene::params::ParamData;
@@ -46,13 +45,8 @@ fn scene() -> (Vec<BuiltShape>, Vec<Ray>, Vec<Ray>) {
     let mut primary = Vec::new();
     for y in 0..RES {
         for x in 0..RES {
-            let s = CameraSample {
-                film: [0.5, 0.5],
-                time: 0.0,
-                lens: [0.5, 0.5],
-            };
             let (r, _) = cam
-                .generate_ray([x as f32 + 0.5, y as f32 + 0.5], &s)
+                .generate_ray([x as f32 + 0.5, y as f32 + 0.5], [0.5, 0.5], 0.0)
                 .unwrap();
             primary.push(r);
         }

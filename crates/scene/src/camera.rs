@@ -4,7 +4,6 @@
 //! shorter side spans [-1, 1] by default.
 
 use glam::Vec3;
-use nyquist_sampling::CameraSample;
 
 use crate::geometry::{Ray, RayDifferential, Transform};
 use crate::info::{ComponentInfo, ParamDoc, param_doc};
@@ -15,11 +14,16 @@ use crate::warp::concentric_sample_disk;
 /// Generates the rays of a camera.
 pub trait Camera: Send + Sync {
     /// The world-space ray through raster position `film` (pixel coordinates,
-    /// continuous, x right, y down), using the sample's lens position and
-    /// time, with normalised direction, and its differentials for one-pixel
-    /// offsets in x and y. `None` if there is no ray.
-    fn generate_ray(&self, film: [f32; 2], sample: &CameraSample)
-    -> Option<(Ray, RayDifferential)>;
+    /// continuous, x right, y down), through lens position `lens` and at time
+    /// `time` (each in [0, 1): a sampler's camera sample), with normalised
+    /// direction, and its differentials for one-pixel offsets in x and y.
+    /// `None` if there is no ray.
+    fn generate_ray(
+        &self,
+        film: [f32; 2],
+        lens: [f32; 2],
+        time: f32,
+    ) -> Option<(Ray, RayDifferential)>;
 }
 
 /// What perspective and orthographic cameras share: the raster-to-screen
@@ -56,9 +60,10 @@ impl Projection {
         ]
     }
 
+    /// The time in the shutter interval of a time sample `u` in [0, 1).
     #[inline]
-    fn time(&self, s: &CameraSample) -> f32 {
-        self.shutter[0] + s.time * (self.shutter[1] - self.shutter[0])
+    fn time(&self, u: f32) -> f32 {
+        self.shutter[0] + u * (self.shutter[1] - self.shutter[0])
     }
 
     /// Refocuses a camera-space ray (origin `o`, direction `d` with d.z > 0)
@@ -109,18 +114,19 @@ impl Camera for PerspectiveCamera {
     fn generate_ray(
         &self,
         film: [f32; 2],
-        sample: &CameraSample,
+        lens: [f32; 2],
+        time: f32,
     ) -> Option<(Ray, RayDifferential)> {
         let p = &self.proj;
         let s = p.screen(film);
         let [px, py] = p.pixel_size();
-        let time = p.time(sample);
+        let time = p.time(time);
         let d = self.camera_dir(s);
         let dx = self.camera_dir([s[0] + px, s[1]]);
         let dy = self.camera_dir([s[0], s[1] - py]);
-        let (o, d) = p.through_lens(Vec3::ZERO, d, sample.lens);
-        let (ox, dx) = p.through_lens(Vec3::ZERO, dx, sample.lens);
-        let (oy, dy) = p.through_lens(Vec3::ZERO, dy, sample.lens);
+        let (o, d) = p.through_lens(Vec3::ZERO, d, lens);
+        let (ox, dx) = p.through_lens(Vec3::ZERO, dx, lens);
+        let (oy, dy) = p.through_lens(Vec3::ZERO, dy, lens);
         let ray = p.to_world(o, d.normalize(), time);
         if !ray.d.is_finite() {
             return None;
@@ -149,18 +155,19 @@ impl Camera for OrthographicCamera {
     fn generate_ray(
         &self,
         film: [f32; 2],
-        sample: &CameraSample,
+        lens: [f32; 2],
+        time: f32,
     ) -> Option<(Ray, RayDifferential)> {
         let p = &self.proj;
         let s = p.screen(film);
         let [px, py] = p.pixel_size();
-        let time = p.time(sample);
+        let time = p.time(time);
         let o = Vec3::new(s[0], s[1], 0.0);
         let ox = Vec3::new(s[0] + px, s[1], 0.0);
         let oy = Vec3::new(s[0], s[1] - py, 0.0);
-        let (o, d) = p.through_lens(o, Vec3::Z, sample.lens);
-        let (ox, dx) = p.through_lens(ox, Vec3::Z, sample.lens);
-        let (oy, dy) = p.through_lens(oy, Vec3::Z, sample.lens);
+        let (o, d) = p.through_lens(o, Vec3::Z, lens);
+        let (ox, dx) = p.through_lens(ox, Vec3::Z, lens);
+        let (oy, dy) = p.through_lens(oy, Vec3::Z, lens);
         let ray = p.to_world(o, d, time);
         let rx = p.to_world(ox, dx, time);
         let ry = p.to_world(oy, dy, time);

@@ -5,6 +5,7 @@
 //! parameter sets with source locations, transforms, shapes and meshes, the
 //! BVH, and cameras. The renderer (`nyquist-render`) adds materials, lights,
 //! integrators and film on top.
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod accel;

@@ -41,6 +41,7 @@
 //! let study = Study::from_toml(std::path::Path::new("tiny.toml"), text).unwrap();
 //! assert_eq!(plan::plan(&study).runs.len(), 2);
 //! ```
+#![forbid(unsafe_code)]
 #![warn(missing_docs)]
 
 pub mod backend;

@@ -65,7 +65,10 @@ mod tests {
         let m = correlation_matrix(&p);
         assert!((m[1][2] + 1.0).abs() < 1e-14 && (m[2][2] - 1.0).abs() < 1e-14);
         let c = PointSet::new(2, vec![0.5, 0.1, 0.5, 0.2]).unwrap();
-        assert!(pearson(&c, 0, 1).is_err());
+        assert_eq!(
+            pearson(&c, 0, 1).unwrap_err().to_string(),
+            "correlation undefined: dimension 0 is constant"
+        );
         // Symmetric quadratic relation: zero linear correlation.
         let q: Vec<f64> = (-5..=5)
             .flat_map(|i| {

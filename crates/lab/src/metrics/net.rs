@@ -145,7 +145,10 @@ mod tests {
         let mut p = jittered(4, 4, 2);
         p[0] = [0.9, 0.9];
         assert_eq!(check_strata(&p, 4, 4).unwrap(), Some(([0, 0], 0)));
-        assert!(check_strata(&p, 3, 3).is_err());
+        assert_eq!(
+            check_strata(&p, 3, 3).unwrap_err().to_string(),
+            "16 points cannot fill 3×3 strata equally"
+        );
     }
 
     #[test]
@@ -167,6 +170,11 @@ mod tests {
         assert_eq!((v.k, v.x, v.y, v.count), (0, 0, 0, 0));
         assert_eq!(t_value_base2(&g).unwrap(), 3);
         assert!(t_value_base2(&random_points(64, 3)).unwrap() > 0);
-        assert!(check_net_base2(&random_points(63, 3)).is_err());
+        assert_eq!(
+            check_net_base2(&random_points(63, 3))
+                .unwrap_err()
+                .to_string(),
+            "a base-2 net has 2^m points, got 63"
+        );
     }
 }

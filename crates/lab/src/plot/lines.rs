@@ -268,6 +268,11 @@ mod tests {
         assert!(svg.contains(">jittered (slope -1.00)</text>"));
         assert!(svg.contains(">samples N</text>") && svg.contains(">RMSE</text>"));
         assert_eq!(svg.matches("<polyline").count(), 2);
-        assert!(convergence_plot(&[], Integrand::Disk).is_err());
+        assert_eq!(
+            convergence_plot(&[], Integrand::Disk)
+                .unwrap_err()
+                .to_string(),
+            "no curve for integrand disk"
+        );
     }
 }

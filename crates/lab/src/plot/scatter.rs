@@ -307,8 +307,14 @@ mod tests {
             Grid::Elementary { m: 6, k: 2 }
         );
         assert_eq!("none".parse::<Grid>().unwrap(), Grid::None);
-        assert!("elementary:2,6".parse::<Grid>().is_err());
-        assert!("lines:3".parse::<Grid>().is_err());
+        assert_eq!(
+            "elementary:2,6".parse::<Grid>().unwrap_err().to_string(),
+            "grid \"elementary:2,6\": k must not exceed m"
+        );
+        assert_eq!(
+            "lines:3".parse::<Grid>().unwrap_err().to_string(),
+            "grid \"lines:3\": expected none, strata:NXxNY or elementary:M,K"
+        );
     }
 
     #[test]

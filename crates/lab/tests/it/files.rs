@@ -4,7 +4,9 @@ use std::path::PathBuf;
 
 use nyquist_lab::convergence::{ConvergenceConfig, Integrand, run_convergence};
 use nyquist_lab::metrics::periodogram;
-use nyquist_lab::plot::{Grid, ScatterPlot, save_convergence_plots, spectrum_heatmap};
+use nyquist_lab::plot::{
+    Grid, ScatterPlot, convergence_plot, save_convergence_plots, spectrum_heatmap,
+};
 use nyquist_lab::reference::{random_points, sobol_2d};
 use nyquist_lab::source::FnSource;
 
@@ -56,7 +58,11 @@ fn scatter_and_heatmap_files() {
     assert!(svg.contains("Sobol' &lt;net&gt; &amp; grid"));
     let png = image::open(dir.join("s.png")).unwrap();
     assert_eq!((png.width(), png.height()), (plot.width, plot.height));
-    assert!(plot.save(&dir.join("s.jpg")).is_err());
+    let e = plot.save(&dir.join("s.jpg")).unwrap_err().to_string();
+    assert!(
+        e.contains("s.jpg: plots are written as .svg or .png"),
+        "{e}"
+    );
 
     let h = spectrum_heatmap(&periodogram(&random_points(100, 1), 10), "random", None);
     h.save(&dir.join("h.svg")).unwrap();
@@ -109,8 +115,15 @@ fn convergence_plot_files_per_integrand() {
         files,
         vec![dir.join("conv_disk.png"), dir.join("conv_gaussian.png")]
     );
-    for f in &files {
-        assert!(image::open(f).is_ok());
+    for (f, integrand) in files.iter().zip([Integrand::Disk, Integrand::Gaussian]) {
+        let png = image::open(f).unwrap();
+        let plot = convergence_plot(&curves, integrand).unwrap();
+        assert_eq!(
+            (png.width(), png.height()),
+            (plot.width, plot.height),
+            "{}",
+            f.display()
+        );
     }
     let files = save_convergence_plots(&curves, &dir.join("conv.svg")).unwrap();
     for f in &files {

@@ -192,7 +192,8 @@ fn seeded_samplers_change_with_the_seed() {
         let a = s.points(64, 0).unwrap();
         assert_ne!(a, s.points(64, 1).unwrap(), "{name}");
         assert_eq!(a, s.points(64, 0).unwrap(), "{name} must be deterministic");
-        assert!(PointSet::from_2d(&a).is_ok());
+        // Accepted as a point set: 64 points, all inside the unit square.
+        assert_eq!(PointSet::from_2d(&a).unwrap().len(), 64, "{name}");
     }
 }
 

@@ -185,7 +185,13 @@ fn a_ten_megabyte_token_hits_the_token_limit() {
         max_token_bytes: 4 << 20,
         ..Default::default()
     };
-    assert!(parse_bytes(text.as_bytes(), "big.pbrt", &opts).is_ok());
+    let parsed = parse_bytes(text.as_bytes(), "big.pbrt", &opts).unwrap();
+    let shapes = &parsed.scene.shapes;
+    assert_eq!(shapes.len(), 1);
+    assert_eq!(shapes[0].desc.kind, "sphere");
+    let name = shapes[0].desc.params.string("name", "").unwrap();
+    assert_eq!(name.len(), 2 << 20);
+    assert!(name.bytes().all(|b| b == b'b'));
 }
 
 #[test]

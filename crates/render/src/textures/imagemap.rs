@@ -388,9 +388,12 @@ mod tests {
         });
         let exr = Path::new(&shared).join("scenes/spheres/pbrt-v1/textures/lines.exr");
         let png = Path::new(&shared).join("scenes/spheres/pbrt-v3/textures/lines.png");
-        if !exr.exists() {
-            eprintln!("shared scenes not found; skipping");
-            return;
+        for f in [&exr, &png] {
+            assert!(
+                f.exists(),
+                "{} is missing: put the shared folder beside the clone or set NYQUIST_SHARED",
+                f.display()
+            );
         }
         let a = read_image(&exr).unwrap();
         let b = read_image(&png).unwrap();

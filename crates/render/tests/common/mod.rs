@@ -10,6 +10,19 @@ pub fn shared() -> PathBuf {
         .unwrap_or_else(|_| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared")))
 }
 
+/// A file of the shared folder (`rel` below it). Panics, naming the path,
+/// when it is missing: these tests need `../shared` beside the clone or
+/// `NYQUIST_SHARED` (see the README), and must not pass without it.
+pub fn shared_file(rel: &str) -> PathBuf {
+    let path = shared().join(rel);
+    assert!(
+        path.exists(),
+        "{} is missing: put the shared folder beside the clone or set NYQUIST_SHARED",
+        path.display()
+    );
+    path
+}
+
 /// Mean of all pixels' RGB average.
 pub fn mean(img: &nyquist_render::Image) -> f64 {
     let m = img.block_mean(0, 0, img.width, img.height);

@@ -1,8 +1,6 @@
 //! Ray differentials carried through specular bounces filter textures seen
 //! in mirrors.
 
-use crate::common;
-
 use glam::Vec3;
 use nyquist_render::builder::{SceneBuilder, float, int, params, rgb, string};
 use nyquist_render::nyquist_scene::Transform;

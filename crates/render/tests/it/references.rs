@@ -11,19 +11,14 @@ use nyquist_render::nyquist_scene::scene_desc::NamedDesc;
 use nyquist_render::nyquist_scene::{SceneDescription, Transform};
 use nyquist_render::{Image, RenderOptions, Scene, read_image, render};
 
-fn load(scene: &str) -> Option<(SceneDescription, Image)> {
-    let shared = common::shared();
-    let path = shared.join("scenes").join(scene);
-    let reference = shared.join("references/pbrt-v1").join(format!(
-        "{}-ld64.exr",
+fn load(scene: &str) -> (SceneDescription, Image) {
+    let path = common::shared_file(&format!("scenes/{scene}"));
+    let reference = common::shared_file(&format!(
+        "references/pbrt-v1/{}-ld64.exr",
         Path::new(scene).file_stem().unwrap().to_string_lossy()
     ));
-    if !path.exists() || !reference.exists() {
-        eprintln!("shared scenes not found; skipping");
-        return None;
-    }
     let parsed = nyquist_pbrt::parse_file(&path, &nyquist_pbrt::ParseOptions::default()).unwrap();
-    Some((parsed.scene, read_image(&reference).unwrap()))
+    (parsed.scene, read_image(&reference).unwrap())
 }
 
 /// Mean of (r+g+b)/3 over `block`×`block` blocks of `img`, each channel
@@ -80,9 +75,7 @@ fn opts(scale: u32, full: [u32; 2], spp: u32) -> RenderOptions {
 
 #[test]
 fn checkerboard_matches_pbrt_v1_and_its_orientation() {
-    let Some((desc, reference)) = load("checkerboard/pbrt-v1/checkerboard.pbrt") else {
-        return;
-    };
+    let (desc, reference) = load("checkerboard/pbrt-v1/checkerboard.pbrt");
     let scene = Scene::build(&desc).unwrap();
     let r = render(&scene, &opts(1, [200, 200], 16)).unwrap();
     let (rms, ratio) = compare(&r.image, &reference, 20, 20);
@@ -102,9 +95,7 @@ fn checkerboard_matches_pbrt_v1_and_its_orientation() {
 
 #[test]
 fn killeroo_matches_pbrt_v1() {
-    let Some((desc, reference)) = load("killeroo/pbrt-v1/killeroo-simple.pbrt") else {
-        return;
-    };
+    let (desc, reference) = load("killeroo/pbrt-v1/killeroo-simple.pbrt");
     let scene = Scene::build(&desc).unwrap();
     let r = render(&scene, &opts(2, [300, 300], 4)).unwrap();
     let (rms, ratio) = compare(&r.image, &reference, 15, 30);
@@ -125,9 +116,7 @@ fn killeroo_matches_pbrt_v1() {
 
 #[test]
 fn spheres_over_plane_matches_pbrt_v1() {
-    let Some((mut desc, reference)) = load("spheres/pbrt-v1/spheres-over-plane.pbrt") else {
-        return;
-    };
+    let (mut desc, reference) = load("spheres/pbrt-v1/spheres-over-plane.pbrt");
     // pbrt-v1 puts t = 0 at the image's top row (no flip); see textures::imagemap.
     for t in desc
         .textures

@@ -6,12 +6,8 @@ use crate::common;
 use nyquist_render::nyquist_scene::scene_desc::NamedDesc;
 use nyquist_render::{RenderOptions, Scene, render};
 
-fn render_small(rel: &str) -> Option<(Scene, nyquist_render::RenderResult)> {
-    let path = common::shared().join("scenes").join(rel);
-    if !path.exists() {
-        eprintln!("shared scenes not found; skipping");
-        return None;
-    }
+fn render_small(rel: &str) -> (Scene, nyquist_render::RenderResult) {
+    let path = common::shared_file(&format!("scenes/{rel}"));
     let parsed = nyquist_pbrt::parse_file(&path, &Default::default()).unwrap();
     let scene = Scene::build(&parsed.scene).unwrap_or_else(|e| panic!("{rel}: {e}"));
     let res = scene.film.resolution;
@@ -27,14 +23,12 @@ fn render_small(rel: &str) -> Option<(Scene, nyquist_render::RenderResult)> {
     .unwrap_or_else(|e| panic!("{rel}: {e}"));
     assert_eq!(r.stats.discarded, 0, "{rel}");
     assert!(common::mean(&r.image) > 1e-3, "{rel}: black image");
-    Some((scene, r))
+    (scene, r)
 }
 
 #[test]
 fn buddha_v1_bluepaint_is_matte_with_a_warning() {
-    let Some((scene, r)) = render_small("buddha/pbrt-v1/buddha.pbrt") else {
-        return;
-    };
+    let (scene, r) = render_small("buddha/pbrt-v1/buddha.pbrt");
     assert!(
         scene.warnings.iter().any(|w| w.contains("bluepaint")),
         "{:?}",
@@ -45,18 +39,14 @@ fn buddha_v1_bluepaint_is_matte_with_a_warning() {
 
 #[test]
 fn buddha_v1_cylinder_area_light() {
-    let Some((scene, _)) = render_small("buddha/pbrt-v1/arealight-sampling.pbrt") else {
-        return;
-    };
+    let (scene, _) = render_small("buddha/pbrt-v1/arealight-sampling.pbrt");
     assert_eq!(scene.lights.len(), 1);
     assert_eq!(scene.lights[0].n_samples(), 16);
 }
 
 #[test]
 fn buddha_v3_metal_under_a_constant_sky() {
-    let Some((scene, r)) = render_small("buddha/pbrt-v3/buddha.pbrt") else {
-        return;
-    };
+    let (scene, r) = render_small("buddha/pbrt-v3/buddha.pbrt");
     assert!(
         scene.warnings.iter().any(|w| w.contains("not found")),
         "{:?}",

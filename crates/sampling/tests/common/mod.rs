@@ -2,8 +2,7 @@
 #![allow(dead_code)]
 
 use nyquist_sampling::{
-    ParamDefault, ParamValue, Sampler, SamplerContext, SamplerParams, create_sampler,
-    sampler_infos,
+    ParamDefault, ParamValue, Sampler, SamplerContext, SamplerParams, create_sampler, sampler_infos,
 };
 
 /// A configuration: registry name and the parameters that differ from the
@@ -135,7 +134,10 @@ pub const EXPECTATIONS: &[Expectation] = &[
     Expectation {
         sampler: "zsobol",
         decorrelated: Decorrelated::Never,
-        structure: &["sobol_family_pixels_are_nets", "zsobol_spreads_error_as_blue_noise"],
+        structure: &[
+            "sobol_family_pixels_are_nets",
+            "zsobol_spreads_error_as_blue_noise",
+        ],
         no_structure_because: "",
     },
     Expectation {

@@ -70,7 +70,10 @@ fn every_registered_sampler_has_property_coverage() {
     }
     for e in EXPECTATIONS {
         if !sampler_infos().iter().any(|i| i.name == e.sampler) {
-            missing.push(format!("{}: a row for a sampler that is not registered", e.sampler));
+            missing.push(format!(
+                "{}: a row for a sampler that is not registered",
+                e.sampler
+            ));
         }
     }
     assert!(missing.is_empty(), "{}", missing.join("\n"));

@@ -48,7 +48,13 @@ fn declarations_are_consistent() {
                 info.name,
                 p.name
             );
-            assert_eq!(p.ty == "string", !p.choices.is_empty(), "{} {}", info.name, p.name);
+            assert_eq!(
+                p.ty == "string",
+                !p.choices.is_empty(),
+                "{} {}",
+                info.name,
+                p.name
+            );
             // A choice parameter's doc names every choice, and its default is one.
             for c in p.choices {
                 assert!(p.doc.contains(c), "{} {}: doc omits {c}", info.name, p.name);

@@ -3,7 +3,9 @@
 //! claimed, and correct integration inside a real estimator loop.
 
 use crate::common::*;
-use nyquist_sampling::{ParamValue, Sampler, SamplerContext, SamplerParams, create_sampler, dims};
+use nyquist_sampling::{
+    ParamValue, Sampler, SamplerContext, SamplerError, SamplerParams, create_sampler, dims,
+};
 
 /// All values a pixel's samples produce: camera sample, one 1D and one 2D
 /// array, then `extra` values from get_1d/get_2d alternately.
@@ -437,7 +439,14 @@ fn registry_checks_names_and_parameters() {
         "{err}"
     );
     let p = SamplerParams::new().with("jitter", ParamValue::Int(1));
-    assert!(create_sampler("stratified", &p, ctx).is_err());
+    assert_eq!(
+        create_sampler("stratified", &p, ctx).err(),
+        Some(SamplerError::BadParameter {
+            sampler: "stratified".into(),
+            param: "jitter".into(),
+            message: "expected bool, got integer".into(),
+        })
+    );
     let p = SamplerParams::new()
         .with("xsamples", ParamValue::Int(3))
         .with("ysamples", ParamValue::Int(2));
@@ -472,7 +481,13 @@ fn registry_checks_names_and_parameters() {
     );
     // The "uniform" name does not take jitter.
     let p = SamplerParams::new().with("jitter", ParamValue::Bool(true));
-    assert!(create_sampler("uniform", &p, ctx).is_err());
+    assert_eq!(
+        create_sampler("uniform", &p, ctx).err().map(|e| e.to_string()),
+        Some(
+            "sampler \"uniform\" has no parameter \"jitter\" (its parameters: xsamples, ysamples, pixelsamples, dimensions, seed)"
+                .to_string()
+        )
+    );
     assert_eq!(dims::CAMERA, 5);
 }
 

@@ -1,8 +1,6 @@
 //! The BVH returns exactly what a brute-force loop over all primitives
 //! returns, on random scenes and on the bunny and Buddha scans.
 
-use crate::common;
-
 use std::sync::Arc;
 
 use crate::common::{Pcg, scenes};

@@ -1,7 +1,6 @@
 //! Camera conventions: pbrt-v3 raster/screen/camera spaces.
 
 use glam::Vec3;
-use nyquist_sampling::CameraSample;
 use nyquist_scene::camera::{camera_infos, create_camera};
 use nyquist_scene::params::ParamData;
 use nyquist_scene::scene_desc::{CameraDesc, NamedDesc};
@@ -14,13 +13,9 @@ fn cam(kind: &str, ps: ParamSet, xf: Transform) -> CameraDesc {
     }
 }
 
-fn sample() -> CameraSample {
-    CameraSample {
-        film: [0.5, 0.5],
-        time: 0.5,
-        lens: [0.5, 0.5],
-    }
-}
+/// The lens centre at mid-shutter.
+const LENS: [f32; 2] = [0.5, 0.5];
+const TIME: f32 = 0.5;
 
 fn close(a: Vec3, b: Vec3, tol: f32) -> bool {
     (a - b).length() <= tol
@@ -37,7 +32,7 @@ fn centre_pixel_ray_is_the_view_direction() {
         world_to_camera.inverse(),
     );
     let c = create_camera(&desc, [640, 480]).unwrap();
-    let (r, _) = c.generate_ray([320.0, 240.0], &sample()).unwrap();
+    let (r, _) = c.generate_ray([320.0, 240.0], LENS, TIME).unwrap();
     assert!(close(r.o, eye, 1e-5));
     assert!(close(r.d, (look - eye).normalize(), 1e-6), "{:?}", r.d);
 }
@@ -52,18 +47,18 @@ fn fov_spans_the_shorter_axis() {
         Transform::IDENTITY,
     );
     let c = create_camera(&desc, [400, 200]).unwrap();
-    let (top, _) = c.generate_ray([200.0, 0.0], &sample()).unwrap();
+    let (top, _) = c.generate_ray([200.0, 0.0], LENS, TIME).unwrap();
     let angle = top.d.y.atan2(top.d.z).to_degrees();
     assert!((angle - fov / 2.0).abs() < 1e-4, "{angle}");
-    let (left, _) = c.generate_ray([0.0, 100.0], &sample()).unwrap();
+    let (left, _) = c.generate_ray([0.0, 100.0], LENS, TIME).unwrap();
     // x edge: tan = 2 tan(fov/2), to the left (-x), raster y down = -y camera.
     let want = (2.0 * (fov / 2.0).to_radians().tan()).atan().to_degrees();
     assert!((left.d.x.atan2(left.d.z).to_degrees() + want).abs() < 1e-4);
-    let (bottom, _) = c.generate_ray([200.0, 200.0], &sample()).unwrap();
+    let (bottom, _) = c.generate_ray([200.0, 200.0], LENS, TIME).unwrap();
     assert!(bottom.d.y < 0.0);
     // Portrait: the horizontal edges are at ±fov/2.
     let c = create_camera(&desc, [100, 300]).unwrap();
-    let (right, _) = c.generate_ray([100.0, 150.0], &sample()).unwrap();
+    let (right, _) = c.generate_ray([100.0, 150.0], LENS, TIME).unwrap();
     assert!((right.d.x.atan2(right.d.z).to_degrees() - fov / 2.0).abs() < 1e-4);
 }
 
@@ -71,9 +66,9 @@ fn fov_spans_the_shorter_axis() {
 fn differentials_are_one_pixel_apart() {
     let desc = cam("perspective", ParamSet::new(), Transform::IDENTITY);
     let c = create_camera(&desc, [100, 100]).unwrap();
-    let (r, d) = c.generate_ray([10.0, 20.0], &sample()).unwrap();
-    let (rx, _) = c.generate_ray([11.0, 20.0], &sample()).unwrap();
-    let (ry, _) = c.generate_ray([10.0, 21.0], &sample()).unwrap();
+    let (r, d) = c.generate_ray([10.0, 20.0], LENS, TIME).unwrap();
+    let (rx, _) = c.generate_ray([11.0, 20.0], LENS, TIME).unwrap();
+    let (ry, _) = c.generate_ray([10.0, 21.0], LENS, TIME).unwrap();
     assert!(close(d.rx_d, rx.d, 1e-6) && close(d.ry_d, ry.d, 1e-6));
     assert!(close(d.rx_o, r.o, 1e-6));
 }
@@ -90,12 +85,7 @@ fn thin_lens_rays_meet_on_the_focal_plane() {
     let c = create_camera(&desc, [64, 64]).unwrap();
     let mut focus = None;
     for lens in [[0.1, 0.2], [0.9, 0.5], [0.5, 0.95], [0.3, 0.7]] {
-        let s = CameraSample {
-            film: [0.0; 2],
-            time: 0.0,
-            lens,
-        };
-        let (r, _) = c.generate_ray([20.0, 40.0], &s).unwrap();
+        let (r, _) = c.generate_ray([20.0, 40.0], lens, 0.0).unwrap();
         assert!(r.o.z == 0.0 && r.o.truncate().length() <= 0.5 + 1e-6);
         let p = r.at((7.0 - r.o.z) / r.d.z);
         match focus {
@@ -113,7 +103,7 @@ fn orthographic_maps_the_screen_window() {
         Transform::translate(Vec3::new(0.0, 0.0, -5.0)),
     );
     let c = create_camera(&desc, [200, 100]).unwrap();
-    let (r, d) = c.generate_ray([0.0, 0.0], &sample()).unwrap();
+    let (r, d) = c.generate_ray([0.0, 0.0], LENS, TIME).unwrap();
     assert!(close(r.o, Vec3::new(-2.0, 1.0, -5.0), 1e-6));
     assert!(close(r.d, Vec3::Z, 1e-7));
     assert!(close(d.rx_o - r.o, Vec3::new(0.02, 0.0, 0.0), 1e-6));
@@ -160,12 +150,6 @@ fn shutter_maps_time() {
         Transform::IDENTITY,
     );
     let c = create_camera(&desc, [10, 10]).unwrap();
-    let s = CameraSample {
-        film: [0.0; 2],
-        time: 0.5,
-        lens: [0.5; 2],
-    };
-    assert_eq!(c.generate_ray([5.0, 5.0], &s).unwrap().0.time, 0.5);
-    let s = CameraSample { time: 0.0, ..s };
-    assert_eq!(c.generate_ray([5.0, 5.0], &s).unwrap().0.time, 0.25);
+    assert_eq!(c.generate_ray([5.0, 5.0], LENS, 0.5).unwrap().0.time, 0.5);
+    assert_eq!(c.generate_ray([5.0, 5.0], LENS, 0.0).unwrap().0.time, 0.25);
 }

@@ -2,8 +2,6 @@
 //! rays spawned off the surface do not re-hit it, areas and sampling
 //! densities integrate to their closed forms.
 
-use crate::common;
-
 use std::f32::consts::PI;
 use std::sync::Arc;
 
@@ -520,7 +518,7 @@ fn shape_parameter_errors() {
         ),
         &mut w,
     );
-    assert!(ok.is_ok());
+    assert_eq!(format!("{:?}", ok.unwrap()), "Mesh(1 triangles)");
     assert_eq!(w.len(), 1);
     assert!(w[0].contains("\"alpha\" is not supported"));
     assert!(shape_infos().iter().any(|i| i.name == "loopsubdiv"));
