@@ -227,15 +227,10 @@ fn list() -> Result<(), String> {
         for info in infos {
             writeln!(out, "  {}: {}", info.name, info.doc).expect("writing to a String");
             for p in info.params {
-                let default = if p.default.is_empty() {
-                    "required"
-                } else {
-                    p.default
-                };
                 writeln!(
                     out,
                     "      \"{} {}\" [{}]  {}",
-                    p.ty, p.name, default, p.doc
+                    p.ty, p.name, p.default, p.doc
                 )
                 .expect("writing to a String");
             }

@@ -17,7 +17,7 @@
 //! filter support, as in pbrt.
 
 use nyquist_scene::Rgb;
-use nyquist_scene::info::{ComponentInfo, ParamDoc};
+use nyquist_scene::info::{BoolParam, ComponentInfo, FloatParam, IntParam, ParamDoc, StrParam};
 use nyquist_scene::scene_desc::NamedDesc;
 
 use crate::error::RenderError;
@@ -89,80 +89,62 @@ pub struct FilmSettings {
     pub max_sample_luminance: f32,
 }
 
+const RESOLUTION: [IntParam; 2] = [
+    IntParam::new("xresolution", 640, "width in pixels"),
+    IntParam::new("yresolution", 480, "height in pixels"),
+];
+const CROPWINDOW: ParamDoc = ParamDoc::derived(
+    "cropwindow",
+    "float[4]",
+    "0 1 0 1 (the whole film)",
+    "x0 x1 y0 y1 in NDC",
+);
+const FILENAME: StrParam = StrParam::new("filename", "pbrt.exr", "output file");
+const SCALE: FloatParam = FloatParam::new("scale", 1.0, "output scale (pbrt-v3)");
+const MAXSAMPLELUMINANCE: FloatParam = FloatParam::new(
+    "maxsampleluminance",
+    f32::INFINITY,
+    "clamp sample luminance (pbrt-v3)",
+);
+const DIAGONAL: FloatParam =
+    FloatParam::new("diagonal", 35.0, "accepted, unused (pbrt-v3 realistic camera)");
+const WRITEFREQUENCY: IntParam =
+    IntParam::new("writefrequency", -1, "accepted, unused (pbrt-v1)");
+const PREMULTIPLYALPHA: BoolParam =
+    BoolParam::new("premultiplyalpha", true, "accepted, unused (pbrt-v1)");
+
 impl Default for FilmSettings {
+    /// The declared defaults.
     fn default() -> Self {
         FilmSettings {
-            resolution: [640, 480],
+            resolution: RESOLUTION.map(|p| p.default as u32),
             crop_window: [0.0, 1.0, 0.0, 1.0],
-            filename: "pbrt.exr".into(),
-            scale: 1.0,
-            max_sample_luminance: f32::INFINITY,
+            filename: FILENAME.default.into(),
+            scale: SCALE.default,
+            max_sample_luminance: MAXSAMPLELUMINANCE.default,
         }
     }
 }
 
+static FILM_INFOS: &[ComponentInfo] = &[ComponentInfo {
+    name: "image",
+    doc: "float RGB film with filter-weighted splatting; output by extension: .exr (linear float) or .png (sRGB 8-bit)",
+    params: &[
+        RESOLUTION[0].decl(),
+        RESOLUTION[1].decl(),
+        CROPWINDOW,
+        FILENAME.decl(),
+        SCALE.decl(),
+        MAXSAMPLELUMINANCE.decl(),
+        DIAGONAL.decl(),
+        WRITEFREQUENCY.decl(),
+        PREMULTIPLYALPHA.decl(),
+    ],
+}];
+
 /// The films nyquist knows, with their parameters.
 pub fn film_infos() -> &'static [ComponentInfo] {
-    &[ComponentInfo {
-        name: "image",
-        doc: "float RGB film with filter-weighted splatting; output by extension: .exr (linear float) or .png (sRGB 8-bit)",
-        params: &[
-            ParamDoc {
-                name: "xresolution",
-                ty: "integer",
-                default: "640",
-                doc: "width in pixels",
-            },
-            ParamDoc {
-                name: "yresolution",
-                ty: "integer",
-                default: "480",
-                doc: "height in pixels",
-            },
-            ParamDoc {
-                name: "cropwindow",
-                ty: "float[4]",
-                default: "0 1 0 1",
-                doc: "x0 x1 y0 y1 in NDC",
-            },
-            ParamDoc {
-                name: "filename",
-                ty: "string",
-                default: "pbrt.exr",
-                doc: "output file",
-            },
-            ParamDoc {
-                name: "scale",
-                ty: "float",
-                default: "1",
-                doc: "output scale (pbrt-v3)",
-            },
-            ParamDoc {
-                name: "maxsampleluminance",
-                ty: "float",
-                default: "inf",
-                doc: "clamp sample luminance (pbrt-v3)",
-            },
-            ParamDoc {
-                name: "diagonal",
-                ty: "float",
-                default: "35",
-                doc: "accepted, unused (pbrt-v3 realistic camera)",
-            },
-            ParamDoc {
-                name: "writefrequency",
-                ty: "integer",
-                default: "-1",
-                doc: "accepted, unused (pbrt-v1)",
-            },
-            ParamDoc {
-                name: "premultiplyalpha",
-                ty: "bool",
-                default: "true",
-                doc: "accepted, unused (pbrt-v1)",
-            },
-        ],
-    }]
+    FILM_INFOS
 }
 
 impl FilmSettings {
@@ -178,8 +160,9 @@ impl FilmSettings {
             ));
         }
         let mut s = FilmSettings::default();
-        for (i, name) in ["xresolution", "yresolution"].iter().enumerate() {
-            let v = p.int(name, s.resolution[i] as i64)?;
+        for (i, decl) in RESOLUTION.iter().enumerate() {
+            let name = decl.name;
+            let v = decl.read(p)?;
             if v <= 0 || v > u32::MAX as i64 {
                 return Err(p
                     .error_at(
@@ -190,7 +173,7 @@ impl FilmSettings {
             }
             s.resolution[i] = v as u32;
         }
-        if let Some(c) = p.floats("cropwindow")? {
+        if let Some(c) = p.floats(CROPWINDOW.name)? {
             if c.len() != 4 {
                 return Err(p
                     .error_at(
@@ -203,10 +186,11 @@ impl FilmSettings {
             s.crop_window =
                 check_crop(c).map_err(|m| RenderError::from(p.error_at("cropwindow", m)))?;
         }
-        s.filename = p.string("filename", &s.filename)?;
-        s.scale = p.float("scale", 1.0)?;
-        s.max_sample_luminance = p.float("maxsampleluminance", f32::INFINITY)?;
-        for n in ["diagonal", "writefrequency", "premultiplyalpha"] {
+        s.filename = FILENAME.read(p)?;
+        s.scale = SCALE.read(p)?;
+        s.max_sample_luminance = MAXSAMPLELUMINANCE.read(p)?;
+        // Accepted and ignored, whatever their type.
+        for n in [DIAGONAL.name, WRITEFREQUENCY.name, PREMULTIPLYALPHA.name] {
             p.mark_used(n);
         }
         let known: Vec<&str> = film_infos()[0].params.iter().map(|d| d.name).collect();

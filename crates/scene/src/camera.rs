@@ -6,7 +6,7 @@
 use glam::Vec3;
 
 use crate::geometry::{Ray, RayDifferential, Transform};
-use crate::info::{ComponentInfo, ParamDoc, param_doc};
+use crate::info::{ComponentInfo, FloatParam, ParamDoc};
 use crate::params::{ParamError, ParamSet};
 use crate::scene_desc::CameraDesc;
 use crate::warp::concentric_sample_disk;
@@ -183,90 +183,69 @@ impl Camera for OrthographicCamera {
     }
 }
 
-const COMMON: [ParamDoc; 6] = [
-    param_doc!(
-        "lensradius",
-        "float",
-        "0",
-        "thin-lens aperture radius (0 = pinhole)"
-    ),
-    param_doc!(
-        "focaldistance",
-        "float",
-        "1e6",
-        "distance of the plane in focus"
-    ),
-    param_doc!(
-        "frameaspectratio",
-        "float",
-        "xres / yres",
-        "aspect ratio of the screen window"
-    ),
-    param_doc!(
-        "screenwindow",
-        "float[4]",
-        "shorter axis [-1, 1]",
-        "x0 x1 y0 y1 of the screen window"
-    ),
-    param_doc!("shutteropen", "float", "0", "shutter open time"),
-    param_doc!("shutterclose", "float", "1", "shutter close time"),
-];
-const HITHER_YON: [ParamDoc; 2] = [
-    param_doc!(
-        "hither",
-        "float",
-        "1e-3",
-        "near clip (pbrt-v1/v2; accepted, no effect)"
-    ),
-    param_doc!(
-        "yon",
-        "float",
-        "1e30",
-        "far clip (pbrt-v1/v2; accepted, no effect)"
-    ),
-];
-const PERSPECTIVE: &[ParamDoc] = &[
-    param_doc!(
-        "fov",
-        "float",
-        "90",
-        "field of view in degrees, spanning the shorter image axis"
-    ),
-    param_doc!(
-        "halffov",
-        "float",
-        "",
-        "half of fov (pbrt-v2/v3 alternative)"
-    ),
-    COMMON[0],
-    COMMON[1],
-    COMMON[2],
-    COMMON[3],
-    COMMON[4],
-    COMMON[5],
-    HITHER_YON[0],
-    HITHER_YON[1],
-];
-const ORTHOGRAPHIC: &[ParamDoc] = &[
-    COMMON[0],
-    COMMON[1],
-    COMMON[2],
-    COMMON[3],
-    COMMON[4],
-    COMMON[5],
-    HITHER_YON[0],
-    HITHER_YON[1],
-];
+const LENSRADIUS: FloatParam =
+    FloatParam::new("lensradius", 0.0, "thin-lens aperture radius (0 = pinhole)");
+const FOCALDISTANCE: FloatParam =
+    FloatParam::new("focaldistance", 1e6, "distance of the plane in focus");
+const FRAMEASPECTRATIO: ParamDoc = ParamDoc::derived(
+    "frameaspectratio",
+    "float",
+    "xres / yres",
+    "aspect ratio of the screen window",
+);
+const SCREENWINDOW: ParamDoc = ParamDoc::derived(
+    "screenwindow",
+    "float[4]",
+    "shorter axis [-1, 1]",
+    "x0 x1 y0 y1 of the screen window",
+);
+const SHUTTEROPEN: FloatParam = FloatParam::new("shutteropen", 0.0, "shutter open time");
+const SHUTTERCLOSE: FloatParam = FloatParam::new("shutterclose", 1.0, "shutter close time");
+const HITHER: FloatParam =
+    FloatParam::new("hither", 1e-3, "near clip (pbrt-v1/v2; accepted, no effect)");
+const YON: FloatParam = FloatParam::new("yon", 1e30, "far clip (pbrt-v1/v2; accepted, no effect)");
+const FOV: FloatParam = FloatParam::new(
+    "fov",
+    90.0,
+    "field of view in degrees, spanning the shorter image axis",
+);
+const HALFFOV: ParamDoc = ParamDoc::derived(
+    "halffov",
+    "float",
+    "fov / 2",
+    "half of fov (pbrt-v2/v3 alternative)",
+);
+
 static CAMERA_INFOS: [ComponentInfo; 2] = [
     ComponentInfo {
         name: "perspective",
         doc: "pinhole or thin-lens perspective projection",
-        params: PERSPECTIVE,
+        params: &[
+            FOV.decl(),
+            HALFFOV,
+            LENSRADIUS.decl(),
+            FOCALDISTANCE.decl(),
+            FRAMEASPECTRATIO,
+            SCREENWINDOW,
+            SHUTTEROPEN.decl(),
+            SHUTTERCLOSE.decl(),
+            HITHER.decl(),
+            YON.decl(),
+        ],
     },
     ComponentInfo {
         name: "orthographic",
         doc: "parallel projection of the screen window",
-        params: ORTHOGRAPHIC,
+        params: &[
+            LENSRADIUS.decl(),
+            FOCALDISTANCE.decl(),
+            FRAMEASPECTRATIO,
+            SCREENWINDOW,
+            SHUTTEROPEN.decl(),
+            SHUTTERCLOSE.decl(),
+            HITHER.decl(),
+            YON.decl(),
+        ],
     },
 ];
 
@@ -287,28 +266,28 @@ fn read_projection(
         ));
     }
     let res = [full_resolution[0] as f32, full_resolution[1] as f32];
-    let lens_radius = ps.float("lensradius", 0.0)?;
+    let lens_radius = LENSRADIUS.read(ps)?;
     if !(lens_radius >= 0.0 && lens_radius.is_finite()) {
         return Err(ps.error_at(
             "lensradius",
             format!("\"lensradius\" must be >= 0, got {lens_radius}"),
         ));
     }
-    let focal_distance = ps.float("focaldistance", 1e6)?;
+    let focal_distance = FOCALDISTANCE.read(ps)?;
     if focal_distance.is_nan() || focal_distance <= 0.0 {
         return Err(ps.error_at(
             "focaldistance",
             format!("\"focaldistance\" must be > 0, got {focal_distance}"),
         ));
     }
-    let frame = ps.float("frameaspectratio", res[0] / res[1])?;
+    let frame = ps.float(FRAMEASPECTRATIO.name, res[0] / res[1])?;
     if !(frame > 0.0 && frame.is_finite()) {
         return Err(ps.error_at(
             "frameaspectratio",
             format!("\"frameaspectratio\" must be > 0, got {frame}"),
         ));
     }
-    let window = match ps.floats("screenwindow")? {
+    let window = match ps.floats(SCREENWINDOW.name)? {
         Some(w) if w.len() == 4 => {
             let w = [w[0] as f32, w[1] as f32, w[2] as f32, w[3] as f32];
             if w[0] == w[1] || w[2] == w[3] {
@@ -327,16 +306,13 @@ fn read_projection(
         None if frame > 1.0 => [-frame, frame, -1.0, 1.0],
         None => [-1.0, 1.0, -1.0 / frame, 1.0 / frame],
     };
-    let shutter = [
-        ps.float("shutteropen", 0.0)?,
-        ps.float("shutterclose", 1.0)?,
-    ];
+    let shutter = [SHUTTEROPEN.read(ps)?, SHUTTERCLOSE.read(ps)?];
     if shutter[1] < shutter[0] {
         return Err(ps.error_at("shutterclose", "\"shutterclose\" is before \"shutteropen\""));
     }
-    for n in ["hither", "yon"] {
-        ps.float(n, 0.0)?;
-    }
+    // Accepted for pbrt-v1/v2 scenes; nyquist does not clip.
+    HITHER.read(ps)?;
+    YON.read(ps)?;
     Ok(Projection {
         camera_to_world: desc.camera_to_world,
         window,
@@ -357,9 +333,9 @@ pub fn create_camera(
     match desc.desc.kind.as_str() {
         "perspective" => {
             let proj = read_projection(ps, desc, full_resolution)?;
-            let mut fov = ps.float("fov", 90.0)?;
-            if ps.contains("halffov") {
-                fov = 2.0 * ps.float("halffov", 45.0)?;
+            let mut fov = FOV.read(ps)?;
+            if ps.contains(HALFFOV.name) {
+                fov = 2.0 * ps.float(HALFFOV.name, fov / 2.0)?;
             }
             if !(fov > 0.0 && fov < 180.0) {
                 return Err(ps.error_at(
@@ -367,8 +343,7 @@ pub fn create_camera(
                     format!("\"fov\" must be in (0, 180) degrees, got {fov}"),
                 ));
             }
-            let names: Vec<&str> = PERSPECTIVE.iter().map(|p| p.name).collect();
-            ps.check_all_used("Camera \"perspective\"", &names)?;
+            ps.check_all_used("Camera \"perspective\"", &CAMERA_INFOS[0].param_names())?;
             Ok(Box::new(PerspectiveCamera {
                 proj,
                 tan_half_fov: (fov.to_radians() * 0.5).tan(),
@@ -376,8 +351,7 @@ pub fn create_camera(
         }
         "orthographic" => {
             let proj = read_projection(ps, desc, full_resolution)?;
-            let names: Vec<&str> = ORTHOGRAPHIC.iter().map(|p| p.name).collect();
-            ps.check_all_used("Camera \"orthographic\"", &names)?;
+            ps.check_all_used("Camera \"orthographic\"", &CAMERA_INFOS[1].param_names())?;
             Ok(Box::new(OrthographicCamera { proj }))
         }
         other => Err(ParamError {

@@ -27,7 +27,7 @@ pub use sinc::LanczosSincFilter;
 pub use triangle::TriangleFilter;
 
 use nyquist_scene::ParamError;
-use nyquist_scene::info::{ComponentInfo, ParamDoc};
+use nyquist_scene::info::{ComponentInfo, FloatParam};
 use nyquist_scene::scene_desc::NamedDesc;
 
 /// A separable reconstruction filter.
@@ -46,155 +46,112 @@ pub trait Filter: Send + Sync + std::fmt::Debug {
     }
 }
 
-const XWIDTH: &str = "radius in x, in pixels (pbrt's xwidth)";
-const YWIDTH: &str = "radius in y, in pixels (pbrt's ywidth)";
+/// `xwidth` with default `r`.
+const fn xwidth(r: f32) -> FloatParam {
+    FloatParam::new("xwidth", r, "radius in x, in pixels (pbrt's xwidth)")
+}
+
+/// `ywidth` with default `r`.
+const fn ywidth(r: f32) -> FloatParam {
+    FloatParam::new("ywidth", r, "radius in y, in pixels (pbrt's ywidth)")
+}
+
+/// The radii of each filter (pbrt's defaults).
+const BOX_RADIUS: [FloatParam; 2] = [xwidth(0.5), ywidth(0.5)];
+const TRIANGLE_RADIUS: [FloatParam; 2] = [xwidth(2.0), ywidth(2.0)];
+const GAUSSIAN_RADIUS: [FloatParam; 2] = [xwidth(2.0), ywidth(2.0)];
+const MITCHELL_RADIUS: [FloatParam; 2] = [xwidth(2.0), ywidth(2.0)];
+const SINC_RADIUS: [FloatParam; 2] = [xwidth(4.0), ywidth(4.0)];
+const ALPHA: FloatParam = FloatParam::new("alpha", 2.0, "falloff rate");
+const B: FloatParam = FloatParam::new("B", 1.0 / 3.0, "blur parameter");
+const C: FloatParam = FloatParam::new("C", 1.0 / 3.0, "ringing parameter");
+const TAU: FloatParam = FloatParam::new("tau", 3.0, "number of sinc lobes in the window");
+
+static FILTER_INFOS: &[ComponentInfo] = &[
+    ComponentInfo {
+        name: "box",
+        doc: "constant weight over the radius (one sample per pixel reproduces the sample)",
+        params: &[BOX_RADIUS[0].decl(), BOX_RADIUS[1].decl()],
+    },
+    ComponentInfo {
+        name: "triangle",
+        doc: "tent: (xwidth - |x|)(ywidth - |y|)",
+        params: &[TRIANGLE_RADIUS[0].decl(), TRIANGLE_RADIUS[1].decl()],
+    },
+    ComponentInfo {
+        name: "gaussian",
+        doc: "exp(-alpha x^2) - exp(-alpha xwidth^2), per axis",
+        params: &[
+            GAUSSIAN_RADIUS[0].decl(),
+            GAUSSIAN_RADIUS[1].decl(),
+            ALPHA.decl(),
+        ],
+    },
+    ComponentInfo {
+        name: "mitchell",
+        doc: "Mitchell–Netravali cubic (B, C), stretched to the radius",
+        params: &[
+            MITCHELL_RADIUS[0].decl(),
+            MITCHELL_RADIUS[1].decl(),
+            B.decl(),
+            C.decl(),
+        ],
+    },
+    ComponentInfo {
+        name: "sinc",
+        doc: "sinc(x) windowed by the Lanczos window sinc(x / tau), zero beyond the radius",
+        params: &[SINC_RADIUS[0].decl(), SINC_RADIUS[1].decl(), TAU.decl()],
+    },
+];
 
 /// The filters [`create_filter`] knows, with their parameters.
 pub fn filter_infos() -> &'static [ComponentInfo] {
-    &[
-        ComponentInfo {
-            name: "box",
-            doc: "constant weight over the radius (one sample per pixel reproduces the sample)",
-            params: &[
-                ParamDoc {
-                    name: "xwidth",
-                    ty: "float",
-                    default: "0.5",
-                    doc: XWIDTH,
-                },
-                ParamDoc {
-                    name: "ywidth",
-                    ty: "float",
-                    default: "0.5",
-                    doc: YWIDTH,
-                },
-            ],
-        },
-        ComponentInfo {
-            name: "triangle",
-            doc: "tent: (xwidth - |x|)(ywidth - |y|)",
-            params: &[
-                ParamDoc {
-                    name: "xwidth",
-                    ty: "float",
-                    default: "2",
-                    doc: XWIDTH,
-                },
-                ParamDoc {
-                    name: "ywidth",
-                    ty: "float",
-                    default: "2",
-                    doc: YWIDTH,
-                },
-            ],
-        },
-        ComponentInfo {
-            name: "gaussian",
-            doc: "exp(-alpha x^2) - exp(-alpha xwidth^2), per axis",
-            params: &[
-                ParamDoc {
-                    name: "xwidth",
-                    ty: "float",
-                    default: "2",
-                    doc: XWIDTH,
-                },
-                ParamDoc {
-                    name: "ywidth",
-                    ty: "float",
-                    default: "2",
-                    doc: YWIDTH,
-                },
-                ParamDoc {
-                    name: "alpha",
-                    ty: "float",
-                    default: "2",
-                    doc: "falloff rate",
-                },
-            ],
-        },
-        ComponentInfo {
-            name: "mitchell",
-            doc: "Mitchell–Netravali cubic (B, C), stretched to the radius",
-            params: &[
-                ParamDoc {
-                    name: "xwidth",
-                    ty: "float",
-                    default: "2",
-                    doc: XWIDTH,
-                },
-                ParamDoc {
-                    name: "ywidth",
-                    ty: "float",
-                    default: "2",
-                    doc: YWIDTH,
-                },
-                ParamDoc {
-                    name: "B",
-                    ty: "float",
-                    default: "1/3",
-                    doc: "blur parameter",
-                },
-                ParamDoc {
-                    name: "C",
-                    ty: "float",
-                    default: "1/3",
-                    doc: "ringing parameter",
-                },
-            ],
-        },
-        ComponentInfo {
-            name: "sinc",
-            doc: "sinc(x) windowed by the Lanczos window sinc(x / tau), zero beyond the radius",
-            params: &[
-                ParamDoc {
-                    name: "xwidth",
-                    ty: "float",
-                    default: "4",
-                    doc: XWIDTH,
-                },
-                ParamDoc {
-                    name: "ywidth",
-                    ty: "float",
-                    default: "4",
-                    doc: YWIDTH,
-                },
-                ParamDoc {
-                    name: "tau",
-                    ty: "float",
-                    default: "3",
-                    doc: "number of sinc lobes in the window",
-                },
-            ],
-        },
-    ]
+    FILTER_INFOS
 }
 
-fn positive(desc: &NamedDesc, name: &str, default: f32) -> Result<f32, ParamError> {
-    let v = desc.params.float(name, default)?;
+fn positive(desc: &NamedDesc, p: &FloatParam) -> Result<f32, ParamError> {
+    let v = p.read(&desc.params)?;
     if !(v.is_finite() && v > 0.0) {
         return Err(desc.params.error_at(
-            name,
+            p.name,
             format!(
-                "filter \"{}\": \"{name}\" must be a positive number, got {v}",
-                desc.kind
+                "filter \"{}\": \"{}\" must be a positive number, got {v}",
+                desc.kind, p.name
             ),
         ));
     }
     Ok(v)
 }
 
-fn nonneg(desc: &NamedDesc, name: &str, default: f32) -> Result<f32, ParamError> {
-    let v = desc.params.float(name, default)?;
+fn finite(desc: &NamedDesc, p: &FloatParam) -> Result<f32, ParamError> {
+    let v = p.read(&desc.params)?;
     if !v.is_finite() {
         return Err(desc.params.error_at(
-            name,
+            p.name,
             format!(
-                "filter \"{}\": \"{name}\" must be finite, got {v}",
-                desc.kind
+                "filter \"{}\": \"{}\" must be finite, got {v}",
+                desc.kind, p.name
             ),
         ));
     }
     Ok(v)
+}
+
+/// A filter's radii, checked against [`MAX_FILTER_RADIUS`].
+fn radius(desc: &NamedDesc, decl: &[FloatParam; 2]) -> Result<[f32; 2], ParamError> {
+    let r = [positive(desc, &decl[0])?, positive(desc, &decl[1])?];
+    for (p, r) in decl.iter().zip(r) {
+        if r > MAX_FILTER_RADIUS {
+            return Err(desc.params.error_at(
+                p.name,
+                format!(
+                    "filter radius \"{}\" {r} exceeds the limit of {MAX_FILTER_RADIUS} pixels",
+                    p.name
+                ),
+            ));
+        }
+    }
+    Ok(r)
 }
 
 /// Largest accepted filter radius in pixels (a larger one would make every
@@ -219,39 +176,22 @@ pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
                     .join(", ")
             ),
         })?;
-    let d = |n: &str| -> f32 {
-        info.params
-            .iter()
-            .find(|p| p.name == n)
-            .map(|p| match p.default {
-                "1/3" => 1.0 / 3.0,
-                s => s.parse().unwrap_or(0.0),
-            })
-            .unwrap_or(0.0)
-    };
-    let rx = positive(desc, "xwidth", d("xwidth"))?;
-    let ry = positive(desc, "ywidth", d("ywidth"))?;
-    for (n, r) in [("xwidth", rx), ("ywidth", ry)] {
-        if r > MAX_FILTER_RADIUS {
-            return Err(desc.params.error_at(
-                n,
-                format!(
-                    "filter radius \"{n}\" {r} exceeds the limit of {MAX_FILTER_RADIUS} pixels"
-                ),
-            ));
-        }
-    }
-    let radius = [rx, ry];
     let filter: Box<dyn Filter> = match info.name {
-        "box" => Box::new(BoxFilter::new(radius)),
-        "triangle" => Box::new(TriangleFilter::new(radius)),
-        "gaussian" => Box::new(GaussianFilter::new(radius, positive(desc, "alpha", 2.0)?)),
-        "mitchell" => Box::new(MitchellFilter::new(
-            radius,
-            nonneg(desc, "B", 1.0 / 3.0)?,
-            nonneg(desc, "C", 1.0 / 3.0)?,
+        "box" => Box::new(BoxFilter::new(radius(desc, &BOX_RADIUS)?)),
+        "triangle" => Box::new(TriangleFilter::new(radius(desc, &TRIANGLE_RADIUS)?)),
+        "gaussian" => Box::new(GaussianFilter::new(
+            radius(desc, &GAUSSIAN_RADIUS)?,
+            positive(desc, &ALPHA)?,
         )),
-        "sinc" => Box::new(LanczosSincFilter::new(radius, positive(desc, "tau", 3.0)?)),
+        "mitchell" => Box::new(MitchellFilter::new(
+            radius(desc, &MITCHELL_RADIUS)?,
+            finite(desc, &B)?,
+            finite(desc, &C)?,
+        )),
+        "sinc" => Box::new(LanczosSincFilter::new(
+            radius(desc, &SINC_RADIUS)?,
+            positive(desc, &TAU)?,
+        )),
         _ => unreachable!("filter_infos and create_filter disagree"),
     };
     let known: Vec<&str> = info.params.iter().map(|p| p.name).collect();

@@ -54,7 +54,7 @@ pub use whitted::Whitted;
 
 use glam::Vec3;
 use nyquist_sampling::Sampler;
-use nyquist_scene::info::{ComponentInfo, ParamDoc};
+use nyquist_scene::info::{ComponentInfo, FloatParam, IntParam, StrParam};
 use nyquist_scene::scene_desc::NamedDesc;
 use nyquist_scene::{Ray, RayDifferential, Rgb, SurfaceInteraction};
 
@@ -117,77 +117,63 @@ pub trait Integrator: Send + Sync + std::fmt::Debug {
     ) -> Rgb;
 }
 
+const MAXDEPTH: IntParam = IntParam::new("maxdepth", 5, "specular bounces");
+const PATH_MAXDEPTH: IntParam = MAXDEPTH.with_doc("path length");
+const STRATEGY: StrParam = StrParam::new(
+    "strategy",
+    "all",
+    "all (every light, nsamples each, sampler arrays) or one",
+);
+const SAMPLELAYOUT: StrParam = StrParam::new(
+    "samplelayout",
+    "pbrt-v3",
+    "nyquist: pbrt-v3 (per depth, per light: 2D light + 2D BSDF arrays) or pbrt-v1 (once, per light: 2D light, 2D BSDF, 1D component; reused at every depth)",
+);
+const RRTHRESHOLD: FloatParam = FloatParam::new(
+    "rrthreshold",
+    1.0,
+    "roulette when the throughput's max component is below this",
+);
+const LIGHTSAMPLESTRATEGY: StrParam = StrParam::new(
+    "lightsamplestrategy",
+    "uniform",
+    "accepted; nyquist always picks lights uniformly",
+);
+
+static INTEGRATOR_INFOS: &[ComponentInfo] = &[
+    ComponentInfo {
+        name: "directlighting",
+        doc: "direct lighting with MIS, specular reflection/refraction to maxdepth (pbrt-v1's default)",
+        params: &[MAXDEPTH.decl(), STRATEGY.decl(), SAMPLELAYOUT.decl()],
+    },
+    ComponentInfo {
+        name: "whitted",
+        doc: "Whitted ray tracing: one sample per light, specular recursion",
+        params: &[MAXDEPTH.decl()],
+    },
+    ComponentInfo {
+        name: "path",
+        doc: "path tracing with next-event estimation, MIS and Russian roulette after 3 bounces (pbrt-v3's default)",
+        params: &[
+            PATH_MAXDEPTH.decl(),
+            RRTHRESHOLD.decl(),
+            LIGHTSAMPLESTRATEGY.decl(),
+        ],
+    },
+];
+
 /// The integrators nyquist knows, with their parameters.
 pub fn integrator_infos() -> &'static [ComponentInfo] {
-    &[
-        ComponentInfo {
-            name: "directlighting",
-            doc: "direct lighting with MIS, specular reflection/refraction to maxdepth (pbrt-v1's default)",
-            params: &[
-                ParamDoc {
-                    name: "maxdepth",
-                    ty: "integer",
-                    default: "5",
-                    doc: "specular bounces",
-                },
-                ParamDoc {
-                    name: "strategy",
-                    ty: "string",
-                    default: "all",
-                    doc: "all (every light, nsamples each, sampler arrays) or one",
-                },
-                ParamDoc {
-                    name: "samplelayout",
-                    ty: "string",
-                    default: "pbrt-v3",
-                    doc: "nyquist: pbrt-v3 (per depth, per light: 2D light + 2D BSDF arrays) or pbrt-v1 (once, per light: 2D light, 2D BSDF, 1D component; reused at every depth)",
-                },
-            ],
-        },
-        ComponentInfo {
-            name: "whitted",
-            doc: "Whitted ray tracing: one sample per light, specular recursion",
-            params: &[ParamDoc {
-                name: "maxdepth",
-                ty: "integer",
-                default: "5",
-                doc: "specular bounces",
-            }],
-        },
-        ComponentInfo {
-            name: "path",
-            doc: "path tracing with next-event estimation, MIS and Russian roulette after 3 bounces (pbrt-v3's default)",
-            params: &[
-                ParamDoc {
-                    name: "maxdepth",
-                    ty: "integer",
-                    default: "5",
-                    doc: "path length",
-                },
-                ParamDoc {
-                    name: "rrthreshold",
-                    ty: "float",
-                    default: "1",
-                    doc: "roulette when the throughput's max component is below this",
-                },
-                ParamDoc {
-                    name: "lightsamplestrategy",
-                    ty: "string",
-                    default: "uniform",
-                    doc: "accepted; nyquist always picks lights uniformly",
-                },
-            ],
-        },
-    ]
+    INTEGRATOR_INFOS
 }
 
-fn max_depth(desc: &NamedDesc) -> Result<u32, RenderError> {
-    let d = desc.params.int("maxdepth", 5)?;
+fn max_depth(desc: &NamedDesc, decl: &IntParam) -> Result<u32, RenderError> {
+    let d = decl.read(&desc.params)?;
     if !(0..=10_000).contains(&d) {
         return Err(desc
             .params
             .error_at(
-                "maxdepth",
+                decl.name,
                 format!("\"maxdepth\" must be in 0..=10000, got {d}"),
             )
             .into());
@@ -202,7 +188,7 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
     let kind = desc.kind.as_str();
     let i: Box<dyn Integrator> = match kind {
         "directlighting" => {
-            let strategy = match p.string("strategy", "all")?.as_str() {
+            let strategy = match STRATEGY.read(p)?.as_str() {
                 "all" => LightStrategy::All,
                 "one" => LightStrategy::One,
                 other => {
@@ -214,7 +200,7 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
                         .into());
                 }
             };
-            let layout = match p.string("samplelayout", "pbrt-v3")?.as_str() {
+            let layout = match SAMPLELAYOUT.read(p)?.as_str() {
                 "pbrt-v3" | "v3" => SampleLayout::PbrtV3,
                 "pbrt-v1" | "v1" => SampleLayout::PbrtV1,
                 other => {
@@ -226,14 +212,14 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
                         .into());
                 }
             };
-            Box::new(DirectLighting::new(max_depth(desc)?, strategy).with_layout(layout))
+            Box::new(DirectLighting::new(max_depth(desc, &MAXDEPTH)?, strategy).with_layout(layout))
         }
-        "whitted" => Box::new(Whitted::new(max_depth(desc)?)),
+        "whitted" => Box::new(Whitted::new(max_depth(desc, &MAXDEPTH)?)),
         "path" => {
-            let _ = p.string("lightsamplestrategy", "uniform")?;
+            let _ = LIGHTSAMPLESTRATEGY.read(p)?;
             Box::new(PathIntegrator::new(
-                max_depth(desc)?,
-                p.float("rrthreshold", 1.0)?,
+                max_depth(desc, &PATH_MAXDEPTH)?,
+                RRTHRESHOLD.read(p)?,
             ))
         }
         other => {

@@ -33,7 +33,9 @@ pub use spot::SpotLight;
 use std::sync::Arc;
 
 use glam::Vec3;
-use nyquist_scene::info::{ComponentInfo, ParamDoc};
+use nyquist_scene::info::{
+    BoolParam, ComponentInfo, FloatParam, IntParam, ParamDoc, PointParam, RgbParam,
+};
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::scene_desc::{LightDesc, NamedDesc};
 use nyquist_scene::{Rgb, Shape};
@@ -97,144 +99,76 @@ pub trait Light: Send + Sync + std::fmt::Debug {
     }
 }
 
-const SCALE: ParamDoc = ParamDoc {
-    name: "scale",
-    ty: "rgb",
-    default: "1",
-    doc: "factor on the emission (pbrt-v3)",
-};
-const NSAMPLES: ParamDoc = ParamDoc {
-    name: "nsamples",
-    ty: "integer",
-    default: "1",
-    doc: "shadow samples per shading point (also `samples`)",
-};
+const SCALE: RgbParam = RgbParam::new("scale", [1.0; 3], "factor on the emission (pbrt-v3)");
+const NSAMPLES: IntParam = IntParam::new(
+    "nsamples",
+    1,
+    "shadow samples per shading point (also `samples`)",
+);
+/// pbrt-v1/v2's name of `nsamples`.
+const SAMPLES: &str = "samples";
+const I: RgbParam = RgbParam::new("I", [1.0; 3], "radiant intensity");
+const FROM: PointParam = PointParam::new("from", [0.0; 3], "position");
+const TO: PointParam = PointParam::new("to", [0.0, 0.0, 1.0], "point on the axis");
+const CONEANGLE: FloatParam =
+    FloatParam::new("coneangle", 30.0, "half-angle of the cone, degrees");
+const CONEDELTA: FloatParam = FloatParam::new("conedelta", 5.0, "width of the falloff, degrees");
+const L: RgbParam = RgbParam::new("L", [1.0; 3], "radiance");
+const MAPNAME: ParamDoc = ParamDoc::optional(
+    "mapname",
+    "string",
+    "EXR/PNG lat-long map; missing file: warning, constant L",
+);
+const TWOSIDED: BoolParam = BoolParam::new("twosided", false, "emit on both sides");
+
+static LIGHT_INFOS: &[ComponentInfo] = &[
+    ComponentInfo {
+        name: "point",
+        doc: "isotropic point light of intensity I",
+        params: &[I.decl(), FROM.decl(), SCALE.decl()],
+    },
+    ComponentInfo {
+        name: "spot",
+        doc: "point light restricted to a cone, smooth (delta^4) falloff",
+        params: &[
+            I.with_doc("radiant intensity on the axis").decl(),
+            FROM.decl(),
+            TO.decl(),
+            CONEANGLE.decl(),
+            CONEDELTA.decl(),
+            SCALE.decl(),
+        ],
+    },
+    ComponentInfo {
+        name: "distant",
+        doc: "directional light arriving from `from - to`",
+        params: &[
+            L.decl(),
+            FROM.with_doc("").decl(),
+            TO.with_doc("").decl(),
+            SCALE.decl(),
+        ],
+    },
+    ComponentInfo {
+        name: "infinite",
+        doc: "environment light: constant L, or L times a lat-long map (importance sampled)",
+        params: &[L.decl(), MAPNAME, NSAMPLES.decl(), SCALE.decl()],
+    },
+    ComponentInfo {
+        name: "area",
+        doc: "AreaLightSource: diffuse emitter on each shape (one light per mesh triangle)",
+        params: &[
+            L.with_doc("emitted radiance").decl(),
+            NSAMPLES.decl(),
+            TWOSIDED.decl(),
+            SCALE.decl(),
+        ],
+    },
+];
 
 /// The lights nyquist knows, with their parameters.
 pub fn light_infos() -> &'static [ComponentInfo] {
-    &[
-        ComponentInfo {
-            name: "point",
-            doc: "isotropic point light of intensity I",
-            params: &[
-                ParamDoc {
-                    name: "I",
-                    ty: "rgb",
-                    default: "1",
-                    doc: "radiant intensity",
-                },
-                ParamDoc {
-                    name: "from",
-                    ty: "point",
-                    default: "0 0 0",
-                    doc: "position",
-                },
-                SCALE,
-            ],
-        },
-        ComponentInfo {
-            name: "spot",
-            doc: "point light restricted to a cone, smooth (delta^4) falloff",
-            params: &[
-                ParamDoc {
-                    name: "I",
-                    ty: "rgb",
-                    default: "1",
-                    doc: "radiant intensity on the axis",
-                },
-                ParamDoc {
-                    name: "from",
-                    ty: "point",
-                    default: "0 0 0",
-                    doc: "position",
-                },
-                ParamDoc {
-                    name: "to",
-                    ty: "point",
-                    default: "0 0 1",
-                    doc: "point on the axis",
-                },
-                ParamDoc {
-                    name: "coneangle",
-                    ty: "float",
-                    default: "30",
-                    doc: "half-angle of the cone, degrees",
-                },
-                ParamDoc {
-                    name: "conedelta",
-                    ty: "float",
-                    default: "5",
-                    doc: "width of the falloff, degrees",
-                },
-                SCALE,
-            ],
-        },
-        ComponentInfo {
-            name: "distant",
-            doc: "directional light arriving from `from - to`",
-            params: &[
-                ParamDoc {
-                    name: "L",
-                    ty: "rgb",
-                    default: "1",
-                    doc: "radiance",
-                },
-                ParamDoc {
-                    name: "from",
-                    ty: "point",
-                    default: "0 0 0",
-                    doc: "",
-                },
-                ParamDoc {
-                    name: "to",
-                    ty: "point",
-                    default: "0 0 1",
-                    doc: "",
-                },
-                SCALE,
-            ],
-        },
-        ComponentInfo {
-            name: "infinite",
-            doc: "environment light: constant L, or L times a lat-long map (importance sampled)",
-            params: &[
-                ParamDoc {
-                    name: "L",
-                    ty: "rgb",
-                    default: "1",
-                    doc: "radiance",
-                },
-                ParamDoc {
-                    name: "mapname",
-                    ty: "string",
-                    default: "",
-                    doc: "EXR/PNG lat-long map; missing file: warning, constant L",
-                },
-                NSAMPLES,
-                SCALE,
-            ],
-        },
-        ComponentInfo {
-            name: "area",
-            doc: "AreaLightSource: diffuse emitter on each shape (one light per mesh triangle)",
-            params: &[
-                ParamDoc {
-                    name: "L",
-                    ty: "rgb",
-                    default: "1",
-                    doc: "emitted radiance",
-                },
-                NSAMPLES,
-                ParamDoc {
-                    name: "twosided",
-                    ty: "bool",
-                    default: "false",
-                    doc: "emit on both sides",
-                },
-                SCALE,
-            ],
-        },
-    ]
+    LIGHT_INFOS
 }
 
 fn known(kind: &str) -> Vec<&'static str> {
@@ -243,21 +177,21 @@ fn known(kind: &str) -> Vec<&'static str> {
         .find(|i| i.name == kind)
         .map(|i| i.params.iter().map(|d| d.name).collect())
         .unwrap_or_default();
-    v.push("samples");
+    v.push(SAMPLES);
     v
 }
 
 fn scale(p: &ParamSet) -> Result<Rgb, RenderError> {
-    Ok(p.rgb("scale", Rgb::WHITE)?)
+    Ok(SCALE.read(p)?)
 }
 
 fn nsamples(p: &ParamSet) -> Result<u32, RenderError> {
-    let n = if p.contains("samples") {
-        p.int("samples", 1)?
+    let n = if p.contains(SAMPLES) {
+        p.int(SAMPLES, NSAMPLES.default)?
     } else {
-        p.int("nsamples", 1)?
+        NSAMPLES.read(p)?
     };
-    p.mark_used("nsamples");
+    p.mark_used(NSAMPLES.name);
     if !(1..=65536).contains(&n) {
         return Err(p
             .error_at(
@@ -280,36 +214,36 @@ pub fn create_light(
     let loc = desc.desc.loc.clone().or_else(|| p.loc.clone());
     let light: Arc<dyn Light> = match kind {
         "point" => {
-            let i = p.rgb("I", Rgb::WHITE)? * scale(p)?;
+            let i = I.read(p)? * scale(p)?;
             Arc::new(PointLight {
-                p: t.point(p.vec3("from", Vec3::ZERO)?),
+                p: t.point(FROM.read(p)?),
                 i,
             })
         }
         "spot" => {
-            let i = p.rgb("I", Rgb::WHITE)? * scale(p)?;
-            let from = p.vec3("from", Vec3::ZERO)?;
-            let to = p.vec3("to", Vec3::Z)?;
-            let cone = p.float("coneangle", 30.0)?;
-            let delta = p.float("conedelta", 5.0)?;
+            let i = I.read(p)? * scale(p)?;
+            let from = FROM.read(p)?;
+            let to = TO.read(p)?;
+            let cone = CONEANGLE.read(p)?;
+            let delta = CONEDELTA.read(p)?;
             let dir = t.vector(to - from).try_normalize().ok_or_else(|| {
                 RenderError::from(p.error_at("to", "spot light: \"from\" and \"to\" coincide"))
             })?;
             Arc::new(SpotLight::new(t.point(from), dir, i, cone, delta))
         }
         "distant" => {
-            let l = p.rgb("L", Rgb::WHITE)? * scale(p)?;
-            let from = p.vec3("from", Vec3::ZERO)?;
-            let to = p.vec3("to", Vec3::Z)?;
+            let l = L.read(p)? * scale(p)?;
+            let from = FROM.read(p)?;
+            let to = TO.read(p)?;
             let w = t.vector(from - to).try_normalize().ok_or_else(|| {
                 RenderError::from(p.error_at("to", "distant light: \"from\" and \"to\" coincide"))
             })?;
             Arc::new(DistantLight { w, l })
         }
         "infinite" | "exinfinite" => {
-            let l = p.rgb("L", Rgb::WHITE)? * scale(p)?;
+            let l = L.read(p)? * scale(p)?;
             let n = nsamples(p)?;
-            let map = match p.filename("mapname")? {
+            let map = match p.filename(MAPNAME.name)? {
                 None => None,
                 Some(path) if !path.exists() => {
                     warnings.push(warn_at(
@@ -363,9 +297,9 @@ impl AreaLightSettings {
             ));
         }
         let s = AreaLightSettings {
-            l: p.rgb("L", Rgb::WHITE)? * scale(p)?,
+            l: L.read(p)? * scale(p)?,
             n_samples: nsamples(p)?,
-            two_sided: p.bool("twosided", false)?,
+            two_sided: TWOSIDED.read(p)?,
         };
         p.check_all_used(
             &format!("AreaLightSource \"{}\"", desc.kind),

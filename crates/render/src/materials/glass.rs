@@ -1,12 +1,26 @@
 //! The glass material.
 
+use nyquist_scene::info::{BoolParam, FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
-use nyquist_scene::{Rgb, SurfaceInteraction};
+use nyquist_scene::SurfaceInteraction;
 
-use super::{Material, frame};
+use super::{rgb_tex, Material, frame};
 use crate::bxdf::{Bsdf, Bxdf, Fresnel, SpecularReflection, SpecularTransmission};
 use crate::error::RenderError;
-use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, spectrum_param};
+use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
+
+pub(super) const KR: RgbParam =
+    RgbParam::new("Kr", [1.0; 3], "reflection scale").listed_as("rgb texture");
+pub(super) const KT: RgbParam =
+    RgbParam::new("Kt", [1.0; 3], "transmission scale").listed_as("rgb texture");
+pub(super) const INDEX: FloatParam =
+    FloatParam::new("index", 1.5, "index of refraction (pbrt-v1/v3)");
+pub(super) const ETA: FloatParam =
+    FloatParam::new("eta", 1.5, "index of refraction (pbrt-v3/v4 name)");
+pub(super) const UROUGHNESS: FloatParam =
+    FloatParam::new("uroughness", 0.0, "rough glass is not implemented (warning)");
+pub(super) const VROUGHNESS: FloatParam = UROUGHNESS.with_name("vroughness");
+pub(super) const REMAPROUGHNESS: BoolParam = super::REMAP.with_doc("accepted");
 
 /// Smooth dielectric: specular reflection (Kr) and refraction (Kt) weighted
 /// by the Fresnel term of index `eta` (outside: 1).
@@ -22,12 +36,12 @@ pub struct Glass {
 impl Glass {
     /// Reads `Kr` (1), `Kt` (1), roughness parameters (accepted), with index `eta`.
     pub fn new(p: &ParamSet, t: &TextureTable, eta: f32) -> Result<Self, RenderError> {
-        let ur = p.float("uroughness", 0.0)?;
-        let vr = p.float("vroughness", 0.0)?;
-        let _ = p.bool("remaproughness", true)?;
+        let ur = UROUGHNESS.read(p)?;
+        let vr = VROUGHNESS.read(p)?;
+        let _ = REMAPROUGHNESS.read(p)?;
         Ok(Glass {
-            kr: spectrum_param(p, "Kr", Rgb::WHITE, t)?,
-            kt: spectrum_param(p, "Kt", Rgb::WHITE, t)?,
+            kr: rgb_tex(p, &KR, t)?,
+            kt: rgb_tex(p, &KT, t)?,
             eta,
             rough: ur != 0.0 || vr != 0.0,
         })

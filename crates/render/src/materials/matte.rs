@@ -3,12 +3,18 @@
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
-use super::{Material, frame};
+use nyquist_scene::info::{FloatParam, RgbParam};
+
+use super::{Material, float_tex, frame, rgb_tex};
 use crate::bxdf::{Bsdf, Bxdf, Lambertian, OrenNayar};
 use crate::error::RenderError;
 use crate::textures::{
-    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable, float_param, spectrum_param,
+    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable,
 };
+
+pub(super) const KD: RgbParam = RgbParam::new("Kd", [0.5; 3], "reflectance").listed_as("rgb texture");
+pub(super) const SIGMA: FloatParam =
+    FloatParam::new("sigma", 0.0, "Oren-Nayar slope deviation, degrees").listed_as("float texture");
 
 /// Diffuse reflection: Lambert, or Oren–Nayar where `sigma` > 0.
 #[derive(Debug)]
@@ -21,8 +27,8 @@ impl Matte {
     /// Reads `Kd` (0.5) and `sigma` (0).
     pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
         Ok(Matte {
-            kd: spectrum_param(p, "Kd", Rgb::splat(0.5), t)?,
-            sigma: float_param(p, "sigma", 0.0, t)?,
+            kd: rgb_tex(p, &KD, t)?,
+            sigma: float_tex(p, &SIGMA, t)?,
         })
     }
 

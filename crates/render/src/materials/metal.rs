@@ -1,19 +1,27 @@
 //! The metal material.
 
+use nyquist_scene::info::{FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
-use super::{Material, Roughness, frame};
+use super::{rgb_tex, Material, Roughness, frame};
 use crate::bxdf::{Bsdf, Bxdf, Fresnel, TorranceSparrow};
 use crate::error::RenderError;
-use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, spectrum_param};
+use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
 
-/// RGB approximation of copper's complex index of refraction, pbrt-v3's
-/// default metal (its sampled spectra reduced to sRGB primaries; these
-/// commonly used values appear in pbrt-v3's scenes).
-pub const COPPER_ETA: Rgb = Rgb::new(0.200_438, 0.924_033, 1.102_212);
-/// See [`COPPER_ETA`].
-pub const COPPER_K: Rgb = Rgb::new(3.912_949, 2.452_848, 2.142_188);
+/// Copper's complex index of refraction as RGB, pbrt-v3's default metal
+/// (its sampled spectra reduced to sRGB primaries; these commonly used values
+/// appear in pbrt-v3's scenes): real part `eta`, absorption `k`.
+pub(super) const ETA: RgbParam =
+    RgbParam::new("eta", [0.200_438, 0.924_033, 1.102_212], "real index (copper)")
+        .listed_as("rgb texture");
+/// See [`ETA`].
+pub(super) const K: RgbParam =
+    RgbParam::new("k", [3.912_949, 2.452_848, 2.142_188], "absorption (copper)")
+        .listed_as("rgb texture");
+pub(super) const ROUGHNESS: FloatParam = super::ROUGHNESS
+    .with_default(0.01)
+    .with_doc("isotropic roughness");
 
 /// Torrance–Sparrow with the exact conductor Fresnel term.
 #[derive(Debug)]
@@ -27,9 +35,9 @@ impl Metal {
     /// Reads `eta`, `k` (copper), `roughness` (0.01), `uroughness`, `vroughness`, `remaproughness`.
     pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
         Ok(Metal {
-            eta: spectrum_param(p, "eta", COPPER_ETA, t)?,
-            k: spectrum_param(p, "k", COPPER_K, t)?,
-            rough: Roughness::read(p, 0.01, true, t)?,
+            eta: rgb_tex(p, &ETA, t)?,
+            k: rgb_tex(p, &K, t)?,
+            rough: Roughness::read(p, &ROUGHNESS, true, t)?,
         })
     }
 }

@@ -1,12 +1,15 @@
 //! The mirror material.
 
+use nyquist_scene::info::{RgbParam};
 use nyquist_scene::params::ParamSet;
-use nyquist_scene::{Rgb, SurfaceInteraction};
+use nyquist_scene::SurfaceInteraction;
 
-use super::{Material, frame};
+use super::{rgb_tex, Material, frame};
 use crate::bxdf::{Bsdf, Bxdf, Fresnel, SpecularReflection};
 use crate::error::RenderError;
-use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, spectrum_param};
+use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
+
+pub(super) const KR: RgbParam = RgbParam::new("Kr", [0.9; 3], "reflectance").listed_as("rgb texture");
 
 /// A perfect mirror of reflectance Kr (no Fresnel falloff).
 #[derive(Debug)]
@@ -18,7 +21,7 @@ impl Mirror {
     /// Reads `Kr` (0.9).
     pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
         Ok(Mirror {
-            kr: spectrum_param(p, "Kr", Rgb::splat(0.9), t)?,
+            kr: rgb_tex(p, &KR, t)?,
         })
     }
 }

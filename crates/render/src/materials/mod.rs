@@ -44,13 +44,15 @@ pub use uber::Uber;
 use std::sync::Arc;
 
 use nyquist_scene::SurfaceInteraction;
-use nyquist_scene::info::{ComponentInfo, ParamDoc};
+use nyquist_scene::info::{BoolParam, ComponentInfo, FloatParam, ParamDoc, RgbParam, StrParam};
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::scene_desc::MaterialDesc;
 
 use crate::bxdf::{Bsdf, MicrofacetDistribution, roughness_to_alpha};
 use crate::error::{RenderError, warn_at};
-use crate::textures::{FloatTexture, TextureEvalContext, TextureTable, float_param};
+use crate::textures::{
+    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable, float_param, spectrum_param,
+};
 
 /// A surface's scattering, evaluated per hit.
 pub trait Material: Send + Sync + std::fmt::Debug {
@@ -91,38 +93,36 @@ pub(crate) enum DistKind {
 }
 
 impl Roughness {
-    /// Reads `roughness` (or `uroughness`/`vroughness` where `anisotropic`),
-    /// `remaproughness` and nyquist's `distribution`.
+    /// Reads `roughness` (declared by `rough`, or `uroughness`/`vroughness`
+    /// where `anisotropic`, defaulting to it), `remaproughness` and nyquist's
+    /// `distribution`.
     pub fn read(
         p: &ParamSet,
-        default: f32,
+        rough: &FloatParam,
         anisotropic: bool,
         textures: &TextureTable,
     ) -> Result<Self, RenderError> {
-        let r = float_param(p, "roughness", default, textures)?;
+        let r = float_tex(p, rough, textures)?;
         let (u, v) = if anisotropic {
-            let u = if p.contains("uroughness") {
-                float_param(p, "uroughness", default, textures)?
-            } else {
-                r.clone()
+            let along = |d: &ParamDoc| -> Result<FloatTexture, RenderError> {
+                if p.contains(d.name) {
+                    float_param(p, d.name, rough.default, textures)
+                } else {
+                    Ok(r.clone())
+                }
             };
-            let v = if p.contains("vroughness") {
-                float_param(p, "vroughness", default, textures)?
-            } else {
-                r.clone()
-            };
-            (u, v)
+            (along(&UROUGHNESS)?, along(&VROUGHNESS)?)
         } else {
             (r.clone(), r)
         };
-        let kind = match p.string("distribution", "trowbridgereitz")?.as_str() {
+        let kind = match DIST.read(p)?.as_str() {
             "trowbridgereitz" | "ggx" => DistKind::TrowbridgeReitz,
             "beckmann" => DistKind::Beckmann,
             "blinn" => DistKind::Blinn,
             other => {
                 return Err(p
                     .error_at(
-                        "distribution",
+                        DIST.name,
                         format!(
                             "unknown distribution \"{other}\" (trowbridgereitz, beckmann, blinn)"
                         ),
@@ -133,7 +133,7 @@ impl Roughness {
         Ok(Roughness {
             u,
             v,
-            remap: p.bool("remaproughness", true)?,
+            remap: REMAP.read(p)?,
             kind,
         })
     }
@@ -162,293 +162,153 @@ impl Roughness {
     }
 }
 
-const ROUGH: ParamDoc = ParamDoc {
-    name: "roughness",
-    ty: "float texture",
-    default: "0.1",
-    doc: "microfacet roughness",
-};
-const REMAP: ParamDoc = ParamDoc {
-    name: "remaproughness",
-    ty: "bool",
-    default: "true",
-    doc: "map roughness to alpha (pbrt-v3); false: roughness is alpha",
-};
-const DIST: ParamDoc = ParamDoc {
-    name: "distribution",
-    ty: "string",
-    default: "trowbridgereitz",
-    doc: "nyquist: trowbridgereitz, beckmann, or blinn (pbrt-v1 plastic, exponent 1/roughness)",
-};
-const BUMP: ParamDoc = ParamDoc {
-    name: "bumpmap",
-    ty: "float texture",
-    default: "",
-    doc: "displacement for bump mapping",
-};
+/// A float parameter that may be a texture, read through its declaration.
+pub(crate) fn float_tex(
+    p: &ParamSet,
+    d: &FloatParam,
+    t: &TextureTable,
+) -> Result<FloatTexture, RenderError> {
+    float_param(p, d.name, d.default, t)
+}
+
+/// An RGB parameter that may be a texture, read through its declaration.
+pub(crate) fn rgb_tex(
+    p: &ParamSet,
+    d: &RgbParam,
+    t: &TextureTable,
+) -> Result<SpectrumTexture, RenderError> {
+    spectrum_param(p, d.name, d.default_rgb(), t)
+}
+
+/// The glossy materials' roughness (each material sets its default and doc).
+const ROUGHNESS: FloatParam =
+    FloatParam::new("roughness", 0.1, "microfacet roughness").listed_as("float texture");
+const UROUGHNESS: ParamDoc =
+    ParamDoc::derived("uroughness", "float texture", "roughness", "roughness along u");
+const VROUGHNESS: ParamDoc =
+    ParamDoc::derived("vroughness", "float texture", "roughness", "roughness along v");
+const REMAP: BoolParam = BoolParam::new(
+    "remaproughness",
+    true,
+    "map roughness to alpha (pbrt-v3); false: roughness is alpha",
+);
+const DIST: StrParam = StrParam::new(
+    "distribution",
+    "trowbridgereitz",
+    "nyquist: trowbridgereitz, beckmann, or blinn (pbrt-v1 plastic, exponent 1/roughness)",
+);
+const BUMP: ParamDoc =
+    ParamDoc::optional("bumpmap", "float texture", "displacement for bump mapping");
+
+static MATERIAL_INFOS: &[ComponentInfo] = &[
+    ComponentInfo {
+        name: "matte",
+        doc: "diffuse: Lambert, or Oren-Nayar for sigma > 0",
+        params: &[matte::KD.decl(), matte::SIGMA.decl(), BUMP],
+    },
+    ComponentInfo {
+        name: "plastic",
+        doc: "Lambert(Kd) + Torrance-Sparrow(Ks) with pbrt's dielectric Fresnel (1.5, 1)",
+        params: &[
+            plastic::KD.decl(),
+            plastic::KS.decl(),
+            plastic::ROUGHNESS.decl(),
+            REMAP.decl(),
+            DIST.decl(),
+            BUMP,
+        ],
+    },
+    ComponentInfo {
+        name: "mirror",
+        doc: "perfect specular reflection",
+        params: &[mirror::KR.decl(), BUMP],
+    },
+    ComponentInfo {
+        name: "glass",
+        doc: "specular reflection and refraction with the dielectric Fresnel term",
+        params: &[
+            glass::KR.decl(),
+            glass::KT.decl(),
+            glass::INDEX.decl(),
+            glass::ETA.decl(),
+            glass::UROUGHNESS.decl(),
+            glass::VROUGHNESS.decl(),
+            glass::REMAPROUGHNESS.decl(),
+            BUMP,
+        ],
+    },
+    ComponentInfo {
+        name: "metal",
+        doc: "Torrance-Sparrow with the conductor Fresnel term (default copper)",
+        params: &[
+            metal::ETA.decl(),
+            metal::K.decl(),
+            metal::ROUGHNESS.decl(),
+            UROUGHNESS,
+            VROUGHNESS,
+            REMAP.decl(),
+            DIST.decl(),
+            BUMP,
+        ],
+    },
+    ComponentInfo {
+        name: "substrate",
+        doc: "Ashikhmin-Shirley diffuse substrate under a glossy coat",
+        params: &[
+            substrate::KD.decl(),
+            substrate::KS.decl(),
+            substrate::ROUGHNESS.decl(),
+            UROUGHNESS,
+            VROUGHNESS,
+            REMAP.decl(),
+            DIST.decl(),
+            BUMP,
+        ],
+    },
+    ComponentInfo {
+        name: "uber",
+        doc: "Lambert + glossy + specular reflection + specular transmission, with opacity",
+        params: &[
+            uber::KD.decl(),
+            uber::KS.decl(),
+            uber::KR.decl(),
+            uber::KT.decl(),
+            uber::ROUGHNESS.decl(),
+            ParamDoc {
+                doc: "along u",
+                ..UROUGHNESS
+            },
+            ParamDoc {
+                doc: "along v",
+                ..VROUGHNESS
+            },
+            glass::ETA.with_doc("index of refraction (also `index`)").decl(),
+            glass::INDEX.with_doc("index of refraction").decl(),
+            uber::OPACITY.decl(),
+            REMAP.decl(),
+            DIST.decl(),
+            BUMP,
+        ],
+    },
+    ComponentInfo {
+        name: "none",
+        doc: "no surface (rays pass through); also `interface`",
+        params: &[],
+    },
+];
 
 /// The materials nyquist knows, with their parameters.
 pub fn material_infos() -> &'static [ComponentInfo] {
-    &[
-        ComponentInfo {
-            name: "matte",
-            doc: "diffuse: Lambert, or Oren-Nayar for sigma > 0",
-            params: &[
-                ParamDoc {
-                    name: "Kd",
-                    ty: "rgb texture",
-                    default: "0.5",
-                    doc: "reflectance",
-                },
-                ParamDoc {
-                    name: "sigma",
-                    ty: "float texture",
-                    default: "0",
-                    doc: "Oren-Nayar slope deviation, degrees",
-                },
-                BUMP,
-            ],
-        },
-        ComponentInfo {
-            name: "plastic",
-            doc: "Lambert(Kd) + Torrance-Sparrow(Ks) with pbrt's dielectric Fresnel (1.5, 1)",
-            params: &[
-                ParamDoc {
-                    name: "Kd",
-                    ty: "rgb texture",
-                    default: "0.25",
-                    doc: "diffuse reflectance",
-                },
-                ParamDoc {
-                    name: "Ks",
-                    ty: "rgb texture",
-                    default: "0.25",
-                    doc: "glossy reflectance",
-                },
-                ROUGH,
-                REMAP,
-                DIST,
-                BUMP,
-            ],
-        },
-        ComponentInfo {
-            name: "mirror",
-            doc: "perfect specular reflection",
-            params: &[
-                ParamDoc {
-                    name: "Kr",
-                    ty: "rgb texture",
-                    default: "0.9",
-                    doc: "reflectance",
-                },
-                BUMP,
-            ],
-        },
-        ComponentInfo {
-            name: "glass",
-            doc: "specular reflection and refraction with the dielectric Fresnel term",
-            params: &[
-                ParamDoc {
-                    name: "Kr",
-                    ty: "rgb texture",
-                    default: "1",
-                    doc: "reflection scale",
-                },
-                ParamDoc {
-                    name: "Kt",
-                    ty: "rgb texture",
-                    default: "1",
-                    doc: "transmission scale",
-                },
-                ParamDoc {
-                    name: "index",
-                    ty: "float",
-                    default: "1.5",
-                    doc: "index of refraction (pbrt-v1/v3)",
-                },
-                ParamDoc {
-                    name: "eta",
-                    ty: "float",
-                    default: "1.5",
-                    doc: "index of refraction (pbrt-v3/v4 name)",
-                },
-                ParamDoc {
-                    name: "uroughness",
-                    ty: "float",
-                    default: "0",
-                    doc: "rough glass is not implemented (warning)",
-                },
-                ParamDoc {
-                    name: "vroughness",
-                    ty: "float",
-                    default: "0",
-                    doc: "rough glass is not implemented (warning)",
-                },
-                ParamDoc {
-                    name: "remaproughness",
-                    ty: "bool",
-                    default: "true",
-                    doc: "accepted",
-                },
-                BUMP,
-            ],
-        },
-        ComponentInfo {
-            name: "metal",
-            doc: "Torrance-Sparrow with the conductor Fresnel term (default copper)",
-            params: &[
-                ParamDoc {
-                    name: "eta",
-                    ty: "rgb texture",
-                    default: "0.2004 0.9240 1.1022",
-                    doc: "real index (copper)",
-                },
-                ParamDoc {
-                    name: "k",
-                    ty: "rgb texture",
-                    default: "3.9129 2.4528 2.1422",
-                    doc: "absorption (copper)",
-                },
-                ParamDoc {
-                    name: "roughness",
-                    ty: "float texture",
-                    default: "0.01",
-                    doc: "isotropic roughness",
-                },
-                ParamDoc {
-                    name: "uroughness",
-                    ty: "float texture",
-                    default: "roughness",
-                    doc: "roughness along u",
-                },
-                ParamDoc {
-                    name: "vroughness",
-                    ty: "float texture",
-                    default: "roughness",
-                    doc: "roughness along v",
-                },
-                REMAP,
-                DIST,
-                BUMP,
-            ],
-        },
-        ComponentInfo {
-            name: "substrate",
-            doc: "Ashikhmin-Shirley diffuse substrate under a glossy coat",
-            params: &[
-                ParamDoc {
-                    name: "Kd",
-                    ty: "rgb texture",
-                    default: "0.5",
-                    doc: "diffuse reflectance",
-                },
-                ParamDoc {
-                    name: "Ks",
-                    ty: "rgb texture",
-                    default: "0.5",
-                    doc: "coat reflectance at normal incidence",
-                },
-                ParamDoc {
-                    name: "uroughness",
-                    ty: "float texture",
-                    default: "0.1",
-                    doc: "roughness along u",
-                },
-                ParamDoc {
-                    name: "vroughness",
-                    ty: "float texture",
-                    default: "0.1",
-                    doc: "roughness along v",
-                },
-                REMAP,
-                DIST,
-                BUMP,
-            ],
-        },
-        ComponentInfo {
-            name: "uber",
-            doc: "Lambert + glossy + specular reflection + specular transmission, with opacity",
-            params: &[
-                ParamDoc {
-                    name: "Kd",
-                    ty: "rgb texture",
-                    default: "0.25",
-                    doc: "diffuse",
-                },
-                ParamDoc {
-                    name: "Ks",
-                    ty: "rgb texture",
-                    default: "0.25",
-                    doc: "glossy",
-                },
-                ParamDoc {
-                    name: "Kr",
-                    ty: "rgb texture",
-                    default: "0",
-                    doc: "specular reflection",
-                },
-                ParamDoc {
-                    name: "Kt",
-                    ty: "rgb texture",
-                    default: "0",
-                    doc: "specular transmission",
-                },
-                ParamDoc {
-                    name: "roughness",
-                    ty: "float texture",
-                    default: "0.1",
-                    doc: "glossy roughness",
-                },
-                ParamDoc {
-                    name: "uroughness",
-                    ty: "float texture",
-                    default: "roughness",
-                    doc: "along u",
-                },
-                ParamDoc {
-                    name: "vroughness",
-                    ty: "float texture",
-                    default: "roughness",
-                    doc: "along v",
-                },
-                ParamDoc {
-                    name: "eta",
-                    ty: "float",
-                    default: "1.5",
-                    doc: "index of refraction (also `index`)",
-                },
-                ParamDoc {
-                    name: "index",
-                    ty: "float",
-                    default: "1.5",
-                    doc: "index of refraction",
-                },
-                ParamDoc {
-                    name: "opacity",
-                    ty: "rgb texture",
-                    default: "1",
-                    doc: "1 - pass-through transmission",
-                },
-                REMAP,
-                DIST,
-                BUMP,
-            ],
-        },
-        ComponentInfo {
-            name: "none",
-            doc: "no surface (rays pass through); also `interface`",
-            params: &[],
-        },
-    ]
+    MATERIAL_INFOS
 }
 
 fn index_param(p: &ParamSet) -> Result<f32, RenderError> {
-    let eta = if p.contains("eta") {
-        p.float("eta", 1.5)?
+    let eta = if p.contains(glass::ETA.name) {
+        glass::ETA.read(p)?
     } else {
-        p.float("index", 1.5)?
+        glass::INDEX.read(p)?
     };
-    p.mark_used("index");
+    p.mark_used(glass::INDEX.name);
     if !(eta.is_finite() && eta > 0.0) {
         return Err(p
             .error_at(
@@ -470,8 +330,8 @@ pub fn create_material(
     let p = &desc.desc.params;
     let loc = desc.desc.loc.clone().or_else(|| p.loc.clone());
     let kind = desc.desc.kind.as_str();
-    let bump = if p.contains("bumpmap") {
-        Some(float_param(p, "bumpmap", 0.0, textures)?)
+    let bump = if p.contains(BUMP.name) {
+        Some(float_param(p, BUMP.name, 0.0, textures)?)
     } else {
         None
     };

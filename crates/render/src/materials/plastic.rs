@@ -1,12 +1,19 @@
 //! The plastic material.
 
+use nyquist_scene::info::{FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
-use nyquist_scene::{Rgb, SurfaceInteraction};
+use nyquist_scene::SurfaceInteraction;
 
-use super::{Material, Roughness, frame};
+use super::{rgb_tex, Material, Roughness, frame};
 use crate::bxdf::{Bsdf, Bxdf, Fresnel, Lambertian, TorranceSparrow};
 use crate::error::RenderError;
-use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, spectrum_param};
+use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
+
+pub(super) const KD: RgbParam =
+    RgbParam::new("Kd", [0.25; 3], "diffuse reflectance").listed_as("rgb texture");
+pub(super) const KS: RgbParam =
+    RgbParam::new("Ks", [0.25; 3], "glossy reflectance").listed_as("rgb texture");
+pub(super) const ROUGHNESS: FloatParam = super::ROUGHNESS;
 
 /// Lambert(Kd) + Torrance–Sparrow(Ks). The Fresnel term is pbrt's
 /// `FresnelDielectric(1.5, 1)` (pbrt-v1 and v3 both pass the indices in
@@ -23,9 +30,9 @@ impl Plastic {
     /// Reads `Kd` (0.25), `Ks` (0.25), `roughness` (0.1), `remaproughness`, `distribution`.
     pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
         Ok(Plastic {
-            kd: spectrum_param(p, "Kd", Rgb::splat(0.25), t)?,
-            ks: spectrum_param(p, "Ks", Rgb::splat(0.25), t)?,
-            rough: Roughness::read(p, 0.1, false, t)?,
+            kd: rgb_tex(p, &KD, t)?,
+            ks: rgb_tex(p, &KS, t)?,
+            rough: Roughness::read(p, &ROUGHNESS, false, t)?,
         })
     }
 }

@@ -1,12 +1,22 @@
 //! The substrate material.
 
+use nyquist_scene::info::{FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
-use nyquist_scene::{Rgb, SurfaceInteraction};
+use nyquist_scene::SurfaceInteraction;
 
-use super::{Material, Roughness, frame};
+use super::{rgb_tex, Material, Roughness, frame};
 use crate::bxdf::{Bsdf, Bxdf, FresnelBlend};
 use crate::error::RenderError;
-use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, spectrum_param};
+use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
+
+pub(super) const KD: RgbParam =
+    RgbParam::new("Kd", [0.5; 3], "diffuse reflectance").listed_as("rgb texture");
+pub(super) const KS: RgbParam = RgbParam::new("Ks", [0.5; 3], "coat reflectance at normal incidence")
+    .listed_as("rgb texture");
+/// pbrt's substrate has only `uroughness`/`vroughness`; nyquist also
+/// takes `roughness` for both (their default).
+pub(super) const ROUGHNESS: FloatParam =
+    super::ROUGHNESS.with_doc("roughness along u and v unless given separately (nyquist)");
 
 /// A diffuse substrate under a glossy coat (Ashikhmin–Shirley).
 #[derive(Debug)]
@@ -19,10 +29,9 @@ pub struct Substrate {
 impl Substrate {
     /// Reads `Kd` (0.5), `Ks` (0.5), `uroughness`/`vroughness` (0.1), `remaproughness`.
     pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
-        let kd = spectrum_param(p, "Kd", Rgb::splat(0.5), t)?;
-        let ks = spectrum_param(p, "Ks", Rgb::splat(0.5), t)?;
-        // substrate has no plain "roughness"; read u/v with default 0.1.
-        let rough = Roughness::read(p, 0.1, true, t)?;
+        let kd = rgb_tex(p, &KD, t)?;
+        let ks = rgb_tex(p, &KS, t)?;
+        let rough = Roughness::read(p, &ROUGHNESS, true, t)?;
         Ok(Substrate { kd, ks, rough })
     }
 }

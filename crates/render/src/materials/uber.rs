@@ -1,14 +1,25 @@
 //! The uber material.
 
+use nyquist_scene::info::{FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
-use super::{Material, Roughness, frame};
+use super::{rgb_tex, Material, Roughness, frame};
 use crate::bxdf::{
     Bsdf, Bxdf, Fresnel, Lambertian, SpecularReflection, SpecularTransmission, TorranceSparrow,
 };
 use crate::error::RenderError;
-use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, spectrum_param};
+use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
+
+pub(super) const KD: RgbParam = RgbParam::new("Kd", [0.25; 3], "diffuse").listed_as("rgb texture");
+pub(super) const KS: RgbParam = RgbParam::new("Ks", [0.25; 3], "glossy").listed_as("rgb texture");
+pub(super) const KR: RgbParam =
+    RgbParam::new("Kr", [0.0; 3], "specular reflection").listed_as("rgb texture");
+pub(super) const KT: RgbParam =
+    RgbParam::new("Kt", [0.0; 3], "specular transmission").listed_as("rgb texture");
+pub(super) const OPACITY: RgbParam =
+    RgbParam::new("opacity", [1.0; 3], "1 - pass-through transmission").listed_as("rgb texture");
+pub(super) const ROUGHNESS: FloatParam = super::ROUGHNESS.with_doc("glossy roughness");
 
 /// pbrt's catch-all: Lambert(Kd), glossy(Ks), specular reflection (Kr) and
 /// specular transmission (Kt), all scaled by `opacity`, plus a pass-through
@@ -28,12 +39,12 @@ impl Uber {
     /// Reads pbrt-v3's uber parameters with index `eta`.
     pub fn new(p: &ParamSet, t: &TextureTable, eta: f32) -> Result<Self, RenderError> {
         Ok(Uber {
-            kd: spectrum_param(p, "Kd", Rgb::splat(0.25), t)?,
-            ks: spectrum_param(p, "Ks", Rgb::splat(0.25), t)?,
-            kr: spectrum_param(p, "Kr", Rgb::BLACK, t)?,
-            kt: spectrum_param(p, "Kt", Rgb::BLACK, t)?,
-            opacity: spectrum_param(p, "opacity", Rgb::WHITE, t)?,
-            rough: Roughness::read(p, 0.1, true, t)?,
+            kd: rgb_tex(p, &KD, t)?,
+            ks: rgb_tex(p, &KS, t)?,
+            kr: rgb_tex(p, &KR, t)?,
+            kt: rgb_tex(p, &KT, t)?,
+            opacity: rgb_tex(p, &OPACITY, t)?,
+            rough: Roughness::read(p, &ROUGHNESS, true, t)?,
             eta,
         })
     }

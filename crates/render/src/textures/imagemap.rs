@@ -18,6 +18,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use nyquist_scene::SourceLoc;
+use nyquist_scene::info::{BoolParam, Example, FloatParam, ParamDoc, StrParam};
 use nyquist_scene::params::{ParamData, ParamSet};
 
 use super::mapping::TextureMapping2D;
@@ -210,6 +211,62 @@ fn is_png(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("png"))
 }
 
+const FILENAME: ParamDoc = ParamDoc::required(
+    "filename",
+    "string",
+    Example::File("docs/checkerboard-jittered-1spp.png"),
+    "the image",
+);
+const WRAP: StrParam = StrParam::new("wrap", "repeat", "repeat, black or clamp");
+const SCALE: FloatParam = FloatParam::new("scale", 1.0, "factor on the texel values");
+const FLIPY: BoolParam = BoolParam::new(
+    "flipy",
+    true,
+    "nyquist: flip the image on load (pbrt-v3/v4); false for pbrt-v1/v2 files",
+);
+const INVERT: BoolParam = BoolParam::new("invert", false, "1 - value (after scale)");
+const GAMMA: ParamDoc = ParamDoc::derived(
+    "gamma",
+    "bool/float",
+    "true for PNG",
+    "bool: decode sRGB; float (pbrt-v1): value^gamma",
+);
+const ENCODING: ParamDoc = ParamDoc::derived(
+    "encoding",
+    "string",
+    "sRGB for PNG",
+    "pbrt-v4: sRGB, linear or \"gamma g\"",
+);
+const TRILINEAR: BoolParam = BoolParam::new(
+    "trilinear",
+    false,
+    "MIP-mapped trilinear lookups (else bilinear)",
+);
+const MAXANISOTROPY: FloatParam = FloatParam::new(
+    "maxanisotropy",
+    8.0,
+    "accepted; EWA is not implemented (trilinear is used)",
+);
+const FILTER: StrParam = StrParam::new(
+    "filter",
+    "bilinear",
+    "pbrt-v4: point, bilinear, trilinear or ewa (ewa is treated as trilinear)",
+);
+
+/// The `imagemap` texture's own parameters (the 2D mapping's come on top).
+pub(super) static PARAMS: &[ParamDoc] = &[
+    FILENAME,
+    WRAP.decl(),
+    SCALE.decl(),
+    FLIPY.decl(),
+    INVERT.decl(),
+    GAMMA,
+    ENCODING,
+    TRILINEAR.decl(),
+    MAXANISOTROPY.decl(),
+    FILTER.decl(),
+];
+
 pub(super) fn create<T: TexValue>(
     p: &ParamSet,
     mapping: TextureMapping2D,
@@ -217,10 +274,10 @@ pub(super) fn create<T: TexValue>(
     warnings: &mut Vec<String>,
     loc: &Option<SourceLoc>,
 ) -> Result<ImageTexture<T>, RenderError> {
-    let path = p.filename("filename")?.ok_or_else(|| {
-        RenderError::from(p.error_at("filename", "imagemap needs a \"string filename\""))
+    let path = p.filename(FILENAME.name)?.ok_or_else(|| {
+        RenderError::from(p.error_at(FILENAME.name, "imagemap needs a \"string filename\""))
     })?;
-    let wrap = match p.string("wrap", "repeat")?.as_str() {
+    let wrap = match WRAP.read(p)?.as_str() {
         "repeat" => WrapMode::Repeat,
         "black" => WrapMode::Black,
         "clamp" => WrapMode::Clamp,
@@ -233,12 +290,12 @@ pub(super) fn create<T: TexValue>(
                 .into());
         }
     };
-    let scale = p.float("scale", 1.0)?;
-    let flip = p.bool("flipy", true)?;
-    let invert = p.bool("invert", false)?;
-    let mut trilinear = p.bool("trilinear", false)?;
-    let _ = p.float("maxanisotropy", 8.0)?;
-    match p.string("filter", "bilinear")?.as_str() {
+    let scale = SCALE.read(p)?;
+    let flip = FLIPY.read(p)?;
+    let invert = INVERT.read(p)?;
+    let mut trilinear = TRILINEAR.read(p)?;
+    let _ = MAXANISOTROPY.read(p)?;
+    match FILTER.read(p)?.as_str() {
         "point" | "bilinear" => {}
         "trilinear" => trilinear = true,
         "ewa" | "EWA" => trilinear = true,
@@ -255,17 +312,17 @@ pub(super) fn create<T: TexValue>(
     } else {
         Encoding::Linear
     };
-    if let Some(g) = p.iter().find(|q| q.name == "gamma").map(|q| q.data.clone()) {
+    if let Some(g) = p.iter().find(|q| q.name == GAMMA.name).map(|q| q.data.clone()) {
         encoding = match g {
             ParamData::Bool(_) => {
-                if p.bool("gamma", false)? {
+                if p.bool(GAMMA.name, false)? {
                     Encoding::Srgb
                 } else {
                     Encoding::Linear
                 }
             }
             ParamData::Float(_) => {
-                let g = p.float("gamma", 1.0)?;
+                let g = p.float(GAMMA.name, 1.0)?;
                 if g == 1.0 {
                     Encoding::Linear
                 } else {
@@ -279,8 +336,8 @@ pub(super) fn create<T: TexValue>(
             }
         };
     }
-    if p.contains("encoding") {
-        let e = p.string("encoding", "")?;
+    if p.contains(ENCODING.name) {
+        let e = p.string(ENCODING.name, "")?;
         encoding = match e.as_str() {
             "sRGB" | "srgb" => Encoding::Srgb,
             "linear" => Encoding::Linear,

@@ -54,11 +54,12 @@ pub enum TextureMapping2D {
 impl TextureMapping2D {
     /// Reads `mapping`, `uscale`, `vscale`, `udelta`, `vdelta`, `v1`, `v2`.
     pub fn from_params(p: &ParamSet, texture_to_world: &Transform) -> Result<Self, RenderError> {
-        let mapping = p.string("mapping", "uv")?;
+        use super::mapping_params::{MAPPING, UDELTA, USCALE, V1, V2, VDELTA, VSCALE};
+        let mapping = MAPPING.read(p)?;
         let m = match mapping.as_str() {
             "uv" => TextureMapping2D::Uv {
-                scale: [p.float("uscale", 1.0)?, p.float("vscale", 1.0)?],
-                delta: [p.float("udelta", 0.0)?, p.float("vdelta", 0.0)?],
+                scale: [USCALE.read(p)?, VSCALE.read(p)?],
+                delta: [UDELTA.read(p)?, VDELTA.read(p)?],
             },
             "spherical" => TextureMapping2D::Spherical {
                 world_to_texture: texture_to_world.inverse(),
@@ -67,18 +68,18 @@ impl TextureMapping2D {
                 world_to_texture: texture_to_world.inverse(),
             },
             "planar" => TextureMapping2D::Planar {
-                vs: p.vec3("v1", Vec3::X)?,
-                vt: p.vec3("v2", Vec3::Y)?,
-                delta: [p.float("udelta", 0.0)?, p.float("vdelta", 0.0)?],
+                vs: V1.read(p)?,
+                vt: V2.read(p)?,
+                delta: [UDELTA.read(p)?, VDELTA.read(p)?],
             },
             other => {
                 return Err(p
-                    .error_at("mapping", format!("unknown texture mapping \"{other}\" (uv, spherical, cylindrical, planar)"))
+                    .error_at(MAPPING.name, format!("unknown texture mapping \"{other}\" (uv, spherical, cylindrical, planar)"))
                     .into());
             }
         };
         // Parameters that belong to other mappings are accepted silently, as pbrt does.
-        for n in ["uscale", "vscale", "udelta", "vdelta", "v1", "v2"] {
+        for n in [USCALE, VSCALE, UDELTA, VDELTA].map(|d| d.name).into_iter().chain([V1.name, V2.name]) {
             p.mark_used(n);
         }
         Ok(m)

@@ -30,7 +30,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use nyquist_scene::Rgb;
-use nyquist_scene::info::{ComponentInfo, ParamDoc};
+use nyquist_scene::info::{ComponentInfo, FloatParam, IntParam, ParamDoc, StrParam};
 use nyquist_scene::params::{ParamData, ParamSet};
 use nyquist_scene::scene_desc::TextureDesc;
 
@@ -112,205 +112,98 @@ pub struct TextureTable {
     images: HashMap<(PathBuf, String), Arc<MipMap>>,
 }
 
+/// The 2D mapping parameters (read by [`TextureMapping2D::from_params`]).
+pub(crate) mod mapping_params {
+    use nyquist_scene::info::{FloatParam, PointParam, StrParam};
+
+    pub const MAPPING: StrParam =
+        StrParam::new("mapping", "uv", "uv, spherical, cylindrical or planar");
+    pub const USCALE: FloatParam =
+        FloatParam::new("uscale", 1.0, "uv mapping: s = uscale u + udelta");
+    pub const VSCALE: FloatParam =
+        FloatParam::new("vscale", 1.0, "uv mapping: t = vscale v + vdelta");
+    pub const UDELTA: FloatParam =
+        FloatParam::new("udelta", 0.0, "offset of s (uv and planar mappings)");
+    pub const VDELTA: FloatParam =
+        FloatParam::new("vdelta", 0.0, "offset of t (uv and planar mappings)");
+    pub const V1: PointParam =
+        PointParam::new("v1", [1.0, 0.0, 0.0], "planar mapping: s axis").listed_as("vector");
+    pub const V2: PointParam =
+        PointParam::new("v2", [0.0, 1.0, 0.0], "planar mapping: t axis").listed_as("vector");
+}
+
+use mapping_params::{MAPPING, UDELTA, USCALE, V1, V2, VDELTA, VSCALE};
+
 const MAPPING_PARAMS: [ParamDoc; 7] = [
-    ParamDoc {
-        name: "mapping",
-        ty: "string",
-        default: "uv",
-        doc: "uv, spherical, cylindrical or planar",
+    MAPPING.decl(),
+    USCALE.decl(),
+    VSCALE.decl(),
+    UDELTA.decl(),
+    VDELTA.decl(),
+    V1.decl(),
+    V2.decl(),
+];
+
+/// A float/rgb texture parameter (its default is a float, grey for rgb).
+const fn tex(name: &'static str, default: f32, doc: &'static str) -> FloatParam {
+    FloatParam::new(name, default, doc).listed_as("float/rgb texture")
+}
+
+const VALUE: FloatParam = FloatParam::new("value", 1.0, "the value").listed_as("float/rgb");
+const DIMENSION: IntParam = IntParam::new("dimension", 2, "2 or 3");
+const CHECKER_TEX1: FloatParam = tex("tex1", 1.0, "even checks");
+const CHECKER_TEX2: FloatParam = tex("tex2", 0.0, "odd checks");
+const AAMODE: StrParam = StrParam::new("aamode", "closedform", "none or closedform (2D)");
+const SCALE_TEX1: FloatParam = tex("tex1", 1.0, "first factor");
+const SCALE_TEX2: FloatParam = tex("tex2", 1.0, "second factor");
+const MIX_TEX1: FloatParam = tex("tex1", 0.0, "at amount 0");
+const MIX_TEX2: FloatParam = tex("tex2", 1.0, "at amount 1");
+const AMOUNT: FloatParam = FloatParam::new("amount", 0.5, "blend factor").listed_as("float texture");
+
+static TEXTURE_INFOS: &[ComponentInfo] = &[
+    ComponentInfo {
+        name: "constant",
+        doc: "a constant value",
+        params: &[VALUE.decl()],
     },
-    ParamDoc {
-        name: "uscale",
-        ty: "float",
-        default: "1",
-        doc: "uv mapping: s = uscale u + udelta",
+    ComponentInfo {
+        name: "checkerboard",
+        doc: "checks of tex1 and tex2 (2D with a mapping, or 3D); aamode none or closedform",
+        params: &[
+            DIMENSION.decl(),
+            CHECKER_TEX1.decl(),
+            CHECKER_TEX2.decl(),
+            AAMODE.decl(),
+            MAPPING_PARAMS[0],
+            MAPPING_PARAMS[1],
+            MAPPING_PARAMS[2],
+            MAPPING_PARAMS[3],
+            MAPPING_PARAMS[4],
+            MAPPING_PARAMS[5],
+            MAPPING_PARAMS[6],
+        ],
     },
-    ParamDoc {
-        name: "vscale",
-        ty: "float",
-        default: "1",
-        doc: "uv mapping: t = vscale v + vdelta",
+    ComponentInfo {
+        name: "imagemap",
+        doc: "an EXR or PNG image (relative to the scene file), bilinear or trilinear MIP-mapped, plus the 2D mapping parameters",
+        params: imagemap::PARAMS,
     },
-    ParamDoc {
-        name: "udelta",
-        ty: "float",
-        default: "0",
-        doc: "offset of s (uv and planar mappings)",
+    ComponentInfo {
+        name: "scale",
+        doc: "tex1 * tex2",
+        params: &[SCALE_TEX1.decl(), SCALE_TEX2.decl()],
     },
-    ParamDoc {
-        name: "vdelta",
-        ty: "float",
-        default: "0",
-        doc: "offset of t (uv and planar mappings)",
-    },
-    ParamDoc {
-        name: "v1",
-        ty: "vector",
-        default: "1 0 0",
-        doc: "planar mapping: s axis",
-    },
-    ParamDoc {
-        name: "v2",
-        ty: "vector",
-        default: "0 1 0",
-        doc: "planar mapping: t axis",
+    ComponentInfo {
+        name: "mix",
+        doc: "(1 - amount) tex1 + amount tex2",
+        params: &[MIX_TEX1.decl(), MIX_TEX2.decl(), AMOUNT.decl()],
     },
 ];
 
 /// The textures nyquist knows, with their parameters (mapping parameters
 /// listed once under `checkerboard`).
 pub fn texture_infos() -> &'static [ComponentInfo] {
-    &[
-        ComponentInfo {
-            name: "constant",
-            doc: "a constant value",
-            params: &[ParamDoc {
-                name: "value",
-                ty: "float/rgb",
-                default: "1",
-                doc: "the value",
-            }],
-        },
-        ComponentInfo {
-            name: "checkerboard",
-            doc: "checks of tex1 and tex2 (2D with a mapping, or 3D); aamode none or closedform",
-            params: &[
-                ParamDoc {
-                    name: "dimension",
-                    ty: "integer",
-                    default: "2",
-                    doc: "2 or 3",
-                },
-                ParamDoc {
-                    name: "tex1",
-                    ty: "float/rgb texture",
-                    default: "1",
-                    doc: "even checks",
-                },
-                ParamDoc {
-                    name: "tex2",
-                    ty: "float/rgb texture",
-                    default: "0",
-                    doc: "odd checks",
-                },
-                ParamDoc {
-                    name: "aamode",
-                    ty: "string",
-                    default: "closedform",
-                    doc: "none or closedform (2D)",
-                },
-                MAPPING_PARAMS[0],
-                MAPPING_PARAMS[1],
-                MAPPING_PARAMS[2],
-                MAPPING_PARAMS[3],
-                MAPPING_PARAMS[4],
-                MAPPING_PARAMS[5],
-                MAPPING_PARAMS[6],
-            ],
-        },
-        ComponentInfo {
-            name: "imagemap",
-            doc: "an EXR or PNG image (relative to the scene file), bilinear or trilinear MIP-mapped, plus the 2D mapping parameters",
-            params: &[
-                ParamDoc {
-                    name: "filename",
-                    ty: "string",
-                    default: "",
-                    doc: "the image (required)",
-                },
-                ParamDoc {
-                    name: "wrap",
-                    ty: "string",
-                    default: "repeat",
-                    doc: "repeat, black or clamp",
-                },
-                ParamDoc {
-                    name: "scale",
-                    ty: "float",
-                    default: "1",
-                    doc: "factor on the texel values",
-                },
-                ParamDoc {
-                    name: "invert",
-                    ty: "bool",
-                    default: "false",
-                    doc: "1 - value (after scale)",
-                },
-                ParamDoc {
-                    name: "gamma",
-                    ty: "bool/float",
-                    default: "true for PNG",
-                    doc: "bool: decode sRGB; float (pbrt-v1): value^gamma",
-                },
-                ParamDoc {
-                    name: "encoding",
-                    ty: "string",
-                    default: "sRGB for PNG",
-                    doc: "pbrt-v4: sRGB, linear or \"gamma g\"",
-                },
-                ParamDoc {
-                    name: "trilinear",
-                    ty: "bool",
-                    default: "false",
-                    doc: "MIP-mapped trilinear lookups (else bilinear)",
-                },
-                ParamDoc {
-                    name: "maxanisotropy",
-                    ty: "float",
-                    default: "8",
-                    doc: "accepted; EWA is not implemented (trilinear is used)",
-                },
-                ParamDoc {
-                    name: "filter",
-                    ty: "string",
-                    default: "bilinear",
-                    doc: "pbrt-v4: point, bilinear, trilinear or ewa (ewa is treated as trilinear)",
-                },
-            ],
-        },
-        ComponentInfo {
-            name: "scale",
-            doc: "tex1 * tex2",
-            params: &[
-                ParamDoc {
-                    name: "tex1",
-                    ty: "float/rgb texture",
-                    default: "1",
-                    doc: "first factor",
-                },
-                ParamDoc {
-                    name: "tex2",
-                    ty: "float/rgb texture",
-                    default: "1",
-                    doc: "second factor",
-                },
-            ],
-        },
-        ComponentInfo {
-            name: "mix",
-            doc: "(1 - amount) tex1 + amount tex2",
-            params: &[
-                ParamDoc {
-                    name: "tex1",
-                    ty: "float/rgb texture",
-                    default: "0",
-                    doc: "at amount 0",
-                },
-                ParamDoc {
-                    name: "tex2",
-                    ty: "float/rgb texture",
-                    default: "1",
-                    doc: "at amount 1",
-                },
-                ParamDoc {
-                    name: "amount",
-                    ty: "float texture",
-                    default: "0.5",
-                    doc: "blend factor",
-                },
-            ],
-        },
-    ]
+    TEXTURE_INFOS
 }
 
 /// Reads a float parameter that may be a texture: a texture reference is
@@ -418,15 +311,17 @@ impl Tables<Rgb> for TextureTable {
     const KIND: &'static str = "spectrum";
 }
 
+/// A float/rgb texture parameter, read through its declaration (its float
+/// default is grey for an rgb texture).
 fn tex_param<T: TexValue>(
     params: &ParamSet,
-    name: &str,
-    default: T,
+    decl: &FloatParam,
     table: &TextureTable,
 ) -> Result<Arc<dyn Texture<T>>, RenderError>
 where
     TextureTable: Tables<T>,
 {
+    let (name, default) = (decl.name, T::splat(decl.default));
     if let Some(t) = params.texture_name(name) {
         return <TextureTable as Tables<T>>::get(table, &t).ok_or_else(|| {
             params
@@ -492,23 +387,23 @@ impl TextureTable {
         let loc = desc.desc.loc.clone().or_else(|| p.loc.clone());
         let kind = desc.desc.kind.as_str();
         let tex: Arc<dyn Texture<T>> = match kind {
-            "constant" => tex_param::<T>(p, "value", T::splat(1.0), self)?,
+            "constant" => tex_param::<T>(p, &VALUE, self)?,
             "scale" => Arc::new(ScaleTexture {
-                tex1: tex_param::<T>(p, "tex1", T::splat(1.0), self)?,
-                tex2: tex_param::<T>(p, "tex2", T::splat(1.0), self)?,
+                tex1: tex_param::<T>(p, &SCALE_TEX1, self)?,
+                tex2: tex_param::<T>(p, &SCALE_TEX2, self)?,
             }),
             "mix" => Arc::new(MixTexture {
-                tex1: tex_param::<T>(p, "tex1", T::splat(0.0), self)?,
-                tex2: tex_param::<T>(p, "tex2", T::splat(1.0), self)?,
-                amount: tex_param::<f32>(p, "amount", 0.5, self)?,
+                tex1: tex_param::<T>(p, &MIX_TEX1, self)?,
+                tex2: tex_param::<T>(p, &MIX_TEX2, self)?,
+                amount: tex_param::<f32>(p, &AMOUNT, self)?,
             }),
             "checkerboard" => {
-                let tex1 = tex_param::<T>(p, "tex1", T::splat(1.0), self)?;
-                let tex2 = tex_param::<T>(p, "tex2", T::splat(0.0), self)?;
-                let dim = p.int("dimension", 2)?;
+                let tex1 = tex_param::<T>(p, &CHECKER_TEX1, self)?;
+                let tex2 = tex_param::<T>(p, &CHECKER_TEX2, self)?;
+                let dim = DIMENSION.read(p)?;
                 match dim {
                     2 => {
-                        let aa = match p.string("aamode", "closedform")?.as_str() {
+                        let aa = match AAMODE.read(p)?.as_str() {
                             "none" => AaMode::None,
                             "closedform" => AaMode::ClosedForm,
                             "supersample" => {
@@ -536,7 +431,7 @@ impl TextureTable {
                         })
                     }
                     3 => {
-                        p.mark_used("aamode");
+                        p.mark_used(AAMODE.name);
                         Arc::new(Checkerboard3D {
                             mapping: TextureMapping3D::new(&desc.texture_to_world),
                             tex1,

@@ -3,6 +3,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 mod analytic;
+mod declarations;
 mod differentials;
 mod references;
 mod reliability;

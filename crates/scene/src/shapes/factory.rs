@@ -6,156 +6,193 @@ use std::sync::Arc;
 use glam::Vec3;
 
 use super::{BuiltShape, Cylinder, Disk, Sphere, TriangleMesh};
-use crate::info::{ComponentInfo, ParamDoc, param_doc};
+use crate::info::{ComponentInfo, Example, FloatParam, IntParam, ParamDoc};
 use crate::mesh::{self, MeshData, MeshError};
 use crate::params::{ParamData, ParamError, ParamSet};
 use crate::scene_desc::ShapeDesc;
 
-const ALPHA_DOCS: [ParamDoc; 2] = [
-    param_doc!(
-        "alpha",
-        "float texture",
-        "1",
-        "ignored (warning): alpha cut-outs are not supported"
-    ),
-    param_doc!("shadowalpha", "float texture", "1", "ignored (warning)"),
+const ALPHA: FloatParam = FloatParam::new(
+    "alpha",
+    1.0,
+    "ignored (warning): alpha cut-outs are not supported",
+)
+.listed_as("float texture");
+const SHADOWALPHA: FloatParam =
+    FloatParam::new("shadowalpha", 1.0, "ignored (warning)").listed_as("float texture");
+
+const RADIUS: FloatParam = FloatParam::new("radius", 1.0, "radius");
+const PHIMAX: FloatParam = FloatParam::new("phimax", 360.0, "sweep angle in degrees");
+const SPHERE_ZMIN: ParamDoc = ParamDoc::derived("zmin", "float", "-radius", "lower z clipping plane");
+const SPHERE_ZMAX: ParamDoc = ParamDoc::derived("zmax", "float", "radius", "upper z clipping plane");
+const DISK_HEIGHT: FloatParam = FloatParam::new("height", 0.0, "z of the disk's plane");
+const DISK_RADIUS: FloatParam = RADIUS.with_doc("outer radius");
+const INNERRADIUS: FloatParam = FloatParam::new("innerradius", 0.0, "inner radius (annulus)");
+const CYLINDER_ZMIN: FloatParam = FloatParam::new("zmin", -1.0, "lower end on the z axis");
+const CYLINDER_ZMAX: FloatParam = FloatParam::new("zmax", 1.0, "upper end on the z axis");
+
+/// A triangle, for the examples.
+const TRIANGLE: &[[f64; 3]] = &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+/// A tetrahedron (control mesh of the Loop subdivision example).
+const TETRAHEDRON: &[[f64; 3]] = &[
+    [0.0, 0.0, 0.0],
+    [1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [0.0, 0.0, 1.0],
+];
+const TETRAHEDRON_INDICES: &[i64] = &[0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3];
+/// A bilinear patch.
+const PATCH: &[[f64; 3]] = &[
+    [0.0, 0.0, 0.0],
+    [1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [1.0, 1.0, 0.0],
 ];
 
-const SPHERE: &[ParamDoc] = &[
-    param_doc!("radius", "float", "1", "radius"),
-    param_doc!("zmin", "float", "-radius", "lower z clipping plane"),
-    param_doc!("zmax", "float", "radius", "upper z clipping plane"),
-    param_doc!("phimax", "float", "360", "sweep angle in degrees"),
-];
-const DISK: &[ParamDoc] = &[
-    param_doc!("height", "float", "0", "z of the disk's plane"),
-    param_doc!("radius", "float", "1", "outer radius"),
-    param_doc!("innerradius", "float", "0", "inner radius (annulus)"),
-    param_doc!("phimax", "float", "360", "sweep angle in degrees"),
-];
-const CYLINDER: &[ParamDoc] = &[
-    param_doc!("radius", "float", "1", "radius"),
-    param_doc!("zmin", "float", "-1", "lower end on the z axis"),
-    param_doc!("zmax", "float", "1", "upper end on the z axis"),
-    param_doc!("phimax", "float", "360", "sweep angle in degrees"),
-];
-const TRIANGLEMESH: &[ParamDoc] = &[
-    param_doc!("P", "point3[]", "", "vertex positions (required)"),
-    param_doc!(
-        "indices",
-        "integer[]",
-        "0 1 2 if P has 3 points",
-        "three vertex indices per triangle"
-    ),
-    param_doc!("N", "normal[]", "none", "per-vertex shading normals"),
-    param_doc!("S", "vector3[]", "none", "per-vertex tangents"),
-    param_doc!(
-        "uv",
-        "float[] or point2[]",
-        "(0,0) (1,0) (1,1)",
-        "per-vertex (u, v); `st` is accepted too"
-    ),
-    param_doc!("st", "float[] or point2[]", "", "synonym of uv"),
-    ALPHA_DOCS[0],
-    ALPHA_DOCS[1],
-];
-const PLYMESH: &[ParamDoc] = &[
-    param_doc!(
-        "filename",
-        "string",
-        "",
-        "PLY file (ASCII or binary), relative to the scene file"
-    ),
-    ALPHA_DOCS[0],
-    ALPHA_DOCS[1],
-];
-const OBJMESH: &[ParamDoc] = &[param_doc!(
+const MESH_P: ParamDoc = ParamDoc::required(
+    "P",
+    "point3[]",
+    Example::Points(TRIANGLE),
+    "vertex positions",
+);
+const MESH_INDICES: ParamDoc = ParamDoc::derived(
+    "indices",
+    "integer[]",
+    "0 1 2 if P has 3 points",
+    "three vertex indices per triangle",
+);
+const MESH_N: ParamDoc = ParamDoc::optional("N", "normal[]", "per-vertex shading normals");
+const MESH_S: ParamDoc = ParamDoc::optional("S", "vector3[]", "per-vertex tangents");
+const MESH_UV: ParamDoc = ParamDoc::derived(
+    "uv",
+    "float[] or point2[]",
+    "(0,0) (1,0) (1,1)",
+    "per-vertex (u, v); `st` is accepted too",
+);
+const MESH_ST: ParamDoc = ParamDoc::optional("st", "float[] or point2[]", "synonym of uv");
+const PLY_FILENAME: ParamDoc = ParamDoc::required(
     "filename",
     "string",
-    "",
-    "Wavefront OBJ file (v, vt, vn, f; polygons fan-triangulated)"
-)];
-const LOOPSUBDIV: &[ParamDoc] = &[
-    param_doc!(
-        "levels",
-        "integer",
-        "3",
-        "subdivision levels (pbrt-v3 name)"
-    ),
-    param_doc!(
-        "nlevels",
-        "integer",
-        "3",
-        "subdivision levels (pbrt-v1/v2 name)"
-    ),
-    param_doc!(
-        "indices",
-        "integer[]",
-        "",
-        "three vertex indices per triangle of the control mesh"
-    ),
-    param_doc!("P", "point3[]", "", "control vertex positions"),
-];
-const NURBS: &[ParamDoc] = &[
-    param_doc!("nu", "integer", "", "control points in u"),
-    param_doc!("nv", "integer", "", "control points in v"),
-    param_doc!("uorder", "integer", "", "order in u (degree + 1)"),
-    param_doc!("vorder", "integer", "", "order in v"),
-    param_doc!("uknots", "float[]", "", "nu + uorder knots"),
-    param_doc!("vknots", "float[]", "", "nv + vorder knots"),
-    param_doc!("u0", "float", "uknots[uorder-1]", "start of the u range"),
-    param_doc!("u1", "float", "uknots[nu]", "end of the u range"),
-    param_doc!("v0", "float", "vknots[vorder-1]", "start of the v range"),
-    param_doc!("v1", "float", "vknots[nv]", "end of the v range"),
-    param_doc!("P", "point3[]", "", "nu × nv control points, u fastest"),
-    param_doc!(
-        "Pw",
-        "float[]",
-        "",
-        "rational control points (x y z w), instead of P"
-    ),
-];
+    Example::File("scenes/meshes/torus-knot.ply"),
+    "PLY file (ASCII or binary), relative to the scene file",
+);
+const OBJ_FILENAME: ParamDoc = ParamDoc::required(
+    "filename",
+    "string",
+    Example::File("scenes/meshes/tetrahedron.obj"),
+    "Wavefront OBJ file (v, vt, vn, f; polygons fan-triangulated)",
+);
+const LEVELS: IntParam = IntParam::new("levels", 3, "subdivision levels (pbrt-v3 name)");
+const NLEVELS: IntParam = IntParam::new("nlevels", 3, "subdivision levels (pbrt-v1/v2 name)");
+const LOOP_INDICES: ParamDoc = ParamDoc::required(
+    "indices",
+    "integer[]",
+    Example::Ints(TETRAHEDRON_INDICES),
+    "three vertex indices per triangle of the control mesh",
+);
+const LOOP_P: ParamDoc = ParamDoc::required(
+    "P",
+    "point3[]",
+    Example::Points(TETRAHEDRON),
+    "control vertex positions",
+);
+const NU: ParamDoc = ParamDoc::required("nu", "integer", Example::Ints(&[2]), "control points in u");
+const NV: ParamDoc = ParamDoc::required("nv", "integer", Example::Ints(&[2]), "control points in v");
+const UORDER: ParamDoc = ParamDoc::required(
+    "uorder",
+    "integer",
+    Example::Ints(&[2]),
+    "order in u (degree + 1)",
+);
+const VORDER: ParamDoc = ParamDoc::required("vorder", "integer", Example::Ints(&[2]), "order in v");
+const UKNOTS: ParamDoc = ParamDoc::required(
+    "uknots",
+    "float[]",
+    Example::Floats(&[0.0, 0.0, 1.0, 1.0]),
+    "nu + uorder knots",
+);
+const VKNOTS: ParamDoc = ParamDoc::required(
+    "vknots",
+    "float[]",
+    Example::Floats(&[0.0, 0.0, 1.0, 1.0]),
+    "nv + vorder knots",
+);
+const U0: ParamDoc = ParamDoc::derived("u0", "float", "uknots[uorder-1]", "start of the u range");
+const U1: ParamDoc = ParamDoc::derived("u1", "float", "uknots[nu]", "end of the u range");
+const V0: ParamDoc = ParamDoc::derived("v0", "float", "vknots[vorder-1]", "start of the v range");
+const V1: ParamDoc = ParamDoc::derived("v1", "float", "vknots[nv]", "end of the v range");
+const NURBS_P: ParamDoc = ParamDoc::required(
+    "P",
+    "point3[]",
+    Example::Points(PATCH),
+    "nu × nv control points, u fastest (or Pw)",
+);
+const NURBS_PW: ParamDoc = ParamDoc::optional(
+    "Pw",
+    "float[]",
+    "rational control points (x y z w), instead of P",
+);
 
 static SHAPE_INFOS: [ComponentInfo; 8] = [
     ComponentInfo {
         name: "sphere",
         doc: "sphere about the origin, clipped in z and swept in phi",
-        params: SPHERE,
+        params: &[RADIUS.decl(), SPHERE_ZMIN, SPHERE_ZMAX, PHIMAX.decl()],
     },
     ComponentInfo {
         name: "disk",
         doc: "disk or annulus in the plane z = height, normal +z",
-        params: DISK,
+        params: &[
+            DISK_HEIGHT.decl(),
+            DISK_RADIUS.decl(),
+            INNERRADIUS.decl(),
+            PHIMAX.decl(),
+        ],
     },
     ComponentInfo {
         name: "cylinder",
         doc: "open cylinder about the z axis",
-        params: CYLINDER,
+        params: &[
+            RADIUS.decl(),
+            CYLINDER_ZMIN.decl(),
+            CYLINDER_ZMAX.decl(),
+            PHIMAX.decl(),
+        ],
     },
     ComponentInfo {
         name: "trianglemesh",
         doc: "indexed triangle mesh",
-        params: TRIANGLEMESH,
+        params: &[
+            MESH_P,
+            MESH_INDICES,
+            MESH_N,
+            MESH_S,
+            MESH_UV,
+            MESH_ST,
+            ALPHA.decl(),
+            SHADOWALPHA.decl(),
+        ],
     },
     ComponentInfo {
         name: "plymesh",
         doc: "triangle mesh from a PLY file (ASCII, binary little/big endian; quads split)",
-        params: PLYMESH,
+        params: &[PLY_FILENAME, ALPHA.decl(), SHADOWALPHA.decl()],
     },
     ComponentInfo {
         name: "objmesh",
         doc: "triangle mesh from a Wavefront OBJ file (also accepted as \"obj\")",
-        params: OBJMESH,
+        params: &[OBJ_FILENAME],
     },
     ComponentInfo {
         name: "loopsubdiv",
         doc: "Loop subdivision surface, pushed to its limit positions and normals",
-        params: LOOPSUBDIV,
+        params: &[LEVELS.decl(), NLEVELS.decl(), LOOP_INDICES, LOOP_P],
     },
     ComponentInfo {
         name: "nurbs",
         doc: "NURBS patch: order-2 (bilinear) patches exactly as quads, others tessellated 30×30",
-        params: NURBS,
+        params: &[
+            NU, NV, UORDER, VORDER, UKNOTS, VKNOTS, U0, U1, V0, V1, NURBS_P, NURBS_PW,
+        ],
     },
 ];
 
@@ -194,35 +231,35 @@ pub fn create_shape(
     };
     let shape = match kind {
         "sphere" => {
-            let radius = positive(ps, "radius", ps.float("radius", 1.0)?)?;
-            let zmin = ps.float("zmin", -radius)?;
-            let zmax = ps.float("zmax", radius)?;
-            let phimax = ps.float("phimax", 360.0)?;
+            let radius = positive(ps, RADIUS.name, RADIUS.read(ps)?)?;
+            let zmin = ps.float(SPHERE_ZMIN.name, -radius)?;
+            let zmax = ps.float(SPHERE_ZMAX.name, radius)?;
+            let phimax = PHIMAX.read(ps)?;
             ps.check_all_used("Shape \"sphere\"", &info("sphere").param_names())?;
             BuiltShape::Single(Arc::new(Sphere::new(xf, rev, radius, zmin, zmax, phimax)))
         }
         "disk" => {
-            let height = ps.float("height", 0.0)?;
-            let radius = positive(ps, "radius", ps.float("radius", 1.0)?)?;
-            let inner = ps.float("innerradius", 0.0)?;
+            let height = DISK_HEIGHT.read(ps)?;
+            let radius = positive(ps, DISK_RADIUS.name, DISK_RADIUS.read(ps)?)?;
+            let inner = INNERRADIUS.read(ps)?;
             if !(0.0..radius).contains(&inner) {
                 return Err(ps.error_at(
                     "innerradius",
                     format!("\"innerradius\" {inner} must be in [0, radius = {radius})"),
                 ));
             }
-            let phimax = ps.float("phimax", 360.0)?;
+            let phimax = PHIMAX.read(ps)?;
             ps.check_all_used("Shape \"disk\"", &info("disk").param_names())?;
             BuiltShape::Single(Arc::new(Disk::new(xf, rev, height, radius, inner, phimax)))
         }
         "cylinder" => {
-            let radius = positive(ps, "radius", ps.float("radius", 1.0)?)?;
-            let zmin = ps.float("zmin", -1.0)?;
-            let zmax = ps.float("zmax", 1.0)?;
+            let radius = positive(ps, RADIUS.name, RADIUS.read(ps)?)?;
+            let zmin = CYLINDER_ZMIN.read(ps)?;
+            let zmax = CYLINDER_ZMAX.read(ps)?;
             if zmin == zmax {
                 return Err(ps.error_at("zmax", "cylinder has zmin == zmax"));
             }
-            let phimax = ps.float("phimax", 360.0)?;
+            let phimax = PHIMAX.read(ps)?;
             ps.check_all_used("Shape \"cylinder\"", &info("cylinder").param_names())?;
             BuiltShape::Single(Arc::new(Cylinder::new(xf, rev, radius, zmin, zmax, phimax)))
         }
@@ -251,10 +288,10 @@ pub fn create_shape(
             mesh_shape(ps, "filename", data, desc)?
         }
         "loopsubdiv" => {
-            let levels = if ps.contains("levels") {
-                ps.int("levels", 3)?
+            let levels = if ps.contains(LEVELS.name) {
+                LEVELS.read(ps)?
             } else {
-                ps.int("nlevels", 3)?
+                NLEVELS.read(ps)?
             };
             let lname = if ps.contains("levels") {
                 "levels"
@@ -324,7 +361,7 @@ fn required_file(ps: &ParamSet) -> Result<std::path::PathBuf, ParamError> {
 }
 
 fn alpha_warnings(ps: &ParamSet, at: &str, warnings: &mut Vec<String>) {
-    for name in ["alpha", "shadowalpha"] {
+    for name in [ALPHA.name, SHADOWALPHA.name] {
         if ps.contains(name) {
             ps.mark_used(name);
             warnings.push(format!("{at}\"{name}\" is not supported and is ignored"));

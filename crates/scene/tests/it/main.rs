@@ -4,5 +4,6 @@
 mod common;
 mod bvh;
 mod camera;
+mod declarations;
 mod meshes;
 mod shapes;
