@@ -106,10 +106,12 @@ const MAXSAMPLELUMINANCE: FloatParam = FloatParam::new(
     f32::INFINITY,
     "clamp sample luminance (pbrt-v3)",
 );
-const DIAGONAL: FloatParam =
-    FloatParam::new("diagonal", 35.0, "accepted, unused (pbrt-v3 realistic camera)");
-const WRITEFREQUENCY: IntParam =
-    IntParam::new("writefrequency", -1, "accepted, unused (pbrt-v1)");
+const DIAGONAL: FloatParam = FloatParam::new(
+    "diagonal",
+    35.0,
+    "accepted, unused (pbrt-v3 realistic camera)",
+);
+const WRITEFREQUENCY: IntParam = IntParam::new("writefrequency", -1, "accepted, unused (pbrt-v1)");
 const PREMULTIPLYALPHA: BoolParam =
     BoolParam::new("premultiplyalpha", true, "accepted, unused (pbrt-v1)");
 

@@ -116,10 +116,13 @@ pub trait Sampler: Send + Sync {
     /// Next two-dimensional value in [0, 1)².
     fn get_2d(&mut self) -> [f32; 2];
 
-    /// The current sample's values of a requested 1D array.
+    /// The current sample's values of a requested 1D array (empty for a 2D
+    /// array). Samplers may compute an array on its first read in a sample,
+    /// hence `&mut self`; the values do not depend on when it is read.
     fn array_1d(&mut self, id: ArrayId) -> &[f32];
 
-    /// The current sample's values of a requested 2D array.
+    /// The current sample's values of a requested 2D array (empty for a 1D
+    /// array); see [`Sampler::array_1d`].
     fn array_2d(&mut self, id: ArrayId) -> &[[f32; 2]];
 
     /// The dimension the next `get_1d`/`get_2d` will use.

@@ -201,8 +201,11 @@ const SCREENWINDOW: ParamDoc = ParamDoc::derived(
 );
 const SHUTTEROPEN: FloatParam = FloatParam::new("shutteropen", 0.0, "shutter open time");
 const SHUTTERCLOSE: FloatParam = FloatParam::new("shutterclose", 1.0, "shutter close time");
-const HITHER: FloatParam =
-    FloatParam::new("hither", 1e-3, "near clip (pbrt-v1/v2; accepted, no effect)");
+const HITHER: FloatParam = FloatParam::new(
+    "hither",
+    1e-3,
+    "near clip (pbrt-v1/v2; accepted, no effect)",
+);
 const YON: FloatParam = FloatParam::new("yon", 1e30, "far clip (pbrt-v1/v2; accepted, no effect)");
 const FOV: FloatParam = FloatParam::new(
     "fov",
@@ -216,36 +219,31 @@ const HALFFOV: ParamDoc = ParamDoc::derived(
     "half of fov (pbrt-v2/v3 alternative)",
 );
 
+/// The perspective camera's parameters: its field of view, then the
+/// projection's (all the orthographic camera takes).
+const PERSPECTIVE: &[ParamDoc] = &[
+    FOV.decl(),
+    HALFFOV,
+    LENSRADIUS.decl(),
+    FOCALDISTANCE.decl(),
+    FRAMEASPECTRATIO,
+    SCREENWINDOW,
+    SHUTTEROPEN.decl(),
+    SHUTTERCLOSE.decl(),
+    HITHER.decl(),
+    YON.decl(),
+];
+
 static CAMERA_INFOS: [ComponentInfo; 2] = [
     ComponentInfo {
         name: "perspective",
         doc: "pinhole or thin-lens perspective projection",
-        params: &[
-            FOV.decl(),
-            HALFFOV,
-            LENSRADIUS.decl(),
-            FOCALDISTANCE.decl(),
-            FRAMEASPECTRATIO,
-            SCREENWINDOW,
-            SHUTTEROPEN.decl(),
-            SHUTTERCLOSE.decl(),
-            HITHER.decl(),
-            YON.decl(),
-        ],
+        params: PERSPECTIVE,
     },
     ComponentInfo {
         name: "orthographic",
         doc: "parallel projection of the screen window",
-        params: &[
-            LENSRADIUS.decl(),
-            FOCALDISTANCE.decl(),
-            FRAMEASPECTRATIO,
-            SCREENWINDOW,
-            SHUTTEROPEN.decl(),
-            SHUTTERCLOSE.decl(),
-            HITHER.decl(),
-            YON.decl(),
-        ],
+        params: PERSPECTIVE.split_at(2).1,
     },
 ];
 

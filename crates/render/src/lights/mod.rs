@@ -110,8 +110,7 @@ const SAMPLES: &str = "samples";
 const I: RgbParam = RgbParam::new("I", [1.0; 3], "radiant intensity");
 const FROM: PointParam = PointParam::new("from", [0.0; 3], "position");
 const TO: PointParam = PointParam::new("to", [0.0, 0.0, 1.0], "point on the axis");
-const CONEANGLE: FloatParam =
-    FloatParam::new("coneangle", 30.0, "half-angle of the cone, degrees");
+const CONEANGLE: FloatParam = FloatParam::new("coneangle", 30.0, "half-angle of the cone, degrees");
 const CONEDELTA: FloatParam = FloatParam::new("conedelta", 5.0, "width of the falloff, degrees");
 const L: RgbParam = RgbParam::new("L", [1.0; 3], "radiance");
 const MAPNAME: ParamDoc = ParamDoc::optional(

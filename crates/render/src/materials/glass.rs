@@ -1,10 +1,10 @@
 //! The glass material.
 
+use nyquist_scene::SurfaceInteraction;
 use nyquist_scene::info::{BoolParam, FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
-use nyquist_scene::SurfaceInteraction;
 
-use super::{rgb_tex, Material, frame};
+use super::{Material, frame, rgb_tex};
 use crate::bxdf::{Bsdf, Bxdf, Fresnel, SpecularReflection, SpecularTransmission};
 use crate::error::RenderError;
 use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
@@ -17,8 +17,11 @@ pub(super) const INDEX: FloatParam =
     FloatParam::new("index", 1.5, "index of refraction (pbrt-v1/v3)");
 pub(super) const ETA: FloatParam =
     FloatParam::new("eta", 1.5, "index of refraction (pbrt-v3/v4 name)");
-pub(super) const UROUGHNESS: FloatParam =
-    FloatParam::new("uroughness", 0.0, "rough glass is not implemented (warning)");
+pub(super) const UROUGHNESS: FloatParam = FloatParam::new(
+    "uroughness",
+    0.0,
+    "rough glass is not implemented (warning)",
+);
 pub(super) const VROUGHNESS: FloatParam = UROUGHNESS.with_name("vroughness");
 pub(super) const REMAPROUGHNESS: BoolParam = super::REMAP.with_doc("accepted");
 

@@ -8,11 +8,10 @@ use nyquist_scene::info::{FloatParam, RgbParam};
 use super::{Material, float_tex, frame, rgb_tex};
 use crate::bxdf::{Bsdf, Bxdf, Lambertian, OrenNayar};
 use crate::error::RenderError;
-use crate::textures::{
-    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable,
-};
+use crate::textures::{FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable};
 
-pub(super) const KD: RgbParam = RgbParam::new("Kd", [0.5; 3], "reflectance").listed_as("rgb texture");
+pub(super) const KD: RgbParam =
+    RgbParam::new("Kd", [0.5; 3], "reflectance").listed_as("rgb texture");
 pub(super) const SIGMA: FloatParam =
     FloatParam::new("sigma", 0.0, "Oren-Nayar slope deviation, degrees").listed_as("float texture");
 

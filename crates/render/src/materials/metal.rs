@@ -4,7 +4,7 @@ use nyquist_scene::info::{FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
-use super::{rgb_tex, Material, Roughness, frame};
+use super::{Material, Roughness, frame, rgb_tex};
 use crate::bxdf::{Bsdf, Bxdf, Fresnel, TorranceSparrow};
 use crate::error::RenderError;
 use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
@@ -12,13 +12,19 @@ use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
 /// Copper's complex index of refraction as RGB, pbrt-v3's default metal
 /// (its sampled spectra reduced to sRGB primaries; these commonly used values
 /// appear in pbrt-v3's scenes): real part `eta`, absorption `k`.
-pub(super) const ETA: RgbParam =
-    RgbParam::new("eta", [0.200_438, 0.924_033, 1.102_212], "real index (copper)")
-        .listed_as("rgb texture");
+pub(super) const ETA: RgbParam = RgbParam::new(
+    "eta",
+    [0.200_438, 0.924_033, 1.102_212],
+    "real index (copper)",
+)
+.listed_as("rgb texture");
 /// See [`ETA`].
-pub(super) const K: RgbParam =
-    RgbParam::new("k", [3.912_949, 2.452_848, 2.142_188], "absorption (copper)")
-        .listed_as("rgb texture");
+pub(super) const K: RgbParam = RgbParam::new(
+    "k",
+    [3.912_949, 2.452_848, 2.142_188],
+    "absorption (copper)",
+)
+.listed_as("rgb texture");
 pub(super) const ROUGHNESS: FloatParam = super::ROUGHNESS
     .with_default(0.01)
     .with_doc("isotropic roughness");

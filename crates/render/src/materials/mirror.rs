@@ -1,15 +1,16 @@
 //! The mirror material.
 
-use nyquist_scene::info::{RgbParam};
-use nyquist_scene::params::ParamSet;
 use nyquist_scene::SurfaceInteraction;
+use nyquist_scene::info::RgbParam;
+use nyquist_scene::params::ParamSet;
 
-use super::{rgb_tex, Material, frame};
+use super::{Material, frame, rgb_tex};
 use crate::bxdf::{Bsdf, Bxdf, Fresnel, SpecularReflection};
 use crate::error::RenderError;
 use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
 
-pub(super) const KR: RgbParam = RgbParam::new("Kr", [0.9; 3], "reflectance").listed_as("rgb texture");
+pub(super) const KR: RgbParam =
+    RgbParam::new("Kr", [0.9; 3], "reflectance").listed_as("rgb texture");
 
 /// A perfect mirror of reflectance Kr (no Fresnel falloff).
 #[derive(Debug)]

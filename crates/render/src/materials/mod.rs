@@ -183,10 +183,18 @@ pub(crate) fn rgb_tex(
 /// The glossy materials' roughness (each material sets its default and doc).
 const ROUGHNESS: FloatParam =
     FloatParam::new("roughness", 0.1, "microfacet roughness").listed_as("float texture");
-const UROUGHNESS: ParamDoc =
-    ParamDoc::derived("uroughness", "float texture", "roughness", "roughness along u");
-const VROUGHNESS: ParamDoc =
-    ParamDoc::derived("vroughness", "float texture", "roughness", "roughness along v");
+const UROUGHNESS: ParamDoc = ParamDoc::derived(
+    "uroughness",
+    "float texture",
+    "roughness",
+    "roughness along u",
+);
+const VROUGHNESS: ParamDoc = ParamDoc::derived(
+    "vroughness",
+    "float texture",
+    "roughness",
+    "roughness along v",
+);
 const REMAP: BoolParam = BoolParam::new(
     "remaproughness",
     true,
@@ -282,7 +290,9 @@ static MATERIAL_INFOS: &[ComponentInfo] = &[
                 doc: "along v",
                 ..VROUGHNESS
             },
-            glass::ETA.with_doc("index of refraction (also `index`)").decl(),
+            glass::ETA
+                .with_doc("index of refraction (also `index`)")
+                .decl(),
             glass::INDEX.with_doc("index of refraction").decl(),
             uber::OPACITY.decl(),
             REMAP.decl(),

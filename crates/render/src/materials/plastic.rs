@@ -1,10 +1,10 @@
 //! The plastic material.
 
+use nyquist_scene::SurfaceInteraction;
 use nyquist_scene::info::{FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
-use nyquist_scene::SurfaceInteraction;
 
-use super::{rgb_tex, Material, Roughness, frame};
+use super::{Material, Roughness, frame, rgb_tex};
 use crate::bxdf::{Bsdf, Bxdf, Fresnel, Lambertian, TorranceSparrow};
 use crate::error::RenderError;
 use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};

@@ -1,18 +1,18 @@
 //! The substrate material.
 
+use nyquist_scene::SurfaceInteraction;
 use nyquist_scene::info::{FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
-use nyquist_scene::SurfaceInteraction;
 
-use super::{rgb_tex, Material, Roughness, frame};
+use super::{Material, Roughness, frame, rgb_tex};
 use crate::bxdf::{Bsdf, Bxdf, FresnelBlend};
 use crate::error::RenderError;
 use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
 
 pub(super) const KD: RgbParam =
     RgbParam::new("Kd", [0.5; 3], "diffuse reflectance").listed_as("rgb texture");
-pub(super) const KS: RgbParam = RgbParam::new("Ks", [0.5; 3], "coat reflectance at normal incidence")
-    .listed_as("rgb texture");
+pub(super) const KS: RgbParam =
+    RgbParam::new("Ks", [0.5; 3], "coat reflectance at normal incidence").listed_as("rgb texture");
 /// pbrt's substrate has only `uroughness`/`vroughness`; nyquist also
 /// takes `roughness` for both (their default).
 pub(super) const ROUGHNESS: FloatParam =

@@ -4,7 +4,7 @@ use nyquist_scene::info::{FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
-use super::{rgb_tex, Material, Roughness, frame};
+use super::{Material, Roughness, frame, rgb_tex};
 use crate::bxdf::{
     Bsdf, Bxdf, Fresnel, Lambertian, SpecularReflection, SpecularTransmission, TorranceSparrow,
 };

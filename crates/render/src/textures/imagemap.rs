@@ -312,7 +312,11 @@ pub(super) fn create<T: TexValue>(
     } else {
         Encoding::Linear
     };
-    if let Some(g) = p.iter().find(|q| q.name == GAMMA.name).map(|q| q.data.clone()) {
+    if let Some(g) = p
+        .iter()
+        .find(|q| q.name == GAMMA.name)
+        .map(|q| q.data.clone())
+    {
         encoding = match g {
             ParamData::Bool(_) => {
                 if p.bool(GAMMA.name, false)? {

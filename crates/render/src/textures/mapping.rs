@@ -79,7 +79,11 @@ impl TextureMapping2D {
             }
         };
         // Parameters that belong to other mappings are accepted silently, as pbrt does.
-        for n in [USCALE, VSCALE, UDELTA, VDELTA].map(|d| d.name).into_iter().chain([V1.name, V2.name]) {
+        for n in [USCALE, VSCALE, UDELTA, VDELTA]
+            .map(|d| d.name)
+            .into_iter()
+            .chain([V1.name, V2.name])
+        {
             p.mark_used(n);
         }
         Ok(m)

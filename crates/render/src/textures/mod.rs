@@ -158,7 +158,8 @@ const SCALE_TEX1: FloatParam = tex("tex1", 1.0, "first factor");
 const SCALE_TEX2: FloatParam = tex("tex2", 1.0, "second factor");
 const MIX_TEX1: FloatParam = tex("tex1", 0.0, "at amount 0");
 const MIX_TEX2: FloatParam = tex("tex2", 1.0, "at amount 1");
-const AMOUNT: FloatParam = FloatParam::new("amount", 0.5, "blend factor").listed_as("float texture");
+const AMOUNT: FloatParam =
+    FloatParam::new("amount", 0.5, "blend factor").listed_as("float texture");
 
 static TEXTURE_INFOS: &[ComponentInfo] = &[
     ComponentInfo {

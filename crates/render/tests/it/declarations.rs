@@ -45,8 +45,8 @@ fn same<T: std::fmt::Debug, E: std::fmt::Display>(
 ) {
     assert!(!infos.is_empty());
     for info in infos {
-        let minimal = make(info, params(info, false))
-            .unwrap_or_else(|e| panic!("{what} {}: {e}", info.name));
+        let minimal =
+            make(info, params(info, false)).unwrap_or_else(|e| panic!("{what} {}: {e}", info.name));
         let explicit = make(info, params(info, true))
             .unwrap_or_else(|e| panic!("{what} {} with its declared defaults: {e}", info.name));
         assert_eq!(

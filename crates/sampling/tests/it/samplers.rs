@@ -313,6 +313,18 @@ fn integrate_film(s: &mut dyn Sampler, pixels: usize) -> f64 {
     (sum_sq / pixels as f64).sqrt()
 }
 
+/// The error of the film part, (1 + x)(1 + y²) with exact value 2, for the
+/// 16 points `point(0..16)`.
+fn film_error_of(point: impl Fn(u32) -> [f32; 2]) -> f64 {
+    let sum: f64 = (0..16)
+        .map(|i| {
+            let [x, y] = point(i).map(|c| c as f64);
+            (1.0 + x) * (1.0 + y * y)
+        })
+        .sum();
+    sum / 16.0 - 2.0
+}
+
 #[test]
 fn every_sampler_integrates_a_smooth_function() {
     let mut random = make("random", &[], 16, [64, 64], 11);
@@ -353,38 +365,27 @@ fn every_sampler_integrates_a_smooth_function() {
             // Deterministic: every pixel has the error of the net (i/N, C i) itself.
             let m = nyquist_sampling::low_discrepancy::max_min_dist_matrices();
             let c = &m[4];
-            let exact: f64 = (0..16u32)
-                .map(|i| {
-                    let x = i as f64 / 16.0;
-                    let y = nyquist_sampling::radical_inverse::bits_to_f32(
-                        nyquist_sampling::base2::generator_multiply(c, i as u64),
-                    ) as f64;
-                    (1.0 + x) * (1.0 + y * y)
-                })
-                .sum::<f64>()
-                / 16.0;
+            let error = film_error_of(|i| {
+                let y = nyquist_sampling::base2::generator_multiply(c, i as u64);
+                [
+                    i as f32 / 16.0,
+                    nyquist_sampling::radical_inverse::bits_to_f32(y),
+                ]
+            });
             assert!(
-                (film - (exact - 2.0).abs()).abs() < 1e-6,
-                "{lbl}: film rms {film} vs net error {}",
-                exact - 2.0
+                (film - error.abs()).abs() < 1e-6,
+                "{lbl}: film rms {film} vs net error {error}"
             );
             continue;
         }
         if unrandomised_per_pixel(name, &params) {
             // Deterministic too: every pixel's film points are the first 16
             // Sobol' points of dimensions 0 and 1.
-            let exact: f64 = (0..16u64)
-                .map(|i| {
-                    let x = nyquist_sampling::sobol::sobol_f32(i, 0, 0) as f64;
-                    let y = nyquist_sampling::sobol::sobol_f32(i, 1, 0) as f64;
-                    (1.0 + x) * (1.0 + y * y)
-                })
-                .sum::<f64>()
-                / 16.0;
+            let sobol = nyquist_sampling::sobol::sobol_f32;
+            let error = film_error_of(|i| [sobol(i as u64, 0, 0), sobol(i as u64, 1, 0)]);
             assert!(
-                (film - (exact - 2.0).abs()).abs() < 1e-6,
-                "{lbl}: film rms {film} vs net error {}",
-                exact - 2.0
+                (film - error.abs()).abs() < 1e-6,
+                "{lbl}: film rms {film} vs net error {error}"
             );
             continue;
         }

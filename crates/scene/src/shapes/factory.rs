@@ -22,8 +22,10 @@ const SHADOWALPHA: FloatParam =
 
 const RADIUS: FloatParam = FloatParam::new("radius", 1.0, "radius");
 const PHIMAX: FloatParam = FloatParam::new("phimax", 360.0, "sweep angle in degrees");
-const SPHERE_ZMIN: ParamDoc = ParamDoc::derived("zmin", "float", "-radius", "lower z clipping plane");
-const SPHERE_ZMAX: ParamDoc = ParamDoc::derived("zmax", "float", "radius", "upper z clipping plane");
+const SPHERE_ZMIN: ParamDoc =
+    ParamDoc::derived("zmin", "float", "-radius", "lower z clipping plane");
+const SPHERE_ZMAX: ParamDoc =
+    ParamDoc::derived("zmax", "float", "radius", "upper z clipping plane");
 const DISK_HEIGHT: FloatParam = FloatParam::new("height", 0.0, "z of the disk's plane");
 const DISK_RADIUS: FloatParam = RADIUS.with_doc("outer radius");
 const INNERRADIUS: FloatParam = FloatParam::new("innerradius", 0.0, "inner radius (annulus)");
@@ -95,8 +97,10 @@ const LOOP_P: ParamDoc = ParamDoc::required(
     Example::Points(TETRAHEDRON),
     "control vertex positions",
 );
-const NU: ParamDoc = ParamDoc::required("nu", "integer", Example::Ints(&[2]), "control points in u");
-const NV: ParamDoc = ParamDoc::required("nv", "integer", Example::Ints(&[2]), "control points in v");
+const NU: ParamDoc =
+    ParamDoc::required("nu", "integer", Example::Ints(&[2]), "control points in u");
+const NV: ParamDoc =
+    ParamDoc::required("nv", "integer", Example::Ints(&[2]), "control points in v");
 const UORDER: ParamDoc = ParamDoc::required(
     "uorder",
     "integer",

@@ -63,3 +63,14 @@ pub fn shared() -> PathBuf {
 pub fn scenes() -> PathBuf {
     shared().join("scenes")
 }
+
+/// A `Shape` directive of `kind` with `ps`, untransformed, no area light.
+pub fn shape_desc(kind: &str, ps: nyquist_scene::ParamSet) -> nyquist_scene::scene_desc::ShapeDesc {
+    nyquist_scene::scene_desc::ShapeDesc {
+        desc: nyquist_scene::scene_desc::NamedDesc::new(kind).with_params(ps),
+        object_to_world: nyquist_scene::Transform::IDENTITY,
+        reverse_orientation: false,
+        material: 0,
+        area_light: None,
+    }
+}

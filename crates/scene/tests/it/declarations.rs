@@ -6,11 +6,12 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::common;
 use glam::Vec3;
 use nyquist_scene::camera::{camera_infos, create_camera};
 use nyquist_scene::info::{ComponentInfo, ParamDefault};
 use nyquist_scene::params::Param;
-use nyquist_scene::scene_desc::{CameraDesc, NamedDesc, ShapeDesc};
+use nyquist_scene::scene_desc::{CameraDesc, NamedDesc};
 use nyquist_scene::shapes::{create_shape, shape_infos};
 use nyquist_scene::{BuiltShape, ParamSet, Transform};
 
@@ -57,24 +58,20 @@ fn fingerprint(s: &BuiltShape) -> String {
     }
 }
 
-fn shape(kind: &str, ps: ParamSet) -> ShapeDesc {
-    ShapeDesc {
-        desc: NamedDesc::new(kind).with_params(ps),
-        object_to_world: Transform::IDENTITY,
-        reverse_orientation: false,
-        material: 0,
-        area_light: None,
-    }
-}
-
 #[test]
 fn every_shape_is_created_from_its_declarations() {
     for info in shape_infos() {
         let mut w = Vec::new();
-        let minimal = create_shape(&shape(info.name, params(info, false, None)), &mut w)
-            .unwrap_or_else(|e| panic!("{}: {e}", info.name));
-        let explicit = create_shape(&shape(info.name, params(info, true, None)), &mut w)
-            .unwrap_or_else(|e| panic!("{} with its declared defaults: {e}", info.name));
+        let minimal = create_shape(
+            &common::shape_desc(info.name, params(info, false, None)),
+            &mut w,
+        )
+        .unwrap_or_else(|e| panic!("{}: {e}", info.name));
+        let explicit = create_shape(
+            &common::shape_desc(info.name, params(info, true, None)),
+            &mut w,
+        )
+        .unwrap_or_else(|e| panic!("{} with its declared defaults: {e}", info.name));
         assert_eq!(
             fingerprint(&minimal),
             fingerprint(&explicit),
@@ -82,9 +79,12 @@ fn every_shape_is_created_from_its_declarations() {
             info.name
         );
         for p in info.params.iter().filter(|p| p.default.is_required()) {
-            let e = create_shape(&shape(info.name, params(info, false, Some(p.name))), &mut w)
-                .err()
-                .unwrap_or_else(|| panic!("{} without {}", info.name, p.name));
+            let e = create_shape(
+                &common::shape_desc(info.name, params(info, false, Some(p.name))),
+                &mut w,
+            )
+            .err()
+            .unwrap_or_else(|| panic!("{} without {}", info.name, p.name));
             assert!(
                 e.message.contains(&format!("\"{}\"", p.name))
                     || e.message.contains(&format!(" {}\"", p.name)),
@@ -107,8 +107,14 @@ fn every_camera_is_created_from_its_declarations() {
             };
             create_camera(&desc, [64, 48]).unwrap_or_else(|e| panic!("{}: {e}", info.name))
         };
-        let (minimal, explicit) = (make(params(info, false, None)), make(params(info, true, None)));
-        for (film, lens, time) in [([0.0, 0.0], [0.5, 0.5], 0.5), ([31.5, 7.25], [0.1, 0.9], 0.2)] {
+        let (minimal, explicit) = (
+            make(params(info, false, None)),
+            make(params(info, true, None)),
+        );
+        for (film, lens, time) in [
+            ([0.0, 0.0], [0.5, 0.5], 0.5),
+            ([31.5, 7.25], [0.1, 0.9], 0.2),
+        ] {
             let a = minimal.generate_ray(film, lens, time).unwrap();
             let b = explicit.generate_ray(film, lens, time).unwrap();
             assert_eq!(format!("{a:?}"), format!("{b:?}"), "{}", info.name);

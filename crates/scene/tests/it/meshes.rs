@@ -10,9 +10,8 @@ use nyquist_scene::mesh::loop_subdiv::{MAX_LOOP_TRIANGLES, subdivide};
 use nyquist_scene::mesh::nurbs::{NurbsPatch, tessellate};
 use nyquist_scene::mesh::{MeshData, obj::read_obj, ply::read_ply};
 use nyquist_scene::params::{Param, ParamData, SourceLoc};
-use nyquist_scene::scene_desc::{NamedDesc, ShapeDesc};
 use nyquist_scene::shapes::{BuiltShape, create_shape};
-use nyquist_scene::{ParamSet, Ray, Transform};
+use nyquist_scene::{ParamSet, Ray};
 
 fn write(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
     let p = dir.join(name);
@@ -414,16 +413,6 @@ fn loop_levels_beyond_the_limit_are_refused() {
     assert!(e.contains("vertex index 7"), "{e}");
 }
 
-fn shape_desc(kind: &str, ps: ParamSet) -> ShapeDesc {
-    ShapeDesc {
-        desc: NamedDesc::new(kind).with_params(ps),
-        object_to_world: Transform::IDENTITY,
-        reverse_orientation: false,
-        material: 0,
-        area_light: None,
-    }
-}
-
 #[test]
 fn loopsubdiv_shape_accepts_both_level_names() {
     let (p, i) = tetra();
@@ -444,11 +433,11 @@ fn loopsubdiv_shape_accepts_both_level_names() {
             .with(name, ParamData::Int(vec![2]))
     };
     for name in ["levels", "nlevels"] {
-        let s = create_shape(&shape_desc("loopsubdiv", ps(name)), &mut vec![]).unwrap();
+        let s = create_shape(&common::shape_desc("loopsubdiv", ps(name)), &mut vec![]).unwrap();
         assert_eq!(s.part_count(), 4 * 16);
     }
     let e = create_shape(
-        &shape_desc(
+        &common::shape_desc(
             "loopsubdiv",
             ps("nlevels").with("levels", ParamData::Int(vec![20])),
         ),
@@ -482,7 +471,8 @@ fn bilinear_nurbs_is_exactly_two_triangles() {
                 [400.0, -1.0, 400.0],
             ]),
         );
-    let BuiltShape::Mesh(m) = create_shape(&shape_desc("nurbs", ps), &mut vec![]).unwrap() else {
+    let BuiltShape::Mesh(m) = create_shape(&common::shape_desc("nurbs", ps), &mut vec![]).unwrap()
+    else {
         panic!("nurbs is a mesh")
     };
     assert_eq!(m.triangle_count(), 2);
@@ -569,7 +559,7 @@ fn nurbs_parameter_errors() {
         .with("uknots", ParamData::Float(vec![0.0, 0.0, 1.0]))
         .with("vknots", ParamData::Float(vec![0.0, 0.0, 1.0, 1.0]))
         .with("P", ParamData::Point3(vec![[0.0; 3]; 4]));
-    let e = create_shape(&shape_desc("nurbs", ps), &mut vec![])
+    let e = create_shape(&common::shape_desc("nurbs", ps), &mut vec![])
         .err()
         .unwrap();
     assert!(
@@ -596,7 +586,7 @@ fn plymesh_and_objmesh_resolve_relative_names_and_report_errors() {
         ParamData::Str(vec!["m.ply".into()]),
         Some(loc.clone()),
     ));
-    let s = create_shape(&shape_desc("plymesh", ps), &mut vec![]).unwrap();
+    let s = create_shape(&common::shape_desc("plymesh", ps), &mut vec![]).unwrap();
     assert_eq!(s.part_count(), 3);
     let mut ps = ParamSet::new();
     ps.add(Param::new(
@@ -604,7 +594,7 @@ fn plymesh_and_objmesh_resolve_relative_names_and_report_errors() {
         ParamData::Str(vec!["gone.ply".into()]),
         Some(loc.clone()),
     ));
-    let e = create_shape(&shape_desc("plymesh", ps), &mut vec![])
+    let e = create_shape(&common::shape_desc("plymesh", ps), &mut vec![])
         .err()
         .unwrap();
     let msg = e.to_string();
@@ -624,7 +614,7 @@ fn plymesh_and_objmesh_resolve_relative_names_and_report_errors() {
         ]),
         None,
     ));
-    let s = create_shape(&shape_desc("obj", ps), &mut vec![]).unwrap();
+    let s = create_shape(&common::shape_desc("obj", ps), &mut vec![]).unwrap();
     assert_eq!(s.part_count(), 100_000);
 }
 
@@ -659,7 +649,7 @@ fn killeroo_subdivides_and_spawned_rays_do_not_rehit() {
             "P",
             ParamData::Point3(p.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()),
         );
-    let s = create_shape(&shape_desc("loopsubdiv", ps), &mut vec![]).unwrap();
+    let s = create_shape(&common::shape_desc("loopsubdiv", ps), &mut vec![]).unwrap();
     assert_eq!(s.part_count(), 4 * idx.len() / 3);
     let BuiltShape::Mesh(m) = &s else { panic!() };
     // Limit normals agree with the faces around them.
