@@ -208,6 +208,20 @@ const DIST: StrParam = StrParam::new(
 const BUMP: ParamDoc =
     ParamDoc::optional("bumpmap", "float texture", "displacement for bump mapping");
 
+/// The parameters of a material with two colours and an anisotropic glossy lobe.
+const fn anisotropic(colours: [ParamDoc; 2], rough: FloatParam) -> [ParamDoc; 8] {
+    [
+        colours[0],
+        colours[1],
+        rough.decl(),
+        UROUGHNESS,
+        VROUGHNESS,
+        REMAP.decl(),
+        DIST.decl(),
+        BUMP,
+    ]
+}
+
 static MATERIAL_INFOS: &[ComponentInfo] = &[
     ComponentInfo {
         name: "matte",
@@ -248,30 +262,15 @@ static MATERIAL_INFOS: &[ComponentInfo] = &[
     ComponentInfo {
         name: "metal",
         doc: "Torrance-Sparrow with the conductor Fresnel term (default copper)",
-        params: &[
-            metal::ETA.decl(),
-            metal::K.decl(),
-            metal::ROUGHNESS.decl(),
-            UROUGHNESS,
-            VROUGHNESS,
-            REMAP.decl(),
-            DIST.decl(),
-            BUMP,
-        ],
+        params: &anisotropic([metal::ETA.decl(), metal::K.decl()], metal::ROUGHNESS),
     },
     ComponentInfo {
         name: "substrate",
         doc: "Ashikhmin-Shirley diffuse substrate under a glossy coat",
-        params: &[
-            substrate::KD.decl(),
-            substrate::KS.decl(),
-            substrate::ROUGHNESS.decl(),
-            UROUGHNESS,
-            VROUGHNESS,
-            REMAP.decl(),
-            DIST.decl(),
-            BUMP,
-        ],
+        params: &anisotropic(
+            [substrate::KD.decl(), substrate::KS.decl()],
+            substrate::ROUGHNESS,
+        ),
     },
     ComponentInfo {
         name: "uber",
