@@ -4,10 +4,9 @@
 //! shorter side spans [-1, 1] by default.
 
 use glam::Vec3;
-use nyquist_sampling::CameraSample;
 
 use crate::geometry::{Ray, RayDifferential, Transform};
-use crate::info::{ComponentInfo, ParamDoc, param_doc};
+use crate::info::{ComponentInfo, FloatParam, ParamDoc};
 use crate::params::{ParamError, ParamSet};
 use crate::scene_desc::CameraDesc;
 use crate::warp::concentric_sample_disk;
@@ -15,11 +14,16 @@ use crate::warp::concentric_sample_disk;
 /// Generates the rays of a camera.
 pub trait Camera: Send + Sync {
     /// The world-space ray through raster position `film` (pixel coordinates,
-    /// continuous, x right, y down), using the sample's lens position and
-    /// time, with normalised direction, and its differentials for one-pixel
-    /// offsets in x and y. `None` if there is no ray.
-    fn generate_ray(&self, film: [f32; 2], sample: &CameraSample)
-    -> Option<(Ray, RayDifferential)>;
+    /// continuous, x right, y down), through lens position `lens` and at time
+    /// `time` (each in [0, 1): a sampler's camera sample), with normalised
+    /// direction, and its differentials for one-pixel offsets in x and y.
+    /// `None` if there is no ray.
+    fn generate_ray(
+        &self,
+        film: [f32; 2],
+        lens: [f32; 2],
+        time: f32,
+    ) -> Option<(Ray, RayDifferential)>;
 }
 
 /// What perspective and orthographic cameras share: the raster-to-screen
@@ -56,9 +60,10 @@ impl Projection {
         ]
     }
 
+    /// The time in the shutter interval of a time sample `u` in [0, 1).
     #[inline]
-    fn time(&self, s: &CameraSample) -> f32 {
-        self.shutter[0] + s.time * (self.shutter[1] - self.shutter[0])
+    fn time(&self, u: f32) -> f32 {
+        self.shutter[0] + u * (self.shutter[1] - self.shutter[0])
     }
 
     /// Refocuses a camera-space ray (origin `o`, direction `d` with d.z > 0)
@@ -109,18 +114,19 @@ impl Camera for PerspectiveCamera {
     fn generate_ray(
         &self,
         film: [f32; 2],
-        sample: &CameraSample,
+        lens: [f32; 2],
+        time: f32,
     ) -> Option<(Ray, RayDifferential)> {
         let p = &self.proj;
         let s = p.screen(film);
         let [px, py] = p.pixel_size();
-        let time = p.time(sample);
+        let time = p.time(time);
         let d = self.camera_dir(s);
         let dx = self.camera_dir([s[0] + px, s[1]]);
         let dy = self.camera_dir([s[0], s[1] - py]);
-        let (o, d) = p.through_lens(Vec3::ZERO, d, sample.lens);
-        let (ox, dx) = p.through_lens(Vec3::ZERO, dx, sample.lens);
-        let (oy, dy) = p.through_lens(Vec3::ZERO, dy, sample.lens);
+        let (o, d) = p.through_lens(Vec3::ZERO, d, lens);
+        let (ox, dx) = p.through_lens(Vec3::ZERO, dx, lens);
+        let (oy, dy) = p.through_lens(Vec3::ZERO, dy, lens);
         let ray = p.to_world(o, d.normalize(), time);
         if !ray.d.is_finite() {
             return None;
@@ -149,18 +155,19 @@ impl Camera for OrthographicCamera {
     fn generate_ray(
         &self,
         film: [f32; 2],
-        sample: &CameraSample,
+        lens: [f32; 2],
+        time: f32,
     ) -> Option<(Ray, RayDifferential)> {
         let p = &self.proj;
         let s = p.screen(film);
         let [px, py] = p.pixel_size();
-        let time = p.time(sample);
+        let time = p.time(time);
         let o = Vec3::new(s[0], s[1], 0.0);
         let ox = Vec3::new(s[0] + px, s[1], 0.0);
         let oy = Vec3::new(s[0], s[1] - py, 0.0);
-        let (o, d) = p.through_lens(o, Vec3::Z, sample.lens);
-        let (ox, dx) = p.through_lens(ox, Vec3::Z, sample.lens);
-        let (oy, dy) = p.through_lens(oy, Vec3::Z, sample.lens);
+        let (o, d) = p.through_lens(o, Vec3::Z, lens);
+        let (ox, dx) = p.through_lens(ox, Vec3::Z, lens);
+        let (oy, dy) = p.through_lens(oy, Vec3::Z, lens);
         let ray = p.to_world(o, d, time);
         let rx = p.to_world(ox, dx, time);
         let ry = p.to_world(oy, dy, time);
@@ -176,80 +183,57 @@ impl Camera for OrthographicCamera {
     }
 }
 
-const COMMON: [ParamDoc; 6] = [
-    param_doc!(
-        "lensradius",
-        "float",
-        "0",
-        "thin-lens aperture radius (0 = pinhole)"
-    ),
-    param_doc!(
-        "focaldistance",
-        "float",
-        "1e6",
-        "distance of the plane in focus"
-    ),
-    param_doc!(
-        "frameaspectratio",
-        "float",
-        "xres / yres",
-        "aspect ratio of the screen window"
-    ),
-    param_doc!(
-        "screenwindow",
-        "float[4]",
-        "shorter axis [-1, 1]",
-        "x0 x1 y0 y1 of the screen window"
-    ),
-    param_doc!("shutteropen", "float", "0", "shutter open time"),
-    param_doc!("shutterclose", "float", "1", "shutter close time"),
-];
-const HITHER_YON: [ParamDoc; 2] = [
-    param_doc!(
-        "hither",
-        "float",
-        "1e-3",
-        "near clip (pbrt-v1/v2; accepted, no effect)"
-    ),
-    param_doc!(
-        "yon",
-        "float",
-        "1e30",
-        "far clip (pbrt-v1/v2; accepted, no effect)"
-    ),
-];
+const LENSRADIUS: FloatParam =
+    FloatParam::new("lensradius", 0.0, "thin-lens aperture radius (0 = pinhole)");
+const FOCALDISTANCE: FloatParam =
+    FloatParam::new("focaldistance", 1e6, "distance of the plane in focus");
+const FRAMEASPECTRATIO: ParamDoc = ParamDoc::derived(
+    "frameaspectratio",
+    "float",
+    "xres / yres",
+    "aspect ratio of the screen window",
+);
+const SCREENWINDOW: ParamDoc = ParamDoc::derived(
+    "screenwindow",
+    "float[4]",
+    "shorter axis [-1, 1]",
+    "x0 x1 y0 y1 of the screen window",
+);
+const SHUTTEROPEN: FloatParam = FloatParam::new("shutteropen", 0.0, "shutter open time");
+const SHUTTERCLOSE: FloatParam = FloatParam::new("shutterclose", 1.0, "shutter close time");
+const HITHER: FloatParam = FloatParam::new(
+    "hither",
+    1e-3,
+    "near clip (pbrt-v1/v2; accepted, no effect)",
+);
+const YON: FloatParam = FloatParam::new("yon", 1e30, "far clip (pbrt-v1/v2; accepted, no effect)");
+const FOV: FloatParam = FloatParam::new(
+    "fov",
+    90.0,
+    "field of view in degrees, spanning the shorter image axis",
+);
+const HALFFOV: ParamDoc = ParamDoc::derived(
+    "halffov",
+    "float",
+    "fov / 2",
+    "half of fov (pbrt-v2/v3 alternative)",
+);
+
+/// The perspective camera's parameters: its field of view, then the
+/// projection's (all the orthographic camera takes).
 const PERSPECTIVE: &[ParamDoc] = &[
-    param_doc!(
-        "fov",
-        "float",
-        "90",
-        "field of view in degrees, spanning the shorter image axis"
-    ),
-    param_doc!(
-        "halffov",
-        "float",
-        "",
-        "half of fov (pbrt-v2/v3 alternative)"
-    ),
-    COMMON[0],
-    COMMON[1],
-    COMMON[2],
-    COMMON[3],
-    COMMON[4],
-    COMMON[5],
-    HITHER_YON[0],
-    HITHER_YON[1],
+    FOV.decl(),
+    HALFFOV,
+    LENSRADIUS.decl(),
+    FOCALDISTANCE.decl(),
+    FRAMEASPECTRATIO,
+    SCREENWINDOW,
+    SHUTTEROPEN.decl(),
+    SHUTTERCLOSE.decl(),
+    HITHER.decl(),
+    YON.decl(),
 ];
-const ORTHOGRAPHIC: &[ParamDoc] = &[
-    COMMON[0],
-    COMMON[1],
-    COMMON[2],
-    COMMON[3],
-    COMMON[4],
-    COMMON[5],
-    HITHER_YON[0],
-    HITHER_YON[1],
-];
+
 static CAMERA_INFOS: [ComponentInfo; 2] = [
     ComponentInfo {
         name: "perspective",
@@ -259,7 +243,7 @@ static CAMERA_INFOS: [ComponentInfo; 2] = [
     ComponentInfo {
         name: "orthographic",
         doc: "parallel projection of the screen window",
-        params: ORTHOGRAPHIC,
+        params: PERSPECTIVE.split_at(2).1,
     },
 ];
 
@@ -280,28 +264,28 @@ fn read_projection(
         ));
     }
     let res = [full_resolution[0] as f32, full_resolution[1] as f32];
-    let lens_radius = ps.float("lensradius", 0.0)?;
+    let lens_radius = LENSRADIUS.read(ps)?;
     if !(lens_radius >= 0.0 && lens_radius.is_finite()) {
         return Err(ps.error_at(
             "lensradius",
             format!("\"lensradius\" must be >= 0, got {lens_radius}"),
         ));
     }
-    let focal_distance = ps.float("focaldistance", 1e6)?;
+    let focal_distance = FOCALDISTANCE.read(ps)?;
     if focal_distance.is_nan() || focal_distance <= 0.0 {
         return Err(ps.error_at(
             "focaldistance",
             format!("\"focaldistance\" must be > 0, got {focal_distance}"),
         ));
     }
-    let frame = ps.float("frameaspectratio", res[0] / res[1])?;
+    let frame = ps.float(FRAMEASPECTRATIO.name, res[0] / res[1])?;
     if !(frame > 0.0 && frame.is_finite()) {
         return Err(ps.error_at(
             "frameaspectratio",
             format!("\"frameaspectratio\" must be > 0, got {frame}"),
         ));
     }
-    let window = match ps.floats("screenwindow")? {
+    let window = match ps.floats(SCREENWINDOW.name)? {
         Some(w) if w.len() == 4 => {
             let w = [w[0] as f32, w[1] as f32, w[2] as f32, w[3] as f32];
             if w[0] == w[1] || w[2] == w[3] {
@@ -320,16 +304,13 @@ fn read_projection(
         None if frame > 1.0 => [-frame, frame, -1.0, 1.0],
         None => [-1.0, 1.0, -1.0 / frame, 1.0 / frame],
     };
-    let shutter = [
-        ps.float("shutteropen", 0.0)?,
-        ps.float("shutterclose", 1.0)?,
-    ];
+    let shutter = [SHUTTEROPEN.read(ps)?, SHUTTERCLOSE.read(ps)?];
     if shutter[1] < shutter[0] {
         return Err(ps.error_at("shutterclose", "\"shutterclose\" is before \"shutteropen\""));
     }
-    for n in ["hither", "yon"] {
-        ps.float(n, 0.0)?;
-    }
+    // Accepted for pbrt-v1/v2 scenes; nyquist does not clip.
+    HITHER.read(ps)?;
+    YON.read(ps)?;
     Ok(Projection {
         camera_to_world: desc.camera_to_world,
         window,
@@ -350,9 +331,9 @@ pub fn create_camera(
     match desc.desc.kind.as_str() {
         "perspective" => {
             let proj = read_projection(ps, desc, full_resolution)?;
-            let mut fov = ps.float("fov", 90.0)?;
-            if ps.contains("halffov") {
-                fov = 2.0 * ps.float("halffov", 45.0)?;
+            let mut fov = FOV.read(ps)?;
+            if ps.contains(HALFFOV.name) {
+                fov = 2.0 * ps.float(HALFFOV.name, fov / 2.0)?;
             }
             if !(fov > 0.0 && fov < 180.0) {
                 return Err(ps.error_at(
@@ -360,8 +341,7 @@ pub fn create_camera(
                     format!("\"fov\" must be in (0, 180) degrees, got {fov}"),
                 ));
             }
-            let names: Vec<&str> = PERSPECTIVE.iter().map(|p| p.name).collect();
-            ps.check_all_used("Camera \"perspective\"", &names)?;
+            ps.check_all_used("Camera \"perspective\"", &CAMERA_INFOS[0].param_names())?;
             Ok(Box::new(PerspectiveCamera {
                 proj,
                 tan_half_fov: (fov.to_radians() * 0.5).tan(),
@@ -369,8 +349,7 @@ pub fn create_camera(
         }
         "orthographic" => {
             let proj = read_projection(ps, desc, full_resolution)?;
-            let names: Vec<&str> = ORTHOGRAPHIC.iter().map(|p| p.name).collect();
-            ps.check_all_used("Camera \"orthographic\"", &names)?;
+            ps.check_all_used("Camera \"orthographic\"", &CAMERA_INFOS[1].param_names())?;
             Ok(Box::new(OrthographicCamera { proj }))
         }
         other => Err(ParamError {

@@ -3,14 +3,26 @@
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
-use super::{Material, frame};
+use nyquist_scene::info::{FloatParam, RgbParam};
+
+use super::{Material, float_tex, frame, rgb_tex};
 use crate::bxdf::{
     Bsdf, Bxdf, Fresnel, MicrofacetDistribution, SpecularReflection, TorranceSparrow, approx_eta,
 };
 use crate::error::RenderError;
-use crate::textures::{
-    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable, float_param, spectrum_param,
-};
+use crate::textures::{FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable};
+
+pub(super) const KS: RgbParam = RgbParam::new(
+    "Ks",
+    [1.0; 3],
+    "normal-incidence reflectance of the glossy lobe",
+)
+.listed_as("rgb texture");
+pub(super) const KR: RgbParam =
+    RgbParam::new("Kr", [1.0; 3], "normal-incidence reflectance of the mirror")
+        .listed_as("rgb texture");
+pub(super) const ROUGHNESS: FloatParam =
+    FloatParam::new("roughness", 0.1, "Blinn exponent 1/roughness").listed_as("float texture");
 
 /// pbrt-v1's (and v2's) `shinymetal`: a Blinn microfacet lobe and a perfect
 /// mirror, each with pbrt-v1's approximate conductor Fresnel term of
@@ -28,9 +40,9 @@ impl ShinyMetal {
     /// 1/roughness).
     pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
         Ok(ShinyMetal {
-            ks: spectrum_param(p, "Ks", Rgb::WHITE, t)?,
-            kr: spectrum_param(p, "Kr", Rgb::WHITE, t)?,
-            roughness: float_param(p, "roughness", 0.1, t)?,
+            ks: rgb_tex(p, &KS, t)?,
+            kr: rgb_tex(p, &KR, t)?,
+            roughness: float_tex(p, &ROUGHNESS, t)?,
         })
     }
 }

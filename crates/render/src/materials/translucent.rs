@@ -4,15 +4,23 @@ use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
 use super::shinymetal::clamp_positive;
-use super::{Material, frame};
+use nyquist_scene::info::{FloatParam, RgbParam};
+
+use super::{Material, float_tex, frame, rgb_tex};
 use crate::bxdf::{
     BrdfToBtdf, Bsdf, Bxdf, Fresnel, Lambertian, MicrofacetDistribution, ReflectionLobe,
     TorranceSparrow,
 };
 use crate::error::RenderError;
-use crate::textures::{
-    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable, float_param, spectrum_param,
-};
+use crate::textures::{FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable};
+
+pub(super) const KD: RgbParam = RgbParam::new("Kd", [1.0; 3], "diffuse").listed_as("rgb texture");
+pub(super) const KS: RgbParam = RgbParam::new("Ks", [1.0; 3], "glossy").listed_as("rgb texture");
+pub(super) const REFLECT: RgbParam =
+    RgbParam::new("reflect", [0.5; 3], "fraction reflected").listed_as("rgb texture");
+pub(super) const TRANSMIT: RgbParam =
+    RgbParam::new("transmit", [0.5; 3], "fraction transmitted").listed_as("rgb texture");
+pub(super) const ROUGHNESS: FloatParam = super::shinymetal::ROUGHNESS;
 
 /// pbrt-v1's (and v2's) `translucent`: Lambert(`reflect`·Kd) and its
 /// mirror image into transmission (`transmit`·Kd), a Blinn glossy lobe
@@ -34,11 +42,11 @@ impl Translucent {
     /// `roughness` (0.1), pbrt-v1's defaults.
     pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
         Ok(Translucent {
-            kd: spectrum_param(p, "Kd", Rgb::WHITE, t)?,
-            ks: spectrum_param(p, "Ks", Rgb::WHITE, t)?,
-            reflect: spectrum_param(p, "reflect", Rgb::splat(0.5), t)?,
-            transmit: spectrum_param(p, "transmit", Rgb::splat(0.5), t)?,
-            roughness: float_param(p, "roughness", 0.1, t)?,
+            kd: rgb_tex(p, &KD, t)?,
+            ks: rgb_tex(p, &KS, t)?,
+            reflect: rgb_tex(p, &REFLECT, t)?,
+            transmit: rgb_tex(p, &TRANSMIT, t)?,
+            roughness: float_tex(p, &ROUGHNESS, t)?,
         })
     }
 }

@@ -3,6 +3,7 @@
 mod analytic;
 #[path = "../common/mod.rs"]
 mod common;
+mod declarations;
 mod differentials;
 mod light_selection;
 mod references;

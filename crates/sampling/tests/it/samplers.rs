@@ -3,7 +3,9 @@
 //! claimed, and correct integration inside a real estimator loop.
 
 use crate::common::*;
-use nyquist_sampling::{ParamValue, Sampler, SamplerContext, SamplerParams, create_sampler, dims};
+use nyquist_sampling::{
+    ParamValue, Sampler, SamplerContext, SamplerError, SamplerParams, create_sampler, dims,
+};
 
 /// All values a pixel's samples produce: camera sample, one 1D and one 2D
 /// array, then `extra` values from get_1d/get_2d alternately.
@@ -314,6 +316,18 @@ fn integrate_film(s: &mut dyn Sampler, pixels: usize) -> f64 {
     (sum_sq / pixels as f64).sqrt()
 }
 
+/// The error of the film part, (1 + x)(1 + y²) with exact value 2, for the
+/// 16 points `point(0..16)`.
+fn film_error_of(point: impl Fn(u32) -> [f32; 2]) -> f64 {
+    let sum: f64 = (0..16)
+        .map(|i| {
+            let [x, y] = point(i).map(|c| c as f64);
+            (1.0 + x) * (1.0 + y * y)
+        })
+        .sum();
+    sum / 16.0 - 2.0
+}
+
 #[test]
 fn every_sampler_integrates_a_smooth_function() {
     let mut random = make("random", &[], 16, [64, 64], 11);
@@ -354,38 +368,27 @@ fn every_sampler_integrates_a_smooth_function() {
             // Deterministic: every pixel has the error of the net (i/N, C i) itself.
             let m = nyquist_sampling::low_discrepancy::max_min_dist_matrices();
             let c = &m[4];
-            let exact: f64 = (0..16u32)
-                .map(|i| {
-                    let x = i as f64 / 16.0;
-                    let y = nyquist_sampling::radical_inverse::bits_to_f32(
-                        nyquist_sampling::base2::generator_multiply(c, i as u64),
-                    ) as f64;
-                    (1.0 + x) * (1.0 + y * y)
-                })
-                .sum::<f64>()
-                / 16.0;
+            let error = film_error_of(|i| {
+                let y = nyquist_sampling::base2::generator_multiply(c, i as u64);
+                [
+                    i as f32 / 16.0,
+                    nyquist_sampling::radical_inverse::bits_to_f32(y),
+                ]
+            });
             assert!(
-                (film - (exact - 2.0).abs()).abs() < 1e-6,
-                "{lbl}: film rms {film} vs net error {}",
-                exact - 2.0
+                (film - error.abs()).abs() < 1e-6,
+                "{lbl}: film rms {film} vs net error {error}"
             );
             continue;
         }
         if unrandomised_per_pixel(name, &params) {
             // Deterministic too: every pixel's film points are the first 16
             // Sobol' points of dimensions 0 and 1.
-            let exact: f64 = (0..16u64)
-                .map(|i| {
-                    let x = nyquist_sampling::sobol::sobol_f32(i, 0, 0) as f64;
-                    let y = nyquist_sampling::sobol::sobol_f32(i, 1, 0) as f64;
-                    (1.0 + x) * (1.0 + y * y)
-                })
-                .sum::<f64>()
-                / 16.0;
+            let sobol = nyquist_sampling::sobol::sobol_f32;
+            let error = film_error_of(|i| [sobol(i as u64, 0, 0), sobol(i as u64, 1, 0)]);
             assert!(
-                (film - (exact - 2.0).abs()).abs() < 1e-6,
-                "{lbl}: film rms {film} vs net error {}",
-                exact - 2.0
+                (film - error.abs()).abs() < 1e-6,
+                "{lbl}: film rms {film} vs net error {error}"
             );
             continue;
         }
@@ -440,7 +443,14 @@ fn registry_checks_names_and_parameters() {
         "{err}"
     );
     let p = SamplerParams::new().with("jitter", ParamValue::Int(1));
-    assert!(create_sampler("stratified", &p, ctx).is_err());
+    assert_eq!(
+        create_sampler("stratified", &p, ctx).err(),
+        Some(SamplerError::BadParameter {
+            sampler: "stratified".into(),
+            param: "jitter".into(),
+            message: "expected bool, got integer".into(),
+        })
+    );
     let p = SamplerParams::new()
         .with("xsamples", ParamValue::Int(3))
         .with("ysamples", ParamValue::Int(2));
@@ -475,7 +485,13 @@ fn registry_checks_names_and_parameters() {
     );
     // The "uniform" name does not take jitter.
     let p = SamplerParams::new().with("jitter", ParamValue::Bool(true));
-    assert!(create_sampler("uniform", &p, ctx).is_err());
+    assert_eq!(
+        create_sampler("uniform", &p, ctx).err().map(|e| e.to_string()),
+        Some(
+            "sampler \"uniform\" has no parameter \"jitter\" (its parameters: xsamples, ysamples, pixelsamples, dimensions, seed)"
+                .to_string()
+        )
+    );
     assert_eq!(dims::CAMERA, 5);
 }
 

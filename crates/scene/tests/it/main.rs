@@ -4,5 +4,6 @@ mod bvh;
 mod camera;
 #[path = "../common/mod.rs"]
 mod common;
+mod declarations;
 mod meshes;
 mod shapes;

@@ -518,7 +518,7 @@ fn shape_parameter_errors() {
         ),
         &mut w,
     );
-    assert!(ok.is_ok());
+    assert_eq!(format!("{:?}", ok.unwrap()), "Mesh(1 triangles)");
     assert_eq!(w.len(), 1);
     assert!(w[0].contains("\"alpha\" is not supported"));
     assert!(shape_infos().iter().any(|i| i.name == "loopsubdiv"));
