@@ -4,11 +4,10 @@
 
 use std::path::PathBuf;
 
-use nyquist_render::{Image, read_image};
-use nyquist_study::RenderedImage;
+use nyquist_render::image_io::{encode_rgb8_png, write_atomically};
+use nyquist_render::read_image;
 use nyquist_study::colormap::{error_map_rgb8, quantile};
-use nyquist_study::image_io::write_png;
-use nyquist_study::metrics::{PixelRect, error_metrics, pixel_errors};
+use nyquist_study::metrics::{PixelRect, image_metrics, mean_rgb, mirrored, pixel_errors};
 
 /// Arguments of `nyquist compare`.
 #[derive(clap::Args, Debug)]
@@ -22,51 +21,15 @@ pub struct CompareArgs {
     pub error_map: Option<PathBuf>,
 }
 
-fn to_rendered(img: &Image) -> RenderedImage {
-    RenderedImage {
-        width: img.width as u32,
-        height: img.height as u32,
-        pixels: img.pixels.iter().map(|p| [p[0], p[1], p[2]]).collect(),
-        seconds: 0.0,
-        samples: 0,
-    }
-}
-
-fn mean(img: &RenderedImage) -> [f64; 3] {
-    let mut s = [0.0f64; 3];
-    for p in &img.pixels {
-        for c in 0..3 {
-            s[c] += p[c] as f64;
-        }
-    }
-    let n = img.pixels.len().max(1) as f64;
-    [s[0] / n, s[1] / n, s[2] / n]
-}
-
-fn mirrored(img: &RenderedImage) -> RenderedImage {
-    let w = img.width as usize;
-    let mut out = img.clone();
-    for (y, row) in out.pixels.chunks_mut(w).enumerate() {
-        for (x, p) in row.iter_mut().enumerate() {
-            *p = img.pixels[y * w + (w - 1 - x)];
-        }
-    }
-    out
-}
-
 /// Runs `nyquist compare`.
 pub fn run(args: CompareArgs) -> Result<(), String> {
-    let image = to_rendered(&read_image(&args.image).map_err(|e| e.to_string())?);
-    let reference = to_rendered(&read_image(&args.reference).map_err(|e| e.to_string())?);
-    let whole = PixelRect {
-        x0: 0,
-        x1: image.width,
-        y0: 0,
-        y1: image.height,
-    };
-    let direct = error_metrics(&image, &reference, whole).map_err(|e| e.to_string())?;
-    let flipped = error_metrics(&image, &mirrored(&reference), whole).map_err(|e| e.to_string())?;
-    let (mi, mr) = (mean(&image), mean(&reference));
+    let image = read_image(&args.image).map_err(|e| e.to_string())?;
+    let reference = read_image(&args.reference).map_err(|e| e.to_string())?;
+    let whole = PixelRect::of(&image);
+    let direct = image_metrics(&image, &reference, whole).map_err(|e| e.to_string())?;
+    let flipped =
+        image_metrics(&image, &mirrored(&reference), whole).map_err(|e| e.to_string())?;
+    let (mi, mr) = (mean_rgb(&image), mean_rgb(&reference));
     println!(
         "image      {}  {}x{}  mean RGB {:.5} {:.5} {:.5}",
         args.image.display(),
@@ -103,7 +66,9 @@ pub fn run(args: CompareArgs) -> Result<(), String> {
         let errors = pixel_errors(&image, &reference).map_err(|e| e.to_string())?;
         let scale = quantile(&errors, 0.99).max(1e-12);
         let rgb = error_map_rgb8(&errors, scale);
-        write_png(path, image.width, image.height, &rgb).map_err(|e| e.to_string())?;
+        let png = encode_rgb8_png(image.width as u32, image.height as u32, &rgb)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        write_atomically(path, &png).map_err(|e| e.to_string())?;
         println!(
             "error map (0 to the 99th percentile, {scale:.4}): {}",
             path.display()

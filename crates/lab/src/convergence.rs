@@ -201,6 +201,9 @@ pub struct LogLogFit {
     pub r2: f64,
     /// Points used (rows with zero error are left out).
     pub points: usize,
+    /// Standard error of the slope, `√(Σ r² / (n − 2) / Σ (u − ū)²)` over the
+    /// residuals `r` of the fit in log space; `None` with two points.
+    pub slope_se: Option<f64>,
 }
 
 /// Fits `ln y = a + b ln x` by ordinary least squares over the pairs with
@@ -225,6 +228,14 @@ pub fn fit_loglog(x: &[f64], y: &[f64]) -> Option<LogLogFit> {
         return None;
     }
     let slope = suv / suu;
+    let intercept = mv - slope * mu;
+    let slope_se = (pts.len() > 2).then(|| {
+        let rss: f64 = pts
+            .iter()
+            .map(|p| (p.1 - intercept - slope * p.0).powi(2))
+            .sum();
+        (rss / (n - 2.0) / suu).sqrt()
+    });
     let r2 = if svv == 0.0 {
         1.0
     } else {
@@ -232,9 +243,10 @@ pub fn fit_loglog(x: &[f64], y: &[f64]) -> Option<LogLogFit> {
     };
     Some(LogLogFit {
         slope,
-        intercept: mv - slope * mu,
+        intercept,
         r2,
         points: pts.len(),
+        slope_se,
     })
 }
 
@@ -484,6 +496,20 @@ mod tests {
     use super::*;
     use crate::reference::random_points;
     use crate::source::FnSource;
+
+    #[test]
+    fn slope_standard_error_of_known_residuals() {
+        // ln y = −0.5 ln x + e with residuals e = ±0.1 orthogonal to ln x:
+        // slope exactly −0.5, RSS = 0.04, SE = √(0.04 / 2 / 5) = √0.004.
+        let u = [0.0f64, 1.0, 2.0, 3.0];
+        let e = [0.1, -0.1, -0.1, 0.1];
+        let x: Vec<f64> = u.iter().map(|v| v.exp()).collect();
+        let y: Vec<f64> = u.iter().zip(&e).map(|(v, r)| (-0.5 * v + r).exp()).collect();
+        let f = fit_loglog(&x, &y).unwrap();
+        assert!((f.slope + 0.5).abs() < 1e-12, "{}", f.slope);
+        assert!((f.slope_se.unwrap() - 0.004f64.sqrt()).abs() < 1e-12);
+        assert_eq!(fit_loglog(&x[..2], &y[..2]).unwrap().slope_se, None);
+    }
 
     #[test]
     fn erf_known_values() {

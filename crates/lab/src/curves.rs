@@ -202,11 +202,9 @@ pub fn metric_plot(curves: &[MetricCurve]) -> Result<Canvas> {
     let first = curves.first().ok_or_else(|| invalid("no curve to plot"))?;
     let series: Vec<Series> = curves
         .iter()
-        .map(|c| Series {
-            label: c.source.clone(),
-            x: c.n.clone(),
-            y: c.value.clone(),
-            fit: c.fit.map(|f| (f.slope, f.intercept)),
+        .map(|c| {
+            Series::new(c.source.clone(), c.n.clone(), c.value.clone())
+                .with_fit(c.fit.map(|f| (f.slope, f.intercept)))
         })
         .collect();
     let x = Axis::log_fit(series.iter().flat_map(|s| s.x.iter().copied()), "samples N");
@@ -225,6 +223,7 @@ pub fn metric_plot(curves: &[MetricCurve]) -> Result<Canvas> {
             first.metric.label()
         ),
         reference: None,
+        guides: Vec::new(),
     }
     .render()
 }

@@ -709,54 +709,53 @@ impl PointTable {
     /// "values": [...]}]}` with `values` in `columns` order (as in
     /// [`PointTable::to_csv`]) and printed the same way.
     pub fn to_json(&self) -> String {
-        let mut s = String::new();
-        let cols: Vec<String> = self.headers().iter().map(|h| format!("\"{h}\"")).collect();
-        let _ = write!(
-            s,
-            "{{\n  \"sampler\": \"{}\",\n  \"spp\": {},\n  \"block\": {{\"origin\": [{}, {}], \"size\": [{}, {}]}},\n  \"pattern\": \"{}\",\n  \"dims\": {},\n  \"columns\": [{}],\n  \"samples\": [",
-            json_escape(&self.sampler),
-            self.spp,
-            self.block.origin[0],
-            self.block.origin[1],
-            self.block.size[0],
-            self.block.size[1],
-            self.pattern,
-            self.dims,
-            cols.join(", ")
-        );
-        for r in 0..self.len() {
-            let _ = write!(
-                s,
-                "{}\n    {{\"pixel\": [{}, {}], \"sample\": {}, \"values\": [",
-                if r == 0 { "" } else { "," },
-                self.pixel[r][0],
-                self.pixel[r][1],
-                self.index[r]
-            );
-            for (k, v) in self.full_row(r).iter().enumerate() {
-                let _ = write!(s, "{}{v:?}", if k == 0 { "" } else { ", " });
-            }
-            s.push_str("]}");
+        #[derive(serde::Serialize)]
+        struct Block {
+            origin: [i32; 2],
+            size: [u32; 2],
         }
-        s.push_str("\n  ]\n}\n");
-        s
+        #[derive(serde::Serialize)]
+        struct Row {
+            pixel: [i32; 2],
+            sample: u32,
+            values: Vec<f32>,
+        }
+        #[derive(serde::Serialize)]
+        struct Doc<'a> {
+            sampler: &'a str,
+            spp: u32,
+            block: Block,
+            pattern: String,
+            dims: u32,
+            columns: Vec<String>,
+            samples: Vec<Row>,
+        }
+        // serde_json prints an f32 with its shortest round-trip form (ryu).
+        let doc = Doc {
+            sampler: &self.sampler,
+            spp: self.spp,
+            block: Block {
+                origin: self.block.origin,
+                size: self.block.size,
+            },
+            pattern: self.pattern.to_string(),
+            dims: self.dims,
+            columns: self.headers(),
+            samples: (0..self.len())
+                .map(|r| Row {
+                    pixel: self.pixel[r],
+                    sample: self.index[r],
+                    values: self.full_row(r),
+                })
+                .collect(),
+        };
+        let mut text = serde_json::to_string_pretty(&doc).expect("a point table serialises");
+        text.push('\n');
+        text
     }
 }
 
-fn json_escape(s: &str) -> String {
-    let mut o = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '"' => o.push_str("\\\""),
-            '\\' => o.push_str("\\\\"),
-            c if (c as u32) < 0x20 => {
-                let _ = write!(o, "\\u{:04x}", c as u32);
-            }
-            c => o.push(c),
-        }
-    }
-    o
-}
+
 
 #[cfg(test)]
 mod tests {

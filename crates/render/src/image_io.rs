@@ -115,25 +115,33 @@ pub fn encode_exr(img: &Image) -> Result<Vec<u8>, String> {
     Ok(buf.into_inner())
 }
 
-/// Encodes the image as an 8-bit sRGB PNG in memory (values clamped to [0, 1]).
-pub fn encode_png(img: &Image) -> Result<Vec<u8>, String> {
-    use image::ImageEncoder;
+/// The image as 8-bit sRGB bytes, `R, G, B` per pixel row by row: each
+/// linear value through [`linear_to_srgb`] (clamped to [0, 1], NaN as 0),
+/// then `⌊255 v + ½⌋`.
+pub fn srgb8(img: &Image) -> Vec<u8> {
     let mut bytes = Vec::with_capacity(img.width * img.height * 3);
     for p in &img.pixels {
         for &c in &p[..3] {
             bytes.push((linear_to_srgb(c) * 255.0 + 0.5) as u8);
         }
     }
+    bytes
+}
+
+/// Encodes `width × height` 8-bit RGB bytes as a PNG in memory.
+pub fn encode_rgb8_png(width: u32, height: u32, rgb8: &[u8]) -> Result<Vec<u8>, String> {
+    use image::ImageEncoder;
     let mut out = Vec::new();
     image::codecs::png::PngEncoder::new(&mut out)
-        .write_image(
-            &bytes,
-            img.width as u32,
-            img.height as u32,
-            image::ExtendedColorType::Rgb8,
-        )
+        .write_image(rgb8, width, height, image::ExtendedColorType::Rgb8)
         .map_err(|e| e.to_string())?;
     Ok(out)
+}
+
+/// Encodes the image as an 8-bit sRGB PNG in memory (values clamped to [0, 1],
+/// see [`srgb8`]).
+pub fn encode_png(img: &Image) -> Result<Vec<u8>, String> {
+    encode_rgb8_png(img.width as u32, img.height as u32, &srgb8(img))
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same folder,

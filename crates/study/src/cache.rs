@@ -1,8 +1,14 @@
 //! The render cache: every finished render is stored as
-//! `<dir>/<key>.exr` (32-bit float linear RGB) with `<dir>/<key>.json`
-//! beside it (the job, the backend, seconds, samples, image statistics).
-//! A study that stops can resume: jobs whose key is present are not
-//! rendered again.
+//! `<dir>/<key>.exr` (32-bit float linear RGB, nyquist-render's writer)
+//! with `<dir>/<key>.json` beside it (the job, the backend, seconds,
+//! samples, array dimensions, image statistics). A study that stops can
+//! resume: jobs whose key is present are not rendered again.
+//!
+//! Every file is written atomically (a temporary file in the same folder,
+//! then a rename; `nyquist_render::image_io::write_atomically`), image
+//! before metadata, so several processes may share one cache folder: a
+//! reader sees either no entry or a whole one, and two writers of the same
+//! key write the same bytes.
 //!
 //! The key ([`cache_key`]) is FNV-1a (see [`crate::hash`]) over a canonical
 //! serialisation of everything that determines the image: a schema tag, the
@@ -11,12 +17,12 @@
 
 use std::path::{Path, PathBuf};
 
+use nyquist_render::image_io::{encode_exr, read_exr, write_atomically};
 use serde::{Deserialize, Serialize};
 
 use crate::error::StudyError;
 use crate::hash::fnv1a;
-use crate::image_io::{read_exr, write_exr};
-use crate::job::{RenderJob, RenderedImage};
+use crate::job::{Render, RenderJob};
 
 /// Bumped when the meaning of a cached file changes.
 const SCHEMA: &str = "nyquist-study-cache/1";
@@ -85,6 +91,10 @@ pub struct CacheMeta {
     pub samples: u64,
     /// Mean of each channel over the image.
     pub mean_rgb: [f64; 3],
+    /// Sample dimensions of the integrator's arrays (absent in entries of
+    /// older versions).
+    #[serde(default)]
+    pub array_dimensions: Vec<[u32; 2]>,
 }
 
 /// A folder of cached renders.
@@ -101,11 +111,14 @@ impl Cache {
         // so does the scene digest if a cache sits inside a scene folder.
         let tag = dir.join("CACHEDIR.TAG");
         if !tag.exists() {
-            std::fs::write(
+            write_atomically(
                 &tag,
-                "Signature: 8a477f597d28d172789f06886806bc55\n# nyquist study render cache\n",
+                b"Signature: 8a477f597d28d172789f06886806bc55\n# nyquist study render cache\n",
             )
-            .map_err(|e| StudyError::io(&tag, e))?;
+            .map_err(|e| StudyError::Image {
+                path: tag.clone(),
+                message: e.to_string(),
+            })?;
         }
         Ok(Cache {
             dir: dir.to_path_buf(),
@@ -127,31 +140,30 @@ impl Cache {
         self.dir.join(format!("{key}.json"))
     }
 
-    /// The cached image of `key`, if both files exist and the metadata's
+    /// The cached render of `key`, if both files exist and the metadata's
     /// canonical text equals `canonical`. A damaged entry counts as absent.
-    pub fn load(&self, key: &str, canonical: &str) -> Option<(RenderedImage, CacheMeta)> {
+    pub fn load(&self, key: &str, canonical: &str) -> Option<(Render, CacheMeta)> {
         let meta_text = std::fs::read_to_string(self.meta_path(key)).ok()?;
         let meta: CacheMeta = serde_json::from_str(&meta_text).ok()?;
         if meta.key != key || meta.canonical != canonical {
             return None;
         }
-        let (w, h, pixels) = read_exr(&self.image_path(key)).ok()?;
-        if (w, h) != (meta.width, meta.height) {
+        let image = read_exr(&self.image_path(key)).ok()?;
+        if (image.width as u32, image.height as u32) != (meta.width, meta.height) {
             return None;
         }
-        let image = RenderedImage {
-            width: w,
-            height: h,
-            pixels,
+        let render = Render {
+            image,
             seconds: meta.seconds,
             samples: meta.samples,
+            array_dimensions: meta.array_dimensions.clone(),
         };
-        Some((image, meta))
+        Some((render, meta))
     }
 
-    /// Stores an image and its metadata. Files are written under temporary
-    /// names and renamed, image first, so an interrupted write never leaves
-    /// an entry that [`Cache::load`] accepts.
+    /// Stores a render and its metadata, each file atomically, image first,
+    /// so an interrupted write never leaves an entry that [`Cache::load`]
+    /// accepts.
     pub fn store(
         &self,
         key: &str,
@@ -159,36 +171,37 @@ impl Cache {
         job: &RenderJob,
         scene_digest: &str,
         backend_id: &str,
-        image: &RenderedImage,
+        render: &Render,
     ) -> Result<CacheMeta, StudyError> {
-        let n = image.pixels.len().max(1) as f64;
-        let mut mean = [0.0f64; 3];
-        for p in &image.pixels {
-            for c in 0..3 {
-                mean[c] += p[c] as f64 / n;
-            }
-        }
+        let img = &render.image;
         let meta = CacheMeta {
             key: key.to_string(),
             backend: backend_id.to_string(),
             scene_digest: scene_digest.to_string(),
             job: job.clone(),
             canonical: canonical.to_string(),
-            width: image.width,
-            height: image.height,
-            seconds: image.seconds,
-            samples: image.samples,
-            mean_rgb: mean,
+            width: img.width as u32,
+            height: img.height as u32,
+            seconds: render.seconds,
+            samples: render.samples,
+            mean_rgb: img.block_mean(0, 0, img.width, img.height),
+            array_dimensions: render.array_dimensions.clone(),
         };
-        let img_tmp = self.dir.join(format!("{key}.tmp.exr"));
-        write_exr(&img_tmp, image.width, image.height, &image.pixels)?;
-        let img = self.image_path(key);
-        std::fs::rename(&img_tmp, &img).map_err(|e| StudyError::io(&img, e))?;
-        let meta_tmp = self.dir.join(format!("{key}.json.tmp"));
-        let text = serde_json::to_string_pretty(&meta).expect("metadata serialises");
-        std::fs::write(&meta_tmp, text).map_err(|e| StudyError::io(&meta_tmp, e))?;
+        let path = self.image_path(key);
+        let bytes = encode_exr(img).map_err(|message| StudyError::Image {
+            path: path.clone(),
+            message,
+        })?;
+        write_atomically(&path, &bytes).map_err(|e| StudyError::Image {
+            path: path.clone(),
+            message: e.to_string(),
+        })?;
         let mp = self.meta_path(key);
-        std::fs::rename(&meta_tmp, &mp).map_err(|e| StudyError::io(&mp, e))?;
+        let text = serde_json::to_string_pretty(&meta).expect("metadata serialises");
+        write_atomically(&mp, text.as_bytes()).map_err(|e| StudyError::Image {
+            path: mp.clone(),
+            message: e.to_string(),
+        })?;
         Ok(meta)
     }
 }

@@ -1,77 +1,12 @@
-//! What determines one image ([`RenderJob`]) and what a backend returns
-//! ([`RenderedImage`]).
+//! What determines one image ([`RenderJob`]) and what rendering it gave
+//! ([`Render`]).
 
-use std::collections::BTreeMap;
-use std::fmt;
 use std::path::PathBuf;
 
+use nyquist_render::Image;
 use serde::{Deserialize, Serialize};
 
-/// One parameter value, as written in a study file (`jitter = false`,
-/// `xwidth = 2.0`, `scramble = "sobol"`). Passed to the renderer under the
-/// same (pbrt) name.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum ParamValue {
-    /// A boolean (`bool` in pbrt).
-    Bool(bool),
-    /// An integer (`integer` in pbrt).
-    Int(i64),
-    /// A floating-point number (`float` in pbrt).
-    Float(f64),
-    /// A string (`string` in pbrt).
-    Str(String),
-}
-
-impl fmt::Display for ParamValue {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            ParamValue::Bool(b) => write!(f, "{b}"),
-            ParamValue::Int(i) => write!(f, "{i}"),
-            ParamValue::Float(x) => write!(f, "{x}"),
-            ParamValue::Str(s) => write!(f, "\"{s}\""),
-        }
-    }
-}
-
-/// Parameters by pbrt name, in a canonical (sorted) order.
-pub type Params = BTreeMap<String, ParamValue>;
-
-/// A named plugin with parameters: a sampler, a filter or an integrator.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PluginConfig {
-    /// The pbrt name (`stratified`, `mitchell`, `directlighting`, …).
-    pub name: String,
-    /// Its parameters by pbrt name.
-    #[serde(default)]
-    pub params: Params,
-}
-
-impl PluginConfig {
-    /// A plugin with no parameters.
-    pub fn new(name: &str) -> Self {
-        PluginConfig {
-            name: name.to_string(),
-            params: Params::new(),
-        }
-    }
-
-    /// Builder: adds a parameter.
-    pub fn with(mut self, key: &str, value: ParamValue) -> Self {
-        self.params.insert(key.to_string(), value);
-        self
-    }
-}
-
-impl fmt::Display for PluginConfig {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.name)?;
-        for (k, v) in &self.params {
-            write!(f, " {k}={v}")?;
-        }
-        Ok(())
-    }
-}
+use crate::params::{ParamValue, Params, PluginConfig};
 
 /// Everything that determines one rendered image. Two equal jobs give the
 /// same image (renders are deterministic given the seed); the cache key is a
@@ -84,8 +19,8 @@ pub struct RenderJob {
     pub pbrt_version: u32,
     /// The pixel sampler and its parameters, not including the sample count.
     pub sampler: PluginConfig,
-    /// Samples per pixel. The backend turns this into the sampler's own
-    /// parameters with [`sampler_params_for_spp`].
+    /// Samples per pixel, turned into the sampler's own parameters by
+    /// [`sampler_params_for_spp`].
     pub spp: u32,
     /// The reconstruction filter; `None` keeps the scene file's (or its pbrt
     /// version's default) filter.
@@ -127,38 +62,19 @@ impl RenderJob {
     }
 }
 
-/// A render's result: linear RGB radiance per pixel, row by row from the top.
+/// A finished render: the image (nyquist-render's, linear RGB) and how it
+/// was made.
 #[derive(Clone, Debug, PartialEq)]
-pub struct RenderedImage {
-    /// Width in pixels.
-    pub width: u32,
-    /// Height in pixels.
-    pub height: u32,
-    /// `width * height` linear RGB values, row-major from the top-left.
-    pub pixels: Vec<[f32; 3]>,
-    /// Wall-clock seconds the render took (excluding scene loading when the
-    /// backend can tell them apart).
+pub struct Render {
+    /// The image.
+    pub image: Image,
+    /// Wall-clock seconds the render took (scene loading excluded).
     pub seconds: f64,
     /// Camera samples taken.
     pub samples: u64,
-}
-
-impl RenderedImage {
-    /// An image of one colour (seconds and samples zero).
-    pub fn filled(width: u32, height: u32, rgb: [f32; 3]) -> Self {
-        RenderedImage {
-            width,
-            height,
-            pixels: vec![rgb; (width * height) as usize],
-            seconds: 0.0,
-            samples: 0,
-        }
-    }
-
-    /// The pixel at column `x`, row `y`.
-    pub fn pixel(&self, x: u32, y: u32) -> [f32; 3] {
-        self.pixels[(y * self.width + x) as usize]
-    }
+    /// The sample dimensions each array the integrator requested occupies,
+    /// in request order (`[first, end)`); empty when not recorded.
+    pub array_dimensions: Vec<[u32; 2]>,
 }
 
 /// The sampler parameters that realise `spp` samples per pixel for sampler

@@ -2,19 +2,26 @@
 //!
 //! Rendering studies: a TOML file names scenes, sampler configurations, spp
 //! lists, filters, seeds, a reference configuration per scene and crops; the
-//! runner renders every image it needs (cached on disk by a hash of the whole
-//! configuration, so a study resumes where it stopped), measures each against
-//! its reference (RMSE and relative MSE, whole image and per crop, see
-//! [`metrics`]) and writes a self-contained HTML report ([`report`]).
+//! runner renders every image it needs with nyquist (cached on disk by a
+//! hash of the whole configuration, so a study resumes where it stopped),
+//! measures each against its reference over several seeds (RMSE, relative
+//! MSE, MAE, FLIP, the worst-0.1 % share; means with 95 % t-intervals) and
+//! writes an HTML report with computed findings and `results.json`.
 //!
-//! The renderer is reached through the small [`RenderBackend`] trait: the
-//! real one (`backend_nyquist`, feature `nyquist`, on by default) and a
-//! deterministic synthetic one ([`SyntheticBackend`]) for tests.
+//! | module | job |
+//! |---|---|
+//! | [`spec`] | the study file: format, loading, validation, `--quick` |
+//! | [`plan`] | job planning: the renders a study needs, with cache keys |
+//! | [`cache`] | the render cache (atomic writes, shareable by processes) |
+//! | [`backend`] | rendering a job with nyquist |
+//! | [`runner`] | render what the cache lacks, then report |
+//! | [`metrics`] | per-image error metrics |
+//! | [`stats`] | means, t-intervals, significance, ranks |
+//! | [`findings`] | the report's computed findings |
+//! | [`report`] | the report model, its template and files |
 //!
-//! Entry points for the command line:
-//! - [`run_study`] (real renderer) / [`run_study_with`] (any backend) with
-//!   [`StudyOptions`] → [`StudyOutcome`];
-//! - [`Study::load`] and [`Study::quick`] to inspect a study file.
+//! Entry points: [`run_study`] with [`StudyOptions`] → [`StudyOutcome`];
+//! [`Study::load`] and [`Study::quick`] to inspect a study file.
 //!
 //! ```
 //! use nyquist_study::{Study, plan};
@@ -22,6 +29,7 @@
 //! [study]
 //! name = "tiny"
 //! title = "A tiny study"
+//! seeds = 3
 //! [[sampler]]
 //! label = "jittered"
 //! name = "stratified"
@@ -33,42 +41,37 @@
 //! reference = { sampler = "jittered", spp = 256 }
 //! [[experiment]]
 //! id = "a"
-//! title = "Jittered"
+//! title = "Jittered at {{ spp }} spp"
 //! scene = "board"
 //! samplers = ["jittered"]
 //! spp = [1, 4]
 //! "#;
 //! let study = Study::from_toml(std::path::Path::new("tiny.toml"), text).unwrap();
-//! assert_eq!(plan::plan(&study).runs.len(), 2);
+//! assert_eq!(plan::plan(&study).runs.len(), 2 * 3);
 //! ```
 #![warn(missing_docs)]
+#![forbid(unsafe_code)]
 
 pub mod backend;
-#[cfg(feature = "nyquist")]
-pub mod backend_nyquist;
-pub mod backend_synthetic;
 pub mod cache;
 pub mod colormap;
 pub mod error;
+pub mod findings;
 pub mod hash;
-pub mod image_io;
 pub mod job;
 pub mod metrics;
+pub mod params;
 pub mod plan;
-pub mod plots;
 pub mod report;
 pub mod runner;
 pub mod spec;
+pub mod stats;
 
-pub use backend::{PatternRequest, RenderBackend};
-#[cfg(feature = "nyquist")]
-pub use backend_nyquist::NyquistBackend;
-pub use backend_synthetic::SyntheticBackend;
+pub use backend::{NyquistBackend, RenderBackend};
 pub use error::StudyError;
-pub use job::{ParamValue, PluginConfig, RenderJob, RenderedImage};
-pub use metrics::{ErrorMetrics, RELMSE_EPSILON};
+pub use job::{Render, RenderJob};
+pub use metrics::{ImageMetrics, RELMSE_EPSILON};
+pub use params::{ParamValue, PluginConfig};
 pub use report::ReportSummary;
-#[cfg(feature = "nyquist")]
-pub use runner::run_study;
-pub use runner::{Progress, StudyOptions, StudyOutcome, run_loaded_study, run_study_with};
+pub use runner::{Progress, StudyOptions, StudyOutcome, run_loaded_study, run_study, run_study_with};
 pub use spec::{Study, StudySpec};

@@ -1,7 +1,16 @@
-//! Expanding a [`Study`] into the renders it needs: every experiment image
-//! with the reference it is measured against, and the timing renders.
+//! Job planning: expanding a [`Study`] into the renders it needs (every
+//! experiment image with the reference it is measured against, the timing
+//! renders, the checks against another renderer) and keying each distinct
+//! job for the cache ([`keyed_jobs`]). Planning renders nothing and writes
+//! nothing, so a plan can be listed, split or compared before any work.
 
-use crate::job::{PluginConfig, RenderJob};
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+use crate::cache::{cache_key, canonical_job_text};
+use crate::hash::scene_digest;
+use crate::job::RenderJob;
+use crate::params::PluginConfig;
 use crate::spec::{ExperimentSpec, Pairing, SceneSpec, Study};
 
 /// One image of an experiment.
@@ -50,6 +59,19 @@ pub struct TimingRun {
     pub job: RenderJob,
 }
 
+/// A check of a scene against another renderer's image of it.
+#[derive(Clone, Debug)]
+pub struct ExternalCheck {
+    /// The scene's id.
+    pub scene: String,
+    /// The other renderer's image.
+    pub path: PathBuf,
+    /// nyquist's render to compare: the scene's reference sampler and spp
+    /// at the other image's resolution (`Err`: why the other image cannot
+    /// be read, so there is nothing to compare).
+    pub job: Result<RenderJob, String>,
+}
+
 /// Everything a study renders.
 #[derive(Clone, Debug, Default)]
 pub struct Plan {
@@ -57,9 +79,8 @@ pub struct Plan {
     pub runs: Vec<ExperimentRun>,
     /// Timing-table renders, row by row.
     pub timing: Vec<TimingRun>,
-    /// (scene id, reference at the scene's own settings) for scenes with an
-    /// external reference to compare against.
-    pub external_checks: Vec<(String, RenderJob)>,
+    /// Checks against another renderer's image.
+    pub external_checks: Vec<ExternalCheck>,
 }
 
 impl Plan {
@@ -75,9 +96,54 @@ impl Plan {
         self.runs.iter().for_each(|r| push(&r.reference));
         self.runs.iter().for_each(|r| push(&r.job));
         self.timing.iter().for_each(|t| push(&t.job));
-        self.external_checks.iter().for_each(|(_, j)| push(j));
+        self.external_checks
+            .iter()
+            .filter_map(|c| c.job.as_ref().ok())
+            .for_each(push);
         out
     }
+}
+
+/// The cache identity of a job.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct JobKey {
+    /// The cache key (16 hex digits).
+    pub key: String,
+    /// The canonical text the key hashes.
+    pub canonical: String,
+    /// The digest of the scene's folder that entered the key.
+    pub scene_digest: String,
+}
+
+/// A distinct job of a plan with its cache key.
+#[derive(Clone, Debug)]
+pub struct KeyedJob {
+    /// The job.
+    pub job: RenderJob,
+    /// Its cache identity (`Err`: the scene cannot be digested, e.g. the
+    /// file is missing).
+    pub key: Result<JobKey, String>,
+}
+
+/// Every distinct job of `plan` ([`Plan::unique_jobs`] order) with its cache
+/// key for `backend_id`; each scene folder is digested once.
+pub fn keyed_jobs(plan: &Plan, backend_id: &str) -> Vec<KeyedJob> {
+    let mut digests: HashMap<PathBuf, Result<String, String>> = HashMap::new();
+    plan.unique_jobs()
+        .into_iter()
+        .map(|job| {
+            let digest = digests
+                .entry(job.scene.clone())
+                .or_insert_with(|| scene_digest(&job.scene).map_err(|e| e.to_string()))
+                .clone();
+            let key = digest.map(|d| JobKey {
+                key: cache_key(&job, &d, backend_id),
+                canonical: canonical_job_text(&job, &d, backend_id),
+                scene_digest: d,
+            });
+            KeyedJob { job, key }
+        })
+        .collect()
 }
 
 fn filter_plugin(study: &Study, label: &Option<String>) -> Option<PluginConfig> {
@@ -189,10 +255,23 @@ pub fn plan(study: &Study) -> Plan {
         p.runs.extend(experiment_runs(study, e));
     }
     for scene in &study.spec.scenes {
-        if scene.external_reference.is_some() {
-            p.external_checks
-                .push((scene.id.clone(), reference_job(study, scene, None, None)));
-        }
+        let Some(ext) = &scene.external_reference else {
+            continue;
+        };
+        let path = study.base_dir().join(&ext.path);
+        // Compared at a common resolution: the other image's.
+        let job = nyquist_render::image_io::read_exr(&path)
+            .map(|img| {
+                let mut j = reference_job(study, scene, None, None);
+                j.resolution = Some([img.width as u32, img.height as u32]);
+                j
+            })
+            .map_err(|e| e.to_string());
+        p.external_checks.push(ExternalCheck {
+            scene: scene.id.clone(),
+            path,
+            job,
+        });
     }
     if let Some(t) = &study.spec.timing
         && let Some(scene) = study.scene(&t.scene)

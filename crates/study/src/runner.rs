@@ -1,17 +1,15 @@
 //! Running a study: plan, render what the cache lacks (with a progress bar
 //! on a terminal), then write the report.
 
-use std::collections::HashMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use crate::backend::RenderBackend;
-use crate::cache::{Cache, CacheMeta, cache_key, canonical_job_text};
+use crate::backend::{NyquistBackend, RenderBackend};
+use crate::cache::Cache;
 use crate::error::StudyError;
-use crate::hash::scene_digest;
-use crate::job::{RenderJob, RenderedImage};
-use crate::plan::{Plan, plan};
-use crate::report::{ReportSummary, write_report};
+use crate::job::{Render, RenderJob};
+use crate::plan::{KeyedJob, Plan, keyed_jobs, plan};
+use crate::report::{ReportContext, ReportSummary, write_report};
 use crate::spec::Study;
 
 /// Whether to draw a progress bar.
@@ -50,8 +48,8 @@ pub struct StudyOptions {
 pub struct RenderRecord {
     /// The cache key.
     pub key: String,
-    /// The image (`Err`: why it could not be rendered).
-    pub image: Result<RenderedImage, String>,
+    /// The render (`Err`: why it could not be rendered).
+    pub image: Result<Render, String>,
     /// True if it came from the cache.
     pub cached: bool,
 }
@@ -66,6 +64,14 @@ impl RenderSet {
     /// The record of `job`.
     pub fn get(&self, job: &RenderJob) -> Option<&RenderRecord> {
         self.records.iter().find(|(j, _)| j == job).map(|(_, r)| r)
+    }
+
+    /// The render of `job`, or why there is none.
+    pub fn image(&self, job: &RenderJob) -> Result<&Render, String> {
+        match self.get(job) {
+            None => Err("not rendered".into()),
+            Some(r) => r.image.as_ref().map_err(Clone::clone),
+        }
     }
 
     /// All (job, record) pairs in render order.
@@ -89,7 +95,7 @@ pub struct StudyOutcome {
     pub cached: usize,
     /// Renders that failed: (job description, message).
     pub failures: Vec<(String, String)>,
-    /// The tables of the report.
+    /// What the report contains.
     pub summary: ReportSummary,
 }
 
@@ -106,19 +112,18 @@ impl StudyOutcome {
         for (job, message) in &self.failures {
             s.push_str(&format!("  failed: {job}: {message}\n"));
         }
-        if let Some(t) = &self.summary.timing {
+        if !self.summary.timing_markdown.is_empty() {
             s.push_str("\nrender seconds:\n");
-            s.push_str(&t.markdown());
+            s.push_str(&self.summary.timing_markdown);
         }
         s.push_str(&format!("\nreport: {}\n", self.index_html.display()));
         s
     }
 }
 
-/// Runs the study in `path` with the real renderer (feature `nyquist`).
-#[cfg(feature = "nyquist")]
+/// Runs the study in `path` with the renderer.
 pub fn run_study(path: &Path, opts: &StudyOptions) -> Result<StudyOutcome, StudyError> {
-    let mut backend = crate::backend_nyquist::NyquistBackend::new();
+    let mut backend = NyquistBackend::new();
     backend.threads = opts.threads;
     run_study_with(path, opts, &backend)
 }
@@ -162,7 +167,12 @@ pub fn run_loaded_study(
     let plan = plan(study);
     let renders = render_jobs(&plan, &cache, backend, opts.progress, opts.rerender)?;
     let report_dir = output_dir.join("report");
-    let summary = write_report(study, &plan, &renders, backend, &report_dir)?;
+    let ctx = ReportContext {
+        backend: backend.id(),
+        warnings: backend.warnings(),
+        threads: opts.threads,
+    };
+    let summary = write_report(study, &plan, &renders, &ctx, &report_dir)?;
     let mut failures = Vec::new();
     let (mut rendered, mut cached) = (0, 0);
     for (job, r) in renders.iter() {
@@ -202,59 +212,54 @@ pub fn render_jobs(
     progress: Progress,
     rerender: bool,
 ) -> Result<RenderSet, StudyError> {
-    let jobs = plan.unique_jobs();
-    let total: u64 = jobs.iter().map(job_cost).sum();
-    let bar = make_bar(total, progress);
     let backend_id = backend.id();
-    let mut digests: HashMap<PathBuf, Result<String, String>> = HashMap::new();
+    let jobs = keyed_jobs(plan, &backend_id);
+    let total: u64 = jobs.iter().map(|k| job_cost(&k.job)).sum();
+    let bar = make_bar(total, progress);
     let mut set = RenderSet::default();
-    for job in jobs {
-        bar.set_message(job.describe());
-        let digest = digests
-            .entry(job.scene.clone())
-            .or_insert_with(|| scene_digest(&job.scene).map_err(|e| e.to_string()))
-            .clone();
-        let record = match digest {
-            Err(e) => RenderRecord {
-                key: String::new(),
-                image: Err(e),
-                cached: false,
-            },
-            Ok(digest) => render_one(&job, &digest, cache, backend, &backend_id, rerender)?,
-        };
+    for keyed in jobs {
+        bar.set_message(keyed.job.describe());
+        let record = render_one(&keyed, cache, backend, &backend_id, rerender)?;
         if let Err(e) = &record.image {
-            bar.println(format!("render failed: {}: {e}", job.describe()));
+            bar.println(format!("render failed: {}: {e}", keyed.job.describe()));
         }
-        bar.inc(job_cost(&job));
-        set.records.push((job, record));
+        bar.inc(job_cost(&keyed.job));
+        set.records.push((keyed.job, record));
     }
     bar.finish_and_clear();
     Ok(set)
 }
 
+/// Loads one keyed job from the cache or renders and stores it.
 fn render_one(
-    job: &RenderJob,
-    digest: &str,
+    keyed: &KeyedJob,
     cache: &Cache,
     backend: &dyn RenderBackend,
     backend_id: &str,
     rerender: bool,
 ) -> Result<RenderRecord, StudyError> {
-    let key = cache_key(job, digest, backend_id);
-    let canonical = canonical_job_text(job, digest, backend_id);
-    if rerender {
-        // fall through to a fresh render
-    } else if let Some((image, _meta)) = cache.load(&key, &canonical) {
+    let k = match &keyed.key {
+        Ok(k) => k,
+        Err(e) => {
+            return Ok(RenderRecord {
+                key: String::new(),
+                image: Err(e.clone()),
+                cached: false,
+            });
+        }
+    };
+    let key = k.key.clone();
+    if !rerender && let Some((image, _meta)) = cache.load(&key, &k.canonical) {
         return Ok(RenderRecord {
             key,
             image: Ok(image),
             cached: true,
         });
     }
+    let job = &keyed.job;
     match backend.render(job) {
         Ok(image) => {
-            let _meta: CacheMeta =
-                cache.store(&key, &canonical, job, digest, backend_id, &image)?;
+            cache.store(&key, &k.canonical, job, &k.scene_digest, backend_id, &image)?;
             Ok(RenderRecord {
                 key,
                 image: Ok(image),

@@ -55,6 +55,22 @@ impl Axis {
         Axis::log(lo, hi, label)
     }
 
+    /// The same axis widened by `frac` of its span at each end (of the
+    /// log span on a log axis), so that points at the ends of the data do
+    /// not sit on the frame.
+    pub fn padded(mut self, frac: f64) -> Self {
+        if self.log {
+            let k = (self.max / self.min).powf(frac);
+            self.min /= k;
+            self.max *= k;
+        } else {
+            let d = (self.max - self.min) * frac;
+            self.min -= d;
+            self.max += d;
+        }
+        self
+    }
+
     /// Position of `v` in `[0, 1]` along the axis (outside for values out of range).
     pub fn fraction(&self, v: f64) -> f64 {
         if self.log {

@@ -19,9 +19,11 @@ impl Color {
     /// Mid grey.
     pub const GREY: Color = Color(120, 120, 120);
 
-    /// The `i`-th colour of a qualitative palette for series (repeats after 8).
+    /// The `i`-th colour of a qualitative palette for series (repeats after
+    /// 12): matplotlib's "tab10" colours in the order blue, red, green,
+    /// orange, purple, brown, pink, cyan, grey, olive, then black and navy.
     pub fn series(i: usize) -> Color {
-        const P: [Color; 8] = [
+        const P: [Color; 12] = [
             Color(31, 119, 180),
             Color(214, 39, 40),
             Color(44, 160, 44),
@@ -30,6 +32,10 @@ impl Color {
             Color(140, 86, 75),
             Color(227, 119, 194),
             Color(23, 190, 207),
+            Color(127, 127, 127),
+            Color(188, 189, 34),
+            Color(0, 0, 0),
+            Color(0, 0, 128),
         ];
         P[i % P.len()]
     }
@@ -81,6 +87,13 @@ pub enum Shape {
         center: [f64; 2],
         /// Radius in pixels.
         radius: f64,
+        /// Fill colour.
+        fill: Color,
+    },
+    /// A filled polygon (closed).
+    Polygon {
+        /// Vertices.
+        points: Vec<[f64; 2]>,
         /// Fill colour.
         fill: Color,
     },
@@ -230,6 +243,18 @@ impl Canvas {
                         center[0],
                         center[1],
                         radius,
+                        fill.hex()
+                    );
+                }
+                Shape::Polygon { points, fill } => {
+                    let pts: Vec<String> = points
+                        .iter()
+                        .map(|p| format!("{:.2},{:.2}", p[0], p[1]))
+                        .collect();
+                    let _ = writeln!(
+                        s,
+                        "<polygon points=\"{}\" fill=\"{}\"/>",
+                        pts.join(" "),
                         fill.hex()
                     );
                 }

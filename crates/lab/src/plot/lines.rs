@@ -15,9 +15,110 @@ pub struct Series {
     pub x: Vec<f64>,
     /// Ordinates.
     pub y: Vec<f64>,
+    /// Error bars: `(low, high)` per point, drawn as vertical bars with caps.
+    pub err: Option<Vec<(f64, f64)>>,
     /// A fitted power law `y = e^intercept · x^slope` drawn dashed and
     /// named in the legend, as `(slope, intercept)`.
     pub fit: Option<(f64, f64)>,
+    /// Legend text for the fit; default `slope {slope:.2}`.
+    pub fit_label: Option<String>,
+    /// Join the points with a line (false: markers only).
+    pub joined: bool,
+}
+
+impl Series {
+    /// A joined series without error bars or fit.
+    pub fn new(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Series {
+            label: label.into(),
+            x,
+            y,
+            err: None,
+            fit: None,
+            fit_label: None,
+            joined: true,
+        }
+    }
+
+    /// The same series with a fitted power law `(slope, intercept)`.
+    pub fn with_fit(mut self, fit: Option<(f64, f64)>) -> Self {
+        self.fit = fit;
+        self
+    }
+}
+
+/// A reference line of a log-log plot: `y ∝ x^slope` through `through`,
+/// drawn thin, grey and dashed across the plot, labelled at its right end.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Guide {
+    /// The power (−0.5, −1, …).
+    pub slope: f64,
+    /// A point `(x, y)` the line passes through.
+    pub through: (f64, f64),
+    /// Label (e.g. `N^-1/2`).
+    pub label: String,
+}
+
+/// The marker drawn at the points of series `i`: seven shapes cycled at a
+/// different period from the 12 colours of [`Color::series`], so that the
+/// pair (colour, marker) of every series up to 84 is unique.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Marker {
+    /// A filled disc.
+    Circle,
+    /// A filled square.
+    Square,
+    /// A filled triangle pointing up.
+    TriangleUp,
+    /// A filled diamond.
+    Diamond,
+    /// A filled triangle pointing down.
+    TriangleDown,
+    /// A diagonal cross.
+    Cross,
+    /// An upright plus.
+    Plus,
+}
+
+impl Marker {
+    /// The marker of series `i`.
+    pub fn series(i: usize) -> Marker {
+        use Marker::*;
+        [Circle, Square, TriangleUp, Diamond, TriangleDown, Cross, Plus][i % 7]
+    }
+
+    /// Draws the marker centred at `c` with half-size `r`.
+    pub fn draw(self, canvas: &mut Canvas, c: [f64; 2], r: f64, color: Color) {
+        let poly = |pts: &[[f64; 2]]| Shape::Polygon {
+            points: pts.iter().map(|p| [c[0] + p[0] * r, c[1] + p[1] * r]).collect(),
+            fill: color,
+        };
+        match self {
+            Marker::Circle => canvas.push(Shape::Circle {
+                center: c,
+                radius: r,
+                fill: color,
+            }),
+            Marker::Square => {
+                let k = 0.85;
+                canvas.push(poly(&[[-k, -k], [k, -k], [k, k], [-k, k]]))
+            }
+            Marker::TriangleUp => canvas.push(poly(&[[0.0, -1.2], [1.1, 0.8], [-1.1, 0.8]])),
+            Marker::TriangleDown => canvas.push(poly(&[[0.0, 1.2], [1.1, -0.8], [-1.1, -0.8]])),
+            Marker::Diamond => canvas.push(poly(&[[0.0, -1.25], [1.0, 0.0], [0.0, 1.25], [-1.0, 0.0]])),
+            Marker::Cross | Marker::Plus => {
+                let d = if self == Marker::Cross { [[-1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [1.0, -1.0]] } else { [[-1.2, 0.0], [1.2, 0.0], [0.0, -1.2], [0.0, 1.2]] };
+                for k in [0, 2] {
+                    canvas.line(
+                        [c[0] + d[k][0] * r, c[1] + d[k][1] * r],
+                        [c[0] + d[k + 1][0] * r, c[1] + d[k + 1][1] * r],
+                        color,
+                        2.0,
+                    );
+                }
+            }
+        }
+    }
 }
 
 /// A plot of several series with a legend.
@@ -33,9 +134,23 @@ pub struct LinePlot {
     pub title: String,
     /// Optional horizontal reference line (e.g. 1 for a flat spectrum).
     pub reference: Option<f64>,
+    /// Reference slopes (log-log plots).
+    pub guides: Vec<Guide>,
 }
 
 impl LinePlot {
+    /// A plot of `series` on the given axes, without reference lines.
+    pub fn new(series: Vec<Series>, x: Axis, y: Axis, title: impl Into<String>) -> Self {
+        LinePlot {
+            series,
+            x,
+            y,
+            title: title.into(),
+            reference: None,
+            guides: Vec::new(),
+        }
+    }
+
     /// Draws the plot (640 × 440 area plus a legend on the right).
     pub fn render(&self) -> Result<Canvas> {
         if self.series.is_empty() {
@@ -50,85 +165,140 @@ impl LinePlot {
             width: 640.0,
             height: 440.0,
         };
-        let legend_w = 300.0;
+        let legend_w = 330.0;
+        let legend_h = 22.0 * self.series.len() as f64 + 20.0;
         let mut c = Canvas::new(
             (f.left + f.width + legend_w) as u32,
-            (f.top + f.height + 70.0) as u32,
+            (f.top + f.height.max(legend_h) + 70.0) as u32,
         );
         let inside = |a: &Axis, v: f64| {
             let t = a.fraction(v);
             v.is_finite() && (!a.log || v > 0.0) && (-1e-9..=1.0 + 1e-9).contains(&t)
         };
-        if let Some(r) = self.reference {
-            if inside(&self.y, r) {
-                let p = f.py(&self.y, r);
+        if let Some(r) = self.reference
+            && inside(&self.y, r)
+        {
+            let p = f.py(&self.y, r);
+            c.push(Shape::Line {
+                from: [f.left, p],
+                to: [f.left + f.width, p],
+                color: Color::GRID,
+                width: 1.0,
+                dashed: true,
+            });
+        }
+        for g in &self.guides {
+            let (x0, y0) = g.through;
+            let y = |x: f64| y0 * (x / x0).powf(g.slope);
+            let seg = self.clipped(&f, y, &inside);
+            for w in seg.windows(2) {
                 c.push(Shape::Line {
-                    from: [f.left, p],
-                    to: [f.left + f.width, p],
-                    color: Color::GRID,
+                    from: w[0],
+                    to: w[1],
+                    color: Color::GREY,
                     width: 1.0,
                     dashed: true,
+                });
+            }
+            if let Some(end) = seg.last() {
+                c.push(Shape::Text {
+                    at: [end[0] - 4.0, end[1] - 6.0],
+                    text: g.label.clone(),
+                    size: 11.0,
+                    anchor: Anchor::End,
+                    vertical: false,
+                    color: Color::GREY,
                 });
             }
         }
         for (i, s) in self.series.iter().enumerate() {
             let color = Color::series(i);
-            let pts: Vec<[f64; 2]> =
-                s.x.iter()
-                    .zip(&s.y)
-                    .filter(|(x, y)| inside(&self.x, **x) && inside(&self.y, **y))
-                    .map(|(x, y)| [f.px(&self.x, *x), f.py(&self.y, *y)])
-                    .collect();
-            c.push(Shape::Polyline {
-                points: pts.clone(),
-                color,
-                width: 2.0,
-            });
-            for p in &pts {
-                c.push(Shape::Circle {
-                    center: *p,
-                    radius: 3.0,
-                    fill: color,
+            let marker = Marker::series(i);
+            let ok: Vec<usize> = (0..s.x.len().min(s.y.len()))
+                .filter(|&k| inside(&self.x, s.x[k]) && inside(&self.y, s.y[k]))
+                .collect();
+            let pts: Vec<[f64; 2]> = ok
+                .iter()
+                .map(|&k| [f.px(&self.x, s.x[k]), f.py(&self.y, s.y[k])])
+                .collect();
+            if let Some(err) = &s.err {
+                for (&k, p) in ok.iter().zip(&pts) {
+                    let Some(&(lo, hi)) = err.get(k) else {
+                        continue;
+                    };
+                    let clamp = |v: f64| {
+                        let v = if self.y.log { v.max(self.y.min) } else { v };
+                        f.py(&self.y, v.clamp(self.y.min, self.y.max))
+                    };
+                    let (a, b) = (clamp(lo), clamp(hi));
+                    c.line([p[0], a], [p[0], b], color, 1.2);
+                    for e in [a, b] {
+                        c.line([p[0] - 4.0, e], [p[0] + 4.0, e], color, 1.2);
+                    }
+                }
+            }
+            if s.joined && pts.len() > 1 {
+                c.push(Shape::Polyline {
+                    points: pts.clone(),
+                    color,
+                    width: 2.0,
                 });
             }
+            for p in &pts {
+                marker.draw(&mut c, *p, 4.0, color);
+            }
             if let Some((slope, icpt)) = s.fit {
-                let (x0, x1) = (self.x.min, self.x.max);
-                let y = |x: f64| (icpt + slope * x.ln()).exp();
-                let (y0, y1) = (y(x0), y(x1));
-                if y0.is_finite() && y1.is_finite() && y0 > 0.0 && y1 > 0.0 {
-                    // Clip the line to the frame vertically by sampling.
-                    let steps = 64;
-                    let mut seg: Vec<[f64; 2]> = Vec::new();
-                    for k in 0..=steps {
-                        let x = (x0.ln() + (x1.ln() - x0.ln()) * k as f64 / steps as f64).exp();
-                        let yy = y(x);
-                        if inside(&self.y, yy) {
-                            seg.push([f.px(&self.x, x), f.py(&self.y, yy)]);
-                        }
-                    }
-                    for w in seg.windows(2) {
-                        c.push(Shape::Line {
-                            from: w[0],
-                            to: w[1],
-                            color,
-                            width: 1.0,
-                            dashed: true,
-                        });
-                    }
+                let seg = self.clipped(&f, |x| (icpt + slope * x.ln()).exp(), &inside);
+                for w in seg.windows(2) {
+                    c.push(Shape::Line {
+                        from: w[0],
+                        to: w[1],
+                        color,
+                        width: 1.0,
+                        dashed: true,
+                    });
                 }
             }
             // Legend entry.
             let ly = f.top + 10.0 + 22.0 * i as f64;
             let lx = f.left + f.width + 15.0;
             c.line([lx, ly], [lx + 25.0, ly], color, 2.0);
-            let text = match s.fit {
-                Some((slope, _)) => format!("{} (slope {:.2})", s.label, slope),
-                None => s.label.clone(),
+            marker.draw(&mut c, [lx + 12.5, ly], 4.0, color);
+            let text = match (s.fit, &s.fit_label) {
+                (Some(_), Some(l)) => format!("{} ({l})", s.label),
+                (Some((slope, _)), None) => format!("{} (slope {:.2})", s.label, slope),
+                _ => s.label.clone(),
             };
             c.text([lx + 32.0, ly + 4.0], text, 12.0, Anchor::Start);
         }
         f.draw_axes(&mut c, &self.x, &self.y, &self.title);
         Ok(c)
+    }
+
+    /// The curve `y(x)` across the x range as pixel points, sampled
+    /// (log-spaced on a log axis) and cut where it leaves the frame.
+    fn clipped(
+        &self,
+        f: &Frame,
+        y: impl Fn(f64) -> f64,
+        inside: &dyn Fn(&Axis, f64) -> bool,
+    ) -> Vec<[f64; 2]> {
+        let (x0, x1) = (self.x.min, self.x.max);
+        let steps = 64;
+        let mut seg = Vec::new();
+        for k in 0..=steps {
+            let t = k as f64 / steps as f64;
+            let x = if self.x.log {
+                (x0.ln() + (x1.ln() - x0.ln()) * t).exp()
+            } else {
+                x0 + (x1 - x0) * t
+            };
+            let yy = y(x);
+            if inside(&self.y, yy) {
+                seg.push([f.px(&self.x, x), f.py(&self.y, yy)]);
+            }
+        }
+        seg
     }
 }
 
@@ -143,11 +313,13 @@ pub fn convergence_plot(curves: &[ConvergenceCurve], integrand: Integrand) -> Re
     }
     let series: Vec<Series> = cs
         .iter()
-        .map(|c| Series {
-            label: c.source.clone(),
-            x: c.rows.iter().map(|r| r.n).collect(),
-            y: c.rows.iter().map(|r| r.rmse).collect(),
-            fit: c.fit.map(|f| (f.slope, f.intercept)),
+        .map(|c| {
+            Series::new(
+                c.source.clone(),
+                c.rows.iter().map(|r| r.n).collect(),
+                c.rows.iter().map(|r| r.rmse).collect(),
+            )
+            .with_fit(c.fit.map(|f| (f.slope, f.intercept)))
         })
         .collect();
     let x = Axis::log_fit(series.iter().flat_map(|s| s.x.iter().copied()), "samples N");
@@ -165,6 +337,7 @@ pub fn convergence_plot(curves: &[ConvergenceCurve], integrand: Integrand) -> Re
             format_number(integrand.exact())
         ),
         reference: None,
+        guides: Vec::new(),
     }
     .render()
 }
@@ -214,12 +387,7 @@ pub fn radial_spectrum_plot(spectra: &[(String, RadialSpectrum)], title: &str) -
     LinePlot {
         series: spectra
             .iter()
-            .map(|(l, s)| Series {
-                label: l.clone(),
-                x: s.radius.clone(),
-                y: s.power.clone(),
-                fit: None,
-            })
+            .map(|(l, s)| Series::new(l.clone(), s.radius.clone(), s.power.clone()))
             .collect(),
         x: Axis::linear(0.0, kmax, "frequency |k|"),
         y: Axis::linear(
@@ -229,6 +397,7 @@ pub fn radial_spectrum_plot(spectra: &[(String, RadialSpectrum)], title: &str) -
         ),
         title: title.to_string(),
         reference: Some(1.0),
+        guides: Vec::new(),
     }
     .render()
 }
@@ -256,6 +425,7 @@ mod tests {
                 intercept: 0.3f64.ln(),
                 r2: 1.0,
                 points: 3,
+                slope_se: Some(0.0),
             }),
         };
         let c = convergence_plot(

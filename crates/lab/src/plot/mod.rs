@@ -17,5 +17,5 @@ pub mod scatter;
 pub use axes::Axis;
 pub use canvas::{Anchor, Canvas, Color, Shape};
 pub use heatmap::spectrum_heatmap;
-pub use lines::{LinePlot, Series, convergence_plot, radial_spectrum_plot, save_convergence_plots};
+pub use lines::{Guide, LinePlot, Marker, Series, convergence_plot, radial_spectrum_plot, save_convergence_plots};
 pub use scatter::{Grid, ScatterPlot};

@@ -87,6 +87,37 @@ fn segment(img: &mut RgbImage, a: [f64; 2], b: [f64; 2], c: Color, width: f64, d
     }
 }
 
+/// Fills a polygon: every pixel whose centre is inside (even–odd rule).
+fn polygon(img: &mut RgbImage, pts: &[[f64; 2]], c: Color) {
+    if pts.len() < 3 {
+        return;
+    }
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for p in pts {
+        x0 = x0.min(p[0]);
+        x1 = x1.max(p[0]);
+        y0 = y0.min(p[1]);
+        y1 = y1.max(p[1]);
+    }
+    for y in y0.floor() as i64..=y1.ceil() as i64 {
+        for x in x0.floor() as i64..=x1.ceil() as i64 {
+            let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+            let mut inside = false;
+            let mut j = pts.len() - 1;
+            for i in 0..pts.len() {
+                let (a, b) = (pts[i], pts[j]);
+                if (a[1] > py) != (b[1] > py) && px < (b[0] - a[0]) * (py - a[1]) / (b[1] - a[1]) + a[0] {
+                    inside = !inside;
+                }
+                j = i;
+            }
+            if inside {
+                blend(img, x, y, c, 1.0);
+            }
+        }
+    }
+}
+
 pub(crate) fn rasterise(canvas: &Canvas) -> RgbImage {
     let mut img = RgbImage::from_pixel(
         canvas.width.max(1),
@@ -128,6 +159,7 @@ pub(crate) fn rasterise(canvas: &Canvas) -> RgbImage {
                     }
                 }
             }
+            Shape::Polygon { points, fill } => polygon(&mut img, points, *fill),
             Shape::Rect {
                 min,
                 size,

@@ -1,13 +1,17 @@
 //! The render cache: an unchanged job is not rendered again, a changed
-//! parameter is, results survive a restart, and keys are stable.
+//! parameter is, results survive a restart, and keys are stable. Renders
+//! are real (a tiny scene); a counting wrapper of the renderer tells how
+//! many were made.
 
 use std::path::PathBuf;
+
+use crate::common::{Counting, tiny_scene};
 
 use nyquist_study::cache::{Cache, cache_key, canonical_job_text};
 use nyquist_study::plan::plan;
 use nyquist_study::runner::{Progress, render_all};
 use nyquist_study::{
-    ParamValue, PluginConfig, RenderBackend, RenderJob, Study, StudyOptions, SyntheticBackend,
+    NyquistBackend, ParamValue, PluginConfig, RenderBackend, RenderJob, Study, StudyOptions,
     run_loaded_study,
 };
 
@@ -72,16 +76,21 @@ fn key_is_stable_and_sensitive() {
     for k2 in &changed {
         assert_ne!(k2, &k);
     }
-    // Pin the key so an accidental change of the canonical form is noticed.
-    assert_eq!(k, cache_key(&j.clone(), "0123456789abcdef", "synthetic/1"));
+    // Pin the key so that an accidental change of the canonical form (which
+    // would orphan every cached render) is noticed.
+    assert_eq!(
+        canonical_job_text(&j, "0123456789abcdef", "synthetic/1"),
+        r#"{"schema":"nyquist-study-cache/1","backend":"synthetic/1","scene_file":"board.pbrt","scene_digest":"0123456789abcdef","job":{"scene":"board.pbrt","pbrt_version":1,"sampler":{"name":"stratified","params":{"jitter":true}},"spp":4,"filter":{"name":"box","params":{}},"integrator":null,"light_samples":null,"resolution":[16,16],"crop_window":null,"seed":0}}"#
+    );
 }
 
 #[test]
 fn store_then_load_round_trips() {
     let dir = tempfile::tempdir().unwrap();
-    let cache = Cache::open(dir.path()).unwrap();
-    let j = job();
-    let image = SyntheticBackend::new().render(&j).unwrap();
+    let cache = Cache::open(&dir.path().join("c")).unwrap();
+    let mut j = job();
+    j.scene = tiny_scene(dir.path());
+    let image = NyquistBackend::new().render(&j).unwrap();
     let canonical = canonical_job_text(&j, "d", "synthetic/1");
     let key = cache_key(&j, "d", "synthetic/1");
     assert!(cache.load(&key, &canonical).is_none());
@@ -89,16 +98,22 @@ fn store_then_load_round_trips() {
         .store(&key, &canonical, &j, "d", "synthetic/1", &image)
         .unwrap();
     let (back, meta) = cache.load(&key, &canonical).expect("cached");
-    assert_eq!(back.pixels, image.pixels);
+    let rgb = |i: &nyquist_study::Render| i.image.pixels.iter().map(|p| [p[0], p[1], p[2]]).collect::<Vec<_>>();
+    assert_eq!(rgb(&back), rgb(&image));
+    assert_eq!(back.array_dimensions, image.array_dimensions);
+    assert!(!image.array_dimensions.is_empty(), "direct lighting requests arrays");
     assert_eq!(back.seconds, image.seconds);
     assert_eq!(meta.job, j);
     assert!(cache.image_path(&key).is_file() && cache.meta_path(&key).is_file());
     // a different canonical text under the same key (a collision) is not accepted
     assert!(cache.load(&key, "something else").is_none());
+    // no temporary file is left behind by the atomic writes
+    let names: Vec<String> = std::fs::read_dir(dir.path().join("c")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert_eq!(names.len(), 3, "{names:?}"); // CACHEDIR.TAG, key.exr, key.json
 }
 
 fn tiny_study(dir: &std::path::Path, sampler_params: &str) -> Study {
-    std::fs::write(dir.join("board.pbrt"), "# a scene file for the digest\n").unwrap();
+    tiny_scene(dir);
     let text = format!(
         r#"
 [study]
@@ -113,8 +128,8 @@ label = "random"
 name = "random"
 [[scene]]
 id = "board"
-path = "board.pbrt"
-pbrt_version = 1
+path = "scene/tiny.pbrt"
+pbrt_version = 3
 resolution = [16, 12]
 reference = {{ sampler = "random", spp = 64 }}
 [scene.crops.left]
@@ -136,23 +151,25 @@ spp = [1, 4]
 fn unchanged_jobs_are_not_rendered_again_and_changed_ones_are() {
     let dir = tempfile::tempdir().unwrap();
     let cache = Cache::open(&dir.path().join("cache")).unwrap();
-    let backend = SyntheticBackend::new();
+    let backend = Counting::default();
     let study = tiny_study(dir.path(), "{ jitter = true }");
     // 1 reference + 2 samplers × 2 spp
     render_all(&plan(&study), &cache, &backend, Progress::Never).unwrap();
-    assert_eq!(backend.calls(), 5);
+    assert_eq!(backend.calls.get(), 5);
     // the same study again: everything from the cache
     let set = render_all(&plan(&study), &cache, &backend, Progress::Never).unwrap();
-    assert_eq!(backend.calls(), 5);
+    assert_eq!(backend.calls.get(), 5);
     assert!(set.iter().all(|(_, r)| r.cached && r.image.is_ok()));
     // one sampler parameter changed: only that sampler's two images re-render
     let study2 = tiny_study(dir.path(), "{ jitter = false }");
     render_all(&plan(&study2), &cache, &backend, Progress::Never).unwrap();
-    assert_eq!(backend.calls(), 7);
+    assert_eq!(backend.calls.get(), 7);
     // the scene file changed: everything re-renders
-    std::fs::write(dir.path().join("board.pbrt"), "# edited\n").unwrap();
+    let scene = dir.path().join("scene/tiny.pbrt");
+    let text = std::fs::read_to_string(&scene).unwrap();
+    std::fs::write(&scene, format!("# edited\n{text}")).unwrap();
     render_all(&plan(&study2), &cache, &backend, Progress::Never).unwrap();
-    assert_eq!(backend.calls(), 12);
+    assert_eq!(backend.calls.get(), 12);
 }
 
 #[test]
@@ -169,23 +186,23 @@ fn a_study_resumes_after_an_interruption() {
     let cache = Cache::open(&dir.path().join("out/cache")).unwrap();
     let mut partial = plan(&study);
     partial.runs.truncate(1);
-    let first = SyntheticBackend::new();
+    let first = Counting::default();
     render_all(&partial, &cache, &first, Progress::Never).unwrap();
-    assert_eq!(first.calls(), 2);
-    let second = SyntheticBackend::new();
+    assert_eq!(first.calls.get(), 2);
+    let second = Counting::default();
     let outcome = run_loaded_study(&study, &opts, &second).unwrap();
-    assert_eq!(second.calls(), 3);
+    assert_eq!(second.calls.get(), 3);
     assert_eq!((outcome.rendered, outcome.cached), (3, 2));
     assert!(outcome.failures.is_empty());
     // --rerender-style: everything again, cache overwritten
-    let third = SyntheticBackend::new();
+    let third = Counting::default();
     let forced = StudyOptions {
         rerender: true,
         ..opts.clone()
     };
     let outcome = run_loaded_study(&study, &forced, &third).unwrap();
-    assert_eq!((third.calls(), outcome.rendered, outcome.cached), (5, 5, 0));
-    let fourth = SyntheticBackend::new();
+    assert_eq!((third.calls.get(), outcome.rendered, outcome.cached), (5, 5, 0));
+    let fourth = Counting::default();
     run_loaded_study(&study, &opts, &fourth).unwrap();
-    assert_eq!(fourth.calls(), 0);
+    assert_eq!(fourth.calls.get(), 0);
 }

@@ -3,6 +3,5 @@
 mod common;
 mod cache;
 mod failures;
-mod nyquist_backend;
-mod quick_study;
+mod report;
 mod study_file;

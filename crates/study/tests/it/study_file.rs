@@ -102,6 +102,14 @@ fn bad_crop_window_is_rejected() {
 }
 
 #[test]
+fn a_bad_caption_template_names_the_key() {
+    let msg = err(&format!(
+        "{BASE}\n[[experiment]]\nid = \"e\"\ntitle = \"E {{{{ spp \"\nscene = \"board\"\nsamplers = [\"jittered\"]\nspp = [1]\n"
+    ));
+    assert!(msg.starts_with("studies/t.toml: experiment \"e\": title: not a valid template"), "{msg}");
+}
+
+#[test]
 fn missing_file_is_an_error() {
     let e = Study::load(Path::new("/nonexistent/study.toml")).unwrap_err();
     assert!(matches!(e, StudyError::ReadStudy { .. }));
@@ -123,12 +131,15 @@ fn seed_study_loads_and_expands() {
     }
     let p = plan(&study);
     let count = |id: &str| p.runs.iter().filter(|r| r.experiment == id).count();
-    assert_eq!(count("checker-uniform-vs-jittered"), 2 * 3);
-    assert_eq!(count("checker-supersampling"), 3 * 2 * 3);
-    assert_eq!(count("checker-hammersley"), 4 * 2 * 3);
-    assert_eq!(count("buddha-hammersley-rotation"), 3);
-    assert_eq!(count("image-vs-light-samples"), 2 * 2);
-    assert_eq!(count("filters"), 2);
+    // [study] seeds = 8: every experiment renders seeds 0..7
+    assert!(s.experiments.iter().all(|e| e.seeds == (0..8).collect::<Vec<u64>>()));
+    assert_eq!(count("checker-uniform-vs-jittered"), 2 * 8);
+    assert_eq!(count("checker-supersampling"), 3 * 2 * 8);
+    assert_eq!(count("checker-hammersley"), 4 * 2 * 8);
+    assert_eq!(count("buddha-hammersley-rotation"), 3 * 8);
+    assert_eq!(count("image-vs-light-samples"), 2 * 2 * 8);
+    assert_eq!(count("filters"), 2 * 8);
+    assert_eq!(count("checker-convergence"), 9 * 7 * 8);
     // 1 image × 16 light and 16 image × 1 light, paired
     let pairs: Vec<(u32, Option<u32>)> = p
         .runs
@@ -179,7 +190,22 @@ fn quick_reduces_the_same_study() {
     let t = q.spec.timing.as_ref().unwrap();
     assert_eq!(t.spp, vec![1, 4, 16]);
     assert_eq!(t.resolution, Some([210, 210]));
-    assert!(q.spec.experiments.iter().all(|e| e.seeds.len() == 1));
+    assert!(q.spec.experiments.iter().all(|e| e.seeds.len() == 3));
+    // the banner's list names every reduction with its values
+    let r = q.reductions.join("\n");
+    for part in [
+        "Resolution × 0.35: checkerboard 200×200 → 70×70, buddha 256×512 → 90×179, killeroo 300×300 → 105×105.",
+        "References capped at 32 spp: checkerboard 256 → 32, buddha 64 → 32, killeroo 64 → 32.",
+        "References' light samples capped: buddha 16 → 4, killeroo 16 → 4.",
+        "checker-convergence drops 32, 64",
+        "Light samples capped at 16: filters 64 → 16.",
+        "Seeds per configuration cut to 3 (from 8) in 11 experiment(s).",
+        "Timing renders at 210×210 instead of 600×600.",
+        "Timing table without the 64 spp column(s).",
+    ] {
+        assert!(r.contains(part), "{part}\n---\n{r}");
+    }
+    assert!(study.reductions.is_empty());
     assert_eq!(q.spec.experiments.len(), study.spec.experiments.len());
     let zip = q
         .spec

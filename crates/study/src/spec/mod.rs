@@ -10,12 +10,13 @@
 //! name = "seed"                # default output folder out/<name>
 //! title = "…"                  # report title
 //! description = """…"""        # introduction; blank lines separate paragraphs
+//! seeds = 8                    # seeds 0..7 for every experiment that lists none (default 1)
 //!
 //! [quick]                      # what --quick changes (all optional)
 //! resolution_scale = 0.35      # factor on every resolution (default 0.25)
 //! max_spp = 16                 # spp lists cut here (default 16)
 //! reference_spp = 32           # references capped here (default 64)
-//! max_seeds = 1                # seeds kept per experiment (default 1)
+//! max_seeds = 3                # seeds kept per experiment (default 3)
 //! max_light_samples = 16       # cap on light samples (default none)
 //! reference_light_samples = 4  # cap on the references' light samples (default none)
 //!
@@ -51,7 +52,7 @@
 //! samplers = ["hammersley-cp"] # labels
 //! spp = [1]
 //! filters = ["box", "mitchell"]  # labels; empty or absent = the scene's filter
-//! seeds = [0]                  # default [0]
+//! seeds = [0, 1, 2]           # default: 0 .. [study] seeds − 1
 //! light_samples = [64]         # area-light nsamples; empty = the scene's
 //! pairing = "product"          # or "zip": spp[i] goes with light_samples[i]
 //! integrator = { name = "directlighting", params = { maxdepth = 5 } }  # optional
@@ -76,6 +77,13 @@
 //! caption = "…"
 //! ```
 //!
+//! Titles and captions are minijinja templates filled from the configuration
+//! that was rendered (after `--quick`), so that every number they state is
+//! true: `{{ spp }}`, `{{ light_samples }}`, `{{ resolution }}`,
+//! `{{ seeds }}`, `{{ reference_spp }}`, `{{ reference_light_samples }}`,
+//! `{{ reference_sampler }}`, `{{ filters }}` (lists are written "1, 4 and
+//! 16"); see `report::captions`. A template error is reported with the key.
+//!
 //! Every experiment image is measured against its scene's reference,
 //! rendered with the reference's sampler, spp, light samples and seed and
 //! the experiment's filter, integrator and resolution: experiments that share
@@ -87,7 +95,10 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::error::StudyError;
-use crate::job::{Params, PluginConfig};
+use crate::params::{Params, PluginConfig};
+
+mod quick;
+mod validate;
 
 /// A whole study file.
 #[derive(Clone, Debug, Deserialize)]
@@ -127,6 +138,13 @@ pub struct StudyHeader {
     /// Introduction of the report (plain text; blank lines separate paragraphs).
     #[serde(default)]
     pub description: String,
+    /// Seeds per configuration for experiments that list none: 0 .. seeds − 1.
+    #[serde(default = "default_seed_count")]
+    pub seeds: u32,
+}
+
+fn default_seed_count() -> u32 {
+    1
 }
 
 /// `[quick]`: the reductions `--quick` applies to the same study.
@@ -143,7 +161,7 @@ pub struct QuickSpec {
     /// Cap on the references' spp (default 64).
     #[serde(default = "default_quick_reference_spp")]
     pub reference_spp: u32,
-    /// How many seeds of each experiment are kept (default 1).
+    /// How many seeds of each experiment are kept (default 3).
     #[serde(default = "default_quick_seeds")]
     pub max_seeds: usize,
     /// Cap on light samples (default: none).
@@ -164,7 +182,7 @@ fn default_quick_reference_spp() -> u32 {
     64
 }
 fn default_quick_seeds() -> usize {
-    1
+    3
 }
 
 impl Default for QuickSpec {
@@ -189,7 +207,7 @@ pub struct SamplerSpec {
     /// The sampler's registry name (`stratified`, `hammersley`, …).
     pub name: String,
     /// Its parameters by pbrt name, without the sample count.
-    #[serde(default)]
+    #[serde(default, with = "crate::params::serde_map")]
     pub params: Params,
     /// What it is, for the report.
     #[serde(default)]
@@ -215,7 +233,7 @@ pub struct FilterSpec {
     /// The filter's pbrt name (`box`, `mitchell`, `gaussian`, …).
     pub name: String,
     /// Its parameters by pbrt name.
-    #[serde(default)]
+    #[serde(default, with = "crate::params::serde_map")]
     pub params: Params,
 }
 
@@ -323,8 +341,8 @@ pub struct ExperimentSpec {
     /// Filter labels; empty = the scene's own filter.
     #[serde(default)]
     pub filters: Vec<String>,
-    /// Seeds; default `[0]`.
-    #[serde(default = "default_seeds")]
+    /// Seeds; default 0 .. `[study] seeds` − 1 (filled in by [`Study::from_toml`]).
+    #[serde(default)]
     pub seeds: Vec<u64>,
     /// Light-sample counts (area-light `nsamples`); empty = the scene's.
     #[serde(default)]
@@ -341,10 +359,6 @@ pub struct ExperimentSpec {
     /// Notes per sampler label, shown under its images.
     #[serde(default)]
     pub notes: BTreeMap<String, String>,
-}
-
-fn default_seeds() -> Vec<u64> {
-    vec![0]
 }
 
 /// `[timing]`: rows = samplers, columns = spp, cells = render seconds.
@@ -409,6 +423,8 @@ pub struct Study {
     pub spec: StudySpec,
     /// True if [`Study::quick`] produced it.
     pub quick: bool,
+    /// What [`Study::quick`] changed, one sentence each (empty for a full study).
+    pub reductions: Vec<String>,
 }
 
 impl Study {
@@ -424,14 +440,21 @@ impl Study {
     /// Parses and validates study text; `path` names the file in errors and
     /// is the base of relative scene paths.
     pub fn from_toml(path: &Path, text: &str) -> Result<Study, StudyError> {
-        let spec: StudySpec = toml::from_str(text).map_err(|e| StudyError::Parse {
+        let mut spec: StudySpec = toml::from_str(text).map_err(|e| StudyError::Parse {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
         })?;
+        let default_seeds: Vec<u64> = (0..spec.study.seeds.max(1) as u64).collect();
+        for e in &mut spec.experiments {
+            if e.seeds.is_empty() {
+                e.seeds = default_seeds.clone();
+            }
+        }
         let study = Study {
             path: path.to_path_buf(),
             spec,
             quick: false,
+            reductions: Vec::new(),
         };
         study.validate()?;
         Ok(study)
@@ -465,244 +488,6 @@ impl Study {
         self.base_dir().join(&scene.path)
     }
 
-    fn invalid(&self, message: String) -> StudyError {
-        StudyError::Invalid {
-            path: self.path.clone(),
-            message,
-        }
-    }
-
-    /// Checks cross references and ranges; errors name the key.
-    pub fn validate(&self) -> Result<(), StudyError> {
-        let s = &self.spec;
-        unique(self, "sampler", s.samplers.iter().map(|x| &x.label))?;
-        unique(self, "filter", s.filters.iter().map(|x| &x.label))?;
-        unique(self, "scene", s.scenes.iter().map(|x| &x.id))?;
-        unique(self, "experiment", s.experiments.iter().map(|x| &x.id))?;
-        for id in s
-            .scenes
-            .iter()
-            .map(|x| &x.id)
-            .chain(s.experiments.iter().map(|x| &x.id))
-        {
-            if id.is_empty()
-                || !id
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-            {
-                return Err(self.invalid(format!(
-                    "id \"{id}\": use letters, digits, '-' and '_' only"
-                )));
-            }
-        }
-        for scene in &s.scenes {
-            let at = format!("scene \"{}\"", scene.id);
-            if !(1..=4).contains(&scene.pbrt_version) {
-                return Err(self.invalid(format!(
-                    "{at}: pbrt_version = {}: expected 1, 2, 3 or 4",
-                    scene.pbrt_version
-                )));
-            }
-            if let Some([w, h]) = scene.resolution
-                && (w == 0 || h == 0)
-            {
-                return Err(self.invalid(format!("{at}: resolution must be positive")));
-            }
-            self.check_sampler(
-                &format!("{at}: reference.sampler"),
-                &scene.reference.sampler,
-            )?;
-            if scene.reference.spp == 0 {
-                return Err(self.invalid(format!("{at}: reference.spp must be at least 1")));
-            }
-            for (name, crop) in &scene.crops {
-                let [x0, x1, y0, y1] = crop.window;
-                let ok = (0.0..=1.0).contains(&x0)
-                    && (0.0..=1.0).contains(&x1)
-                    && (0.0..=1.0).contains(&y0)
-                    && (0.0..=1.0).contains(&y1)
-                    && x0 < x1
-                    && y0 < y1;
-                if !ok {
-                    return Err(self.invalid(format!(
-                        "{at}: crops.{name}.window = {:?}: expected [x0, x1, y0, y1] with 0 <= x0 < x1 <= 1 and 0 <= y0 < y1 <= 1",
-                        crop.window
-                    )));
-                }
-            }
-        }
-        for e in &s.experiments {
-            let at = format!("experiment \"{}\"", e.id);
-            let scene = self.scene(&e.scene).ok_or_else(|| {
-                self.invalid(format!(
-                    "{at}: scene = \"{}\" is not a [[scene]] id",
-                    e.scene
-                ))
-            })?;
-            if e.samplers.is_empty() {
-                return Err(self.invalid(format!("{at}: samplers is empty")));
-            }
-            for l in &e.samplers {
-                self.check_sampler(&format!("{at}: samplers"), l)?;
-            }
-            for l in &e.filters {
-                self.check_filter(&format!("{at}: filters"), l)?;
-            }
-            if e.spp.is_empty() || e.spp.contains(&0) {
-                return Err(self.invalid(format!(
-                    "{at}: spp must be a non-empty list of positive counts"
-                )));
-            }
-            if e.seeds.is_empty() {
-                return Err(self.invalid(format!("{at}: seeds is empty")));
-            }
-            if e.light_samples.contains(&0) {
-                return Err(self.invalid(format!("{at}: light_samples must be positive")));
-            }
-            if e.pairing == Pairing::Zip && e.light_samples.len() != e.spp.len() {
-                return Err(self.invalid(format!(
-                    "{at}: pairing = \"zip\" needs spp and light_samples of equal length ({} vs {})",
-                    e.spp.len(),
-                    e.light_samples.len()
-                )));
-            }
-            for c in &e.crops {
-                if !scene.crops.contains_key(c) {
-                    return Err(self.invalid(format!(
-                        "{at}: crops: \"{c}\" is not a crop of scene \"{}\"",
-                        scene.id
-                    )));
-                }
-            }
-            for l in e.notes.keys() {
-                if !e.samplers.contains(l) {
-                    return Err(self.invalid(format!(
-                        "{at}: notes.{l}: not one of this experiment's samplers"
-                    )));
-                }
-            }
-        }
-        if let Some(t) = &s.timing {
-            if self.scene(&t.scene).is_none() {
-                return Err(self.invalid(format!(
-                    "timing: scene = \"{}\" is not a [[scene]] id",
-                    t.scene
-                )));
-            }
-            for l in &t.samplers {
-                self.check_sampler("timing: samplers", l)?;
-            }
-            if let Some(f) = &t.filter {
-                self.check_filter("timing: filter", f)?;
-            }
-            if t.spp.is_empty() || t.spp.contains(&0) {
-                return Err(
-                    self.invalid("timing: spp must be a non-empty list of positive counts".into())
-                );
-            }
-        }
-        if let Some(p) = &s.patterns {
-            for l in &p.samplers {
-                self.check_sampler("patterns: samplers", l)?;
-            }
-            if p.spp == 0 || p.pixels[0] == 0 || p.pixels[1] == 0 {
-                return Err(self.invalid("patterns: spp and pixels must be positive".into()));
-            }
-        }
-        Ok(())
-    }
-
-    fn check_sampler(&self, at: &str, label: &str) -> Result<(), StudyError> {
-        if self.sampler(label).is_none() {
-            let known: Vec<&str> = self
-                .spec
-                .samplers
-                .iter()
-                .map(|s| s.label.as_str())
-                .collect();
-            return Err(self.invalid(format!(
-                "{at}: \"{label}\" is not a [[sampler]] label (labels: {})",
-                known.join(", ")
-            )));
-        }
-        Ok(())
-    }
-
-    fn check_filter(&self, at: &str, label: &str) -> Result<(), StudyError> {
-        if self.filter(label).is_none() {
-            let known: Vec<&str> = self.spec.filters.iter().map(|s| s.label.as_str()).collect();
-            return Err(self.invalid(format!(
-                "{at}: \"{label}\" is not a [[filter]] label (labels: {})",
-                known.join(", ")
-            )));
-        }
-        Ok(())
-    }
-
-    /// The reduced study `--quick` runs: resolutions scaled by
-    /// `quick.resolution_scale` (at least 8 pixels a side), spp lists cut at
-    /// `quick.max_spp`, references capped at `quick.reference_spp`, the first
-    /// `quick.max_seeds` seeds, light samples capped at
-    /// `quick.max_light_samples` (and the references' at
-    /// `quick.reference_light_samples`).
-    pub fn quick(&self) -> Study {
-        let q = self.spec.quick.clone();
-        let mut spec = self.spec.clone();
-        let scale = |r: [u32; 2]| -> [u32; 2] {
-            [
-                ((r[0] as f64 * q.resolution_scale).round() as u32).max(8),
-                ((r[1] as f64 * q.resolution_scale).round() as u32).max(8),
-            ]
-        };
-        let cap_light = |n: u32| q.max_light_samples.map_or(n, |m| n.min(m));
-        for scene in &mut spec.scenes {
-            scene.resolution = scene.resolution.map(scale);
-            scene.reference.spp = scene.reference.spp.min(q.reference_spp);
-            scene.reference.light_samples = scene
-                .reference
-                .light_samples
-                .map(cap_light)
-                .map(|n| q.reference_light_samples.map_or(n, |m| n.min(m)));
-        }
-        for e in &mut spec.experiments {
-            match e.pairing {
-                Pairing::Product => e.spp = cut_spp(&e.spp, q.max_spp),
-                Pairing::Zip => {
-                    let keep: Vec<(u32, u32)> = e
-                        .spp
-                        .iter()
-                        .copied()
-                        .zip(e.light_samples.iter().copied())
-                        .filter(|&(s, _)| s <= q.max_spp)
-                        .collect();
-                    if !keep.is_empty() {
-                        e.spp = keep.iter().map(|p| p.0).collect();
-                        e.light_samples = keep.iter().map(|p| p.1).collect();
-                    }
-                }
-            }
-            e.light_samples = e.light_samples.iter().map(|&n| cap_light(n)).collect();
-            e.seeds.truncate(q.max_seeds.max(1));
-        }
-        if let Some(t) = &mut spec.timing {
-            t.resolution = t.resolution.map(scale);
-            t.spp = cut_spp(&t.spp, q.max_spp);
-        }
-        Study {
-            path: self.path.clone(),
-            spec,
-            quick: true,
-        }
-    }
-}
-
-fn cut_spp(list: &[u32], max: u32) -> Vec<u32> {
-    let kept: Vec<u32> = list.iter().copied().filter(|&s| s <= max).collect();
-    if kept.is_empty() {
-        list.iter().copied().min().into_iter().collect()
-    } else {
-        kept
-    }
 }
 
 fn unique<'a>(

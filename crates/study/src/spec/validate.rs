@@ -1,0 +1,193 @@
+//! Validation of a parsed study file: cross references, ranges and the
+//! title and caption templates; every error names the key.
+
+use super::{Pairing, Study, unique};
+use crate::error::StudyError;
+
+impl Study {
+    pub(crate) fn invalid(&self, message: String) -> StudyError {
+        StudyError::Invalid {
+            path: self.path.clone(),
+            message,
+        }
+    }
+
+    /// Checks cross references and ranges; errors name the key.
+    pub fn validate(&self) -> Result<(), StudyError> {
+        let s = &self.spec;
+        unique(self, "sampler", s.samplers.iter().map(|x| &x.label))?;
+        unique(self, "filter", s.filters.iter().map(|x| &x.label))?;
+        unique(self, "scene", s.scenes.iter().map(|x| &x.id))?;
+        unique(self, "experiment", s.experiments.iter().map(|x| &x.id))?;
+        for id in s
+            .scenes
+            .iter()
+            .map(|x| &x.id)
+            .chain(s.experiments.iter().map(|x| &x.id))
+        {
+            if id.is_empty()
+                || !id
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+            {
+                return Err(self.invalid(format!(
+                    "id \"{id}\": use letters, digits, '-' and '_' only"
+                )));
+            }
+        }
+        for scene in &s.scenes {
+            let at = format!("scene \"{}\"", scene.id);
+            if !(1..=4).contains(&scene.pbrt_version) {
+                return Err(self.invalid(format!(
+                    "{at}: pbrt_version = {}: expected 1, 2, 3 or 4",
+                    scene.pbrt_version
+                )));
+            }
+            if let Some([w, h]) = scene.resolution
+                && (w == 0 || h == 0)
+            {
+                return Err(self.invalid(format!("{at}: resolution must be positive")));
+            }
+            self.check_sampler(
+                &format!("{at}: reference.sampler"),
+                &scene.reference.sampler,
+            )?;
+            if scene.reference.spp == 0 {
+                return Err(self.invalid(format!("{at}: reference.spp must be at least 1")));
+            }
+            for (name, crop) in &scene.crops {
+                let [x0, x1, y0, y1] = crop.window;
+                let ok = (0.0..=1.0).contains(&x0)
+                    && (0.0..=1.0).contains(&x1)
+                    && (0.0..=1.0).contains(&y0)
+                    && (0.0..=1.0).contains(&y1)
+                    && x0 < x1
+                    && y0 < y1;
+                if !ok {
+                    return Err(self.invalid(format!(
+                        "{at}: crops.{name}.window = {:?}: expected [x0, x1, y0, y1] with 0 <= x0 < x1 <= 1 and 0 <= y0 < y1 <= 1",
+                        crop.window
+                    )));
+                }
+            }
+        }
+        for e in &s.experiments {
+            let at = format!("experiment \"{}\"", e.id);
+            let scene = self.scene(&e.scene).ok_or_else(|| {
+                self.invalid(format!(
+                    "{at}: scene = \"{}\" is not a [[scene]] id",
+                    e.scene
+                ))
+            })?;
+            if e.samplers.is_empty() {
+                return Err(self.invalid(format!("{at}: samplers is empty")));
+            }
+            for l in &e.samplers {
+                self.check_sampler(&format!("{at}: samplers"), l)?;
+            }
+            for l in &e.filters {
+                self.check_filter(&format!("{at}: filters"), l)?;
+            }
+            if e.spp.is_empty() || e.spp.contains(&0) {
+                return Err(self.invalid(format!(
+                    "{at}: spp must be a non-empty list of positive counts"
+                )));
+            }
+            if e.seeds.is_empty() {
+                return Err(self.invalid(format!("{at}: seeds is empty")));
+            }
+            self.check_template(&format!("{at}: title"), &e.title)?;
+            self.check_template(&format!("{at}: caption"), &e.caption)?;
+            if e.light_samples.contains(&0) {
+                return Err(self.invalid(format!("{at}: light_samples must be positive")));
+            }
+            if e.pairing == Pairing::Zip && e.light_samples.len() != e.spp.len() {
+                return Err(self.invalid(format!(
+                    "{at}: pairing = \"zip\" needs spp and light_samples of equal length ({} vs {})",
+                    e.spp.len(),
+                    e.light_samples.len()
+                )));
+            }
+            for c in &e.crops {
+                if !scene.crops.contains_key(c) {
+                    return Err(self.invalid(format!(
+                        "{at}: crops: \"{c}\" is not a crop of scene \"{}\"",
+                        scene.id
+                    )));
+                }
+            }
+            for l in e.notes.keys() {
+                if !e.samplers.contains(l) {
+                    return Err(self.invalid(format!(
+                        "{at}: notes.{l}: not one of this experiment's samplers"
+                    )));
+                }
+            }
+        }
+        if let Some(t) = &s.timing {
+            self.check_template("timing: caption", &t.caption)?;
+            if self.scene(&t.scene).is_none() {
+                return Err(self.invalid(format!(
+                    "timing: scene = \"{}\" is not a [[scene]] id",
+                    t.scene
+                )));
+            }
+            for l in &t.samplers {
+                self.check_sampler("timing: samplers", l)?;
+            }
+            if let Some(f) = &t.filter {
+                self.check_filter("timing: filter", f)?;
+            }
+            if t.spp.is_empty() || t.spp.contains(&0) {
+                return Err(
+                    self.invalid("timing: spp must be a non-empty list of positive counts".into())
+                );
+            }
+        }
+        if let Some(p) = &s.patterns {
+            for l in &p.samplers {
+                self.check_sampler("patterns: samplers", l)?;
+            }
+            if p.spp == 0 || p.pixels[0] == 0 || p.pixels[1] == 0 {
+                return Err(self.invalid("patterns: spp and pixels must be positive".into()));
+            }
+        }
+        Ok(())
+    }
+
+    /// A title or caption must be a valid minijinja template.
+    fn check_template(&self, at: &str, text: &str) -> Result<(), StudyError> {
+        let env = minijinja::Environment::new();
+        env.template_from_str(text)
+            .map(|_| ())
+            .map_err(|e| self.invalid(format!("{at}: not a valid template: {e}")))
+    }
+
+    fn check_sampler(&self, at: &str, label: &str) -> Result<(), StudyError> {
+        if self.sampler(label).is_none() {
+            let known: Vec<&str> = self
+                .spec
+                .samplers
+                .iter()
+                .map(|s| s.label.as_str())
+                .collect();
+            return Err(self.invalid(format!(
+                "{at}: \"{label}\" is not a [[sampler]] label (labels: {})",
+                known.join(", ")
+            )));
+        }
+        Ok(())
+    }
+
+    fn check_filter(&self, at: &str, label: &str) -> Result<(), StudyError> {
+        if self.filter(label).is_none() {
+            let known: Vec<&str> = self.spec.filters.iter().map(|s| s.label.as_str()).collect();
+            return Err(self.invalid(format!(
+                "{at}: \"{label}\" is not a [[filter]] label (labels: {})",
+                known.join(", ")
+            )));
+        }
+        Ok(())
+    }
+
+}

@@ -1,0 +1,174 @@
+//! A small study end to end with the renderer: seeds and intervals,
+//! convergence plots only with four or more spp levels, captions filled
+//! from the configuration, the quick banner, the check against another
+//! renderer at a common resolution, findings, results.json and the page's
+//! table of contents.
+
+use crate::common::tiny_scene;
+
+use nyquist_study::{NyquistBackend, Progress, Study, StudyOptions, run_loaded_study};
+
+fn study_text() -> String {
+    r#"
+[study]
+name = "tiny"
+title = "Tiny study"
+seeds = 4
+[quick]
+resolution_scale = 0.5
+max_spp = 8
+reference_spp = 32
+max_seeds = 3
+[[sampler]]
+label = "jittered"
+name = "stratified"
+params = { jitter = true }
+[[sampler]]
+label = "random"
+name = "random"
+[[sampler]]
+label = "hammersley-offset"
+name = "hammersley"
+params = { decorrelate = "offset" }
+[[sampler]]
+label = "hammersley-cp"
+name = "hammersley"
+params = { decorrelate = "cranley-patterson" }
+[[scene]]
+id = "tiny"
+path = "scene/tiny.pbrt"
+pbrt_version = 3
+resolution = [24, 16]
+reference = { sampler = "jittered", spp = 64 }
+external_reference = { path = "other.exr", label = "another renderer" }
+[scene.crops.floor]
+window = [0.0, 1.0, 0.5, 1.0]
+caption = "The floor."
+[[experiment]]
+id = "curve"
+title = "Convergence at {{ spp }} spp over {{ seeds }} seeds"
+scene = "tiny"
+samplers = ["jittered", "random"]
+spp = [1, 2, 4, 8, 16]
+caption = "Rendered at {{ resolution }} against {{ reference_spp }} spp."
+[[experiment]]
+id = "few"
+title = "Two levels"
+scene = "tiny"
+samplers = ["jittered", "hammersley-cp"]
+spp = [1, 4]
+light_samples = [8]
+[timing]
+scene = "tiny"
+samplers = ["hammersley-offset", "hammersley-cp"]
+spp = [1, 4]
+caption = "Times at {{ resolution }}."
+[patterns]
+samplers = ["hammersley-cp"]
+spp = 16
+pixels = [2, 2]
+dimensions = [[0, 1], [7, 8]]
+caption = "{{ spp }} per pixel over {{ pixels }} pixels."
+"#
+    .to_string()
+}
+
+#[test]
+fn quick_tiny_study_reports_intervals_plots_banner_and_findings() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = tiny_scene(dir.path());
+    // "another renderer": nyquist itself at 12×8, so the check must render at that size
+    let job = nyquist_study::RenderJob {
+        scene: scene.clone(),
+        pbrt_version: 3,
+        sampler: nyquist_study::PluginConfig::new("random"),
+        spp: 16,
+        filter: None,
+        integrator: None,
+        light_samples: None,
+        resolution: Some([12, 8]),
+        crop_window: None,
+        seed: 99,
+    };
+    use nyquist_study::RenderBackend;
+    let img = NyquistBackend::new().render(&job).unwrap();
+    nyquist_render::write_image(&img.image, &dir.path().join("other.exr")).unwrap();
+    let path = dir.path().join("tiny.toml");
+    std::fs::write(&path, study_text()).unwrap();
+    let study = Study::load(&path).unwrap().quick();
+    assert!(study.reductions.iter().any(|r| r.contains("tiny 24×16 → 12×8")), "{:?}", study.reductions);
+    assert!(study.reductions.iter().any(|r| r.contains("curve drops 16")), "{:?}", study.reductions);
+    assert!(study.reductions.iter().any(|r| r.contains("cut to 3 (from 4)")), "{:?}", study.reductions);
+    let opts = StudyOptions {
+        quick: true,
+        output_dir: Some(dir.path().join("out")),
+        progress: Progress::Never,
+        ..Default::default()
+    };
+    let outcome = run_loaded_study(&study, &opts, &NyquistBackend::new()).unwrap();
+    assert!(outcome.failures.is_empty(), "{:?}", outcome.failures);
+    let report = dir.path().join("out/report");
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+
+    // seeds and intervals: 3 seeds per configuration, 2 × 4 levels in "curve"
+    let curve: Vec<_> = outcome.summary.configs.iter().filter(|c| c.experiment == "curve").collect();
+    assert_eq!(curve.len(), 8);
+    for c in &curve {
+        assert_eq!(c.seeds.len(), 3);
+        let i = c.summary.rmse.unwrap();
+        assert_eq!(i.n, 3);
+        let vals: Vec<f64> = c.seeds.iter().map(|s| s.rmse.unwrap()).collect();
+        assert!((i.mean - vals.iter().sum::<f64>() / 3.0).abs() < 1e-12);
+        assert!(i.half.unwrap() > 0.0, "independent seeds differ");
+        assert!(c.seeds.iter().all(|s| s.flip.is_some_and(|f| f > 0.0 && f < 1.0)));
+    }
+    // plots only where every line has four or more levels
+    assert!(report.join("plots/curve-rmse.svg").is_file());
+    assert!(report.join("plots/curve-relmse.svg").is_file());
+    assert!(report.join("plots/curve-time.svg").is_file());
+    assert!(!report.join("plots/few-rmse.svg").exists());
+    assert!(html.contains("Fewer than 4 spp levels per line (1 and 4)"));
+    let svg = std::fs::read_to_string(report.join("plots/curve-rmse.svg")).unwrap();
+    assert!(svg.contains("jittered (slope") && svg.contains(" ± "), "fit with standard error in the legend");
+    assert!(svg.contains(">slope -0.5</text>") && svg.contains(">slope -1</text>"), "reference slopes");
+    // captions and titles from the rendered configuration
+    assert!(html.contains("Convergence at 1, 2, 4 and 8 spp over 3 seeds"));
+    assert!(html.contains("Rendered at 12×8 against 32 spp."));
+    assert!(html.contains("Times at 12×8."));
+    assert!(html.contains("16 per pixel over 2×2 pixels."));
+    // quick banner lists the reductions
+    assert!(html.contains("Quick version: what was reduced"));
+    for r in &study.reductions {
+        assert!(html.contains(&r.replace('&', "&amp;")), "{r}");
+    }
+    // the external check ran at the other image's size and measured it
+    assert!(html.contains("id=\"external\"") && html.contains("<td>12×8</td>"));
+    // table of contents from the model: every section anchor has an entry
+    for id in ["findings", "metrics-def", "exp-curve", "exp-few", "timing", "patterns", "external", "compare"] {
+        assert!(html.contains(&format!("<a href=\"#{id}\">")), "toc entry {id}");
+        assert!(html.contains(&format!("id=\"{id}\"")), "section {id}");
+    }
+    // findings: the net checks and the rankings are there, computed
+    let f = &outcome.summary.findings;
+    assert!(f.iter().any(|x| x.text.contains("true-net variant") && x.ok == Some(true)));
+    assert!(f.iter().any(|x| x.text.contains("study's Larcher–Pillichshammer variant") && x.ok == Some(false) && x.text.contains("for m = 1–2 and not for m = 3–12")));
+    assert!(f.iter().any(|x| x.text.starts_with("tiny, 4 spp")), "{:?}", f.iter().map(|x| &x.text).collect::<Vec<_>>());
+    assert!(f.iter().any(|x| x.text.contains("samples take dimensions 5–")), "{:?}", f.iter().map(|x| &x.text).collect::<Vec<_>>());
+    // results.json: every configuration and seed with its metrics
+    let results: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(report.join("results.json")).unwrap()).unwrap();
+    assert_eq!(results["schema"], "nyquist-study-results/2");
+    assert_eq!(results["relmse_epsilon"], 0.01);
+    let configs = results["configurations"].as_array().unwrap();
+    assert_eq!(configs.len(), outcome.summary.configs.len());
+    let s0 = &configs[0]["seeds"][0];
+    for k in ["seed", "key", "rmse", "rel_mse", "rel_mse_trimmed", "mae", "flip", "rel_mse_worst_share", "seconds", "efficiency"] {
+        assert!(!s0[k].is_null(), "seed field {k}");
+    }
+    assert!(configs[0]["summary"]["rmse"]["half"].as_f64().unwrap() > 0.0);
+    assert_eq!(results["timing"]["rows"].as_array().unwrap().len(), 2);
+    // the page works offline: no external resources
+    assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
+    // a second run renders nothing
+    let again = run_loaded_study(&study, &opts, &NyquistBackend::new()).unwrap();
+    assert_eq!(again.rendered, 0);
+}
