@@ -27,8 +27,7 @@ pub fn run(args: CompareArgs) -> Result<(), String> {
     let reference = read_image(&args.reference).map_err(|e| e.to_string())?;
     let whole = PixelRect::of(&image);
     let direct = image_metrics(&image, &reference, whole).map_err(|e| e.to_string())?;
-    let flipped =
-        image_metrics(&image, &mirrored(&reference), whole).map_err(|e| e.to_string())?;
+    let flipped = image_metrics(&image, &mirrored(&reference), whole).map_err(|e| e.to_string())?;
     let (mi, mr) = (mean_rgb(&image), mean_rgb(&reference));
     println!(
         "image      {}  {}x{}  mean RGB {:.5} {:.5} {:.5}",

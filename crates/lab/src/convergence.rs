@@ -504,7 +504,11 @@ mod tests {
         let u = [0.0f64, 1.0, 2.0, 3.0];
         let e = [0.1, -0.1, -0.1, 0.1];
         let x: Vec<f64> = u.iter().map(|v| v.exp()).collect();
-        let y: Vec<f64> = u.iter().zip(&e).map(|(v, r)| (-0.5 * v + r).exp()).collect();
+        let y: Vec<f64> = u
+            .iter()
+            .zip(&e)
+            .map(|(v, r)| (-0.5 * v + r).exp())
+            .collect();
         let f = fit_loglog(&x, &y).unwrap();
         assert!((f.slope + 0.5).abs() < 1e-12, "{}", f.slope);
         assert!((f.slope_se.unwrap() - 0.004f64.sqrt()).abs() < 1e-12);

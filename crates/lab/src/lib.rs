@@ -8,7 +8,7 @@
 //! | [`metrics`] | L2-star (Warnock), star (exact 1D/2D, bounds beyond), centred, wrap-around and symmetric L2 discrepancies, minimum distances, the (t, m, 2)-net check, Pearson correlation, periodograms; [`metrics::measure`] computes all of them |
 //! | [`convergence`] | RMSE over randomisations on five test integrands with fitted log-log slopes; Markdown/CSV tables |
 //! | [`curves`] | any metric (discrepancies, scaled minimum distance) against N, with fitted slopes and a log-log plot |
-//! | [`plot`] | hand-written SVG and PNG: scatter plots with strata / elementary intervals / pixel boundaries, log-log plots, spectrum heat maps, radial spectra |
+//! | [`plot`] | one small SVG module (PNG through plotters' bitmap backend): scatter plots with strata / elementary intervals / pixel boundaries, log-log plots, spectrum heat maps, radial spectra |
 //! | [`source`] | "N points of randomisation r" from a registry sampler or a closure |
 //! | [`reference`](mod@reference) | point sets from first principles (Hammersley, Sobol' net, jittered, grid) |
 //!

@@ -755,8 +755,6 @@ impl PointTable {
     }
 }
 
-
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -73,5 +73,7 @@ pub use job::{Render, RenderJob};
 pub use metrics::{ImageMetrics, RELMSE_EPSILON};
 pub use params::{ParamValue, PluginConfig};
 pub use report::ReportSummary;
-pub use runner::{Progress, StudyOptions, StudyOutcome, run_loaded_study, run_study, run_study_with};
+pub use runner::{
+    Progress, StudyOptions, StudyOutcome, run_loaded_study, run_study, run_study_with,
+};
 pub use spec::{Study, StudySpec};

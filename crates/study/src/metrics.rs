@@ -245,7 +245,10 @@ mod tests {
     fn identical_images_have_zero_error() {
         let a = img(2, 1, vec![[0.3, 0.5, 0.7], [1.0, 2.0, 3.0]]);
         let m = image_metrics(&a, &a, PixelRect::of(&a)).unwrap();
-        assert_eq!((m.rmse, m.rel_mse, m.mae, m.rel_mse_worst_share), (0.0, 0.0, 0.0, 0.0));
+        assert_eq!(
+            (m.rmse, m.rel_mse, m.mae, m.rel_mse_worst_share),
+            (0.0, 0.0, 0.0, 0.0)
+        );
     }
 
     #[test]
@@ -280,16 +283,28 @@ mod tests {
         rp[4321] = [0.0; 3];
         let r2 = img(n, n, rp);
         let i = img(n, n, px);
-        let clean = image_metrics(&img(n, n, vec![[0.55; 3]; n * n]), &r, PixelRect::of(&r)).unwrap();
+        let clean =
+            image_metrics(&img(n, n, vec![[0.55; 3]; n * n]), &r, PixelRect::of(&r)).unwrap();
         let m = image_metrics(&i, &r2, PixelRect::of(&r2)).unwrap();
         // The plain relMSE is owned by the outlier: 41² / 0.01 / 10⁴ = 16.81 ...
         let per = (0.55f32 as f64 - 0.5).powi(2) / (0.25 + 0.01);
         let expect = (41.0f64.powi(2) / 0.01 + per * (n * n - 1) as f64) / (n * n) as f64;
         assert!((m.rel_mse - expect).abs() < 1e-9, "{}", m.rel_mse);
-        // ... its share says so ...
-        assert!(m.rel_mse_worst_share > 0.9995, "{}", m.rel_mse_worst_share);
-        // ... and without the worst 0.1 % (10 pixels) the figure is the clean one.
-        assert!((m.rel_mse_trimmed - clean.rel_mse).abs() < 1e-12);
+        // ... its share says so: 16810 of 16810 + 9999 · 0.0096 = 99.4 % ...
+        let share = (41.0f64.powi(2) / 0.01 + 9.0 * per) / (expect * (n * n) as f64);
+        assert!(
+            (m.rel_mse_worst_share - share).abs() < 1e-9 && share > 0.99,
+            "{}",
+            m.rel_mse_worst_share
+        );
+        // ... and without the worst 0.1 % (10 pixels) the figure is the clean
+        // one (to the rounding of a sum that held 168100 before its small terms).
+        assert!(
+            (m.rel_mse_trimmed / clean.rel_mse - 1.0).abs() < 1e-9,
+            "{} {}",
+            m.rel_mse_trimmed,
+            clean.rel_mse
+        );
         assert_eq!(worst_count(n * n), 10);
     }
 
@@ -301,7 +316,15 @@ mod tests {
         px[7] = [0.7, 0.7, 0.7];
         let i = img(4, 2, px);
         let left = crop_rect([0.0, 0.5, 0.0, 1.0], 4, 2);
-        assert_eq!(left, PixelRect { x0: 0, x1: 2, y0: 0, y1: 2 });
+        assert_eq!(
+            left,
+            PixelRect {
+                x0: 0,
+                x1: 2,
+                y0: 0,
+                y1: 2
+            }
+        );
         assert_eq!(image_metrics(&i, &r, left).unwrap().rmse, 0.0);
         let right = crop_rect([0.75, 1.0, 0.0, 1.0], 4, 2);
         let m = image_metrics(&i, &r, right).unwrap();
@@ -312,24 +335,56 @@ mod tests {
 
     #[test]
     fn crop_rect_rounds_outwards_and_clamps() {
-        assert_eq!(crop_rect([0.1, 0.2, 0.0, 1.0], 10, 10), PixelRect { x0: 1, x1: 2, y0: 0, y1: 10 });
-        assert_eq!(crop_rect([0.11, 0.29, 0.5, 0.5], 10, 10), PixelRect { x0: 1, x1: 3, y0: 5, y1: 6 });
-        assert_eq!(crop_rect([0.99, 1.0, 0.99, 1.0], 10, 10), PixelRect { x0: 9, x1: 10, y0: 9, y1: 10 });
+        assert_eq!(
+            crop_rect([0.1, 0.2, 0.0, 1.0], 10, 10),
+            PixelRect {
+                x0: 1,
+                x1: 2,
+                y0: 0,
+                y1: 10
+            }
+        );
+        assert_eq!(
+            crop_rect([0.11, 0.29, 0.5, 0.5], 10, 10),
+            PixelRect {
+                x0: 1,
+                x1: 3,
+                y0: 5,
+                y1: 6
+            }
+        );
+        assert_eq!(
+            crop_rect([0.99, 1.0, 0.99, 1.0], 10, 10),
+            PixelRect {
+                x0: 9,
+                x1: 10,
+                y0: 9,
+                y1: 10
+            }
+        );
     }
 
     #[test]
     fn size_mismatch_is_an_error_naming_both_sizes() {
         let a = img(1, 1, vec![[0.0; 3]]);
         let b = img(2, 1, vec![[0.0; 3]; 2]);
-        let e = image_metrics(&a, &b, PixelRect::of(&a)).unwrap_err().to_string();
-        assert_eq!(e, "image size mismatch: image vs reference: (1, 1) vs (2, 1)");
+        let e = image_metrics(&a, &b, PixelRect::of(&a))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "image size mismatch: image vs reference: (1, 1) vs (2, 1)"
+        );
     }
 
     #[test]
     fn mirror_and_pixel_errors() {
         let a = img(3, 1, vec![[1.0; 3], [2.0; 3], [3.0; 3]]);
         let m = mirrored(&a);
-        assert_eq!(m.pixels.iter().map(|p| p[0]).collect::<Vec<_>>(), vec![3.0, 2.0, 1.0]);
+        assert_eq!(
+            m.pixels.iter().map(|p| p[0]).collect::<Vec<_>>(),
+            vec![3.0, 2.0, 1.0]
+        );
         let r = img(1, 1, vec![[0.0; 3]]);
         let i = img(1, 1, vec![[0.3, 0.0, 0.4]]);
         let e = pixel_errors(&i, &r).unwrap();
@@ -354,7 +409,10 @@ mod tests {
                 *v = 255;
             }
         }
-        let (a, b) = (flip_mean(w, h, &noisy, &grey), flip_mean(w, h, &worse, &grey));
+        let (a, b) = (
+            flip_mean(w, h, &noisy, &grey),
+            flip_mean(w, h, &worse, &grey),
+        );
         assert!(a > 0.0 && b > a && b <= 1.0, "{a} {b}");
     }
 }

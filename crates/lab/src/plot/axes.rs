@@ -209,10 +209,10 @@ impl Frame {
     }
 }
 
-/// Widest a character can be drawn at `size` (the PNG bitmap font is
-/// wider than proportional SVG fonts, so it decides).
+/// Width allowed per character at `size`: 0.62 em, a little above the
+/// mean advance of DejaVu Sans and Helvetica-like SVG fonts.
 fn char_width(size: f64) -> f64 {
-    6.0 * super::font::scale_for(size) as f64
+    0.62 * size
 }
 
 /// Splits a title into at most two lines and picks a font size (16 or 12)

@@ -108,7 +108,7 @@ pub enum Shape {
         /// Outline colour and width, if outlined.
         stroke: Option<(Color, f64)>,
     },
-    /// Text (SVG text; in PNG the crate's bitmap font).
+    /// Text (SVG text; in PNG DejaVu Sans).
     Text {
         /// Anchor point (baseline).
         at: [f64; 2],
@@ -310,7 +310,7 @@ impl Canvas {
         s
     }
 
-    /// The picture rasterised (text in the 5 × 7 bitmap font).
+    /// The picture rasterised (plotters' bitmap backend, DejaVu Sans).
     pub fn to_png(&self) -> image::RgbImage {
         super::raster::rasterise(self)
     }

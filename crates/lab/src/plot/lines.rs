@@ -84,13 +84,24 @@ impl Marker {
     /// The marker of series `i`.
     pub fn series(i: usize) -> Marker {
         use Marker::*;
-        [Circle, Square, TriangleUp, Diamond, TriangleDown, Cross, Plus][i % 7]
+        [
+            Circle,
+            Square,
+            TriangleUp,
+            Diamond,
+            TriangleDown,
+            Cross,
+            Plus,
+        ][i % 7]
     }
 
     /// Draws the marker centred at `c` with half-size `r`.
     pub fn draw(self, canvas: &mut Canvas, c: [f64; 2], r: f64, color: Color) {
         let poly = |pts: &[[f64; 2]]| Shape::Polygon {
-            points: pts.iter().map(|p| [c[0] + p[0] * r, c[1] + p[1] * r]).collect(),
+            points: pts
+                .iter()
+                .map(|p| [c[0] + p[0] * r, c[1] + p[1] * r])
+                .collect(),
             fill: color,
         };
         match self {
@@ -105,9 +116,15 @@ impl Marker {
             }
             Marker::TriangleUp => canvas.push(poly(&[[0.0, -1.2], [1.1, 0.8], [-1.1, 0.8]])),
             Marker::TriangleDown => canvas.push(poly(&[[0.0, 1.2], [1.1, -0.8], [-1.1, -0.8]])),
-            Marker::Diamond => canvas.push(poly(&[[0.0, -1.25], [1.0, 0.0], [0.0, 1.25], [-1.0, 0.0]])),
+            Marker::Diamond => {
+                canvas.push(poly(&[[0.0, -1.25], [1.0, 0.0], [0.0, 1.25], [-1.0, 0.0]]))
+            }
             Marker::Cross | Marker::Plus => {
-                let d = if self == Marker::Cross { [[-1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [1.0, -1.0]] } else { [[-1.2, 0.0], [1.2, 0.0], [0.0, -1.2], [0.0, 1.2]] };
+                let d = if self == Marker::Cross {
+                    [[-1.0, -1.0], [1.0, 1.0], [-1.0, 1.0], [1.0, -1.0]]
+                } else {
+                    [[-1.2, 0.0], [1.2, 0.0], [0.0, -1.2], [0.0, 1.2]]
+                };
                 for k in [0, 2] {
                     canvas.line(
                         [c[0] + d[k][0] * r, c[1] + d[k][1] * r],

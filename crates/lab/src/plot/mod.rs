@@ -1,14 +1,14 @@
-//! Figures written by hand: SVG, and PNG rasterised by this crate (shapes
-//! plus text in a small bitmap font).
+//! The plots of the lab and of the study report: one small SVG module.
 //!
 //! Every plot function builds a [`Canvas`], a list of shapes in pixel
 //! coordinates (y down); [`Canvas::to_svg`] writes it as SVG and
-//! [`Canvas::to_png`] rasterises it with the `image` crate.
-//! [`Canvas::save`] picks the format from the file extension.
+//! [`Canvas::to_png`] rasterises it with plotters' bitmap backend and the
+//! DejaVu Sans font (crates `plotters`, `dejavu`). [`Canvas::save`] picks
+//! the format from the file extension. Why this and not plotters' own
+//! charts: see the crate README.
 
 pub mod axes;
 pub mod canvas;
-pub mod font;
 pub mod heatmap;
 pub mod lines;
 mod raster;
@@ -17,5 +17,7 @@ pub mod scatter;
 pub use axes::Axis;
 pub use canvas::{Anchor, Canvas, Color, Shape};
 pub use heatmap::spectrum_heatmap;
-pub use lines::{Guide, LinePlot, Marker, Series, convergence_plot, radial_spectrum_plot, save_convergence_plots};
+pub use lines::{
+    Guide, LinePlot, Marker, Series, convergence_plot, radial_spectrum_plot, save_convergence_plots,
+};
 pub use scatter::{Grid, ScatterPlot};

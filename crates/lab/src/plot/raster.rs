@@ -1,200 +1,153 @@
-//! Rasterising a [`Canvas`] into an RGB image: anti-aliased discs and
-//! lines by distance coverage, rectangles by pixel centres, text in the
-//! crate's 5 × 7 bitmap font ([`super::font`]).
+//! Rasterising a [`Canvas`] into an RGB image with plotters' bitmap
+//! backend; text in DejaVu Sans (the `dejavu` crate's font, drawn through
+//! plotters' `ab_glyph` support), so PNG plots need no system fonts.
 
-use image::{Rgb, RgbImage};
+use std::sync::Once;
+
+use image::RgbImage;
+use plotters::prelude::{BitMapBackend, DrawingBackend};
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters::style::{Color as _, FontStyle, FontTransform, IntoFont, RGBColor, TextStyle};
 
 use super::canvas::{Anchor, Canvas, Color, Shape};
-use super::font::{glyph, scale_for, text_width};
 
-/// Draws `text` with its baseline at `at` (rotated to read upwards when
-/// `vertical`).
-fn text(
-    img: &mut RgbImage,
-    at: [f64; 2],
-    s: &str,
-    size: f64,
-    anchor: Anchor,
-    vertical: bool,
-    c: Color,
-) {
-    let k = scale_for(size) as i64;
-    let w = text_width(s, k as u32) as f64;
-    let shift = match anchor {
-        Anchor::Start => 0.0,
-        Anchor::Middle => -w / 2.0,
-        Anchor::End => -w,
-    };
-    let (x0, y0) = (at[0].round() as i64, at[1].round() as i64);
-    let shift = shift.round() as i64;
-    for (ci, ch) in s.chars().enumerate() {
-        let g = glyph(ch);
-        for (row, bits) in g.iter().enumerate() {
-            for col in 0..5 {
-                if bits >> (4 - col) & 1 == 0 {
-                    continue;
-                }
-                // Glyph pixel (u along the text, v up from the baseline).
-                let u = shift + (ci as i64 * 6 + col) * k;
-                let v = (7 - row as i64) * k;
-                for dy in 0..k {
-                    for dx in 0..k {
-                        let (x, y) = if vertical {
-                            (x0 - v + dy, y0 - u - dx)
-                        } else {
-                            (x0 + u + dx, y0 - v + dy)
-                        };
-                        blend(img, x, y, c, 1.0);
-                    }
-                }
+/// The font family name the canvas's text is drawn with.
+const FAMILY: &str = "sans-serif";
+
+fn register() {
+    static FONT: Once = Once::new();
+    FONT.call_once(|| {
+        // DejaVu Sans is a valid TrueType font; registration cannot fail.
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, dejavu::sans::regular());
+    });
+}
+
+fn rgb(c: Color) -> RGBColor {
+    RGBColor(c.0, c.1, c.2)
+}
+
+fn pt(p: [f64; 2]) -> (i32, i32) {
+    (p[0].round() as i32, p[1].round() as i32)
+}
+
+fn stroke(w: f64) -> u32 {
+    w.round().max(1.0) as u32
+}
+
+/// A dashed segment: 6 pixels on, 4 off.
+fn dashed(b: &mut BitMapBackend, a: [f64; 2], z: [f64; 2], c: Color, w: f64) {
+    let d = [z[0] - a[0], z[1] - a[1]];
+    let len = (d[0] * d[0] + d[1] * d[1]).sqrt();
+    let mut t = 0.0;
+    while t < len {
+        let u = (t + 6.0).min(len);
+        let p = |s: f64| [a[0] + d[0] * s / len, a[1] + d[1] * s / len];
+        let _ = b.draw_line(pt(p(t)), pt(p(u)), &rgb(c).stroke_width(stroke(w)));
+        t += 10.0;
+    }
+}
+
+fn draw(b: &mut BitMapBackend, s: &Shape) {
+    match s {
+        Shape::Line {
+            from,
+            to,
+            color,
+            width,
+            dashed: true,
+        } => dashed(b, *from, *to, *color, *width),
+        Shape::Line {
+            from,
+            to,
+            color,
+            width,
+            ..
+        } => {
+            let _ = b.draw_line(
+                pt(*from),
+                pt(*to),
+                &rgb(*color).stroke_width(stroke(*width)),
+            );
+        }
+        Shape::Polyline {
+            points,
+            color,
+            width,
+        } => {
+            let _ = b.draw_path(
+                points.iter().map(|p| pt(*p)),
+                &rgb(*color).stroke_width(stroke(*width)),
+            );
+        }
+        Shape::Circle {
+            center,
+            radius,
+            fill,
+        } => {
+            let _ = b.draw_circle(
+                pt(*center),
+                radius.round().max(1.0) as u32,
+                &rgb(*fill).filled(),
+                true,
+            );
+        }
+        Shape::Polygon { points, fill } => {
+            let _ = b.fill_polygon(points.iter().map(|p| pt(*p)), &rgb(*fill).filled());
+        }
+        Shape::Rect {
+            min,
+            size,
+            fill,
+            stroke: outline,
+        } => {
+            let ul = pt(*min);
+            let br = pt([min[0] + size[0], min[1] + size[1]]);
+            if let Some(f) = fill
+                && br.0 > ul.0
+                && br.1 > ul.1
+            {
+                // pixels whose centres are inside: [x0, x1) × [y0, y1)
+                let _ = b.draw_rect(ul, (br.0 - 1, br.1 - 1), &rgb(*f).filled(), true);
+            }
+            if let Some((c, w)) = outline {
+                let _ = b.draw_rect(ul, br, &rgb(*c).stroke_width(stroke(*w)), false);
             }
         }
-    }
-}
-
-fn blend(img: &mut RgbImage, x: i64, y: i64, c: Color, alpha: f64) {
-    if x < 0 || y < 0 || x >= img.width() as i64 || y >= img.height() as i64 || alpha <= 0.0 {
-        return;
-    }
-    let a = alpha.min(1.0);
-    let p = img.get_pixel_mut(x as u32, y as u32);
-    let mix = |old: u8, new: u8| (old as f64 * (1.0 - a) + new as f64 * a).round() as u8;
-    *p = Rgb([mix(p[0], c.0), mix(p[1], c.1), mix(p[2], c.2)]);
-}
-
-fn segment(img: &mut RgbImage, a: [f64; 2], b: [f64; 2], c: Color, width: f64, dashed: bool) {
-    let half = (width / 2.0).max(0.5);
-    let (x0, x1) = (a[0].min(b[0]) - half - 1.0, a[0].max(b[0]) + half + 1.0);
-    let (y0, y1) = (a[1].min(b[1]) - half - 1.0, a[1].max(b[1]) + half + 1.0);
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let len2 = d[0] * d[0] + d[1] * d[1];
-    let len = len2.sqrt();
-    for y in y0.floor() as i64..=y1.ceil() as i64 {
-        for x in x0.floor() as i64..=x1.ceil() as i64 {
-            let p = [x as f64 + 0.5, y as f64 + 0.5];
-            let t = if len2 > 0.0 {
-                (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
+        Shape::Text {
+            at,
+            text,
+            size,
+            anchor,
+            vertical,
+            color,
+        } => {
+            let h = match anchor {
+                Anchor::Start => HPos::Left,
+                Anchor::Middle => HPos::Center,
+                Anchor::End => HPos::Right,
             };
-            if dashed && (t * len / 5.0).floor() as i64 % 2 == 1 {
-                continue;
+            let c = rgb(*color);
+            let mut style = TextStyle::from((FAMILY, *size).into_font())
+                .color(&c)
+                .pos(Pos::new(h, VPos::Bottom));
+            if *vertical {
+                style = style.transform(FontTransform::Rotate270);
             }
-            let q = [a[0] + t * d[0] - p[0], a[1] + t * d[1] - p[1]];
-            let dist = (q[0] * q[0] + q[1] * q[1]).sqrt();
-            blend(img, x, y, c, half + 0.5 - dist);
-        }
-    }
-}
-
-/// Fills a polygon: every pixel whose centre is inside (even–odd rule).
-fn polygon(img: &mut RgbImage, pts: &[[f64; 2]], c: Color) {
-    if pts.len() < 3 {
-        return;
-    }
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for p in pts {
-        x0 = x0.min(p[0]);
-        x1 = x1.max(p[0]);
-        y0 = y0.min(p[1]);
-        y1 = y1.max(p[1]);
-    }
-    for y in y0.floor() as i64..=y1.ceil() as i64 {
-        for x in x0.floor() as i64..=x1.ceil() as i64 {
-            let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
-            let mut inside = false;
-            let mut j = pts.len() - 1;
-            for i in 0..pts.len() {
-                let (a, b) = (pts[i], pts[j]);
-                if (a[1] > py) != (b[1] > py) && px < (b[0] - a[0]) * (py - a[1]) / (b[1] - a[1]) + a[0] {
-                    inside = !inside;
-                }
-                j = i;
-            }
-            if inside {
-                blend(img, x, y, c, 1.0);
-            }
+            let _ = b.draw_text(text, &style, pt(*at));
         }
     }
 }
 
 pub(crate) fn rasterise(canvas: &Canvas) -> RgbImage {
-    let mut img = RgbImage::from_pixel(
-        canvas.width.max(1),
-        canvas.height.max(1),
-        Rgb([255, 255, 255]),
-    );
-    for s in &canvas.shapes {
-        match s {
-            Shape::Line {
-                from,
-                to,
-                color,
-                width,
-                dashed,
-            } => segment(&mut img, *from, *to, *color, *width, *dashed),
-            Shape::Polyline {
-                points,
-                color,
-                width,
-            } => {
-                for w in points.windows(2) {
-                    segment(&mut img, w[0], w[1], *color, *width, false);
-                }
-            }
-            Shape::Circle {
-                center,
-                radius,
-                fill,
-            } => {
-                let r = *radius;
-                for y in (center[1] - r - 1.0).floor() as i64..=(center[1] + r + 1.0).ceil() as i64
-                {
-                    for x in
-                        (center[0] - r - 1.0).floor() as i64..=(center[0] + r + 1.0).ceil() as i64
-                    {
-                        let dx = x as f64 + 0.5 - center[0];
-                        let dy = y as f64 + 0.5 - center[1];
-                        blend(&mut img, x, y, *fill, r + 0.5 - (dx * dx + dy * dy).sqrt());
-                    }
-                }
-            }
-            Shape::Polygon { points, fill } => polygon(&mut img, points, *fill),
-            Shape::Rect {
-                min,
-                size,
-                fill,
-                stroke,
-            } => {
-                if let Some(f) = fill {
-                    let (x0, y0) = (min[0].round() as i64, min[1].round() as i64);
-                    let (x1, y1) = (
-                        (min[0] + size[0]).round() as i64,
-                        (min[1] + size[1]).round() as i64,
-                    );
-                    for y in y0..y1 {
-                        for x in x0..x1 {
-                            blend(&mut img, x, y, *f, 1.0);
-                        }
-                    }
-                }
-                if let Some((c, w)) = stroke {
-                    let (a, b) = (*min, [min[0] + size[0], min[1] + size[1]]);
-                    segment(&mut img, a, [b[0], a[1]], *c, *w, false);
-                    segment(&mut img, [b[0], a[1]], b, *c, *w, false);
-                    segment(&mut img, b, [a[0], b[1]], *c, *w, false);
-                    segment(&mut img, [a[0], b[1]], a, *c, *w, false);
-                }
-            }
-            Shape::Text {
-                at,
-                text: t,
-                size,
-                anchor,
-                vertical,
-                color,
-            } => text(&mut img, *at, t, *size, *anchor, *vertical, *color),
+    register();
+    let (w, h) = (canvas.width.max(1), canvas.height.max(1));
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    {
+        let mut b = BitMapBackend::with_buffer(&mut buf, (w, h));
+        for s in &canvas.shapes {
+            draw(&mut b, s);
         }
+        let _ = b.present();
     }
-    img
+    RgbImage::from_raw(w, h, buf).expect("a w × h × 3 buffer")
 }

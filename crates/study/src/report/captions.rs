@@ -89,6 +89,9 @@ mod tests {
         assert_eq!(prose_list(&[1]), "1");
         assert_eq!(prose_list(&[1, 4]), "1 and 4");
         assert_eq!(prose_list(&[1, 4, 16]), "1, 4 and 16");
-        assert_eq!(paragraphs("a\nb\n\n c "), vec!["a b".to_string(), "c".to_string()]);
+        assert_eq!(
+            paragraphs("a\nb\n\n c "),
+            vec!["a b".to_string(), "c".to_string()]
+        );
     }
 }

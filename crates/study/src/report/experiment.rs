@@ -11,7 +11,9 @@ use crate::report::captions::{experiment_context, fill, paragraphs, prose_list, 
 use crate::report::format::{opt_interval, percent, sig};
 use crate::report::images::{Output, Rgb8, display_width, strip, tonemap, zoom_factor};
 use crate::report::measure::{ConfigResult, measure};
-use crate::report::model::{Cell, CompareImage, CompareMap, CropSection, ExperimentSection, Figure, PlotRef, Table};
+use crate::report::model::{
+    Cell, CompareImage, CompareMap, CropSection, ExperimentSection, Figure, PlotRef, Table,
+};
 use crate::report::plots::{MIN_LEVELS, Quantity, convergence_svg, has_curves, time_svg};
 use crate::runner::RenderSet;
 use crate::spec::{CropSpec, ExperimentSpec, SceneSpec, Study};
@@ -30,7 +32,14 @@ pub fn compare_add(compare: &mut CompareMap, scene: &str, label: String, src: &s
 
 /// The figure of a render: its PNG (written by the report beforehand as
 /// `img/<key>.png`), label, lines and comparison buttons.
-fn figure(renders: &RenderSet, job: &RenderJob, label: &str, lines: Vec<String>, scene: &str, compare: &mut CompareMap) -> Figure {
+fn figure(
+    renders: &RenderSet,
+    job: &RenderJob,
+    label: &str,
+    lines: Vec<String>,
+    scene: &str,
+    compare: &mut CompareMap,
+) -> Figure {
     match (renders.get(job), renders.image(job)) {
         (Some(rec), Ok(img)) => {
             let src = format!("img/{}.png", rec.key);
@@ -61,7 +70,10 @@ fn figure(renders: &RenderSet, job: &RenderJob, label: &str, lines: Vec<String>,
 
 /// The reference's label.
 fn reference_label(scene: &SceneSpec, reference: &RenderJob) -> String {
-    let mut s = format!("reference: {} {} spp", scene.reference.sampler, reference.spp);
+    let mut s = format!(
+        "reference: {} {} spp",
+        scene.reference.sampler, reference.spp
+    );
     if let Some(n) = reference.light_samples {
         s.push_str(&format!(" × {n} light"));
     }
@@ -80,16 +92,31 @@ pub fn section(
     out: &mut Output,
     compare: &mut CompareMap,
 ) -> Result<(ExperimentSection, Vec<ConfigResult>), StudyError> {
-    let scene = study.scene(&e.scene).ok_or_else(|| study.invalid(format!("experiment \"{}\": no scene \"{}\"", e.id, e.scene)))?;
+    let scene = study.scene(&e.scene).ok_or_else(|| {
+        study.invalid(format!("experiment \"{}\": no scene \"{}\"", e.id, e.scene))
+    })?;
     let crops: Vec<(&String, &CropSpec)> = if e.crops.is_empty() {
         scene.crops.iter().collect()
     } else {
-        e.crops.iter().filter_map(|c| scene.crops.get_key_value(c)).collect()
+        e.crops
+            .iter()
+            .filter_map(|c| scene.crops.get_key_value(c))
+            .collect()
     };
     let configs = measure(&e.id, scene, &crops, runs, renders);
     let ctx = experiment_context(study, e);
-    let title = fill(study, &format!("experiment \"{}\": title", e.id), &e.title, &ctx)?;
-    let caption = paragraphs(&fill(study, &format!("experiment \"{}\": caption", e.id), &e.caption, &ctx)?);
+    let title = fill(
+        study,
+        &format!("experiment \"{}\": title", e.id),
+        &e.title,
+        &ctx,
+    )?;
+    let caption = paragraphs(&fill(
+        study,
+        &format!("experiment \"{}\": caption", e.id),
+        &e.caption,
+        &ctx,
+    )?);
 
     // The first seed's image of each configuration, after the reference(s).
     let first = e.seeds.first().copied().unwrap_or(0);
@@ -102,29 +129,62 @@ pub fn section(
     }
     let mut figures = Vec::new();
     for reference in &references {
-        figures.push(figure(renders, reference, &reference_label(scene, reference), Vec::new(), &scene.id, compare));
+        figures.push(figure(
+            renders,
+            reference,
+            &reference_label(scene, reference),
+            Vec::new(),
+            &scene.id,
+            compare,
+        ));
     }
     for r in &shown {
-        let cfg = configs.iter().find(|c| c.sampler == r.sampler && c.spp == r.spp && c.filter == r.filter && c.light_samples == r.light_samples);
+        let cfg = configs.iter().find(|c| {
+            c.sampler == r.sampler
+                && c.spp == r.spp
+                && c.filter == r.filter
+                && c.light_samples == r.light_samples
+        });
         let mut lines = Vec::new();
         if let Some(s) = cfg.and_then(|c| c.seeds.iter().find(|s| s.seed == r.seed)) {
             if let (Some(a), Some(b)) = (s.rmse, s.rel_mse) {
-                lines.push(format!("seed {}: RMSE {}, relMSE {}", r.seed, sig(a, 4), sig(b, 4)));
+                lines.push(format!(
+                    "seed {}: RMSE {}, relMSE {}",
+                    r.seed,
+                    sig(a, 4),
+                    sig(b, 4)
+                ));
             }
         }
         if let Some(n) = e.notes.get(&r.sampler) {
             lines.push(n.clone());
         }
-        figures.push(figure(renders, &r.job, &r.label(), lines, &scene.id, compare));
+        figures.push(figure(
+            renders,
+            &r.job,
+            &r.label(),
+            lines,
+            &scene.id,
+            compare,
+        ));
     }
 
     // Error maps, one scale for the experiment.
     let mut errs: Vec<(&ExperimentRun, String, u32, u32, Vec<f32>)> = Vec::new();
     for r in &shown {
-        if let (Some(rec), Ok(img), Ok(reference)) = (renders.get(&r.job), renders.image(&r.job), renders.image(&r.reference))
-            && let Ok(pe) = pixel_errors(&img.image, &reference.image)
+        if let (Some(rec), Ok(img), Ok(reference)) = (
+            renders.get(&r.job),
+            renders.image(&r.job),
+            renders.image(&r.reference),
+        ) && let Ok(pe) = pixel_errors(&img.image, &reference.image)
         {
-            errs.push((r, rec.key.clone(), img.image.width as u32, img.image.height as u32, pe));
+            errs.push((
+                r,
+                rec.key.clone(),
+                img.image.width as u32,
+                img.image.height as u32,
+                pe,
+            ));
         }
     }
     let mut error_maps = Vec::new();
@@ -135,8 +195,20 @@ pub fn section(
         error_scale = format!("{scale:.4}");
         for (r, key, iw, ih, pe) in &errs {
             let rel = format!("img/{}-err-{key}.png", e.id);
-            out.png(&rel, &Rgb8 { width: *iw, height: *ih, bytes: error_map_rgb8(pe, scale) })?;
-            compare_add(compare, &scene.id, format!("{}: error map {}", e.id, r.label()), &rel);
+            out.png(
+                &rel,
+                &Rgb8 {
+                    width: *iw,
+                    height: *ih,
+                    bytes: error_map_rgb8(pe, scale),
+                },
+            )?;
+            compare_add(
+                compare,
+                &scene.id,
+                format!("{}: error map {}", e.id, r.label()),
+                &rel,
+            );
             error_maps.push(Figure {
                 label: r.label(),
                 src: rel,
@@ -151,7 +223,10 @@ pub fn section(
     for (name, c) in &crops {
         let mut tiles = Vec::new();
         let mut figs = Vec::new();
-        let mut entries: Vec<(String, &RenderJob)> = references.iter().map(|r| ("reference".to_string(), *r)).collect();
+        let mut entries: Vec<(String, &RenderJob)> = references
+            .iter()
+            .map(|r| ("reference".to_string(), *r))
+            .collect();
         for r in &shown {
             let m = configs
                 .iter()
@@ -167,10 +242,16 @@ pub fn section(
                 continue;
             };
             let rect = crop_rect(c.window, img.image.width as u32, img.image.height as u32);
-            let big = tonemap(&img.image, scene.exposure).crop(rect).upscale(zoom_factor(rect));
+            let big = tonemap(&img.image, scene.exposure)
+                .crop(rect)
+                .upscale(zoom_factor(rect));
             let rel = format!("img/{}-{name}-{}.png", e.id, rec.key);
             out.png(&rel, &big)?;
-            figs.push(Figure { label, src: rel, ..Figure::default() });
+            figs.push(Figure {
+                label,
+                src: rel,
+                ..Figure::default()
+            });
             tiles.push(big);
         }
         if tiles.is_empty() {
@@ -178,7 +259,12 @@ pub fn section(
         }
         let rel = format!("img/{}-{name}-strip.png", e.id);
         out.png(&rel, &strip(&tiles, 4))?;
-        crop_sections.push(CropSection { name: (*name).clone(), caption: c.caption.clone(), strip: rel, figures: figs });
+        crop_sections.push(CropSection {
+            name: (*name).clone(),
+            caption: c.caption.clone(),
+            strip: rel,
+            figures: figs,
+        });
     }
 
     // Plots.
@@ -186,30 +272,56 @@ pub fn section(
     let mut plots_note = String::new();
     if has_curves(&configs) {
         for (q, tag) in [(Quantity::Rmse, "rmse"), (Quantity::RelMse, "relmse")] {
-            if let Some(svg) = convergence_svg(&format!("{}: {} against spp", e.id, q.label()), &configs, q) {
+            if let Some(svg) =
+                convergence_svg(&format!("{}: {} against spp", e.id, q.label()), &configs, q)
+            {
                 let rel = format!("plots/{}-{tag}.svg", e.id);
                 out.text(&rel, &svg)?;
-                plots.push(PlotRef { src: rel, alt: format!("{} against spp", q.label()) });
+                plots.push(PlotRef {
+                    src: rel,
+                    alt: format!("{} against spp", q.label()),
+                });
             }
         }
-        if let Some(svg) = time_svg(&format!("{}: RMSE against render time", e.id), &configs, Quantity::Rmse) {
+        if let Some(svg) = time_svg(
+            &format!("{}: RMSE against render time", e.id),
+            &configs,
+            Quantity::Rmse,
+        ) {
             let rel = format!("plots/{}-time.svg", e.id);
             out.text(&rel, &svg)?;
-            plots.push(PlotRef { src: rel, alt: "RMSE against render time".into() });
+            plots.push(PlotRef {
+                src: rel,
+                alt: "RMSE against render time".into(),
+            });
         }
     } else {
-        plots_note = format!("Fewer than {MIN_LEVELS} spp levels per line ({}): the table above, no convergence plot.", prose_list(&e.spp));
+        plots_note = format!(
+            "Fewer than {MIN_LEVELS} spp levels per line ({}): the table above, no convergence plot.",
+            prose_list(&e.spp)
+        );
     }
 
     let settings = format!(
         "Scene {} at {} pixels; {} spp; light samples: {}; reference {} {} spp{}; {} seed(s) per configuration ({}).",
         scene.id,
-        scene.resolution.map(size).unwrap_or_else(|| "the scene's resolution".into()),
+        scene
+            .resolution
+            .map(size)
+            .unwrap_or_else(|| "the scene's resolution".into()),
         prose_list(&e.spp),
-        if e.light_samples.is_empty() { "the scene's".to_string() } else { prose_list(&e.light_samples) },
+        if e.light_samples.is_empty() {
+            "the scene's".to_string()
+        } else {
+            prose_list(&e.light_samples)
+        },
         scene.reference.sampler,
         scene.reference.spp,
-        scene.reference.light_samples.map(|n| format!(" × {n} light")).unwrap_or_default(),
+        scene
+            .reference
+            .light_samples
+            .map(|n| format!(" × {n} light"))
+            .unwrap_or_default(),
         e.seeds.len(),
         prose_list(&e.seeds),
     );
@@ -222,7 +334,10 @@ pub fn section(
         error_maps,
         error_scale,
         crops: crop_sections,
-        table: table(&configs, &crops.iter().map(|c| c.0.clone()).collect::<Vec<_>>()),
+        table: table(
+            &configs,
+            &crops.iter().map(|c| c.0.clone()).collect::<Vec<_>>(),
+        ),
         plots,
         plots_note,
     };
@@ -241,18 +356,30 @@ pub fn table(configs: &[ConfigResult], crops: &[String]) -> Table {
         h("spp", "samples per pixel"),
         h("light", "light samples per image sample"),
         h("seeds", "independent renders averaged"),
-        h("RMSE", "root-mean-square error, mean ± 95 % t-interval over seeds"),
+        h(
+            "RMSE",
+            "root-mean-square error, mean ± 95 % t-interval over seeds",
+        ),
         h("relMSE", "relative MSE, ε = 0.01"),
-        h("relMSE w/o worst 0.1 %", "relative MSE without the worst 0.1 % of pixels"),
-        h("worst 0.1 % share", "share of the relative MSE held by its worst 0.1 % of pixels (mean over seeds)"),
+        h(
+            "relMSE w/o worst 0.1 %",
+            "relative MSE without the worst 0.1 % of pixels",
+        ),
+        h(
+            "worst 0.1 % share",
+            "share of the relative MSE held by its worst 0.1 % of pixels (mean over seeds)",
+        ),
         h("MAE", "mean absolute error"),
         h("FLIP", "mean LDR-FLIP of the tone-mapped images"),
     ];
     for c in crops {
-        t.headers.push(h(&format!("RMSE {c}"), "RMSE inside the crop"));
-        t.headers.push(h(&format!("relMSE {c}"), "relative MSE inside the crop"));
+        t.headers
+            .push(h(&format!("RMSE {c}"), "RMSE inside the crop"));
+        t.headers
+            .push(h(&format!("relMSE {c}"), "relative MSE inside the crop"));
     }
-    t.headers.push(h("seconds", "render seconds (this machine, indicative)"));
+    t.headers
+        .push(h("seconds", "render seconds (this machine, indicative)"));
     t.headers.push(h("efficiency", "1 / (RMSE² × seconds)"));
     t.headers.push(h("rank", "by relMSE w/o worst 0.1 % among rows of equal spp, light samples and filter; = marks a tie (overlapping 95 % intervals)"));
     t.headers.push(h("note", ""));
@@ -263,8 +390,13 @@ pub fn table(configs: &[ConfigResult], crops: &[String]) -> Table {
         if rank_of[i].is_some() {
             continue;
         }
-        let members: Vec<usize> = (0..configs.len()).filter(|&j| group(&configs[j]) == group(c)).collect();
-        let vals: Vec<_> = members.iter().map(|&j| configs[j].summary.rel_mse_trimmed).collect();
+        let members: Vec<usize> = (0..configs.len())
+            .filter(|&j| group(&configs[j]) == group(c))
+            .collect();
+        let vals: Vec<_> = members
+            .iter()
+            .map(|&j| configs[j].summary.rel_mse_trimmed)
+            .collect();
         if members.len() > 1 && vals.iter().all(Option::is_some) {
             let iv: Vec<_> = vals.into_iter().flatten().collect();
             let r = ranks(&iv);
@@ -276,17 +408,28 @@ pub fn table(configs: &[ConfigResult], crops: &[String]) -> Table {
     }
     for (i, c) in configs.iter().enumerate() {
         let s = &c.summary;
-        let num = |iv: &Option<crate::stats::Interval>| Cell::num(opt_interval(iv), iv.map(|x| x.mean));
+        let num =
+            |iv: &Option<crate::stats::Interval>| Cell::num(opt_interval(iv), iv.map(|x| x.mean));
         let mut row = vec![
             Cell::text(&c.sampler),
             Cell::text(c.filter.clone().unwrap_or_else(|| "scene".into())),
             Cell::num(c.spp.to_string(), Some(c.spp as f64)),
-            Cell::num(c.light_samples.map(|n| n.to_string()).unwrap_or_else(|| "scene".into()), c.light_samples.map(f64::from)),
+            Cell::num(
+                c.light_samples
+                    .map(|n| n.to_string())
+                    .unwrap_or_else(|| "scene".into()),
+                c.light_samples.map(f64::from),
+            ),
             Cell::num(c.seeds.len().to_string(), Some(c.seeds.len() as f64)),
             num(&s.rmse),
             num(&s.rel_mse),
             num(&s.rel_mse_trimmed),
-            Cell::num(s.rel_mse_worst_share.map(|v| percent(v.mean)).unwrap_or_else(|| "—".into()), s.rel_mse_worst_share.map(|v| v.mean)),
+            Cell::num(
+                s.rel_mse_worst_share
+                    .map(|v| percent(v.mean))
+                    .unwrap_or_else(|| "—".into()),
+                s.rel_mse_worst_share.map(|v| v.mean),
+            ),
             num(&s.mae),
             num(&s.flip),
         ];
@@ -298,12 +441,19 @@ pub fn table(configs: &[ConfigResult], crops: &[String]) -> Table {
         row.push(num(&s.seconds));
         row.push(num(&s.efficiency));
         let mut rank = match rank_of[i] {
-            Some((r, tied)) => Cell::num(format!("{r}{}", if tied { "=" } else { "" }), Some(r as f64)),
+            Some((r, tied)) => Cell::num(
+                format!("{r}{}", if tied { "=" } else { "" }),
+                Some(r as f64),
+            ),
             None => Cell::text(""),
         };
         rank.best = rank_of[i] == Some((1, false));
         row.push(rank);
-        let errors: Vec<String> = c.seeds.iter().filter_map(|s| s.error.clone().map(|e| format!("seed {}: {e}", s.seed))).collect();
+        let errors: Vec<String> = c
+            .seeds
+            .iter()
+            .filter_map(|s| s.error.clone().map(|e| format!("seed {}: {e}", s.seed)))
+            .collect();
         row.push(Cell::text(errors.join("; ")));
         t.rows.push(row);
     }

@@ -28,14 +28,26 @@ pub fn interval(i: &Interval) -> String {
     if !i.mean.is_finite() || !h.is_finite() {
         return "—".into();
     }
+    if h <= 1e-9 * i.mean.abs() {
+        // A sampler that ignores the seed: the same value every time.
+        return format!("{} (every seed)", sig(i.mean, 4));
+    }
     let big = i.mean.abs().max(h);
     if big > 0.0 && !(1e-3..1e5).contains(&big) {
         let e = big.log10().floor() as i32;
         let k = 10f64.powi(e);
-        let d = if h > 0.0 { (1 - (h / k).log10().floor() as i32).clamp(0, 6) as usize } else { 3 };
+        let d = if h > 0.0 {
+            (1 - (h / k).log10().floor() as i32).clamp(0, 6) as usize
+        } else {
+            3
+        };
         return format!("({:.d$} ± {:.d$})e{e}", i.mean / k, h / k);
     }
-    let d = if h > 0.0 { (1 - h.log10().floor() as i32).clamp(0, 8) as usize } else { 4 };
+    let d = if h > 0.0 {
+        (1 - h.log10().floor() as i32).clamp(0, 8) as usize
+    } else {
+        4
+    };
     format!("{:.d$} ± {:.d$}", i.mean, h)
 }
 
@@ -55,12 +67,34 @@ mod tests {
 
     #[test]
     fn intervals_print_to_the_precision_of_their_half_width() {
-        let i = Interval { mean: 0.012341, half: Some(0.00081), sd: 0.0, n: 3 };
+        let i = Interval {
+            mean: 0.012341,
+            half: Some(0.00081),
+            sd: 0.0,
+            n: 3,
+        };
         assert_eq!(interval(&i), "0.01234 ± 0.00081");
-        let i = Interval { mean: 0.0001234, half: Some(0.0000081), sd: 0.0, n: 3 };
+        let i = Interval {
+            mean: 0.0001234,
+            half: Some(0.0000081),
+            sd: 0.0,
+            n: 3,
+        };
         assert_eq!(interval(&i), "(1.234 ± 0.081)e-4");
-        let i = Interval { mean: 2.5, half: None, sd: 0.0, n: 1 };
+        let i = Interval {
+            mean: 2.5,
+            half: None,
+            sd: 0.0,
+            n: 1,
+        };
         assert_eq!(interval(&i), "2.500");
+        let i = Interval {
+            mean: 0.0444093,
+            half: Some(1e-18),
+            sd: 0.0,
+            n: 3,
+        };
+        assert_eq!(interval(&i), "0.04441 (every seed)");
         assert_eq!(sig(0.000123, 3), "1.23e-4");
         assert_eq!(sig(12.345, 3), "12.3");
         assert_eq!(percent(0.9981), "99.8 %");

@@ -82,7 +82,8 @@ impl Rgb8 {
 /// between them, on a white background as tall as the tallest.
 pub fn strip(images: &[Rgb8], gap: u32) -> Rgb8 {
     let h = images.iter().map(|i| i.height).max().unwrap_or(1);
-    let w = images.iter().map(|i| i.width).sum::<u32>() + gap * images.len().saturating_sub(1) as u32;
+    let w =
+        images.iter().map(|i| i.width).sum::<u32>() + gap * images.len().saturating_sub(1) as u32;
     let mut out = vec![255u8; (w * h * 3) as usize];
     let mut x0 = 0;
     for im in images {
@@ -190,7 +191,12 @@ mod tests {
         let big = img.upscale(2);
         assert_eq!((big.width, big.height), (4, 2));
         assert_eq!(&big.bytes[..12], &[1, 2, 3, 1, 2, 3, 4, 5, 6, 4, 5, 6]);
-        let right = img.crop(PixelRect { x0: 1, x1: 2, y0: 0, y1: 1 });
+        let right = img.crop(PixelRect {
+            x0: 1,
+            x1: 2,
+            y0: 0,
+            y1: 1,
+        });
         assert_eq!(right.bytes, vec![4, 5, 6]);
         let s = strip(&[right.clone(), big], 1);
         assert_eq!((s.width, s.height), (6, 2));

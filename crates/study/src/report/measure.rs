@@ -184,7 +184,11 @@ pub fn summarise(seeds: &[SeedResult]) -> Summary {
             v
         });
     let crop = |name: &str, pick: fn(&CropResult) -> f64| {
-        interval(seeds.iter().map(|s| s.crops.iter().find(|c| c.crop == name).map(pick)))
+        interval(
+            seeds
+                .iter()
+                .map(|s| s.crops.iter().find(|c| c.crop == name).map(pick)),
+        )
     };
     Summary {
         rmse: interval(seeds.iter().map(|s| s.rmse)),
@@ -212,7 +216,10 @@ fn measure_seed(
 ) -> SeedResult {
     let mut s = SeedResult {
         seed: r.seed,
-        key: renders.get(&r.job).map(|x| x.key.clone()).unwrap_or_default(),
+        key: renders
+            .get(&r.job)
+            .map(|x| x.key.clone())
+            .unwrap_or_default(),
         rmse: None,
         rel_mse: None,
         rel_mse_trimmed: None,
@@ -238,13 +245,14 @@ fn measure_seed(
         }
     };
     s.seconds = Some(img.seconds);
-    let m: ImageMetrics = match image_metrics(&img.image, &reference.image, PixelRect::of(&img.image)) {
-        Ok(m) => m,
-        Err(e) => {
-            s.error = Some(e.to_string());
-            return s;
-        }
-    };
+    let m: ImageMetrics =
+        match image_metrics(&img.image, &reference.image, PixelRect::of(&img.image)) {
+            Ok(m) => m,
+            Err(e) => {
+                s.error = Some(e.to_string());
+                return s;
+            }
+        };
     s.rmse = Some(m.rmse);
     s.rel_mse = Some(m.rel_mse);
     s.rel_mse_trimmed = Some(m.rel_mse_trimmed);
@@ -254,7 +262,10 @@ fn measure_seed(
     if m.rmse > 0.0 && img.seconds > 0.0 {
         s.efficiency = Some(1.0 / (m.rmse * m.rmse * img.seconds));
     }
-    let ref_key = renders.get(&r.reference).map(|x| x.key.clone()).unwrap_or_default();
+    let ref_key = renders
+        .get(&r.reference)
+        .map(|x| x.key.clone())
+        .unwrap_or_default();
     let r8 = refs8
         .entry(ref_key)
         .or_insert_with(|| tonemap(&reference.image, scene.exposure));

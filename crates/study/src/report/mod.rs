@@ -89,7 +89,9 @@ fn machine(threads: Option<usize>) -> Machine {
                 .map(|s| s.trim().to_string())
         })
         .unwrap_or_else(|| std::env::consts::ARCH.to_string());
-    let hw = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let hw = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
     Machine {
         cpu,
         hardware_threads: hw,
@@ -114,20 +116,35 @@ pub fn write_report(
     }
     let mut out = Output::new(dir);
     // Generated content: tagged so backups (and scene digests) skip it.
-    out.text("CACHEDIR.TAG", "Signature: 8a477f597d28d172789f06886806bc55\n# nyquist study report (generated)\n")?;
+    out.text(
+        "CACHEDIR.TAG",
+        "Signature: 8a477f597d28d172789f06886806bc55\n# nyquist study report (generated)\n",
+    )?;
     // every experiment image and reference as PNG
     for r in &plan.runs {
         for job in [&r.reference, &r.job] {
             if let (Some(rec), Ok(img)) = (renders.get(job), renders.image(job)) {
                 let rel = format!("img/{}.png", rec.key);
                 if !out.has(&rel) {
-                    let exposure = study.spec.scenes.iter().find(|s| study.scene_path(s) == job.scene).map_or(0.0, |s| s.exposure);
+                    let exposure = study
+                        .spec
+                        .scenes
+                        .iter()
+                        .find(|s| study.scene_path(s) == job.scene)
+                        .map_or(0.0, |s| s.exposure);
                     out.png(&rel, &tonemap(&img.image, exposure))?;
                 }
             }
         }
     }
-    out.png("img/colourbar.png", &Rgb8 { width: 128, height: 10, bytes: colour_bar_rgb8(128, 10) })?;
+    out.png(
+        "img/colourbar.png",
+        &Rgb8 {
+            width: 128,
+            height: 10,
+            bytes: colour_bar_rgb8(128, 10),
+        },
+    )?;
 
     let machine = machine(ctx.threads);
     let mut compare = CompareMap::new();
@@ -146,26 +163,66 @@ pub fn write_report(
     }
     let patterns = sections::patterns_section(study, &mut out)?;
     let external = sections::external_section(study, plan, renders, &mut out)?;
-    let found = findings(study, plan, renders, &configs, &sections::timing_rows(study, plan, renders));
+    let found = findings(
+        study,
+        plan,
+        renders,
+        &configs,
+        &sections::timing_rows(study, plan, renders),
+    );
 
     let failures: Vec<String> = renders
         .iter()
-        .filter_map(|(j, r)| r.image.as_ref().err().map(|e| format!("{}: {e}", j.describe())))
+        .filter_map(|(j, r)| {
+            r.image
+                .as_ref()
+                .err()
+                .map(|e| format!("{}: {e}", j.describe()))
+        })
         .collect();
-    let mut toc = vec![TocEntry { id: "findings".into(), title: "Findings".into() }, TocEntry { id: "metrics-def".into(), title: "How errors are measured".into() }];
-    toc.extend(sections.iter().map(|s| TocEntry { id: s.anchor.clone(), title: s.title.clone() }));
+    let mut toc = vec![
+        TocEntry {
+            id: "findings".into(),
+            title: "Findings".into(),
+        },
+        TocEntry {
+            id: "metrics-def".into(),
+            title: "How errors are measured".into(),
+        },
+    ];
+    toc.extend(sections.iter().map(|s| TocEntry {
+        id: s.anchor.clone(),
+        title: s.title.clone(),
+    }));
     for (present, id, title) in [
         (timing.is_some(), "timing", "Render times"),
         (patterns.is_some(), "patterns", "Sample patterns"),
-        (external.is_some(), "external", "Check against another renderer"),
+        (
+            external.is_some(),
+            "external",
+            "Check against another renderer",
+        ),
         (true, "compare", "Compare two images"),
     ] {
         if present {
-            toc.push(TocEntry { id: id.into(), title: title.into() });
+            toc.push(TocEntry {
+                id: id.into(),
+                title: title.into(),
+            });
         }
     }
-    let results = results::Results::new(study, &ctx.backend, &machine, &configs, &sections::timing_rows(study, plan, renders), &found);
-    out.text("results.json", &serde_json::to_string_pretty(&results).expect("results serialise"))?;
+    let results = results::Results::new(
+        study,
+        &ctx.backend,
+        &machine,
+        &configs,
+        &sections::timing_rows(study, plan, renders),
+        &found,
+    );
+    out.text(
+        "results.json",
+        &serde_json::to_string_pretty(&results).expect("results serialise"),
+    )?;
 
     let model = ReportModel {
         title: study.spec.study.title.clone(),
@@ -183,22 +240,36 @@ pub fn write_report(
         patterns,
         external,
         // `</` must not appear inside the script element.
-        compare_json: serde_json::to_string(&compare).expect("serialisable").replace("</", "<\\/"),
+        compare_json: serde_json::to_string(&compare)
+            .expect("serialisable")
+            .replace("</", "<\\/"),
         failures,
         warnings: ctx.warnings.clone(),
         toc,
     };
     out.text("index.html", &render_page(&model)?)?;
-    Ok(ReportSummary { configs, timing_markdown, findings: found, files: out.files })
+    Ok(ReportSummary {
+        configs,
+        timing_markdown,
+        findings: found,
+        files: out.files,
+    })
 }
 
 /// The page of a model.
 pub fn render_page(model: &ReportModel) -> Result<String, StudyError> {
     let mut env = minijinja::Environment::new();
     env.set_undefined_behavior(minijinja::UndefinedBehavior::Strict);
-    let err = |e: minijinja::Error| StudyError::Invalid { path: "templates/report.html".into(), message: format!("{e:#}") };
+    let err = |e: minijinja::Error| StudyError::Invalid {
+        path: "templates/report.html".into(),
+        message: format!("{e:#}"),
+    };
     env.add_template("report.html", TEMPLATE).map_err(err)?;
     env.get_template("report.html")
-        .and_then(|t| t.render(minijinja::context! { m => minijinja::value::Serde(model), css => CSS, js => JS }))
+        .and_then(|t| {
+            t.render(
+                minijinja::context! { m => minijinja::value::Serde(model), css => CSS, js => JS },
+            )
+        })
         .map_err(err)
 }

@@ -87,7 +87,10 @@ fn y_axis(label: &str, values: impl Iterator<Item = f64>) -> Axis {
 
 fn error_bars(cs: &[&ConfigResult], q: Quantity) -> Vec<(f64, f64)> {
     cs.iter()
-        .map(|c| q.interval(c).map_or((f64::NAN, f64::NAN), |i| (i.lo(), i.hi())))
+        .map(|c| {
+            q.interval(c)
+                .map_or((f64::NAN, f64::NAN), |i| (i.lo(), i.hi()))
+        })
         .collect()
 }
 
@@ -96,12 +99,19 @@ pub fn convergence_svg(title: &str, configs: &[ConfigResult], q: Quantity) -> Op
     let mut series = Vec::new();
     for (label, cs) in lines(configs) {
         let x: Vec<f64> = cs.iter().map(|c| c.spp as f64).collect();
-        let y: Vec<f64> = cs.iter().map(|c| q.interval(c).map_or(f64::NAN, |i| i.mean)).collect();
+        let y: Vec<f64> = cs
+            .iter()
+            .map(|c| q.interval(c).map_or(f64::NAN, |i| i.mean))
+            .collect();
         // The fit runs over every seed's value, not the means, so that its
         // standard error reflects the spread over seeds.
         let (fx, fy): (Vec<f64>, Vec<f64>) = cs
             .iter()
-            .flat_map(|c| c.seeds.iter().filter_map(move |s| q.seed(s).map(|v| (c.spp as f64, v))))
+            .flat_map(|c| {
+                c.seeds
+                    .iter()
+                    .filter_map(move |s| q.seed(s).map(|v| (c.spp as f64, v)))
+            })
             .unzip();
         let fit = fit_loglog(&fx, &fy);
         let mut s = Series::new(label, x, y).with_fit(fit.map(|f| (f.slope, f.intercept)));
@@ -115,7 +125,13 @@ pub fn convergence_svg(title: &str, configs: &[ConfigResult], q: Quantity) -> Op
     let xs: Vec<f64> = series.iter().flat_map(|s| s.x.clone()).collect();
     let ys: Vec<f64> = series
         .iter()
-        .flat_map(|s| s.err.iter().flatten().flat_map(|e| [e.0, e.1]).chain(s.y.clone()))
+        .flat_map(|s| {
+            s.err
+                .iter()
+                .flatten()
+                .flat_map(|e| [e.0, e.1])
+                .chain(s.y.clone())
+        })
         .filter(|v| *v > 0.0)
         .collect();
     if ys.is_empty() {
@@ -131,7 +147,8 @@ pub fn convergence_svg(title: &str, configs: &[ConfigResult], q: Quantity) -> Op
         .filter_map(|s| s.y.first().copied())
         .filter(|v| *v > 0.0)
         .collect();
-    let anchor = (at_first.iter().map(|v| v.ln()).sum::<f64>() / at_first.len().max(1) as f64).exp();
+    let anchor =
+        (at_first.iter().map(|v| v.ln()).sum::<f64>() / at_first.len().max(1) as f64).exp();
     let mut plot = LinePlot::new(series, x, y, title);
     for slope in q.guides() {
         plot.guides.push(Guide {
@@ -152,16 +169,32 @@ pub fn time_svg(title: &str, configs: &[ConfigResult], q: Quantity) -> Option<St
             .into_iter()
             .filter(|c| c.summary.seconds.is_some_and(|t| t.mean > 0.0))
             .collect();
-        let x: Vec<f64> = pts.iter().map(|c| c.summary.seconds.map_or(f64::NAN, |t| t.mean)).collect();
-        let y: Vec<f64> = pts.iter().map(|c| q.interval(c).map_or(f64::NAN, |i| i.mean)).collect();
+        let x: Vec<f64> = pts
+            .iter()
+            .map(|c| c.summary.seconds.map_or(f64::NAN, |t| t.mean))
+            .collect();
+        let y: Vec<f64> = pts
+            .iter()
+            .map(|c| q.interval(c).map_or(f64::NAN, |i| i.mean))
+            .collect();
         let mut s = Series::new(label, x, y);
         s.err = Some(error_bars(&pts, q));
         series.push(s);
     }
-    let xs: Vec<f64> = series.iter().flat_map(|s| s.x.clone()).filter(|v| *v > 0.0).collect();
+    let xs: Vec<f64> = series
+        .iter()
+        .flat_map(|s| s.x.clone())
+        .filter(|v| *v > 0.0)
+        .collect();
     let ys: Vec<f64> = series
         .iter()
-        .flat_map(|s| s.err.iter().flatten().flat_map(|e| [e.0, e.1]).chain(s.y.clone()))
+        .flat_map(|s| {
+            s.err
+                .iter()
+                .flatten()
+                .flat_map(|e| [e.0, e.1])
+                .chain(s.y.clone())
+        })
         .filter(|v| *v > 0.0)
         .collect();
     if xs.is_empty() || ys.is_empty() {
@@ -170,6 +203,11 @@ pub fn time_svg(title: &str, configs: &[ConfigResult], q: Quantity) -> Option<St
     let mut x = Axis::log_fit(xs.iter().copied(), "render seconds (mean over seeds)");
     x.min = 10f64.powf(x.min.log10().floor());
     x.max = 10f64.powf(x.max.log10().ceil());
-    let plot = LinePlot::new(series, x.padded(0.03), y_axis(q.label(), ys.iter().copied()), title);
+    let plot = LinePlot::new(
+        series,
+        x.padded(0.03),
+        y_axis(q.label(), ys.iter().copied()),
+        title,
+    );
     plot.render().ok().map(|c| c.to_svg())
 }

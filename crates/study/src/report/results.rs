@@ -76,9 +76,17 @@ impl<'a> Results<'a> {
     ) -> Self {
         let timing = study.spec.timing.as_ref().map(|t| Timing {
             scene: t.scene.clone(),
-            resolution: t.resolution.or_else(|| study.scene(&t.scene).and_then(|s| s.resolution)),
+            resolution: t
+                .resolution
+                .or_else(|| study.scene(&t.scene).and_then(|s| s.resolution)),
             spp: t.spp.clone(),
-            rows: timing.iter().map(|(s, c)| TimingRow { sampler: s.clone(), seconds: c.clone() }).collect(),
+            rows: timing
+                .iter()
+                .map(|(s, c)| TimingRow {
+                    sampler: s.clone(),
+                    seconds: c.clone(),
+                })
+                .collect(),
         });
         Results {
             schema: SCHEMA,

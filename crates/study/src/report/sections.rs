@@ -4,14 +4,18 @@
 use std::fmt::Write as _;
 
 use nyquist_lab::plot::ScatterPlot;
-use nyquist_lab::points::{CollectSpec, PixelBlock, RequestPattern, collect_points, create_with_spp};
+use nyquist_lab::points::{
+    CollectSpec, PixelBlock, RequestPattern, collect_points, create_with_spp,
+};
 
 use crate::error::StudyError;
 use crate::job::sampler_params_for_spp;
 use crate::metrics::{PixelRect, image_metrics, mean_rgb, mirrored};
 use crate::params::PluginConfig;
 use crate::plan::Plan;
-use crate::report::captions::{fill, paragraphs, patterns_context, prose_list, size, timing_context};
+use crate::report::captions::{
+    fill, paragraphs, patterns_context, prose_list, size, timing_context,
+};
 use crate::report::format::sig;
 use crate::report::images::{Output, display_width, tonemap};
 use crate::report::model::{Cell, ExternalSection, Figure, PatternSection, Table, TimingSection};
@@ -19,7 +23,11 @@ use crate::runner::RenderSet;
 use crate::spec::Study;
 
 /// Render seconds of the timing renders: `(sampler, seconds per spp column)`.
-pub fn timing_rows(study: &Study, plan: &Plan, renders: &RenderSet) -> Vec<(String, Vec<Option<f64>>)> {
+pub fn timing_rows(
+    study: &Study,
+    plan: &Plan,
+    renders: &RenderSet,
+) -> Vec<(String, Vec<Option<f64>>)> {
     let Some(t) = &study.spec.timing else {
         return Vec::new();
     };
@@ -78,48 +86,82 @@ pub fn timing_markdown(study: &Study, plan: &Plan, renders: &RenderSet) -> Strin
 }
 
 /// The timing section.
-pub fn timing_section(study: &Study, plan: &Plan, renders: &RenderSet, threads: &str) -> Result<Option<TimingSection>, StudyError> {
+pub fn timing_section(
+    study: &Study,
+    plan: &Plan,
+    renders: &RenderSet,
+    threads: &str,
+) -> Result<Option<TimingSection>, StudyError> {
     let Some(t) = &study.spec.timing else {
         return Ok(None);
     };
-    let caption = paragraphs(&fill(study, "timing: caption", &t.caption, &timing_context(study, t))?);
+    let caption = paragraphs(&fill(
+        study,
+        "timing: caption",
+        &t.caption,
+        &timing_context(study, t),
+    )?);
     let mut table = Table::default();
     let res = plan.timing.first().and_then(|r| r.job.resolution);
-    table.headers.push((res.map(size).unwrap_or_else(|| t.scene.clone()), String::new()));
+    table.headers.push((
+        res.map(size).unwrap_or_else(|| t.scene.clone()),
+        String::new(),
+    ));
     for spp in &t.spp {
-        table.headers.push((format!("{spp} spp"), "render seconds".into()));
+        table
+            .headers
+            .push((format!("{spp} spp"), "render seconds".into()));
     }
     for (sampler, cells) in timing_rows(study, plan, renders) {
         let mut row = vec![Cell {
             text: sampler.clone(),
-            title: study.sampler(&sampler).map(|s| s.description.clone()).unwrap_or_default(),
+            title: study
+                .sampler(&sampler)
+                .map(|s| s.description.clone())
+                .unwrap_or_default(),
             ..Cell::default()
         }];
         for c in cells {
-            row.push(Cell::num(c.map(|v| format!("{v:.2}")).unwrap_or_else(|| "—".into()), c));
+            row.push(Cell::num(
+                c.map(|v| format!("{v:.2}")).unwrap_or_else(|| "—".into()),
+                c,
+            ));
         }
         table.rows.push(row);
     }
     let settings = format!(
         "Scene {} at {} pixels, {} spp, one seed ({}), {threads}; wall-clock render seconds, scene loading excluded; cached renders keep the time of the run that made them. Indicative only: other work on the machine changes them.",
         t.scene,
-        res.map(size).unwrap_or_else(|| "the scene's resolution".into()),
+        res.map(size)
+            .unwrap_or_else(|| "the scene's resolution".into()),
         prose_list(&t.spp),
         t.seed
     );
-    Ok(Some(TimingSection { caption, settings, table }))
+    Ok(Some(TimingSection {
+        caption,
+        settings,
+        table,
+    }))
 }
 
 /// A sample-pattern plot by nyquist-lab: the sampler's points over the pixel
 /// block (camera sample, then `get_2d` pairs) projected on two dimensions.
-pub fn pattern_svg(sampler: &PluginConfig, label: &str, spp: u32, pixels: [u32; 2], dims: [u32; 2], seed: u64) -> Result<String, String> {
+pub fn pattern_svg(
+    sampler: &PluginConfig,
+    label: &str,
+    spp: u32,
+    pixels: [u32; 2],
+    dims: [u32; 2],
+    seed: u64,
+) -> Result<String, String> {
     let block = PixelBlock::block(pixels[0], pixels[1]);
     let params = PluginConfig {
         name: sampler.name.clone(),
         params: sampler_params_for_spp(&sampler.name, &sampler.params, spp),
     }
     .sampler_params();
-    let mut s = create_with_spp(&sampler.name, &params, spp, block.context(seed)).map_err(|e| e.to_string())?;
+    let mut s = create_with_spp(&sampler.name, &params, spp, block.context(seed))
+        .map_err(|e| e.to_string())?;
     let spec = CollectSpec {
         pixels: block,
         dims: dims[0].max(dims[1]) + 1,
@@ -134,11 +176,19 @@ pub fn pattern_svg(sampler: &PluginConfig, label: &str, spp: u32, pixels: [u32; 
 }
 
 /// The sample-pattern section.
-pub fn patterns_section(study: &Study, out: &mut Output) -> Result<Option<PatternSection>, StudyError> {
+pub fn patterns_section(
+    study: &Study,
+    out: &mut Output,
+) -> Result<Option<PatternSection>, StudyError> {
     let Some(p) = &study.spec.patterns else {
         return Ok(None);
     };
-    let caption = paragraphs(&fill(study, "patterns: caption", &p.caption, &patterns_context(p))?);
+    let caption = paragraphs(&fill(
+        study,
+        "patterns: caption",
+        &p.caption,
+        &patterns_context(p),
+    )?);
     let mut figures = Vec::new();
     for label in &p.samplers {
         let Some(sampler) = study.sampler(label) else {
@@ -150,21 +200,43 @@ pub fn patterns_section(study: &Study, out: &mut Output) -> Result<Option<Patter
                 Ok(svg) => {
                     let rel = format!("plots/pattern-{label}-d{}-{}.svg", dims[0], dims[1]);
                     out.text(&rel, &svg)?;
-                    figures.push(Figure { label: title, src: rel, ..Figure::default() });
+                    figures.push(Figure {
+                        label: title,
+                        src: rel,
+                        ..Figure::default()
+                    });
                 }
-                Err(e) => figures.push(Figure { label: title, failed: Some(e), ..Figure::default() }),
+                Err(e) => figures.push(Figure {
+                    label: title,
+                    failed: Some(e),
+                    ..Figure::default()
+                }),
             }
         }
     }
-    let settings = format!("{} samples per pixel in a block of {} pixels (grey lines: pixel boundaries), seed {}.", p.spp, size(p.pixels), p.seed);
-    Ok(Some(PatternSection { caption, settings, figures }))
+    let settings = format!(
+        "{} samples per pixel in a block of {} pixels (grey lines: pixel boundaries), seed {}.",
+        p.spp,
+        size(p.pixels),
+        p.seed
+    );
+    Ok(Some(PatternSection {
+        caption,
+        settings,
+        figures,
+    }))
 }
 
 /// The check of each scene's reference against another renderer's image of
 /// it, at the other image's resolution: means per channel, their ratio, and
 /// the error directly and against the left–right mirror of the other image
 /// (a much smaller mirrored error means one of the two is mirrored).
-pub fn external_section(study: &Study, plan: &Plan, renders: &RenderSet, out: &mut Output) -> Result<Option<ExternalSection>, StudyError> {
+pub fn external_section(
+    study: &Study,
+    plan: &Plan,
+    renders: &RenderSet,
+    out: &mut Output,
+) -> Result<Option<ExternalSection>, StudyError> {
     if plan.external_checks.is_empty() {
         return Ok(None);
     }
@@ -178,7 +250,10 @@ pub fn external_section(study: &Study, plan: &Plan, renders: &RenderSet, out: &m
         ("ratio of means", "nyquist / other, per channel"),
         ("RMSE", ""),
         ("relMSE", "ε = 0.01"),
-        ("RMSE vs mirrored", "against the other image mirrored left–right"),
+        (
+            "RMSE vs mirrored",
+            "against the other image mirrored left–right",
+        ),
     ] {
         table.headers.push((h.to_string(), t.to_string()));
     }
@@ -191,7 +266,13 @@ pub fn external_section(study: &Study, plan: &Plan, renders: &RenderSet, out: &m
         let Some(ext) = &scene.external_reference else {
             continue;
         };
-        let row_err = |msg: String| vec![Cell::text(&check.scene), Cell::text(&ext.label), Cell::text(msg)];
+        let row_err = |msg: String| {
+            vec![
+                Cell::text(&check.scene),
+                Cell::text(&ext.label),
+                Cell::text(msg),
+            ]
+        };
         let job = match &check.job {
             Ok(j) => j,
             Err(e) => {
@@ -208,7 +289,12 @@ pub fn external_section(study: &Study, plan: &Plan, renders: &RenderSet, out: &m
         };
         let rel = format!("img/external-{}.png", check.scene);
         out.png(&rel, &tonemap(&other, scene.exposure))?;
-        figures.push(Figure { label: format!("{}: {}", check.scene, ext.label), src: rel, width: display_width(other.width as u32), ..Figure::default() });
+        figures.push(Figure {
+            label: format!("{}: {}", check.scene, ext.label),
+            src: rel,
+            width: display_width(other.width as u32),
+            ..Figure::default()
+        });
         let mine = match (renders.get(job), renders.image(job)) {
             (Some(rec), Ok(img)) => (rec.key.clone(), img),
             (_, Err(e)) => {
@@ -222,7 +308,10 @@ pub fn external_section(study: &Study, plan: &Plan, renders: &RenderSet, out: &m
             out.png(&src, &tonemap(&mine.1.image, scene.exposure))?;
         }
         figures.push(Figure {
-            label: format!("{}: nyquist, {} {} spp", check.scene, scene.reference.sampler, job.spp),
+            label: format!(
+                "{}: nyquist, {} {} spp",
+                check.scene, scene.reference.sampler, job.spp
+            ),
             src,
             width: display_width(mine.1.image.width as u32),
             ..Figure::default()

@@ -487,7 +487,6 @@ impl Study {
     pub fn scene_path(&self, scene: &SceneSpec) -> PathBuf {
         self.base_dir().join(&scene.path)
     }
-
 }
 
 fn unique<'a>(

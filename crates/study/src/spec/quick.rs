@@ -45,7 +45,9 @@ impl Study {
             }
             scene.reference.spp = spp;
             if let Some(n) = scene.reference.light_samples {
-                let m = q.reference_light_samples.map_or(cap_light(n), |m| cap_light(n).min(m));
+                let m = q
+                    .reference_light_samples
+                    .map_or(cap_light(n), |m| cap_light(n).min(m));
                 if m != n {
                     rlight.push(format!("{} {n} → {m}", scene.id));
                 }
@@ -92,12 +94,21 @@ impl Study {
                 }
             }
             if e.spp != before {
-                let dropped: Vec<u32> = before.iter().copied().filter(|s| !e.spp.contains(s)).collect();
+                let dropped: Vec<u32> = before
+                    .iter()
+                    .copied()
+                    .filter(|s| !e.spp.contains(s))
+                    .collect();
                 cut.push(format!("{} drops {}", e.id, list(&dropped)));
             }
             let capped: Vec<u32> = e.light_samples.iter().map(|&n| cap_light(n)).collect();
             if capped != e.light_samples {
-                lights.push(format!("{} {} → {}", e.id, list(&e.light_samples), list(&capped)));
+                lights.push(format!(
+                    "{} {} → {}",
+                    e.id,
+                    list(&e.light_samples),
+                    list(&capped)
+                ));
             }
             e.light_samples = capped;
             let n = e.seeds.len();
@@ -107,10 +118,18 @@ impl Study {
             }
         }
         if !cut.is_empty() {
-            notes.push(format!("Experiments' spp cut at {}: {}.", q.max_spp, cut.join("; ")));
+            notes.push(format!(
+                "Experiments' spp cut at {}: {}.",
+                q.max_spp,
+                cut.join("; ")
+            ));
         }
         if !lights.is_empty() {
-            notes.push(format!("Light samples capped at {}: {}.", q.max_light_samples.unwrap_or(0), lights.join(", ")));
+            notes.push(format!(
+                "Light samples capped at {}: {}.",
+                q.max_light_samples.unwrap_or(0),
+                lights.join(", ")
+            ));
         }
         if !seeds.is_empty() {
             let mut from: Vec<usize> = seeds.iter().map(|s| s.1).collect();
@@ -118,7 +137,10 @@ impl Study {
             notes.push(format!(
                 "Seeds per configuration cut to {} (from {}) in {} experiment(s).",
                 q.max_seeds.max(1),
-                from.iter().map(usize::to_string).collect::<Vec<_>>().join(", "),
+                from.iter()
+                    .map(usize::to_string)
+                    .collect::<Vec<_>>()
+                    .join(", "),
                 seeds.len()
             ));
         }
@@ -126,15 +148,26 @@ impl Study {
             if let Some(r) = t.resolution {
                 let s = scale(r);
                 if s != r {
-                    notes.push(format!("Timing renders at {} instead of {}.", size(s), size(r)));
+                    notes.push(format!(
+                        "Timing renders at {} instead of {}.",
+                        size(s),
+                        size(r)
+                    ));
                 }
                 t.resolution = Some(s);
             }
             let before = t.spp.clone();
             t.spp = cut_spp(&t.spp, q.max_spp);
             if t.spp != before {
-                let dropped: Vec<u32> = before.iter().copied().filter(|s| !t.spp.contains(s)).collect();
-                notes.push(format!("Timing table without the {} spp column(s).", list(&dropped)));
+                let dropped: Vec<u32> = before
+                    .iter()
+                    .copied()
+                    .filter(|s| !t.spp.contains(s))
+                    .collect();
+                notes.push(format!(
+                    "Timing table without the {} spp column(s).",
+                    list(&dropped)
+                ));
             }
         }
         Study {

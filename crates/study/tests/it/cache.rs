@@ -98,17 +98,29 @@ fn store_then_load_round_trips() {
         .store(&key, &canonical, &j, "d", "synthetic/1", &image)
         .unwrap();
     let (back, meta) = cache.load(&key, &canonical).expect("cached");
-    let rgb = |i: &nyquist_study::Render| i.image.pixels.iter().map(|p| [p[0], p[1], p[2]]).collect::<Vec<_>>();
+    let rgb = |i: &nyquist_study::Render| {
+        i.image
+            .pixels
+            .iter()
+            .map(|p| [p[0], p[1], p[2]])
+            .collect::<Vec<_>>()
+    };
     assert_eq!(rgb(&back), rgb(&image));
     assert_eq!(back.array_dimensions, image.array_dimensions);
-    assert!(!image.array_dimensions.is_empty(), "direct lighting requests arrays");
+    assert!(
+        !image.array_dimensions.is_empty(),
+        "direct lighting requests arrays"
+    );
     assert_eq!(back.seconds, image.seconds);
     assert_eq!(meta.job, j);
     assert!(cache.image_path(&key).is_file() && cache.meta_path(&key).is_file());
     // a different canonical text under the same key (a collision) is not accepted
     assert!(cache.load(&key, "something else").is_none());
     // no temporary file is left behind by the atomic writes
-    let names: Vec<String> = std::fs::read_dir(dir.path().join("c")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    let names: Vec<String> = std::fs::read_dir(dir.path().join("c"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     assert_eq!(names.len(), 3, "{names:?}"); // CACHEDIR.TAG, key.exr, key.json
 }
 
@@ -201,7 +213,10 @@ fn a_study_resumes_after_an_interruption() {
         ..opts.clone()
     };
     let outcome = run_loaded_study(&study, &forced, &third).unwrap();
-    assert_eq!((third.calls.get(), outcome.rendered, outcome.cached), (5, 5, 0));
+    assert_eq!(
+        (third.calls.get(), outcome.rendered, outcome.cached),
+        (5, 5, 0)
+    );
     let fourth = Counting::default();
     run_loaded_study(&study, &opts, &fourth).unwrap();
     assert_eq!(fourth.calls.get(), 0);

@@ -54,12 +54,35 @@ spp = [1]
     let outcome = run_loaded_study(&study, &opts, &NyquistBackend::new()).unwrap();
     // the broken sampler, and the reference and image of the missing scene
     assert_eq!(outcome.failures.len(), 3, "{:?}", outcome.failures);
-    let broken = outcome.failures.iter().find(|(j, _)| j.contains("broken")).expect("the broken sampler failed");
+    let broken = outcome
+        .failures
+        .iter()
+        .find(|(j, _)| j.contains("broken"))
+        .expect("the broken sampler failed");
     assert!(broken.1.contains("broken"), "{broken:?}");
-    assert!(outcome.failures.iter().any(|(_, m)| m.contains("scene file not found")), "{:?}", outcome.failures);
-    let rows: Vec<_> = outcome.summary.configs.iter().filter(|c| c.experiment == "e").collect();
+    assert!(
+        outcome
+            .failures
+            .iter()
+            .any(|(_, m)| m.contains("scene file not found")),
+        "{:?}",
+        outcome.failures
+    );
+    let rows: Vec<_> = outcome
+        .summary
+        .configs
+        .iter()
+        .filter(|c| c.experiment == "e")
+        .collect();
     assert!(rows[0].seeds[0].rmse.is_some() && rows[0].seeds[0].error.is_none());
-    assert!(rows[1].seeds[0].rmse.is_none() && rows[1].seeds[0].error.as_deref().unwrap().contains("broken"));
+    assert!(
+        rows[1].seeds[0].rmse.is_none()
+            && rows[1].seeds[0]
+                .error
+                .as_deref()
+                .unwrap()
+                .contains("broken")
+    );
     let html = std::fs::read_to_string(outcome.index_html).unwrap();
     assert!(html.contains("Renders that failed") && html.contains("broken"));
 }

@@ -1,7 +1,7 @@
 //! The integration tests of this crate, one module each, linked into one test binary
 //! (one link step instead of one per file).
-mod common;
 mod cache;
+mod common;
 mod failures;
 mod report;
 mod study_file;

@@ -96,9 +96,30 @@ fn quick_tiny_study_reports_intervals_plots_banner_and_findings() {
     let path = dir.path().join("tiny.toml");
     std::fs::write(&path, study_text()).unwrap();
     let study = Study::load(&path).unwrap().quick();
-    assert!(study.reductions.iter().any(|r| r.contains("tiny 24×16 → 12×8")), "{:?}", study.reductions);
-    assert!(study.reductions.iter().any(|r| r.contains("curve drops 16")), "{:?}", study.reductions);
-    assert!(study.reductions.iter().any(|r| r.contains("cut to 3 (from 4)")), "{:?}", study.reductions);
+    assert!(
+        study
+            .reductions
+            .iter()
+            .any(|r| r.contains("tiny 24×16 → 12×8")),
+        "{:?}",
+        study.reductions
+    );
+    assert!(
+        study
+            .reductions
+            .iter()
+            .any(|r| r.contains("curve drops 16")),
+        "{:?}",
+        study.reductions
+    );
+    assert!(
+        study
+            .reductions
+            .iter()
+            .any(|r| r.contains("cut to 3 (from 4)")),
+        "{:?}",
+        study.reductions
+    );
     let opts = StudyOptions {
         quick: true,
         output_dir: Some(dir.path().join("out")),
@@ -111,7 +132,12 @@ fn quick_tiny_study_reports_intervals_plots_banner_and_findings() {
     let html = std::fs::read_to_string(report.join("index.html")).unwrap();
 
     // seeds and intervals: 3 seeds per configuration, 2 × 4 levels in "curve"
-    let curve: Vec<_> = outcome.summary.configs.iter().filter(|c| c.experiment == "curve").collect();
+    let curve: Vec<_> = outcome
+        .summary
+        .configs
+        .iter()
+        .filter(|c| c.experiment == "curve")
+        .collect();
     assert_eq!(curve.len(), 8);
     for c in &curve {
         assert_eq!(c.seeds.len(), 3);
@@ -120,7 +146,11 @@ fn quick_tiny_study_reports_intervals_plots_banner_and_findings() {
         let vals: Vec<f64> = c.seeds.iter().map(|s| s.rmse.unwrap()).collect();
         assert!((i.mean - vals.iter().sum::<f64>() / 3.0).abs() < 1e-12);
         assert!(i.half.unwrap() > 0.0, "independent seeds differ");
-        assert!(c.seeds.iter().all(|s| s.flip.is_some_and(|f| f > 0.0 && f < 1.0)));
+        assert!(
+            c.seeds
+                .iter()
+                .all(|s| s.flip.is_some_and(|f| f > 0.0 && f < 1.0))
+        );
     }
     // plots only where every line has four or more levels
     assert!(report.join("plots/curve-rmse.svg").is_file());
@@ -129,8 +159,14 @@ fn quick_tiny_study_reports_intervals_plots_banner_and_findings() {
     assert!(!report.join("plots/few-rmse.svg").exists());
     assert!(html.contains("Fewer than 4 spp levels per line (1 and 4)"));
     let svg = std::fs::read_to_string(report.join("plots/curve-rmse.svg")).unwrap();
-    assert!(svg.contains("jittered (slope") && svg.contains(" ± "), "fit with standard error in the legend");
-    assert!(svg.contains(">slope -0.5</text>") && svg.contains(">slope -1</text>"), "reference slopes");
+    assert!(
+        svg.contains("jittered (slope") && svg.contains(" ± "),
+        "fit with standard error in the legend"
+    );
+    assert!(
+        svg.contains(">slope -0.5</text>") && svg.contains(">slope -1</text>"),
+        "reference slopes"
+    );
     // captions and titles from the rendered configuration
     assert!(html.contains("Convergence at 1, 2, 4 and 8 spp over 3 seeds"));
     assert!(html.contains("Rendered at 12×8 against 32 spp."));
@@ -138,30 +174,77 @@ fn quick_tiny_study_reports_intervals_plots_banner_and_findings() {
     assert!(html.contains("16 per pixel over 2×2 pixels."));
     // quick banner lists the reductions
     assert!(html.contains("Quick version: what was reduced"));
+    let escape = |t: &str| {
+        t.replace('&', "&amp;")
+            .replace('\'', "&#x27;")
+            .replace('"', "&quot;")
+            .replace('/', "&#x2f;")
+    };
     for r in &study.reductions {
-        assert!(html.contains(&r.replace('&', "&amp;")), "{r}");
+        assert!(html.contains(&escape(r)), "{r}");
     }
     // the external check ran at the other image's size and measured it
     assert!(html.contains("id=\"external\"") && html.contains("<td>12×8</td>"));
     // table of contents from the model: every section anchor has an entry
-    for id in ["findings", "metrics-def", "exp-curve", "exp-few", "timing", "patterns", "external", "compare"] {
-        assert!(html.contains(&format!("<a href=\"#{id}\">")), "toc entry {id}");
+    for id in [
+        "findings",
+        "metrics-def",
+        "exp-curve",
+        "exp-few",
+        "timing",
+        "patterns",
+        "external",
+        "compare",
+    ] {
+        assert!(
+            html.contains(&format!("<a href=\"#{id}\">")),
+            "toc entry {id}"
+        );
         assert!(html.contains(&format!("id=\"{id}\"")), "section {id}");
     }
     // findings: the net checks and the rankings are there, computed
     let f = &outcome.summary.findings;
-    assert!(f.iter().any(|x| x.text.contains("true-net variant") && x.ok == Some(true)));
-    assert!(f.iter().any(|x| x.text.contains("study's Larcher–Pillichshammer variant") && x.ok == Some(false) && x.text.contains("for m = 1–2 and not for m = 3–12")));
-    assert!(f.iter().any(|x| x.text.starts_with("tiny, 4 spp")), "{:?}", f.iter().map(|x| &x.text).collect::<Vec<_>>());
-    assert!(f.iter().any(|x| x.text.contains("samples take dimensions 5–")), "{:?}", f.iter().map(|x| &x.text).collect::<Vec<_>>());
+    assert!(
+        f.iter()
+            .any(|x| x.text.contains("true-net variant") && x.ok == Some(true))
+    );
+    assert!(f.iter().any(
+        |x| x.text.contains("study's Larcher–Pillichshammer variant")
+            && x.ok == Some(false)
+            && x.text.contains("for m = 1–2 only, not for m = 3–12")
+    ));
+    assert!(
+        f.iter().any(|x| x.text.starts_with("tiny, 4 spp")),
+        "{:?}",
+        f.iter().map(|x| &x.text).collect::<Vec<_>>()
+    );
+    assert!(
+        f.iter()
+            .any(|x| x.text.contains("samples take dimensions 5–")),
+        "{:?}",
+        f.iter().map(|x| &x.text).collect::<Vec<_>>()
+    );
     // results.json: every configuration and seed with its metrics
-    let results: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(report.join("results.json")).unwrap()).unwrap();
+    let results: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(report.join("results.json")).unwrap())
+            .unwrap();
     assert_eq!(results["schema"], "nyquist-study-results/2");
     assert_eq!(results["relmse_epsilon"], 0.01);
     let configs = results["configurations"].as_array().unwrap();
     assert_eq!(configs.len(), outcome.summary.configs.len());
     let s0 = &configs[0]["seeds"][0];
-    for k in ["seed", "key", "rmse", "rel_mse", "rel_mse_trimmed", "mae", "flip", "rel_mse_worst_share", "seconds", "efficiency"] {
+    for k in [
+        "seed",
+        "key",
+        "rmse",
+        "rel_mse",
+        "rel_mse_trimmed",
+        "mae",
+        "flip",
+        "rel_mse_worst_share",
+        "seconds",
+        "efficiency",
+    ] {
         assert!(!s0[k].is_null(), "seed field {k}");
     }
     assert!(configs[0]["summary"]["rmse"]["half"].as_f64().unwrap() > 0.0);

@@ -106,7 +106,10 @@ fn a_bad_caption_template_names_the_key() {
     let msg = err(&format!(
         "{BASE}\n[[experiment]]\nid = \"e\"\ntitle = \"E {{{{ spp \"\nscene = \"board\"\nsamplers = [\"jittered\"]\nspp = [1]\n"
     ));
-    assert!(msg.starts_with("studies/t.toml: experiment \"e\": title: not a valid template"), "{msg}");
+    assert!(
+        msg.starts_with("studies/t.toml: experiment \"e\": title: not a valid template"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -132,7 +135,11 @@ fn seed_study_loads_and_expands() {
     let p = plan(&study);
     let count = |id: &str| p.runs.iter().filter(|r| r.experiment == id).count();
     // [study] seeds = 8: every experiment renders seeds 0..7
-    assert!(s.experiments.iter().all(|e| e.seeds == (0..8).collect::<Vec<u64>>()));
+    assert!(
+        s.experiments
+            .iter()
+            .all(|e| e.seeds == (0..8).collect::<Vec<u64>>())
+    );
     assert_eq!(count("checker-uniform-vs-jittered"), 2 * 8);
     assert_eq!(count("checker-supersampling"), 3 * 2 * 8);
     assert_eq!(count("checker-hammersley"), 4 * 2 * 8);
@@ -144,7 +151,7 @@ fn seed_study_loads_and_expands() {
     let pairs: Vec<(u32, Option<u32>)> = p
         .runs
         .iter()
-        .filter(|r| r.experiment == "image-vs-light-samples" && r.sampler == "jittered")
+        .filter(|r| r.experiment == "image-vs-light-samples" && r.sampler == "jittered" && r.seed == 0)
         .map(|r| (r.spp, r.light_samples))
         .collect();
     assert_eq!(pairs, vec![(1, Some(16)), (16, Some(1))]);
