@@ -209,10 +209,13 @@ impl Frame {
     }
 }
 
-/// Width allowed per character at `size`: 0.62 em, a little above the
-/// mean advance of DejaVu Sans and Helvetica-like SVG fonts.
+/// Width allowed per character at `size` when fitting a title: 6 pixels
+/// per 9 pixels of size (rounded, at least 6), a little above the mean
+/// advance of DejaVu Sans and Helvetica-like SVG fonts at 12 pixels. (The
+/// widths of the former 5 × 7 bitmap font, kept so that existing plots
+/// keep their layout.)
 fn char_width(size: f64) -> f64 {
-    0.62 * size
+    6.0 * ((size / 9.0).round()).max(1.0)
 }
 
 /// Splits a title into at most two lines and picks a font size (16 or 12)

@@ -28,9 +28,10 @@ pub fn interval(i: &Interval) -> String {
     if !i.mean.is_finite() || !h.is_finite() {
         return "—".into();
     }
-    if h <= 1e-9 * i.mean.abs() {
-        // A sampler that ignores the seed: the same value every time.
-        return format!("{} (every seed)", sig(i.mean, 4));
+    if h <= 1e-6 * i.mean.abs() {
+        // A sampler that ignores the seed: the same value every time (to
+        // the last digits of floating-point summation).
+        return format!("{} (fixed)", sig(i.mean, 4));
     }
     let big = i.mean.abs().max(h);
     if big > 0.0 && !(1e-3..1e5).contains(&big) {
@@ -94,7 +95,7 @@ mod tests {
             sd: 0.0,
             n: 3,
         };
-        assert_eq!(interval(&i), "0.04441 (every seed)");
+        assert_eq!(interval(&i), "0.04441 (fixed)");
         assert_eq!(sig(0.000123, 3), "1.23e-4");
         assert_eq!(sig(12.345, 3), "12.3");
         assert_eq!(percent(0.9981), "99.8 %");
