@@ -194,6 +194,7 @@ pub(super) fn correlation_findings(study: &Study) -> Vec<Finding> {
     let crit_in = critical_r(spp as usize);
     let crit_all = critical_r(pairs);
     let big = |v: [f64; 2]| v[0].abs().max(v[1].abs());
+    let inside_removed = c.0 <= 2.0 * r.0.max(0.05);
     vec![
         finding(
             big(c.1) <= crit_all && big(o.1) > crit_all,
@@ -212,13 +213,18 @@ pub(super) fn correlation_findings(study: &Study) -> Vec<Finding> {
             Some("patterns"),
         ),
         finding(
-            c.0 <= 2.0 * r.0.max(0.05),
+            inside_removed,
             format!(
-                "Cranley–Patterson rotation removes the correlation of dimensions 7 and 8 inside one pixel's pattern: the {spp} points' |r| exceeds the 95 % critical value {} in {} of the pixels with rotation, {} with the offset and {} for independent points (5 % expected) — a toroidal shift keeps the points' arrangement.",
+                "Cranley–Patterson rotation removes the correlation of dimensions 7 and 8 inside one pixel's pattern: the {spp} points' |r| exceeds the 95 % critical value {} in {} of the pixels with rotation, {} with the offset and {} for independent points (5 % expected){}.",
                 sig(crit_in, 2),
                 percent(c.0),
                 percent(o.0),
-                percent(r.0)
+                percent(r.0),
+                if inside_removed {
+                    ""
+                } else {
+                    " — a toroidal shift keeps the points' arrangement"
+                }
             ),
             Some("patterns"),
         ),
@@ -341,10 +347,16 @@ pub(super) fn light_findings(study: &Study, plan: &Plan, renders: &RenderSet) ->
             first + 2 * l - 1
         ),
     };
+    let holds = within == h.len() && med(&h) < 0.5 * med(&jit);
+    let tail = if holds {
+        format!(" — so the image samples of a pixel reuse nearly the same {l} light positions")
+    } else {
+        String::new()
+    };
     vec![finding(
-        within == h.len(),
+        holds,
         format!(
-            "Why Hammersley loses with few samples and many dimensions: in {} ({} spp × {l} light samples) the first light's samples take {where_}, radical-inverse bases {} to {}. For a base b > N = {n} the N values of a pixel lie within N/b of each other ({} at most); measured over 8×8 pixels, the median spread of a pixel's {n} values per dimension is {} here (within N/b in {within} of {} dimensions), against {} for {} — so the image samples of a pixel reuse nearly the same {l} light positions.",
+            "Why Hammersley loses with few samples and many dimensions: in {} ({} spp × {l} light samples) the first light's samples take {where_}, radical-inverse bases {} to {}. For a base b > N = {n} the N values of a pixel lie within N/b of each other ({} at most); measured over 8×8 pixels, the median spread of a pixel's {n} values per dimension is {} here (within N/b in {within} of {} dimensions), against {} for {}{tail}.",
             run.experiment,
             run.spp,
             bases.first().unwrap_or(&0),
@@ -391,4 +403,3 @@ mod tests {
         );
     }
 }
-

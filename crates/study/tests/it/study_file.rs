@@ -151,7 +151,9 @@ fn seed_study_loads_and_expands() {
     let pairs: Vec<(u32, Option<u32>)> = p
         .runs
         .iter()
-        .filter(|r| r.experiment == "image-vs-light-samples" && r.sampler == "jittered" && r.seed == 0)
+        .filter(|r| {
+            r.experiment == "image-vs-light-samples" && r.sampler == "jittered" && r.seed == 0
+        })
         .map(|r| (r.spp, r.light_samples))
         .collect();
     assert_eq!(pairs, vec![(1, Some(16)), (16, Some(1))]);
