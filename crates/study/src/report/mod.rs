@@ -19,8 +19,8 @@
 //! - `img/<experiment>-<crop>-<key>.png` and `…-strip.png`: crops,
 //!   upscaled by an integer factor with nearest-neighbour, and all of them
 //!   side by side;
-//! - `plots/<experiment>-{rmse,relmse,time}.svg`: convergence and
-//!   error-against-time plots; `plots/pattern-<sampler>-d<a>-<b>.svg`;
+//! - `plots/<experiment>-{rmse,relmse,time}.svg`: convergence (RMSE and
+//!   relMSE without the worst 0.1 % of pixels) and RMSE-against-time plots; `plots/pattern-<sampler>-d<a>-<b>.svg`;
 //! - `timing.md`: the timing table in Markdown; `results.json`: every
 //!   configuration, seed, metric and time ([`results`]).
 

@@ -42,6 +42,8 @@ pub enum Quantity {
     Rmse,
     /// Relative MSE.
     RelMse,
+    /// Relative MSE without the worst 0.1 % of pixels.
+    RelMseTrimmed,
 }
 
 impl Quantity {
@@ -49,6 +51,7 @@ impl Quantity {
         match self {
             Quantity::Rmse => c.summary.rmse,
             Quantity::RelMse => c.summary.rel_mse,
+            Quantity::RelMseTrimmed => c.summary.rel_mse_trimmed,
         }
     }
 
@@ -56,6 +59,7 @@ impl Quantity {
         match self {
             Quantity::Rmse => s.rmse,
             Quantity::RelMse => s.rel_mse,
+            Quantity::RelMseTrimmed => s.rel_mse_trimmed,
         }
     }
 
@@ -64,6 +68,7 @@ impl Quantity {
         match self {
             Quantity::Rmse => "RMSE",
             Quantity::RelMse => "relative MSE (ε = 0.01)",
+            Quantity::RelMseTrimmed => "relMSE without the worst 0.1 % of pixels",
         }
     }
 
@@ -73,7 +78,7 @@ impl Quantity {
     fn guides(self) -> [f64; 2] {
         match self {
             Quantity::Rmse => [-0.5, -1.0],
-            Quantity::RelMse => [-1.0, -2.0],
+            Quantity::RelMse | Quantity::RelMseTrimmed => [-1.0, -2.0],
         }
     }
 }
