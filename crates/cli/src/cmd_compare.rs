@@ -4,11 +4,10 @@
 
 use std::path::PathBuf;
 
+use nyquist_render::image_io::{encode_png_rgb8, write_atomically};
 use nyquist_render::{Image, read_image};
-use nyquist_study::RenderedImage;
 use nyquist_study::colormap::{error_map_rgb8, quantile};
-use nyquist_study::image_io::write_png;
-use nyquist_study::metrics::{PixelRect, error_metrics, pixel_errors};
+use nyquist_study::metrics::{PixelRect, image_metrics, mean_rgb, mirrored, pixel_errors};
 
 /// Arguments of `nyquist compare`.
 #[derive(clap::Args, Debug)]
@@ -41,51 +40,14 @@ pub fn read_linear(path: &std::path::Path) -> Result<Image, String> {
     Ok(img)
 }
 
-fn to_rendered(img: &Image) -> RenderedImage {
-    RenderedImage {
-        width: img.width as u32,
-        height: img.height as u32,
-        pixels: img.pixels.iter().map(|p| [p[0], p[1], p[2]]).collect(),
-        seconds: 0.0,
-        samples: 0,
-    }
-}
-
-fn mean(img: &RenderedImage) -> [f64; 3] {
-    let mut s = [0.0f64; 3];
-    for p in &img.pixels {
-        for c in 0..3 {
-            s[c] += p[c] as f64;
-        }
-    }
-    let n = img.pixels.len().max(1) as f64;
-    [s[0] / n, s[1] / n, s[2] / n]
-}
-
-fn mirrored(img: &RenderedImage) -> RenderedImage {
-    let w = img.width as usize;
-    let mut out = img.clone();
-    for (y, row) in out.pixels.chunks_mut(w).enumerate() {
-        for (x, p) in row.iter_mut().enumerate() {
-            *p = img.pixels[y * w + (w - 1 - x)];
-        }
-    }
-    out
-}
-
 /// Runs `nyquist compare`.
 pub fn run(args: CompareArgs) -> Result<(), String> {
-    let image = to_rendered(&read_image(&args.image).map_err(|e| e.to_string())?);
-    let reference = to_rendered(&read_image(&args.reference).map_err(|e| e.to_string())?);
-    let whole = PixelRect {
-        x0: 0,
-        x1: image.width,
-        y0: 0,
-        y1: image.height,
-    };
-    let direct = error_metrics(&image, &reference, whole).map_err(|e| e.to_string())?;
-    let flipped = error_metrics(&image, &mirrored(&reference), whole).map_err(|e| e.to_string())?;
-    let (mi, mr) = (mean(&image), mean(&reference));
+    let image = read_image(&args.image).map_err(|e| e.to_string())?;
+    let reference = read_image(&args.reference).map_err(|e| e.to_string())?;
+    let whole = PixelRect::of(&image);
+    let direct = image_metrics(&image, &reference, whole).map_err(|e| e.to_string())?;
+    let flipped = image_metrics(&image, &mirrored(&reference), whole).map_err(|e| e.to_string())?;
+    let (mi, mr) = (mean_rgb(&image), mean_rgb(&reference));
     println!(
         "image      {}  {}x{}  mean RGB {:.5} {:.5} {:.5}",
         args.image.display(),
@@ -117,11 +79,11 @@ pub fn run(args: CompareArgs) -> Result<(), String> {
         let (iw, ih) = (image.width as f32, image.height as f32);
         let rect = PixelRect {
             x0: (w[0] * iw).floor() as u32,
-            x1: ((w[1] * iw).ceil() as u32).min(image.width),
+            x1: ((w[1] * iw).ceil() as u32).min(image.width as u32),
             y0: (w[2] * ih).floor() as u32,
-            y1: ((w[3] * ih).ceil() as u32).min(image.height),
+            y1: ((w[3] * ih).ceil() as u32).min(image.height as u32),
         };
-        let m = error_metrics(&image, &reference, rect).map_err(|e| e.to_string())?;
+        let m = image_metrics(&image, &reference, rect).map_err(|e| e.to_string())?;
         println!(
             "window x {}..{} y {}..{}: RMSE {:.6}  relMSE {:.6}",
             rect.x0, rect.x1, rect.y0, rect.y1, m.rmse, m.rel_mse
@@ -136,7 +98,9 @@ pub fn run(args: CompareArgs) -> Result<(), String> {
         let errors = pixel_errors(&image, &reference).map_err(|e| e.to_string())?;
         let scale = quantile(&errors, 0.99).max(1e-12);
         let rgb = error_map_rgb8(&errors, scale);
-        write_png(path, image.width, image.height, &rgb).map_err(|e| e.to_string())?;
+        let png = encode_png_rgb8(image.width as u32, image.height as u32, &rgb)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        write_atomically(path, &png).map_err(|e| e.to_string())?;
         println!(
             "error map (0 to the 99th percentile, {scale:.4}): {}",
             path.display()

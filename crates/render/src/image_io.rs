@@ -147,19 +147,28 @@ pub fn encode_exr_in(img: &Image, window: Option<ImageWindow>) -> Result<Vec<u8>
     Ok(buf.into_inner())
 }
 
-/// Encodes the image as an 8-bit sRGB PNG in memory (values clamped to [0, 1]).
-pub fn encode_png(img: &Image) -> Result<Vec<u8>, String> {
+/// The image as 8-bit sRGB bytes, `R, G, B` per pixel row by row: each
+/// linear value through [`linear_to_srgb`] (clamped to [0, 1], NaN as 0),
+/// then `⌊255 v + ½⌋`.
+pub fn srgb8(img: &Image) -> Vec<u8> {
     let mut bytes = Vec::with_capacity(img.width * img.height * 3);
     for p in &img.pixels {
         for &c in &p[..3] {
             bytes.push((linear_to_srgb(c) * 255.0 + 0.5) as u8);
         }
     }
-    encode_png_rgb8(img.width as u32, img.height as u32, &bytes)
+    bytes
+}
+
+/// Encodes the image as an 8-bit sRGB PNG in memory (values clamped to [0, 1],
+/// see [`srgb8`]).
+pub fn encode_png(img: &Image) -> Result<Vec<u8>, String> {
+    encode_png_rgb8(img.width as u32, img.height as u32, &srgb8(img))
 }
 
 /// Encodes 8-bit RGB rows (top to bottom, `3 × width` bytes each) as a PNG in memory:
-/// fast deflate, adaptive filter (the settings of the `image` crate nyquist used before: same bytes)ing.
+/// fast deflate, adaptive filter (the settings of the `image` crate nyquist used before:
+/// same bytes).
 pub fn encode_png_rgb8(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, String> {
     let mut out = Vec::new();
     let mut enc = png::Encoder::new(&mut out, width, height);

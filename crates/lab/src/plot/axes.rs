@@ -55,6 +55,22 @@ impl Axis {
         Axis::log(lo, hi, label)
     }
 
+    /// The same axis widened by `frac` of its span at each end (of the
+    /// log span on a log axis), so that points at the ends of the data do
+    /// not sit on the frame.
+    pub fn padded(mut self, frac: f64) -> Self {
+        if self.log {
+            let k = (self.max / self.min).powf(frac);
+            self.min /= k;
+            self.max *= k;
+        } else {
+            let d = (self.max - self.min) * frac;
+            self.min -= d;
+            self.max += d;
+        }
+        self
+    }
+
     /// Position of `v` in `[0, 1]` along the axis (outside for values out of range).
     pub fn fraction(&self, v: f64) -> f64 {
         if self.log {
@@ -193,10 +209,13 @@ impl Frame {
     }
 }
 
-/// Widest a character can be drawn at `size` (the PNG bitmap font is
-/// wider than proportional SVG fonts, so it decides).
+/// Width allowed per character at `size` when fitting a title: 6 pixels
+/// per 9 pixels of size (rounded, at least 6), a little above the mean
+/// advance of DejaVu Sans and Helvetica-like SVG fonts at 12 pixels. (The
+/// widths of the former 5 × 7 bitmap font, kept so that existing plots
+/// keep their layout.)
 fn char_width(size: f64) -> f64 {
-    6.0 * super::font::scale_for(size) as f64
+    6.0 * ((size / 9.0).round()).max(1.0)
 }
 
 /// Splits a title into at most two lines and picks a font size (16 or 12)

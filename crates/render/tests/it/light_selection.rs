@@ -122,5 +122,5 @@ fn path_defaults_to_power_and_rejects_unknown_strategies() {
         .iter()
         .find(|p| p.name == "lightsamplestrategy")
         .unwrap();
-    assert_eq!(p.default, "power");
+    assert_eq!(p.default, nyquist_render::nyquist_scene::info::ParamDefault::Str("power"));
 }

@@ -192,9 +192,7 @@ fn spheres_over_plane_matches_pbrt_v1() {
 
 #[test]
 fn buddha_with_bluepaint_matches_pbrt_v1() {
-    let Some((desc, reference)) = load("buddha/pbrt-v1/buddha.pbrt") else {
-        return;
-    };
+    let (desc, reference) = load("buddha/pbrt-v1/buddha.pbrt");
     // The unchanged scene (pbrt-v1's measured bluepaint, its lowdiscrepancy
     // sampler and box filter) at 16 spp, full resolution.
     let scene = Scene::build(&desc).unwrap();

@@ -3,6 +3,5 @@
 mod cache;
 mod common;
 mod failures;
-mod nyquist_backend;
-mod quick_study;
+mod report;
 mod study_file;
