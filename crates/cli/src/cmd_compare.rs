@@ -20,6 +20,13 @@ pub struct CompareArgs {
     /// Write a false-colour map of the per-pixel RMS error here (.png).
     #[arg(long)]
     pub error_map: Option<PathBuf>,
+    /// Also compare block means over NxN reference pixels (the image may be
+    /// smaller than the reference by an integer factor dividing N).
+    #[arg(long)]
+    pub block: Option<usize>,
+    /// Clip each channel at this value before comparing block means.
+    #[arg(long, default_value_t = f32::INFINITY)]
+    pub clip: f32,
 }
 
 fn to_rendered(img: &Image) -> RenderedImage {
@@ -56,8 +63,23 @@ fn mirrored(img: &RenderedImage) -> RenderedImage {
 
 /// Runs `nyquist compare`.
 pub fn run(args: CompareArgs) -> Result<(), String> {
-    let image = to_rendered(&read_image(&args.image).map_err(|e| e.to_string())?);
-    let reference = to_rendered(&read_image(&args.reference).map_err(|e| e.to_string())?);
+    let image_raw = read_image(&args.image).map_err(|e| e.to_string())?;
+    let reference_raw = read_image(&args.reference).map_err(|e| e.to_string())?;
+    if let Some(n) = args.block {
+        let c = nyquist_render::compare::compare_blocks(&image_raw, &reference_raw, n, args.clip)?;
+        println!(
+            "grey values clipped at {}: whole-image mean {:+.2} %, {n}x{n}-block mean relative L1 {:.2} % ({} blocks)",
+            args.clip,
+            100.0 * c.mean_error,
+            100.0 * c.block_rel_l1,
+            c.blocks
+        );
+        if image_raw.width != reference_raw.width {
+            return Ok(());
+        }
+    }
+    let image = to_rendered(&image_raw);
+    let reference = to_rendered(&reference_raw);
     let whole = PixelRect {
         x0: 0,
         x1: image.width,

@@ -28,7 +28,8 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         version: args.pbrt_version.map(|v| match v {
             1 => PbrtVersion::V1,
             2 => PbrtVersion::V2,
-            _ => PbrtVersion::V3,
+            3 => PbrtVersion::V3,
+            _ => PbrtVersion::V4,
         }),
         ..ParseOptions::default()
     };

@@ -82,8 +82,8 @@ struct RenderArgs {
     /// Sampler, filter or integrator parameter: [sampler.|filter.|integrator.]key=value (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
-    /// pbrt version of the scene's syntax (1, 2 or 3); default: detected (see README).
-    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=3))]
+    /// pbrt version of the scene's syntax (1, 2, 3 or 4); default: detected (see README).
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=4))]
     pbrt_version: Option<u8>,
     /// Largest film resolution accepted along either axis (refused before allocating).
     #[arg(long, default_value_t = 16384)]

@@ -8,6 +8,10 @@
 //! `directlighting` (maxdepth 5, strategy `all`).
 //! pbrt-v3: sampler `halton` (16), filter `box` (0.5), integrator `path`
 //! (maxdepth 5).
+//! pbrt-v4 (`src/pbrt/scene.cpp`, `options.h` of the public source): film
+//! `rgb` 1280×720 `pbrt.exr`, sampler `zsobol` (16), filter `gaussian`
+//! (radius 1.5, sigma 0.5), integrator `volpath` (maxdepth 5), default
+//! material `diffuse` (reflectance 0.5).
 
 use nyquist_scene::params::{ParamData, ParamSet};
 use nyquist_scene::scene_desc::NamedDesc;
@@ -38,6 +42,7 @@ pub fn sampler(version: PbrtVersion) -> NamedDesc {
             ParamSet::new().with("pixelsamples", int(4)),
         ),
         PbrtVersion::V3 => named("halton", ParamSet::new().with("pixelsamples", int(16))),
+        PbrtVersion::V4 => named("zsobol", ParamSet::new().with("pixelsamples", int(16))),
     }
 }
 
@@ -58,6 +63,47 @@ pub fn filter(version: PbrtVersion) -> NamedDesc {
                 .with("xwidth", float(0.5))
                 .with("ywidth", float(0.5)),
         ),
+        PbrtVersion::V4 => {
+            let mut f = named("gaussian", ParamSet::new());
+            complete_filter(version, &mut f);
+            f
+        }
+    }
+}
+
+/// Adds pbrt-v4's filter defaults where a pbrt-v4 `PixelFilter` names a
+/// filter but not its parameters (they differ from pbrt-v3's): `gaussian`
+/// xradius = yradius = 1.5, sigma 0.5; `box` 0.5; `triangle` 2; `mitchell`
+/// 2, B = C = 1/3; `lanczos` 4, tau 3. Other versions: nothing.
+pub fn complete_filter(version: PbrtVersion, filter: &mut NamedDesc) {
+    if version != PbrtVersion::V4 {
+        return;
+    }
+    let add: &[(&str, f64)] = match filter.kind.as_str() {
+        "gaussian" => &[("xradius", 1.5), ("yradius", 1.5), ("sigma", 0.5)],
+        "box" => &[("xradius", 0.5), ("yradius", 0.5)],
+        "triangle" => &[("xradius", 2.0), ("yradius", 2.0)],
+        "mitchell" => &[
+            ("xradius", 2.0),
+            ("yradius", 2.0),
+            ("B", 1.0 / 3.0),
+            ("C", 1.0 / 3.0),
+        ],
+        "lanczos" | "sinc" => &[("xradius", 4.0), ("yradius", 4.0), ("tau", 3.0)],
+        _ => &[],
+    };
+    for &(name, v) in add {
+        let spelled_v3 = match name {
+            "xradius" => filter.params.contains("xwidth"),
+            "yradius" => filter.params.contains("ywidth"),
+            "sigma" => filter.params.contains("alpha"),
+            _ => false,
+        };
+        if !filter.params.contains(name) && !spelled_v3 {
+            filter
+                .params
+                .add(nyquist_scene::params::Param::new(name, float(v), None));
+        }
     }
 }
 
@@ -71,6 +117,7 @@ pub fn integrator(version: PbrtVersion) -> NamedDesc {
                 .with("strategy", ParamData::Str(vec!["all".into()])),
         ),
         PbrtVersion::V3 => named("path", ParamSet::new().with("maxdepth", int(5))),
+        PbrtVersion::V4 => named("volpath", ParamSet::new().with("maxdepth", int(5))),
     }
 }
 
@@ -79,19 +126,21 @@ pub fn camera() -> NamedDesc {
     named("perspective", ParamSet::new().with("fov", float(90.0)))
 }
 
-/// The default film (all versions).
-pub fn film() -> NamedDesc {
-    let mut f = named("image", ParamSet::new());
-    complete_film(&mut f.params);
+/// The default film: `image` (pbrt-v1–v3), `rgb` (pbrt-v4).
+pub fn film(version: PbrtVersion) -> NamedDesc {
+    let kind = if version == PbrtVersion::V4 { "rgb" } else { "image" };
+    let mut f = named(kind, ParamSet::new());
+    complete_film(version, &mut f.params);
     f
 }
 
-/// Adds the film parameters every version defaults the same way, where the
-/// file did not give them: 640×480, `pbrt.exr`.
-pub fn complete_film(params: &mut ParamSet) {
+/// Adds the film parameters the version defaults, where the file did not
+/// give them: 640×480 (pbrt-v1–v3) or 1280×720 (pbrt-v4), `pbrt.exr`.
+pub fn complete_film(version: PbrtVersion, params: &mut ParamSet) {
+    let (w, h) = if version == PbrtVersion::V4 { (1280, 720) } else { (640, 480) };
     for (name, data) in [
-        ("xresolution", int(640)),
-        ("yresolution", int(480)),
+        ("xresolution", int(w)),
+        ("yresolution", int(h)),
         ("filename", ParamData::Str(vec!["pbrt.exr".into()])),
     ] {
         if !params.contains(name) {
@@ -100,8 +149,15 @@ pub fn complete_film(params: &mut ParamSet) {
     }
 }
 
-/// The default material, index 0 of the materials (all versions).
-pub fn material() -> NamedDesc {
+/// The default material, index 0 of the materials: `matte` Kd 0.5
+/// (pbrt-v1–v3), `diffuse` reflectance 0.5 (pbrt-v4).
+pub fn material(version: PbrtVersion) -> NamedDesc {
+    if version == PbrtVersion::V4 {
+        return named(
+            "diffuse",
+            ParamSet::new().with("reflectance", ParamData::Rgb(vec![[0.5, 0.5, 0.5]])),
+        );
+    }
     named(
         "matte",
         ParamSet::new().with("Kd", ParamData::Rgb(vec![[0.5, 0.5, 0.5]])),
@@ -112,10 +168,14 @@ pub fn material() -> NamedDesc {
 /// directive names a sampler but not its count (these differ by version):
 /// `pixelsamples` 4 in pbrt-v1/v2 and 16 in pbrt-v3 for the
 /// low-discrepancy and best-candidate samplers; `xsamples` = `ysamples` = 2
-/// in pbrt-v1/v2 and 4 in pbrt-v3 for `stratified`.
+/// in pbrt-v1/v2 and 4 in pbrt-v3/v4 for `stratified`; every pbrt-v4
+/// sampler defaults to 16.
 pub fn complete_sampler(version: PbrtVersion, sampler: &mut NamedDesc) {
-    let old = version != PbrtVersion::V3;
+    let old = matches!(version, PbrtVersion::V1 | PbrtVersion::V2);
     let add: &[(&str, i64)] = match sampler.kind.as_str() {
+        "zsobol" | "paddedsobol" | "pmj02bn" | "independent" if version == PbrtVersion::V4 => {
+            &[("pixelsamples", 16)]
+        }
         "bestcandidate" | "lowdiscrepancy" | "halton" | "sobol" | "zerotwosequence"
         | "02sequence" | "maxmindist" => {
             if old {

@@ -20,6 +20,9 @@ pub(crate) struct RawParam {
     pub name: String,
     /// Its values.
     pub data: ParamData,
+    /// For a `spectrum` given by a string: the data is that one string, a
+    /// spectrum name or an SPD file name, which the parser resolves.
+    pub spectrum_ref: bool,
 }
 
 /// The parameter types the reader knows.
@@ -105,7 +108,8 @@ pub(crate) fn parse_param_list(
                 ),
             ));
         }
-        let (values, bracketed) = read_values(lex, ty, &decl, pos)?;
+        let (values, bracketed) = read_values(lex, ty, &decl, pos, version)?;
+        let spectrum_ref = ty == "spectrum" && matches!(values, Values::Strs(_));
         let Some(data) = convert(ty, name, &decl, pos, values, version, bracketed, warnings)?
         else {
             continue;
@@ -121,6 +125,7 @@ pub(crate) fn parse_param_list(
             pos,
             name: name.to_string(),
             data,
+            spectrum_ref,
         });
     }
 }
@@ -136,6 +141,7 @@ fn read_values(
     ty: &str,
     decl: &str,
     decl_pos: Pos,
+    version: PbrtVersion,
 ) -> Result<(Values, bool), PosError> {
     let mut values = if wants_strings(ty) || ty == "spectrum" {
         // spectrum may be numbers or a file name; decided by the first token.
@@ -206,6 +212,12 @@ fn read_values(
                 ));
             }
             (Tok::Str(s), Values::Strs(v)) => v.push(s.clone()),
+            // pbrt-v4 writes bools without quotes: [ true ].
+            (Tok::Ident(w), Values::Strs(v))
+                if ty == "bool" && version == PbrtVersion::V4 && (w == "true" || w == "false") =>
+            {
+                v.push(w.clone())
+            }
             (Tok::Str(_) | Tok::Num { .. }, _) => {
                 let expected = if matches!(values, Values::Strs(_)) {
                     "quoted strings"
@@ -235,7 +247,10 @@ fn read_values(
                     "nan" | "inf" | "infinity" => {
                         ": NaN and infinity are not allowed in scene files"
                     }
-                    "true" | "false" => ": bool values are quoted, like \"true\"",
+                    "true" | "false" => {
+                        ": bool values are quoted, like \"true\" (unquoted bools are pbrt-v4 \
+                         syntax: read the file as pbrt-v4)"
+                    }
                     _ => ": is a `]` missing?",
                 };
                 return Err(syntax(
@@ -353,15 +368,11 @@ fn convert(
             }
             ParamData::Spectrum(v)
         }
-        ("spectrum", Values::Strs(_)) => {
-            warnings.push((
-                pos,
-                format!(
-                    "spectra from files or by name are not supported: parameter \"{decl}\" \
-                     is ignored"
-                ),
-            ));
-            return Ok(None);
+        ("spectrum", Values::Strs(v)) => {
+            if v.len() != 1 {
+                return Err(count_err("exactly 1 spectrum name or SPD file name"));
+            }
+            ParamData::Str(v)
         }
         ("string", Values::Strs(v)) => ParamData::Str(v),
         ("texture", Values::Strs(mut v)) => {

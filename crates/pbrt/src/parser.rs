@@ -9,8 +9,8 @@ use std::sync::Arc;
 use glam::{DMat4, DVec3};
 use nyquist_scene::params::{Param, ParamData, ParamSet};
 use nyquist_scene::scene_desc::{
-    CameraDesc, InstanceDesc, LightDesc, MaterialDesc, NamedDesc, ObjectDesc, SceneDescription,
-    ShapeDesc, TextureDesc,
+    CameraDesc, InstanceDesc, LightDesc, MaterialDesc, MediumDesc, MediumInterfaceDesc,
+    NamedDesc, ObjectDesc, SceneDescription, ShapeDesc, TextureDesc,
 };
 use nyquist_scene::{SourceLoc, Transform};
 
@@ -170,7 +170,7 @@ impl<'o> Parser<'o> {
         let mut scene = SceneDescription::default();
         scene.materials.push(MaterialDesc {
             name: None,
-            desc: defaults::material(),
+            desc: defaults::material(version),
         });
         Parser {
             opts,
@@ -383,9 +383,108 @@ impl<'o> Parser<'o> {
         let mut ps = ParamSet::new();
         ps.loc = Some(self.loc(directive_pos));
         for p in raw {
-            ps.add(Param::new(p.name, p.data, Some(self.loc(p.pos))));
+            let data = if p.spectrum_ref {
+                self.resolve_spectrum(&p.name, &p.data, p.pos)?
+            } else {
+                p.data
+            };
+            ps.add(Param::new(p.name, data, Some(self.loc(p.pos))));
         }
         Ok(ps)
+    }
+
+    /// A `spectrum` parameter given by a string: one of pbrt-v4's named
+    /// spectra, else an SPD file (relative to the file that names it, or
+    /// else to the main file), as (wavelength, value) pairs.
+    fn resolve_spectrum(
+        &mut self,
+        name: &str,
+        data: &ParamData,
+        pos: Pos,
+    ) -> Result<ParamData, PbrtError> {
+        let ParamData::Str(v) = data else {
+            return Ok(data.clone());
+        };
+        let s = v.first().cloned().unwrap_or_default();
+        if let Some(sp) = nyquist_scene::spectra::named(&s) {
+            return Ok(ParamData::Spectrum(sp.to_interleaved()));
+        }
+        let dir = self.files[self.files.len() - 1]
+            .path
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
+        let own = dir.join(&s);
+        let path = match self.files[0].path.parent().map(|d| d.join(&s)) {
+            Some(alt) if !own.is_file() && alt.is_file() => alt,
+            _ => own,
+        };
+        let looks_named = s.starts_with("metal-") || s.starts_with("glass-") || s.starts_with("stdillum-");
+        if looks_named && !path.exists() {
+            let best = nyquist_scene::spectra::NAMED_SPECTRA
+                .iter()
+                .map(|n| (edit_distance(&s, n), *n))
+                .min()
+                .filter(|(d, _)| *d <= 3)
+                .map(|(_, n)| format!("did you mean \"{n}\"? "))
+                .unwrap_or_default();
+            return Err(self.err(
+                pos,
+                ErrorKind::Semantic,
+                format!(
+                    "\"spectrum {name}\": unknown named spectrum \"{}\"; {best}(named spectra: \
+                     metal-{{Ag,Al,Au,Cu,CuZn,MgO,TiO2}}-{{eta,k}}, glass-{{BK7,BAF10,FK51A,LASF9,F5,\
+                     F10,F11}}, stdillum-{{A,D50,D65,F1..F12}}; other names are read as SPD files)",
+                    shorten(&s)
+                ),
+            ));
+        }
+        let fail = |why: String| {
+            let hint = if looks_named || !path.exists() {
+                let best = nyquist_scene::spectra::NAMED_SPECTRA
+                    .iter()
+                    .map(|n| (edit_distance(&s, n), *n))
+                    .min()
+                    .filter(|(d, _)| *d <= 3)
+                    .map(|(_, n)| format!("; did you mean \"{n}\"?"))
+                    .unwrap_or_default();
+                format!(
+                    " It is not one of the named spectra (metal-Ag-eta, metal-Au-k, glass-BK7, \
+                     stdillum-D65, …){best}"
+                )
+            } else {
+                String::new()
+            };
+            format!(
+                "\"spectrum {name}\" \"{}\": cannot read the SPD file {}: {why}.{hint}",
+                shorten(&s),
+                path.display()
+            )
+        };
+        let bytes = match read_limited(&path, self.opts.max_file_bytes) {
+            Ok(b) => b,
+            Err((kind, why)) => {
+                let kind = if kind == ErrorKind::Io { ErrorKind::Semantic } else { kind };
+                return Err(self.err(pos, kind, fail(why)));
+            }
+        };
+        let text = String::from_utf8(bytes)
+            .map_err(|_| self.err(pos, ErrorKind::Semantic, fail("it is not UTF-8 text".into())))?;
+        match nyquist_scene::spectra::parse_spd(&text) {
+            Ok(sp) => Ok(ParamData::Spectrum(sp.to_interleaved())),
+            Err(why) => Err(self.err(pos, ErrorKind::Semantic, fail(why))),
+        }
+    }
+
+    /// Adds pbrt-v4 `Attribute` defaults for `target` that `ps` does not give.
+    fn apply_attributes(&self, target: &str, ps: &mut ParamSet) {
+        if let Some(a) = self.gs.attributes.get(target) {
+            for p in a.iter() {
+                if !ps.contains(&p.name) {
+                    ps.add(Param::new(p.name.clone(), p.data.clone(), p.loc.clone()));
+                }
+            }
+        }
     }
 
     /// `Directive "kind" params...` as a located [`NamedDesc`].
@@ -679,38 +778,52 @@ impl<'o> Parser<'o> {
             "ColorSpace" => {
                 self.not_after_world(pos, name)?;
                 let (cs, _) = self.string_arg(name, "a color space name")?;
-                self.warn_at(
-                    pos,
-                    format!(
-                        "ColorSpace \"{}\" is ignored: nyquist works in linear sRGB",
-                        shorten(&cs)
-                    ),
-                );
+                if cs != "srgb" {
+                    self.warn_at(
+                        pos,
+                        format!(
+                            "ColorSpace \"{}\" is not supported: nyquist works in linear sRGB \
+                             (\"srgb\"), and reads the file's colours as sRGB",
+                            shorten(&cs)
+                        ),
+                    );
+                }
                 Ok(())
             }
-            "MakeNamedMedium" => {
-                self.not_after_world(pos, name)?;
-                let (n, _) = self.string_arg(name, "a name")?;
-                self.params(pos)?;
-                self.warn_at(
-                    pos,
-                    format!(
-                        "participating media are not supported: medium \"{}\" is ignored",
-                        shorten(&n)
-                    ),
-                );
-                Ok(())
-            }
+            "MakeNamedMedium" => self.make_named_medium(pos),
             "MediumInterface" => {
                 self.not_after_world(pos, name)?;
-                self.string_arg(name, "the inside medium's name")?;
-                if let Some(Tok::Str(_)) = self.peek_tok()? {
-                    self.next()?;
+                let (inside, _) = self.string_arg(name, "the inside medium's name")?;
+                let outside = match self.peek_tok()? {
+                    Some(Tok::Str(_)) => self.string_arg(name, "the outside medium's name")?.0,
+                    _ => inside.clone(),
+                };
+                let known = |n: &str| n.is_empty() || self.scene.media.iter().any(|m| m.name == n);
+                for (which, n) in [("inside", &inside), ("outside", &outside)] {
+                    if !known(n) {
+                        let mut names: Vec<&str> =
+                            self.scene.media.iter().map(|m| m.name.as_str()).collect();
+                        names.sort_unstable();
+                        names.dedup();
+                        let msg = format!(
+                            "MediumInterface: unknown {which} medium \"{}\" ({}); define it with \
+                             MakeNamedMedium first",
+                            shorten(n),
+                            if names.is_empty() {
+                                "no medium is defined".to_string()
+                            } else {
+                                format!("defined: {}", names.join(", "))
+                            }
+                        );
+                        return Err(self.err(pos, ErrorKind::Semantic, msg));
+                    }
                 }
-                self.warn_at(
-                    pos,
-                    "participating media are not supported: MediumInterface is ignored",
-                );
+                let none = |n: String| (!n.is_empty()).then_some(n);
+                let mi = MediumInterfaceDesc {
+                    inside: none(inside),
+                    outside: none(outside),
+                };
+                self.gs.medium_interface = (mi != MediumInterfaceDesc::default()).then_some(mi);
                 Ok(())
             }
             "WorldBegin" => {
@@ -740,14 +853,17 @@ impl<'o> Parser<'o> {
             "LightSource" => self.light(pos),
             "AreaLightSource" => {
                 self.require_block(pos, name, Block::World)?;
-                let d = self.named_desc(name, pos)?;
+                let mut d = self.named_desc(name, pos)?;
+                self.apply_attributes("light", &mut d.params);
+                self.light_units(&mut d)?;
                 self.gs.area_light = Some(d);
                 Ok(())
             }
             "ObjectBegin" => self.object_begin(pos),
             "ObjectEnd" => self.object_end(pos),
             "ObjectInstance" => self.object_instance(pos),
-            "Volume" | "Attribute" => {
+            "Attribute" => self.attribute(pos),
+            "Volume" => {
                 self.require_block(pos, name, Block::World)?;
                 let d = self.named_desc(name, pos)?;
                 self.warn_at(
@@ -1008,6 +1124,11 @@ impl<'o> Parser<'o> {
             desc,
             camera_to_world,
         };
+        self.scene.camera_medium = self
+            .gs
+            .medium_interface
+            .as_ref()
+            .and_then(|m| m.outside.clone());
         Ok(())
     }
 
@@ -1081,7 +1202,8 @@ impl<'o> Parser<'o> {
 
     fn shape(&mut self, pos: Pos) -> Result<(), PbrtError> {
         self.require_block(pos, "Shape", Block::World)?;
-        let desc = self.named_desc("Shape", pos)?;
+        let mut desc = self.named_desc("Shape", pos)?;
+        self.apply_attributes("shape", &mut desc.params);
         self.check_texture_refs(&desc.params)?;
         let object_to_world = self.current_transform(pos, "Shape")?;
         let mut area_light = self.gs.area_light.clone();
@@ -1099,6 +1221,7 @@ impl<'o> Parser<'o> {
                 reverse_orientation: self.gs.reverse_orientation,
                 material: self.gs.material,
                 area_light,
+                medium_interface: self.gs.medium_interface.clone(),
             };
             self.scene.objects[obj].shapes.push(shape);
         } else {
@@ -1108,6 +1231,7 @@ impl<'o> Parser<'o> {
                 reverse_orientation: self.gs.reverse_orientation,
                 material: self.gs.material,
                 area_light,
+                medium_interface: self.gs.medium_interface.clone(),
             });
         }
         Ok(())
@@ -1116,6 +1240,7 @@ impl<'o> Parser<'o> {
     fn material(&mut self, pos: Pos) -> Result<(), PbrtError> {
         self.require_block(pos, "Material", Block::World)?;
         let mut desc = self.named_desc("Material", pos)?;
+        self.apply_attributes("material", &mut desc.params);
         self.check_texture_refs(&desc.params)?;
         if let Some(note) = crate::version::pbrt_v1_measured_material(self.version, &desc.kind) {
             self.warn_at(pos, note);
@@ -1129,7 +1254,8 @@ impl<'o> Parser<'o> {
     fn make_named_material(&mut self, pos: Pos) -> Result<(), PbrtError> {
         self.require_block(pos, "MakeNamedMaterial", Block::World)?;
         let (name, _) = self.string_arg("MakeNamedMaterial", "a material name")?;
-        let all = self.params(pos)?;
+        let mut all = self.params(pos)?;
+        self.apply_attributes("material", &mut all);
         let kind = match all.find("type").map(|p| p.data.clone()) {
             Some(ParamData::Str(v)) if v.len() == 1 => v[0].clone(),
             Some(_) => {
@@ -1228,6 +1354,7 @@ impl<'o> Parser<'o> {
         };
         let (class, _) = self.string_arg("Texture", "a texture class (e.g. \"checkerboard\")")?;
         let mut params = self.params(pos)?;
+        self.apply_attributes("texture", &mut params);
         self.check_texture_refs(&params)?;
         if class == "imagemap"
             && !crate::version::imagemap_flips_y(self.version)
@@ -1269,7 +1396,9 @@ impl<'o> Parser<'o> {
 
     fn light(&mut self, pos: Pos) -> Result<(), PbrtError> {
         self.require_block(pos, "LightSource", Block::World)?;
-        let desc = self.named_desc("LightSource", pos)?;
+        let mut desc = self.named_desc("LightSource", pos)?;
+        self.apply_attributes("light", &mut desc.params);
+        self.light_units(&mut desc)?;
         let light_to_world = self.current_transform(pos, "LightSource")?;
         if self.current_object.is_some() {
             self.warn_at(
@@ -1282,6 +1411,112 @@ impl<'o> Parser<'o> {
             desc,
             light_to_world,
         });
+        Ok(())
+    }
+
+    /// pbrt-v4's light units (see [`crate::version::pbrt_v4_light_rgb`]):
+    /// a blackbody or sampled spectrum `L`/`I` becomes the RGB of its
+    /// spectrum normalised to luminance 1; a spot light gets pbrt-v4's
+    /// smoothstep falloff.
+    fn light_units(&mut self, desc: &mut NamedDesc) -> Result<(), PbrtError> {
+        if self.version != PbrtVersion::V4 {
+            return Ok(());
+        }
+        let names: Vec<String> = desc.params.iter().map(|p| p.name.clone()).collect();
+        for n in names.iter().filter(|n| matches!(n.as_str(), "L" | "I")) {
+            let p = desc.params.iter().find(|p| &p.name == n).expect("listed");
+            let loc = p.loc.clone();
+            match crate::version::pbrt_v4_light_rgb(&p.data) {
+                Ok(Some(rgb)) => desc.params.add(Param::new(n.clone(), rgb, loc)),
+                Ok(None) => {}
+                Err(msg) => {
+                    let loc = loc.unwrap_or_else(|| self.loc(Pos::default()));
+                    return Err(self.err_loc(loc, ErrorKind::Semantic, msg));
+                }
+            }
+        }
+        if desc.kind == "spot" && !desc.params.contains("falloff") {
+            desc.params.add(Param::new(
+                "falloff",
+                ParamData::Str(vec!["smoothstep".into()]),
+                None,
+            ));
+        }
+        Ok(())
+    }
+
+    /// `MakeNamedMedium "name" "string type" "homogeneous" …`.
+    fn make_named_medium(&mut self, pos: Pos) -> Result<(), PbrtError> {
+        self.not_after_world(pos, "MakeNamedMedium")?;
+        let (name, _) = self.string_arg("MakeNamedMedium", "a medium name")?;
+        let mut all = self.params(pos)?;
+        self.apply_attributes("medium", &mut all);
+        let kind = match all.find("type").map(|p| p.data.clone()) {
+            Some(ParamData::Str(v)) if v.len() == 1 => v[0].clone(),
+            Some(_) => {
+                let e = all.error_at("type", "\"type\" must be a single string, e.g. \"string type\" \"homogeneous\"");
+                let loc = e.loc.unwrap_or_else(|| self.loc(pos));
+                return Err(self.err_loc(loc, ErrorKind::Semantic, e.message));
+            }
+            None => {
+                return Err(self.err(
+                    pos,
+                    ErrorKind::Semantic,
+                    format!(
+                        "MakeNamedMedium \"{}\" needs a \"string type\" parameter naming the \
+                         medium type (e.g. \"homogeneous\")",
+                        shorten(&name)
+                    ),
+                ));
+            }
+        };
+        let mut params = ParamSet::new();
+        params.loc = all.loc.clone();
+        for p in all.iter().filter(|p| p.name != "type") {
+            params.add(Param::new(p.name.clone(), p.data.clone(), p.loc.clone()));
+        }
+        let medium_to_world = self.current_transform(pos, "MakeNamedMedium")?;
+        if self.scene.media.iter().any(|m| m.name == name) {
+            self.warn_at(
+                pos,
+                format!("medium \"{}\" is redefined; the new one replaces it", shorten(&name)),
+            );
+            self.scene.media.retain(|m| m.name != name);
+        }
+        self.scene.media.push(MediumDesc {
+            name,
+            desc: NamedDesc {
+                kind,
+                params,
+                loc: Some(self.loc(pos)),
+            },
+            medium_to_world,
+        });
+        Ok(())
+    }
+
+    /// pbrt-v4's `Attribute "target" params…`: defaults for the parameters of
+    /// later directives of that kind in the same attribute block.
+    fn attribute(&mut self, pos: Pos) -> Result<(), PbrtError> {
+        self.not_after_world(pos, "Attribute")?;
+        let (target, tpos) = self.string_arg("Attribute", "a target (\"shape\", \"light\", \"material\", \"medium\" or \"texture\")")?;
+        if !matches!(target.as_str(), "shape" | "light" | "material" | "medium" | "texture") {
+            return Err(self.err(
+                tpos,
+                ErrorKind::Semantic,
+                format!(
+                    "unknown Attribute target \"{}\"; expected \"shape\", \"light\", \
+                     \"material\", \"medium\" or \"texture\"",
+                    shorten(&target)
+                ),
+            ));
+        }
+        let ps = self.params(pos)?;
+        let map = Rc::make_mut(&mut self.gs.attributes);
+        let entry = map.entry(target).or_default();
+        for p in ps.iter() {
+            entry.add(Param::new(p.name.clone(), p.data.clone(), p.loc.clone()));
+        }
         Ok(())
     }
 
@@ -1382,7 +1617,10 @@ impl<'o> Parser<'o> {
                 ));
             }
             Block::World => {
-                self.warn_at(end, "the file ends without WorldEnd; the world ends here");
+                // pbrt-v4 has no WorldEnd: its world ends with the file.
+                if self.version != PbrtVersion::V4 {
+                    self.warn_at(end, "the file ends without WorldEnd; the world ends here");
+                }
                 self.end_world(end)?;
             }
             Block::AfterWorld => {}
@@ -1395,16 +1633,18 @@ impl<'o> Parser<'o> {
             };
         }
         if self.seen.film {
-            defaults::complete_film(&mut self.scene.film.params);
+            defaults::complete_film(v, &mut self.scene.film.params);
         } else {
-            self.scene.film = defaults::film();
+            self.scene.film = defaults::film(v);
         }
         if self.seen.sampler {
             defaults::complete_sampler(v, &mut self.scene.sampler);
         } else {
             self.scene.sampler = defaults::sampler(v);
         }
-        if !self.seen.filter {
+        if self.seen.filter {
+            defaults::complete_filter(v, &mut self.scene.filter);
+        } else {
             self.scene.filter = defaults::filter(v);
         }
         if !self.seen.integrator {

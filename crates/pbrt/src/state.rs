@@ -7,7 +7,8 @@ use std::rc::Rc;
 use glam::DMat4;
 use nyquist_scene::SourceLoc;
 use nyquist_scene::Transform;
-use nyquist_scene::scene_desc::NamedDesc;
+use nyquist_scene::params::ParamSet;
+use nyquist_scene::scene_desc::{MediumInterfaceDesc, NamedDesc};
 
 /// Attribute state (scoped by `AttributeBegin`/`AttributeEnd`).
 #[derive(Clone, Debug)]
@@ -21,6 +22,11 @@ pub(crate) struct GraphicsState {
     /// `MakeNamedMaterial` names → material index (scoped as in pbrt-v3;
     /// shared until changed, so deep nesting copies nothing).
     pub named_materials: Rc<HashMap<String, usize>>,
+    /// The `MediumInterface` in effect.
+    pub medium_interface: Option<MediumInterfaceDesc>,
+    /// pbrt-v4's `Attribute` defaults, by target (`shape`, `light`,
+    /// `material`, `medium`, `texture`).
+    pub attributes: Rc<HashMap<String, ParamSet>>,
 }
 
 impl Default for GraphicsState {
@@ -30,6 +36,8 @@ impl Default for GraphicsState {
             material: 0,
             area_light: None,
             named_materials: Rc::new(HashMap::new()),
+            medium_interface: None,
+            attributes: Rc::new(HashMap::new()),
         }
     }
 }

@@ -4,9 +4,11 @@
 //! The version is chosen, in order, by:
 //! 1. an explicit choice ([`crate::ParseOptions::version`], the CLI's
 //!    `--pbrt-version`);
-//! 2. an ancestor folder of the main file named `pbrt-v1`, `pbrt-v2` or
-//!    `pbrt-v3` (the layout of pbrt's scene collections);
-//! 3. syntax of the main file that only some versions have: `Integrator`,
+//! 2. an ancestor folder of the main file named `pbrt-v1`, `pbrt-v2`,
+//!    `pbrt-v3` or `pbrt-v4` (the layout of pbrt's scene collections);
+//! 3. syntax of the main file that only some versions have, the newest
+//!    first: pbrt-v4's (see [`PBRT_V4_DIRECTIVES`], [`PBRT_V4_TYPES`],
+//!    unquoted `true`/`false`) → pbrt-v4; else `Integrator`,
 //!    `MakeNamedMedium`, `MediumInterface`, `Filter` or a pbrt-v3 parameter
 //!    type (`point3`, `vector3`, `normal3`, `point2`, `vector2`) → pbrt-v3;
 //!    else `SurfaceIntegrator`/`VolumeIntegrator`/`Renderer` → pbrt-v2
@@ -19,6 +21,8 @@ use std::path::Path;
 
 use glam::DMat4;
 
+use nyquist_scene::params::ParamData;
+
 use crate::lexer::{Lexer, Tok};
 
 /// A pbrt release whose conventions a file follows.
@@ -30,15 +34,18 @@ pub enum PbrtVersion {
     V2,
     /// pbrt-v3 (2016).
     V3,
+    /// pbrt-v4 (2023): spectral; new material, film and default names.
+    V4,
 }
 
 impl PbrtVersion {
-    /// Parses `1`, `v1`, `pbrt-v1` (and likewise 2, 3).
+    /// Parses `1`, `v1`, `pbrt-v1` (and likewise 2, 3, 4).
     pub fn from_name(s: &str) -> Option<Self> {
         match s.trim().to_ascii_lowercase().trim_start_matches("pbrt-") {
             "1" | "v1" => Some(PbrtVersion::V1),
             "2" | "v2" => Some(PbrtVersion::V2),
             "3" | "v3" => Some(PbrtVersion::V3),
+            "4" | "v4" => Some(PbrtVersion::V4),
             _ => None,
         }
     }
@@ -50,6 +57,7 @@ impl fmt::Display for PbrtVersion {
             PbrtVersion::V1 => "pbrt-v1",
             PbrtVersion::V2 => "pbrt-v2",
             PbrtVersion::V3 => "pbrt-v3",
+            PbrtVersion::V4 => "pbrt-v4",
         })
     }
 }
@@ -83,7 +91,7 @@ impl fmt::Display for VersionReason {
     }
 }
 
-/// Rule 2: the nearest ancestor folder named `pbrt-v1`/`pbrt-v2`/`pbrt-v3`
+/// Rule 2: the nearest ancestor folder named `pbrt-v1` … `pbrt-v4`
 /// of `path` (as given, then canonicalised).
 pub(crate) fn version_from_path(path: &Path) -> Option<(PbrtVersion, String)> {
     let check = |p: &Path| {
@@ -93,6 +101,7 @@ pub(crate) fn version_from_path(path: &Path) -> Option<(PbrtVersion, String)> {
                 "pbrt-v1" => PbrtVersion::V1,
                 "pbrt-v2" => PbrtVersion::V2,
                 "pbrt-v3" => PbrtVersion::V3,
+                "pbrt-v4" => PbrtVersion::V4,
                 _ => return None,
             };
             Some((v, name.to_string()))
@@ -101,39 +110,103 @@ pub(crate) fn version_from_path(path: &Path) -> Option<(PbrtVersion, String)> {
     check(path).or_else(|| check(&std::fs::canonicalize(path).ok()?))
 }
 
-/// Rule 3: syntax of one version in the main file's tokens. Tokenizing
-/// errors end the scan (the real parse reports them).
+/// Directives only pbrt-v4 has.
+pub const PBRT_V4_DIRECTIVES: &[&str] = &["ColorSpace", "Attribute", "Option", "Import"];
+
+/// (directive, type name) pairs only pbrt-v4 has: its films, samplers and
+/// the material names that replaced pbrt-v3's (`diffuse` for `matte`,
+/// `conductor` for `metal`, `dielectric` for `glass`, …).
+pub const PBRT_V4_TYPES: &[(&str, &str)] = &[
+    ("Film", "rgb"),
+    ("Film", "gbuffer"),
+    ("Film", "spectral"),
+    ("Sampler", "zsobol"),
+    ("Sampler", "pmj02bn"),
+    ("Sampler", "independent"),
+    ("Sampler", "paddedsobol"),
+    ("Material", "diffuse"),
+    ("Material", "coateddiffuse"),
+    ("Material", "coatedconductor"),
+    ("Material", "conductor"),
+    ("Material", "dielectric"),
+    ("Material", "thindielectric"),
+    ("Material", "diffusetransmission"),
+    ("Integrator", "simplepath"),
+    ("Integrator", "lightpath"),
+    ("Integrator", "simplevolpath"),
+];
+
+/// Rule 3: syntax of one version in the main file's tokens. pbrt-v4 syntax
+/// anywhere wins; then pbrt-v3's; then pbrt-v2's. Tokenizing errors end the
+/// scan (the real parse reports them).
 pub(crate) fn version_from_syntax(lexer: &mut Lexer) -> Option<(PbrtVersion, String, u32)> {
+    let mut v3: Option<(String, u32)> = None;
     let mut older: Option<(String, u32)> = None;
+    // The directive whose type name may come next, and whether the previous
+    // string was a "string type" declaration (MakeNamedMaterial's type).
+    let mut directive: Option<String> = None;
+    let mut named_type = false;
     while let Ok(Some(t)) = lexer.next_token() {
-        match &t.tok {
-            Tok::Ident(d)
-                if matches!(
-                    d.as_str(),
-                    "Integrator" | "MakeNamedMedium" | "MediumInterface" | "Filter"
-                ) =>
-            {
-                return Some((PbrtVersion::V3, d.clone(), t.pos.line));
-            }
-            Tok::Ident(d)
+        let line = t.pos.line;
+        match t.tok {
+            Tok::Ident(d) => {
+                named_type = false;
+                if PBRT_V4_DIRECTIVES.contains(&d.as_str()) {
+                    return Some((PbrtVersion::V4, d, line));
+                }
+                if d == "true" || d == "false" {
+                    return Some((PbrtVersion::V4, format!("an unquoted bool `{d}`"), line));
+                }
+                if v3.is_none()
+                    && matches!(
+                        d.as_str(),
+                        "Integrator" | "MakeNamedMedium" | "MediumInterface" | "Filter"
+                    )
+                {
+                    v3 = Some((d.clone(), line));
+                }
                 if older.is_none()
                     && matches!(
                         d.as_str(),
                         "SurfaceIntegrator" | "VolumeIntegrator" | "Renderer"
-                    ) =>
-            {
-                older = Some((d.clone(), t.pos.line));
+                    )
+                {
+                    older = Some((d.clone(), line));
+                }
+                directive = Some(d);
             }
             Tok::Str(s) => {
-                let ty = s.split_whitespace().next().unwrap_or("");
-                if matches!(ty, "point3" | "vector3" | "normal3" | "point2" | "vector2")
-                    && s.split_whitespace().count() == 2
+                let kind = match directive.take() {
+                    Some(d) => Some(d),
+                    None if named_type => Some("Material".to_string()),
+                    None => None,
+                };
+                if let Some(d) = kind {
+                    if PBRT_V4_TYPES.contains(&(d.as_str(), s.as_str())) {
+                        return Some((PbrtVersion::V4, format!("{d} \"{s}\""), line));
+                    }
+                }
+                let words: Vec<&str> = s.split_whitespace().collect();
+                named_type = words == ["string", "type"];
+                if v3.is_none()
+                    && words.len() == 2
+                    && matches!(
+                        words[0],
+                        "point3" | "vector3" | "normal3" | "point2" | "vector2"
+                    )
                 {
-                    return Some((PbrtVersion::V3, format!("the type \"{ty}\""), t.pos.line));
+                    v3 = Some((format!("the type \"{}\"", words[0]), line));
                 }
             }
-            _ => {}
+            Tok::LBracket => directive = None,
+            _ => {
+                directive = None;
+                named_type = false;
+            }
         }
+    }
+    if let Some((d, line)) = v3 {
+        return Some((PbrtVersion::V3, d, line));
     }
     older.map(|(d, line)| (PbrtVersion::V2, d, line))
 }
@@ -159,7 +232,7 @@ pub fn look_at_for_version(
     let world_to_camera = look_at_v2(eye, look, up)?;
     Some(match version {
         PbrtVersion::V1 => DMat4::from_scale(glam::DVec3::new(-1.0, 1.0, 1.0)) * world_to_camera,
-        PbrtVersion::V2 | PbrtVersion::V3 => world_to_camera,
+        PbrtVersion::V2 | PbrtVersion::V3 | PbrtVersion::V4 => world_to_camera,
     })
 }
 
@@ -181,10 +254,52 @@ pub fn pbrt_v1_measured_material(version: PbrtVersion, kind: &str) -> Option<Str
 /// that texture coordinate t = 0 is the image's bottom row. pbrt-v3 flips;
 /// pbrt-v1 does not (t = 0 is the top row): the pbrt-v1 reference render of
 /// `spheres-over-plane` lines up with its line texture only unflipped. pbrt-v2
-/// is taken to behave like v1 (the flip arrived with v3). The reader passes
-/// `"bool flipy" false` to the renderer's imagemap for v1/v2 files.
+/// is taken to behave like v1 (the flip arrived with v3; pbrt-v4 flips
+/// too). The reader passes `"bool flipy" false` to the renderer's imagemap
+/// for v1/v2 files.
 pub fn imagemap_flips_y(version: PbrtVersion) -> bool {
-    version == PbrtVersion::V3
+    matches!(version, PbrtVersion::V3 | PbrtVersion::V4)
+}
+
+/// pbrt-v4's light units for an emission parameter (`L`, `I`) of a light or
+/// area light, in RGB. pbrt-v4 divides every light's `scale` by the
+/// photometric value ∫ȳ S of its spectrum S (`SpectrumToPhotometric`); for
+/// an `rgb` value only the colour space's illuminant (D65, luminance 1)
+/// counts, so an `rgb` colour is kept as it is. A `blackbody` (normalised
+/// to a peak of 1 first) or a sampled spectrum therefore emits with
+/// luminance 1 times `scale`: this returns the RGB of the spectrum
+/// normalised to Y = 1 ([`nyquist_scene::spectra::emission_to_rgb_photometric`]),
+/// `None` for values that stay as they are, or an error message.
+pub fn pbrt_v4_light_rgb(data: &ParamData) -> Result<Option<ParamData>, String> {
+    use nyquist_scene::spectra;
+    let rgb = match data {
+        ParamData::Blackbody(v) => {
+            if v.len() != 1 {
+                return Err(format!(
+                    "pbrt-v4's \"blackbody\" takes one value, the temperature in kelvin \
+                     (got {}); scale the light with \"float scale\"",
+                    v.len()
+                ));
+            }
+            if !(v[0] > 0.0) {
+                return Err(format!(
+                    "a blackbody temperature must be positive, got {} K",
+                    v[0]
+                ));
+            }
+            spectra::emission_to_rgb_photometric(&spectra::blackbody(v[0]))
+        }
+        ParamData::Spectrum(v) => {
+            let s = spectra::Spectrum::from_interleaved(v)?;
+            spectra::emission_to_rgb_photometric(&s)
+        }
+        _ => return Ok(None),
+    };
+    Ok(Some(ParamData::Rgb(vec![[
+        rgb.r as f64,
+        rgb.g as f64,
+        rgb.b as f64,
+    ]])))
 }
 
 /// pbrt-v2/v3's `LookAt` (world to camera), in f64.

@@ -197,6 +197,7 @@ impl SceneBuilder {
             reverse_orientation,
             material,
             area_light: area_light.map(|a| NamedDesc::new("area").with_params(a)),
+            medium_interface: None,
         });
         self
     }

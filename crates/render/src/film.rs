@@ -87,6 +87,17 @@ pub struct FilmSettings {
     /// Samples whose luminance exceeds this are scaled down to it
     /// (pbrt-v3's `maxsampleluminance`; infinite by default).
     pub max_sample_luminance: f32,
+    /// Samples whose largest component exceeds this are scaled down to it
+    /// (pbrt-v4's `maxcomponentvalue`; infinite by default).
+    pub max_component_value: f32,
+    /// pbrt-v4's sensor: the imaging ratio ISO/100 (times the camera's
+    /// exposure time, applied by the scene); 1 for other films.
+    pub iso_ratio: f32,
+    /// pbrt-v4's `whitebalance` temperature in kelvin (0: none): a von Kries
+    /// adaptation (Bradford) from that white to D65, applied on output.
+    pub white_balance: f32,
+    /// True for pbrt-v4's `rgb` film (and `gbuffer`/`spectral`, read as `rgb`).
+    pub pbrt_v4: bool,
 }
 
 impl Default for FilmSettings {
@@ -97,13 +108,66 @@ impl Default for FilmSettings {
             filename: "pbrt.exr".into(),
             scale: 1.0,
             max_sample_luminance: f32::INFINITY,
+            max_component_value: f32::INFINITY,
+            iso_ratio: 1.0,
+            white_balance: 0.0,
+            pbrt_v4: false,
         }
     }
 }
 
 /// The films nyquist knows, with their parameters.
 pub fn film_infos() -> &'static [ComponentInfo] {
-    &[ComponentInfo {
+    &[
+        ComponentInfo {
+            name: "rgb",
+            doc: "pbrt-v4's RGB film (also gbuffer, spectral: read as rgb with a warning); the image film's parameters and these",
+            params: &[
+                ParamDoc {
+                    name: "xresolution",
+                    ty: "integer",
+                    default: "1280",
+                    doc: "width in pixels (pbrt-v4 default)",
+                },
+                ParamDoc {
+                    name: "yresolution",
+                    ty: "integer",
+                    default: "720",
+                    doc: "height in pixels (pbrt-v4 default)",
+                },
+                ParamDoc {
+                    name: "sensor",
+                    ty: "string",
+                    default: "cie1931",
+                    doc: "only cie1931 (others: warning, cie1931)",
+                },
+                ParamDoc {
+                    name: "iso",
+                    ty: "float",
+                    default: "100",
+                    doc: "imaging ratio = exposure time x iso / 100",
+                },
+                ParamDoc {
+                    name: "whitebalance",
+                    ty: "float",
+                    default: "0",
+                    doc: "kelvin; 0: no white balance (Bradford von Kries to D65 otherwise)",
+                },
+                ParamDoc {
+                    name: "maxcomponentvalue",
+                    ty: "float",
+                    default: "inf",
+                    doc: "clamp each sample's largest component",
+                },
+                ParamDoc {
+                    name: "savefp16",
+                    ty: "bool",
+                    default: "true",
+                    doc: "accepted; EXR output is 32-bit float",
+                },
+            ],
+        },
+        ComponentInfo {
         name: "image",
         doc: "float RGB film with filter-weighted splatting; output by extension: .exr (linear float) or .png (sRGB 8-bit)",
         params: &[
@@ -162,7 +226,8 @@ pub fn film_infos() -> &'static [ComponentInfo] {
                 doc: "accepted, unused (pbrt-v1)",
             },
         ],
-    }]
+    },
+    ]
 }
 
 impl FilmSettings {
@@ -171,13 +236,17 @@ impl FilmSettings {
     pub fn from_desc(desc: &NamedDesc) -> Result<Self, RenderError> {
         let p = &desc.params;
         let loc = desc.loc.clone().or_else(|| p.loc.clone());
-        if !matches!(desc.kind.as_str(), "image" | "rgb" | "") {
+        if !matches!(desc.kind.as_str(), "image" | "rgb" | "gbuffer" | "spectral" | "") {
             return Err(RenderError::scene(
                 loc,
-                format!("unknown film \"{}\" (known: image)", desc.kind),
+                format!(
+                    "unknown film \"{}\" (known: image, rgb; gbuffer and spectral are read as rgb)",
+                    desc.kind
+                ),
             ));
         }
         let mut s = FilmSettings::default();
+        s.pbrt_v4 = matches!(desc.kind.as_str(), "rgb" | "gbuffer" | "spectral");
         for (i, name) in ["xresolution", "yresolution"].iter().enumerate() {
             let v = p.int(name, s.resolution[i] as i64)?;
             if v <= 0 || v > u32::MAX as i64 {
@@ -209,7 +278,32 @@ impl FilmSettings {
         for n in ["diagonal", "writefrequency", "premultiplyalpha"] {
             p.mark_used(n);
         }
-        let known: Vec<&str> = film_infos()[0].params.iter().map(|d| d.name).collect();
+        let mut known: Vec<&str> = film_infos()[1].params.iter().map(|d| d.name).collect();
+        if s.pbrt_v4 {
+            let iso = p.float("iso", 100.0)?;
+            if !(iso.is_finite() && iso > 0.0) {
+                return Err(p
+                    .error_at("iso", format!("Film \"iso\" must be positive, got {iso}"))
+                    .into());
+            }
+            s.iso_ratio = iso / 100.0;
+            s.white_balance = p.float("whitebalance", 0.0)?;
+            if s.white_balance != 0.0 && !(s.white_balance >= 1000.0 && s.white_balance <= 40000.0) {
+                return Err(p
+                    .error_at(
+                        "whitebalance",
+                        format!(
+                            "Film \"whitebalance\" must be 0 or a temperature in 1000..=40000 K, got {}",
+                            s.white_balance
+                        ),
+                    )
+                    .into());
+            }
+            s.max_component_value = p.float("maxcomponentvalue", f32::INFINITY)?;
+            let _ = p.bool("savefp16", true)?;
+            let _ = p.string("sensor", "cie1931")?;
+            known.extend(film_infos()[0].params.iter().map(|d| d.name));
+        }
         p.check_all_used(&format!("Film \"{}\"", desc.kind), &known)?;
         Ok(s)
     }

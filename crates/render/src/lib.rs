@@ -39,6 +39,7 @@ pub use nyquist_scene;
 
 pub mod builder;
 pub mod bxdf;
+pub mod compare;
 pub mod differentials;
 pub mod error;
 pub mod film;

@@ -252,6 +252,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
             .is_some_and(|c| c.load(Ordering::Relaxed))
     };
     let max_lum = scene.film.max_sample_luminance;
+    let max_comp = scene.film.max_component_value;
     let film_ref = &film;
     let integrator_ref = integrator.as_ref();
     let camera_ref = camera.as_ref();
@@ -297,6 +298,12 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
                         let y = l.luminance();
                         if y > max_lum {
                             l *= max_lum / y;
+                        }
+                    }
+                    if max_comp.is_finite() {
+                        let m = l.max_component();
+                        if m > max_comp {
+                            l *= max_comp / m;
                         }
                     }
                     out.film.add_sample(p_film, l);
@@ -345,8 +352,18 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
         .into_iter()
         .map(|id| prototype.array_dimensions(id))
         .collect();
+    let mut image = film.image(scene.film.scale);
+    if scene.film.white_balance > 0.0 {
+        let m = nyquist_scene::spectra::white_balance_srgb(scene.film.white_balance as f64);
+        for p in image.pixels.iter_mut() {
+            let v = [p[0] as f64, p[1] as f64, p[2] as f64];
+            for (i, row) in m.iter().enumerate() {
+                p[i] = (row[0] * v[0] + row[1] * v[1] + row[2] * v[2]).max(0.0) as f32;
+            }
+        }
+    }
     Ok(RenderResult {
-        image: film.image(scene.film.scale),
+        image,
         resolution,
         pixel_bounds: film.pixel_bounds,
         partial: stats.tiles_done < stats.tiles_total,

@@ -15,7 +15,7 @@ use crate::differentials::TextureEvalContext;
 use crate::error::RenderError;
 use crate::film::FilmSettings;
 use crate::lights::{AreaLightSettings, Light, create_light};
-use crate::materials::{Material, Matte, create_material};
+use crate::materials::{Material, Matte, NamedMaterials, create_material_with};
 use crate::textures::TextureTable;
 
 const NO_LIGHT: u32 = u32::MAX;
@@ -75,7 +75,30 @@ impl Scene {
     /// directive or parameter at fault.
     pub fn build(desc: &SceneDescription) -> Result<Scene, RenderError> {
         let mut warnings = desc.warnings.clone();
-        let film = FilmSettings::from_desc(&desc.film)?;
+        let mut film = FilmSettings::from_desc(&desc.film)?;
+        if film.pbrt_v4 {
+            let floc = desc.film.loc.clone().or_else(|| desc.film.params.loc.clone());
+            if matches!(desc.film.kind.as_str(), "gbuffer" | "spectral") {
+                warnings.push(crate::error::warn_at(
+                    &floc,
+                    format!("Film \"{}\" is read as \"rgb\" (RGB output only)", desc.film.kind),
+                ));
+            }
+            let sensor = desc.film.params.string("sensor", "cie1931")?;
+            if sensor != "cie1931" {
+                warnings.push(crate::error::warn_at(
+                    &floc,
+                    format!(
+                        "Film sensor \"{sensor}\" is not supported: the CIE 1931 observer is used"
+                    ),
+                ));
+            }
+            // pbrt-v4's imaging ratio: exposure time (the camera's shutter
+            // interval) times ISO/100.
+            let cp = &desc.camera.desc.params;
+            let exposure = cp.float("shutterclose", 1.0)? - cp.float("shutteropen", 0.0)?;
+            film.scale *= film.iso_ratio * exposure.abs();
+        }
         // Check the camera now, so that its errors come with the scene's.
         create_camera(&desc.camera, film.resolution)?;
 
@@ -84,8 +107,13 @@ impl Scene {
             textures.add(t, &mut warnings)?;
         }
         let mut materials: Vec<Arc<dyn Material>> = Vec::with_capacity(desc.materials.len().max(1));
+        let mut named = NamedMaterials::new();
         for m in &desc.materials {
-            materials.push(create_material(m, &textures, &mut warnings)?);
+            let made = create_material_with(m, &textures, &named, &mut warnings)?;
+            if let Some(n) = &m.name {
+                named.insert(n.clone(), made.clone());
+            }
+            materials.push(made);
         }
         if materials.is_empty() {
             materials.push(Arc::new(Matte::constant(Rgb::splat(0.5))));
@@ -117,6 +145,8 @@ impl Scene {
             let base = match &sd.area_light {
                 Some(al) => {
                     let s = AreaLightSettings::from_desc(al)?;
+                    let area: f32 = (0..built.part_count()).map(|i| built.part(i).area()).sum();
+                    let s = s.scaled_for_area(area);
                     let base = lights.len() as u32;
                     for i in 0..built.part_count() {
                         lights.push(Arc::new(s.light(built.part(i))));

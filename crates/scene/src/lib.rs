@@ -17,6 +17,7 @@ pub mod mesh;
 pub mod params;
 pub mod scene_desc;
 pub mod shapes;
+pub mod spectra;
 pub mod spectrum;
 pub mod warp;
 

@@ -383,9 +383,49 @@ impl ParamSet {
                     let scale = v.get(1).copied().unwrap_or(1.0) as f32;
                     Ok(crate::spectrum::blackbody_rgb(v[0] as f32) * scale)
                 }
+                ParamData::Spectrum(_) => Ok(crate::spectra::reflectance_to_rgb(
+                    &self.spectrum(name)?.expect("present"),
+                )),
                 _ => Err(self.wrong_type(p, "rgb")),
             },
         }
+    }
+
+    /// A single emitted colour (`L`, `I`): as [`ParamSet::rgb`], except that
+    /// a sampled spectrum is converted as an emission spectrum
+    /// ([`crate::spectra::emission_to_rgb`], pbrt-v3's conversion), not as a
+    /// reflectance.
+    pub fn rgb_emission(&self, name: &str, default: Rgb) -> Result<Rgb, ParamError> {
+        match self.params.iter().find(|p| p.name == name).map(|p| &p.data) {
+            Some(ParamData::Spectrum(_)) => Ok(crate::spectra::emission_to_rgb(
+                &self.spectrum(name)?.expect("present"),
+            )),
+            _ => self.rgb(name, default),
+        }
+    }
+
+    /// A `spectrum` parameter given as (wavelength, value) pairs, or a single
+    /// float (a constant spectrum); `None` if absent.
+    pub fn spectrum(&self, name: &str) -> Result<Option<crate::spectra::Spectrum>, ParamError> {
+        match self.find(name) {
+            None => Ok(None),
+            Some(p) => match &p.data {
+                ParamData::Spectrum(v) => crate::spectra::Spectrum::from_interleaved(v)
+                    .map(Some)
+                    .map_err(|m| self.error_at(name, format!("parameter \"{name}\": {m}"))),
+                ParamData::Float(v) if v.len() == 1 => {
+                    Ok(Some(crate::spectra::Spectrum::constant(v[0] as f32)))
+                }
+                _ => Err(self.wrong_type(p, "spectrum")),
+            },
+        }
+    }
+
+    /// True if the parameter `name` exists and is a sampled spectrum.
+    pub fn is_spectrum(&self, name: &str) -> bool {
+        self.params
+            .iter()
+            .any(|p| p.name == name && matches!(p.data, ParamData::Spectrum(_)))
     }
 
     /// If `name` is given as a texture reference, the texture's name.

@@ -94,6 +94,29 @@ pub struct ShapeDesc {
     pub material: usize,
     /// The area light (`AreaLightSource`) in effect, if any.
     pub area_light: Option<NamedDesc>,
+    /// The `MediumInterface` in effect (pbrt-v3/v4), if any.
+    pub medium_interface: Option<MediumInterfaceDesc>,
+}
+
+/// The participating media on the two sides of a surface (`MediumInterface
+/// "inside" "outside"`); `None` is vacuum.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct MediumInterfaceDesc {
+    /// The medium the surface's normal points away from.
+    pub inside: Option<String>,
+    /// The medium the surface's normal points into.
+    pub outside: Option<String>,
+}
+
+/// A named participating medium (`MakeNamedMedium "name" "string type" …`).
+#[derive(Clone, Debug)]
+pub struct MediumDesc {
+    /// The name shapes and the camera refer to it by.
+    pub name: String,
+    /// The medium type (`homogeneous`, …; from `"string type"`) and its parameters.
+    pub desc: NamedDesc,
+    /// Medium space to world space (the CTM at the directive).
+    pub medium_to_world: Transform,
 }
 
 /// A named object (`ObjectBegin "name" … ObjectEnd`).
@@ -147,6 +170,12 @@ pub struct SceneDescription {
     pub objects: Vec<ObjectDesc>,
     /// Object instances.
     pub instances: Vec<InstanceDesc>,
+    /// Named participating media, in declaration order (a later one of the
+    /// same name replaces an earlier one).
+    pub media: Vec<MediumDesc>,
+    /// The medium the camera is in (the outside medium of the
+    /// `MediumInterface` in effect at `Camera`), if any.
+    pub camera_medium: Option<String>,
     /// Warnings the reader emitted (file:line: message), to show the user.
     pub warnings: Vec<String>,
 }

@@ -85,13 +85,16 @@ fn check(case: &str, err: &PbrtError, want: &Expect) -> Result<(), String> {
 
 #[test]
 fn every_bad_file_fails_at_its_stated_location() {
-    let mut cases: Vec<PathBuf> = std::fs::read_dir(bad_dir())
-        .unwrap()
+    // Cases for one pbrt version live in a folder named for it, which the
+    // reader's version rule then applies.
+    let mut cases: Vec<PathBuf> = ["", "pbrt-v3", "pbrt-v4"]
+        .iter()
+        .flat_map(|sub| std::fs::read_dir(bad_dir().join(sub)).unwrap())
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|x| x == "pbrt"))
         .collect();
     cases.sort();
-    assert!(cases.len() >= 70, "only {} cases", cases.len());
+    assert!(cases.len() >= 85, "only {} cases", cases.len());
     let mut failures = Vec::new();
     for case in &cases {
         let name = case.file_name().unwrap().to_string_lossy().to_string();

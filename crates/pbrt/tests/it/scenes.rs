@@ -59,7 +59,7 @@ fn every_shared_scene_parses() {
         }
     }
     found.sort();
-    // pbrt-v4 files have their own test below: the reader does not know pbrt-v4 yet.
+    // pbrt-v4 files have their own tests below.
     let (v4, found): (Vec<_>, Vec<_>) = found
         .into_iter()
         .partition(|p| p.components().any(|c| c.as_os_str() == "pbrt-v4"));
@@ -81,10 +81,25 @@ fn every_shared_scene_parses() {
     }
 }
 
-/// The shared pbrt-v4 scenes, until the reader knows pbrt-v4 (issue 15): all 14 are found, and
-/// each either parses or is refused with an error naming its file and line, never a panic.
+fn floats1(d: &NamedDesc, name: &str) -> f64 {
+    match data(d, name) {
+        ParamData::Float(v) if v.len() == 1 => v[0],
+        other => panic!("{}: {name} is {other:?}", d.kind),
+    }
+}
+
+fn spectrum_pairs<'a>(d: &'a NamedDesc, name: &str) -> &'a [f64] {
+    match data(d, name) {
+        ParamData::Spectrum(v) => v,
+        other => panic!("{}: {name} is {other:?}, not a spectrum", d.kind),
+    }
+}
+
+/// Every shared pbrt-v4 file (14) is read as pbrt-v4 (its folder says so),
+/// with pbrt-v4's defaults where it is silent; the four test files are
+/// checked in detail below.
 #[test]
-fn pbrt_v4_scenes_parse_or_fail_located() {
+fn pbrt_v4_scenes_parse_as_v4() {
     let dir = shared().join("scenes/pbrt-v4");
     let mut files = Vec::new();
     for sub in ["cornell-box", "killeroos", "veach-mis"] {
@@ -95,14 +110,155 @@ fn pbrt_v4_scenes_parse_or_fail_located() {
             }
         }
     }
+    files.sort();
     assert_eq!(files.len(), 14, "{files:?}");
     for p in &files {
-        if let Err(e) = parse_file(p, &ParseOptions::default()) {
-            let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            let msg = e.to_string();
-            assert!(msg.contains(&format!("{name}:")), "{}: {msg}", p.display());
-        }
+        let parsed = parse_file(p, &ParseOptions::default())
+            .unwrap_or_else(|e| panic!("{}:\n{e}", p.display()));
+        assert_eq!(parsed.version, PbrtVersion::V4, "{}", p.display());
+        assert_eq!(
+            parsed.version_reason,
+            VersionReason::Folder("pbrt-v4".into()),
+            "{}",
+            p.display()
+        );
+        let s = &parsed.scene;
+        assert!(!s.shapes.is_empty(), "{}", p.display());
+        assert_eq!(s.film.kind, "rgb", "{}", p.display());
+        // pbrt-v4 has no WorldEnd: no warning about it, and no warning at all here.
+        assert!(parsed.warnings.is_empty(), "{}: {:?}", p.display(), parsed.warnings);
+        // No PixelFilter anywhere: pbrt-v4's Gaussian.
+        assert_eq!(s.filter.kind, "gaussian");
+        assert_eq!(floats1(&s.filter, "xradius"), 1.5);
+        assert_eq!(floats1(&s.filter, "sigma"), 0.5);
+        // The default material is pbrt-v4's diffuse.
+        assert_eq!(s.materials[0].desc.kind, "diffuse");
     }
+    // Syntax alone says pbrt-v4 too, outside the folder.
+    let text = std::fs::read_to_string(dir.join("cornell-box/nyq-test.pbrt")).unwrap();
+    let p = nyquist_pbrt::parse_str(&text, "/elsewhere/c.pbrt", &ParseOptions::default()).unwrap();
+    assert_eq!(p.version, PbrtVersion::V4);
+    assert!(matches!(&p.version_reason, VersionReason::Syntax(w, 8) if w == "Film \"rgb\""), "{:?}", p.version_reason);
+}
+
+#[test]
+fn pbrt_v4_killeroo_coated_gold_facts() {
+    let p = scene("pbrt-v4/killeroos/nyq-test.pbrt");
+    let s = &p.scene;
+    assert_eq!(data(&s.film, "xresolution"), &ParamData::Int(vec![256]));
+    assert_eq!(data(&s.film, "yresolution"), &ParamData::Int(vec![192]));
+    assert_eq!(s.sampler.kind, "zsobol");
+    assert_eq!(data(&s.sampler, "pixelsamples"), &ParamData::Int(vec![16]));
+    // No Integrator: pbrt-v4's volpath, maxdepth 5.
+    assert_eq!(s.integrator.kind, "volpath");
+    assert_eq!(data(&s.integrator, "maxdepth"), &ParamData::Int(vec![5]));
+    // The gold killeroo: a coated conductor with SPD-file indices.
+    let k = s
+        .shapes
+        .iter()
+        .find(|sh| sh.desc.kind == "loopsubdiv")
+        .expect("the killeroo");
+    assert_eq!(data(&k.desc, "levels"), &ParamData::Int(vec![3]));
+    let m = &s.materials[k.material].desc;
+    assert_eq!(m.kind, "coatedconductor");
+    let eta = spectrum_pairs(m, "conductor.eta");
+    let kk = spectrum_pairs(m, "conductor.k");
+    // spds/Au.eta.spd and Au.k.spd: 56 pairs from 298.757 nm.
+    assert_eq!(eta.len(), 112);
+    assert_eq!(&eta[..2], &[298.757050, 1.795]);
+    assert_eq!(&kk[..2], &[298.757050, 1.920375]);
+    assert_eq!(floats1(m, "interface.roughness"), 0.02);
+    assert_eq!(floats1(m, "conductor.roughness"), 0.002);
+    // The disk light 800 above, facing down (ReverseOrientation), rgb L kept.
+    let disk = s.shapes.iter().find(|sh| sh.desc.kind == "disk").unwrap();
+    assert!(disk.reverse_orientation);
+    assert!(close(disk.object_to_world.point(Vec3::ZERO), Vec3::new(0.0, 0.0, 800.0), 1e-4));
+    let al = disk.area_light.as_ref().unwrap();
+    assert_eq!(al.kind, "diffuse");
+    assert_eq!(data(al, "L"), &ParamData::Rgb(vec![[50.0; 3]]));
+    // The distant light is in camera space (CoordSysTransform "camera").
+    assert_eq!(s.lights.len(), 1);
+    assert_eq!(s.lights[0].desc.kind, "distant");
+    let to_world = s.lights[0].light_to_world;
+    let cam = s.camera.camera_to_world;
+    for v in [Vec3::X, Vec3::Y, Vec3::Z] {
+        assert!(close(to_world.vector(v), cam.vector(v), 1e-5));
+    }
+    // The floor's palette-PNG lines, scaled by a float: pbrt-v4's "scale" texture.
+    let sgrid = s.textures.iter().find(|t| t.name == "sgrid").unwrap();
+    assert_eq!(sgrid.desc.kind, "scale");
+    assert_eq!(data(&sgrid.desc, "tex"), &ParamData::Texture("grid".into()));
+    assert_eq!(floats1(&sgrid.desc, "scale"), 0.5);
+}
+
+#[test]
+fn pbrt_v4_cornell_box_facts() {
+    let p = scene("pbrt-v4/cornell-box/nyq-test.pbrt");
+    let s = &p.scene;
+    assert_eq!(s.integrator.kind, "path");
+    assert_eq!(s.shapes.len(), 8);
+    // The glass sphere: default eta, and an unquoted bool.
+    let sphere = s.shapes.iter().find(|sh| sh.desc.kind == "sphere").unwrap();
+    let glass = &s.materials[sphere.material].desc;
+    assert_eq!(glass.kind, "dielectric");
+    assert_eq!(data(glass, "remaproughness"), &ParamData::Bool(vec![false]));
+    assert!(!glass.params.contains("eta"));
+    // The tall block: silver by named spectra (metal-Ag-eta/k).
+    let silver = s
+        .materials
+        .iter()
+        .find(|m| m.desc.kind == "conductor")
+        .map(|m| &m.desc)
+        .unwrap();
+    assert_eq!(&spectrum_pairs(silver, "eta")[..2], &[298.75705f32 as f64, 1.519f32 as f64]);
+    assert_eq!(&spectrum_pairs(silver, "k")[..2], &[298.75705f32 as f64, 1.08f32 as f64]);
+    assert_eq!(floats1(silver, "roughness"), 0.0025);
+    // The quad light: rgb L and a float scale, one-sided.
+    let light = s.shapes.iter().find(|sh| sh.area_light.is_some()).unwrap();
+    let al = light.area_light.as_ref().unwrap();
+    assert_eq!(data(al, "L"), &ParamData::Rgb(vec![[1.0; 3]]));
+    assert_eq!(floats1(al, "scale"), 20.0);
+    assert!(!al.params.contains("twosided"));
+}
+
+#[test]
+fn pbrt_v4_veach_mis_and_killeroo_simple_facts() {
+    let p = scene("pbrt-v4/veach-mis/nyq-test.pbrt");
+    let s = &p.scene;
+    let plates: Vec<_> = s.shapes.iter().filter(|sh| sh.desc.kind == "plymesh").collect();
+    assert_eq!(plates.len(), 5);
+    let rough: Vec<f64> = plates[..4]
+        .iter()
+        .map(|sh| {
+            let m = &s.materials[sh.material].desc;
+            assert_eq!(m.kind, "coateddiffuse");
+            assert_eq!(data(m, "remaproughness"), &ParamData::Bool(vec![false]));
+            floats1(m, "roughness")
+        })
+        .collect();
+    assert_eq!(rough, [0.005, 0.02, 0.05, 0.1]);
+    let lights: Vec<f64> = s
+        .shapes
+        .iter()
+        .filter(|sh| sh.desc.kind == "sphere")
+        .map(|sh| floats1(&sh.desc, "radius"))
+        .collect();
+    assert_eq!(lights, [0.5, 0.9, 0.3, 0.1, 0.03333]);
+    assert_eq!(data(&s.integrator, "maxdepth"), &ParamData::Int(vec![5]));
+
+    let p = scene("pbrt-v4/killeroos/nyq-test-simple.pbrt");
+    let s = &p.scene;
+    let loops: Vec<_> = s.shapes.iter().filter(|sh| sh.desc.kind == "loopsubdiv").collect();
+    assert_eq!(loops.len(), 2);
+    let kinds: Vec<(&str, f64)> = loops
+        .iter()
+        .map(|l| {
+            let m = &s.materials[l.material].desc;
+            (m.kind.as_str(), floats1(m, "roughness"))
+        })
+        .collect();
+    assert_eq!(kinds, [("coateddiffuse", 0.025), ("coateddiffuse", 0.15)]);
+    assert_eq!(s.integrator.kind, "volpath");
 }
 
 #[test]

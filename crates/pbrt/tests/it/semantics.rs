@@ -310,12 +310,19 @@ fn harmless_unsupported_features_warn_with_location_and_carry_on() {
         .map(|w| (w.loc.as_ref().unwrap().line, w.message.as_str()))
         .collect();
     let lines: Vec<u32> = w.iter().map(|x| x.0).collect();
-    assert_eq!(lines, [1, 2, 3, 4, 5, 6, 9, 13, 12], "{w:?}");
-    assert!(w[6].1.contains("ActiveTransform EndTime is ignored"));
+    // Media are read (lines 4-5 give no warning): the sphere is inside "fog".
+    assert_eq!(lines, [1, 2, 3, 6, 9, 13, 12], "{w:?}");
+    assert!(w[4].1.contains("ActiveTransform EndTime is ignored"));
     assert!(
-        w[8].1
+        w[6].1
             .contains("AttributeBegin has no matching AttributeEnd")
     );
+    assert_eq!(p.scene.media.len(), 1);
+    assert_eq!(p.scene.media[0].desc.kind, "homogeneous");
+    let mi = p.scene.shapes[0].medium_interface.as_ref().unwrap();
+    assert_eq!(mi.inside.as_deref(), Some("fog"));
+    assert_eq!(mi.outside, None);
+    assert_eq!(p.scene.camera_medium, None);
     // The end-time Translate did not move the sphere.
     assert!(p.scene.shapes[0].object_to_world.is_identity());
     assert!(

@@ -79,6 +79,7 @@ impl FresnelBlend {
             f: self.f(wo, wi),
             pdf,
             sampled: flags::REFLECTION | flags::GLOSSY,
+            proportional: false,
         })
     }
 

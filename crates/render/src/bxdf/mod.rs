@@ -4,8 +4,20 @@
 //! BxDFs, in world space at the [`Bsdf`] interface. A [`Bsdf`] holds up to
 //! [`MAX_BXDFS`] lobes by value (no allocation per hit); dispatch is a
 //! `match` over the closed set [`Bxdf`].
+//!
+//! pbrt-v4's lobes ([`DielectricBxdf`], [`ThinDielectricBxdf`],
+//! [`ConductorBxdf`], [`DiffuseTransmissionBxdf`], [`LayeredBxdf`]) are one
+//! lobe per BSDF, as in pbrt-v4: they take a separate 1D sample to choose
+//! between reflection and transmission ([`Bsdf::sample`]), and their
+//! samples carry their own value and density, which the BSDF returns
+//! unchanged (the layered lobe's are stochastic estimates).
 
+mod conductor;
+mod dielectric;
+mod diffuse_transmission;
 mod fresnel;
+mod layered;
+mod trowbridge;
 mod fresnel_blend;
 mod lambertian;
 mod microfacet;
@@ -20,6 +32,12 @@ pub use microfacet::{MicrofacetDistribution, roughness_to_alpha};
 pub use oren_nayar::OrenNayar;
 pub use specular::{SpecularReflection, SpecularTransmission, reflect, refract};
 pub use torrance_sparrow::TorranceSparrow;
+pub use conductor::ConductorBxdf;
+pub use dielectric::{DielectricBxdf, Mode, ReflTrans, ThinDielectricBxdf, refract_v4};
+pub use diffuse_transmission::DiffuseTransmissionBxdf;
+pub use layered::{LayerBase, LayeredBxdf};
+pub(crate) use layered::{hg_p, sample_hg};
+pub use trowbridge::{TrowbridgeReitz, roughness_to_alpha_v4};
 
 use std::f32::consts::{FRAC_1_PI, PI};
 
@@ -74,6 +92,10 @@ pub struct BsdfSample {
     pub pdf: f32,
     /// The kind of lobe that was sampled.
     pub sampled: u8,
+    /// True if `pdf` is only proportional to the density (the layered
+    /// lobe's walk density): `f / pdf` is the sample's weight, and MIS must
+    /// use [`Bsdf::pdf`] instead (pbrt-v4's `pdfIsProportional`).
+    pub proportional: bool,
 }
 
 /// One lobe.
@@ -91,6 +113,23 @@ pub enum Bxdf {
     SpecularTransmission(SpecularTransmission),
     /// Ashikhmin–Shirley diffuse + glossy coat (pbrt's `FresnelBlend`).
     FresnelBlend(FresnelBlend),
+    /// pbrt-v4's dielectric (smooth or rough), reflection and transmission.
+    Dielectric(DielectricBxdf),
+    /// pbrt-v4's thin dielectric slab.
+    ThinDielectric(ThinDielectricBxdf),
+    /// pbrt-v4's conductor (smooth or rough).
+    Conductor(ConductorBxdf),
+    /// pbrt-v4's diffuse reflection and transmission.
+    DiffuseTransmission(DiffuseTransmissionBxdf),
+    /// pbrt-v4's stochastic layered BSDF (coated diffuse / conductor).
+    Layered(LayeredBxdf),
+}
+
+/// A 1D value from a 2D sample, for pbrt-v4 lobes sampled through the
+/// two-value interface ([`Bxdf::sample_f`]): a hash of both values.
+fn uc_from(u: [f32; 2]) -> f32 {
+    let h = nyquist_sampling::rng::mix64(((u[0].to_bits() as u64) << 32) | u[1].to_bits() as u64);
+    ((h >> 40) as f32 / (1u64 << 24) as f32).min(nyquist_sampling::rng::ONE_MINUS_EPSILON_F32)
 }
 
 impl Bxdf {
@@ -103,6 +142,37 @@ impl Bxdf {
             Bxdf::SpecularReflection(_) => REFLECTION | SPECULAR,
             Bxdf::SpecularTransmission(_) => TRANSMISSION | SPECULAR,
             Bxdf::FresnelBlend(_) => REFLECTION | GLOSSY,
+            Bxdf::Dielectric(b) => b.flags(),
+            Bxdf::ThinDielectric(_) => REFLECTION | TRANSMISSION | SPECULAR,
+            Bxdf::Conductor(b) => b.flags(),
+            Bxdf::DiffuseTransmission(b) => b.flags(),
+            Bxdf::Layered(b) => b.flags(),
+        }
+    }
+
+    /// True for pbrt-v4's lobes (see the module notes).
+    pub fn is_v4(&self) -> bool {
+        matches!(
+            self,
+            Bxdf::Dielectric(_)
+                | Bxdf::ThinDielectric(_)
+                | Bxdf::Conductor(_)
+                | Bxdf::DiffuseTransmission(_)
+                | Bxdf::Layered(_)
+        )
+    }
+
+    /// Samples wi for wo with a 1D value `uc` (reflection or transmission,
+    /// for pbrt-v4's lobes) and a 2D value `u` (the direction); lobes of
+    /// pbrt-v1–v3 ignore `uc`.
+    pub fn sample(&self, wo: Vec3, uc: f32, u: [f32; 2]) -> Option<BsdfSample> {
+        match self {
+            Bxdf::Dielectric(b) => b.sample(wo, uc, u, Mode::Radiance, ReflTrans::ALL),
+            Bxdf::ThinDielectric(b) => b.sample(wo, uc),
+            Bxdf::Conductor(b) => b.sample(wo, u),
+            Bxdf::DiffuseTransmission(b) => b.sample(wo, uc, u),
+            Bxdf::Layered(b) => b.sample(wo, uc, u),
+            _ => self.sample_f(wo, u),
         }
     }
 
@@ -114,6 +184,11 @@ impl Bxdf {
             Bxdf::TorranceSparrow(b) => b.f(wo, wi),
             Bxdf::FresnelBlend(b) => b.f(wo, wi),
             Bxdf::SpecularReflection(_) | Bxdf::SpecularTransmission(_) => Rgb::BLACK,
+            Bxdf::Dielectric(b) => b.f(wo, wi, Mode::Radiance),
+            Bxdf::ThinDielectric(_) => Rgb::BLACK,
+            Bxdf::Conductor(b) => b.f(wo, wi),
+            Bxdf::DiffuseTransmission(b) => b.f(wo, wi),
+            Bxdf::Layered(b) => b.f(wo, wi),
         }
     }
 
@@ -131,12 +206,14 @@ impl Bxdf {
                     f: self.f(wo, wi),
                     pdf,
                     sampled: self.flags(),
+                    proportional: false,
                 })
             }
             Bxdf::TorranceSparrow(b) => b.sample_f(wo, u),
             Bxdf::FresnelBlend(b) => b.sample_f(wo, u),
             Bxdf::SpecularReflection(b) => b.sample_f(wo),
             Bxdf::SpecularTransmission(b) => b.sample_f(wo),
+            _ => self.sample(wo, uc_from(u), u),
         }
     }
 
@@ -153,6 +230,11 @@ impl Bxdf {
             Bxdf::TorranceSparrow(b) => b.pdf(wo, wi),
             Bxdf::FresnelBlend(b) => b.pdf(wo, wi),
             Bxdf::SpecularReflection(_) | Bxdf::SpecularTransmission(_) => 0.0,
+            Bxdf::Dielectric(b) => b.pdf(wo, wi, ReflTrans::ALL),
+            Bxdf::ThinDielectric(_) => 0.0,
+            Bxdf::Conductor(b) => b.pdf(wo, wi),
+            Bxdf::DiffuseTransmission(b) => b.pdf(wo, wi),
+            Bxdf::Layered(b) => b.pdf(wo, wi),
         }
     }
 }
@@ -237,6 +319,7 @@ impl Bsdf {
     pub fn eta(&self) -> Option<f32> {
         self.lobes().find_map(|b| match b {
             Bxdf::SpecularTransmission(t) => Some(t.eta_b / t.eta_a),
+            Bxdf::Dielectric(d) => Some(d.eta),
             _ => None,
         })
     }
@@ -298,6 +381,35 @@ impl Bsdf {
         self.sample_lobe(wo_w, comp, u_remapped, f)
     }
 
+    /// True if the BSDF holds a pbrt-v4 lobe, which wants a separate 1D
+    /// sample ([`Bsdf::sample`]).
+    pub fn wants_uc(&self) -> bool {
+        self.lobes().any(|b| b.is_v4())
+    }
+
+    /// Samples a direction with a separate 1D value `uc` (pbrt-v4's
+    /// interface): a single pbrt-v4 lobe gets `uc` and `u` and its sample is
+    /// returned as it is; otherwise this is [`Bsdf::sample_f`] with `u`.
+    pub fn sample(&self, wo_w: Vec3, uc: f32, u: [f32; 2], f: u8) -> Option<BsdfSample> {
+        if self.n == 1 {
+            if let Some(b) = self.bxdfs[0].filter(|b| b.is_v4() && b.flags() & f == b.flags()) {
+                let wo = self.to_local(wo_w);
+                if wo.z == 0.0 {
+                    return None;
+                }
+                let s = b.sample(wo, uc, u)?;
+                if s.pdf == 0.0 || s.f.is_black() {
+                    return None;
+                }
+                return Some(BsdfSample {
+                    wi: self.to_world(s.wi),
+                    ..s
+                });
+            }
+        }
+        self.sample_f(wo_w, u, f)
+    }
+
     /// As [`Bsdf::sample_f`], with the lobe chosen by its own value
     /// `u_component` (pbrt-v1's separate BSDF-component sample) and `u`
     /// used whole for the direction.
@@ -340,6 +452,10 @@ impl Bsdf {
         }
         let wi_w = self.to_world(s.wi);
         let mut out = BsdfSample { wi: wi_w, ..s };
+        if chosen.is_v4() && n == 1 {
+            // pbrt-v4's lobes return their own value and density.
+            return Some(out);
+        }
         let cf = chosen.flags();
         if cf & flags::SPECULAR == 0 && n > 1 {
             let mut pdf = s.pdf;

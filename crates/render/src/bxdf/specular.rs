@@ -49,6 +49,7 @@ impl SpecularReflection {
             f,
             pdf: 1.0,
             sampled: flags::REFLECTION | flags::SPECULAR,
+            proportional: false,
         })
     }
 }
@@ -88,6 +89,7 @@ impl SpecularTransmission {
             f,
             pdf: 1.0,
             sampled: flags::TRANSMISSION | flags::SPECULAR,
+            proportional: false,
         })
     }
 }

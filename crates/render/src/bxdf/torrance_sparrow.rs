@@ -53,6 +53,7 @@ impl TorranceSparrow {
             f: self.f(wo, wi),
             pdf,
             sampled: flags::REFLECTION | flags::GLOSSY,
+            proportional: false,
         })
     }
 

@@ -12,7 +12,12 @@
 //! | `triangle` | xwidth 2, ywidth 2 |
 //! | `gaussian` | xwidth 2, ywidth 2, alpha 2 |
 //! | `mitchell` | xwidth 2, ywidth 2, B 1/3, C 1/3 |
-//! | `sinc` | xwidth 4, ywidth 4, tau 3 (Lanczos-windowed sinc) |
+//! | `sinc` | xwidth 4, ywidth 4, tau 3 (Lanczos-windowed sinc; pbrt-v4's `lanczos`) |
+//!
+//! pbrt-v4 spells the radii `xradius`/`yradius` (accepted as synonyms) and
+//! gives the Gaussian a standard deviation `sigma` (α = 1/(2σ²)); the
+//! reader fills in pbrt-v4's defaults for pbrt-v4 files (Gaussian radius
+//! 1.5, sigma 0.5).
 
 mod r#box;
 mod gaussian;
@@ -46,7 +51,7 @@ pub trait Filter: Send + Sync + std::fmt::Debug {
     }
 }
 
-const XWIDTH: &str = "radius in x, in pixels (pbrt's xwidth)";
+const XWIDTH: &str = "radius in x, in pixels (pbrt's xwidth; pbrt-v4: xradius)";
 const YWIDTH: &str = "radius in y, in pixels (pbrt's ywidth)";
 
 /// The filters [`create_filter`] knows, with their parameters.
@@ -109,6 +114,12 @@ pub fn filter_infos() -> &'static [ComponentInfo] {
                     ty: "float",
                     default: "2",
                     doc: "falloff rate",
+                },
+                ParamDoc {
+                    name: "sigma",
+                    ty: "float",
+                    default: "0.5",
+                    doc: "pbrt-v4: standard deviation (alpha = 1/(2 sigma^2))",
                 },
             ],
         },
@@ -204,9 +215,10 @@ pub const MAX_FILTER_RADIUS: f32 = 64.0;
 /// Creates the filter `desc.kind` from pbrt-named parameters; unknown
 /// parameters and unknown filters are errors located at the directive.
 pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
+    let kind = if desc.kind == "lanczos" { "sinc" } else { desc.kind.as_str() };
     let info = filter_infos()
         .iter()
-        .find(|i| i.name == desc.kind)
+        .find(|i| i.name == kind)
         .ok_or_else(|| ParamError {
             loc: desc.loc.clone().or_else(|| desc.params.loc.clone()),
             message: format!(
@@ -229,9 +241,12 @@ pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
             })
             .unwrap_or(0.0)
     };
-    let rx = positive(desc, "xwidth", d("xwidth"))?;
-    let ry = positive(desc, "ywidth", d("ywidth"))?;
-    for (n, r) in [("xwidth", rx), ("ywidth", ry)] {
+    // pbrt-v4 names the radii xradius/yradius.
+    let xn = if desc.params.contains("xradius") { "xradius" } else { "xwidth" };
+    let yn = if desc.params.contains("yradius") { "yradius" } else { "ywidth" };
+    let rx = positive(desc, xn, d("xwidth"))?;
+    let ry = positive(desc, yn, d("ywidth"))?;
+    for (n, r) in [(xn, rx), (yn, ry)] {
         if r > MAX_FILTER_RADIUS {
             return Err(desc.params.error_at(
                 n,
@@ -245,7 +260,15 @@ pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
     let filter: Box<dyn Filter> = match info.name {
         "box" => Box::new(BoxFilter::new(radius)),
         "triangle" => Box::new(TriangleFilter::new(radius)),
-        "gaussian" => Box::new(GaussianFilter::new(radius, positive(desc, "alpha", 2.0)?)),
+        "gaussian" => {
+            let alpha = if desc.params.contains("sigma") {
+                let s = positive(desc, "sigma", 0.5)?;
+                1.0 / (2.0 * s * s)
+            } else {
+                positive(desc, "alpha", 2.0)?
+            };
+            Box::new(GaussianFilter::new(radius, alpha))
+        }
         "mitchell" => Box::new(MitchellFilter::new(
             radius,
             nonneg(desc, "B", 1.0 / 3.0)?,
@@ -254,7 +277,8 @@ pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
         "sinc" => Box::new(LanczosSincFilter::new(radius, positive(desc, "tau", 3.0)?)),
         _ => unreachable!("filter_infos and create_filter disagree"),
     };
-    let known: Vec<&str> = info.params.iter().map(|p| p.name).collect();
+    let mut known: Vec<&str> = info.params.iter().map(|p| p.name).collect();
+    known.extend(["xradius", "yradius"]);
     desc.params
         .check_all_used(&format!("PixelFilter \"{}\"", desc.kind), &known)?;
     Ok(filter)

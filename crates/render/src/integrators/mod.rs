@@ -46,10 +46,12 @@
 
 mod direct_lighting;
 mod path;
+mod volpath;
 mod whitted;
 
 pub use direct_lighting::{DirectLighting, LightStrategy, SampleLayout};
 pub use path::PathIntegrator;
+pub use volpath::VolPathIntegrator;
 pub use whitted::Whitted;
 
 use glam::Vec3;
@@ -176,10 +178,39 @@ pub fn integrator_infos() -> &'static [ComponentInfo] {
                     default: "uniform",
                     doc: "accepted; nyquist always picks lights uniformly",
                 },
+                LIGHTSAMPLER,
+                REGULARIZE,
+            ],
+        },
+        ComponentInfo {
+            name: "volpath",
+            doc: "pbrt-v4's default: path tracing through homogeneous participating media (also simplepath, simplevolpath)",
+            params: &[
+                ParamDoc {
+                    name: "maxdepth",
+                    ty: "integer",
+                    default: "5",
+                    doc: "path length",
+                },
+                LIGHTSAMPLER,
+                REGULARIZE,
             ],
         },
     ]
 }
+
+const LIGHTSAMPLER: ParamDoc = ParamDoc {
+    name: "lightsampler",
+    ty: "string",
+    default: "bvh",
+    doc: "pbrt-v4: accepted; nyquist picks lights uniformly",
+};
+const REGULARIZE: ParamDoc = ParamDoc {
+    name: "regularize",
+    ty: "bool",
+    default: "false",
+    doc: "pbrt-v4: accepted, no effect",
+};
 
 fn max_depth(desc: &NamedDesc) -> Result<u32, RenderError> {
     let d = desc.params.int("maxdepth", 5)?;
@@ -231,10 +262,19 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
         "whitted" => Box::new(Whitted::new(max_depth(desc)?)),
         "path" => {
             let _ = p.string("lightsamplestrategy", "uniform")?;
+            let _ = p.string("lightsampler", "bvh")?;
+            let _ = p.bool("regularize", false)?;
             Box::new(PathIntegrator::new(
                 max_depth(desc)?,
                 p.float("rrthreshold", 1.0)?,
             ))
+        }
+        "volpath" | "simplepath" | "simplevolpath" => {
+            let _ = p.string("lightsampler", "bvh")?;
+            let _ = p.bool("regularize", false)?;
+            let _ = p.bool("samplelights", true)?;
+            let _ = p.bool("samplebsdf", true)?;
+            Box::new(VolPathIntegrator::new(max_depth(desc)?))
         }
         other => {
             return Err(RenderError::scene(
@@ -327,6 +367,11 @@ pub(crate) fn estimate_direct(
             None => bsdf.sample_f(wo, u_scatter, bf),
         };
         if let Some(bs) = bs {
+            // A specular sample of a lobe that is not itself specular (pbrt-v4's
+            // layered coat) is a delta the path's own bounce accounts for.
+            if bs.sampled & flags::SPECULAR != 0 && bsdf.wants_uc() {
+                return ld;
+            }
             let f = bs.f * bs.wi.dot(ns).abs();
             if !f.is_black() && bs.pdf > 0.0 {
                 let mut weight = 1.0;
@@ -337,7 +382,13 @@ pub(crate) fn estimate_direct(
                     if lp == 0.0 {
                         return ld;
                     }
-                    weight = power_heuristic(1.0, bs.pdf, 1.0, lp);
+                    // A layered sample's density is only proportional: MIS uses the BSDF's.
+                    let bp = if bs.proportional {
+                        bsdf.pdf(wo, bs.wi, bf)
+                    } else {
+                        bs.pdf
+                    };
+                    weight = power_heuristic(1.0, bp, 1.0, lp);
                 }
                 counts.secondary += 1;
                 let li = match scene.intersect(&ray) {

@@ -75,8 +75,14 @@ impl Integrator for PathIntegrator {
             if bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
                 l += beta * sample_one_light(&si, &bsdf, wo, scene, sampler, counts);
             }
-            let u = sampler.get_2d();
-            let Some(bs) = bsdf.sample_f(wo, u, flags::ALL) else {
+            // pbrt-v4's lobes take a 1D sample first (as pbrt-v4 does).
+            let bs = if bsdf.wants_uc() {
+                let uc = sampler.get_1d();
+                bsdf.sample(wo, uc, sampler.get_2d(), flags::ALL)
+            } else {
+                bsdf.sample_f(wo, sampler.get_2d(), flags::ALL)
+            };
+            let Some(bs) = bs else {
                 break;
             };
             if bs.f.is_black() || bs.pdf == 0.0 {

@@ -103,6 +103,12 @@ const SCALE: ParamDoc = ParamDoc {
     default: "1",
     doc: "factor on the emission (pbrt-v3)",
 };
+const POWER: ParamDoc = ParamDoc {
+    name: "power",
+    ty: "float",
+    default: "",
+    doc: "pbrt-v4: scale the light to emit this power",
+};
 const NSAMPLES: ParamDoc = ParamDoc {
     name: "nsamples",
     ty: "integer",
@@ -130,6 +136,7 @@ pub fn light_infos() -> &'static [ComponentInfo] {
                     doc: "position",
                 },
                 SCALE,
+                POWER,
             ],
         },
         ComponentInfo {
@@ -166,7 +173,14 @@ pub fn light_infos() -> &'static [ComponentInfo] {
                     default: "5",
                     doc: "width of the falloff, degrees",
                 },
+                ParamDoc {
+                    name: "falloff",
+                    ty: "string",
+                    default: "delta4",
+                    doc: "nyquist: delta4 (pbrt-v3) or smoothstep (pbrt-v4; the reader sets it for pbrt-v4 files)",
+                },
                 SCALE,
+                POWER,
             ],
         },
         ComponentInfo {
@@ -190,6 +204,12 @@ pub fn light_infos() -> &'static [ComponentInfo] {
                     ty: "point",
                     default: "0 0 1",
                     doc: "",
+                },
+                ParamDoc {
+                    name: "illuminance",
+                    ty: "float",
+                    default: "",
+                    doc: "pbrt-v4: scale L to this irradiance at normal incidence",
                 },
                 SCALE,
             ],
@@ -232,6 +252,7 @@ pub fn light_infos() -> &'static [ComponentInfo] {
                     doc: "emit on both sides",
                 },
                 SCALE,
+                POWER,
             ],
         },
     ]
@@ -247,8 +268,36 @@ fn known(kind: &str) -> Vec<&'static str> {
     v
 }
 
+/// `scale`: an RGB factor (pbrt-v3) or a float (pbrt-v4).
 fn scale(p: &ParamSet) -> Result<Rgb, RenderError> {
+    if let Some(q) = p.iter().find(|q| q.name == "scale") {
+        if let nyquist_scene::params::ParamData::Float(_) = q.data {
+            return Ok(Rgb::splat(p.float("scale", 1.0)?));
+        }
+    }
     Ok(p.rgb("scale", Rgb::WHITE)?)
+}
+
+/// An emitted colour (`L`, `I`): rgb, blackbody or a sampled spectrum.
+fn emission(p: &ParamSet, name: &str) -> Result<Rgb, RenderError> {
+    Ok(p.rgb_emission(name, Rgb::WHITE)?)
+}
+
+/// pbrt-v4's `power` (W, photometric: the luminance-1 spectrum's units) of
+/// a light: the factor that makes its emitted power `power` given the
+/// power `k_e` it emits at scale 1, or 1 if `power` is absent.
+fn power_factor(p: &ParamSet, colour: Rgb, k_e: f32) -> Result<f32, RenderError> {
+    let phi = p.float("power", -1.0)?;
+    if phi <= 0.0 {
+        return Ok(1.0);
+    }
+    let k = k_e * colour.luminance();
+    if !(k > 0.0 && k.is_finite()) {
+        return Err(p
+            .error_at("power", "\"power\" cannot be met: the light emits nothing at scale 1")
+            .into());
+    }
+    Ok(phi / k)
 }
 
 fn nsamples(p: &ParamSet) -> Result<u32, RenderError> {
@@ -280,25 +329,55 @@ pub fn create_light(
     let loc = desc.desc.loc.clone().or_else(|| p.loc.clone());
     let light: Arc<dyn Light> = match kind {
         "point" => {
-            let i = p.rgb("I", Rgb::WHITE)? * scale(p)?;
+            let i = emission(p, "I")?;
+            let i = i * scale(p)? * power_factor(p, i, 4.0 * std::f32::consts::PI)?;
             Arc::new(PointLight {
                 p: t.point(p.vec3("from", Vec3::ZERO)?),
                 i,
             })
         }
         "spot" => {
-            let i = p.rgb("I", Rgb::WHITE)? * scale(p)?;
+            let i = emission(p, "I")?;
             let from = p.vec3("from", Vec3::ZERO)?;
             let to = p.vec3("to", Vec3::Z)?;
             let cone = p.float("coneangle", 30.0)?;
             let delta = p.float("conedelta", 5.0)?;
+            let smooth = match p.string("falloff", "delta4")?.as_str() {
+                "delta4" => false,
+                "smoothstep" => true,
+                other => {
+                    return Err(p
+                        .error_at(
+                            "falloff",
+                            format!("unknown spot falloff \"{other}\" (delta4 or smoothstep)"),
+                        )
+                        .into());
+                }
+            };
+            // pbrt-v4: power = I 2π (1 − ½(cos_start + cos_end)).
+            let (c0, c1) = (
+                (cone - delta).to_radians().cos(),
+                cone.to_radians().cos(),
+            );
+            let k_e = 2.0 * std::f32::consts::PI * (1.0 - 0.5 * (c0 + c1));
+            let i = i * scale(p)? * power_factor(p, i, k_e)?;
             let dir = t.vector(to - from).try_normalize().ok_or_else(|| {
                 RenderError::from(p.error_at("to", "spot light: \"from\" and \"to\" coincide"))
             })?;
-            Arc::new(SpotLight::new(t.point(from), dir, i, cone, delta))
+            let mut s = SpotLight::new(t.point(from), dir, i, cone, delta);
+            s.smoothstep = smooth;
+            Arc::new(s)
         }
         "distant" => {
-            let l = p.rgb("L", Rgb::WHITE)? * scale(p)?;
+            let l = emission(p, "L")?;
+            // pbrt-v4's "illuminance": the irradiance at normal incidence.
+            let e = p.float("illuminance", -1.0)?;
+            let l = if e > 0.0 && l.luminance() > 0.0 {
+                l * (e / l.luminance())
+            } else {
+                l
+            };
+            let l = l * scale(p)?;
             let from = p.vec3("from", Vec3::ZERO)?;
             let to = p.vec3("to", Vec3::Z)?;
             let w = t.vector(from - to).try_normalize().ok_or_else(|| {
@@ -307,7 +386,7 @@ pub fn create_light(
             Arc::new(DistantLight { w, l })
         }
         "infinite" | "exinfinite" => {
-            let l = p.rgb("L", Rgb::WHITE)? * scale(p)?;
+            let l = emission(p, "L")? * scale(p)?;
             let n = nsamples(p)?;
             let map = match p.filename("mapname")? {
                 None => None,
@@ -347,6 +426,9 @@ pub struct AreaLightSettings {
     pub n_samples: u32,
     /// Emits on both sides.
     pub two_sided: bool,
+    /// pbrt-v4's `power`: if positive, the emitted power of the whole shape
+    /// (applied by [`AreaLightSettings::scaled_for_area`]).
+    pub power: f32,
 }
 
 impl AreaLightSettings {
@@ -362,16 +444,32 @@ impl AreaLightSettings {
                 ),
             ));
         }
+        let l = emission(p, "L")? * scale(p)?;
         let s = AreaLightSettings {
-            l: p.rgb("L", Rgb::WHITE)? * scale(p)?,
+            l,
             n_samples: nsamples(p)?,
             two_sided: p.bool("twosided", false)?,
+            power: p.float("power", -1.0)?,
         };
         p.check_all_used(
             &format!("AreaLightSource \"{}\"", desc.kind),
             &known("area"),
         )?;
         Ok(s)
+    }
+
+    /// The settings with `L` scaled so that a shape of total area `area`
+    /// emits `power` (pbrt-v4: Φ = π A L, twice for two-sided lights).
+    pub fn scaled_for_area(&self, area: f32) -> AreaLightSettings {
+        let mut s = *self;
+        if self.power > 0.0 {
+            let k = std::f32::consts::PI * area * if self.two_sided { 2.0 } else { 1.0 };
+            let y = self.l.luminance();
+            if k > 0.0 && y > 0.0 {
+                s.l = self.l * (self.power / (k * y));
+            }
+        }
+        s
     }
 
     /// The light of one shape part.

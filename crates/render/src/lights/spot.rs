@@ -7,7 +7,8 @@ use super::{Light, LightSample, Visibility};
 
 /// A point light inside a cone: full intensity within `coneangle −
 /// conedelta` of the axis, none beyond `coneangle`, a `δ⁴` falloff between
-/// (δ the normalised cosine; pbrt's spot light).
+/// (δ the normalised cosine; pbrt-v3's spot light), or pbrt-v4's smoothstep
+/// `δ²(3 − 2δ)`.
 #[derive(Clone, Copy, Debug)]
 pub struct SpotLight {
     p: Vec3,
@@ -15,6 +16,8 @@ pub struct SpotLight {
     i: Rgb,
     cos_total: f32,
     cos_falloff: f32,
+    /// pbrt-v4's smoothstep falloff instead of pbrt-v3's δ⁴.
+    pub smoothstep: bool,
 }
 
 impl SpotLight {
@@ -26,6 +29,7 @@ impl SpotLight {
             i,
             cos_total: cone_angle.to_radians().cos(),
             cos_falloff: (cone_angle - cone_delta).to_radians().cos(),
+            smoothstep: false,
         }
     }
 
@@ -38,7 +42,11 @@ impl SpotLight {
             1.0
         } else {
             let d = (c - self.cos_total) / (self.cos_falloff - self.cos_total);
-            d * d * d * d
+            if self.smoothstep {
+                d * d * (3.0 - 2.0 * d)
+            } else {
+                d * d * d * d
+            }
         }
     }
 }

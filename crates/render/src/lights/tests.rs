@@ -135,13 +135,26 @@ fn area_light_settings_and_errors() {
     assert_eq!(s.l, Rgb::splat(2.0));
     assert!(!s.two_sided);
     let d = NamedDesc::new("area")
-        .with_params(ParamSet::new().with("power", ParamData::Float(vec![2.0])));
+        .with_params(ParamSet::new().with("powr", ParamData::Float(vec![2.0])));
     assert!(
         AreaLightSettings::from_desc(&d)
             .unwrap_err()
             .to_string()
             .contains("unknown parameter")
     );
+    // pbrt-v4's power: Φ = π A L (twice for two-sided), whatever L was.
+    let d = NamedDesc::new("diffuse").with_params(
+        ParamSet::new()
+            .with("L", ParamData::Rgb(vec![[3.0, 3.0, 3.0]]))
+            .with("scale", ParamData::Float(vec![2.0]))
+            .with("power", ParamData::Float(vec![100.0]))
+            .with("twosided", ParamData::Bool(vec![true])),
+    );
+    let s = AreaLightSettings::from_desc(&d).unwrap();
+    assert_eq!(s.l, Rgb::splat(6.0));
+    let scaled = s.scaled_for_area(4.0);
+    let phi = std::f32::consts::PI * 4.0 * 2.0 * scaled.l.luminance();
+    assert!((phi - 100.0).abs() < 1e-3, "{phi}");
     let d = LightDesc {
         desc: NamedDesc::new("goniometric"),
         light_to_world: Transform::IDENTITY,

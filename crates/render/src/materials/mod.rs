@@ -11,6 +11,19 @@
 //! | `uber` | Lambert + glossy + specular reflection + transmission + opacity |
 //! | `none`, `interface` | no surface: rays pass through |
 //!
+//! pbrt-v4's materials (their own modules; roughness maps to α = √roughness
+//! when `remaproughness` is true, as in pbrt-v4):
+//!
+//! | name | lobe |
+//! |---|---|
+//! | `diffuse` | Lambert(reflectance) |
+//! | `dielectric` | smooth or rough (Walter et al. 2007) dielectric, one lobe for reflection and transmission |
+//! | `thindielectric` | thin slab: mirror + straight-through transmission |
+//! | `conductor` | smooth or rough conductor, η/k from spectra (fitted per channel), RGB, or `reflectance` |
+//! | `coateddiffuse`, `coatedconductor` | pbrt-v4's stochastic layered BSDF |
+//! | `diffusetransmission` | Lambertian reflection and transmission |
+//! | `mix` | one of two named materials chosen per hit, the second with probability `amount` |
+//!
 //! Roughness follows pbrt-v3: with `remaproughness` true (the default) a
 //! roughness is mapped to the microfacet α by [`roughness_to_alpha`], else
 //! it *is* α. nyquist adds one parameter, `string distribution`:
@@ -24,15 +37,28 @@
 //! ([`Bumped`]).
 
 mod bump;
+mod coated;
+mod conductor;
+mod dielectric;
+mod diffuse;
+mod diffuse_transmission;
 mod glass;
 mod matte;
 mod metal;
 mod mirror;
+mod mix;
 mod plastic;
 mod substrate;
 mod uber;
+mod v4_params;
 
 pub use bump::{Bumped, bump_interaction};
+pub use coated::{CoatedConductor, CoatedDiffuse};
+pub use conductor::Conductor;
+pub use dielectric::{Dielectric, ThinDielectric};
+pub use diffuse::Diffuse;
+pub use diffuse_transmission::DiffuseTransmission;
+pub use mix::MixMaterial;
 pub use glass::Glass;
 pub use matte::Matte;
 pub use metal::Metal;
@@ -41,6 +67,7 @@ pub use plastic::Plastic;
 pub use substrate::Substrate;
 pub use uber::Uber;
 
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use nyquist_scene::SurfaceInteraction;
@@ -435,12 +462,289 @@ pub fn material_infos() -> &'static [ComponentInfo] {
             ],
         },
         ComponentInfo {
+            name: "diffuse",
+            doc: "pbrt-v4: Lambertian reflection",
+            params: &[
+                ParamDoc {
+                    name: "reflectance",
+                    ty: "spectrum texture",
+                    default: "0.5",
+                    doc: "albedo (rgb, spectrum or texture)",
+                },
+                DISPLACEMENT,
+            ],
+        },
+        ComponentInfo {
+            name: "dielectric",
+            doc: "pbrt-v4: smooth or rough (Walter et al. 2007) dielectric",
+            params: &[
+                V4_ETA,
+                V4_ROUGH,
+                V4_UROUGH,
+                V4_VROUGH,
+                V4_REMAP,
+                DISPLACEMENT,
+            ],
+        },
+        ComponentInfo {
+            name: "thindielectric",
+            doc: "pbrt-v4: thin slab, mirror reflection and undeviated transmission",
+            params: &[V4_ETA, DISPLACEMENT],
+        },
+        ComponentInfo {
+            name: "conductor",
+            doc: "pbrt-v4: smooth or rough conductor; spectral eta/k fitted per channel",
+            params: &[
+                ParamDoc {
+                    name: "eta",
+                    ty: "spectrum texture",
+                    default: "metal-Cu-eta",
+                    doc: "real index (named spectrum, SPD file, pairs or rgb)",
+                },
+                ParamDoc {
+                    name: "k",
+                    ty: "spectrum texture",
+                    default: "metal-Cu-k",
+                    doc: "absorption",
+                },
+                ParamDoc {
+                    name: "reflectance",
+                    ty: "spectrum texture",
+                    default: "",
+                    doc: "instead of eta/k: eta 1, k = 2 sqrt(r)/sqrt(1-r)",
+                },
+                V4_ROUGH,
+                V4_UROUGH,
+                V4_VROUGH,
+                V4_REMAP,
+                DISPLACEMENT,
+            ],
+        },
+        ComponentInfo {
+            name: "coateddiffuse",
+            doc: "pbrt-v4: dielectric coat over a diffuse base (stochastic layered BSDF)",
+            params: &[
+                ParamDoc {
+                    name: "reflectance",
+                    ty: "spectrum texture",
+                    default: "0.5",
+                    doc: "base albedo",
+                },
+                V4_ROUGH,
+                V4_UROUGH,
+                V4_VROUGH,
+                V4_ETA,
+                THICKNESS,
+                ALBEDO,
+                G,
+                MAXDEPTH,
+                NSAMPLES,
+                V4_REMAP,
+                DISPLACEMENT,
+            ],
+        },
+        ComponentInfo {
+            name: "coatedconductor",
+            doc: "pbrt-v4: dielectric coat over a conductor (stochastic layered BSDF)",
+            params: &[
+                ParamDoc {
+                    name: "interface.roughness",
+                    ty: "float texture",
+                    default: "0",
+                    doc: "coat roughness (also interface.uroughness/.vroughness)",
+                },
+                ParamDoc {
+                    name: "interface.uroughness",
+                    ty: "float texture",
+                    default: "interface.roughness",
+                    doc: "",
+                },
+                ParamDoc {
+                    name: "interface.vroughness",
+                    ty: "float texture",
+                    default: "interface.roughness",
+                    doc: "",
+                },
+                ParamDoc {
+                    name: "interface.eta",
+                    ty: "float or spectrum",
+                    default: "1.5",
+                    doc: "coat index",
+                },
+                ParamDoc {
+                    name: "conductor.roughness",
+                    ty: "float texture",
+                    default: "0",
+                    doc: "base roughness (also conductor.uroughness/.vroughness)",
+                },
+                ParamDoc {
+                    name: "conductor.uroughness",
+                    ty: "float texture",
+                    default: "conductor.roughness",
+                    doc: "",
+                },
+                ParamDoc {
+                    name: "conductor.vroughness",
+                    ty: "float texture",
+                    default: "conductor.roughness",
+                    doc: "",
+                },
+                ParamDoc {
+                    name: "conductor.eta",
+                    ty: "spectrum texture",
+                    default: "metal-Cu-eta",
+                    doc: "base real index (relative to the coat)",
+                },
+                ParamDoc {
+                    name: "conductor.k",
+                    ty: "spectrum texture",
+                    default: "metal-Cu-k",
+                    doc: "base absorption",
+                },
+                ParamDoc {
+                    name: "reflectance",
+                    ty: "spectrum texture",
+                    default: "",
+                    doc: "instead of conductor.eta/k",
+                },
+                THICKNESS,
+                ALBEDO,
+                G,
+                MAXDEPTH,
+                NSAMPLES,
+                V4_REMAP,
+                DISPLACEMENT,
+            ],
+        },
+        ComponentInfo {
+            name: "diffusetransmission",
+            doc: "pbrt-v4: Lambertian reflection and transmission",
+            params: &[
+                ParamDoc {
+                    name: "reflectance",
+                    ty: "spectrum texture",
+                    default: "0.25",
+                    doc: "",
+                },
+                ParamDoc {
+                    name: "transmittance",
+                    ty: "spectrum texture",
+                    default: "0.25",
+                    doc: "",
+                },
+                ParamDoc {
+                    name: "scale",
+                    ty: "float",
+                    default: "1",
+                    doc: "factor on both",
+                },
+                DISPLACEMENT,
+            ],
+        },
+        ComponentInfo {
+            name: "mix",
+            doc: "one of two named materials per hit (pbrt-v4: the second with probability amount)",
+            params: &[
+                ParamDoc {
+                    name: "materials",
+                    ty: "string[2]",
+                    default: "",
+                    doc: "pbrt-v4: the two named materials",
+                },
+                ParamDoc {
+                    name: "namedmaterial1",
+                    ty: "string",
+                    default: "",
+                    doc: "pbrt-v3: weighted by amount",
+                },
+                ParamDoc {
+                    name: "namedmaterial2",
+                    ty: "string",
+                    default: "",
+                    doc: "pbrt-v3: weighted by 1 - amount",
+                },
+                ParamDoc {
+                    name: "amount",
+                    ty: "float texture",
+                    default: "0.5",
+                    doc: "mixing weight",
+                },
+            ],
+        },
+        ComponentInfo {
             name: "none",
             doc: "no surface (rays pass through); also `interface`",
             params: &[],
         },
     ]
 }
+
+const DISPLACEMENT: ParamDoc = ParamDoc {
+    name: "displacement",
+    ty: "float texture",
+    default: "",
+    doc: "pbrt-v4 bump map (as bumpmap)",
+};
+const V4_ETA: ParamDoc = ParamDoc {
+    name: "eta",
+    ty: "float or spectrum",
+    default: "1.5",
+    doc: "index of refraction; a spectrum is averaged with weight y*D65",
+};
+const V4_ROUGH: ParamDoc = ParamDoc {
+    name: "roughness",
+    ty: "float texture",
+    default: "0",
+    doc: "microfacet roughness (0: smooth)",
+};
+const V4_UROUGH: ParamDoc = ParamDoc {
+    name: "uroughness",
+    ty: "float texture",
+    default: "roughness",
+    doc: "along u",
+};
+const V4_VROUGH: ParamDoc = ParamDoc {
+    name: "vroughness",
+    ty: "float texture",
+    default: "roughness",
+    doc: "along v",
+};
+const V4_REMAP: ParamDoc = ParamDoc {
+    name: "remaproughness",
+    ty: "bool",
+    default: "true",
+    doc: "alpha = sqrt(roughness) (pbrt-v4); false: roughness is alpha",
+};
+const THICKNESS: ParamDoc = ParamDoc {
+    name: "thickness",
+    ty: "float texture",
+    default: "0.01",
+    doc: "layer thickness",
+};
+const ALBEDO: ParamDoc = ParamDoc {
+    name: "albedo",
+    ty: "spectrum texture",
+    default: "0",
+    doc: "scattering albedo of the layer's medium",
+};
+const G: ParamDoc = ParamDoc {
+    name: "g",
+    ty: "float texture",
+    default: "0",
+    doc: "Henyey-Greenstein asymmetry of the layer's medium",
+};
+const MAXDEPTH: ParamDoc = ParamDoc {
+    name: "maxdepth",
+    ty: "integer",
+    default: "10",
+    doc: "most scattering events per random walk",
+};
+const NSAMPLES: ParamDoc = ParamDoc {
+    name: "nsamples",
+    ty: "integer",
+    default: "1",
+    doc: "random walks per evaluation",
+};
 
 fn index_param(p: &ParamSet) -> Result<f32, RenderError> {
     let eta = if p.contains("eta") {
@@ -461,10 +765,77 @@ fn index_param(p: &ParamSet) -> Result<f32, RenderError> {
 }
 
 /// Creates a material from its description. Unknown types become matte
-/// with a warning; unknown parameters of known types are errors.
+/// with a warning; unknown parameters of known types are errors. A `mix`
+/// here has no named materials to refer to: see [`create_material_with`].
 pub fn create_material(
     desc: &MaterialDesc,
     textures: &TextureTable,
+    warnings: &mut Vec<String>,
+) -> Result<Arc<dyn Material>, RenderError> {
+    create_material_with(desc, textures, &HashMap::new(), warnings)
+}
+
+/// The materials named so far (`MakeNamedMaterial`), for `mix`.
+pub type NamedMaterials = HashMap<String, Arc<dyn Material>>;
+
+/// The two materials of a `mix`: pbrt-v4's `"string materials" [a b]`
+/// (b chosen with probability `amount`) or pbrt-v3's `namedmaterial1`/
+/// `namedmaterial2` (1 weighted by `amount`), as (first, second).
+fn mix_materials(
+    p: &ParamSet,
+    named: &NamedMaterials,
+) -> Result<(Arc<dyn Material>, Arc<dyn Material>), RenderError> {
+    let (names, param): (Vec<String>, &str) = if p.contains("materials") {
+        let v = match p.find("materials").map(|q| q.data.clone()) {
+            Some(nyquist_scene::params::ParamData::Str(v)) => v,
+            _ => {
+                return Err(p
+                    .error_at("materials", "\"materials\" must be two strings")
+                    .into());
+            }
+        };
+        if v.len() != 2 {
+            return Err(p
+                .error_at(
+                    "materials",
+                    format!("mix needs exactly 2 material names, got {}", v.len()),
+                )
+                .into());
+        }
+        (v, "materials")
+    } else {
+        // pbrt-v3 weights namedmaterial1 by amount: it is the "second".
+        let a = p.string("namedmaterial2", "")?;
+        let b = p.string("namedmaterial1", "")?;
+        (vec![a, b], "namedmaterial1")
+    };
+    let get = |n: &str| -> Result<Arc<dyn Material>, RenderError> {
+        named.get(n).cloned().ok_or_else(|| {
+            let mut known: Vec<&str> = named.keys().map(|s| s.as_str()).collect();
+            known.sort_unstable();
+            p.error_at(
+                param,
+                format!(
+                    "mix: unknown named material \"{n}\" (defined before it: {})",
+                    if known.is_empty() {
+                        "none".to_string()
+                    } else {
+                        known.join(", ")
+                    }
+                ),
+            )
+            .into()
+        })
+    };
+    Ok((get(&names[0])?, get(&names[1])?))
+}
+
+/// [`create_material`] with the named materials defined before this one
+/// (which pbrt's `mix` refers to).
+pub fn create_material_with(
+    desc: &MaterialDesc,
+    textures: &TextureTable,
+    named: &NamedMaterials,
     warnings: &mut Vec<String>,
 ) -> Result<Arc<dyn Material>, RenderError> {
     let p = &desc.desc.params;
@@ -472,9 +843,18 @@ pub fn create_material(
     let kind = desc.desc.kind.as_str();
     let bump = if p.contains("bumpmap") {
         Some(float_param(p, "bumpmap", 0.0, textures)?)
+    } else if p.contains("displacement") {
+        Some(float_param(p, "displacement", 0.0, textures)?)
     } else {
         None
     };
+    if p.contains("normalmap") {
+        p.mark_used("normalmap");
+        warnings.push(warn_at(
+            &loc,
+            "normal maps (\"normalmap\") are not supported: the geometric shading normal is used",
+        ));
+    }
     let m: Arc<dyn Material> = match kind {
         "matte" => Arc::new(Matte::new(p, textures)?),
         "plastic" => Arc::new(Plastic::new(p, textures)?),
@@ -493,6 +873,21 @@ pub fn create_material(
         "substrate" => Arc::new(Substrate::new(p, textures)?),
         "uber" => Arc::new(Uber::new(p, textures, index_param(p)?)?),
         "none" | "interface" | "" => Arc::new(NoMaterial),
+        "diffuse" => Arc::new(Diffuse::new(p, textures)?),
+        "dielectric" => Arc::new(Dielectric::new(p, textures)?),
+        "thindielectric" => Arc::new(ThinDielectric::new(p)?),
+        "conductor" => Arc::new(Conductor::new(p, textures)?),
+        "coateddiffuse" => Arc::new(CoatedDiffuse::new(p, textures)?),
+        "coatedconductor" => Arc::new(CoatedConductor::new(p, textures)?),
+        "diffusetransmission" => Arc::new(DiffuseTransmission::new(p, textures)?),
+        "mix" => {
+            let (first, second) = mix_materials(p, named)?;
+            Arc::new(MixMaterial {
+                first,
+                second,
+                amount: float_param(p, "amount", 0.5, textures)?,
+            })
+        }
         other => {
             warnings.push(warn_at(
                 &loc,

@@ -5,7 +5,7 @@
 //! | `constant` | `value` |
 //! | `checkerboard` | 2D (`dimension` 2, with a 2D mapping) or 3D (`dimension` 3, texture-space point) checks of `tex1`/`tex2`; `aamode` `none` or `closedform` (pbrt's box-filtered closed form over the pixel footprint from ray differentials) |
 //! | `imagemap` | an EXR or PNG image, bilinear or trilinear (MIP-map) lookups, `wrap` repeat/black/clamp, `scale`, `invert`, `gamma` (PNG: sRGB decoding by default) |
-//! | `scale` | `tex1 * tex2` |
+//! | `scale` | `tex1 * tex2`, or pbrt-v4's `tex * scale` (a float texture) |
 //! | `mix` | `(1 - amount) tex1 + amount tex2` |
 //!
 //! 2D textures share pbrt's mapping parameters: `mapping` (`uv`, `spherical`,
@@ -270,7 +270,7 @@ pub fn texture_infos() -> &'static [ComponentInfo] {
         },
         ComponentInfo {
             name: "scale",
-            doc: "tex1 * tex2",
+            doc: "tex1 * tex2 (pbrt-v1-v3), or tex * scale (pbrt-v4)",
             params: &[
                 ParamDoc {
                     name: "tex1",
@@ -283,6 +283,18 @@ pub fn texture_infos() -> &'static [ComponentInfo] {
                     ty: "float/rgb texture",
                     default: "1",
                     doc: "second factor",
+                },
+                ParamDoc {
+                    name: "tex",
+                    ty: "float/rgb texture",
+                    default: "1",
+                    doc: "pbrt-v4: the texture",
+                },
+                ParamDoc {
+                    name: "scale",
+                    ty: "float texture",
+                    default: "1",
+                    doc: "pbrt-v4: its scale",
                 },
             ],
         },
@@ -493,6 +505,14 @@ impl TextureTable {
         let kind = desc.desc.kind.as_str();
         let tex: Arc<dyn Texture<T>> = match kind {
             "constant" => tex_param::<T>(p, "value", T::splat(1.0), self)?,
+            // pbrt-v4: "tex" times the float texture "scale".
+            "scale" if p.contains("tex") || p.contains("scale") => Arc::new(ScaleTexture {
+                tex1: tex_param::<T>(p, "tex", T::splat(1.0), self)?,
+                tex2: Arc::new(scale::FloatAs {
+                    tex: tex_param::<f32>(p, "scale", 1.0, self)?,
+                    _t: std::marker::PhantomData,
+                }),
+            }),
             "scale" => Arc::new(ScaleTexture {
                 tex1: tex_param::<T>(p, "tex1", T::splat(1.0), self)?,
                 tex2: tex_param::<T>(p, "tex2", T::splat(1.0), self)?,

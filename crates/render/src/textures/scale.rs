@@ -18,3 +18,19 @@ impl<T: TexValue> Texture<T> for ScaleTexture<T> {
         self.tex1.evaluate(ctx).times(self.tex2.evaluate(ctx))
     }
 }
+
+/// A float texture used where values `T` are expected (pbrt-v4's `scale`
+/// texture scales any texture by a float texture).
+#[derive(Debug)]
+pub struct FloatAs<T> {
+    /// The float texture.
+    pub tex: Arc<dyn Texture<f32>>,
+    /// The value type.
+    pub _t: std::marker::PhantomData<fn() -> T>,
+}
+
+impl<T: TexValue> Texture<T> for FloatAs<T> {
+    fn evaluate(&self, ctx: &TextureEvalContext) -> T {
+        T::splat(self.tex.evaluate(ctx))
+    }
+}

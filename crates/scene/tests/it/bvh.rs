@@ -244,6 +244,7 @@ fn no_shadow_acne_on_a_study_like_scene() {
         reverse_orientation: false,
         material: 0,
         area_light: None,
+        medium_interface: None,
     };
     let mut w = Vec::new();
     let ground = create_shape(

@@ -421,6 +421,7 @@ fn shape_desc(kind: &str, ps: ParamSet) -> ShapeDesc {
         reverse_orientation: false,
         material: 0,
         area_light: None,
+        medium_interface: None,
     }
 }
 

@@ -21,6 +21,7 @@ fn desc(kind: &str, ps: ParamSet, xf: Transform, reverse: bool) -> ShapeDesc {
         reverse_orientation: reverse,
         material: 0,
         area_light: None,
+        medium_interface: None,
     }
 }
 
