@@ -48,6 +48,7 @@ pub mod image_io;
 pub mod integrators;
 pub mod lights;
 pub mod materials;
+pub mod media;
 pub mod render;
 pub mod sampler_params;
 pub mod scene;

@@ -15,6 +15,7 @@ use crate::differentials::TextureEvalContext;
 use crate::error::RenderError;
 use crate::film::FilmSettings;
 use crate::lights::{AreaLightSettings, Light, create_light};
+use crate::media::{HomogeneousMedium, create_medium};
 use crate::materials::{Material, Matte, NamedMaterials, create_material_with};
 use crate::textures::TextureTable;
 
@@ -50,6 +51,12 @@ pub struct Scene {
     area_light_base: Vec<u32>,
     /// The film settings of the description.
     pub film: FilmSettings,
+    /// Participating media (the supported ones of the description).
+    pub media: Vec<HomogeneousMedium>,
+    /// Per shape: the media (inside, outside) if the shape separates two media.
+    shape_media: Vec<Option<[Option<u32>; 2]>>,
+    /// The medium the camera is in.
+    pub camera_medium: Option<u32>,
     /// The directives read at render time (behind a mutex because parameter
     /// sets track use with `Cell`s and the scene is shared between threads).
     directives: Mutex<Directives>,
@@ -124,6 +131,30 @@ impl Scene {
             lights.push(create_light(l, &mut warnings)?);
         }
 
+        let mut media = Vec::new();
+        let mut medium_index: std::collections::HashMap<&str, Option<u32>> =
+            std::collections::HashMap::new();
+        for m in &desc.media {
+            let made = create_medium(m, &mut warnings)?;
+            let idx = made.map(|mm| {
+                media.push(mm);
+                (media.len() - 1) as u32
+            });
+            medium_index.insert(m.name.as_str(), idx);
+        }
+        let lookup = |name: &Option<String>,
+                      loc: &Option<nyquist_scene::SourceLoc>|
+         -> Result<Option<u32>, RenderError> {
+            match name {
+                None => Ok(None),
+                Some(n) => medium_index.get(n.as_str()).copied().ok_or_else(|| {
+                    RenderError::scene(loc.clone(), format!("unknown medium \"{n}\""))
+                }),
+            }
+        };
+        let camera_medium = lookup(&desc.camera_medium, &desc.camera.desc.loc)?;
+        let mut shape_media = Vec::new();
+
         let mut shapes = Vec::new();
         let mut shape_material = Vec::new();
         let mut area_light_base = Vec::new();
@@ -158,6 +189,15 @@ impl Scene {
             shapes.push(built);
             shape_material.push(sd.material as u32);
             area_light_base.push(base);
+            let mi = match &sd.medium_interface {
+                Some(mi) => {
+                    let inside = lookup(&mi.inside, &sd.desc.loc)?;
+                    let outside = lookup(&mi.outside, &sd.desc.loc)?;
+                    (inside != outside).then_some([inside, outside])
+                }
+                None => None,
+            };
+            shape_media.push(mi);
             Ok(())
         };
         for sd in &desc.shapes {
@@ -196,6 +236,9 @@ impl Scene {
             infinite_lights,
             area_light_base,
             film,
+            media,
+            shape_media,
+            camera_medium,
             directives: Mutex::new(Directives {
                 camera: desc.camera.clone(),
                 film: desc.film.clone(),
@@ -212,6 +255,34 @@ impl Scene {
         match self.directives.lock() {
             Ok(d) => d.clone(),
             Err(p) => p.into_inner().clone(),
+        }
+    }
+
+    /// True if the hit surface's material is `interface`/`none` (rays pass through).
+    #[inline]
+    pub fn is_pass_through(&self, si: &SurfaceInteraction) -> bool {
+        self.materials[self.shape_material[si.shape_id as usize] as usize].is_interface()
+    }
+
+    /// True if the scene has participating media.
+    pub fn has_media(&self) -> bool {
+        !self.media.is_empty()
+    }
+
+    /// The medium a ray leaving the hit surface in direction `w` travels
+    /// in: for a surface between two media, the one on `w`'s side of the
+    /// geometric normal; for any other surface, `current` (pbrt's rule).
+    #[inline]
+    pub fn medium_after(&self, si: &SurfaceInteraction, w: Vec3, current: Option<u32>) -> Option<u32> {
+        match self.shape_media.get(si.shape_id as usize).copied().flatten() {
+            Some([inside, outside]) => {
+                if w.dot(si.n) > 0.0 {
+                    outside
+                } else {
+                    inside
+                }
+            }
+            None => current,
         }
     }
 

@@ -20,6 +20,7 @@ mod diffuse_area;
 mod distant;
 mod distribution;
 mod infinite;
+mod infinite_v4;
 mod point;
 mod spot;
 
@@ -27,6 +28,9 @@ pub use diffuse_area::DiffuseAreaLight;
 pub use distant::DistantLight;
 pub use distribution::{Distribution1D, Distribution2D};
 pub use infinite::InfiniteLight;
+pub use infinite_v4::{
+    EqualAreaInfiniteLight, equal_area_sphere_to_square, equal_area_square_to_sphere,
+};
 pub use point::PointLight;
 pub use spot::SpotLight;
 
@@ -230,6 +234,24 @@ pub fn light_infos() -> &'static [ComponentInfo] {
                     default: "",
                     doc: "EXR/PNG lat-long map; missing file: warning, constant L",
                 },
+                ParamDoc {
+                    name: "filename",
+                    ty: "string",
+                    default: "",
+                    doc: "pbrt-v4: square equal-area octahedral EXR/PNG map (importance sampled)",
+                },
+                ParamDoc {
+                    name: "portal",
+                    ty: "point3[4]",
+                    default: "",
+                    doc: "pbrt-v4: accepted, ignored (warning)",
+                },
+                ParamDoc {
+                    name: "illuminance",
+                    ty: "float",
+                    default: "",
+                    doc: "pbrt-v4: accepted, no effect",
+                },
                 NSAMPLES,
                 SCALE,
             ],
@@ -384,6 +406,38 @@ pub fn create_light(
                 RenderError::from(p.error_at("to", "distant light: \"from\" and \"to\" coincide"))
             })?;
             Arc::new(DistantLight { w, l })
+        }
+        "infinite" if p.contains("filename") => {
+            // pbrt-v4: a square equal-area octahedral map.
+            if p.contains("L") {
+                return Err(p
+                    .error_at("L", "infinite light: give either \"L\" or \"filename\", not both")
+                    .into());
+            }
+            let n = nsamples(p)?;
+            let s = scale(p)?;
+            if p.contains("portal") {
+                p.mark_used("portal");
+                warnings.push(warn_at(&loc, "infinite light: \"portal\" is not supported and is ignored"));
+            }
+            let _ = p.float("illuminance", -1.0)?;
+            let path = p.filename("filename")?.expect("present");
+            let img = crate::image_io::read_image(&path)
+                .map_err(|e| RenderError::scene(loc.clone(), format!("infinite light: {e}")))?;
+            if img.width != img.height {
+                return Err(p
+                    .error_at(
+                        "filename",
+                        format!(
+                            "infinite light: {} is {}x{}; pbrt-v4's equal-area maps are square",
+                            path.display(),
+                            img.width,
+                            img.height
+                        ),
+                    )
+                    .into());
+            }
+            Arc::new(EqualAreaInfiniteLight::new(*t, s, &img, n))
         }
         "infinite" | "exinfinite" => {
             let l = emission(p, "L")? * scale(p)?;

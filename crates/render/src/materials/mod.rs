@@ -84,6 +84,11 @@ pub trait Material: Send + Sync + std::fmt::Debug {
     /// The BSDF at a hit; `None` for an interface that scatters nothing
     /// (the ray continues in the same direction).
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf>;
+    /// True for a surface that never scatters (`none`/`interface`): rays,
+    /// shadow rays included, pass through it.
+    fn is_interface(&self) -> bool {
+        false
+    }
 }
 
 /// A material with no surface (pbrt's `none`/`interface`).
@@ -93,6 +98,9 @@ pub struct NoMaterial;
 impl Material for NoMaterial {
     fn bsdf(&self, _si: &SurfaceInteraction, _ctx: &TextureEvalContext) -> Option<Bsdf> {
         None
+    }
+    fn is_interface(&self) -> bool {
+        true
     }
 }
 

@@ -7,3 +7,5 @@ mod differentials;
 mod references;
 mod reliability;
 mod shared_scenes;
+mod media;
+mod pbrt_v4;

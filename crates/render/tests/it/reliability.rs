@@ -277,7 +277,7 @@ fn errors_carry_the_directive_location() {
             .starts_with("scene.pbrt:7:1: unknown sampler \"nosuchsampler\""),
         "{e}"
     );
-    let f = located("lanczos", params(&[("tau", float(2.0))]));
+    let f = located("cubic", params(&[("tau", float(2.0))]));
     let e = render(
         &scene,
         &RenderOptions {

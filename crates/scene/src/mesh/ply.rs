@@ -110,12 +110,34 @@ impl Element {
     }
 }
 
-/// Reads the PLY file at `path`.
+/// Largest decompressed size of a gzip-compressed PLY file (`.ply.gz`).
+pub const MAX_PLY_GZ_BYTES: u64 = 1 << 30;
+
+/// Reads the PLY file at `path`; a name ending in `.gz` is read as
+/// gzip-compressed (pbrt-v4's `.ply.gz`), up to [`MAX_PLY_GZ_BYTES`]
+/// decompressed.
 pub fn read_ply(path: &Path) -> Result<MeshData, MeshError> {
     let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
         path: path.to_path_buf(),
         source,
     })?;
+    let gz = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gz"));
+    if gz {
+        use std::io::Read;
+        let mut out = Vec::new();
+        let mut dec = flate2::read::GzDecoder::new(&bytes[..]).take(MAX_PLY_GZ_BYTES + 1);
+        dec.read_to_end(&mut out)
+            .map_err(|e| MeshError::format(path, format!("cannot decompress the gzip data: {e}")))?;
+        if out.len() as u64 > MAX_PLY_GZ_BYTES {
+            return Err(MeshError::format(
+                path,
+                format!("decompresses to more than {MAX_PLY_GZ_BYTES} bytes (MAX_PLY_GZ_BYTES)"),
+            ));
+        }
+        return parse_ply(&out).map_err(|m| MeshError::format(path, m));
+    }
     parse_ply(&bytes).map_err(|m| MeshError::format(path, m))
 }
 

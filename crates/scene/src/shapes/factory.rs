@@ -64,8 +64,21 @@ const PLYMESH: &[ParamDoc] = &[
         "filename",
         "string",
         "",
-        "PLY file (ASCII or binary), relative to the scene file"
+        "PLY file (ASCII or binary; .ply.gz gzip-compressed), relative to the scene file"
     ),
+    ALPHA_DOCS[0],
+    ALPHA_DOCS[1],
+];
+const BILINEARMESH: &[ParamDoc] = &[
+    param_doc!("P", "point3[]", "", "vertex positions (required)"),
+    param_doc!(
+        "indices",
+        "integer[]",
+        "0 1 2 3 if P has 4 points",
+        "four vertex indices per patch: p00 p10 p01 p11"
+    ),
+    param_doc!("N", "normal[]", "none", "per-vertex shading normals"),
+    param_doc!("uv", "point2[]", "(0,0) (1,0) (0,1) (1,1)", "per-vertex (u, v)"),
     ALPHA_DOCS[0],
     ALPHA_DOCS[1],
 ];
@@ -116,7 +129,7 @@ const NURBS: &[ParamDoc] = &[
     ),
 ];
 
-static SHAPE_INFOS: [ComponentInfo; 8] = [
+static SHAPE_INFOS: [ComponentInfo; 9] = [
     ComponentInfo {
         name: "sphere",
         doc: "sphere about the origin, clipped in z and swept in phi",
@@ -141,6 +154,11 @@ static SHAPE_INFOS: [ComponentInfo; 8] = [
         name: "plymesh",
         doc: "triangle mesh from a PLY file (ASCII, binary little/big endian; quads split)",
         params: PLYMESH,
+    },
+    ComponentInfo {
+        name: "bilinearmesh",
+        doc: "pbrt-v4 bilinear patches: planar ones as two triangles, others tessellated 16x16",
+        params: BILINEARMESH,
     },
     ComponentInfo {
         name: "objmesh",
@@ -235,8 +253,26 @@ pub fn create_shape(
             )?;
             mesh_shape(ps, "P", data, desc)?
         }
+        "bilinearmesh" => {
+            let data = read_bilinearmesh(ps)?;
+            alpha_warnings(ps, &at(ps), warnings);
+            ps.check_all_used(
+                "Shape \"bilinearmesh\"",
+                &info("bilinearmesh").param_names(),
+            )?;
+            mesh_shape(ps, "P", data, desc)?
+        }
         "plymesh" => {
             let path = required_file(ps)?;
+            for n in ["displacement", "edgelength"] {
+                if ps.contains(n) {
+                    ps.mark_used(n);
+                    warnings.push(format!(
+                        "{}\"{n}\" (pbrt-v4 displacement) is not supported and is ignored",
+                        at(ps)
+                    ));
+                }
+            }
             alpha_warnings(ps, &at(ps), warnings);
             ps.check_all_used("Shape \"plymesh\"", &info("plymesh").param_names())?;
             let data =
@@ -421,6 +457,99 @@ fn read_trianglemesh(ps: &ParamSet) -> Result<MeshData, ParamError> {
         uvs,
         indices,
     })
+}
+
+/// Tessellation of a non-planar bilinear patch, per side.
+pub const BILINEAR_TESSELLATION: usize = 16;
+
+/// pbrt-v4's `bilinearmesh`: patches P(u, v) = lerp(v, lerp(u, p00, p10),
+/// lerp(u, p01, p11)) from four indices each. A planar patch is exactly two
+/// triangles; a warped one is tessellated on a
+/// [`BILINEAR_TESSELLATION`]² grid. The triangles keep the patch's
+/// orientation (normal along ∂p/∂u × ∂p/∂v).
+fn read_bilinearmesh(ps: &ParamSet) -> Result<MeshData, ParamError> {
+    let positions = ps
+        .vec3s("P")?
+        .ok_or_else(|| ps.error_at("P", "bilinearmesh needs \"point3 P\""))?;
+    let n = positions.len();
+    let indices: Vec<usize> = match ps.ints("indices")? {
+        Some(idx) => {
+            if idx.len() % 4 != 0 {
+                return Err(ps.error_at(
+                    "indices",
+                    format!("\"indices\" has {} values, not a multiple of 4", idx.len()),
+                ));
+            }
+            let mut out = Vec::with_capacity(idx.len());
+            for (i, &v) in idx.iter().enumerate() {
+                if v < 0 || v as usize >= n {
+                    return Err(ps.error_at(
+                        "indices",
+                        format!("index {v} (entry {i}) is out of range: \"P\" has {n} points"),
+                    ));
+                }
+                out.push(v as usize);
+            }
+            out
+        }
+        None if n == 4 => vec![0, 1, 2, 3],
+        None => {
+            return Err(ps.error_at("indices", "bilinearmesh needs \"integer indices\""));
+        }
+    };
+    let normals = match ps.vec3s("N")? {
+        Some(v) if v.len() != n => {
+            return Err(ps.error_at(
+                "N",
+                format!("\"N\" has {} values for {n} points in \"P\"", v.len()),
+            ));
+        }
+        v => v,
+    };
+    let uvs = read_uvs(ps, n)?;
+    let mut out = MeshData {
+        normals: normals.as_ref().map(|_| Vec::new()),
+        uvs: Some(Vec::new()),
+        ..Default::default()
+    };
+    let corner_uv = [[0.0f32, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
+    for q in indices.chunks_exact(4) {
+        let p = [positions[q[0]], positions[q[1]], positions[q[2]], positions[q[3]]];
+        let uv: [[f32; 2]; 4] = match &uvs {
+            Some(u) => [u[q[0]], u[q[1]], u[q[2]], u[q[3]]],
+            None => corner_uv,
+        };
+        // Planar if p11 lies in the plane of the other three.
+        let nrm = (p[1] - p[0]).cross(p[2] - p[0]);
+        let size = (p[1] - p[0]).length().max((p[2] - p[0]).length()).max(1e-30);
+        let planar = nrm.length() > 0.0 && (nrm.normalize().dot(p[3] - p[0])).abs() <= 1e-5 * size;
+        let k = if planar { 1 } else { BILINEAR_TESSELLATION };
+        let base = out.positions.len() as u32;
+        let lerp2 = |a: [f32; 2], b: [f32; 2], t: f32| [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t];
+        for j in 0..=k {
+            let v = j as f32 / k as f32;
+            for i in 0..=k {
+                let u = i as f32 / k as f32;
+                let at = |c: [Vec3; 4]| c[0].lerp(c[1], u).lerp(c[2].lerp(c[3], u), v);
+                out.positions.push(at(p));
+                if let (Some(ns), Some(src)) = (out.normals.as_mut(), normals.as_ref()) {
+                    ns.push(at([src[q[0]], src[q[1]], src[q[2]], src[q[3]]]).normalize_or_zero());
+                }
+                if let Some(us) = out.uvs.as_mut() {
+                    us.push(lerp2(lerp2(uv[0], uv[1], u), lerp2(uv[2], uv[3], u), v));
+                }
+            }
+        }
+        let row = (k + 1) as u32;
+        for j in 0..k as u32 {
+            for i in 0..k as u32 {
+                let v00 = base + j * row + i;
+                let (v10, v01, v11) = (v00 + 1, v00 + row, v00 + row + 1);
+                out.indices.extend_from_slice(&[v00, v10, v11, v00, v11, v01]);
+            }
+        }
+    }
+    Ok(out)
 }
 
 fn read_nurbs(ps: &ParamSet) -> Result<mesh::nurbs::NurbsPatch, ParamError> {
