@@ -47,7 +47,7 @@ enum Command {
 /// Arguments of `nyquist render`.
 #[derive(clap::Args, Debug)]
 struct RenderArgs {
-    /// The scene file (pbrt-v1, v2 or v3 syntax).
+    /// The scene file (pbrt-v1, v2, v3 or v4 syntax).
     scene: PathBuf,
     /// Output image (.exr linear float, .png sRGB); default: the scene's Film filename.
     #[arg(short, long)]
@@ -207,7 +207,7 @@ fn list() -> Result<(), String> {
             .expect("writing to a String");
         }
     }
-    let groups: [(&str, &[nyquist_scene::info::ComponentInfo]); 8] = [
+    let groups: [(&str, &[nyquist_scene::info::ComponentInfo]); 9] = [
         ("Filters (PixelFilter; --filter NAME)", filter_infos()),
         (
             "Integrators (Integrator / SurfaceIntegrator; --integrator NAME)",
@@ -219,6 +219,10 @@ fn list() -> Result<(), String> {
         ("Lights (LightSource, AreaLightSource)", light_infos()),
         ("Cameras (Camera)", camera_infos()),
         ("Film (Film)", film_infos()),
+        (
+            "Media (MakeNamedMedium \"name\" \"string type\" ...)",
+            nyquist_render::media::medium_infos(),
+        ),
     ];
     for (title, infos) in groups {
         writeln!(out, "\n{title}:").expect("writing to a String");

@@ -1,4 +1,4 @@
-//! nyquist-pbrt: reads pbrt-v1/v2/v3 scene files into a nyquist
+//! nyquist-pbrt: reads pbrt-v1/v2/v3/v4 scene files into a nyquist
 //! [`SceneDescription`](nyquist_scene::SceneDescription).
 //!
 //! ```no_run

@@ -176,6 +176,13 @@ impl Scene {
             let base = match &sd.area_light {
                 Some(al) => {
                     let s = AreaLightSettings::from_desc(al)?;
+                    if al.params.contains("filename") {
+                        warnings.push(crate::error::warn_at(
+                            &al.loc,
+                            "AreaLightSource \"filename\": image-textured emission is not \
+                             supported; the image's mean colour is emitted uniformly",
+                        ));
+                    }
                     let area: f32 = (0..built.part_count()).map(|i| built.part(i).area()).sum();
                     let s = s.scaled_for_area(area);
                     let base = lights.len() as u32;

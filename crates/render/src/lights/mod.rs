@@ -273,6 +273,12 @@ pub fn light_infos() -> &'static [ComponentInfo] {
                     default: "false",
                     doc: "emit on both sides",
                 },
+                ParamDoc {
+                    name: "filename",
+                    ty: "string",
+                    default: "",
+                    doc: "pbrt-v4 image emission: emitted uniformly with the image's mean colour (warning)",
+                },
                 SCALE,
                 POWER,
             ],
@@ -498,7 +504,23 @@ impl AreaLightSettings {
                 ),
             ));
         }
-        let l = emission(p, "L")? * scale(p)?;
+        let l = match p.filename("filename")? {
+            // pbrt-v4's image-textured emitter: emitted uniformly with the
+            // image's mean colour (Scene::build warns).
+            Some(path) => {
+                if p.contains("L") {
+                    return Err(p
+                        .error_at("L", "AreaLightSource: give either \"L\" or \"filename\", not both")
+                        .into());
+                }
+                let img = crate::image_io::read_image(&path).map_err(|e| {
+                    RenderError::scene(desc.loc.clone().or_else(|| p.loc.clone()), e.to_string())
+                })?;
+                let m = img.block_mean(0, 0, img.width, img.height);
+                Rgb::new(m[0] as f32, m[1] as f32, m[2] as f32)
+            }
+            None => emission(p, "L")?,
+        } * scale(p)?;
         let s = AreaLightSettings {
             l,
             n_samples: nsamples(p)?,
