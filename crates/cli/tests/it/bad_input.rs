@@ -592,3 +592,60 @@ fn switching_sampler_keeps_the_scene_sample_count() {
         assert!(err.contains(&format!("{spp}, sampler halton")), "{err}");
     }
 }
+
+/// A pbrt-v4 scene that renders in a blink; `{WORLD}` is replaced by each case.
+const TEMPLATE_V4: &str = r#"LookAt 0 1 -4  0 0 0  0 1 0
+Camera "perspective" "float fov" [40]
+Film "rgb" "integer xresolution" [16] "integer yresolution" [12]
+Sampler "zsobol" "integer pixelsamples" [1]
+WorldBegin
+LightSource "point" "point3 from" [0 4 -2] "blackbody I" [ 3000 ] "float scale" [10]
+{WORLD}
+"#;
+
+#[test]
+fn pbrt_v4_scene_renders() {
+    let d = tmp();
+    let scene = TEMPLATE_V4.replace(
+        "{WORLD}",
+        r#"Material "coateddiffuse" "rgb reflectance" [0.5 0.2 0.2] "float roughness" [0.1]
+           Shape "sphere""#,
+    );
+    let o = nyquist(d.path(), &scene, &[]);
+    assert_eq!(o.code, 0, "{}", o.stderr);
+    assert!(o.output.exists());
+}
+
+#[test]
+fn pbrt_v4_unknown_named_spectrum_is_located() {
+    let d = tmp();
+    let scene = TEMPLATE_V4.replace(
+        "{WORLD}",
+        r#"Material "conductor" "spectrum eta" "metal-Au-etta" "spectrum k" "metal-Au-k"
+           Shape "sphere""#,
+    );
+    let o = nyquist(d.path(), &scene, &[]);
+    assert_fails(
+        &o,
+        &["scene.pbrt:7:", "unknown named spectrum", "did you mean \"metal-Au-eta\""],
+    );
+}
+
+#[test]
+fn pbrt_v4_conductor_with_both_reflectance_and_eta() {
+    let d = tmp();
+    let scene = TEMPLATE_V4.replace(
+        "{WORLD}",
+        r#"Material "conductor" "rgb reflectance" [0.9 0.8 0.5] "spectrum eta" "metal-Cu-eta"
+           Shape "sphere""#,
+    );
+    let o = nyquist(d.path(), &scene, &[]);
+    assert_fails(&o, &["scene.pbrt:7:", "either \"reflectance\""]);
+}
+
+#[test]
+fn pbrt_version_out_of_range_on_the_command_line() {
+    let d = tmp();
+    let o = nyquist(d.path(), &world(r#"Shape "sphere""#), &["--pbrt-version", "5"]);
+    assert_fails(&o, &["--pbrt-version"]);
+}

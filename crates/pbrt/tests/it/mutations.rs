@@ -122,6 +122,9 @@ fn bases() -> Vec<(String, Vec<u8>)> {
         "buddha/pbrt-v3/buddha.pbrt",
         "killeroo/pbrt-v1/killeroo-simple.pbrt",
         "killeroo/pbrt-v3/killeroo-simple.pbrt",
+        "pbrt-v4/cornell-box/nyq-test.pbrt",
+        "pbrt-v4/killeroos/nyq-test.pbrt",
+        "pbrt-v4/veach-mis/nyq-test.pbrt",
     ] {
         let text = std::fs::read(scenes.join(rel)).expect("shared scene");
         out.push((rel.to_string(), text));
@@ -140,7 +143,7 @@ fn random_mutations_never_panic_and_errors_are_located() {
     let bases = bases();
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let opts = ParseOptions::default();
-    let dirs = ["pbrt-v1", "pbrt-v2", "pbrt-v3", "plain"];
+    let dirs = ["pbrt-v1", "pbrt-v2", "pbrt-v3", "pbrt-v4", "plain"];
     let (mut ok, mut err) = (0u32, 0u32);
     for iter in 0..10_000 {
         let (name, base) = &bases[iter % bases.len()];

@@ -440,3 +440,143 @@ fn imagemap_of_v1_and_v2_files_is_not_flipped() {
         assert_eq!(p, flip.map(|f| ParamData::Bool(vec![f])), "{v:?}");
     }
 }
+
+fn param(d: &nyquist_scene::scene_desc::NamedDesc, n: &str) -> Option<ParamData> {
+    d.params.iter().find(|p| p.name == n).map(|p| p.data.clone())
+}
+
+#[test]
+fn pbrt_v4_syntax_decides_the_version() {
+    let opts = ParseOptions::default();
+    let v = |text: &str| {
+        let p = parse_str(text, "x/scene.pbrt", &opts).unwrap_or_else(|e| panic!("{e}"));
+        (p.version, p.version_reason)
+    };
+    // pbrt-v4 syntax anywhere wins over pbrt-v3 syntax before it.
+    assert_eq!(
+        v("Integrator \"path\"\nFilm \"rgb\"\nWorldBegin\n"),
+        (PbrtVersion::V4, VersionReason::Syntax("Film \"rgb\"".into(), 2))
+    );
+    assert_eq!(
+        v("WorldBegin\nShape \"sphere\" \"bool b\" [ false ]\n").0,
+        PbrtVersion::V4
+    );
+    assert_eq!(
+        v("WorldBegin\nMakeNamedMaterial \"m\" \"string type\" [ \"coateddiffuse\" ]\n"),
+        (
+            PbrtVersion::V4,
+            VersionReason::Syntax("Material \"coateddiffuse\"".into(), 2)
+        )
+    );
+    assert_eq!(
+        v("ColorSpace \"srgb\"\nWorldBegin\n"),
+        (PbrtVersion::V4, VersionReason::Syntax("ColorSpace".into(), 1))
+    );
+    // A material name is only v4 syntax as a type, not as a texture name.
+    assert_eq!(
+        v("WorldBegin\nTexture \"diffuse\" \"color\" \"constant\"\nWorldEnd\n").0,
+        PbrtVersion::V3
+    );
+    let p = parse_str("WorldBegin\n", "x/pbrt-v4/s.pbrt", &opts).unwrap();
+    assert_eq!(
+        (p.version, p.version_reason),
+        (PbrtVersion::V4, VersionReason::Folder("pbrt-v4".into()))
+    );
+    assert_eq!(PbrtVersion::from_name("4"), Some(PbrtVersion::V4));
+    assert_eq!(PbrtVersion::V4.to_string(), "pbrt-v4");
+}
+
+#[test]
+fn pbrt_v4_defaults() {
+    let s = parse_as("WorldBegin\n", Some(PbrtVersion::V4));
+    // No "WorldEnd" in pbrt-v4: no warning for its absence.
+    assert!(s.warnings.is_empty(), "{:?}", s.warnings);
+    let s = s.scene;
+    assert_eq!(
+        [
+            s.film.kind.as_str(),
+            s.sampler.kind.as_str(),
+            s.filter.kind.as_str(),
+            s.integrator.kind.as_str(),
+            s.materials[0].desc.kind.as_str()
+        ],
+        ["rgb", "zsobol", "gaussian", "volpath", "diffuse"]
+    );
+    assert_eq!(param(&s.film, "xresolution"), Some(ParamData::Int(vec![1280])));
+    assert_eq!(param(&s.film, "yresolution"), Some(ParamData::Int(vec![720])));
+    assert_eq!(param(&s.sampler, "pixelsamples"), Some(ParamData::Int(vec![16])));
+    assert_eq!(param(&s.filter, "sigma"), Some(ParamData::Float(vec![0.5])));
+    assert_eq!(param(&s.integrator, "maxdepth"), Some(ParamData::Int(vec![5])));
+    // A filter named without parameters gets pbrt-v4's, not the renderer's.
+    let s = parse_as(
+        "PixelFilter \"gaussian\" \"float xradius\" [2]\nSampler \"pmj02bn\"\nWorldBegin\n",
+        Some(PbrtVersion::V4),
+    )
+    .scene;
+    assert_eq!(param(&s.filter, "xradius"), Some(ParamData::Float(vec![2.0])));
+    assert_eq!(param(&s.filter, "yradius"), Some(ParamData::Float(vec![1.5])));
+    assert_eq!(param(&s.sampler, "pixelsamples"), Some(ParamData::Int(vec![16])));
+    // ... and a pbrt-v3 file keeps the renderer's defaults.
+    let s = parse_as("PixelFilter \"gaussian\"\nWorldBegin\n", Some(PbrtVersion::V3)).scene;
+    assert!(!s.filter.params.contains("sigma"));
+}
+
+#[test]
+fn pbrt_v4_light_units_attributes_and_media() {
+    let p = parse_as(
+        "MakeNamedMedium \"smoke\" \"string type\" \"homogeneous\" \"rgb sigma_a\" [1 2 3]
+         MediumInterface \"\" \"smoke\"
+         Camera \"perspective\"
+         WorldBegin
+         LightSource \"point\" \"blackbody I\" [ 2700 ] \"float scale\" [ 3 ]
+         LightSource \"spot\" \"rgb I\" [ 1 2 3 ]
+         LightSource \"distant\" \"spectrum L\" \"stdillum-D65\"
+         AttributeBegin
+           Attribute \"shape\" \"float radius\" [ 2 ]
+           MediumInterface \"smoke\" \"\"
+           Shape \"sphere\"
+           Shape \"sphere\" \"float radius\" [ 5 ]
+         AttributeEnd
+         Shape \"sphere\"",
+        Some(PbrtVersion::V4),
+    );
+    let s = &p.scene;
+    assert!(p.warnings.is_empty(), "{:?}", p.warnings);
+    // Blackbody: the RGB of a luminance-1 spectrum; scale kept apart.
+    let Some(ParamData::Rgb(bb)) = param(&s.lights[0].desc, "I") else {
+        panic!("blackbody I was not converted");
+    };
+    let y = 0.212671 * bb[0][0] + 0.715160 * bb[0][1] + 0.072169 * bb[0][2];
+    assert!((y - 1.0).abs() < 0.01 && bb[0][0] > bb[0][2], "{bb:?}");
+    assert_eq!(param(&s.lights[0].desc, "scale"), Some(ParamData::Float(vec![3.0])));
+    // rgb stays; spots get pbrt-v4's smoothstep falloff.
+    assert_eq!(param(&s.lights[1].desc, "I"), Some(ParamData::Rgb(vec![[1.0, 2.0, 3.0]])));
+    assert_eq!(
+        param(&s.lights[1].desc, "falloff"),
+        Some(ParamData::Str(vec!["smoothstep".into()]))
+    );
+    // D65 normalised to luminance 1 is white.
+    let Some(ParamData::Rgb(w)) = param(&s.lights[2].desc, "L") else {
+        panic!("spectrum L was not converted");
+    };
+    for c in w[0] {
+        assert!((c - 1.0).abs() < 0.01, "{w:?}");
+    }
+    // Attribute "shape" defaults apply inside its block only; the file's own value wins.
+    let radii: Vec<Option<ParamData>> = s.shapes.iter().map(|sh| param(&sh.desc, "radius")).collect();
+    assert_eq!(
+        radii,
+        [
+            Some(ParamData::Float(vec![2.0])),
+            Some(ParamData::Float(vec![5.0])),
+            None
+        ]
+    );
+    assert_eq!(s.media.len(), 1);
+    assert_eq!(s.camera_medium.as_deref(), Some("smoke"));
+    let mi = s.shapes[0].medium_interface.as_ref().unwrap();
+    assert_eq!((mi.inside.as_deref(), mi.outside.as_deref()), (Some("smoke"), None));
+    // Outside the attribute block the camera's interface ("" "smoke") is back.
+    let mi = s.shapes[2].medium_interface.as_ref().unwrap();
+    assert_eq!((mi.inside.as_deref(), mi.outside.as_deref()), (None, Some("smoke")));
+}
