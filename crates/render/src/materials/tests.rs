@@ -124,3 +124,64 @@ fn metal_and_plastic_reflect_plausibly() {
     assert!(w.is_empty());
     let _ = Rgb::BLACK;
 }
+
+#[test]
+fn pbrt_v4_mix_chooses_the_second_material_with_probability_amount() {
+    let t = TextureTable::new();
+    let mut w = Vec::new();
+    let mut named = NamedMaterials::new();
+    for (name, r) in [("black", 0.0), ("white", 1.0)] {
+        let mut d = desc("diffuse", ParamSet::new().with("reflectance", ParamData::Float(vec![r])));
+        d.name = Some(name.into());
+        named.insert(name.into(), create_material(&d, &t, &mut w).unwrap());
+    }
+    let mix = desc(
+        "mix",
+        ParamSet::new()
+            .with("materials", ParamData::Str(vec!["black".into(), "white".into()]))
+            .with("amount", ParamData::Float(vec![0.3])),
+    );
+    let m = create_material_with(&mix, &t, &named, &mut w).unwrap();
+    let ctx = TextureEvalContext::default();
+    let n = 20000;
+    let mut white = 0;
+    for i in 0..n {
+        let mut s = si();
+        s.p = Vec3::new(i as f32 * 0.37, (i % 101) as f32, 1.0);
+        s.wo = Vec3::Z;
+        let b = m.bsdf(&s, &ctx).unwrap();
+        white += (b.len() == 1) as usize;
+        // Deterministic: the same point and direction choose the same material.
+        assert_eq!(m.bsdf(&s, &ctx).unwrap().len(), b.len());
+    }
+    let f = white as f64 / n as f64;
+    assert!((f - 0.3).abs() < 0.015, "{f}");
+    // pbrt-v3's spelling weights namedmaterial1 by amount.
+    let v3 = desc(
+        "mix",
+        ParamSet::new()
+            .with("namedmaterial1", ParamData::Str(vec!["white".into()]))
+            .with("namedmaterial2", ParamData::Str(vec!["black".into()]))
+            .with("amount", ParamData::Float(vec![1.0])),
+    );
+    let m = create_material_with(&v3, &t, &named, &mut w).unwrap();
+    assert_eq!(m.bsdf(&si(), &ctx).unwrap().len(), 1);
+    // An unknown name is an error at the parameter.
+    let bad = desc(
+        "mix",
+        ParamSet::new().with("materials", ParamData::Str(vec!["black".into(), "grey".into()])),
+    );
+    let e = create_material_with(&bad, &t, &named, &mut w).unwrap_err();
+    assert!(e.to_string().contains("unknown named material \"grey\""), "{e}");
+}
+
+#[test]
+fn pbrt_v4_conductor_defaults_to_fitted_copper() {
+    let t = TextureTable::new();
+    let m = create_material(&desc("conductor", ParamSet::new()), &t, &mut Vec::new()).unwrap();
+    let b = m.bsdf(&si(), &TextureEvalContext::default()).unwrap();
+    // Smooth (roughness 0): a mirror whose normal-incidence colour is copper's.
+    let s = b.sample(Vec3::Z, 0.5, [0.5, 0.5], crate::bxdf::flags::ALL).unwrap();
+    let f0 = s.f * s.wi.z;
+    assert!(f0.r > f0.g && f0.g > f0.b && f0.r > 0.9, "{f0:?}");
+}

@@ -114,3 +114,33 @@ fn every_sampler_renders_a_pbrt_v4_scene() {
         );
     }
 }
+
+/// The layered BSDF's random walks draw from hashes of their directions,
+/// so a pbrt-v4 scene gives the same bits for any thread count.
+#[test]
+fn pbrt_v4_render_is_deterministic_across_threads() {
+    let path = common::shared().join("scenes/pbrt-v4/killeroos/nyq-test.pbrt");
+    if !path.exists() {
+        return;
+    }
+    let parsed = nyquist_pbrt::parse_file(&path, &Default::default()).unwrap();
+    let scene = Scene::build(&parsed.scene).unwrap();
+    let run = |threads| {
+        render(
+            &scene,
+            &RenderOptions {
+                resolution: Some([32, 24]),
+                spp: Some(4),
+                threads: Some(threads),
+                tile_size: 8,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+        .image
+        .pixels
+    };
+    let a = run(1);
+    assert!(a.iter().any(|p| p[0] > 0.0));
+    assert!(a == run(3), "1 and 3 threads differ");
+}
