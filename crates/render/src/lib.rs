@@ -19,8 +19,19 @@
 //!   image of an interrupted render.
 //! - Component lists for `nyquist list`: [`filter_infos`],
 //!   [`material_infos`], [`light_infos`], [`integrator_infos`],
-//!   [`texture_infos`], [`film::film_infos`] (shapes and cameras are in
-//!   `nyquist-scene`).
+//!   [`texture_infos`], [`film::film_infos`], [`media::medium_infos`]
+//!   (shapes and cameras are in `nyquist-scene`).
+//! - [`compare::compare_blocks`]: a render against a reference (whole-image
+//!   mean, block-mean relative L1, clipped), as `nyquist compare --block`.
+//!
+//! ## pbrt-v4
+//! pbrt-v4's materials (`diffuse`, `dielectric`, `thindielectric`,
+//! `conductor`, `coateddiffuse`, `coatedconductor`, `diffusetransmission`,
+//! `mix`), lobes ([`bxdf`]: Trowbridge–Reitz with visible-normal sampling,
+//! rough dielectric, conductor, the stochastic layered BSDF), lights
+//! (photometric units are applied by the reader; equal-area environment
+//! maps), `Film "rgb"` and homogeneous [`media`] with `volpath` live in
+//! their own modules.
 //!
 //! ## Determinism
 //! Images depend on the scene, the options and the seed only: tiles are

@@ -5,6 +5,7 @@
 //! | `directlighting` | emission + direct light at the first hit (MIS of light and BSDF samples, pbrt's `EstimateDirect`), perfect specular reflection and refraction followed to `maxdepth`; `strategy` `all` (every light, `nsamples` each, from sampler arrays) or `one` (one light chosen uniformly) |
 //! | `whitted` | emission + one sample per light at each hit (no MIS), specular recursion to `maxdepth` |
 //! | `path` | unidirectional path tracing with next-event estimation (one light chosen uniformly, MIS), Russian roulette after 3 bounces, `maxdepth` |
+//! | `volpath` | pbrt-v4's default: `path` through homogeneous participating media (see [`volpath`](VolPathIntegrator)); `simplepath`/`simplevolpath` are read as it |
 //!
 //! ## Sample dimensions
 //! The sampler's layout (see `nyquist_sampling::sampler`): dimensions 0–1
