@@ -144,3 +144,75 @@ fn pbrt_v4_render_is_deterministic_across_threads() {
     assert!(a.iter().any(|p| p[0] > 0.0));
     assert!(a == run(3), "1 and 3 threads differ");
 }
+
+/// pbrt-v4's `infinite` light with an equal-area octahedral map: a map red
+/// where its direction has z > 0 and blue below shows red looking along
+/// +z and blue along −z.
+#[test]
+fn pbrt_v4_equal_area_environment_map_is_oriented() {
+    use nyquist_render::lights::equal_area_square_to_sphere;
+    let dir = tempfile::tempdir().unwrap();
+    let n = 32;
+    let mut img = nyquist_render::Image::new(n, n, false);
+    for y in 0..n {
+        for x in 0..n {
+            let d = equal_area_square_to_sphere([
+                (x as f32 + 0.5) / n as f32,
+                (y as f32 + 0.5) / n as f32,
+            ]);
+            img.pixels[y * n + x] = if d.z > 0.0 {
+                [2.0, 0.0, 0.0, 1.0]
+            } else {
+                [0.0, 0.0, 3.0, 1.0]
+            };
+        }
+    }
+    nyquist_render::write_image(&img, &dir.path().join("sky.exr")).unwrap();
+    for (look, want) in [("0 0 1", [2.0, 0.0]), ("0 0 -1", [0.0, 3.0])] {
+        let text = format!(
+            "LookAt 0 0 0  {look}  0 1 0
+             Camera \"perspective\" \"float fov\" [10]
+             Film \"rgb\" \"integer xresolution\" [4] \"integer yresolution\" [4]
+             Sampler \"zsobol\" \"integer pixelsamples\" [4]
+             WorldBegin
+             LightSource \"infinite\" \"string filename\" \"sky.exr\" \"float scale\" [1]"
+        );
+        let parsed =
+            nyquist_pbrt::parse_str(&text, dir.path().join("env.pbrt"), &Default::default())
+                .unwrap();
+        let scene = Scene::build(&parsed.scene).unwrap();
+        let r = render(&scene, &RenderOptions::default()).unwrap();
+        let m = r.image.block_mean(0, 0, 4, 4);
+        assert!(
+            (m[0] - want[0]).abs() < 1e-3 && (m[2] - want[1]).abs() < 1e-3,
+            "looking {look}: {m:?}"
+        );
+    }
+}
+
+/// `Film "rgb"`'s imaging ratio: exposure time (the camera's shutter
+/// interval) × ISO / 100; pbrt-v3's `image` film has none.
+#[test]
+fn pbrt_v4_film_imaging_ratio() {
+    let mean_of = |film: &str, camera: &str| {
+        let text = format!(
+            "LookAt 0 0 0  0 0 1  0 1 0
+             Camera \"perspective\" \"float fov\" [10] {camera}
+             Film {film} \"integer xresolution\" [4] \"integer yresolution\" [4]
+             Sampler \"independent\" \"integer pixelsamples\" [4]
+             WorldBegin
+             LightSource \"infinite\" \"rgb L\" [0.5 0.5 0.5]"
+        );
+        let parsed =
+            nyquist_pbrt::parse_str(&text, "/virtual/film.pbrt", &Default::default()).unwrap();
+        let scene = Scene::build(&parsed.scene).unwrap();
+        common::mean(&render(&scene, &RenderOptions::default()).unwrap().image)
+    };
+    let base = mean_of("\"rgb\"", "");
+    assert!((base - 0.5).abs() < 1e-5, "{base}");
+    assert!((mean_of("\"rgb\" \"float iso\" [400]", "") - 2.0).abs() < 1e-5);
+    let half = mean_of("\"rgb\"", "\"float shutteropen\" [0] \"float shutterclose\" [0.5]");
+    assert!((half - 0.25).abs() < 1e-5, "{half}");
+    let v3 = mean_of("\"image\"", "\"float shutteropen\" [0] \"float shutterclose\" [0.5]");
+    assert!((v3 - 0.5).abs() < 1e-5, "{v3}");
+}

@@ -739,3 +739,57 @@ fn corrupted_mesh_files_never_panic() {
         }
     }
 }
+
+#[test]
+fn gzip_compressed_ply_reads_like_the_plain_one() {
+    use std::io::Write;
+    let dir = tempfile::tempdir().unwrap();
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+    gz.write_all(&binary_ply(false)).unwrap();
+    let bytes = gz.finish().unwrap();
+    check_square_and_triangle(&read_ply(&write(dir.path(), "m.ply.gz", &bytes)).unwrap());
+    // Corrupt gzip data: an error naming the file.
+    let bad = write(dir.path(), "bad.ply.gz", &bytes[..bytes.len() / 2]);
+    let e = read_ply(&bad).unwrap_err().to_string();
+    assert!(e.contains("bad.ply.gz") && e.contains("decompress"), "{e}");
+}
+
+#[test]
+fn bilinear_patches_planar_and_warped() {
+    let p3 = |v: &[[f64; 3]]| ParamData::Point3(v.to_vec());
+    // A planar 2 x 1 patch: two triangles, area 2, normal +z (dp/du x dp/dv).
+    let planar = ParamSet::new().with(
+        "P",
+        p3(&[[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [2.0, 1.0, 0.0]]),
+    );
+    let s = create_shape(&shape_desc("bilinearmesh", planar), &mut Vec::new()).unwrap();
+    assert_eq!(s.part_count(), 2);
+    assert!((s.area() - 2.0).abs() < 1e-5);
+    let hit = s
+        .part(0)
+        .intersect(&Ray::new(Vec3::new(0.9, 0.2, 1.0), -Vec3::Z))
+        .or_else(|| s.part(1).intersect(&Ray::new(Vec3::new(0.9, 0.2, 1.0), -Vec3::Z)))
+        .unwrap();
+    assert!((hit.n - Vec3::Z).length() < 1e-5);
+    // A hyperbolic paraboloid z = xy over the unit square: 16 x 16 cells of
+    // two triangles; its area ∫∫ √(1 + x² + y²) is 1.2808, which the
+    // tessellation matches to 0.1 %.
+    let warped = ParamSet::new()
+        .with(
+            "P",
+            p3(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 1.0]]),
+        )
+        .with("indices", ParamData::Int(vec![0, 1, 2, 3]));
+    let s = create_shape(&shape_desc("bilinearmesh", warped), &mut Vec::new()).unwrap();
+    assert_eq!(s.part_count(), 2 * 16 * 16);
+    let a = s.area();
+    assert!((a - 1.2808).abs() < 0.0015, "{a}");
+    // Bad index counts are located errors.
+    let bad = ParamSet::new()
+        .with("P", p3(&[[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]))
+        .with("indices", ParamData::Int(vec![0, 1, 2]));
+    let e = create_shape(&shape_desc("bilinearmesh", bad), &mut Vec::new())
+        .err()
+        .unwrap();
+    assert!(e.message.contains("not a multiple of 4"), "{e}");
+}
