@@ -1419,28 +1419,36 @@ impl<'o> Parser<'o> {
     /// spectrum normalised to luminance 1; a spot light gets pbrt-v4's
     /// smoothstep falloff.
     fn light_units(&mut self, desc: &mut NamedDesc) -> Result<(), PbrtError> {
+        self.emission_units(&mut desc.params, &["L", "I"])?;
+        if self.version == PbrtVersion::V4 && desc.kind == "spot" && !desc.params.contains("falloff")
+        {
+            desc.params.add(Param::new(
+                "falloff",
+                ParamData::Str(vec!["smoothstep".into()]),
+                None,
+            ));
+        }
+        Ok(())
+    }
+
+    /// pbrt-v4's photometric units for the emission parameters `names` of
+    /// a light or medium (see [`crate::version::pbrt_v4_light_rgb`]).
+    fn emission_units(&mut self, params: &mut ParamSet, names: &[&str]) -> Result<(), PbrtError> {
         if self.version != PbrtVersion::V4 {
             return Ok(());
         }
-        let names: Vec<String> = desc.params.iter().map(|p| p.name.clone()).collect();
-        for n in names.iter().filter(|n| matches!(n.as_str(), "L" | "I")) {
-            let p = desc.params.iter().find(|p| &p.name == n).expect("listed");
+        let present: Vec<String> = params.iter().map(|p| p.name.clone()).collect();
+        for n in present.iter().filter(|n| names.contains(&n.as_str())) {
+            let p = params.iter().find(|p| &p.name == n).expect("listed");
             let loc = p.loc.clone();
             match crate::version::pbrt_v4_light_rgb(&p.data) {
-                Ok(Some(rgb)) => desc.params.add(Param::new(n.clone(), rgb, loc)),
+                Ok(Some(rgb)) => params.add(Param::new(n.clone(), rgb, loc)),
                 Ok(None) => {}
                 Err(msg) => {
                     let loc = loc.unwrap_or_else(|| self.loc(Pos::default()));
                     return Err(self.err_loc(loc, ErrorKind::Semantic, msg));
                 }
             }
-        }
-        if desc.kind == "spot" && !desc.params.contains("falloff") {
-            desc.params.add(Param::new(
-                "falloff",
-                ParamData::Str(vec!["smoothstep".into()]),
-                None,
-            ));
         }
         Ok(())
     }
@@ -1451,6 +1459,7 @@ impl<'o> Parser<'o> {
         let (name, _) = self.string_arg("MakeNamedMedium", "a medium name")?;
         let mut all = self.params(pos)?;
         self.apply_attributes("medium", &mut all);
+        self.emission_units(&mut all, &["Le"])?;
         let kind = match all.find("type").map(|p| p.data.clone()) {
             Some(ParamData::Str(v)) if v.len() == 1 => v[0].clone(),
             Some(_) => {

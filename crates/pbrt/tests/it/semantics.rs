@@ -525,6 +525,7 @@ fn pbrt_v4_defaults() {
 fn pbrt_v4_light_units_attributes_and_media() {
     let p = parse_as(
         "MakeNamedMedium \"smoke\" \"string type\" \"homogeneous\" \"rgb sigma_a\" [1 2 3]
+           \"blackbody Le\" [ 6500 ]
          MediumInterface \"\" \"smoke\"
          Camera \"perspective\"
          WorldBegin
@@ -573,6 +574,8 @@ fn pbrt_v4_light_units_attributes_and_media() {
         ]
     );
     assert_eq!(s.media.len(), 1);
+    // A medium's blackbody Le gets the same units as a light's.
+    assert!(matches!(param(&s.media[0].desc, "Le"), Some(ParamData::Rgb(_))));
     assert_eq!(s.camera_medium.as_deref(), Some("smoke"));
     let mi = s.shapes[0].medium_interface.as_ref().unwrap();
     assert_eq!((mi.inside.as_deref(), mi.outside.as_deref()), (Some("smoke"), None));
