@@ -281,7 +281,7 @@ pub fn pbrt_v4_light_rgb(data: &ParamData) -> Result<Option<ParamData>, String> 
                     v.len()
                 ));
             }
-            if !(v[0] > 0.0) {
+            if v[0].is_nan() || v[0] <= 0.0 {
                 return Err(format!(
                     "a blackbody temperature must be positive, got {} K",
                     v[0]

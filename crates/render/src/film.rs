@@ -245,8 +245,10 @@ impl FilmSettings {
                 ),
             ));
         }
-        let mut s = FilmSettings::default();
-        s.pbrt_v4 = matches!(desc.kind.as_str(), "rgb" | "gbuffer" | "spectral");
+        let mut s = FilmSettings {
+            pbrt_v4: matches!(desc.kind.as_str(), "rgb" | "gbuffer" | "spectral"),
+            ..FilmSettings::default()
+        };
         for (i, name) in ["xresolution", "yresolution"].iter().enumerate() {
             let v = p.int(name, s.resolution[i] as i64)?;
             if v <= 0 || v > u32::MAX as i64 {

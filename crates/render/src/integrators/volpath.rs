@@ -293,7 +293,7 @@ impl VolPathIntegrator {
                 if dist < t_surface {
                     let tr = med.tr(dist);
                     let pdf = (sigma_t * tr).average();
-                    if !(pdf > 0.0) {
+                    if pdf.is_nan() || pdf <= 0.0 {
                         break;
                     }
                     if !med.le.is_black() {
@@ -329,7 +329,7 @@ impl VolPathIntegrator {
                 }
                 let tr = med.tr(t_surface);
                 let p_pass = tr.average();
-                if !(p_pass > 0.0) {
+                if p_pass.is_nan() || p_pass <= 0.0 {
                     break;
                 }
                 beta *= tr / p_pass;

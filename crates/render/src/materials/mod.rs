@@ -786,13 +786,16 @@ pub fn create_material(
 /// The materials named so far (`MakeNamedMaterial`), for `mix`.
 pub type NamedMaterials = HashMap<String, Arc<dyn Material>>;
 
+/// Two materials (of a `mix`).
+type MaterialPair = (Arc<dyn Material>, Arc<dyn Material>);
+
 /// The two materials of a `mix`: pbrt-v4's `"string materials" [a b]`
 /// (b chosen with probability `amount`) or pbrt-v3's `namedmaterial1`/
 /// `namedmaterial2` (1 weighted by `amount`), as (first, second).
 fn mix_materials(
     p: &ParamSet,
     named: &NamedMaterials,
-) -> Result<(Arc<dyn Material>, Arc<dyn Material>), RenderError> {
+) -> Result<MaterialPair, RenderError> {
     let (names, param): (Vec<String>, &str) = if p.contains("materials") {
         let v = match p.find("materials").map(|q| q.data.clone()) {
             Some(nyquist_scene::params::ParamData::Str(v)) => v,

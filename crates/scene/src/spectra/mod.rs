@@ -26,6 +26,8 @@
 //! - **dielectric indices**: [`representative_eta`], the average of η
 //!   weighted by ȳ·D65 (dispersion is not modelled).
 
+// The tables keep the published digits, beyond f32 precision.
+#[allow(clippy::excessive_precision, clippy::approx_constant)]
 mod tables;
 
 use crate::spectrum::{Rgb, xyz_to_linear_srgb};
@@ -162,7 +164,7 @@ pub fn emission_to_xyz(s: &Spectrum) -> [f64; 3] {
 /// divided by ∫ȳ S). Black if the spectrum has no luminance.
 pub fn emission_to_rgb_photometric(s: &Spectrum) -> Rgb {
     let xyz = emission_to_xyz(s);
-    if !(xyz[1] > 0.0) {
+    if xyz[1].is_nan() || xyz[1] <= 0.0 {
         return Rgb::BLACK;
     }
     xyz_to_linear_srgb(xyz.map(|c| c / xyz[1]))
@@ -531,6 +533,7 @@ pub fn white_balance_srgb(kelvin: f64) -> [[f64; 3]; 3] {
     let inv = invert3(&M);
     // Columns: the images of the sRGB basis vectors.
     let mut out = [[0.0f64; 3]; 3];
+    #[allow(clippy::needless_range_loop)]
     for j in 0..3 {
         let mut e = Rgb::BLACK;
         match j {
