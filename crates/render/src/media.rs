@@ -122,10 +122,11 @@ pub fn create_medium(
             .into());
     }
     let scale = p.float("scale", 1.0)?;
-    let sigma_a = p.rgb("sigma_a", Rgb::WHITE)? * scale;
-    let sigma_s = p.rgb("sigma_s", Rgb::WHITE)? * scale;
+    // Spectral coefficients as pbrt-v4 reads them (a constant stays constant).
+    let sigma_a = p.rgb_reflectance("sigma_a", Rgb::WHITE)? * scale;
+    let sigma_s = p.rgb_reflectance("sigma_s", Rgb::WHITE)? * scale;
     let g = p.float("g", 0.0)?;
-    let le = p.rgb_emission("Le", Rgb::BLACK)? * p.float("Lescale", 1.0)?;
+    let le = p.rgb("Le", Rgb::BLACK)? * p.float("Lescale", 1.0)?;
     for (n, v) in [("sigma_a", sigma_a), ("sigma_s", sigma_s)] {
         if !(v.is_finite() && v.r >= 0.0 && v.g >= 0.0 && v.b >= 0.0) {
             return Err(p

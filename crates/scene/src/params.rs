@@ -383,7 +383,9 @@ impl ParamSet {
                     let scale = v.get(1).copied().unwrap_or(1.0) as f32;
                     Ok(crate::spectrum::blackbody_rgb(v[0] as f32) * scale)
                 }
-                ParamData::Spectrum(_) => Ok(crate::spectra::reflectance_to_rgb(
+                // pbrt-v1-v3's conversion of a sampled spectrum
+                // (RGBSpectrum::FromSampled): XYZ / ∫ȳ, then sRGB.
+                ParamData::Spectrum(_) => Ok(crate::spectra::emission_to_rgb(
                     &self.spectrum(name)?.expect("present"),
                 )),
                 _ => Err(self.wrong_type(p, "rgb")),
@@ -391,13 +393,13 @@ impl ParamSet {
         }
     }
 
-    /// A single emitted colour (`L`, `I`): as [`ParamSet::rgb`], except that
-    /// a sampled spectrum is converted as an emission spectrum
-    /// ([`crate::spectra::emission_to_rgb`], pbrt-v3's conversion), not as a
-    /// reflectance.
-    pub fn rgb_emission(&self, name: &str, default: Rgb) -> Result<Rgb, ParamError> {
+    /// A single reflectance-like colour as pbrt-v4 means it: as
+    /// [`ParamSet::rgb`], except that a sampled spectrum is a reflectance
+    /// seen under D65 ([`crate::spectra::reflectance_to_rgb`]: a constant
+    /// spectrum c gives (c, c, c)).
+    pub fn rgb_reflectance(&self, name: &str, default: Rgb) -> Result<Rgb, ParamError> {
         match self.params.iter().find(|p| p.name == name).map(|p| &p.data) {
-            Some(ParamData::Spectrum(_)) => Ok(crate::spectra::emission_to_rgb(
+            Some(ParamData::Spectrum(_)) => Ok(crate::spectra::reflectance_to_rgb(
                 &self.spectrum(name)?.expect("present"),
             )),
             _ => self.rgb(name, default),

@@ -308,7 +308,7 @@ fn scale(p: &ParamSet) -> Result<Rgb, RenderError> {
 
 /// An emitted colour (`L`, `I`): rgb, blackbody or a sampled spectrum.
 fn emission(p: &ParamSet, name: &str) -> Result<Rgb, RenderError> {
-    Ok(p.rgb_emission(name, Rgb::WHITE)?)
+    Ok(p.rgb(name, Rgb::WHITE)?)
 }
 
 /// pbrt-v4's `power` (W, photometric: the luminance-1 spectrum's units) of

@@ -10,7 +10,7 @@ use super::{Material, frame};
 use crate::bxdf::{Bsdf, Bxdf, DielectricBxdf, LayerBase, LayeredBxdf};
 use crate::error::RenderError;
 use crate::textures::{
-    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable, float_param, spectrum_param,
+    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable, float_param, reflectance_param,
 };
 
 /// The slab between coat and base: thickness, medium, walk limits.
@@ -36,7 +36,7 @@ impl Slab {
         };
         Ok(Slab {
             thickness: float_param(p, "thickness", 0.01, t)?,
-            albedo: spectrum_param(p, "albedo", Rgb::BLACK, t)?,
+            albedo: reflectance_param(p, "albedo", Rgb::BLACK, t)?,
             g: float_param(p, "g", 0.0, t)?,
             max_depth: count("maxdepth", 10)?,
             n_samples: count("nsamples", 1)?,
@@ -71,7 +71,7 @@ impl CoatedDiffuse {
     /// `g` (0), `maxdepth` (10), `nsamples` (1), `remaproughness`.
     pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
         Ok(CoatedDiffuse {
-            reflectance: spectrum_param(p, "reflectance", Rgb::splat(0.5), t)?,
+            reflectance: reflectance_param(p, "reflectance", Rgb::splat(0.5), t)?,
             roughness: RoughnessV4::read(p, "", t)?,
             eta: eta_param(p, "eta", 1.5)?,
             slab: Slab::read(p, t)?,

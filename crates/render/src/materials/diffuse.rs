@@ -6,7 +6,7 @@ use nyquist_scene::{Rgb, SurfaceInteraction};
 use super::{Material, frame};
 use crate::bxdf::{Bsdf, Bxdf, Lambertian};
 use crate::error::RenderError;
-use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, spectrum_param};
+use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, reflectance_param};
 
 /// Lambertian reflection of `reflectance` (default 0.5, clamped to [0, 1]).
 #[derive(Debug)]
@@ -18,7 +18,7 @@ impl Diffuse {
     /// Reads `reflectance`.
     pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
         Ok(Diffuse {
-            reflectance: spectrum_param(p, "reflectance", Rgb::splat(0.5), t)?,
+            reflectance: reflectance_param(p, "reflectance", Rgb::splat(0.5), t)?,
         })
     }
 }

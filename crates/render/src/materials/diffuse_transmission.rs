@@ -6,7 +6,7 @@ use nyquist_scene::{Rgb, SurfaceInteraction};
 use super::{Material, frame};
 use crate::bxdf::{Bsdf, Bxdf, DiffuseTransmissionBxdf};
 use crate::error::RenderError;
-use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, spectrum_param};
+use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable, reflectance_param};
 
 /// Lambertian reflection and transmission, both scaled by `scale`.
 #[derive(Debug)]
@@ -20,8 +20,8 @@ impl DiffuseTransmission {
     /// Reads `reflectance` (0.25), `transmittance` (0.25) and `scale` (1).
     pub fn new(p: &ParamSet, t: &TextureTable) -> Result<Self, RenderError> {
         Ok(DiffuseTransmission {
-            reflectance: spectrum_param(p, "reflectance", Rgb::splat(0.25), t)?,
-            transmittance: spectrum_param(p, "transmittance", Rgb::splat(0.25), t)?,
+            reflectance: reflectance_param(p, "reflectance", Rgb::splat(0.25), t)?,
+            transmittance: reflectance_param(p, "transmittance", Rgb::splat(0.25), t)?,
             scale: p.float("scale", 1.0)?,
         })
     }

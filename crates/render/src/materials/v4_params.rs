@@ -9,7 +9,8 @@ use nyquist_scene::Rgb;
 use crate::bxdf::{ConductorBxdf, TrowbridgeReitz, roughness_to_alpha_v4};
 use crate::error::RenderError;
 use crate::textures::{
-    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable, float_param, spectrum_param,
+    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable, float_param, reflectance_param,
+    spectrum_param,
 };
 
 
@@ -117,7 +118,7 @@ impl ConductorIndex {
                     .into());
             }
             return Ok(ConductorIndex::Reflectance {
-                r: spectrum_param(p, "reflectance", Rgb::splat(0.5), t)?,
+                r: reflectance_param(p, "reflectance", Rgb::splat(0.5), t)?,
                 outside,
             });
         }

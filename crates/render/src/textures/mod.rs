@@ -374,6 +374,21 @@ pub fn spectrum_param(
     Ok(Arc::new(ConstantTexture(params.rgb(name, default)?)))
 }
 
+/// As [`spectrum_param`] for pbrt-v4's reflectance-like parameters: a
+/// sampled spectrum is a reflectance seen under D65
+/// ([`ParamSet::rgb_reflectance`]) rather than pbrt-v3's conversion.
+pub fn reflectance_param(
+    params: &ParamSet,
+    name: &str,
+    default: Rgb,
+    table: &TextureTable,
+) -> Result<SpectrumTexture, RenderError> {
+    if params.is_spectrum(name) {
+        return Ok(Arc::new(ConstantTexture(params.rgb_reflectance(name, default)?)));
+    }
+    spectrum_param(params, name, default, table)
+}
+
 /// Reads a float parameter that may be a texture but must be constant here
 /// (e.g. `roughness` of a material used in pbrt-v1 style as a value).
 pub fn float_value(params: &ParamSet, name: &str, default: f32) -> Result<f32, RenderError> {

@@ -5,11 +5,14 @@
 //! ## Method
 //! nyquist renders in linear sRGB (Rec. 709 primaries, D65 white). A spectrum
 //! is converted according to what it describes:
-//! - **reflectance** (an albedo, e.g. `"spectrum reflectance"`):
-//!   [`reflectance_to_rgb`] integrates it against the CIE 1931 functions
-//!   under the colour space's illuminant D65, divides by the illuminant's
-//!   Y, and converts XYZ to sRGB. A constant spectrum *c* gives exactly
-//!   (*c*, *c*, *c*).
+//! - **reflectance** (pbrt-v4's `reflectance`, `albedo`, `transmittance`,
+//!   media coefficients): [`reflectance_to_rgb`] integrates it against the
+//!   CIE 1931 functions under the colour space's illuminant D65, divides by
+//!   the illuminant's Y, and converts XYZ to sRGB. A constant spectrum *c*
+//!   gives exactly (*c*, *c*, *c*). Parameters of pbrt-v1–v3 materials
+//!   ([`crate::params::ParamSet::rgb`]) keep pbrt-v3's own conversion
+//!   (`RGBSpectrum::FromSampled`: XYZ/∫ȳ to sRGB, [`emission_to_rgb`]),
+//!   under which a constant spectrum comes out slightly pink, as in pbrt-v3.
 //! - **emission** (`L`, `I`): [`emission_to_xyz`] integrates it against the
 //!   CIE functions; pbrt-v4 divides a light's scale by the spectrum's
 //!   photometric value ∫ȳ S, so [`emission_to_rgb_photometric`] normalises
@@ -621,6 +624,18 @@ mod tests {
         let v = [w.r as f64, w.g as f64, w.b as f64];
         let o: Vec<f64> = (0..3).map(|i| m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2]).collect();
         assert!((o[0] - o[2]).abs() < 0.01 * o[1] && (o[0] - o[1]).abs() < 0.01 * o[1], "{o:?}");
+    }
+
+    #[test]
+    fn parameter_conversions_by_version_of_meaning() {
+        use crate::params::{ParamData, ParamSet};
+        let ps = ParamSet::new().with("s", ParamData::Spectrum(vec![300.0, 0.5, 900.0, 0.5]));
+        // pbrt-v3's FromSampled: equal-energy white in sRGB is pinkish.
+        let v3 = ps.rgb("s", Rgb::BLACK).unwrap();
+        assert!((v3.r - 0.5 * 1.2048).abs() < 2e-3 && (v3.b - 0.5 * 0.9088).abs() < 2e-3, "{v3:?}");
+        // pbrt-v4's reflectance under D65: grey stays grey.
+        let v4 = ps.rgb_reflectance("s", Rgb::BLACK).unwrap();
+        assert!((v4.r - 0.5).abs() < 2e-3 && (v4.b - 0.5).abs() < 2e-3, "{v4:?}");
     }
 
     #[test]
