@@ -5,3 +5,4 @@ mod determinism;
 mod interrupt;
 mod lab_commands;
 mod scenes_render;
+mod study_files;
