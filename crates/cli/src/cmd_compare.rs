@@ -22,6 +22,13 @@ pub struct CompareArgs {
     /// Also measure inside this window, x0,x1,y0,y1 as fractions of the image (y down).
     #[arg(long, value_parser = crate::parse_crop)]
     pub window: Option<[f32; 4]>,
+    /// Also compare block means over NxN reference pixels (the image may be
+    /// smaller than the reference by an integer factor dividing N).
+    #[arg(long)]
+    pub block: Option<usize>,
+    /// Clip each channel at this value before comparing block means.
+    #[arg(long, default_value_t = f32::INFINITY)]
+    pub clip: f32,
 }
 
 /// Reads an image as linear RGB (PNG values are sRGB-decoded).
@@ -44,6 +51,19 @@ pub fn read_linear(path: &std::path::Path) -> Result<Image, String> {
 pub fn run(args: CompareArgs) -> Result<(), String> {
     let image = read_image(&args.image).map_err(|e| e.to_string())?;
     let reference = read_image(&args.reference).map_err(|e| e.to_string())?;
+    if let Some(n) = args.block {
+        let c = nyquist_render::compare::compare_blocks(&image, &reference, n, args.clip)?;
+        println!(
+            "grey values clipped at {}: whole-image mean {:+.2} %, {n}x{n}-block mean relative L1 {:.2} % ({} blocks)",
+            args.clip,
+            100.0 * c.mean_error,
+            100.0 * c.block_rel_l1,
+            c.blocks
+        );
+        if image.width != reference.width {
+            return Ok(());
+        }
+    }
     let whole = PixelRect::of(&image);
     let direct = image_metrics(&image, &reference, whole).map_err(|e| e.to_string())?;
     let flipped = image_metrics(&image, &mirrored(&reference), whole).map_err(|e| e.to_string())?;

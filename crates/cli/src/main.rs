@@ -49,7 +49,7 @@ enum Command {
 /// Arguments of `nyquist render`.
 #[derive(clap::Args, Debug)]
 struct RenderArgs {
-    /// The scene file (pbrt-v1, v2 or v3 syntax).
+    /// The scene file (pbrt-v1, v2, v3 or v4 syntax).
     scene: PathBuf,
     /// Output image (.exr linear float, .png sRGB); default: the scene's Film filename.
     #[arg(short, long)]
@@ -84,8 +84,8 @@ struct RenderArgs {
     /// Sampler, filter or integrator parameter: [sampler.|filter.|integrator.]key=value (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
-    /// pbrt version of the scene's syntax (1, 2 or 3); default: detected (see README).
-    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=3))]
+    /// pbrt version of the scene's syntax (1, 2, 3 or 4); default: detected (see README).
+    #[arg(long, value_parser = clap::value_parser!(u8).range(1..=4))]
     pbrt_version: Option<u8>,
     /// Largest film resolution accepted along either axis (refused before allocating).
     #[arg(long, default_value_t = 16384)]
@@ -209,7 +209,7 @@ fn list() -> Result<(), String> {
             .expect("writing to a String");
         }
     }
-    let groups: [(&str, &[nyquist_scene::info::ComponentInfo]); 8] = [
+    let groups: [(&str, &[nyquist_scene::info::ComponentInfo]); 9] = [
         ("Filters (PixelFilter; --filter NAME)", filter_infos()),
         (
             "Integrators (Integrator / SurfaceIntegrator; --integrator NAME)",
@@ -221,6 +221,10 @@ fn list() -> Result<(), String> {
         ("Lights (LightSource, AreaLightSource)", light_infos()),
         ("Cameras (Camera)", camera_infos()),
         ("Film (Film)", film_infos()),
+        (
+            "Media (MakeNamedMedium \"name\" \"string type\" ...)",
+            nyquist_render::media::medium_infos(),
+        ),
     ];
     for (title, infos) in groups {
         writeln!(out, "\n{title}:").expect("writing to a String");

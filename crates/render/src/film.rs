@@ -87,12 +87,44 @@ pub struct FilmSettings {
     /// Samples whose luminance exceeds this are scaled down to it
     /// (pbrt-v3's `maxsampleluminance`; infinite by default).
     pub max_sample_luminance: f32,
+    /// Samples whose largest component exceeds this are scaled down to it
+    /// (pbrt-v4's `maxcomponentvalue`; infinite by default).
+    pub max_component_value: f32,
+    /// pbrt-v4's sensor: the imaging ratio ISO/100 (times the camera's
+    /// exposure time, applied by the scene); 1 for other films.
+    pub iso_ratio: f32,
+    /// pbrt-v4's `whitebalance` temperature in kelvin (0: none): a von Kries
+    /// adaptation (Bradford) from that white to D65, applied on output.
+    pub white_balance: f32,
+    /// True for pbrt-v4's `rgb` film (and `gbuffer`/`spectral`, read as `rgb`).
+    pub pbrt_v4: bool,
 }
 
 const RESOLUTION: [IntParam; 2] = [
     IntParam::new("xresolution", 640, "width in pixels"),
     IntParam::new("yresolution", 480, "height in pixels"),
 ];
+const V4_RESOLUTION: [IntParam; 2] = [
+    IntParam::new("xresolution", 1280, "width in pixels (pbrt-v4 default)"),
+    IntParam::new("yresolution", 720, "height in pixels (pbrt-v4 default)"),
+];
+const SENSOR: StrParam = StrParam::new(
+    "sensor",
+    "cie1931",
+    "only cie1931 (others: warning, cie1931)",
+);
+const ISO: FloatParam = FloatParam::new("iso", 100.0, "imaging ratio = exposure time x iso / 100");
+const WHITEBALANCE: FloatParam = FloatParam::new(
+    "whitebalance",
+    0.0,
+    "kelvin; 0: no white balance (Bradford von Kries to D65 otherwise)",
+);
+const MAXCOMPONENTVALUE: FloatParam = FloatParam::new(
+    "maxcomponentvalue",
+    f32::INFINITY,
+    "clamp each sample's largest component",
+);
+const SAVEFP16: BoolParam = BoolParam::new("savefp16", true, "accepted; EXR output is 32-bit float");
 const CROPWINDOW: ParamDoc = ParamDoc::derived(
     "cropwindow",
     "float[4]",
@@ -124,11 +156,17 @@ impl Default for FilmSettings {
             filename: FILENAME.default.into(),
             scale: SCALE.default,
             max_sample_luminance: MAXSAMPLELUMINANCE.default,
+            max_component_value: MAXCOMPONENTVALUE.default,
+            iso_ratio: 1.0,
+            white_balance: WHITEBALANCE.default,
+            pbrt_v4: false,
         }
     }
 }
 
-static FILM_INFOS: &[ComponentInfo] = &[ComponentInfo {
+static FILM_INFOS: &[ComponentInfo] = &[IMAGE_FILM, RGB_FILM];
+
+const IMAGE_FILM: ComponentInfo = ComponentInfo {
     name: "image",
     doc: "float RGB film with filter-weighted splatting; output by extension: .exr (linear float) or .png (sRGB 8-bit)",
     params: &[
@@ -142,7 +180,28 @@ static FILM_INFOS: &[ComponentInfo] = &[ComponentInfo {
         WRITEFREQUENCY.decl(),
         PREMULTIPLYALPHA.decl(),
     ],
-}];
+};
+
+const RGB_FILM: ComponentInfo = ComponentInfo {
+    name: "rgb",
+    doc: "pbrt-v4's RGB film (also gbuffer, spectral: read as rgb with a warning): the image film's parameters (pbrt-v4's resolution) and these",
+    params: &[
+        V4_RESOLUTION[0].decl(),
+        V4_RESOLUTION[1].decl(),
+        CROPWINDOW,
+        FILENAME.decl(),
+        SCALE.decl(),
+        MAXSAMPLELUMINANCE.decl(),
+        DIAGONAL.decl(),
+        WRITEFREQUENCY.decl(),
+        PREMULTIPLYALPHA.decl(),
+        SENSOR.decl(),
+        ISO.decl(),
+        WHITEBALANCE.decl(),
+        MAXCOMPONENTVALUE.decl(),
+        SAVEFP16.decl(),
+    ],
+};
 
 /// The films nyquist knows, with their parameters.
 pub fn film_infos() -> &'static [ComponentInfo] {
@@ -155,14 +214,26 @@ impl FilmSettings {
     pub fn from_desc(desc: &NamedDesc) -> Result<Self, RenderError> {
         let p = &desc.params;
         let loc = desc.loc.clone().or_else(|| p.loc.clone());
-        if !matches!(desc.kind.as_str(), "image" | "rgb" | "") {
+        if !matches!(desc.kind.as_str(), "image" | "rgb" | "gbuffer" | "spectral" | "") {
             return Err(RenderError::scene(
                 loc,
-                format!("unknown film \"{}\" (known: image)", desc.kind),
+                format!(
+                    "unknown film \"{}\" (known: image, rgb; gbuffer and spectral are read as rgb)",
+                    desc.kind
+                ),
             ));
         }
-        let mut s = FilmSettings::default();
-        for (i, decl) in RESOLUTION.iter().enumerate() {
+        let pbrt_v4 = matches!(desc.kind.as_str(), "rgb" | "gbuffer" | "spectral");
+        let mut s = FilmSettings {
+            pbrt_v4,
+            ..FilmSettings::default()
+        };
+        let resolution = if pbrt_v4 {
+            &V4_RESOLUTION
+        } else {
+            &RESOLUTION
+        };
+        for (i, decl) in resolution.iter().enumerate() {
             let name = decl.name;
             let v = decl.read(p)?;
             if v <= 0 || v > u32::MAX as i64 {
@@ -195,7 +266,32 @@ impl FilmSettings {
         for n in [DIAGONAL.name, WRITEFREQUENCY.name, PREMULTIPLYALPHA.name] {
             p.mark_used(n);
         }
-        let known: Vec<&str> = film_infos()[0].params.iter().map(|d| d.name).collect();
+        let info = if s.pbrt_v4 { &RGB_FILM } else { &IMAGE_FILM };
+        if s.pbrt_v4 {
+            let iso = ISO.read(p)?;
+            if !(iso.is_finite() && iso > 0.0) {
+                return Err(p
+                    .error_at("iso", format!("Film \"iso\" must be positive, got {iso}"))
+                    .into());
+            }
+            s.iso_ratio = iso / 100.0;
+            s.white_balance = WHITEBALANCE.read(p)?;
+            if s.white_balance != 0.0 && !(1000.0..=40000.0).contains(&s.white_balance) {
+                return Err(p
+                    .error_at(
+                        "whitebalance",
+                        format!(
+                            "Film \"whitebalance\" must be 0 or a temperature in 1000..=40000 K, got {}",
+                            s.white_balance
+                        ),
+                    )
+                    .into());
+            }
+            s.max_component_value = MAXCOMPONENTVALUE.read(p)?;
+            let _ = SAVEFP16.read(p)?;
+            let _ = SENSOR.read(p)?;
+        }
+        let known = info.param_names();
         p.check_all_used(&format!("Film \"{}\"", desc.kind), &known)?;
         Ok(s)
     }

@@ -15,7 +15,8 @@ use crate::differentials::TextureEvalContext;
 use crate::error::RenderError;
 use crate::film::FilmSettings;
 use crate::lights::{AreaLightSettings, Light, create_light};
-use crate::materials::{Material, Matte, create_material};
+use crate::media::{HomogeneousMedium, create_medium};
+use crate::materials::{Material, Matte, NamedMaterials, create_material_with};
 use crate::textures::TextureTable;
 
 const NO_LIGHT: u32 = u32::MAX;
@@ -50,6 +51,12 @@ pub struct Scene {
     area_light_base: Vec<u32>,
     /// The film settings of the description.
     pub film: FilmSettings,
+    /// Participating media (the supported ones of the description).
+    pub media: Vec<HomogeneousMedium>,
+    /// Per shape: the media (inside, outside) if the shape separates two media.
+    shape_media: Vec<Option<[Option<u32>; 2]>>,
+    /// The medium the camera is in.
+    pub camera_medium: Option<u32>,
     /// The directives read at render time.
     directives: Directives,
     /// Warnings from reading and building (file:line: message).
@@ -74,7 +81,30 @@ impl Scene {
     /// directive or parameter at fault.
     pub fn build(desc: &SceneDescription) -> Result<Scene, RenderError> {
         let mut warnings = desc.warnings.clone();
-        let film = FilmSettings::from_desc(&desc.film)?;
+        let mut film = FilmSettings::from_desc(&desc.film)?;
+        if film.pbrt_v4 {
+            let floc = desc.film.loc.clone().or_else(|| desc.film.params.loc.clone());
+            if matches!(desc.film.kind.as_str(), "gbuffer" | "spectral") {
+                warnings.push(crate::error::warn_at(
+                    &floc,
+                    format!("Film \"{}\" is read as \"rgb\" (RGB output only)", desc.film.kind),
+                ));
+            }
+            let sensor = desc.film.params.string("sensor", "cie1931")?;
+            if sensor != "cie1931" {
+                warnings.push(crate::error::warn_at(
+                    &floc,
+                    format!(
+                        "Film sensor \"{sensor}\" is not supported: the CIE 1931 observer is used"
+                    ),
+                ));
+            }
+            // pbrt-v4's imaging ratio: exposure time (the camera's shutter
+            // interval) times ISO/100.
+            let cp = &desc.camera.desc.params;
+            let exposure = cp.float("shutterclose", 1.0)? - cp.float("shutteropen", 0.0)?;
+            film.scale *= film.iso_ratio * exposure.abs();
+        }
         // Check the camera now, so that its errors come with the scene's.
         create_camera(&desc.camera, film.resolution)?;
 
@@ -83,8 +113,13 @@ impl Scene {
             textures.add(t, &mut warnings)?;
         }
         let mut materials: Vec<Arc<dyn Material>> = Vec::with_capacity(desc.materials.len().max(1));
+        let mut named = NamedMaterials::new();
         for m in &desc.materials {
-            materials.push(create_material(m, &textures, &mut warnings)?);
+            let made = create_material_with(m, &textures, &named, &mut warnings)?;
+            if let Some(n) = &m.name {
+                named.insert(n.clone(), made.clone());
+            }
+            materials.push(made);
         }
         if materials.is_empty() {
             materials.push(Arc::new(Matte::constant(Rgb::splat(0.5))));
@@ -94,6 +129,30 @@ impl Scene {
         for l in &desc.lights {
             lights.push(create_light(l, &mut warnings)?);
         }
+
+        let mut media = Vec::new();
+        let mut medium_index: std::collections::HashMap<&str, Option<u32>> =
+            std::collections::HashMap::new();
+        for m in &desc.media {
+            let made = create_medium(m, &mut warnings)?;
+            let idx = made.map(|mm| {
+                media.push(mm);
+                (media.len() - 1) as u32
+            });
+            medium_index.insert(m.name.as_str(), idx);
+        }
+        let lookup = |name: &Option<String>,
+                      loc: &Option<nyquist_scene::SourceLoc>|
+         -> Result<Option<u32>, RenderError> {
+            match name {
+                None => Ok(None),
+                Some(n) => medium_index.get(n.as_str()).copied().ok_or_else(|| {
+                    RenderError::scene(loc.clone(), format!("unknown medium \"{n}\""))
+                }),
+            }
+        };
+        let camera_medium = lookup(&desc.camera_medium, &desc.camera.desc.loc)?;
+        let mut shape_media = Vec::new();
 
         let mut shapes = Vec::new();
         let mut shape_material = Vec::new();
@@ -116,6 +175,15 @@ impl Scene {
             let base = match &sd.area_light {
                 Some(al) => {
                     let s = AreaLightSettings::from_desc(al)?;
+                    if al.params.contains("filename") {
+                        warnings.push(crate::error::warn_at(
+                            &al.loc,
+                            "AreaLightSource \"filename\": image-textured emission is not \
+                             supported; the image's mean colour is emitted uniformly",
+                        ));
+                    }
+                    let area: f32 = (0..built.part_count()).map(|i| built.part(i).area()).sum();
+                    let s = s.scaled_for_area(area);
                     let base = lights.len() as u32;
                     for i in 0..built.part_count() {
                         lights.push(Arc::new(s.light(built.part(i))));
@@ -127,6 +195,15 @@ impl Scene {
             shapes.push(built);
             shape_material.push(sd.material as u32);
             area_light_base.push(base);
+            let mi = match &sd.medium_interface {
+                Some(mi) => {
+                    let inside = lookup(&mi.inside, &sd.desc.loc)?;
+                    let outside = lookup(&mi.outside, &sd.desc.loc)?;
+                    (inside != outside).then_some([inside, outside])
+                }
+                None => None,
+            };
+            shape_media.push(mi);
             Ok(())
         };
         for sd in &desc.shapes {
@@ -165,6 +242,9 @@ impl Scene {
             infinite_lights,
             area_light_base,
             film,
+            media,
+            shape_media,
+            camera_medium,
             directives: Directives {
                 camera: desc.camera.clone(),
                 film: desc.film.clone(),
@@ -179,6 +259,34 @@ impl Scene {
     /// A copy of the render-setting directives (camera, film, sampler, filter, integrator).
     pub fn directives(&self) -> Directives {
         self.directives.clone()
+    }
+
+    /// True if the hit surface's material is `interface`/`none` (rays pass through).
+    #[inline]
+    pub fn is_pass_through(&self, si: &SurfaceInteraction) -> bool {
+        self.materials[self.shape_material[si.shape_id as usize] as usize].is_interface()
+    }
+
+    /// True if the scene has participating media.
+    pub fn has_media(&self) -> bool {
+        !self.media.is_empty()
+    }
+
+    /// The medium a ray leaving the hit surface in direction `w` travels
+    /// in: for a surface between two media, the one on `w`'s side of the
+    /// geometric normal; for any other surface, `current` (pbrt's rule).
+    #[inline]
+    pub fn medium_after(&self, si: &SurfaceInteraction, w: Vec3, current: Option<u32>) -> Option<u32> {
+        match self.shape_media.get(si.shape_id as usize).copied().flatten() {
+            Some([inside, outside]) => {
+                if w.dot(si.n) > 0.0 {
+                    outside
+                } else {
+                    inside
+                }
+            }
+            None => current,
+        }
     }
 
     /// World bounds of the geometry.

@@ -7,3 +7,4 @@ mod interrupt;
 mod lab_commands;
 mod sample_counts;
 mod scenes_render;
+mod study_files;

@@ -69,6 +69,7 @@ impl BrdfToBtdf {
                     f: b.f(wo, wi),
                     pdf: wi.z.abs() * super::INV_PI,
                     sampled: 0,
+                    proportional: false,
                 }
             }
             ReflectionLobe::TorranceSparrow(b) => b.sample_f(wo, u)?,

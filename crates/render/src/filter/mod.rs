@@ -12,7 +12,12 @@
 //! | `triangle` | xwidth 2, ywidth 2 |
 //! | `gaussian` | xwidth 2, ywidth 2, alpha 2 |
 //! | `mitchell` | xwidth 2, ywidth 2, B 1/3, C 1/3 |
-//! | `sinc` | xwidth 4, ywidth 4, tau 3 (Lanczos-windowed sinc) |
+//! | `sinc` | xwidth 4, ywidth 4, tau 3 (Lanczos-windowed sinc; pbrt-v4's `lanczos`) |
+//!
+//! pbrt-v4 spells the radii `xradius`/`yradius` (accepted as synonyms) and
+//! gives the Gaussian a standard deviation `sigma` (α = 1/(2σ²)); the
+//! reader fills in pbrt-v4's defaults for pbrt-v4 files (Gaussian radius
+//! 1.5, sigma 0.5).
 
 mod r#box;
 mod gaussian;
@@ -48,12 +53,12 @@ pub trait Filter: Send + Sync + std::fmt::Debug {
 
 /// `xwidth` with default `r`.
 const fn xwidth(r: f32) -> FloatParam {
-    FloatParam::new("xwidth", r, "radius in x, in pixels (pbrt's xwidth)")
+    FloatParam::new("xwidth", r, "radius in x, in pixels (pbrt's xwidth; pbrt-v4: xradius)")
 }
 
 /// `ywidth` with default `r`.
 const fn ywidth(r: f32) -> FloatParam {
-    FloatParam::new("ywidth", r, "radius in y, in pixels (pbrt's ywidth)")
+    FloatParam::new("ywidth", r, "radius in y, in pixels (pbrt's ywidth; pbrt-v4: yradius)")
 }
 
 /// The radii of each filter (pbrt's defaults).
@@ -65,6 +70,11 @@ const SINC_RADIUS: [FloatParam; 2] = [xwidth(4.0), ywidth(4.0)];
 const ALPHA: FloatParam = FloatParam::new("alpha", 2.0, "falloff rate");
 const B: FloatParam = FloatParam::new("B", 1.0 / 3.0, "blur parameter");
 const C: FloatParam = FloatParam::new("C", 1.0 / 3.0, "ringing parameter");
+const SIGMA: FloatParam = FloatParam::new(
+    "sigma",
+    0.5,
+    "pbrt-v4: standard deviation (alpha = 1/(2 sigma^2)); given, it replaces alpha",
+);
 const TAU: FloatParam = FloatParam::new("tau", 3.0, "number of sinc lobes in the window");
 
 static FILTER_INFOS: &[ComponentInfo] = &[
@@ -85,6 +95,7 @@ static FILTER_INFOS: &[ComponentInfo] = &[
             GAUSSIAN_RADIUS[0].decl(),
             GAUSSIAN_RADIUS[1].decl(),
             ALPHA.decl(),
+            SIGMA.decl(),
         ],
     },
     ComponentInfo {
@@ -138,7 +149,17 @@ fn finite(desc: &NamedDesc, p: &FloatParam) -> Result<f32, ParamError> {
 }
 
 /// A filter's radii, checked against [`MAX_FILTER_RADIUS`].
+/// pbrt-v4's names `xradius`/`yradius` are read in place of `xwidth`/`ywidth`
+/// when given.
 fn radius(desc: &NamedDesc, decl: &[FloatParam; 2]) -> Result<[f32; 2], ParamError> {
+    let v4_names = ["xradius", "yradius"];
+    let decl: [FloatParam; 2] = [0, 1].map(|i| {
+        if desc.params.contains(v4_names[i]) {
+            decl[i].with_name(v4_names[i])
+        } else {
+            decl[i]
+        }
+    });
     let r = [positive(desc, &decl[0])?, positive(desc, &decl[1])?];
     for (p, r) in decl.iter().zip(r) {
         if r > MAX_FILTER_RADIUS {
@@ -161,9 +182,10 @@ pub const MAX_FILTER_RADIUS: f32 = 64.0;
 /// Creates the filter `desc.kind` from pbrt-named parameters; unknown
 /// parameters and unknown filters are errors located at the directive.
 pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
+    let kind = if desc.kind == "lanczos" { "sinc" } else { desc.kind.as_str() };
     let info = filter_infos()
         .iter()
-        .find(|i| i.name == desc.kind)
+        .find(|i| i.name == kind)
         .ok_or_else(|| ParamError {
             loc: desc.loc.clone().or_else(|| desc.params.loc.clone()),
             message: format!(
@@ -179,10 +201,15 @@ pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
     let filter: Box<dyn Filter> = match info.name {
         "box" => Box::new(BoxFilter::new(radius(desc, &BOX_RADIUS)?)),
         "triangle" => Box::new(TriangleFilter::new(radius(desc, &TRIANGLE_RADIUS)?)),
-        "gaussian" => Box::new(GaussianFilter::new(
-            radius(desc, &GAUSSIAN_RADIUS)?,
-            positive(desc, &ALPHA)?,
-        )),
+        "gaussian" => {
+            let alpha = if desc.params.contains(SIGMA.name) {
+                let s = positive(desc, &SIGMA)?;
+                1.0 / (2.0 * s * s)
+            } else {
+                positive(desc, &ALPHA)?
+            };
+            Box::new(GaussianFilter::new(radius(desc, &GAUSSIAN_RADIUS)?, alpha))
+        }
         "mitchell" => Box::new(MitchellFilter::new(
             radius(desc, &MITCHELL_RADIUS)?,
             finite(desc, &B)?,
@@ -194,7 +221,8 @@ pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
         )),
         _ => unreachable!("filter_infos and create_filter disagree"),
     };
-    let known: Vec<&str> = info.params.iter().map(|p| p.name).collect();
+    let mut known: Vec<&str> = info.params.iter().map(|p| p.name).collect();
+    known.extend(["xradius", "yradius"]);
     desc.params
         .check_all_used(&format!("PixelFilter \"{}\"", desc.kind), &known)?;
     Ok(filter)

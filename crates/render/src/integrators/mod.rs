@@ -5,6 +5,7 @@
 //! | `directlighting` | emission + direct light at the first hit (MIS of light and BSDF samples, pbrt's `EstimateDirect`), perfect specular reflection and refraction followed to `maxdepth`; `strategy` `all` (every light, `nsamples` each, from sampler arrays) or `one` (one light chosen uniformly) |
 //! | `whitted` | emission + one sample per light at each hit (no MIS), specular recursion to `maxdepth` |
 //! | `path` | unidirectional path tracing with next-event estimation (one light chosen by `lightsamplestrategy`: `power` (default), `uniform` or `spatial`; MIS), Russian roulette after 3 bounces, `maxdepth` |
+//! | `volpath` | pbrt-v4's default: `path` through homogeneous participating media (see [`volpath`](VolPathIntegrator)); `simplepath`/`simplevolpath` are read as it |
 //!
 //! ## Sample dimensions
 //! The sampler's layout (see `nyquist_sampling::sampler`): dimensions 0–1
@@ -46,15 +47,17 @@
 
 mod direct_lighting;
 mod path;
+mod volpath;
 mod whitted;
 
 pub use direct_lighting::{DirectLighting, LightStrategy, SampleLayout};
 pub use path::PathIntegrator;
+pub use volpath::VolPathIntegrator;
 pub use whitted::Whitted;
 
 use glam::Vec3;
 use nyquist_sampling::Sampler;
-use nyquist_scene::info::{ComponentInfo, FloatParam, IntParam, StrParam};
+use nyquist_scene::info::{BoolParam, ComponentInfo, FloatParam, IntParam, StrParam};
 use nyquist_scene::scene_desc::NamedDesc;
 use nyquist_scene::{Ray, RayDifferential, Rgb, SurfaceInteraction};
 
@@ -134,6 +137,16 @@ const RRTHRESHOLD: FloatParam = FloatParam::new(
     1.0,
     "roulette when the throughput's max component is below this",
 );
+const LIGHTSAMPLER: StrParam = StrParam::new(
+    "lightsampler",
+    "bvh",
+    "pbrt-v4's name of the light choice: path reads it as lightsamplestrategy (bvh as spatial); volpath accepts it and picks lights uniformly",
+);
+const REGULARIZE: BoolParam = BoolParam::new("regularize", false, "pbrt-v4: accepted, no effect");
+const SAMPLELIGHTS: BoolParam =
+    BoolParam::new("samplelights", true, "pbrt-v4 simplepath: accepted, lights are always sampled");
+const SAMPLEBSDF: BoolParam =
+    BoolParam::new("samplebsdf", true, "pbrt-v4 simplepath: accepted, the BSDF is always sampled");
 const LIGHTSAMPLESTRATEGY: StrParam = StrParam::new(
     "lightsamplestrategy",
     "power",
@@ -158,6 +171,19 @@ static INTEGRATOR_INFOS: &[ComponentInfo] = &[
             PATH_MAXDEPTH.decl(),
             RRTHRESHOLD.decl(),
             LIGHTSAMPLESTRATEGY.decl(),
+            LIGHTSAMPLER.decl(),
+            REGULARIZE.decl(),
+        ],
+    },
+    ComponentInfo {
+        name: "volpath",
+        doc: "pbrt-v4's default: path tracing through homogeneous participating media (also simplepath, simplevolpath)",
+        params: &[
+            PATH_MAXDEPTH.decl(),
+            LIGHTSAMPLER.decl(),
+            REGULARIZE.decl(),
+            SAMPLELIGHTS.decl(),
+            SAMPLEBSDF.decl(),
         ],
     },
 ];
@@ -216,10 +242,18 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
         }
         "whitted" => Box::new(Whitted::new(max_depth(desc, &MAXDEPTH)?)),
         "path" => {
-            let name = LIGHTSAMPLESTRATEGY.read(p)?;
+            // pbrt-v4 names the choice `lightsampler`; `lightsamplestrategy` wins if both are given.
+            let decl = if p.contains(LIGHTSAMPLER.name) && !p.contains(LIGHTSAMPLESTRATEGY.name) {
+                LIGHTSAMPLER
+            } else {
+                LIGHTSAMPLESTRATEGY
+            };
+            let name = decl.read(p)?;
+            p.mark_used(LIGHTSAMPLER.name);
+            let _ = REGULARIZE.read(p)?;
             let strategy = LightStrategyKind::from_name(&name).ok_or_else(|| {
                 RenderError::from(p.error_at(
-                    "lightsamplestrategy",
+                    decl.name,
                     format!(
                         "unknown light sample strategy \"{name}\" (uniform, power, spatial, bvh)"
                     ),
@@ -229,6 +263,13 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
                 PathIntegrator::new(max_depth(desc, &PATH_MAXDEPTH)?, RRTHRESHOLD.read(p)?)
                     .with_light_strategy(strategy),
             )
+        }
+        "volpath" | "simplepath" | "simplevolpath" => {
+            let _ = LIGHTSAMPLER.read(p)?;
+            let _ = REGULARIZE.read(p)?;
+            let _ = SAMPLELIGHTS.read(p)?;
+            let _ = SAMPLEBSDF.read(p)?;
+            Box::new(VolPathIntegrator::new(max_depth(desc, &PATH_MAXDEPTH)?))
         }
         other => {
             return Err(RenderError::scene(
@@ -321,6 +362,11 @@ pub(crate) fn estimate_direct(
             None => bsdf.sample_f(wo, u_scatter, bf),
         };
         if let Some(bs) = bs {
+            // A specular sample of a lobe that is not itself specular (pbrt-v4's
+            // layered coat) is a delta the path's own bounce accounts for.
+            if bs.sampled & flags::SPECULAR != 0 && bsdf.wants_uc() {
+                return ld;
+            }
             let f = bs.f * bs.wi.dot(ns).abs();
             if !f.is_black() && bs.pdf > 0.0 {
                 let mut weight = 1.0;
@@ -331,7 +377,13 @@ pub(crate) fn estimate_direct(
                     if lp == 0.0 {
                         return ld;
                     }
-                    weight = power_heuristic(1.0, bs.pdf, 1.0, lp);
+                    // A layered sample's density is only proportional: MIS uses the BSDF's.
+                    let bp = if bs.proportional {
+                        bsdf.pdf(wo, bs.wi, bf)
+                    } else {
+                        bs.pdf
+                    };
+                    weight = power_heuristic(1.0, bp, 1.0, lp);
                 }
                 counts.secondary += 1;
                 let li = match scene.intersect(&ray) {

@@ -20,6 +20,7 @@ mod diffuse_area;
 mod distant;
 mod distribution;
 mod infinite;
+mod infinite_v4;
 mod point;
 pub mod selection;
 mod spot;
@@ -28,6 +29,9 @@ pub use diffuse_area::DiffuseAreaLight;
 pub use distant::DistantLight;
 pub use distribution::{Distribution1D, Distribution2D};
 pub use infinite::InfiniteLight;
+pub use infinite_v4::{
+    EqualAreaInfiniteLight, equal_area_sphere_to_square, equal_area_square_to_sphere,
+};
 pub use point::PointLight;
 pub use selection::{LightSampler, LightStrategyKind};
 pub use spot::SpotLight;
@@ -36,7 +40,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use nyquist_scene::info::{
-    BoolParam, ComponentInfo, FloatParam, IntParam, ParamDoc, PointParam, RgbParam,
+    BoolParam, ComponentInfo, FloatParam, IntParam, ParamDoc, PointParam, RgbParam, StrParam,
 };
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::scene_desc::{LightDesc, NamedDesc};
@@ -123,13 +127,45 @@ const MAPNAME: ParamDoc = ParamDoc::optional(
     "string",
     "EXR/PNG lat-long map; missing file: warning, constant L",
 );
+const POWER: ParamDoc = ParamDoc::optional(
+    "power",
+    "float",
+    "pbrt-v4: scale the light to emit this power",
+);
+const FALLOFF: StrParam = StrParam::new(
+    "falloff",
+    "delta4",
+    "nyquist: delta4 (pbrt-v3) or smoothstep (pbrt-v4; the reader sets it for pbrt-v4 files)",
+);
+const ILLUMINANCE: ParamDoc = ParamDoc::optional(
+    "illuminance",
+    "float",
+    "pbrt-v4: scale L to this irradiance at normal incidence",
+);
+const INFINITE_ILLUMINANCE: ParamDoc = ParamDoc::optional(
+    "illuminance",
+    "float",
+    "pbrt-v4: accepted, no effect",
+);
+const INFINITE_FILENAME: ParamDoc = ParamDoc::optional(
+    "filename",
+    "string",
+    "pbrt-v4: square equal-area octahedral EXR/PNG map (importance sampled)",
+);
+const PORTAL: ParamDoc =
+    ParamDoc::optional("portal", "point3[4]", "pbrt-v4: accepted, ignored (warning)");
+const AREA_FILENAME: ParamDoc = ParamDoc::optional(
+    "filename",
+    "string",
+    "pbrt-v4 image emission: emitted uniformly with the image's mean colour (warning)",
+);
 const TWOSIDED: BoolParam = BoolParam::new("twosided", false, "emit on both sides");
 
 static LIGHT_INFOS: &[ComponentInfo] = &[
     ComponentInfo {
         name: "point",
         doc: "isotropic point light of intensity I",
-        params: &[I.decl(), FROM.decl(), SCALE.decl()],
+        params: &[I.decl(), FROM.decl(), SCALE.decl(), POWER],
     },
     ComponentInfo {
         name: "spot",
@@ -140,7 +176,9 @@ static LIGHT_INFOS: &[ComponentInfo] = &[
             TO.decl(),
             CONEANGLE.decl(),
             CONEDELTA.decl(),
+            FALLOFF.decl(),
             SCALE.decl(),
+            POWER,
         ],
     },
     ComponentInfo {
@@ -150,13 +188,22 @@ static LIGHT_INFOS: &[ComponentInfo] = &[
             L.decl(),
             FROM.with_doc("").decl(),
             TO.with_doc("").decl(),
+            ILLUMINANCE,
             SCALE.decl(),
         ],
     },
     ComponentInfo {
         name: "infinite",
         doc: "environment light: constant L, or L times a lat-long map (importance sampled)",
-        params: &[L.decl(), MAPNAME, NSAMPLES.decl(), SCALE.decl()],
+        params: &[
+            L.decl(),
+            MAPNAME,
+            INFINITE_FILENAME,
+            PORTAL,
+            INFINITE_ILLUMINANCE,
+            NSAMPLES.decl(),
+            SCALE.decl(),
+        ],
     },
     ComponentInfo {
         name: "area",
@@ -165,7 +212,9 @@ static LIGHT_INFOS: &[ComponentInfo] = &[
             L.with_doc("emitted radiance").decl(),
             NSAMPLES.decl(),
             TWOSIDED.decl(),
+            AREA_FILENAME,
             SCALE.decl(),
+            POWER,
         ],
     },
 ];
@@ -185,8 +234,33 @@ fn known(kind: &str) -> Vec<&'static str> {
     v
 }
 
+/// `scale`: an RGB factor (pbrt-v3) or a float (pbrt-v4).
 fn scale(p: &ParamSet) -> Result<Rgb, RenderError> {
+    // pbrt-v4 gives a float scale.
+    if let Some(q) = p.iter().find(|q| q.name == SCALE.name)
+        && let nyquist_scene::params::ParamData::Float(_) = q.data
+    {
+        return Ok(Rgb::splat(p.float(SCALE.name, 1.0)?));
+    }
     Ok(SCALE.read(p)?)
+}
+
+
+/// pbrt-v4's `power` (W, photometric: the luminance-1 spectrum's units) of
+/// a light: the factor that makes its emitted power `power` given the
+/// power `k_e` it emits at scale 1, or 1 if `power` is absent.
+fn power_factor(p: &ParamSet, colour: Rgb, k_e: f32) -> Result<f32, RenderError> {
+    let phi = p.float(POWER.name, -1.0)?;
+    if phi <= 0.0 {
+        return Ok(1.0);
+    }
+    let k = k_e * colour.luminance();
+    if !(k > 0.0 && k.is_finite()) {
+        return Err(p
+            .error_at("power", "\"power\" cannot be met: the light emits nothing at scale 1")
+            .into());
+    }
+    Ok(phi / k)
 }
 
 fn nsamples(p: &ParamSet) -> Result<u32, RenderError> {
@@ -218,31 +292,93 @@ pub fn create_light(
     let loc = desc.desc.loc.clone().or_else(|| p.loc.clone());
     let light: Arc<dyn Light> = match kind {
         "point" => {
-            let i = I.read(p)? * scale(p)?;
+            let i = I.read(p)?;
+            let i = i * scale(p)? * power_factor(p, i, 4.0 * std::f32::consts::PI)?;
             Arc::new(PointLight {
                 p: t.point(FROM.read(p)?),
                 i,
             })
         }
         "spot" => {
-            let i = I.read(p)? * scale(p)?;
+            let i = I.read(p)?;
             let from = FROM.read(p)?;
             let to = TO.read(p)?;
             let cone = CONEANGLE.read(p)?;
             let delta = CONEDELTA.read(p)?;
+            let smooth = match FALLOFF.read(p)?.as_str() {
+                "delta4" => false,
+                "smoothstep" => true,
+                other => {
+                    return Err(p
+                        .error_at(
+                            "falloff",
+                            format!("unknown spot falloff \"{other}\" (delta4 or smoothstep)"),
+                        )
+                        .into());
+                }
+            };
+            // pbrt-v4: power = I 2π (1 − ½(cos_start + cos_end)).
+            let (c0, c1) = (
+                (cone - delta).to_radians().cos(),
+                cone.to_radians().cos(),
+            );
+            let k_e = 2.0 * std::f32::consts::PI * (1.0 - 0.5 * (c0 + c1));
+            let i = i * scale(p)? * power_factor(p, i, k_e)?;
             let dir = t.vector(to - from).try_normalize().ok_or_else(|| {
                 RenderError::from(p.error_at("to", "spot light: \"from\" and \"to\" coincide"))
             })?;
-            Arc::new(SpotLight::new(t.point(from), dir, i, cone, delta))
+            let mut s = SpotLight::new(t.point(from), dir, i, cone, delta);
+            s.smoothstep = smooth;
+            Arc::new(s)
         }
         "distant" => {
-            let l = L.read(p)? * scale(p)?;
+            let l = L.read(p)?;
+            // pbrt-v4's "illuminance": the irradiance at normal incidence.
+            let e = p.float(ILLUMINANCE.name, -1.0)?;
+            let l = if e > 0.0 && l.luminance() > 0.0 {
+                l * (e / l.luminance())
+            } else {
+                l
+            };
+            let l = l * scale(p)?;
             let from = FROM.read(p)?;
             let to = TO.read(p)?;
             let w = t.vector(from - to).try_normalize().ok_or_else(|| {
                 RenderError::from(p.error_at("to", "distant light: \"from\" and \"to\" coincide"))
             })?;
             Arc::new(DistantLight { w, l })
+        }
+        "infinite" if p.contains("filename") => {
+            // pbrt-v4: a square equal-area octahedral map.
+            if p.contains("L") {
+                return Err(p
+                    .error_at("L", "infinite light: give either \"L\" or \"filename\", not both")
+                    .into());
+            }
+            let n = nsamples(p)?;
+            let s = scale(p)?;
+            if p.contains("portal") {
+                p.mark_used("portal");
+                warnings.push(warn_at(&loc, "infinite light: \"portal\" is not supported and is ignored"));
+            }
+            let _ = p.float("illuminance", -1.0)?;
+            let path = p.filename("filename")?.expect("present");
+            let img = crate::image_io::read_image(&path)
+                .map_err(|e| RenderError::scene(loc.clone(), format!("infinite light: {e}")))?;
+            if img.width != img.height {
+                return Err(p
+                    .error_at(
+                        "filename",
+                        format!(
+                            "infinite light: {} is {}x{}; pbrt-v4's equal-area maps are square",
+                            path.display(),
+                            img.width,
+                            img.height
+                        ),
+                    )
+                    .into());
+            }
+            Arc::new(EqualAreaInfiniteLight::new(*t, s, &img, n))
         }
         "infinite" | "exinfinite" => {
             let l = L.read(p)? * scale(p)?;
@@ -285,6 +421,9 @@ pub struct AreaLightSettings {
     pub n_samples: u32,
     /// Emits on both sides.
     pub two_sided: bool,
+    /// pbrt-v4's `power`: if positive, the emitted power of the whole shape
+    /// (applied by [`AreaLightSettings::scaled_for_area`]).
+    pub power: f32,
 }
 
 impl AreaLightSettings {
@@ -300,16 +439,48 @@ impl AreaLightSettings {
                 ),
             ));
         }
+        let l = match p.filename("filename")? {
+            // pbrt-v4's image-textured emitter: emitted uniformly with the
+            // image's mean colour (Scene::build warns).
+            Some(path) => {
+                if p.contains("L") {
+                    return Err(p
+                        .error_at("L", "AreaLightSource: give either \"L\" or \"filename\", not both")
+                        .into());
+                }
+                let img = crate::image_io::read_image(&path).map_err(|e| {
+                    RenderError::scene(desc.loc.clone().or_else(|| p.loc.clone()), e.to_string())
+                })?;
+                let m = img.block_mean(0, 0, img.width, img.height);
+                Rgb::new(m[0] as f32, m[1] as f32, m[2] as f32)
+            }
+            None => L.read(p)?,
+        } * scale(p)?;
         let s = AreaLightSettings {
-            l: L.read(p)? * scale(p)?,
+            l,
             n_samples: nsamples(p)?,
             two_sided: TWOSIDED.read(p)?,
+            power: p.float(POWER.name, -1.0)?,
         };
         p.check_all_used(
             &format!("AreaLightSource \"{}\"", desc.kind),
             &known("area"),
         )?;
         Ok(s)
+    }
+
+    /// The settings with `L` scaled so that a shape of total area `area`
+    /// emits `power` (pbrt-v4: Φ = π A L, twice for two-sided lights).
+    pub fn scaled_for_area(&self, area: f32) -> AreaLightSettings {
+        let mut s = *self;
+        if self.power > 0.0 {
+            let k = std::f32::consts::PI * area * if self.two_sided { 2.0 } else { 1.0 };
+            let y = self.l.luminance();
+            if k > 0.0 && y > 0.0 {
+                s.l = self.l * (self.power / (k * y));
+            }
+        }
+        s
     }
 
     /// The light of one shape part.

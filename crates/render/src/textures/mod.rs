@@ -5,7 +5,7 @@
 //! | `constant` | `value` |
 //! | `checkerboard` | 2D (`dimension` 2, with a 2D mapping) or 3D (`dimension` 3, texture-space point) checks of `tex1`/`tex2`; `aamode` `none` or `closedform` (pbrt's box-filtered closed form over the pixel footprint from ray differentials) |
 //! | `imagemap` | an EXR or PNG image, bilinear or trilinear (MIP-map) lookups, `wrap` repeat/black/clamp, `scale`, `invert`, `gamma` (PNG: sRGB decoding by default) |
-//! | `scale` | `tex1 * tex2` |
+//! | `scale` | `tex1 * tex2`, or pbrt-v4's `tex * scale` (a float texture) |
 //! | `mix` | `(1 - amount) tex1 + amount tex2` |
 //!
 //! 2D textures share pbrt's mapping parameters: `mapping` (`uv`, `spherical`,
@@ -156,6 +156,9 @@ const CHECKER_TEX2: FloatParam = tex("tex2", 0.0, "odd checks");
 const AAMODE: StrParam = StrParam::new("aamode", "closedform", "none or closedform (2D)");
 const SCALE_TEX1: FloatParam = tex("tex1", 1.0, "first factor");
 const SCALE_TEX2: FloatParam = tex("tex2", 1.0, "second factor");
+const SCALE_TEX: FloatParam = tex("tex", 1.0, "pbrt-v4: the texture");
+const SCALE_SCALE: FloatParam =
+    FloatParam::new("scale", 1.0, "pbrt-v4: its scale").listed_as("float texture");
 const MIX_TEX1: FloatParam = tex("tex1", 0.0, "at amount 0");
 const MIX_TEX2: FloatParam = tex("tex2", 1.0, "at amount 1");
 const AMOUNT: FloatParam =
@@ -191,8 +194,13 @@ static TEXTURE_INFOS: &[ComponentInfo] = &[
     },
     ComponentInfo {
         name: "scale",
-        doc: "tex1 * tex2",
-        params: &[SCALE_TEX1.decl(), SCALE_TEX2.decl()],
+        doc: "tex1 * tex2 (pbrt-v1-v3), or tex * scale (pbrt-v4)",
+        params: &[
+            SCALE_TEX1.decl(),
+            SCALE_TEX2.decl(),
+            SCALE_TEX.decl(),
+            SCALE_SCALE.decl(),
+        ],
     },
     ComponentInfo {
         name: "mix",
@@ -254,6 +262,21 @@ pub fn spectrum_param(
         }
     }
     Ok(Arc::new(ConstantTexture(params.rgb(name, default)?)))
+}
+
+/// As [`spectrum_param`] for pbrt-v4's reflectance-like parameters: a
+/// sampled spectrum is a reflectance seen under D65
+/// ([`ParamSet::rgb_reflectance`]) rather than pbrt-v3's conversion.
+pub fn reflectance_param(
+    params: &ParamSet,
+    name: &str,
+    default: Rgb,
+    table: &TextureTable,
+) -> Result<SpectrumTexture, RenderError> {
+    if params.is_spectrum(name) {
+        return Ok(Arc::new(ConstantTexture(params.rgb_reflectance(name, default)?)));
+    }
+    spectrum_param(params, name, default, table)
 }
 
 /// Reads a float parameter that may be a texture but must be constant here
@@ -389,6 +412,16 @@ impl TextureTable {
         let kind = desc.desc.kind.as_str();
         let tex: Arc<dyn Texture<T>> = match kind {
             "constant" => tex_param::<T>(p, &VALUE, self)?,
+            // pbrt-v4: "tex" times the float texture "scale".
+            "scale" if p.contains(SCALE_TEX.name) || p.contains(SCALE_SCALE.name) => {
+                Arc::new(ScaleTexture {
+                    tex1: tex_param::<T>(p, &SCALE_TEX, self)?,
+                    tex2: Arc::new(scale::FloatAs {
+                        tex: tex_param::<f32>(p, &SCALE_SCALE, self)?,
+                        _t: std::marker::PhantomData,
+                    }),
+                })
+            }
             "scale" => Arc::new(ScaleTexture {
                 tex1: tex_param::<T>(p, &SCALE_TEX1, self)?,
                 tex2: tex_param::<T>(p, &SCALE_TEX2, self)?,

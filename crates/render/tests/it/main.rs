@@ -9,3 +9,5 @@ mod light_selection;
 mod references;
 mod reliability;
 mod shared_scenes;
+mod media;
+mod pbrt_v4;

@@ -72,5 +72,6 @@ pub fn shape_desc(kind: &str, ps: nyquist_scene::ParamSet) -> nyquist_scene::sce
         reverse_orientation: false,
         material: 0,
         area_light: None,
+        medium_interface: None,
     }
 }
