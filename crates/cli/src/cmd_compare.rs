@@ -56,6 +56,10 @@ fn mirrored(img: &RenderedImage) -> RenderedImage {
 
 /// Runs `nyquist compare`.
 pub fn run(args: CompareArgs) -> Result<(), String> {
+    // Before reading and measuring: a map that cannot be written fails now.
+    if let Some(p) = &args.error_map {
+        crate::output::check_output(p, &["png"])?;
+    }
     let image = to_rendered(&read_image(&args.image).map_err(|e| e.to_string())?);
     let reference = to_rendered(&read_image(&args.reference).map_err(|e| e.to_string())?);
     let whole = PixelRect {

@@ -11,7 +11,7 @@ use nyquist_lab::curves::{
 };
 use nyquist_lab::metrics::{MetricOptions, mean_report, measure, reports_csv, reports_markdown};
 use nyquist_lab::plot::{
-    Grid, ScatterPlot, radial_spectrum_plot, save_convergence_plots, spectrum_heatmap,
+    Grid, ScatterPlot, convergence_figure, radial_spectrum_plot, spectrum_figure,
 };
 use nyquist_lab::points::{
     CollectSpec, Coords, PixelBlock, RequestPattern, collect_points, create_with_spp, parse_dims,
@@ -19,7 +19,11 @@ use nyquist_lab::points::{
 use nyquist_lab::source::{PointSource, Randomisation, SamplerSource, source_spectrum};
 use nyquist_render::image_io::write_atomically;
 
+use crate::output::check_outputs;
 use crate::sampler_spec::{SamplerSpec, parse_spec_list, sampler_params};
+
+/// The formats a plot is written in.
+const PLOT: &[&str] = &["svg", "png"];
 
 fn lab<T>(r: nyquist_lab::Result<T>) -> Result<T, String> {
     r.map_err(|e| e.to_string())
@@ -101,6 +105,7 @@ pub struct PointsArgs {
 
 /// Runs `nyquist points`.
 pub fn points(a: PointsArgs) -> Result<(), String> {
+    check_outputs(&[(a.output.as_deref(), &[]), (a.plot.as_deref(), PLOT)])?;
     let params = sampler_params(&a.sampler, &a.set)?;
     let block = a.pixels.block()?;
     let (i, j) = lab(parse_dims(&a.dims))?;
@@ -176,6 +181,7 @@ pub struct DiscrepancyArgs {
 
 /// Runs `nyquist discrepancy`.
 pub fn discrepancy(a: DiscrepancyArgs) -> Result<(), String> {
+    check_outputs(&[(a.output.as_deref(), &[]), (a.plot.as_deref(), PLOT)])?;
     let specs = parse_spec_list(&a.samplers)?;
     let block = a.pixels.block()?;
     let (i, j) = lab(parse_dims(&a.dims))?;
@@ -277,7 +283,7 @@ pub struct SpectrumArgs {
     /// Largest frequency |k| on each axis.
     #[arg(long, default_value_t = 64)]
     pub kmax: u32,
-    /// Heat map of the 2D spectrum of the first sampler (.svg/.png).
+    /// Heat maps of the 2D spectra, one panel per sampler on one colour scale (.svg/.png).
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// Radial averages of all samplers (.svg/.png).
@@ -290,6 +296,11 @@ pub struct SpectrumArgs {
 
 /// Runs `nyquist spectrum`.
 pub fn spectrum(a: SpectrumArgs) -> Result<(), String> {
+    check_outputs(&[
+        (a.output.as_deref(), &[]),
+        (a.plot.as_deref(), PLOT),
+        (a.radial.as_deref(), PLOT),
+    ])?;
     let specs = parse_spec_list(&a.samplers)?;
     let (i, j) = lab(parse_dims(&a.dims))?;
     if a.randomisations == 0 || a.kmax == 0 {
@@ -297,19 +308,18 @@ pub fn spectrum(a: SpectrumArgs) -> Result<(), String> {
     }
     let srcs = sources(&specs, [i, j])?;
     let mut radials = Vec::new();
+    let mut spectra = Vec::new();
     let mut csv = String::new();
-    for (k, src) in srcs.iter().enumerate() {
+    for src in &srcs {
         let s = lab(source_spectrum(src, a.spp, a.randomisations, a.kmax))?;
-        if k == 0 {
-            if let Some(p) = &a.plot {
-                let title = format!("{} ({} points, dims {i},{j})", src.label(), a.spp);
-                lab(spectrum_heatmap(&s, &title, None).save(p))?;
-                eprintln!("wrote {}", p.display());
-            }
-        }
         let r = s.radial_average();
         csv.push_str(&format!("# {}\n{}", src.label(), r.to_csv()));
         radials.push((src.label(), r));
+        spectra.push((format!("{}, dims {i},{j}", src.label()), s));
+    }
+    if let Some(p) = &a.plot {
+        lab(spectrum_figure(&spectra).save(p))?;
+        eprintln!("wrote {}", p.display());
     }
     if let Some(p) = &a.radial {
         let title = format!("radially averaged power spectrum, {} points", a.spp);
@@ -346,13 +356,14 @@ pub struct ConvergenceArgs {
     /// Write the table here instead of standard output.
     #[arg(short, long)]
     pub output: Option<PathBuf>,
-    /// Log-log plots, one per integrand: FILE.svg becomes FILE_<integrand>.svg.
+    /// Log-log plots of RMSE against N in one figure, one panel per integrand (.svg/.png).
     #[arg(long)]
     pub plot: Option<PathBuf>,
 }
 
 /// Runs `nyquist convergence`.
 pub fn convergence(a: ConvergenceArgs) -> Result<(), String> {
+    check_outputs(&[(a.output.as_deref(), &[]), (a.plot.as_deref(), PLOT)])?;
     let specs = parse_spec_list(&a.samplers)?;
     let (i, j) = lab(parse_dims(&a.dims))?;
     if a.min == 0 || a.max < a.min || a.randomisations == 0 {
@@ -380,9 +391,8 @@ pub fn convergence(a: ConvergenceArgs) -> Result<(), String> {
     };
     emit(&text, a.output.as_deref())?;
     if let Some(p) = &a.plot {
-        for f in lab(save_convergence_plots(&curves, p))? {
-            eprintln!("wrote {}", f.display());
-        }
+        lab(lab(convergence_figure(&curves))?.save(p))?;
+        eprintln!("wrote {}", p.display());
     }
     Ok(())
 }

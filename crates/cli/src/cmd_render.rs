@@ -2,24 +2,52 @@
 //! render, write the image atomically.
 
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use nyquist_pbrt::{ParseOptions, PbrtVersion, parse_file};
 use nyquist_render::image_io::partial_output_path;
 use nyquist_render::sampler_params::to_sampler_params;
+use nyquist_render::film::FilmLimit;
 use nyquist_render::{
-    FilmLimits, RenderOptions, Scene, filter_infos, integrator_infos, render, write_image,
+    FilmLimits, RenderError, RenderOptions, Scene, filter_infos, integrator_infos, render,
+    write_image,
 };
 use nyquist_scene::params::{Param, ParamData};
 use nyquist_scene::scene_desc::{NamedDesc, SceneDescription};
 
-use crate::RenderArgs;
+use nyquist_sampling::suggest::did_you_mean;
+
+use crate::output::check_output;
+use crate::{Failure, RenderArgs};
 use crate::overrides::{SetArg, Target, TypedValue, parse_set, typed_value};
 
+/// A scene error as the user sees it: located errors as a diagnostic with
+/// the scene line and a caret; a film limit named by the flag that raises it.
+fn scene_failure(e: RenderError) -> Failure {
+    let message = match &e {
+        RenderError::Limit {
+            message,
+            limit: Some(limit),
+            ..
+        } => {
+            let flag = match limit {
+                FilmLimit::MaxAxis => "--max-pixels-per-axis N",
+                FilmLimit::MaxPixels => "--max-pixels N",
+            };
+            format!("{message} (raise it with `{flag}`)")
+        }
+        _ => e.message(),
+    };
+    match e.location() {
+        Some(loc) => Failure::Diagnostic(nyquist_pbrt::diagnostic(&message, loc)),
+        None => Failure::Message(message),
+    }
+}
+
 /// Runs `nyquist render`.
-pub fn run(args: RenderArgs) -> Result<(), String> {
+pub fn run(args: RenderArgs) -> Result<(), Failure> {
     let sets = args
         .set
         .iter()
@@ -33,7 +61,9 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
         }),
         ..ParseOptions::default()
     };
-    let parsed = parse_file(&args.scene, &parse_opts).map_err(|e| e.to_string())?;
+    // The reader's errors are complete diagnostics (`error: …`, location, caret).
+    let parsed =
+        parse_file(&args.scene, &parse_opts).map_err(|e| Failure::Diagnostic(e.to_string()))?;
     if !args.quiet {
         eprintln!("{}: {}", args.scene.display(), parsed.version_note());
     }
@@ -55,7 +85,7 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
                 .map_err(|e| e.to_string())?,
         ),
     };
-    check_output(&output)?;
+    check_output(&output, &["exr", "png"])?;
 
     let mut opts = RenderOptions {
         sampler: args.sampler.as_deref().map(NamedDesc::new),
@@ -107,8 +137,8 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
     }
     opts.cancel = Some(cancel);
 
-    let scene = Scene::build(&desc).map_err(|e| e.to_string())?;
-    let result = render(&scene, &opts).map_err(|e| e.to_string())?;
+    let scene = Scene::build(&desc).map_err(scene_failure)?;
+    let result = render(&scene, &opts).map_err(scene_failure)?;
     if result.partial {
         let partial = partial_output_path(&output);
         write_image(&result.image, &partial).map_err(|e| e.to_string())?;
@@ -116,7 +146,8 @@ pub fn run(args: RenderArgs) -> Result<(), String> {
             "render interrupted ({}); the image so far is in {}",
             result.stats.summary(),
             partial.display()
-        ));
+        )
+        .into());
     }
     write_image(&result.image, &output).map_err(|e| e.to_string())?;
     if !args.quiet {
@@ -152,46 +183,6 @@ fn spp_note(sampler: &str, spp: Option<u32>) -> Option<String> {
     info.layout(spp?).ok()?.note()
 }
 
-/// Refuses an output path that cannot be written, before any rendering.
-fn check_output(path: &Path) -> Result<(), String> {
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("exr") | Some("png") => {}
-        _ => {
-            return Err(format!(
-                "output {}: unsupported image format (use a .exr or .png file name)",
-                path.display()
-            ));
-        }
-    }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    if !dir.is_dir() {
-        return Err(format!(
-            "output {}: the folder {} does not exist",
-            path.display(),
-            dir.display()
-        ));
-    }
-    let md = std::fs::metadata(&dir).map_err(|e| format!("output {}: {e}", path.display()))?;
-    if md.permissions().readonly() {
-        return Err(format!(
-            "output {}: the folder {} is read-only",
-            path.display(),
-            dir.display()
-        ));
-    }
-    if path.is_dir() {
-        return Err(format!("output {}: is a folder", path.display()));
-    }
-    Ok(())
-}
-
 /// Sets `nsamples` of every area light (the study's "light samples").
 fn set_light_samples(desc: &mut SceneDescription, n: u32) -> Result<(), String> {
     if n == 0 {
@@ -211,24 +202,33 @@ fn set_light_samples(desc: &mut SceneDescription, n: u32) -> Result<(), String> 
     Ok(())
 }
 
-/// The parameter types of a component, by name.
-fn param_type<'a>(target: Target, name: &str, key: &str) -> Option<&'a str> {
+/// The declared parameters (name, type) of a component, by its name.
+fn declared_params(target: Target, name: &str) -> Vec<(&'static str, &'static str)> {
     match target {
         Target::Sampler => nyquist_sampling::find_sampler(name)
-            .ok()
-            .and_then(|i| i.params.iter().find(|p| p.name == key))
-            .map(|p| p.ty),
-        Target::Filter => filter_infos()
-            .iter()
-            .find(|i| i.name == name)
-            .and_then(|i| i.params.iter().find(|p| p.name == key))
-            .map(|p| p.ty),
-        Target::Integrator => integrator_infos()
-            .iter()
-            .find(|i| i.name == name)
-            .and_then(|i| i.params.iter().find(|p| p.name == key))
-            .map(|p| p.ty),
+            .map(|i| i.params.iter().map(|p| (p.name, p.ty)).collect())
+            .unwrap_or_default(),
+        Target::Filter | Target::Integrator => {
+            let infos = if target == Target::Filter {
+                filter_infos()
+            } else {
+                integrator_infos()
+            };
+            infos
+                .iter()
+                .find(|i| i.name == name)
+                .map(|i| i.params.iter().map(|p| (p.name, p.ty)).collect())
+                .unwrap_or_default()
+        }
     }
+}
+
+/// The declared type of parameter `key` of a component.
+fn param_type(target: Target, name: &str, key: &str) -> Option<&'static str> {
+    declared_params(target, name)
+        .into_iter()
+        .find(|p| p.0 == key)
+        .map(|p| p.1)
 }
 
 /// Applies `--set` overrides: each goes to the chosen (or the scene's)
@@ -261,14 +261,20 @@ fn apply_sets(
         let target = match targets.as_slice() {
             [t] => *t,
             [] => {
+                let all: Vec<&str> = [Target::Sampler, Target::Filter, Target::Integrator]
+                    .into_iter()
+                    .flat_map(|t| declared_params(t, &kind_of(t, opts)))
+                    .map(|p| p.0)
+                    .collect();
                 return Err(format!(
-                    "--set {}={}: neither the sampler \"{}\", the filter \"{}\" nor the integrator \"{}\" takes a parameter \"{}\" (see `nyquist list`)",
+                    "--set {}={}: neither the sampler \"{}\", the filter \"{}\" nor the integrator \"{}\" takes a parameter \"{}\"{} (see `nyquist list`)",
                     set.key,
                     set.value,
                     kind_of(Target::Sampler, opts),
                     kind_of(Target::Filter, opts),
                     kind_of(Target::Integrator, opts),
-                    set.key
+                    set.key,
+                    did_you_mean(&set.key, all)
                 ));
             }
             _ => {
@@ -281,8 +287,11 @@ fn apply_sets(
         let kind = kind_of(target, opts);
         let ty = param_type(target, &kind, &set.key).ok_or_else(|| {
             format!(
-                "--set {}={}: the {target} \"{kind}\" has no parameter \"{}\" (see `nyquist list`)",
-                set.key, set.value, set.key
+                "--set {}={}: the {target} \"{kind}\" has no parameter \"{}\"{} (see `nyquist list`)",
+                set.key,
+                set.value,
+                set.key,
+                did_you_mean(&set.key, declared_params(target, &kind).into_iter().map(|p| p.0))
             )
         })?;
         let base_ty = ty.trim_end_matches("[]");

@@ -3,15 +3,17 @@
 
 mod cmd_compare;
 mod cmd_lab;
+mod cmd_list;
 mod cmd_render;
 mod cmd_study;
+mod output;
 mod overrides;
 mod sampler_spec;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 
 /// nyquist: a physically based renderer and laboratory for image sampling and reconstruction.
 #[derive(Parser, Debug)]
@@ -40,8 +42,65 @@ enum Command {
     Convert(ConvertArgs),
     /// Compare an image with a reference: RMSE, relative MSE, mirrored check, error map.
     Compare(cmd_compare::CompareArgs),
-    /// List every sampler, filter, integrator, shape, material, light and camera with its parameters.
-    List,
+    /// List samplers, filters, integrators, shapes, materials, textures, lights, cameras and
+    /// film; `list CATEGORY` with parameters and defaults, `list CATEGORY NAME` for one.
+    List(cmd_list::ListArgs),
+    /// Print a shell completion script: `nyquist completions bash > ~/.local/share/bash-completion/completions/nyquist`.
+    Completions(CompletionsArgs),
+    /// Print the manual page (roff): `nyquist man | man -l -`; `nyquist man render` for one command.
+    Man(ManArgs),
+}
+
+/// Arguments of `nyquist completions`.
+#[derive(clap::Args, Debug)]
+struct CompletionsArgs {
+    /// The shell.
+    shell: clap_complete::Shell,
+}
+
+/// Arguments of `nyquist man`.
+#[derive(clap::Args, Debug)]
+struct ManArgs {
+    /// A subcommand (e.g. `render`): its own page, `nyquist-render(1)`.
+    command: Option<String>,
+}
+
+/// Writes the completion script for `a.shell` to standard output.
+fn completions(a: CompletionsArgs) -> Result<(), String> {
+    let mut out = Vec::new();
+    clap_complete::generate(a.shell, &mut Cli::command(), "nyquist", &mut out);
+    print_stdout(&String::from_utf8_lossy(&out));
+    Ok(())
+}
+
+/// Writes the manual page of nyquist (or of one subcommand) to standard output.
+fn man(a: ManArgs) -> Result<(), String> {
+    let cli = Cli::command();
+    let page = match &a.command {
+        None => cli,
+        Some(name) => {
+            let names: Vec<String> = cli
+                .get_subcommands()
+                .map(|c| c.get_name().to_string())
+                .collect();
+            let sub = cli.find_subcommand(name).cloned().ok_or_else(|| {
+                format!(
+                    "no command \"{name}\"{} (commands: {})",
+                    nyquist_sampling::suggest::did_you_mean(name, names.iter().map(|s| s.as_str())),
+                    names.join(", ")
+                )
+            })?;
+            // clap names are &'static; the process prints one page and ends.
+            let full: &'static str = Box::leak(format!("nyquist-{name}").into_boxed_str());
+            sub.name(full).bin_name(full).version(env!("CARGO_PKG_VERSION"))
+        }
+    };
+    let mut out = Vec::new();
+    clap_mangen::Man::new(page)
+        .render(&mut out)
+        .map_err(|e| e.to_string())?;
+    print_stdout(&String::from_utf8_lossy(&out));
+    Ok(())
 }
 
 /// Arguments of `nyquist render`.
@@ -110,6 +169,7 @@ struct ConvertArgs {
 
 fn convert(a: ConvertArgs) -> Result<(), String> {
     use nyquist_render::image_io::srgb_to_linear;
+    output::check_output(&a.output, &["exr", "png"])?;
     let mut img = nyquist_render::read_image(&a.input).map_err(|e| e.to_string())?;
     let is_png = |p: &std::path::Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
     let scale = a.exposure.exp2();
@@ -160,87 +220,54 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render(args),
-        Command::List => list(),
-        Command::Compare(args) => cmd_compare::run(args),
-        Command::Convert(args) => convert(args),
-        Command::Study(args) => cmd_study::run(args),
-        Command::Points(args) => cmd_lab::points(args),
-        Command::Discrepancy(args) => cmd_lab::discrepancy(args),
-        Command::Spectrum(args) => cmd_lab::spectrum(args),
-        Command::Convergence(args) => cmd_lab::convergence(args),
+        Command::List(args) => cmd_list::run(args).map_err(Failure::from),
+        Command::Completions(args) => completions(args).map_err(Failure::from),
+        Command::Man(args) => man(args).map_err(Failure::from),
+        Command::Compare(args) => cmd_compare::run(args).map_err(Failure::from),
+        Command::Convert(args) => convert(args).map_err(Failure::from),
+        Command::Study(args) => cmd_study::run(args).map_err(Failure::from),
+        Command::Points(args) => cmd_lab::points(args).map_err(Failure::from),
+        Command::Discrepancy(args) => cmd_lab::discrepancy(args).map_err(Failure::from),
+        Command::Spectrum(args) => cmd_lab::spectrum(args).map_err(Failure::from),
+        Command::Convergence(args) => cmd_lab::convergence(args).map_err(Failure::from),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
+        Err(Failure::Message(message)) => {
             eprintln!("error: {message}");
+            ExitCode::FAILURE
+        }
+        Err(Failure::Diagnostic(text)) => {
+            eprintln!("{text}");
             ExitCode::FAILURE
         }
     }
 }
 
-fn render(args: RenderArgs) -> Result<(), String> {
-    cmd_render::run(args)
+/// Why a subcommand failed.
+#[derive(Debug)]
+pub enum Failure {
+    /// A message, printed after `error: `.
+    Message(String),
+    /// A complete diagnostic of a scene-file error (`error: …`, the
+    /// `--> file:line:column` arrow, the line and a caret), printed as it is.
+    Diagnostic(String),
 }
 
-fn list() -> Result<(), String> {
-    use std::fmt::Write as _;
-    let mut out = String::new();
-    use nyquist_render::{
-        film::film_infos, filter_infos, integrator_infos, light_infos, material_infos,
-        texture_infos,
-    };
-    use nyquist_scene::{camera::camera_infos, shapes::shape_infos};
-    writeln!(out, "Samplers (Sampler \"name\" ...; --sampler NAME):").expect("writing to a String");
-    for info in nyquist_sampling::sampler_infos() {
-        let aliases = if info.aliases.is_empty() {
-            String::new()
-        } else {
-            format!(" (also: {})", info.aliases.join(", "))
-        };
-        writeln!(out, "  {}{aliases}: {}", info.name, info.doc).expect("writing to a String");
-        for p in info.params {
-            writeln!(
-                out,
-                "      \"{} {}\" [{}]  {}",
-                p.ty, p.name, p.default, p.doc
-            )
-            .expect("writing to a String");
-        }
+impl From<String> for Failure {
+    fn from(message: String) -> Self {
+        Failure::Message(message)
     }
-    let groups: [(&str, &[nyquist_scene::info::ComponentInfo]); 8] = [
-        ("Filters (PixelFilter; --filter NAME)", filter_infos()),
-        (
-            "Integrators (Integrator / SurfaceIntegrator; --integrator NAME)",
-            integrator_infos(),
-        ),
-        ("Shapes (Shape)", shape_infos()),
-        ("Materials (Material)", material_infos()),
-        ("Textures (Texture)", texture_infos()),
-        ("Lights (LightSource, AreaLightSource)", light_infos()),
-        ("Cameras (Camera)", camera_infos()),
-        ("Film (Film)", film_infos()),
-    ];
-    for (title, infos) in groups {
-        writeln!(out, "\n{title}:").expect("writing to a String");
-        for info in infos {
-            writeln!(out, "  {}: {}", info.name, info.doc).expect("writing to a String");
-            for p in info.params {
-                let default = if p.default.is_empty() {
-                    "required"
-                } else {
-                    p.default
-                };
-                writeln!(
-                    out,
-                    "      \"{} {}\" [{}]  {}",
-                    p.ty, p.name, default, p.doc
-                )
-                .expect("writing to a String");
-            }
-        }
+}
+
+impl From<&str> for Failure {
+    fn from(message: &str) -> Self {
+        Failure::Message(message.to_string())
     }
-    print_stdout(&out);
-    Ok(())
+}
+
+fn render(args: RenderArgs) -> Result<(), Failure> {
+    cmd_render::run(args)
 }
 
 /// Prints to stdout, ending quietly if the reader went away (e.g. `| head`).

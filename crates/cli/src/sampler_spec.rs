@@ -5,7 +5,8 @@
 //! `hammersley:decorrelate=offset:radicalinverse=folded`. Values are typed
 //! by the sampler's declared parameter types (`nyquist list`).
 
-use nyquist_sampling::{ParamValue, SamplerParams, sampler_infos};
+use nyquist_sampling::suggest::did_you_mean;
+use nyquist_sampling::{ParamValue, SamplerParams, find_sampler};
 
 use crate::overrides::{TypedValue, typed_value};
 
@@ -23,16 +24,7 @@ pub struct SamplerSpec {
 /// Builds sampler parameters from `key=value` strings, typed by `name`'s
 /// declared parameters.
 pub fn sampler_params(name: &str, sets: &[String]) -> Result<SamplerParams, String> {
-    let info = sampler_infos()
-        .iter()
-        .find(|i| i.name == name || i.aliases.contains(&name))
-        .ok_or_else(|| {
-            let known: Vec<&str> = sampler_infos().iter().map(|i| i.name).collect();
-            format!(
-                "unknown sampler \"{name}\" (known samplers: {})",
-                known.join(", ")
-            )
-        })?;
+    let info = find_sampler(name).map_err(|e| e.to_string())?;
     let mut params = SamplerParams::new();
     for s in sets {
         let (k, v) = s
@@ -42,8 +34,9 @@ pub fn sampler_params(name: &str, sets: &[String]) -> Result<SamplerParams, Stri
         let p = info.params.iter().find(|p| p.name == k).ok_or_else(|| {
             let known: Vec<&str> = info.params.iter().map(|p| p.name).collect();
             format!(
-                "sampler \"{}\" has no parameter \"{k}\" (its parameters: {})",
+                "sampler \"{}\" has no parameter \"{k}\"{} (its parameters: {})",
                 info.name,
+                did_you_mean(k, known.iter().copied()),
                 known.join(", ")
             )
         })?;

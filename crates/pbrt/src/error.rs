@@ -85,6 +85,16 @@ impl PbrtError {
     }
 }
 
+/// The diagnostic of an error found at `loc` after reading (by the scene
+/// builder or the renderer: an unknown shape, a bad parameter value, a film
+/// over the size limit), in the reader's own form: `error: MESSAGE`, the
+/// `--> file:line:column` arrow, and the line, read again from `loc`'s file,
+/// with a caret under the column (no snippet if the file cannot be read).
+pub fn diagnostic(message: &str, loc: &SourceLoc) -> String {
+    let source = std::fs::read(&*loc.file).ok();
+    render("error", Some(loc), message, &[], source.as_deref())
+}
+
 /// A harmless problem: the reader carried on.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Warning {

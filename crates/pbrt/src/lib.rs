@@ -29,7 +29,7 @@ pub mod version;
 use std::path::Path;
 use std::sync::Arc;
 
-pub use error::{ErrorKind, PbrtError, Warning};
+pub use error::{ErrorKind, PbrtError, Warning, diagnostic};
 pub use options::{ParseOptions, ParsedScene};
 pub use version::{PbrtVersion, VersionReason};
 

@@ -99,8 +99,9 @@ pub(crate) fn parse_param_list(
             return Err(syntax(
                 pos,
                 format!(
-                    "unknown parameter type \"{ty}\" in \"{}\"; expected one of: {}",
+                    "unknown parameter type \"{ty}\" in \"{}\"{}; expected one of: {}",
                     shorten(&decl),
+                    nyquist_scene::suggest::did_you_mean(ty, TYPES.iter().copied()),
                     TYPES.join(", ")
                 ),
             ));

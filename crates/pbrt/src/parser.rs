@@ -148,22 +148,6 @@ pub(crate) fn read_limited(path: &Path, limit: u64) -> Result<Vec<u8>, (ErrorKin
     std::fs::read(path).map_err(|e| (ErrorKind::Io, e.to_string()))
 }
 
-/// Edit distance (for "did you mean").
-fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.to_ascii_lowercase().chars().collect();
-    let b: Vec<char> = b.to_ascii_lowercase().chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.iter().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
-
 impl<'o> Parser<'o> {
     /// A parser for `src`, the text of the main file `path`.
     pub fn new(opts: &'o ParseOptions, version: PbrtVersion, path: &Path, src: Arc<[u8]>) -> Self {
@@ -446,11 +430,16 @@ impl<'o> Parser<'o> {
             if let ParamData::Texture(name) = &p.data {
                 if !self.texture_names.contains(name) {
                     let loc = p.loc.clone().or_else(|| ps.loc.clone());
+                    // Sorted: the suggestion must not depend on the set's order.
+                    let mut declared: Vec<&str> =
+                        self.texture_names.iter().map(|s| s.as_str()).collect();
+                    declared.sort_unstable();
                     let msg = format!(
                         "unknown texture \"{}\" in \"texture {}\": no Texture of that name is \
-                         declared before this point",
+                         declared before this point{}",
                         shorten(name),
-                        p.name
+                        p.name,
+                        nyquist_scene::suggest::did_you_mean(name, declared)
                     );
                     return Err(match loc {
                         Some(l) => self.err_loc(l, ErrorKind::Semantic, msg),
@@ -760,14 +749,11 @@ impl<'o> Parser<'o> {
                 Ok(())
             }
             _ => {
-                let best = DIRECTIVES
-                    .iter()
-                    .filter(|_| name.len() <= 40)
-                    .map(|d| (edit_distance(name, d), *d))
-                    .min()
-                    .filter(|(d, _)| *d <= 2);
+                let best = Some(name)
+                    .filter(|n| n.len() <= 40)
+                    .and_then(|n| nyquist_scene::suggest::nearest(n, DIRECTIVES.iter().copied()));
                 let hint = match best {
-                    Some((_, d)) => format!("; did you mean {d}?"),
+                    Some(d) => format!("; did you mean {d}?"),
                     None => "; expected a directive such as Shape, Material, AttributeBegin or \
                              WorldBegin"
                         .to_string(),
@@ -1189,6 +1175,7 @@ impl<'o> Parser<'o> {
                 let mut known: Vec<&str> =
                     self.gs.named_materials.keys().map(|s| s.as_str()).collect();
                 known.sort_unstable();
+                let hint = nyquist_scene::suggest::did_you_mean(&name, known.iter().copied());
                 let known = if known.is_empty() {
                     "none is defined here".to_string()
                 } else {
@@ -1198,7 +1185,7 @@ impl<'o> Parser<'o> {
                     npos,
                     ErrorKind::Semantic,
                     format!(
-                        "unknown named material \"{}\" ({known}); define it with \
+                        "unknown named material \"{}\"{hint} ({known}); define it with \
                          MakeNamedMaterial first",
                         shorten(&name)
                     ),

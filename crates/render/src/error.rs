@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use nyquist_scene::{ParamError, SourceLoc};
 
+use crate::film::FilmLimit;
+
 /// Everything that can stop a scene from being built, rendered or written.
 #[derive(Debug, thiserror::Error)]
 pub enum RenderError {
@@ -20,12 +22,14 @@ pub enum RenderError {
         message: String,
     },
     /// A resource limit would be exceeded (checked before allocating).
-    #[error("{}{message}", loc_prefix(.loc))]
+    #[error("{}{message}{}", loc_prefix(.loc), limit.map(|l| format!(" (raise {})", l.field())).unwrap_or_default())]
     Limit {
         /// Where the offending directive was written.
         loc: Option<SourceLoc>,
-        /// What limit, and how to raise it.
+        /// What limit is exceeded (without how to raise it).
         message: String,
+        /// Which film limit, if it is one (its field is named by `Display`).
+        limit: Option<FilmLimit>,
     },
     /// Reading or writing a file failed.
     #[error("{}: {message}", .path.display())]
@@ -55,6 +59,30 @@ impl RenderError {
         RenderError::Scene {
             loc,
             message: message.into(),
+        }
+    }
+
+    /// Where in a scene file the error is, if it is located there.
+    pub fn location(&self) -> Option<&SourceLoc> {
+        match self {
+            RenderError::Param(e) => e.loc.as_ref(),
+            RenderError::Sampler { loc, .. }
+            | RenderError::Limit { loc, .. }
+            | RenderError::Scene { loc, .. } => loc.as_ref(),
+            RenderError::Io { .. } => None,
+        }
+    }
+
+    /// What is wrong, without the location prefix (and, for a limit,
+    /// without how to raise it): for a front end that shows the location
+    /// its own way.
+    pub fn message(&self) -> String {
+        match self {
+            RenderError::Param(e) => e.message.clone(),
+            RenderError::Sampler { message, .. }
+            | RenderError::Limit { message, .. }
+            | RenderError::Scene { message, .. } => message.clone(),
+            RenderError::Io { .. } => self.to_string(),
         }
     }
 

@@ -233,23 +233,68 @@ pub fn check_crop(c: [f32; 4]) -> Result<[f32; 4], String> {
     Ok(c)
 }
 
-/// Checks a resolution against the limits; the error names the limit.
-pub fn check_resolution(res: [u32; 2], limits: &FilmLimits) -> Result<(), String> {
+/// Which of the [`FilmLimits`] a resolution exceeds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FilmLimit {
+    /// [`FilmLimits::max_axis`].
+    MaxAxis,
+    /// [`FilmLimits::max_pixels`].
+    MaxPixels,
+}
+
+impl FilmLimit {
+    /// The field that raises it, as a library user writes it.
+    pub fn field(&self) -> &'static str {
+        match self {
+            FilmLimit::MaxAxis => "RenderOptions::limits.max_axis",
+            FilmLimit::MaxPixels => "RenderOptions::limits.max_pixels",
+        }
+    }
+}
+
+/// A resolution [`check_resolution`] refuses: what is wrong and, for a
+/// limit, which one (so that a front end can name its own way of raising it).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ResolutionError {
+    /// What is wrong, without how to raise the limit.
+    pub message: String,
+    /// The limit exceeded (`None`: an empty resolution).
+    pub limit: Option<FilmLimit>,
+}
+
+impl std::fmt::Display for ResolutionError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.limit {
+            Some(l) => write!(f, "{} (raise {})", self.message, l.field()),
+            None => f.write_str(&self.message),
+        }
+    }
+}
+
+/// Checks a resolution against the limits; the error says which limit.
+pub fn check_resolution(res: [u32; 2], limits: &FilmLimits) -> Result<(), ResolutionError> {
+    let err = |message: String, limit| Err(ResolutionError { message, limit });
     if res[0] == 0 || res[1] == 0 {
-        return Err(format!("film resolution {}x{} is empty", res[0], res[1]));
+        return err(format!("film resolution {}x{} is empty", res[0], res[1]), None);
     }
     if res[0] > limits.max_axis || res[1] > limits.max_axis {
-        return Err(format!(
-            "film resolution {}x{} exceeds the limit of {} pixels per axis (raise it with `nyquist render --max-pixels-per-axis N`, or RenderOptions::limits.max_axis)",
-            res[0], res[1], limits.max_axis
-        ));
+        return err(
+            format!(
+                "film resolution {}x{} exceeds the limit of {} pixels per axis",
+                res[0], res[1], limits.max_axis
+            ),
+            Some(FilmLimit::MaxAxis),
+        );
     }
     let n = res[0] as u64 * res[1] as u64;
     if n > limits.max_pixels {
-        return Err(format!(
-            "film resolution {}x{} = {n} pixels exceeds the limit of {} pixels (raise it with `nyquist render --max-pixels N`, or RenderOptions::limits.max_pixels)",
-            res[0], res[1], limits.max_pixels
-        ));
+        return err(
+            format!(
+                "film resolution {}x{} = {n} pixels exceeds the limit of {} pixels",
+                res[0], res[1], limits.max_pixels
+            ),
+            Some(FilmLimit::MaxPixels),
+        );
     }
     Ok(())
 }
@@ -282,7 +327,7 @@ impl<'f> Film<'f> {
         filter: &'f dyn Filter,
         limits: &FilmLimits,
     ) -> Result<Self, String> {
-        check_resolution(resolution, limits)?;
+        check_resolution(resolution, limits).map_err(|e| e.to_string())?;
         let crop = check_crop(crop_window)?;
         // In f32, as pbrt computes it (200 * 0.23f rounds to 46 exactly).
         let (rx, ry) = (resolution[0] as f32, resolution[1] as f32);
@@ -520,7 +565,11 @@ mod tests {
         );
         assert!(check_resolution([16384, 16384], &FilmLimits::default()).is_ok());
         let e = check_resolution([16384, 16385], &FilmLimits::default()).unwrap_err();
-        assert!(e.contains("16384 pixels per axis"), "{e}");
+        assert_eq!(e.limit, Some(FilmLimit::MaxAxis));
+        assert_eq!(
+            e.to_string(),
+            "film resolution 16384x16385 exceeds the limit of 16384 pixels per axis (raise RenderOptions::limits.max_axis)"
+        );
         assert!(Film::new([0, 10], [0.0, 1.0, 0.0, 1.0], &f, &FilmLimits::default()).is_err());
     }
 

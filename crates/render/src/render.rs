@@ -182,9 +182,10 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
         .clone()
         .or_else(|| dirs.film.params.loc.clone());
     let resolution = opts.resolution.unwrap_or(scene.film.resolution);
-    check_resolution(resolution, &opts.limits).map_err(|m| RenderError::Limit {
+    check_resolution(resolution, &opts.limits).map_err(|e| RenderError::Limit {
         loc: film_loc.clone(),
-        message: m,
+        message: e.message,
+        limit: e.limit,
     })?;
     let crop = opts.crop_window.unwrap_or(scene.film.crop_window);
     check_crop(crop).map_err(|m| RenderError::scene(film_loc.clone(), m))?;
@@ -211,12 +212,9 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
     integrator.preprocess(scene, prototype.as_mut());
     let spp = prototype.samples_per_pixel();
 
-    let mut film = Film::new(resolution, crop, filter.as_ref(), &opts.limits).map_err(|m| {
-        RenderError::Limit {
-            loc: film_loc.clone(),
-            message: m,
-        }
-    })?;
+    // The resolution is checked above; what remains is the crop window.
+    let mut film = Film::new(resolution, crop, filter.as_ref(), &opts.limits)
+        .map_err(|m| RenderError::scene(film_loc.clone(), m))?;
     let sb = film.sample_bounds();
     let ts = opts.tile_size.max(1) as i32;
     let mut tiles = Vec::new();

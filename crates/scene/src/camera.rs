@@ -228,7 +228,7 @@ const PERSPECTIVE: &[ParamDoc] = &[
     param_doc!(
         "halffov",
         "float",
-        "",
+        "none",
         "half of fov (pbrt-v2/v3 alternative)"
     ),
     COMMON[0],
@@ -375,7 +375,7 @@ pub fn create_camera(
         }
         other => Err(ParamError {
             loc: desc.desc.loc.clone().or_else(|| ps.loc.clone()),
-            message: format!("unknown camera \"{other}\" (known: perspective, orthographic)"),
+            message: crate::info::unknown_component("camera", other, camera_infos()),
         }),
     }
 }

@@ -8,7 +8,8 @@ pub struct ParamDoc {
     pub name: &'static str,
     /// The pbrt type, e.g. `float`, `point3[]`.
     pub ty: &'static str,
-    /// The default as text (empty if required).
+    /// The default as text: empty if the parameter is required, `none` if it
+    /// is optional without a default value.
     pub default: &'static str,
     /// What it does.
     pub doc: &'static str,
@@ -30,6 +31,18 @@ impl ComponentInfo {
     pub fn param_names(&self) -> Vec<&'static str> {
         self.params.iter().map(|p| p.name).collect()
     }
+}
+
+/// The message for a component name that is not among `infos`:
+/// `unknown WHAT "NAME"; did you mean "…"? (known: a, b, …)`, the suggestion
+/// only where a known name is near ([`crate::suggest::did_you_mean`]).
+pub fn unknown_component(what: &str, name: &str, infos: &[ComponentInfo]) -> String {
+    let names: Vec<&str> = infos.iter().map(|i| i.name).collect();
+    format!(
+        "unknown {what} \"{name}\"{} (known: {})",
+        crate::suggest::did_you_mean(name, names.iter().copied()),
+        names.join(", ")
+    )
 }
 
 /// Shorthand for building `ParamDoc` tables.

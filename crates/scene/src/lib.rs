@@ -20,6 +20,9 @@ pub mod shapes;
 pub mod spectrum;
 pub mod warp;
 
+/// "Did you mean" suggestions (shared with the sampler registry).
+pub use nyquist_sampling::suggest;
+
 pub use accel::Bvh;
 pub use camera::{Camera, create_camera};
 pub use geometry::{Bounds3, Ray, RayDifferential, Transform};

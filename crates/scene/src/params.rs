@@ -405,9 +405,10 @@ impl ParamSet {
     pub fn check_all_used(&self, what: &str, known: &[&str]) -> Result<(), ParamError> {
         if let Some(p) = self.params.iter().find(|p| !p.used.get()) {
             let mut msg = format!(
-                "unknown parameter \"{} {}\" for {what}",
+                "unknown parameter \"{} {}\" for {what}{}",
                 p.data.type_name(),
-                p.name
+                p.name,
+                crate::suggest::did_you_mean(&p.name, known.iter().copied())
             );
             if !known.is_empty() {
                 msg.push_str(&format!(" (it takes: {})", known.join(", ")));

@@ -112,6 +112,25 @@ pub enum Shape {
     },
 }
 
+impl Shape {
+    /// The same shape moved by `d` pixels.
+    pub fn translated(&self, d: [f64; 2]) -> Shape {
+        let m = |p: [f64; 2]| [p[0] + d[0], p[1] + d[1]];
+        let mut s = self.clone();
+        match &mut s {
+            Shape::Line { from, to, .. } => {
+                *from = m(*from);
+                *to = m(*to);
+            }
+            Shape::Polyline { points, .. } => points.iter_mut().for_each(|p| *p = m(*p)),
+            Shape::Circle { center, .. } => *center = m(*center),
+            Shape::Rect { min, .. } => *min = m(*min),
+            Shape::Text { at, .. } => *at = m(*at),
+        }
+        s
+    }
+}
+
 /// A picture: a size and shapes drawn in order on a white background.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Canvas {
@@ -165,6 +184,29 @@ impl Canvas {
             vertical: false,
             color: Color::BLACK,
         });
+    }
+
+    /// Several pictures as panels of one figure: row by row, `columns` per
+    /// row, each in a cell as large as the largest panel, under an optional
+    /// title.
+    pub fn panels(panels: &[Canvas], columns: usize, title: Option<&str>) -> Canvas {
+        let columns = columns.clamp(1, panels.len().max(1));
+        let rows = panels.len().div_ceil(columns);
+        let cw = panels.iter().map(|p| p.width).max().unwrap_or(0);
+        let ch = panels.iter().map(|p| p.height).max().unwrap_or(0);
+        let top = if title.is_some() { 36 } else { 0 };
+        let mut c = Canvas::new(cw * columns as u32, top + ch * rows as u32);
+        if let Some(t) = title {
+            c.text([c.width as f64 / 2.0, 24.0], t, 18.0, Anchor::Middle);
+        }
+        for (k, p) in panels.iter().enumerate() {
+            let d = [
+                ((k % columns) as u32 * cw) as f64,
+                (top + (k / columns) as u32 * ch) as f64,
+            ];
+            c.shapes.extend(p.shapes.iter().map(|s| s.translated(d)));
+        }
+        c
     }
 
     /// The picture as a standalone SVG document.

@@ -38,12 +38,7 @@ pub fn heat_color(t: f64) -> Color {
 pub fn spectrum_heatmap(s: &Spectrum2d, title: &str, max_power: Option<f64>) -> Canvas {
     let side = s.side();
     let k = s.k_max as f64;
-    let nonzero: Vec<f64> = (0..s.power.len())
-        .filter(|&i| i != s.power.len() / 2)
-        .map(|i| s.power[i])
-        .collect();
-    let mean = nonzero.iter().sum::<f64>() / nonzero.len().max(1) as f64;
-    let top = max_power.unwrap_or(2.0 * mean).max(1e-12);
+    let top = max_power.unwrap_or_else(|| auto_top(s)).max(1e-12);
     let size = 480.0;
     let f = Frame {
         left: 80.0,
@@ -107,6 +102,31 @@ pub fn spectrum_heatmap(s: &Spectrum2d, title: &str, max_power: Option<f64>) -> 
     }
     c.text([bx + 9.0, f.top - 8.0], "power", 12.0, Anchor::Middle);
     c
+}
+
+/// 2 × the mean power over the non-zero frequencies: the top of the colour
+/// scale when none is given.
+fn auto_top(s: &Spectrum2d) -> f64 {
+    let nonzero: Vec<f64> = (0..s.power.len())
+        .filter(|&i| i != s.power.len() / 2)
+        .map(|i| s.power[i])
+        .collect();
+    2.0 * nonzero.iter().sum::<f64>() / nonzero.len().max(1) as f64
+}
+
+/// One figure with a [`spectrum_heatmap`] panel per spectrum, titled by
+/// its label, up to three per row, all on one colour scale (the largest of
+/// their automatic scales) so that the panels compare.
+pub fn spectrum_figure(spectra: &[(String, Spectrum2d)]) -> Canvas {
+    let top = spectra
+        .iter()
+        .map(|(_, s)| auto_top(s))
+        .fold(1e-12, f64::max);
+    let panels: Vec<Canvas> = spectra
+        .iter()
+        .map(|(label, s)| spectrum_heatmap(s, label, Some(top)))
+        .collect();
+    Canvas::panels(&panels, 3, None)
 }
 
 #[cfg(test)]

@@ -169,31 +169,23 @@ pub fn convergence_plot(curves: &[ConvergenceCurve], integrand: Integrand) -> Re
     .render()
 }
 
-/// Writes [`convergence_plot`] for every integrand of `curves` next to
-/// `path`: `dir/stem.ext` becomes `dir/stem_<integrand>.ext` (`.svg` or
-/// `.png`). Returns the files written.
-pub fn save_convergence_plots(
-    curves: &[ConvergenceCurve],
-    path: &std::path::Path,
-) -> Result<Vec<std::path::PathBuf>> {
-    let stem = path
-        .file_stem()
-        .and_then(|s| s.to_str())
-        .ok_or_else(|| invalid(format!("{}: no file name", path.display())))?;
-    let ext = path.extension().and_then(|s| s.to_str()).unwrap_or("svg");
+/// One figure with a [`convergence_plot`] panel for every integrand of
+/// `curves` (in order of first appearance), two panels per row.
+pub fn convergence_figure(curves: &[ConvergenceCurve]) -> Result<Canvas> {
     let mut integrands: Vec<Integrand> = Vec::new();
     for c in curves {
         if !integrands.contains(&c.integrand) {
             integrands.push(c.integrand);
         }
     }
-    let mut out = Vec::new();
-    for i in integrands {
-        let p = path.with_file_name(format!("{stem}_{}.{ext}", i.name()));
-        convergence_plot(curves, i)?.save(&p)?;
-        out.push(p);
+    if integrands.is_empty() {
+        return Err(invalid("no convergence curve to plot"));
     }
-    Ok(out)
+    let panels = integrands
+        .iter()
+        .map(|&i| convergence_plot(curves, i))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(Canvas::panels(&panels, 2, None))
 }
 
 /// Radially averaged spectra of several sources on linear axes, with the

@@ -16,6 +16,6 @@ pub mod scatter;
 
 pub use axes::Axis;
 pub use canvas::{Anchor, Canvas, Color, Shape};
-pub use heatmap::spectrum_heatmap;
-pub use lines::{LinePlot, Series, convergence_plot, radial_spectrum_plot, save_convergence_plots};
+pub use heatmap::{spectrum_figure, spectrum_heatmap};
+pub use lines::{LinePlot, Series, convergence_figure, convergence_plot, radial_spectrum_plot};
 pub use scatter::{Grid, ScatterPlot};

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use nyquist_lab::convergence::{ConvergenceConfig, Integrand, run_convergence};
 use nyquist_lab::metrics::periodogram;
-use nyquist_lab::plot::{Grid, ScatterPlot, save_convergence_plots, spectrum_heatmap};
+use nyquist_lab::plot::{Grid, ScatterPlot, convergence_figure, spectrum_figure, spectrum_heatmap};
 use nyquist_lab::reference::{random_points, sobol_2d};
 use nyquist_lab::source::FnSource;
 
@@ -95,26 +95,46 @@ fn written_points_read_back_for_metrics() {
 }
 
 #[test]
-fn convergence_plot_files_per_integrand() {
+fn convergence_figure_has_a_panel_per_integrand() {
     let dir = out_dir("conv");
     let src = FnSource::new("random", |n, r| random_points(n as usize, r as u64));
     let cfg = ConvergenceConfig {
         sizes: vec![16, 32, 64],
         randomisations: 8,
-        integrands: vec![Integrand::Disk, Integrand::Gaussian],
+        integrands: vec![Integrand::Disk, Integrand::Gaussian, Integrand::Bilinear],
     };
     let curves = run_convergence(&[&src], &cfg).unwrap();
-    let files = save_convergence_plots(&curves, &dir.join("conv.png")).unwrap();
-    assert_eq!(
-        files,
-        vec![dir.join("conv_disk.png"), dir.join("conv_gaussian.png")]
-    );
-    for f in &files {
-        assert!(image::open(f).is_ok());
+    let fig = convergence_figure(&curves).unwrap();
+    let one = nyquist_lab::plot::convergence_plot(&curves, Integrand::Disk).unwrap();
+    // Two panels per row: 3 integrands in 2 rows.
+    assert_eq!((fig.width, fig.height), (2 * one.width, 2 * one.height));
+    let svg = fig.to_svg();
+    for i in ["disk", "gaussian", "bilinear"] {
+        assert_eq!(svg.matches(&format!(">Integration error, {i} (exact")).count(), 1, "{i}");
     }
-    let files = save_convergence_plots(&curves, &dir.join("conv.svg")).unwrap();
-    for f in &files {
-        assert_well_formed(&std::fs::read_to_string(f).unwrap());
-    }
+    assert_eq!(svg.matches("<polyline").count(), 3);
+    assert_well_formed(&svg);
+    fig.save(&dir.join("conv.png")).unwrap();
+    assert!(image::open(dir.join("conv.png")).is_ok());
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn spectrum_figure_has_a_panel_per_sampler_on_one_scale() {
+    let a = periodogram(&random_points(64, 1), 6);
+    let b = periodogram(&nyquist_lab::reference::regular_grid(8, 8), 6);
+    let fig = spectrum_figure(&[("random".into(), a.clone()), ("grid".into(), b)]);
+    let one = spectrum_heatmap(&a, "random", None);
+    assert_eq!((fig.width, fig.height), (2 * one.width, one.height));
+    let svg = fig.to_svg();
+    assert!(svg.contains(">random (mean of") && svg.contains(">grid (mean of"), "{svg}");
+    // One colour scale: the two colour bars carry the same top label.
+    let tops: Vec<&str> = svg
+        .lines()
+        .filter(|l| l.contains("font-size=\"11\" text-anchor=\"start\""))
+        .filter_map(|l| l.split('>').nth(1)?.split('<').next())
+        .collect();
+    assert_eq!(tops.len(), 10, "{tops:?}");
+    assert_eq!(tops[..5], tops[5..]);
+    assert_well_formed(&svg);
 }

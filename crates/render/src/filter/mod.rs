@@ -209,15 +209,7 @@ pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
         .find(|i| i.name == desc.kind)
         .ok_or_else(|| ParamError {
             loc: desc.loc.clone().or_else(|| desc.params.loc.clone()),
-            message: format!(
-                "unknown filter \"{}\" (known filters: {})",
-                desc.kind,
-                filter_infos()
-                    .iter()
-                    .map(|i| i.name)
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
+            message: nyquist_scene::info::unknown_component("filter", &desc.kind, filter_infos()),
         })?;
     let d = |n: &str| -> f32 {
         info.params

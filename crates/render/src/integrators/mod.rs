@@ -239,7 +239,7 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
         other => {
             return Err(RenderError::scene(
                 desc.loc.clone().or_else(|| p.loc.clone()),
-                format!("unknown integrator \"{other}\" (known: directlighting, whitted, path)"),
+                nyquist_scene::info::unknown_component("integrator", other, integrator_infos()),
             ));
         }
     };

@@ -33,7 +33,7 @@ pub use spot::SpotLight;
 use std::sync::Arc;
 
 use glam::Vec3;
-use nyquist_scene::info::{ComponentInfo, ParamDoc};
+use nyquist_scene::info::{ComponentInfo, ParamDoc, unknown_component};
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::scene_desc::{LightDesc, NamedDesc};
 use nyquist_scene::{Rgb, Shape};
@@ -207,7 +207,7 @@ pub fn light_infos() -> &'static [ComponentInfo] {
                 ParamDoc {
                     name: "mapname",
                     ty: "string",
-                    default: "",
+                    default: "none",
                     doc: "EXR/PNG lat-long map; missing file: warning, constant L",
                 },
                 NSAMPLES,
@@ -330,7 +330,7 @@ pub fn create_light(
         other => {
             return Err(RenderError::scene(
                 loc,
-                format!("unknown light \"{other}\" (known lights: point, spot, distant, infinite)"),
+                unknown_component("light", other, light_infos()),
             ));
         }
     };

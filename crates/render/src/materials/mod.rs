@@ -45,6 +45,7 @@ use std::sync::Arc;
 
 use nyquist_scene::SurfaceInteraction;
 use nyquist_scene::info::{ComponentInfo, ParamDoc};
+use nyquist_scene::suggest::did_you_mean;
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::scene_desc::MaterialDesc;
 
@@ -183,7 +184,7 @@ const DIST: ParamDoc = ParamDoc {
 const BUMP: ParamDoc = ParamDoc {
     name: "bumpmap",
     ty: "float texture",
-    default: "",
+    default: "none",
     doc: "displacement for bump mapping",
 };
 
@@ -496,7 +497,10 @@ pub fn create_material(
         other => {
             warnings.push(warn_at(
                 &loc,
-                format!("unknown material \"{other}\": using matte (Kd 0.5) instead"),
+                format!(
+                    "unknown material \"{other}\"{}: using matte (Kd 0.5) instead",
+                    did_you_mean(other, material_infos().iter().map(|i| i.name))
+                ),
             ));
             for n in p.unused() {
                 p.mark_used(n);

@@ -73,7 +73,10 @@ impl TextureMapping2D {
             },
             other => {
                 return Err(p
-                    .error_at("mapping", format!("unknown texture mapping \"{other}\" (uv, spherical, cylindrical, planar)"))
+                    .error_at("mapping", format!(
+                        "unknown texture mapping \"{other}\"{} (known: uv, spherical, cylindrical, planar)",
+                        nyquist_scene::suggest::did_you_mean(other, ["uv", "spherical", "cylindrical", "planar"])
+                    ))
                     .into());
             }
         };

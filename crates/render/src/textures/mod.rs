@@ -563,7 +563,11 @@ impl TextureTable {
                 warnings.push(warn_at(
                     &loc,
                     format!(
-                        "unknown texture \"{other}\" (\"{}\"): using the constant 1",
+                        "unknown texture \"{other}\"{} (\"{}\"): using the constant 1",
+                        nyquist_scene::suggest::did_you_mean(
+                            other,
+                            texture_infos().iter().map(|i| i.name)
+                        ),
                         desc.name
                     ),
                 ));

@@ -55,7 +55,7 @@ const TRIANGLEMESH: &[ParamDoc] = &[
         "(0,0) (1,0) (1,1)",
         "per-vertex (u, v); `st` is accepted too"
     ),
-    param_doc!("st", "float[] or point2[]", "", "synonym of uv"),
+    param_doc!("st", "float[] or point2[]", "none", "synonym of uv"),
     ALPHA_DOCS[0],
     ALPHA_DOCS[1],
 ];
@@ -107,11 +107,16 @@ const NURBS: &[ParamDoc] = &[
     param_doc!("u1", "float", "uknots[nu]", "end of the u range"),
     param_doc!("v0", "float", "vknots[vorder-1]", "start of the v range"),
     param_doc!("v1", "float", "vknots[nv]", "end of the v range"),
-    param_doc!("P", "point3[]", "", "nu × nv control points, u fastest"),
+    param_doc!(
+        "P",
+        "point3[]",
+        "required unless Pw",
+        "nu × nv control points, u fastest"
+    ),
     param_doc!(
         "Pw",
         "float[]",
-        "",
+        "none",
         "rational control points (x y z w), instead of P"
     ),
 ];
@@ -289,10 +294,9 @@ pub fn create_shape(
             mesh_shape(ps, "P", data, desc)?
         }
         other => {
-            let names: Vec<&str> = SHAPE_INFOS.iter().map(|i| i.name).collect();
             return Err(ParamError {
                 loc: desc.desc.loc.clone().or_else(|| ps.loc.clone()),
-                message: format!("unknown shape \"{other}\" (known: {})", names.join(", ")),
+                message: crate::info::unknown_component("shape", other, &SHAPE_INFOS),
             });
         }
     };
