@@ -228,7 +228,7 @@ fn listing(args: &ListArgs, width: usize) -> Result<String, String> {
                 if k > 0 {
                     out.push('\n');
                 }
-                out.push_str(&format!("{}:\n", c.title));
+                wrap(&mut out, &format!("{}:", c.title), width, "", 4);
                 for e in &c.entries {
                     entry_line(&mut out, e, width);
                 }
@@ -245,7 +245,7 @@ fn listing(args: &ListArgs, width: usize) -> Result<String, String> {
         }
         (Some(word), None) => {
             let c = find_category(&cats, word)?;
-            out.push_str(&format!("{}:\n", c.title));
+            wrap(&mut out, &format!("{}:", c.title), width, "", 4);
             for e in &c.entries {
                 entry_with_params(&mut out, e, width);
             }
@@ -270,7 +270,7 @@ fn listing(args: &ListArgs, width: usize) -> Result<String, String> {
                         names.join(", ")
                     )
                 })?;
-            out.push_str(&format!("{}:\n", c.title));
+            wrap(&mut out, &format!("{}:", c.title), width, "", 4);
             entry_with_params(&mut out, e, width);
         }
     }

@@ -138,6 +138,10 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
     opts.cancel = Some(cancel);
 
     let scene = Scene::build(&desc).map_err(scene_failure)?;
+    for w in &scene.warnings {
+        // What the builder assumed (an unknown material read as matte, …), located.
+        eprintln!("{w}");
+    }
     let result = render(&scene, &opts).map_err(scene_failure)?;
     if result.partial {
         let partial = partial_output_path(&output);

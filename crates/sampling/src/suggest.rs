@@ -6,8 +6,8 @@
 /// The candidate nearest to `word` in optimal-string-alignment distance
 /// (edits and swaps of neighbours, ignoring case; `word` itself is skipped), if it is near enough to be
 /// a likely misspelling: at most one edit per three characters (at least
-/// one), or `word` (three characters or more) starts it. Ties go to the
-/// earlier candidate.
+/// one), or one of the two (of three characters or more) starts the other.
+/// Ties go to the earlier candidate.
 ///
 /// ```
 /// use nyquist_sampling::suggest::nearest;
@@ -26,7 +26,9 @@ pub fn nearest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) ->
         }
         let lc = c.to_lowercase();
         let d = strsim::osa_distance(&w, &lc);
-        let near = d <= limit || (w.chars().count() >= 3 && lc.starts_with(&w));
+        // Or one is the start of the other ("strat" → stratified, "spotlight" → spot).
+        let prefix = |a: &str, b: &str| b.chars().count() >= 3 && a.starts_with(b);
+        let near = d <= limit || prefix(&lc, &w) || prefix(&w, &lc);
         if near && best.is_none_or(|(bd, _)| d < bd) {
             best = Some((d, c));
         }
@@ -56,6 +58,9 @@ mod tests {
         assert_eq!(nearest("Kx", names), Some("Kd"));
         assert_eq!(nearest("radiu", names), Some("radius"));
         assert_eq!(nearest("zzz", names), None);
+        assert_eq!(nearest("strat", names), Some("strategy"));
+        assert_eq!(nearest("radiuses", names), Some("radius"));
+        assert_eq!(nearest("ra", names), None);
         assert_eq!(nearest("anything", []), None);
         assert_eq!(did_you_mean("stratgy", names), "; did you mean \"strategy\"?");
         assert_eq!(did_you_mean("colour", names), "");

@@ -65,7 +65,11 @@ pub fn scene_digest(scene_file: &Path) -> Result<String, StudyError> {
             std::io::Error::new(std::io::ErrorKind::NotFound, "scene file not found"),
         ));
     }
-    let dir = scene_file.parent().unwrap_or(Path::new("."));
+    // A bare file name's parent is "" (not None): that is the current folder.
+    let dir = match scene_file.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
     let mut files = Vec::new();
     collect_files(dir, &mut files)?;
     files.sort();

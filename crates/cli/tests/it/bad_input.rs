@@ -50,8 +50,18 @@ fn world(w: &str) -> String {
     TEMPLATE.replace("{WORLD}", w)
 }
 
-/// Asserts a clean failure whose message contains every fragment.
+/// Asserts a clean failure whose message contains every fragment, with
+/// one `error:` prefix, and shown as a diagnostic (arrow and caret) if it is
+/// located in a scene file.
 fn assert_fails(o: &Outcome, fragments: &[&str]) {
+    if let Ok(f) = std::env::var("NYQUIST_DUMP_ERRORS") {
+        use std::io::Write as _;
+        let mut f = std::fs::OpenOptions::new().create(true).append(true).open(f).unwrap();
+        writeln!(f, "=== {fragments:?}\n{}", o.stderr).unwrap();
+    }
+    if let Err(e) = check_error_form(&o.stderr) {
+        panic!("{e}");
+    }
     assert_ne!(o.code, 0, "expected failure, stderr: {}", o.stderr);
     assert!(!o.stderr.contains("panicked"), "panic: {}", o.stderr);
     for f in fragments {
@@ -66,6 +76,60 @@ fn assert_fails(o: &Outcome, fragments: &[&str]) {
         !partial.exists(),
         "a partial output file was written despite the error"
     );
+}
+
+/// The `file.pbrt:LINE:COL` locations named in `text` (outside warnings).
+fn scene_locations(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for line in text.lines().filter(|l| !l.contains(": warning:")) {
+        let mut rest = line;
+        while let Some(i) = rest.find(".pbrt:") {
+            let after = &rest[i + 6..];
+            let digits = |s: &str| s.chars().take_while(char::is_ascii_digit).count();
+            let l = digits(after);
+            if l > 0 && after[l..].starts_with(':') && digits(&after[l + 1..]) > 0 {
+                let c = digits(&after[l + 1..]);
+                let start = rest[..i].rfind([' ', '\t']).map_or(0, |k| k + 1);
+                out.push(rest[start..i + 6 + l + 1 + c].to_string());
+            }
+            rest = &rest[i + 6..];
+        }
+    }
+    out
+}
+
+/// The form every error takes: one `error:` (never `error: error:`), and an
+/// error located in a scene file shown with the `--> file:line:col` arrow and
+/// the line with a caret under the column.
+fn check_error_form(stderr: &str) -> Result<(), String> {
+    if stderr.contains("error: error:") {
+        return Err(format!("doubled prefix:\n{stderr}"));
+    }
+    let errors = stderr.lines().filter(|l| l.starts_with("error:")).count();
+    if errors != 1 {
+        return Err(format!("{errors} lines start with \"error:\":\n{stderr}"));
+    }
+    let locs = scene_locations(stderr);
+    if locs.is_empty() {
+        return Ok(());
+    }
+    // The message may name other places too (the AttributeBegin a TransformEnd does not
+    // match); the arrow names where the error is.
+    let arrow = stderr.lines().any(|l| {
+        l.strip_prefix("  --> ")
+            .is_some_and(|at| locs.iter().any(|loc| loc.ends_with(at) || at.ends_with(loc.as_str())))
+    });
+    if !arrow {
+        return Err(format!("no \"  --> file:line:col\" line:\n{stderr}"));
+    }
+    let caret = stderr.lines().any(|l| {
+        l.split_once(" | ")
+            .is_some_and(|(n, c)| n.trim().is_empty() && c.trim_start() == "^")
+    });
+    if !caret {
+        return Err(format!("no caret line:\n{stderr}"));
+    }
+    Ok(())
 }
 
 fn tmp() -> tempfile::TempDir {
@@ -127,7 +191,7 @@ fn missing_ply_mesh() {
         &world(r#"Shape "plymesh" "string filename" "missing.ply""#),
         &[],
     );
-    assert_fails(&o, &["missing.ply"]);
+    assert_fails(&o, &["scene.pbrt:8:17", "missing.ply"]);
 }
 
 #[test]
@@ -141,7 +205,7 @@ fn truncated_binary_ply() {
         &world(r#"Shape "plymesh" "string filename" "cut.ply""#),
         &[],
     );
-    assert_fails(&o, &["cut.ply"]);
+    assert_fails(&o, &["scene.pbrt:8:17", "cut.ply"]);
 }
 
 #[test]
@@ -157,7 +221,7 @@ fn corrupt_ply_header() {
         &world(r#"Shape "plymesh" "string filename" "bad.ply""#),
         &[],
     );
-    assert_fails(&o, &["bad.ply"]);
+    assert_fails(&o, &["scene.pbrt:8:17", "bad.ply"]);
 }
 
 #[test]
@@ -173,7 +237,7 @@ fn ply_face_index_out_of_range() {
         &world(r#"Shape "plymesh" "string filename" "idx.ply""#),
         &[],
     );
-    assert_fails(&o, &["idx.ply"]);
+    assert_fails(&o, &["scene.pbrt:8:17", "idx.ply"]);
 }
 
 #[test]
@@ -189,7 +253,7 @@ fn ply_with_absurd_vertex_count_is_refused_before_allocating() {
         &world(r#"Shape "plymesh" "string filename" "huge.ply""#),
         &[],
     );
-    assert_fails(&o, &["huge.ply"]);
+    assert_fails(&o, &["scene.pbrt:8:17", "huge.ply"]);
 }
 
 #[test]
@@ -228,7 +292,7 @@ Shape "sphere""#,
         ),
         &[],
     );
-    assert_fails(&o, &["nothere.exr"]);
+    assert_fails(&o, &["scene.pbrt:8:1", "nothere.exr"]);
 }
 
 #[test]
@@ -244,7 +308,7 @@ Shape "sphere""#,
         ),
         &[],
     );
-    assert_fails(&o, &["bad.exr"]);
+    assert_fails(&o, &["scene.pbrt:8:1", "bad.exr"]);
 }
 
 #[test]
@@ -264,7 +328,7 @@ Shape "sphere""#,
         ),
         &[],
     );
-    assert_fails(&o, &["bad.png"]);
+    assert_fails(&o, &["scene.pbrt:8:1", "bad.png"]);
 }
 
 #[test]
@@ -494,7 +558,7 @@ fn cyclic_include() {
     std::fs::write(d.path().join("a.pbrt"), "Include \"b.pbrt\"\n").unwrap();
     std::fs::write(d.path().join("b.pbrt"), "Include \"a.pbrt\"\n").unwrap();
     let o = nyquist(d.path(), &world(r#"Include "a.pbrt""#), &[]);
-    assert_fails(&o, &["a.pbrt"]);
+    assert_fails(&o, &["b.pbrt:1:9", "a.pbrt", "included from"]);
 }
 
 #[test]
@@ -553,7 +617,7 @@ fn named_material_unknown() {
 fn empty_scene_file() {
     let d = tmp();
     let o = nyquist(d.path(), "", &[]);
-    assert_fails(&o, &["scene.pbrt"]);
+    assert_fails(&o, &["scene.pbrt:1:1"]);
 }
 
 #[test]
@@ -591,4 +655,44 @@ fn switching_sampler_keeps_the_scene_sample_count() {
         assert!(out.status.success(), "{err}");
         assert!(err.contains(&format!("{spp}, sampler halton")), "{err}");
     }
+}
+
+/// Every case of the reader's corpus (`crates/pbrt/tests/bad`), rendered
+/// through the command line: one `error:`, the `--> file:line:col` its
+/// header states, and the line with a caret.
+#[test]
+fn every_reader_corpus_case_is_a_diagnostic_with_a_caret() {
+    let bad = Path::new(env!("CARGO_MANIFEST_DIR")).join("../pbrt/tests/bad");
+    let mut cases: Vec<PathBuf> = std::fs::read_dir(&bad)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "pbrt"))
+        .collect();
+    cases.sort();
+    assert!(cases.len() >= 70, "{} cases", cases.len());
+    let d = tmp();
+    let mut failures = Vec::new();
+    for case in &cases {
+        let name = case.file_name().unwrap().to_string_lossy().into_owned();
+        // "# expect: [FILE:]LINE:COL FRAGMENT"
+        let text = std::fs::read(case).unwrap();
+        let header = String::from_utf8_lossy(text.split(|&b| b == b'\n').next().unwrap()).into_owned();
+        let loc = header.strip_prefix("# expect: ").unwrap().split(' ').next().unwrap().to_string();
+        let (file, line_col) = match loc.matches(':').count() {
+            1 => (name.clone(), loc.clone()),
+            _ => {
+                let (f, lc) = loc.split_once(':').unwrap();
+                (Path::new(f).file_name().unwrap().to_string_lossy().into_owned(), lc.to_string())
+            }
+        };
+        let o = run_on(d.path(), case, &[]);
+        let want = format!("{file}:{line_col}");
+        let arrow = o.stderr.lines().any(|l| l.starts_with("  --> ") && l.ends_with(&want));
+        if o.code == 0 || !arrow {
+            failures.push(format!("{name}: expected an error at {want}:\n{}", o.stderr));
+        } else if let Err(e) = check_error_form(&o.stderr) {
+            failures.push(format!("{name}: {e}"));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }

@@ -2,6 +2,7 @@
 //! (one link step instead of one per file).
 mod bad_input;
 mod determinism;
+mod first_contact;
 mod interrupt;
 mod lab_commands;
 mod sample_counts;

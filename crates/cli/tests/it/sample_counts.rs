@@ -176,6 +176,7 @@ fn a_study_gives_its_samplers_the_count_render_gives() {
     let d = tempfile::tempdir().unwrap();
     let s = scene(d.path(), "Sampler \"random\" \"integer pixelsamples\" 1", "Integrator");
     let study = d.path().join("counts.toml");
+    // Relative paths, run from the study's folder (`nyquist study counts.toml`).
     std::fs::write(
         &study,
         format!(
@@ -187,7 +188,7 @@ label = "jittered"
 name = "stratified"
 [[scene]]
 id = "s"
-path = "{s}"
+path = "scene.pbrt"
 pbrt_version = 3
 reference = {{ sampler = "jittered", spp = 4 }}
 [[experiment]]
@@ -201,8 +202,14 @@ spp = [2, 8]
     )
     .unwrap();
     let out = d.path().join("out");
-    let (code, _, err) = nyquist(&["study", study.to_str().unwrap(), "--output", out.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
+    let run = Command::new(env!("CARGO_BIN_EXE_nyquist"))
+        .args(["study", "counts.toml", "--output", "out"])
+        .current_dir(d.path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{err}");
+    assert!(study.exists());
     // Each cached render records the camera samples it took.
     let mut samples: Vec<(u32, u64)> = std::fs::read_dir(out.join("cache"))
         .unwrap()
