@@ -115,14 +115,21 @@ pub fn points(a: PointsArgs) -> Result<(), String> {
     let given = params.iter().any(|(k, _)| info.count_params().contains(&k));
     let mut sampler = match a.spp {
         // The sampler's own parameters say how many.
-        None if given => nyquist_sampling::create_sampler(&a.sampler, &params, block.context(a.seed))
-            .map_err(|e| e.to_string())?,
+        None if given => {
+            nyquist_sampling::create_sampler(&a.sampler, &params, block.context(a.seed))
+                .map_err(|e| e.to_string())?
+        }
         spp => {
             let n = spp.unwrap_or(nyquist_sampling::registry::DEFAULT_SPP);
             if let Some(note) = info.layout(n).ok().and_then(|l| l.note()) {
                 eprintln!("note: {note}");
             }
-            lab(create_with_spp(&a.sampler, &params, n, block.context(a.seed)))?
+            lab(create_with_spp(
+                &a.sampler,
+                &params,
+                n,
+                block.context(a.seed),
+            ))?
         }
     };
     let table = lab(collect_points(

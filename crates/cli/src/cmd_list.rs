@@ -117,7 +117,12 @@ fn categories() -> Vec<Category> {
             "Integrators (Integrator / SurfaceIntegrator; --integrator NAME)",
             from_components(integrator_infos()),
         ),
-        c("shapes", "shape", "Shapes (Shape)", from_components(shape_infos())),
+        c(
+            "shapes",
+            "shape",
+            "Shapes (Shape)",
+            from_components(shape_infos()),
+        ),
         c(
             "materials",
             "material",
@@ -181,7 +186,13 @@ fn entry_line(out: &mut String, e: &Entry, width: usize) {
     } else {
         format!(" (also: {})", e.aliases.join(", "))
     };
-    wrap(out, &format!("{}{aliases}: {}", e.name, e.doc), width, "  ", 6);
+    wrap(
+        out,
+        &format!("{}{aliases}: {}", e.name, e.doc),
+        width,
+        "  ",
+        6,
+    );
 }
 
 /// An entry with its parameters, one per line:
@@ -263,9 +274,9 @@ fn listing(args: &ListArgs, width: usize) -> Result<String, String> {
                         c.singular,
                         did_you_mean(
                             name,
-                            c.entries
-                                .iter()
-                                .flat_map(|e| std::iter::once(e.name).chain(e.aliases.iter().copied()))
+                            c.entries.iter().flat_map(
+                                |e| std::iter::once(e.name).chain(e.aliases.iter().copied())
+                            )
                         ),
                         names.join(", ")
                     )

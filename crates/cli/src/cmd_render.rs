@@ -7,9 +7,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use nyquist_pbrt::{ParseOptions, PbrtVersion, parse_file};
+use nyquist_render::film::FilmLimit;
 use nyquist_render::image_io::partial_output_path;
 use nyquist_render::sampler_params::to_sampler_params;
-use nyquist_render::film::FilmLimit;
 use nyquist_render::{
     FilmLimits, RenderError, RenderOptions, Scene, filter_infos, integrator_infos, render,
     write_image,
@@ -20,8 +20,8 @@ use nyquist_scene::scene_desc::{NamedDesc, SceneDescription};
 use nyquist_sampling::suggest::did_you_mean;
 
 use crate::output::check_output;
-use crate::{Failure, RenderArgs};
 use crate::overrides::{SetArg, Target, TypedValue, parse_set, typed_value};
+use crate::{Failure, RenderArgs};
 
 /// A scene error as the user sees it: located errors as a diagnostic with
 /// the scene line and a caret; a film limit named by the flag that raises it.

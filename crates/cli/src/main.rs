@@ -92,7 +92,9 @@ fn man(a: ManArgs) -> Result<(), String> {
             })?;
             // clap names are &'static; the process prints one page and ends.
             let full: &'static str = Box::leak(format!("nyquist-{name}").into_boxed_str());
-            sub.name(full).bin_name(full).version(env!("CARGO_PKG_VERSION"))
+            sub.name(full)
+                .bin_name(full)
+                .version(env!("CARGO_PKG_VERSION"))
         }
     };
     let mut out = Vec::new();

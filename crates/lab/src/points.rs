@@ -29,9 +29,7 @@
 use std::fmt::Write as _;
 use std::ops::Range;
 
-use nyquist_sampling::{
-    ArrayId, Sampler, SamplerContext, SamplerParams, create_sampler, set_spp,
-};
+use nyquist_sampling::{ArrayId, Sampler, SamplerContext, SamplerParams, create_sampler, set_spp};
 
 use crate::error::{Result, invalid};
 use crate::pointset::PointSet;
@@ -985,7 +983,13 @@ mod tests {
             .is_err()
         );
         // Grid samplers: the most square grid, as `nyquist render --spp` gives (8 → 4 × 2).
-        let s = create_with_spp("stratified", &SamplerParams::new(), 8, SamplerContext::default()).unwrap();
+        let s = create_with_spp(
+            "stratified",
+            &SamplerParams::new(),
+            8,
+            SamplerContext::default(),
+        )
+        .unwrap();
         assert_eq!(s.samples_per_pixel(), 8);
     }
 }

@@ -275,7 +275,10 @@ impl std::fmt::Display for ResolutionError {
 pub fn check_resolution(res: [u32; 2], limits: &FilmLimits) -> Result<(), ResolutionError> {
     let err = |message: String, limit| Err(ResolutionError { message, limit });
     if res[0] == 0 || res[1] == 0 {
-        return err(format!("film resolution {}x{} is empty", res[0], res[1]), None);
+        return err(
+            format!("film resolution {}x{} is empty", res[0], res[1]),
+            None,
+        );
     }
     if res[0] > limits.max_axis || res[1] > limits.max_axis {
         return err(

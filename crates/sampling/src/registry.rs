@@ -59,9 +59,7 @@ pub enum SamplerError {
         known: String,
     },
     /// A parameter the sampler does not take.
-    #[error(
-        "sampler \"{sampler}\" has no parameter \"{param}\"{hint} (its parameters: {known})"
-    )]
+    #[error("sampler \"{sampler}\" has no parameter \"{param}\"{hint} (its parameters: {known})")]
     UnknownParameter {
         /// The sampler.
         sampler: String,
@@ -411,7 +409,10 @@ pub fn choice_param(
 }
 
 fn spp_param(info: &SamplerInfo, params: &SamplerParams) -> Result<u32, SamplerError> {
-    Ok(int_param(info.name, params, "pixelsamples", DEFAULT_SPP as i64, 1)?.min(MAX_SPP as i64) as u32)
+    Ok(
+        int_param(info.name, params, "pixelsamples", DEFAULT_SPP as i64, 1)?.min(MAX_SPP as i64)
+            as u32,
+    )
 }
 
 /// xsamples × ysamples, or a pixelsamples count factored into the most square grid.

@@ -62,7 +62,10 @@ mod tests {
         assert_eq!(nearest("radiuses", names), Some("radius"));
         assert_eq!(nearest("ra", names), None);
         assert_eq!(nearest("anything", []), None);
-        assert_eq!(did_you_mean("stratgy", names), "; did you mean \"strategy\"?");
+        assert_eq!(
+            did_you_mean("stratgy", names),
+            "; did you mean \"strategy\"?"
+        );
         assert_eq!(did_you_mean("colour", names), "");
     }
 }

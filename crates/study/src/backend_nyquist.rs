@@ -142,11 +142,12 @@ fn plugin(p: &PluginConfig) -> NamedDesc {
 /// object shapes) if given, the film's `xresolution`/`yresolution` and
 /// `cropwindow` if given.
 pub fn apply_overrides(desc: &mut SceneDescription, job: &RenderJob) -> Result<(), StudyError> {
-    let params = sampler_params_for_spp(&job.sampler.name, &job.sampler.params, job.spp)
-        .map_err(|message| StudyError::Render {
+    let params = sampler_params_for_spp(&job.sampler.name, &job.sampler.params, job.spp).map_err(
+        |message| StudyError::Render {
             job: job.describe(),
             message,
-        })?;
+        },
+    )?;
     desc.sampler = named(&job.sampler.name, &params);
     if let Some(f) = &job.filter {
         desc.filter = plugin(f);

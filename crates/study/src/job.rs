@@ -192,7 +192,10 @@ mod tests {
         assert_eq!(p["xsamples"], ParamValue::Int(4));
         assert_eq!(p["ysamples"], ParamValue::Int(4));
         let p = sampler_params_for_spp("uniform", &Params::new(), 8).unwrap();
-        assert_eq!((&p["xsamples"], &p["ysamples"]), (&ParamValue::Int(4), &ParamValue::Int(2)));
+        assert_eq!(
+            (&p["xsamples"], &p["ysamples"]),
+            (&ParamValue::Int(4), &ParamValue::Int(2))
+        );
         let p = sampler_params_for_spp("halton", &Params::new(), 8).unwrap();
         assert_eq!(p["pixelsamples"], ParamValue::Int(8));
         assert!(!p.contains_key("xsamples"));

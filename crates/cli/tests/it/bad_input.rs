@@ -56,7 +56,11 @@ fn world(w: &str) -> String {
 fn assert_fails(o: &Outcome, fragments: &[&str]) {
     if let Ok(f) = std::env::var("NYQUIST_DUMP_ERRORS") {
         use std::io::Write as _;
-        let mut f = std::fs::OpenOptions::new().create(true).append(true).open(f).unwrap();
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(f)
+            .unwrap();
         writeln!(f, "=== {fragments:?}\n{}", o.stderr).unwrap();
     }
     if let Err(e) = check_error_form(&o.stderr) {
@@ -116,8 +120,10 @@ fn check_error_form(stderr: &str) -> Result<(), String> {
     // The message may name other places too (the AttributeBegin a TransformEnd does not
     // match); the arrow names where the error is.
     let arrow = stderr.lines().any(|l| {
-        l.strip_prefix("  --> ")
-            .is_some_and(|at| locs.iter().any(|loc| loc.ends_with(at) || at.ends_with(loc.as_str())))
+        l.strip_prefix("  --> ").is_some_and(|at| {
+            locs.iter()
+                .any(|loc| loc.ends_with(at) || at.ends_with(loc.as_str()))
+        })
     });
     if !arrow {
         return Err(format!("no \"  --> file:line:col\" line:\n{stderr}"));
@@ -676,20 +682,40 @@ fn every_reader_corpus_case_is_a_diagnostic_with_a_caret() {
         let name = case.file_name().unwrap().to_string_lossy().into_owned();
         // "# expect: [FILE:]LINE:COL FRAGMENT"
         let text = std::fs::read(case).unwrap();
-        let header = String::from_utf8_lossy(text.split(|&b| b == b'\n').next().unwrap()).into_owned();
-        let loc = header.strip_prefix("# expect: ").unwrap().split(' ').next().unwrap().to_string();
+        let header =
+            String::from_utf8_lossy(text.split(|&b| b == b'\n').next().unwrap()).into_owned();
+        let loc = header
+            .strip_prefix("# expect: ")
+            .unwrap()
+            .split(' ')
+            .next()
+            .unwrap()
+            .to_string();
         let (file, line_col) = match loc.matches(':').count() {
             1 => (name.clone(), loc.clone()),
             _ => {
                 let (f, lc) = loc.split_once(':').unwrap();
-                (Path::new(f).file_name().unwrap().to_string_lossy().into_owned(), lc.to_string())
+                (
+                    Path::new(f)
+                        .file_name()
+                        .unwrap()
+                        .to_string_lossy()
+                        .into_owned(),
+                    lc.to_string(),
+                )
             }
         };
         let o = run_on(d.path(), case, &[]);
         let want = format!("{file}:{line_col}");
-        let arrow = o.stderr.lines().any(|l| l.starts_with("  --> ") && l.ends_with(&want));
+        let arrow = o
+            .stderr
+            .lines()
+            .any(|l| l.starts_with("  --> ") && l.ends_with(&want));
         if o.code == 0 || !arrow {
-            failures.push(format!("{name}: expected an error at {want}:\n{}", o.stderr));
+            failures.push(format!(
+                "{name}: expected an error at {want}:\n{}",
+                o.stderr
+            ));
         } else if let Err(e) = check_error_form(&o.stderr) {
             failures.push(format!("{name}: {e}"));
         }

@@ -51,20 +51,45 @@ fn list_overview_is_short_and_wrapped_to_the_width() {
     let (code, out, err) = nyquist_env(&["list"], &[("COLUMNS", "60")]);
     assert_eq!(code, 0, "{err}");
     for line in out.lines() {
-        assert!(line.chars().count() <= 60, "{} columns: {line}", line.chars().count());
+        assert!(
+            line.chars().count() <= 60,
+            "{} columns: {line}",
+            line.chars().count()
+        );
     }
     // Names and one line of doc each, no parameters: far shorter than the old 289-line dump.
     assert!(out.lines().count() < 150, "{} lines", out.lines().count());
     assert!(!out.contains("\"integer pixelsamples\""), "{out}");
-    for heading in ["Samplers", "Filters", "Integrators", "Shapes", "Materials", "Textures", "Lights", "Cameras", "Film"] {
-        assert!(out.lines().any(|l| l.starts_with(heading)), "{heading}: {out}");
+    for heading in [
+        "Samplers",
+        "Filters",
+        "Integrators",
+        "Shapes",
+        "Materials",
+        "Textures",
+        "Lights",
+        "Cameras",
+        "Film",
+    ] {
+        assert!(
+            out.lines().any(|l| l.starts_with(heading)),
+            "{heading}: {out}"
+        );
     }
     let words: Vec<&str> = out.split_whitespace().collect();
-    assert!(words.join(" ").contains("`nyquist list sampler hammersley`"), "{out}");
+    assert!(
+        words
+            .join(" ")
+            .contains("`nyquist list sampler hammersley`"),
+        "{out}"
+    );
     // Default width 80 when standard output is not a terminal and COLUMNS is unset.
     let (_, out, _) = nyquist_env(&["list", "samplers"], &[("COLUMNS", "")]);
     assert!(out.lines().all(|l| l.chars().count() <= 80));
-    assert!(out.lines().any(|l| l.chars().count() > 70), "wrapped too short");
+    assert!(
+        out.lines().any(|l| l.chars().count() > 70),
+        "wrapped too short"
+    );
 }
 
 #[test]
@@ -78,7 +103,10 @@ fn list_a_category_and_one_component() {
     let (code, one, err) = nyquist(&["list", "sampler", "hammersley"]);
     assert_eq!(code, 0, "{err}");
     assert!(one.contains("  hammersley (also: hammersleyld):"), "{one}");
-    assert!(one.contains("\"string decorrelate\" [cranley-patterson]"), "{one}");
+    assert!(
+        one.contains("\"string decorrelate\" [cranley-patterson]"),
+        "{one}"
+    );
     assert!(!one.contains("halton"), "{one}");
     let (_, alias, _) = nyquist(&["list", "sampler", "hammersleyld"]);
     assert_eq!(alias, one);
@@ -88,10 +116,16 @@ fn list_a_category_and_one_component() {
     // Misspellings get a suggestion.
     let (code, _, err) = nyquist(&["list", "shaps"]);
     assert_ne!(code, 0);
-    assert!(err.contains("unknown category \"shaps\"; did you mean \"shapes\"?"), "{err}");
+    assert!(
+        err.contains("unknown category \"shaps\"; did you mean \"shapes\"?"),
+        "{err}"
+    );
     let (code, _, err) = nyquist(&["list", "light", "spotlight"]);
     assert_ne!(code, 0);
-    assert!(err.contains("unknown light \"spotlight\"; did you mean \"spot\"?"), "{err}");
+    assert!(
+        err.contains("unknown light \"spotlight\"; did you mean \"spot\"?"),
+        "{err}"
+    );
 }
 
 /// The `"type name" [default]` lines of `nyquist list CATEGORY NAME` marked `[required]`.
@@ -100,7 +134,16 @@ fn required(category: &str, name: &str) -> Vec<String> {
     assert_eq!(code, 0, "{err}");
     out.lines()
         .filter(|l| l.contains("[required]"))
-        .map(|l| l.trim().split('"').nth(1).unwrap().rsplit(' ').next().unwrap().to_string())
+        .map(|l| {
+            l.trim()
+                .split('"')
+                .nth(1)
+                .unwrap()
+                .rsplit(' ')
+                .next()
+                .unwrap()
+                .to_string()
+        })
         .collect()
 }
 
@@ -115,7 +158,10 @@ fn only_required_parameters_are_listed_as_required() {
         ("shape", "nurbs", "Pw"),
     ] {
         let (_, out, _) = nyquist_env(&["list", cat, name], &[("COLUMNS", "200")]);
-        let line = out.lines().find(|l| l.contains(&format!(" {param}\""))).unwrap();
+        let line = out
+            .lines()
+            .find(|l| l.contains(&format!(" {param}\"")))
+            .unwrap();
         assert!(line.contains("[none]"), "{cat} {name}: {line}");
     }
     // Every parameter listed as required is: the scene fails without it and renders with it.
@@ -126,12 +172,28 @@ fn only_required_parameters_are_listed_as_required() {
          element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
     )
     .unwrap();
-    std::fs::write(d.path().join("t.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    std::fs::write(
+        d.path().join("t.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+    )
+    .unwrap();
     let quad = "[-1 -1 0  1 -1 0  -1 1 0  1 1 0]";
     let cases: [(&str, &str, Vec<(&str, String)>); 5] = [
-        ("shape", "trianglemesh", vec![("P", "\"point P\" [0 0 0 1 0 0 0 1 0]".into())]),
-        ("shape", "plymesh", vec![("filename", "\"string filename\" \"t.ply\"".into())]),
-        ("shape", "objmesh", vec![("filename", "\"string filename\" \"t.obj\"".into())]),
+        (
+            "shape",
+            "trianglemesh",
+            vec![("P", "\"point P\" [0 0 0 1 0 0 0 1 0]".into())],
+        ),
+        (
+            "shape",
+            "plymesh",
+            vec![("filename", "\"string filename\" \"t.ply\"".into())],
+        ),
+        (
+            "shape",
+            "objmesh",
+            vec![("filename", "\"string filename\" \"t.obj\"".into())],
+        ),
         (
             "shape",
             "loopsubdiv",
@@ -164,17 +226,34 @@ fn only_required_parameters_are_listed_as_required() {
         }
         assert_eq!(listed, given, "{cat} {name}");
         let all: Vec<&str> = params.iter().map(|p| p.1.as_str()).collect();
-        let (code, err) = render(d.path(), &format!("Shape \"{name}\" {}", all.join(" ")), &[]);
+        let (code, err) = render(
+            d.path(),
+            &format!("Shape \"{name}\" {}", all.join(" ")),
+            &[],
+        );
         assert_eq!(code, 0, "{name} with all its required parameters: {err}");
         for (k, (p, _)) in params.iter().enumerate() {
-            let rest: Vec<&str> = all.iter().enumerate().filter(|(j, _)| *j != k).map(|(_, v)| *v).collect();
-            let (code, err) = render(d.path(), &format!("Shape \"{name}\" {}", rest.join(" ")), &[]);
+            let rest: Vec<&str> = all
+                .iter()
+                .enumerate()
+                .filter(|(j, _)| *j != k)
+                .map(|(_, v)| *v)
+                .collect();
+            let (code, err) = render(
+                d.path(),
+                &format!("Shape \"{name}\" {}", rest.join(" ")),
+                &[],
+            );
             assert_ne!(code, 0, "{name} without {p} rendered");
             assert!(err.contains("scene.pbrt:8:"), "{name} without {p}: {err}");
         }
     }
     // The image texture's file is required; the material's bump map is not.
-    let (code, err) = render(d.path(), "Texture \"t\" \"spectrum\" \"imagemap\"\nShape \"sphere\"", &[]);
+    let (code, err) = render(
+        d.path(),
+        "Texture \"t\" \"spectrum\" \"imagemap\"\nShape \"sphere\"",
+        &[],
+    );
     assert_ne!(code, 0);
     assert!(err.contains("filename"), "{err}");
     assert_eq!(required("texture", "imagemap"), ["filename"]);
@@ -185,15 +264,51 @@ fn misspelt_names_get_a_suggestion() {
     let d = tempfile::tempdir().unwrap();
     let sphere = "Shape \"sphere\"";
     let cases: [(&str, &[&str], &str); 9] = [
-        (sphere, &["--sampler", "hamersley"], "unknown sampler \"hamersley\"; did you mean \"hammersley\"?"),
-        (sphere, &["--filter", "gausian"], "unknown filter \"gausian\"; did you mean \"gaussian\"?"),
-        (sphere, &["--integrator", "directlight"], "unknown integrator \"directlight\"; did you mean \"directlighting\"?"),
-        ("Shape \"sphear\"", &[], "unknown shape \"sphear\"; did you mean \"sphere\"?"),
-        ("LightSource \"spott\"\nShape \"sphere\"", &[], "unknown light \"spott\"; did you mean \"spot\"?"),
-        ("Shape \"sphere\" \"float raduis\" 1", &[], "unknown parameter \"float raduis\" for Shape \"sphere\"; did you mean \"radius\"?"),
-        ("Shape \"sphere\" \"flot radius\" 1", &[], "unknown parameter type \"flot\" in \"flot radius\"; did you mean \"float\"?"),
-        (sphere, &["--set", "maxdepht=3"], "takes a parameter \"maxdepht\"; did you mean \"maxdepth\"?"),
-        (sphere, &["--set", "sampler.pixelsample=3"], "has no parameter \"pixelsample\"; did you mean \"pixelsamples\"?"),
+        (
+            sphere,
+            &["--sampler", "hamersley"],
+            "unknown sampler \"hamersley\"; did you mean \"hammersley\"?",
+        ),
+        (
+            sphere,
+            &["--filter", "gausian"],
+            "unknown filter \"gausian\"; did you mean \"gaussian\"?",
+        ),
+        (
+            sphere,
+            &["--integrator", "directlight"],
+            "unknown integrator \"directlight\"; did you mean \"directlighting\"?",
+        ),
+        (
+            "Shape \"sphear\"",
+            &[],
+            "unknown shape \"sphear\"; did you mean \"sphere\"?",
+        ),
+        (
+            "LightSource \"spott\"\nShape \"sphere\"",
+            &[],
+            "unknown light \"spott\"; did you mean \"spot\"?",
+        ),
+        (
+            "Shape \"sphere\" \"float raduis\" 1",
+            &[],
+            "unknown parameter \"float raduis\" for Shape \"sphere\"; did you mean \"radius\"?",
+        ),
+        (
+            "Shape \"sphere\" \"flot radius\" 1",
+            &[],
+            "unknown parameter type \"flot\" in \"flot radius\"; did you mean \"float\"?",
+        ),
+        (
+            sphere,
+            &["--set", "maxdepht=3"],
+            "takes a parameter \"maxdepht\"; did you mean \"maxdepth\"?",
+        ),
+        (
+            sphere,
+            &["--set", "sampler.pixelsample=3"],
+            "has no parameter \"pixelsample\"; did you mean \"pixelsamples\"?",
+        ),
     ];
     for (world, extra, message) in cases {
         let (code, err) = render(d.path(), world, extra);
@@ -207,11 +322,20 @@ fn misspelt_names_get_a_suggestion() {
     );
     let (code, _, err) = nyquist(&["render", &s, "-o", d.path().join("o.exr").to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(err.contains("unknown material \"plastik\"; did you mean \"plastic\"?: using matte"), "{err}");
-    assert!(err.contains("unknown texture \"imagemapp\"; did you mean \"imagemap\"?"), "{err}");
+    assert!(
+        err.contains("unknown material \"plastik\"; did you mean \"plastic\"?: using matte"),
+        "{err}"
+    );
+    assert!(
+        err.contains("unknown texture \"imagemapp\"; did you mean \"imagemap\"?"),
+        "{err}"
+    );
     // A name nothing is near gets the list only.
     let (_, err) = render(d.path(), "Shape \"teapot\"", &[]);
-    assert!(err.contains("unknown shape \"teapot\" (known: sphere,"), "{err}");
+    assert!(
+        err.contains("unknown shape \"teapot\" (known: sphere,"),
+        "{err}"
+    );
     // Lab commands too.
     let (code, _, err) = nyquist(&["points", "--sampler", "pmj2"]);
     assert_ne!(code, 0);
@@ -222,13 +346,22 @@ fn misspelt_names_get_a_suggestion() {
 fn the_film_limit_names_the_flag_only() {
     let d = tempfile::tempdir().unwrap();
     for (extra, flag) in [
-        (&["--resolution", "100000x100"][..], "(raise it with `--max-pixels-per-axis N`)"),
-        (&["--max-pixels", "100"][..], "(raise it with `--max-pixels N`)"),
+        (
+            &["--resolution", "100000x100"][..],
+            "(raise it with `--max-pixels-per-axis N`)",
+        ),
+        (
+            &["--max-pixels", "100"][..],
+            "(raise it with `--max-pixels N`)",
+        ),
     ] {
         let (code, err) = render(d.path(), "Shape \"sphere\"", extra);
         assert_ne!(code, 0);
         assert!(err.contains(flag), "{err}");
-        assert!(!err.contains("RenderOptions") && !err.contains("::"), "a library name: {err}");
+        assert!(
+            !err.contains("RenderOptions") && !err.contains("::"),
+            "a library name: {err}"
+        );
     }
 }
 
@@ -249,8 +382,17 @@ fn compare_and_convert_check_their_outputs_first() {
     let (code, out, err) = nyquist(&["compare", &a, &a, "--error-map", missing.to_str().unwrap()]);
     assert_ne!(code, 0);
     assert!(err.contains("does not exist"), "{err}");
-    assert_eq!(out, "", "the metrics were computed before the output was checked");
-    let (code, out, err) = nyquist(&["compare", &a, &a, "--error-map", d.path().join("e.jpg").to_str().unwrap()]);
+    assert_eq!(
+        out, "",
+        "the metrics were computed before the output was checked"
+    );
+    let (code, out, err) = nyquist(&[
+        "compare",
+        &a,
+        &a,
+        "--error-map",
+        d.path().join("e.jpg").to_str().unwrap(),
+    ]);
     assert_ne!(code, 0);
     assert!(err.contains(".png"), "{err}");
     assert_eq!(out, "");
@@ -267,7 +409,10 @@ fn compare_and_convert_check_their_outputs_first() {
     assert_eq!(image::open(&png).unwrap().width(), 16);
     let (code, _, err) = nyquist(&["convert", "nothere.exr", missing.to_str().unwrap()]);
     assert_ne!(code, 0);
-    assert!(err.contains("does not exist") && !err.contains("nothere"), "{err}");
+    assert!(
+        err.contains("does not exist") && !err.contains("nothere"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -287,7 +432,13 @@ fn lab_commands_check_their_outputs_first() {
         assert!(err.contains("does not exist"), "{args:?}: {err}");
         assert_eq!(out, "", "{args:?}: work was done first");
     }
-    let (code, _, err) = nyquist(&["spectrum", "--samplers", "random", "--plot", d.path().join("s.jpg").to_str().unwrap()]);
+    let (code, _, err) = nyquist(&[
+        "spectrum",
+        "--samplers",
+        "random",
+        "--plot",
+        d.path().join("s.jpg").to_str().unwrap(),
+    ]);
     assert_ne!(code, 0);
     assert!(err.contains(".svg or .png"), "{err}");
 }
@@ -308,8 +459,19 @@ fn readme_spectrum_and_convergence_examples_write_one_figure_each() {
     let p = |n: &str| d.path().join(n).to_string_lossy().into_owned();
     // The README's spectrum example (fewer points and randomisations, same shape).
     let (code, _, err) = nyquist(&[
-        "spectrum", "--samplers", "random,pmj02", "--spp", "256", "--randomisations", "2", "--kmax", "16",
-        "--plot", &p("spectrum.svg"), "--radial", &p("radial.svg"),
+        "spectrum",
+        "--samplers",
+        "random,pmj02",
+        "--spp",
+        "256",
+        "--randomisations",
+        "2",
+        "--kmax",
+        "16",
+        "--plot",
+        &p("spectrum.svg"),
+        "--radial",
+        &p("radial.svg"),
     ]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(files(d.path()), ["radial.svg", "spectrum.svg"]);
@@ -320,21 +482,42 @@ fn readme_spectrum_and_convergence_examples_write_one_figure_each() {
     assert_eq!(svg.matches(">power</text>").count(), 2);
     // The README's convergence example: conv.svg, one panel per integrand.
     let (code, _, err) = nyquist(&[
-        "convergence", "--samplers", "random,stratified,lowdiscrepancy,pmj02", "--max", "64",
-        "--randomisations", "8", "--plot", &p("conv.svg"),
+        "convergence",
+        "--samplers",
+        "random,stratified,lowdiscrepancy,pmj02",
+        "--max",
+        "64",
+        "--randomisations",
+        "8",
+        "--plot",
+        &p("conv.svg"),
     ]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(files(d.path()), ["conv.svg", "radial.svg", "spectrum.svg"]);
     let svg = std::fs::read_to_string(p("conv.svg")).unwrap();
     for i in ["disk", "triangle", "gaussian", "bilinear", "halfplanes"] {
-        assert_eq!(svg.matches(&format!(">Integration error, {i} (exact")).count(), 1, "{i}");
+        assert_eq!(
+            svg.matches(&format!(">Integration error, {i} (exact"))
+                .count(),
+            1,
+            "{i}"
+        );
     }
     // Four samplers in each of five panels.
     assert_eq!(svg.matches("<polyline").count(), 20);
     // PNG too.
     let (code, _, err) = nyquist(&[
-        "convergence", "--samplers", "random", "--max", "32", "--randomisations", "4",
-        "--integrands", "disk,bilinear", "--plot", &p("conv.png"),
+        "convergence",
+        "--samplers",
+        "random",
+        "--max",
+        "32",
+        "--randomisations",
+        "4",
+        "--integrands",
+        "disk,bilinear",
+        "--plot",
+        &p("conv.png"),
     ]);
     assert_eq!(code, 0, "{err}");
     let png = image::open(p("conv.png")).unwrap();
@@ -343,11 +526,22 @@ fn readme_spectrum_and_convergence_examples_write_one_figure_each() {
 
 #[test]
 fn shell_completions_and_the_manual_page() {
-    for (shell, marker) in [("bash", "complete -F _nyquist"), ("zsh", "#compdef nyquist"), ("fish", "complete -c nyquist")] {
+    for (shell, marker) in [
+        ("bash", "complete -F _nyquist"),
+        ("zsh", "#compdef nyquist"),
+        ("fish", "complete -c nyquist"),
+    ] {
         let (code, out, err) = nyquist(&["completions", shell]);
         assert_eq!(code, 0, "{shell}: {err}");
         assert!(out.contains(marker), "{shell}: {out}");
-        for sub in ["render", "points", "convergence", "list", "compare", "convert"] {
+        for sub in [
+            "render",
+            "points",
+            "convergence",
+            "list",
+            "compare",
+            "convert",
+        ] {
             assert!(out.contains(sub), "{shell} completes {sub}");
         }
     }
@@ -356,7 +550,10 @@ fn shell_completions_and_the_manual_page() {
     let (code, man, err) = nyquist(&["man"]);
     assert_eq!(code, 0, "{err}");
     assert!(man.contains(".TH nyquist 1"), "{man}");
-    assert!(man.contains("nyquist\\-render(1)") || man.contains("render"), "{man}");
+    assert!(
+        man.contains("nyquist\\-render(1)") || man.contains("render"),
+        "{man}"
+    );
     let (code, man, err) = nyquist(&["man", "render"]);
     assert_eq!(code, 0, "{err}");
     assert!(man.contains(".TH nyquist-render 1"), "{man}");

@@ -47,7 +47,14 @@ fn render(dir: &Path, scene: &str, extra: &[&str]) -> (i32, String, Option<u32>,
     let samples = err
         .lines()
         .find(|l| l.contains(" samples, "))
-        .and_then(|l| l.split(" samples,").next()?.rsplit(' ').next()?.parse().ok());
+        .and_then(|l| {
+            l.split(" samples,")
+                .next()?
+                .rsplit(' ')
+                .next()?
+                .parse()
+                .ok()
+        });
     (code, err, spp, samples)
 }
 
@@ -63,7 +70,10 @@ fn spp_overrides_a_scenes_stratified_grid() {
     let (code, err, spp, four) = render(d.path(), &s, &["--spp", "4"]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(spp, Some(4), "{err}");
-    assert!(!err.contains("note:"), "a square count needs no note: {err}");
+    assert!(
+        !err.contains("note:"),
+        "a square count needs no note: {err}"
+    );
     // A non-square count: the grid chosen is printed (pbrt-v4's factoring), the count is exact.
     let (code, err, spp, eight) = render(d.path(), &s, &["--spp", "8"]);
     assert_eq!(code, 0, "{err}");
@@ -100,7 +110,11 @@ fn spp_works_on_pbrt_v1_and_v2_bare_stratified_samplers() {
     assert!(err.contains("read as pbrt-v1"), "{err}");
     // pixelsamples alone is nyquist's alternative to the grid: factored, not contradicted
     // by the version's default xsamples/ysamples.
-    let v3 = scene(d.path(), "Sampler \"stratified\" \"integer pixelsamples\" 6", "Integrator");
+    let v3 = scene(
+        d.path(),
+        "Sampler \"stratified\" \"integer pixelsamples\" 6",
+        "Integrator",
+    );
     let (code, err, spp, _) = render(d.path(), &v3, &[]);
     assert_eq!((code, spp), (0, Some(6)), "{err}");
 }
@@ -131,7 +145,10 @@ fn switching_sampler_keeps_the_count_the_scenes_sampler_takes() {
     assert!(err.contains("6 samples per pixel as a 3 × 2 grid"), "{err}");
     let (code, err, spp, _) = render(d.path(), &s, &["--sampler", "zsobol"]);
     assert_eq!((code, spp), (0, Some(8)), "{err}");
-    assert!(err.contains("6 samples per pixel rounded up to 8 (a power of two)"), "{err}");
+    assert!(
+        err.contains("6 samples per pixel rounded up to 8 (a power of two)"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -145,7 +162,15 @@ fn points_gives_the_count_render_gives() {
     let (_, _, err) = nyquist(&["points", "--sampler", "stratified", "--spp", "8"]);
     assert!(err.contains("8 samples per pixel as a 4 × 2 grid"), "{err}");
     // The 4 × 2 grid: one sample in each cell of 4 columns and 2 rows of pixel (0, 0).
-    let (_, out, _) = nyquist(&["points", "--sampler", "stratified", "--spp", "8", "--seed", "3"]);
+    let (_, out, _) = nyquist(&[
+        "points",
+        "--sampler",
+        "stratified",
+        "--spp",
+        "8",
+        "--seed",
+        "3",
+    ]);
     let mut cells: Vec<(u32, u32)> = out
         .lines()
         .skip(1)
@@ -159,12 +184,24 @@ fn points_gives_the_count_render_gives() {
     assert_eq!(cells, all);
     // Without --spp the --set count is the count; --spp replaces it.
     let (code, out, err) = nyquist(&[
-        "points", "--sampler", "stratified", "--set", "xsamples=3", "--set", "ysamples=5",
+        "points",
+        "--sampler",
+        "stratified",
+        "--set",
+        "xsamples=3",
+        "--set",
+        "ysamples=5",
     ]);
     assert_eq!(code, 0, "{err}");
     assert_eq!(out.lines().count(), 1 + 15);
     let (_, out, _) = nyquist(&[
-        "points", "--sampler", "stratified", "--set", "xsamples=3", "--spp", "4",
+        "points",
+        "--sampler",
+        "stratified",
+        "--set",
+        "xsamples=3",
+        "--spp",
+        "4",
     ]);
     assert_eq!(out.lines().count(), 1 + 4);
     let (_, out, _) = nyquist(&["points", "--sampler", "random"]);
@@ -174,7 +211,11 @@ fn points_gives_the_count_render_gives() {
 #[test]
 fn a_study_gives_its_samplers_the_count_render_gives() {
     let d = tempfile::tempdir().unwrap();
-    let s = scene(d.path(), "Sampler \"random\" \"integer pixelsamples\" 1", "Integrator");
+    let s = scene(
+        d.path(),
+        "Sampler \"random\" \"integer pixelsamples\" 1",
+        "Integrator",
+    );
     let study = d.path().join("counts.toml");
     // Relative paths, run from the study's folder (`nyquist study counts.toml`).
     std::fs::write(
@@ -217,7 +258,10 @@ spp = [2, 8]
         .filter(|p| p.extension().is_some_and(|x| x == "json"))
         .map(|p| {
             let j: serde_json::Value = serde_json::from_slice(&std::fs::read(p).unwrap()).unwrap();
-            (j["job"]["spp"].as_u64().unwrap() as u32, j["samples"].as_u64().unwrap())
+            (
+                j["job"]["spp"].as_u64().unwrap() as u32,
+                j["samples"].as_u64().unwrap(),
+            )
         })
         .collect();
     samples.sort();

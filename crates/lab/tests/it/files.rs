@@ -110,7 +110,12 @@ fn convergence_figure_has_a_panel_per_integrand() {
     assert_eq!((fig.width, fig.height), (2 * one.width, 2 * one.height));
     let svg = fig.to_svg();
     for i in ["disk", "gaussian", "bilinear"] {
-        assert_eq!(svg.matches(&format!(">Integration error, {i} (exact")).count(), 1, "{i}");
+        assert_eq!(
+            svg.matches(&format!(">Integration error, {i} (exact"))
+                .count(),
+            1,
+            "{i}"
+        );
     }
     assert_eq!(svg.matches("<polyline").count(), 3);
     assert_well_formed(&svg);
@@ -127,7 +132,10 @@ fn spectrum_figure_has_a_panel_per_sampler_on_one_scale() {
     let one = spectrum_heatmap(&a, "random", None);
     assert_eq!((fig.width, fig.height), (2 * one.width, one.height));
     let svg = fig.to_svg();
-    assert!(svg.contains(">random (mean of") && svg.contains(">grid (mean of"), "{svg}");
+    assert!(
+        svg.contains(">random (mean of") && svg.contains(">grid (mean of"),
+        "{svg}"
+    );
     // One colour scale: the two colour bars carry the same top label.
     let tops: Vec<&str> = svg
         .lines()

@@ -45,9 +45,9 @@ use std::sync::Arc;
 
 use nyquist_scene::SurfaceInteraction;
 use nyquist_scene::info::{ComponentInfo, ParamDoc};
-use nyquist_scene::suggest::did_you_mean;
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::scene_desc::MaterialDesc;
+use nyquist_scene::suggest::did_you_mean;
 
 use crate::bxdf::{Bsdf, MicrofacetDistribution, roughness_to_alpha};
 use crate::error::{RenderError, warn_at};

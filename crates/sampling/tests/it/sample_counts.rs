@@ -65,7 +65,10 @@ fn an_outside_count_replaces_the_parameters_count() {
     let mut p = int("xsamples", 2).with("ysamples", ParamValue::Int(2));
     let l = set_spp("random", &mut p, 8).unwrap();
     assert_eq!((l.spp, l.grid), (8, None));
-    assert_eq!(p.iter().map(|(n, _)| n).collect::<Vec<_>>(), ["pixelsamples"]);
+    assert_eq!(
+        p.iter().map(|(n, _)| n).collect::<Vec<_>>(),
+        ["pixelsamples"]
+    );
     // A power-of-two sampler says how it rounds.
     let mut p = SamplerParams::new();
     let l = set_spp("zsobol", &mut p, 6).unwrap();
@@ -81,7 +84,10 @@ fn an_outside_count_replaces_the_parameters_count() {
     assert!(big_prime > MAX_GRID_SIDE);
     assert!(set_spp("random", &mut SamplerParams::new(), 0).is_err());
     let e = set_spp("hamersley", &mut SamplerParams::new(), 4).unwrap_err();
-    assert!(e.to_string().contains("did you mean \"hammersley\"?"), "{e}");
+    assert!(
+        e.to_string().contains("did you mean \"hammersley\"?"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -99,10 +105,18 @@ fn the_registry_knows_the_count_every_sampler_takes() {
             "{}",
             info.name
         );
-        assert_eq!(info.count == SampleCountRule::Grid, info.count_params().len() == 3 && info.name != "random");
+        assert_eq!(
+            info.count == SampleCountRule::Grid,
+            info.count_params().len() == 3 && info.name != "random"
+        );
         // Silent parameters: DEFAULT_SPP.
         let silent = SamplerParams::new();
-        assert_eq!(info.requested_spp(&silent).unwrap(), DEFAULT_SPP, "{}", info.name);
+        assert_eq!(
+            info.requested_spp(&silent).unwrap(),
+            DEFAULT_SPP,
+            "{}",
+            info.name
+        );
         for n in 1..=70u32 {
             let mut p = SamplerParams::new();
             let l = set_spp(info.name, &mut p, n).unwrap();
@@ -114,28 +128,57 @@ fn the_registry_knows_the_count_every_sampler_takes() {
             // The parameters' own count, read back, gives the same sampler count.
             let p = int("pixelsamples", n as i64);
             let s = create_sampler(info.name, &p, ctx).unwrap();
-            assert_eq!(info.spp(&p).unwrap(), s.samples_per_pixel(), "{} {n}", info.name);
+            assert_eq!(
+                info.spp(&p).unwrap(),
+                s.samples_per_pixel(),
+                "{} {n}",
+                info.name
+            );
         }
     }
     // pbrt-v1/v2 forms: xsamples × ysamples for random and stratified; a grid default of 4.
     let p = int("xsamples", 3).with("ysamples", ParamValue::Int(5));
-    assert_eq!(find_sampler("random").unwrap().requested_spp(&p).unwrap(), 15);
-    assert_eq!(find_sampler("stratified").unwrap().requested_spp(&p).unwrap(), 15);
     assert_eq!(
-        find_sampler("stratified").unwrap().requested_spp(&int("xsamples", 2)).unwrap(),
+        find_sampler("random").unwrap().requested_spp(&p).unwrap(),
+        15
+    );
+    assert_eq!(
+        find_sampler("stratified")
+            .unwrap()
+            .requested_spp(&p)
+            .unwrap(),
+        15
+    );
+    assert_eq!(
+        find_sampler("stratified")
+            .unwrap()
+            .requested_spp(&int("xsamples", 2))
+            .unwrap(),
         8
     );
     // The parameter tables' text agrees with DEFAULT_SPP.
-    let pixelsamples = find_sampler("halton").unwrap().params.iter().find(|p| p.name == "pixelsamples");
+    let pixelsamples = find_sampler("halton")
+        .unwrap()
+        .params
+        .iter()
+        .find(|p| p.name == "pixelsamples");
     assert_eq!(pixelsamples.unwrap().default, DEFAULT_SPP.to_string());
 }
 
 #[test]
 fn unknown_names_get_a_suggestion() {
     let e = find_sampler("stratifed").unwrap_err().to_string();
-    assert!(e.starts_with("unknown sampler \"stratifed\"; did you mean \"stratified\"? (known samplers: random,"), "{e}");
+    assert!(
+        e.starts_with(
+            "unknown sampler \"stratifed\"; did you mean \"stratified\"? (known samplers: random,"
+        ),
+        "{e}"
+    );
     let e = find_sampler("qwerty").unwrap_err().to_string();
-    assert!(e.starts_with("unknown sampler \"qwerty\" (known samplers:"), "{e}");
+    assert!(
+        e.starts_with("unknown sampler \"qwerty\" (known samplers:"),
+        "{e}"
+    );
     let e = create_sampler("halton", &int("pixelsample", 4), SamplerContext::default())
         .err()
         .unwrap()

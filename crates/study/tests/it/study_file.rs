@@ -205,7 +205,10 @@ fn a_sample_count_in_sampler_params_is_refused() {
     // The spp of each experiment sets the count (the registry's rule); a count among the
     // sampler's parameters would be silently replaced, so it is an error.
     for key in ["pixelsamples = 4", "xsamples = 2", "ysamples = 2"] {
-        let msg = err(&BASE.replace("params = { jitter = true }", &format!("params = {{ {key} }}")));
+        let msg = err(&BASE.replace(
+            "params = { jitter = true }",
+            &format!("params = {{ {key} }}"),
+        ));
         let name = key.split(' ').next().unwrap();
         assert!(
             msg.contains(&format!("sampler \"jittered\": params.{name}:")) && msg.contains("spp"),
