@@ -34,8 +34,9 @@ use crate::scene::Scene;
 pub struct RenderOptions {
     /// Sampler (name and parameters) instead of the scene's.
     pub sampler: Option<NamedDesc>,
-    /// Samples per pixel (sets the sampler's `pixelsamples`, or
-    /// `xsamples`×`ysamples` for `stratified`).
+    /// Samples per pixel, replacing the sampler's own count by the sampling
+    /// registry's rule ([`nyquist_sampling::set_spp`]: `pixelsamples`, or the
+    /// most square `xsamples`×`ysamples` for `stratified` and `uniform`).
     pub spp: Option<u32>,
     /// Filter instead of the scene's.
     pub filter: Option<NamedDesc>,
