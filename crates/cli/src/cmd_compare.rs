@@ -49,6 +49,10 @@ pub fn read_linear(path: &std::path::Path) -> Result<Image, String> {
 
 /// Runs `nyquist compare`.
 pub fn run(args: CompareArgs) -> Result<(), String> {
+    // Before reading and measuring: a map that cannot be written fails now.
+    if let Some(p) = &args.error_map {
+        crate::output::check_output(p, &["png"])?;
+    }
     let image = read_image(&args.image).map_err(|e| e.to_string())?;
     let reference = read_image(&args.reference).map_err(|e| e.to_string())?;
     if let Some(n) = args.block {

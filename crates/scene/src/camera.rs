@@ -354,7 +354,7 @@ pub fn create_camera(
         }
         other => Err(ParamError {
             loc: desc.desc.loc.clone().or_else(|| ps.loc.clone()),
-            message: format!("unknown camera \"{other}\" (known: perspective, orthographic)"),
+            message: crate::info::unknown_component("camera", other, camera_infos()),
         }),
     }
 }

@@ -3,6 +3,7 @@
 mod bad_input;
 mod crop;
 mod determinism;
+mod first_contact;
 mod interrupt;
 mod lab_commands;
 mod sample_counts;

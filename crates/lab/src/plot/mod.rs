@@ -16,9 +16,9 @@ pub mod scatter;
 
 pub use axes::Axis;
 pub use canvas::{Anchor, Canvas, Color, Shape};
-pub use heatmap::spectrum_heatmap;
+pub use heatmap::{spectrum_figure, spectrum_heatmap};
 pub use lines::{
-    Guide, LinePlot, Marker, Series, convergence_plot, error_spectrum_plot, radial_spectrum_plot,
-    save_convergence_plots,
+    Guide, LinePlot, Marker, Series, convergence_figure, convergence_plot, error_spectrum_plot,
+    radial_spectrum_plot,
 };
 pub use scatter::{Grid, ScatterPlot};

@@ -188,15 +188,7 @@ pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
         .find(|i| i.name == kind)
         .ok_or_else(|| ParamError {
             loc: desc.loc.clone().or_else(|| desc.params.loc.clone()),
-            message: format!(
-                "unknown filter \"{}\" (known filters: {})",
-                desc.kind,
-                filter_infos()
-                    .iter()
-                    .map(|i| i.name)
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ),
+            message: nyquist_scene::info::unknown_component("filter", &desc.kind, filter_infos()),
         })?;
     let filter: Box<dyn Filter> = match info.name {
         "box" => Box::new(BoxFilter::new(radius(desc, &BOX_RADIUS)?)),

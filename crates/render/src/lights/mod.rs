@@ -41,6 +41,7 @@ use std::sync::Arc;
 use glam::Vec3;
 use nyquist_scene::info::{
     BoolParam, ComponentInfo, FloatParam, IntParam, ParamDoc, PointParam, RgbParam, StrParam,
+    unknown_component,
 };
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::scene_desc::{LightDesc, NamedDesc};
@@ -404,7 +405,7 @@ pub fn create_light(
         other => {
             return Err(RenderError::scene(
                 loc,
-                format!("unknown light \"{other}\" (known lights: point, spot, distant, infinite)"),
+                unknown_component("light", other, light_infos()),
             ));
         }
     };

@@ -84,6 +84,7 @@ use nyquist_scene::info::{
 };
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::scene_desc::MaterialDesc;
+use nyquist_scene::suggest::did_you_mean;
 
 use crate::bxdf::{Bsdf, MicrofacetDistribution, roughness_to_alpha};
 use crate::error::{RenderError, warn_at};
@@ -761,7 +762,10 @@ pub fn create_material_with(
         other => {
             warnings.push(warn_at(
                 &loc,
-                format!("unknown material \"{other}\": using matte (Kd 0.5) instead"),
+                format!(
+                    "unknown material \"{other}\"{}: using matte (Kd 0.5) instead",
+                    did_you_mean(other, material_infos().iter().map(|i| i.name))
+                ),
             ));
             for n in p.unused() {
                 p.mark_used(n);

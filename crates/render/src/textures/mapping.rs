@@ -74,7 +74,10 @@ impl TextureMapping2D {
             },
             other => {
                 return Err(p
-                    .error_at(MAPPING.name, format!("unknown texture mapping \"{other}\" (uv, spherical, cylindrical, planar)"))
+                    .error_at(MAPPING.name, format!(
+                        "unknown texture mapping \"{other}\"{} (known: uv, spherical, cylindrical, planar)",
+                        nyquist_scene::suggest::did_you_mean(other, ["uv", "spherical", "cylindrical", "planar"])
+                    ))
                     .into());
             }
         };

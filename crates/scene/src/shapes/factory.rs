@@ -378,10 +378,9 @@ pub fn create_shape(
             mesh_shape(ps, "P", data, desc)?
         }
         other => {
-            let names: Vec<&str> = SHAPE_INFOS.iter().map(|i| i.name).collect();
             return Err(ParamError {
                 loc: desc.desc.loc.clone().or_else(|| ps.loc.clone()),
-                message: format!("unknown shape \"{other}\" (known: {})", names.join(", ")),
+                message: crate::info::unknown_component("shape", other, &SHAPE_INFOS),
             });
         }
     };
