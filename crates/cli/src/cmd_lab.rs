@@ -352,14 +352,11 @@ fn error_spectrum(a: &SpectrumArgs) -> Result<(), String> {
             .map(|(p, q)| (0..3).map(|c| p[c] as f64 - q[c] as f64).sum::<f64>() / 3.0)
             .collect();
         let s = lab(nyquist_lab::metrics::field_spectrum(
-            &error,
-            img.width,
-            img.height,
+            &error, img.width, img.height,
         ))
         .map_err(|e| format!("{}: {e}", path.display()))?;
         let r = s.radial_average(a.bins);
-        let [rx, ry] =
-            nyquist_lab::metrics::neighbour_correlation(&error, img.width, img.height);
+        let [rx, ry] = nyquist_lab::metrics::neighbour_correlation(&error, img.width, img.height);
         let label = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())

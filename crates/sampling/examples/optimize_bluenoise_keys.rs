@@ -44,7 +44,10 @@ fn main() {
     let (even, odd): (Vec<_>, Vec<_>) = std::thread::scope(|s| {
         let a = s.spawn(|| jobs.iter().step_by(2).map(run).collect::<Vec<_>>());
         let b = s.spawn(|| jobs.iter().skip(1).step_by(2).map(run).collect::<Vec<_>>());
-        (a.join().expect("optimiser thread"), b.join().expect("optimiser thread"))
+        (
+            a.join().expect("optimiser thread"),
+            b.join().expect("optimiser thread"),
+        )
     });
     let mut tiles = Vec::with_capacity(jobs.len());
     let (mut ea, mut eb) = (even.into_iter(), odd.into_iter());

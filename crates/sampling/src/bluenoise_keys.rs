@@ -255,7 +255,11 @@ pub fn tile_energy(errors: &[f32], d: usize, side: usize) -> f64 {
                     let qy = (y as i64 + dy as i64).rem_euclid(side as i64) as usize;
                     let b = &errors[(qy * side + qx) * d..][..d];
                     let kv = k[(dy + r) as usize * w + (dx + r) as usize];
-                    e += kv * a.iter().zip(b).map(|(u, v)| *u as f64 * *v as f64).sum::<f64>();
+                    e += kv
+                        * a.iter()
+                            .zip(b)
+                            .map(|(u, v)| *u as f64 * *v as f64)
+                            .sum::<f64>();
                 }
             }
         }
@@ -266,7 +270,9 @@ pub fn tile_energy(errors: &[f32], d: usize, side: usize) -> f64 {
 /// The test integrands of a seed.
 pub fn test_integrands(seed: u64) -> Vec<HalfPlane> {
     let mut rng = Pcg32::new(seed, 0x7465_7374);
-    (0..TEST_INTEGRANDS).map(|_| HalfPlane::random(&mut rng)).collect()
+    (0..TEST_INTEGRANDS)
+        .map(|_| HalfPlane::random(&mut rng))
+        .collect()
 }
 
 /// Random keys for a tile, then greedy swaps that lower the energy (see the
@@ -274,7 +280,10 @@ pub fn test_integrands(seed: u64) -> Vec<HalfPlane> {
 pub fn optimise_tile(cfg: &OptimiseConfig) -> (KeyTile, OptimiseReport) {
     let side = cfg.side;
     let n = side * side;
-    let mut rng = Pcg32::new(cfg.seed, ((cfg.sobol_dim as u64) << 8) | cfg.log2_count as u64);
+    let mut rng = Pcg32::new(
+        cfg.seed,
+        ((cfg.sobol_dim as u64) << 8) | cfg.log2_count as u64,
+    );
     let mut keys: Vec<Key> = (0..n)
         .map(|_| {
             let a = rng.next_u32();
@@ -323,7 +332,11 @@ pub fn optimise_tile(cfg: &OptimiseConfig) -> (KeyTile, OptimiseReport) {
         // Toroidal offset a − b, and K at it (0 beyond the radius).
         let off = |u: i64, v: i64| {
             let t = (u - v).rem_euclid(side as i64);
-            if t > side as i64 / 2 { t - side as i64 } else { t }
+            if t > side as i64 / 2 {
+                t - side as i64
+            } else {
+                t
+            }
         };
         let (ox, oy) = (off(ax, bx), off(ay, by));
         let kab = if ox.abs() <= r as i64 && oy.abs() <= r as i64 {
@@ -473,8 +486,10 @@ mod tests {
             let m = 1000;
             let inside = (0..m * m)
                 .filter(|i| {
-                    h.eval([(i % m) as f64 / m as f64 + 0.0005, (i / m) as f64 / m as f64 + 0.0005])
-                        > 0.0
+                    h.eval([
+                        (i % m) as f64 / m as f64 + 0.0005,
+                        (i / m) as f64 / m as f64 + 0.0005,
+                    ]) > 0.0
                 })
                 .count();
             assert!((inside as f64 / (m * m) as f64 - h.area).abs() < 3e-3);
@@ -508,7 +523,10 @@ mod tests {
         assert!(rep.accepted > 0);
         assert!(rep.energy_after < 0.8 * rep.energy_before, "{rep:?}");
         // The same keys, permuted.
-        let (start, _) = optimise_tile(&OptimiseConfig { sweeps: 0, ..cfg.clone() });
+        let (start, _) = optimise_tile(&OptimiseConfig {
+            sweeps: 0,
+            ..cfg.clone()
+        });
         let mut a = tile.keys.clone();
         let mut b = start.keys.clone();
         a.sort_by_key(|k| (k.rank, k.scramble));
@@ -524,7 +542,11 @@ mod tests {
         // Round trip through the file format.
         let bytes = encode(std::slice::from_ref(&tile));
         assert_eq!(decode(&bytes).unwrap(), vec![tile]);
-        assert!(decode(&bytes[..bytes.len() - 1]).unwrap_err().contains("expected"));
+        assert!(
+            decode(&bytes[..bytes.len() - 1])
+                .unwrap_err()
+                .contains("expected")
+        );
         assert!(decode(b"XXXX").is_err());
     }
 }

@@ -220,7 +220,10 @@ impl PixelPattern for BlueNoiseSobolPattern {
     fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let n = out.len() as u32;
         for (j, v) in out.iter_mut().enumerate() {
-            *v = self.value_1d(index.wrapping_mul(n).wrapping_add(j as u32), array.first_dim);
+            *v = self.value_1d(
+                index.wrapping_mul(n).wrapping_add(j as u32),
+                array.first_dim,
+            );
         }
     }
 

@@ -144,7 +144,9 @@ struct TorusGrid {
 impl TorusGrid {
     /// A grid with about one cell per point of a set of `n`.
     fn new(n: usize) -> Self {
-        let side = ((n as f64).sqrt() as usize).next_power_of_two().clamp(1, 256);
+        let side = ((n as f64).sqrt() as usize)
+            .next_power_of_two()
+            .clamp(1, 256);
         TorusGrid {
             side,
             cells: vec![Vec::new(); side * side],
@@ -205,7 +207,10 @@ impl TorusGrid {
 #[inline]
 pub fn symmetry(p: [u32; 2], s: u32) -> [u32; 2] {
     const MASKS: [u32; 4] = [0, 0x8000_0000, 0xffff_ffff, 0x7fff_ffff];
-    let q = [p[0] ^ MASKS[(s & 3) as usize], p[1] ^ MASKS[((s >> 2) & 3) as usize]];
+    let q = [
+        p[0] ^ MASKS[(s & 3) as usize],
+        p[1] ^ MASKS[((s >> 2) & 3) as usize],
+    ];
     if s & 16 != 0 { [q[1], q[0]] } else { q }
 }
 
@@ -224,7 +229,11 @@ impl Pmj02bnRandomization {
 
     /// From an index into [`Pmj02bnRandomization::NAMES`].
     pub fn from_index(i: usize) -> Self {
-        if i == 0 { Self::Rotation } else { Self::Symmetry }
+        if i == 0 {
+            Self::Rotation
+        } else {
+            Self::Symmetry
+        }
     }
 }
 
@@ -265,7 +274,10 @@ impl Pmj02bnPattern {
             Pmj02bnRandomization::Symmetry => symmetry(p, (h >> 8) as u32 & 31),
             Pmj02bnRandomization::Rotation => {
                 let r = key2(h, 3, 3);
-                [p[0].wrapping_add(r as u32), p[1].wrapping_add((r >> 32) as u32)]
+                [
+                    p[0].wrapping_add(r as u32),
+                    p[1].wrapping_add((r >> 32) as u32),
+                ]
             }
         }
     }

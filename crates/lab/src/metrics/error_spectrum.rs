@@ -63,7 +63,11 @@ pub struct RadialFieldSpectrum {
 impl FieldSpectrum {
     /// The signed frequency (cycles per pixel) of FFT index `k` on an axis of `n`.
     fn freq(k: usize, n: usize) -> f64 {
-        let k = if k >= n.div_ceil(2) { k as f64 - n as f64 } else { k as f64 };
+        let k = if k >= n.div_ceil(2) {
+            k as f64 - n as f64
+        } else {
+            k as f64
+        };
         k / n as f64
     }
 
@@ -208,7 +212,11 @@ pub fn neighbour_correlation(values: &[f64], width: usize, height: usize) -> [f6
                 count += 1;
             }
         }
-        if count == 0 || var == 0.0 { 0.0 } else { s / count as f64 / var }
+        if count == 0 || var == 0.0 {
+            0.0
+        } else {
+            s / count as f64 / var
+        }
     };
     [c(1, 0), c(0, 1)]
 }
@@ -326,7 +334,10 @@ mod tests {
         // Lag-1 correlation: e(x) and e(x+1) share w(x) (weights 1 and −1/4) and
         // w(x+1) (−1/4 and 1), so cov = −1/2 σ², var = (1 + 4/16) σ²: r = −0.4.
         let [rx, ry] = neighbour_correlation(&e, w, h);
-        assert!((rx + 0.4).abs() < 0.03 && (ry + 0.4).abs() < 0.03, "{rx} {ry}");
+        assert!(
+            (rx + 0.4).abs() < 0.03 && (ry + 0.4).abs() < 0.03,
+            "{rx} {ry}"
+        );
         // Blue: the lowest eighth of the band holds well under white noise's share.
         assert!(r.low_frequency_ratio(0.0625) < 0.05);
         assert!(r.bins.last().unwrap().normalized > 1.1);

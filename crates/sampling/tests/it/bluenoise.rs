@@ -8,7 +8,14 @@ use nyquist_sampling::base2::is_02_net;
 
 /// Per-pixel errors over a `side × side` image of integrating `f` over the
 /// film offset with `spp` samples.
-fn film_errors(name: &str, spp: i64, side: i32, seed: u64, f: &dyn Fn(f64, f64) -> f64, exact: f64) -> Vec<f64> {
+fn film_errors(
+    name: &str,
+    spp: i64,
+    side: i32,
+    seed: u64,
+    f: &dyn Fn(f64, f64) -> f64,
+    exact: f64,
+) -> Vec<f64> {
     let mut s = make(name, &[], spp, [side as u32, side as u32], seed);
     let mut e = Vec::with_capacity((side * side) as usize);
     for y in 0..side {
@@ -31,7 +38,9 @@ fn film_errors(name: &str, spp: i64, side: i32, seed: u64, f: &dyn Fn(f64, f64) 
 /// relative to white noise's (1/9): about 1 for independent errors, below for
 /// blue noise.
 fn low_pass_ratio(e: &[f64], side: usize) -> f64 {
-    let at = |x: i64, y: i64| e[y.rem_euclid(side as i64) as usize * side + x.rem_euclid(side as i64) as usize];
+    let at = |x: i64, y: i64| {
+        e[y.rem_euclid(side as i64) as usize * side + x.rem_euclid(side as i64) as usize]
+    };
     let mut low = 0.0;
     for y in 0..side as i64 {
         for x in 0..side as i64 {
@@ -61,7 +70,10 @@ fn bluenoisesobol_film_pixels_are_progressive_nets() {
             .map(|i| {
                 s.start_sample(i);
                 let f = s.camera_sample().film;
-                [(f[0] as f64 * 4_294_967_296.0) as u32, (f[1] as f64 * 4_294_967_296.0) as u32]
+                [
+                    (f[0] as f64 * 4_294_967_296.0) as u32,
+                    (f[1] as f64 * 4_294_967_296.0) as u32,
+                ]
             })
             .collect();
         for m in 0..=8 {
@@ -74,7 +86,13 @@ fn bluenoisesobol_film_pixels_are_progressive_nets() {
 fn optimised_keys_spread_the_error_as_blue_noise() {
     // A soft edge and a disk, neither among the optimiser's half-planes.
     let edge = |x: f64, y: f64| if 0.8 * x + 0.6 * y < 0.63 { 1.0 } else { 0.0 };
-    let disk = |x: f64, y: f64| if (x - 0.45).powi(2) + (y - 0.55).powi(2) < 0.1 { 1.0 } else { 0.0 };
+    let disk = |x: f64, y: f64| {
+        if (x - 0.45).powi(2) + (y - 0.55).powi(2) < 0.1 {
+            1.0
+        } else {
+            0.0
+        }
+    };
     let edge_area = nyquist_sampling::bluenoise_keys::clipped_area([0.8, 0.6], 0.63);
     let disk_area = std::f64::consts::PI * 0.1;
     let print = std::env::var_os("NYQUIST_PRINT_BLUE_NOISE").is_some();

@@ -2,10 +2,10 @@
 //! distances larger than plain pmj02's, and the sampler's pixels.
 
 use crate::common::make;
+use nyquist_sampling::ParamValue;
 use nyquist_sampling::base2::is_02_net;
 use nyquist_sampling::pmj02::pmj02_tables;
 use nyquist_sampling::pmj02bn::{pmj02bn_tables, torus_distance_sq};
-use nyquist_sampling::ParamValue;
 use nyquist_sampling::radical_inverse::bits_to_f32;
 
 /// Smallest toroidal distance between the points (brute force).
@@ -102,10 +102,7 @@ fn pmj02bn_pixels_are_progressive_nets_of_the_tables() {
                 (0..256).all(|i| {
                     let q = nyquist_sampling::pmj02bn::symmetry(t[i], sym);
                     [bits_to_f32(q[0]), bits_to_f32(q[1])]
-                        == [
-                            bits_to_f32(pts[i][0]),
-                            bits_to_f32(pts[i][1]),
-                        ]
+                        == [bits_to_f32(pts[i][0]), bits_to_f32(pts[i][1])]
                 })
             })
         });

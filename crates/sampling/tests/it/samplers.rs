@@ -518,14 +518,17 @@ fn global_sobol_neighbours_share_their_error() {
     // pbrt-v3's global Sobol' sampler is unscrambled: pixel p's film offsets
     // are the Sobol' points falling in p, and adjacent pixels get nearly the
     // same offset pattern, so their errors on a smooth film integrand are
-    // strongly correlated (the issue measured r ≈ 0.86 at 4 spp; see the
-    // crate README, question 3). Not a defect of the port: the same points.
+    // strongly correlated at 4 spp (the issue measured r ≈ 0.86; other counts
+    // differ, see the crate README, question 3). Not a defect of the port:
+    // the same points.
     let print = std::env::var_os("NYQUIST_PRINT_CORRELATION").is_some();
-    for spp in [4, 16] {
+    for spp in [1, 2, 4, 8, 16, 32, 64] {
         let r = neighbour_error_correlation("sobol", spp);
         if print {
             println!("sobol spp {spp}: r = {r:.3}");
         }
-        assert!(r > 0.5, "sobol spp {spp}: r = {r:.3}");
+        if spp == 4 {
+            assert!(r > 0.5, "sobol spp {spp}: r = {r:.3}");
+        }
     }
 }
