@@ -239,3 +239,65 @@ fn sampler_specs_with_parameters_work_in_every_comparison() {
     }
     assert!(plot.exists());
 }
+
+#[test]
+fn spectrum_of_an_error_image() {
+    // A flat grey reference and an image with independent noise in every
+    // pixel (a hash per pixel): the error spectrum is white (normalised power
+    // ≈ 1) with no neighbour correlation; a smaller image is refused by name.
+    let d = tempfile::tempdir().unwrap();
+    let (refp, noisy, small) = (
+        d.path().join("ref.png"),
+        d.path().join("noisy.png"),
+        d.path().join("small.png"),
+    );
+    let (w, h) = (96u32, 64u32);
+    image::RgbImage::from_pixel(w, h, image::Rgb([128, 128, 128]))
+        .save(&refp)
+        .unwrap();
+    let mut img = image::RgbImage::new(w, h);
+    for (x, y, p) in img.enumerate_pixels_mut() {
+        let mut z = (x as u64) << 32 | y as u64;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        let v = 96 + ((z ^ (z >> 31)) % 65) as u8; // 96 … 160
+        *p = image::Rgb([v, v, v]);
+    }
+    img.save(&noisy).unwrap();
+    image::RgbImage::new(8, 8).save(&small).unwrap();
+    let plot = d.path().join("err.svg");
+    let (code, out, err) = nyquist(&[
+        "spectrum",
+        "--error",
+        noisy.to_str().unwrap(),
+        "--reference",
+        refp.to_str().unwrap(),
+        "--bins",
+        "8",
+        "--radial",
+        plot.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(lines[0].contains("neighbour correlation"), "{out}");
+    assert_eq!(lines[1], "frequency,power,normalized,frequencies");
+    assert_eq!(lines.len(), 2 + 8);
+    // Normalised power of every annulus near 1 (white noise; the annuli hold
+    // 30 … 900 frequencies).
+    for l in &lines[2..] {
+        let v: f64 = l.split(',').nth(2).unwrap().parse().unwrap();
+        assert!((v - 1.0).abs() < 0.5, "{l}");
+    }
+    assert!(std::fs::read_to_string(&plot).unwrap().contains("cycles per pixel"));
+    let (code, _, err) = nyquist(&[
+        "spectrum",
+        "--error",
+        small.to_str().unwrap(),
+        "--reference",
+        refp.to_str().unwrap(),
+    ]);
+    assert_ne!(code, 0);
+    assert!(err.contains("small.png") && err.contains("96×64"), "{err}");
+    let (code, _, _) = nyquist(&["spectrum", "--error", noisy.to_str().unwrap()]);
+    assert_ne!(code, 0, "--error without --reference");
+}
