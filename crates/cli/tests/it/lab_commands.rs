@@ -252,19 +252,23 @@ fn spectrum_of_an_error_image() {
         d.path().join("small.png"),
     );
     let (w, h) = (96u32, 64u32);
-    image::RgbImage::from_pixel(w, h, image::Rgb([128, 128, 128]))
-        .save(&refp)
-        .unwrap();
-    let mut img = image::RgbImage::new(w, h);
-    for (x, y, p) in img.enumerate_pixels_mut() {
-        let mut z = (x as u64) << 32 | y as u64;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        let v = 96 + ((z ^ (z >> 31)) % 65) as u8; // 96 … 160
-        *p = image::Rgb([v, v, v]);
+    let save = |path: &std::path::Path, w: u32, h: u32, rgb: &[u8]| {
+        let png = nyquist_render::image_io::encode_png_rgb8(w, h, rgb).unwrap();
+        std::fs::write(path, png).unwrap();
+    };
+    save(&refp, w, h, &vec![128; (3 * w * h) as usize]);
+    let mut noise = Vec::with_capacity((3 * w * h) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let mut z = (x as u64) << 32 | y as u64;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            let v = 96 + ((z ^ (z >> 31)) % 65) as u8; // 96 … 160
+            noise.extend([v, v, v]);
+        }
     }
-    img.save(&noisy).unwrap();
-    image::RgbImage::new(8, 8).save(&small).unwrap();
+    save(&noisy, w, h, &noise);
+    save(&small, 8, 8, &[0; 3 * 64]);
     let plot = d.path().join("err.svg");
     let (code, out, err) = nyquist(&[
         "spectrum",
