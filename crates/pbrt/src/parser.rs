@@ -1238,6 +1238,14 @@ impl<'o> Parser<'o> {
         {
             params.add(Param::new("flipy", ParamData::Bool(vec![false]), None));
         }
+        if class == "imagemap" && !params.contains("filter") && !params.contains("trilinear") {
+            let filter = crate::version::imagemap_default_filter(self.version);
+            params.add(Param::new(
+                "filter",
+                ParamData::Str(vec![filter.to_string()]),
+                None,
+            ));
+        }
         let texture_to_world = self.current_transform(pos, "Texture")?;
         let desc = TextureDesc {
             name: name.clone(),

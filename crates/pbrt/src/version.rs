@@ -206,6 +206,18 @@ pub fn imagemap_flips_y(version: PbrtVersion) -> bool {
     version == PbrtVersion::V3
 }
 
+/// The filter of an `imagemap` texture that names none (neither pbrt-v4's
+/// `"string filter"` nor pbrt-v1/v3's `"bool trilinear"`): pbrt-v1, v2 and
+/// v3 filter image textures with EWA unless `trilinear` is true (their
+/// `ImageTexture`, `maxanisotropy` 8). The reader passes it on as
+/// `"string filter"`, since the renderer's own default is pbrt-v4's
+/// bilinear.
+pub fn imagemap_default_filter(version: PbrtVersion) -> &'static str {
+    match version {
+        PbrtVersion::V1 | PbrtVersion::V2 | PbrtVersion::V3 => "ewa",
+    }
+}
+
 /// pbrt-v2/v3's `LookAt` (world to camera), in f64.
 fn look_at_v2(eye: [f64; 3], look: [f64; 3], up: [f64; 3]) -> Option<DMat4> {
     use glam::DVec3;

@@ -5,13 +5,21 @@
 //! relative RMS of the block means (RMS of the differences over the
 //! reference's mean) and their relative L1 (mean absolute difference over
 //! the reference's mean).
-//! `cargo run --release -p nyquist-render --example block_error -- ours.exr ref.exr 8`
+//! An optional fourth argument `x0,y0,x1,y1` restricts the blocks to a
+//! pixel rectangle.
+//! `cargo run --release -p nyquist-render --example block_error -- ours.exr ref.exr 8 [x0,y0,x1,y1]`
 use nyquist_render::read_image;
 
-fn blocks(img: &nyquist_render::Image, b: usize, channel: Option<usize>) -> Vec<f64> {
+fn blocks(
+    img: &nyquist_render::Image,
+    b: usize,
+    channel: Option<usize>,
+    rect: [usize; 4],
+) -> Vec<f64> {
     let mut out = Vec::new();
-    for by in 0..img.height / b {
-        for bx in 0..img.width / b {
+    let [x0, y0, x1, y1] = rect;
+    for by in y0 / b..y1.min(img.height) / b {
+        for bx in x0 / b..x1.min(img.width) / b {
             let mut s = 0.0;
             for y in by * b..(by + 1) * b {
                 for x in bx * b..(bx + 1) * b {
@@ -33,13 +41,20 @@ fn main() {
     let ours = read_image(std::path::Path::new(&a[0])).unwrap();
     let reference = read_image(std::path::Path::new(&a[1])).unwrap();
     let b: usize = a.get(2).map(|s| s.parse().unwrap()).unwrap_or(8);
+    let rect: [usize; 4] = match a.get(3) {
+        Some(r) => {
+            let v: Vec<usize> = r.split(',').map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3]]
+        }
+        None => [0, 0, ours.width, ours.height],
+    };
     for (name, ch) in [
         ("grey", None),
         ("red", Some(0)),
         ("green", Some(1)),
         ("blue", Some(2)),
     ] {
-        let (x, y) = (blocks(&ours, b, ch), blocks(&reference, b, ch));
+        let (x, y) = (blocks(&ours, b, ch, rect), blocks(&reference, b, ch, rect));
         let n = x.len() as f64;
         let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
         let rms = (x

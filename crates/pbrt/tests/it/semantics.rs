@@ -488,3 +488,27 @@ fn pbrt_v1_materials_pass_through_and_translucent_gets_its_versions_defaults() {
         );
     }
 }
+
+#[test]
+fn imagemaps_without_a_filter_get_ewa_as_in_pbrt_v1_to_v3() {
+    let text = "WorldBegin
+         Texture \"a\" \"color\" \"imagemap\" \"string filename\" \"a.exr\"
+         Texture \"b\" \"color\" \"imagemap\" \"string filename\" \"a.exr\" \"bool trilinear\" [\"true\"]
+         Texture \"c\" \"color\" \"imagemap\" \"string filename\" \"a.exr\" \"string filter\" \"bilinear\"
+         Texture \"d\" \"float\" \"checkerboard\"
+         WorldEnd";
+    for v in [PbrtVersion::V1, PbrtVersion::V2, PbrtVersion::V3] {
+        let p = parse_as(text, Some(v));
+        let filter = |i: usize| {
+            p.scene.textures[i]
+                .desc
+                .params
+                .find("filter")
+                .map(|q| q.data.clone())
+        };
+        assert_eq!(filter(0), Some(ParamData::Str(vec!["ewa".into()])), "{v:?}");
+        assert_eq!(filter(1), None, "{v:?}: trilinear says it");
+        assert_eq!(filter(2), Some(ParamData::Str(vec!["bilinear".into()])));
+        assert_eq!(filter(3), None, "only imagemaps");
+    }
+}

@@ -53,7 +53,7 @@ impl InfiniteLight {
                 }
             }
             (
-                MipMap::new(w, h, texels, false),
+                MipMap::single(w, h, texels),
                 Distribution2D::new(&func, w, h),
             )
         });

@@ -191,7 +191,7 @@ const DIST: ParamDoc = ParamDoc {
 const BUMP: ParamDoc = ParamDoc {
     name: "bumpmap",
     ty: "float texture",
-    default: "",
+    default: "none",
     doc: "displacement for bump mapping",
 };
 

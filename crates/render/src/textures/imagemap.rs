@@ -1,17 +1,25 @@
-//! Image textures with bilinear and trilinear (MIP-map) lookups.
+//! Image textures: an EXR or PNG image looked up with one of four filters
+//! ([`ImageFilter`]): `point` (the nearest texel), `bilinear`, `trilinear`
+//! (MIP-mapped) or `ewa` (pbrt-v1/v3's elliptically weighted average over
+//! the MIP pyramid, anisotropic up to `maxanisotropy`); the pyramid and the
+//! lookups are in [`super::mipmap`].
+//!
+//! The filter is `"string filter"` (pbrt-v4's spelling: `point`,
+//! `bilinear`, `trilinear`, `ewa`) or else pbrt-v1/v3's `"bool trilinear"`
+//! (true: trilinear, false: EWA); with neither the lookup is bilinear
+//! (pbrt-v4's default). pbrt-v1, v2 and v3 filter with EWA by default: the
+//! pbrt reader adds `"string filter" "ewa"` to their `imagemap` textures
+//! that name no filter.
 //!
 //! Texture space has (0, 0) at the image's lower-left corner (the image is
 //! flipped on load, as pbrt-v3 and v4 do) unless nyquist's `bool flipy` is
 //! false: pbrt-v1 (and v2) put t = 0 at the image's *top* row, which the
 //! pbrt-v1 reference of `spheres-over-plane` confirms (its line texture
-//! only lines up with `flipy false`); a reader of v1/v2 files should add
-//! `"bool flipy" false` to their `imagemap` textures. Lookups are bilinear over texel
-//! centres at `(s·w − ½, t·h − ½)`. With `trilinear` (or pbrt-v4's
-//! `filter "trilinear"`/`"ewa"`) a box-filtered image pyramid is built and
-//! the level chosen from the footprint width `2 max(|∂s/∂x|, |∂s/∂y|,
-//! |∂t/∂x|, |∂t/∂y|)`, blending the two nearest levels. pbrt's EWA
-//! anisotropic filtering (`maxanisotropy`) is not implemented: such lookups
-//! are trilinear, a documented simplification.
+//! only lines up with `flipy false`); the reader adds `"bool flipy" false`
+//! for v1/v2 files. Bilinear lookups are over texel centres at
+//! `(s·w − ½, t·h − ½)`. Trilinear lookups choose the level from the
+//! footprint width `2 max(|∂s/∂x|, |∂s/∂y|, |∂t/∂x|, |∂t/∂y|)` (pbrt-v1's
+//! and v4's width), blending the two nearest levels.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -21,138 +29,31 @@ use nyquist_scene::SourceLoc;
 use nyquist_scene::params::{ParamData, ParamSet};
 
 use super::mapping::TextureMapping2D;
+use super::mipmap::{MipMap, WrapMode};
 use super::{TexValue, Texture, TextureEvalContext};
 use crate::error::RenderError;
 use crate::image_io::{read_image, srgb_to_linear};
 
-/// What a lookup outside [0, 1]² returns.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum WrapMode {
-    /// Tile the image.
-    Repeat,
-    /// Black outside.
-    Black,
-    /// The nearest edge texel.
-    Clamp,
+/// How an image texture filters its lookups.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ImageFilter {
+    /// The texel containing the point.
+    Point,
+    /// Bilinear interpolation of level 0.
+    Bilinear,
+    /// Trilinear MIP-mapping.
+    Trilinear,
+    /// EWA over the MIP pyramid, with the largest major/minor axis ratio.
+    Ewa {
+        /// pbrt's `maxanisotropy`.
+        max_anisotropy: f32,
+    },
 }
 
-/// An RGB image pyramid: level 0 is the image (bottom row first), each
-/// further level halves the size (rounding down, at least 1) by 2×2 box
-/// filtering.
-#[derive(Debug)]
-pub struct MipMap {
-    levels: Vec<(usize, usize, Vec<[f32; 3]>)>,
-}
-
-impl MipMap {
-    /// The pyramid of an image given bottom row first; with `pyramid`
-    /// false only level 0 is kept.
-    pub fn new(width: usize, height: usize, texels: Vec<[f32; 3]>, pyramid: bool) -> Self {
-        let mut levels = vec![(width, height, texels)];
-        if !pyramid {
-            return MipMap { levels };
-        }
-        loop {
-            let (w, h, prev) = levels.last().expect("non-empty");
-            if *w == 1 && *h == 1 {
-                break;
-            }
-            let (nw, nh) = ((*w / 2).max(1), (*h / 2).max(1));
-            let mut next = vec![[0.0f32; 3]; nw * nh];
-            for y in 0..nh {
-                for x in 0..nw {
-                    let mut acc = [0.0f32; 3];
-                    for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
-                        let sx = (2 * x + dx).min(w - 1);
-                        let sy = (2 * y + dy).min(h - 1);
-                        let t = prev[sy * w + sx];
-                        for c in 0..3 {
-                            acc[c] += 0.25 * t[c];
-                        }
-                    }
-                    next[y * nw + x] = acc;
-                }
-            }
-            levels.push((nw, nh, next));
-        }
-        MipMap { levels }
-    }
-
-    /// Number of levels.
-    pub fn levels(&self) -> usize {
-        self.levels.len()
-    }
-
-    /// Size of level 0.
-    pub fn size(&self) -> (usize, usize) {
-        (self.levels[0].0, self.levels[0].1)
-    }
-
-    fn texel(&self, level: usize, x: i64, y: i64, wrap: WrapMode) -> [f32; 3] {
-        let (w, h, data) = &self.levels[level];
-        let (w, h) = (*w as i64, *h as i64);
-        let (x, y) = match wrap {
-            WrapMode::Repeat => (x.rem_euclid(w), y.rem_euclid(h)),
-            WrapMode::Clamp => (x.clamp(0, w - 1), y.clamp(0, h - 1)),
-            WrapMode::Black => {
-                if x < 0 || y < 0 || x >= w || y >= h {
-                    return [0.0; 3];
-                }
-                (x, y)
-            }
-        };
-        data[(y * w + x) as usize]
-    }
-
-    /// Bilinear lookup at (s, t) in level `level`.
-    pub fn bilinear(&self, level: usize, st: [f32; 2], wrap: WrapMode) -> [f32; 3] {
-        let (w, h, _) = &self.levels[level];
-        let x = st[0] * *w as f32 - 0.5;
-        let y = st[1] * *h as f32 - 0.5;
-        if !(x.is_finite() && y.is_finite()) {
-            return [0.0; 3];
-        }
-        let (x0, y0) = (x.floor(), y.floor());
-        let (dx, dy) = (x - x0, y - y0);
-        let (ix, iy) = (x0 as i64, y0 as i64);
-        let a = self.texel(level, ix, iy, wrap);
-        let b = self.texel(level, ix + 1, iy, wrap);
-        let c = self.texel(level, ix, iy + 1, wrap);
-        let d = self.texel(level, ix + 1, iy + 1, wrap);
-        let mut out = [0.0; 3];
-        for k in 0..3 {
-            out[k] = (1.0 - dx) * (1.0 - dy) * a[k]
-                + dx * (1.0 - dy) * b[k]
-                + (1.0 - dx) * dy * c[k]
-                + dx * dy * d[k];
-        }
-        out
-    }
-
-    /// Trilinear lookup for a footprint of `width` in texture space.
-    pub fn trilinear(&self, st: [f32; 2], width: f32, wrap: WrapMode) -> [f32; 3] {
-        let n = self.levels.len();
-        if n == 1 || width.is_nan() || width <= 0.0 {
-            return self.bilinear(0, st, wrap);
-        }
-        // Level 0 has texels of size 1/max(w,h); level l of 2^l times that.
-        let (w, h) = self.size();
-        let level = (width * w.max(h) as f32).max(1e-8).log2();
-        if level <= 0.0 {
-            return self.bilinear(0, st, wrap);
-        }
-        if level >= (n - 1) as f32 {
-            return self.bilinear(n - 1, st, wrap);
-        }
-        let l0 = level.floor() as usize;
-        let d = level - l0 as f32;
-        let a = self.bilinear(l0, st, wrap);
-        let b = self.bilinear(l0 + 1, st, wrap);
-        [
-            (1.0 - d) * a[0] + d * b[0],
-            (1.0 - d) * a[1] + d * b[1],
-            (1.0 - d) * a[2] + d * b[2],
-        ]
+impl ImageFilter {
+    /// True if the filter needs the MIP pyramid.
+    pub fn needs_pyramid(self) -> bool {
+        matches!(self, ImageFilter::Trilinear | ImageFilter::Ewa { .. })
     }
 }
 
@@ -165,24 +66,30 @@ pub struct ImageTexture<T> {
     pub mipmap: Arc<MipMap>,
     /// Wrap mode.
     pub wrap: WrapMode,
-    /// Trilinear (MIP-mapped) instead of bilinear lookups.
-    pub trilinear: bool,
+    /// The lookup filter.
+    pub filter: ImageFilter,
     _t: std::marker::PhantomData<fn() -> T>,
 }
 
 impl<T: TexValue> Texture<T> for ImageTexture<T> {
     fn evaluate(&self, ctx: &TextureEvalContext) -> T {
         let c = self.mapping.map(ctx);
-        let rgb = if self.trilinear {
-            let width = 2.0
-                * c.dstdx[0]
-                    .abs()
-                    .max(c.dstdx[1].abs())
-                    .max(c.dstdy[0].abs())
-                    .max(c.dstdy[1].abs());
-            self.mipmap.trilinear(c.st, width, self.wrap)
-        } else {
-            self.mipmap.bilinear(0, c.st, self.wrap)
+        let rgb = match self.filter {
+            ImageFilter::Point => self.mipmap.nearest(c.st, self.wrap),
+            ImageFilter::Bilinear => self.mipmap.bilinear(0, c.st, self.wrap),
+            ImageFilter::Trilinear => {
+                let width = 2.0
+                    * c.dstdx[0]
+                        .abs()
+                        .max(c.dstdx[1].abs())
+                        .max(c.dstdy[0].abs())
+                        .max(c.dstdy[1].abs());
+                self.mipmap.trilinear(c.st, width, self.wrap)
+            }
+            ImageFilter::Ewa { max_anisotropy } => {
+                self.mipmap
+                    .ewa(c.st, c.dstdx, c.dstdy, max_anisotropy, self.wrap)
+            }
         };
         T::from_rgb(rgb)
     }
@@ -236,18 +143,42 @@ pub(super) fn create<T: TexValue>(
     let scale = p.float("scale", 1.0)?;
     let flip = p.bool("flipy", true)?;
     let invert = p.bool("invert", false)?;
-    let mut trilinear = p.bool("trilinear", false)?;
-    let _ = p.float("maxanisotropy", 8.0)?;
-    match p.string("filter", "bilinear")?.as_str() {
-        "point" | "bilinear" => {}
-        "trilinear" => trilinear = true,
-        "ewa" | "EWA" => trilinear = true,
-        other => {
-            return Err(p
-                .error_at("filter", format!("unknown image filter \"{other}\""))
-                .into());
-        }
+    let max_anisotropy = p.float("maxanisotropy", 8.0)?;
+    if !(max_anisotropy.is_finite() && max_anisotropy >= 1.0) {
+        return Err(p
+            .error_at(
+                "maxanisotropy",
+                format!("\"maxanisotropy\" must be at least 1, got {max_anisotropy}"),
+            )
+            .into());
     }
+    let filter = if p.contains("filter") {
+        p.mark_used("trilinear");
+        match p.string("filter", "bilinear")?.as_str() {
+            "point" => ImageFilter::Point,
+            "bilinear" => ImageFilter::Bilinear,
+            "trilinear" => ImageFilter::Trilinear,
+            "ewa" | "EWA" => ImageFilter::Ewa { max_anisotropy },
+            other => {
+                return Err(p
+                    .error_at(
+                        "filter",
+                        format!(
+                            "unknown image filter \"{other}\" (point, bilinear, trilinear, ewa)"
+                        ),
+                    )
+                    .into());
+            }
+        }
+    } else if p.contains("trilinear") {
+        if p.bool("trilinear", false)? {
+            ImageFilter::Trilinear
+        } else {
+            ImageFilter::Ewa { max_anisotropy }
+        }
+    } else {
+        ImageFilter::Bilinear
+    };
     // pbrt-v3: bool gamma (default true for PNG/TGA); pbrt-v1: float gamma;
     // pbrt-v4: string encoding.
     let mut encoding = if is_png(&path) {
@@ -299,9 +230,19 @@ pub(super) fn create<T: TexValue>(
             }
         };
     }
+    // The pyramid depends on the wrap mode (it decides the texels beyond
+    // the edges when resampling to powers of two).
+    let levels = if filter.needs_pyramid() {
+        format!("pyramid {wrap:?}")
+    } else {
+        "single".to_string()
+    };
     let key = (
         path.clone(),
-        format!("{} {scale} {invert} {trilinear}", encoding_key(encoding)),
+        format!(
+            "{} {scale} {invert} {flip} {levels}",
+            encoding_key(encoding)
+        ),
     );
     let mipmap = if let Some(m) = cache.get(&key) {
         m.clone()
@@ -330,7 +271,11 @@ pub(super) fn create<T: TexValue>(
                 texels.push(t);
             }
         }
-        let m = Arc::new(MipMap::new(w, h, texels, trilinear));
+        let m = Arc::new(if filter.needs_pyramid() {
+            MipMap::pyramid(w, h, texels, wrap)
+        } else {
+            MipMap::single(w, h, texels)
+        });
         cache.insert(key, m.clone());
         m
     };
@@ -339,7 +284,7 @@ pub(super) fn create<T: TexValue>(
         mapping,
         mipmap,
         wrap,
-        trilinear,
+        filter,
         _t: std::marker::PhantomData,
     })
 }
@@ -351,7 +296,7 @@ mod tests {
     fn two_by_two() -> MipMap {
         // bottom row: 0, 1 ; top row: 2, 3 (single channel replicated)
         let t = vec![[0.0; 3], [1.0; 3], [2.0; 3], [3.0; 3]];
-        MipMap::new(2, 2, t, true)
+        MipMap::pyramid(2, 2, t, WrapMode::Clamp)
     }
 
     #[test]
@@ -398,5 +343,72 @@ mod tests {
         // Both are mostly white with dark lines: the mean is between 0 and 1.
         let m = a.block_mean(0, 0, a.width, a.height);
         assert!(m[0] > 0.05 && m[0] < 1.0, "{m:?}");
+    }
+
+    #[test]
+    fn the_filter_comes_from_filter_then_trilinear_then_bilinear() {
+        use crate::image_io::write_image;
+        use nyquist_scene::Transform;
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.exr");
+        write_image(&crate::image_io::Image::new(3, 5, false), &path).unwrap();
+        let file = ParamData::Str(vec![path.to_string_lossy().into_owned()]);
+        let make = |extra: &[(&str, ParamData)]| {
+            let mut p = ParamSet::new().with("filename", file.clone());
+            for (n, d) in extra {
+                p = p.with(n, d.clone());
+            }
+            let mapping = TextureMapping2D::from_params(&p, &Transform::IDENTITY).unwrap();
+            let r = create::<f32>(&p, mapping, &mut HashMap::new(), &mut Vec::new(), &None);
+            r.map(|t| (t.filter, t.mipmap.levels(), t.mipmap.size()))
+        };
+        let s = |v: &str| ParamData::Str(vec![v.into()]);
+        let b = |v: bool| ParamData::Bool(vec![v]);
+        assert_eq!(make(&[]).unwrap(), (ImageFilter::Bilinear, 1, (3, 5)));
+        assert_eq!(
+            make(&[("filter", s("point"))]).unwrap().0,
+            ImageFilter::Point
+        );
+        assert_eq!(
+            make(&[
+                ("filter", s("ewa")),
+                ("maxanisotropy", ParamData::Float(vec![4.0]))
+            ])
+            .unwrap(),
+            (
+                ImageFilter::Ewa {
+                    max_anisotropy: 4.0
+                },
+                4,
+                (4, 8)
+            )
+        );
+        assert_eq!(
+            make(&[("trilinear", b(true))]).unwrap().0,
+            ImageFilter::Trilinear
+        );
+        // pbrt-v1/v3: trilinear false means EWA (their default).
+        assert_eq!(
+            make(&[("trilinear", b(false))]).unwrap().0,
+            ImageFilter::Ewa {
+                max_anisotropy: 8.0
+            }
+        );
+        // filter wins over trilinear.
+        assert_eq!(
+            make(&[("filter", s("bilinear")), ("trilinear", b(true))])
+                .unwrap()
+                .0,
+            ImageFilter::Bilinear
+        );
+        let e = make(&[("filter", s("gaussian"))]).unwrap_err().to_string();
+        assert!(e.contains("unknown image filter \"gaussian\""), "{e}");
+        let e = make(&[
+            ("filter", s("ewa")),
+            ("maxanisotropy", ParamData::Float(vec![0.5])),
+        ])
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("maxanisotropy"), "{e}");
     }
 }

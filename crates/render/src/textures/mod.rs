@@ -4,7 +4,7 @@
 //! |---|---|
 //! | `constant` | `value` |
 //! | `checkerboard` | 2D (`dimension` 2, with a 2D mapping) or 3D (`dimension` 3, texture-space point) checks of `tex1`/`tex2`; `aamode` `none` or `closedform` (pbrt's box-filtered closed form over the pixel footprint from ray differentials) |
-//! | `imagemap` | an EXR or PNG image, bilinear or trilinear (MIP-map) lookups, `wrap` repeat/black/clamp, `scale`, `invert`, `gamma` (PNG: sRGB decoding by default) |
+//! | `imagemap` | an EXR or PNG image; `filter` point, bilinear, trilinear (MIP map) or ewa (elliptically weighted average, `maxanisotropy`); `wrap` repeat/black/clamp, `scale`, `invert`, `gamma` (PNG: sRGB decoding by default) |
 //! | `scale` | `tex1 * tex2` |
 //! | `mix` | `(1 - amount) tex1 + amount tex2` |
 //!
@@ -15,13 +15,15 @@ mod checkerboard;
 mod constant;
 mod imagemap;
 mod mapping;
+pub mod mipmap;
 mod mix;
 mod scale;
 
 pub use checkerboard::{AaMode, Checkerboard2D, Checkerboard3D};
 pub use constant::ConstantTexture;
-pub use imagemap::{ImageTexture, MipMap, WrapMode};
+pub use imagemap::{ImageFilter, ImageTexture};
 pub use mapping::{TextureMapping2D, TextureMapping3D};
+pub use mipmap::{MipMap, WrapMode};
 pub use mix::MixTexture;
 pub use scale::ScaleTexture;
 
@@ -210,7 +212,7 @@ pub fn texture_infos() -> &'static [ComponentInfo] {
         },
         ComponentInfo {
             name: "imagemap",
-            doc: "an EXR or PNG image (relative to the scene file), bilinear or trilinear MIP-mapped, plus the 2D mapping parameters",
+            doc: "an EXR or PNG image (relative to the scene file): point, bilinear, trilinear or EWA lookups, plus the 2D mapping parameters",
             params: &[
                 ParamDoc {
                     name: "filename",
@@ -249,22 +251,22 @@ pub fn texture_infos() -> &'static [ComponentInfo] {
                     doc: "pbrt-v4: sRGB, linear or \"gamma g\"",
                 },
                 ParamDoc {
+                    name: "filter",
+                    ty: "string",
+                    default: "bilinear",
+                    doc: "point, bilinear, trilinear or ewa (the pbrt reader gives pbrt-v1/v2/v3 files ewa, their default)",
+                },
+                ParamDoc {
                     name: "trilinear",
                     ty: "bool",
-                    default: "false",
-                    doc: "MIP-mapped trilinear lookups (else bilinear)",
+                    default: "none",
+                    doc: "pbrt-v1/v3 (without filter): true trilinear, false EWA",
                 },
                 ParamDoc {
                     name: "maxanisotropy",
                     ty: "float",
                     default: "8",
-                    doc: "accepted; EWA is not implemented (trilinear is used)",
-                },
-                ParamDoc {
-                    name: "filter",
-                    ty: "string",
-                    default: "bilinear",
-                    doc: "pbrt-v4: point, bilinear, trilinear or ewa (ewa is treated as trilinear)",
+                    doc: "EWA: largest ratio of the footprint's major to minor axis",
                 },
             ],
         },

@@ -8,3 +8,4 @@ mod light_selection;
 mod references;
 mod reliability;
 mod shared_scenes;
+mod texture_filtering;
