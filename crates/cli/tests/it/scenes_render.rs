@@ -120,7 +120,9 @@ scene_test!(
     buddha_v1,
     shared().join("scenes/buddha/pbrt-v1/buddha.pbrt"),
     [32, 64],
-    [0.6373, 0.6626, 0.7385]
+    // With pbrt-v1's measured bluepaint (was matte: 0.6373, 0.6626, 0.7385);
+    // the full image matches pbrt-v1's render (render tests, references.rs).
+    [0.5897, 0.6383, 0.7997]
 );
 scene_test!(
     arealight_sampling_v1,
