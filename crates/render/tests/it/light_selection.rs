@@ -124,3 +124,30 @@ fn path_defaults_to_power_and_rejects_unknown_strategies() {
         .unwrap();
     assert_eq!(p.default, "power");
 }
+
+#[test]
+fn spatial_choice_is_the_same_for_any_thread_count() {
+    // Voxel distributions are built lazily by whichever thread gets there
+    // first; they depend on the voxel only.
+    let s = scene(
+        "path",
+        &[
+            ("maxdepth", int(2)),
+            ("lightsamplestrategy", string("spatial")),
+        ],
+    );
+    let with = |threads: usize| {
+        render(
+            &s,
+            &RenderOptions {
+                spp: Some(4),
+                threads: Some(threads),
+                ..Default::default()
+            },
+        )
+        .unwrap()
+        .image
+    };
+    let one = with(1);
+    assert!(one.pixels == with(2).pixels && one.pixels == with(4).pixels);
+}
