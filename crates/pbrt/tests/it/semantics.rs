@@ -638,3 +638,33 @@ fn pbrt_v4_light_units_attributes_and_media() {
     let mi = s.shapes[2].medium_interface.as_ref().unwrap();
     assert_eq!((mi.inside.as_deref(), mi.outside.as_deref()), (None, Some("smoke")));
 }
+
+#[test]
+fn imagemaps_without_a_filter_get_ewa_as_in_pbrt_v1_to_v3() {
+    let text = "WorldBegin
+         Texture \"a\" \"color\" \"imagemap\" \"string filename\" \"a.exr\"
+         Texture \"b\" \"color\" \"imagemap\" \"string filename\" \"a.exr\" \"bool trilinear\" [\"true\"]
+         Texture \"c\" \"color\" \"imagemap\" \"string filename\" \"a.exr\" \"string filter\" \"bilinear\"
+         Texture \"d\" \"float\" \"checkerboard\"
+         WorldEnd";
+    for v in [PbrtVersion::V1, PbrtVersion::V2, PbrtVersion::V3] {
+        let p = parse_as(text, Some(v));
+        let filter = |i: usize| {
+            p.scene.textures[i]
+                .desc
+                .params
+                .find("filter")
+                .map(|q| q.data.clone())
+        };
+        assert_eq!(filter(0), Some(ParamData::Str(vec!["ewa".into()])), "{v:?}");
+        assert_eq!(filter(1), None, "{v:?}: trilinear says it");
+        assert_eq!(filter(2), Some(ParamData::Str(vec!["bilinear".into()])));
+        assert_eq!(filter(3), None, "only imagemaps");
+    }
+    // pbrt-v4's own default is bilinear.
+    let p = parse_as(text, Some(PbrtVersion::V4));
+    assert_eq!(
+        p.scene.textures[0].desc.params.find("filter").map(|q| q.data.clone()),
+        Some(ParamData::Str(vec!["bilinear".into()]))
+    );
+}

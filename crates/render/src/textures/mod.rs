@@ -4,7 +4,7 @@
 //! |---|---|
 //! | `constant` | `value` |
 //! | `checkerboard` | 2D (`dimension` 2, with a 2D mapping) or 3D (`dimension` 3, texture-space point) checks of `tex1`/`tex2`; `aamode` `none` or `closedform` (pbrt's box-filtered closed form over the pixel footprint from ray differentials) |
-//! | `imagemap` | an EXR or PNG image, bilinear or trilinear (MIP-map) lookups, `wrap` repeat/black/clamp, `scale`, `invert`, `gamma` (PNG: sRGB decoding by default) |
+//! | `imagemap` | an EXR or PNG image; `filter` point, bilinear, trilinear (MIP map) or ewa (elliptically weighted average, `maxanisotropy`); `wrap` repeat/black/clamp, `scale`, `invert`, `gamma` (PNG: sRGB decoding by default) |
 //! | `scale` | `tex1 * tex2`, or pbrt-v4's `tex * scale` (a float texture) |
 //! | `mix` | `(1 - amount) tex1 + amount tex2` |
 //!
@@ -15,13 +15,15 @@ mod checkerboard;
 mod constant;
 mod imagemap;
 mod mapping;
+pub mod mipmap;
 mod mix;
 mod scale;
 
 pub use checkerboard::{AaMode, Checkerboard2D, Checkerboard3D};
 pub use constant::ConstantTexture;
-pub use imagemap::{ImageTexture, MipMap, WrapMode};
+pub use imagemap::{ImageFilter, ImageTexture};
 pub use mapping::{TextureMapping2D, TextureMapping3D};
+pub use mipmap::{MipMap, WrapMode};
 pub use mix::MixTexture;
 pub use scale::ScaleTexture;
 

@@ -11,3 +11,4 @@ mod reliability;
 mod shared_scenes;
 mod media;
 mod pbrt_v4;
+mod texture_filtering;
