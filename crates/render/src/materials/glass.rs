@@ -5,7 +5,10 @@ use nyquist_scene::info::{BoolParam, FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
 
 use super::{Material, frame, rgb_tex};
-use crate::bxdf::{Bsdf, Bxdf, Fresnel, SpecularReflection, SpecularTransmission};
+use crate::bxdf::{
+    Bsdf, Bxdf, DielectricBxdf, Fresnel, SpecularReflection, SpecularTransmission, TrowbridgeReitz,
+    roughness_to_alpha,
+};
 use crate::error::RenderError;
 use crate::textures::{SpectrumTexture, TextureEvalContext, TextureTable};
 
@@ -20,33 +23,52 @@ pub(super) const ETA: FloatParam =
 pub(super) const UROUGHNESS: FloatParam = FloatParam::new(
     "uroughness",
     0.0,
-    "rough glass is not implemented (warning)",
+    "microfacet roughness along u (0 with vroughness 0: smooth glass); rough: Walter et al. 2007",
 );
-pub(super) const VROUGHNESS: FloatParam = UROUGHNESS.with_name("vroughness");
-pub(super) const REMAPROUGHNESS: BoolParam = super::REMAP.with_doc("accepted");
+pub(super) const VROUGHNESS: FloatParam = UROUGHNESS.with_name("vroughness").with_doc("along v");
+pub(super) const REMAPROUGHNESS: BoolParam = super::REMAP;
 
-/// Smooth dielectric: specular reflection (Kr) and refraction (Kt) weighted
-/// by the Fresnel term of index `eta` (outside: 1).
+/// pbrt-v3's `glass`: a dielectric of index `eta` (outside: 1). Smooth
+/// (both roughnesses 0): specular reflection (Kr) and refraction (Kt)
+/// weighted by the Fresnel term. Rough: Trowbridge–Reitz microfacet
+/// reflection and transmission (Walter et al. 2007, the lobe of pbrt-v4's
+/// `dielectric`) scaled by Kr and Kt, with α from pbrt-v3's roughness
+/// mapping when `remaproughness` is true.
 #[derive(Debug)]
 pub struct Glass {
     kr: SpectrumTexture,
     kt: SpectrumTexture,
     eta: f32,
-    /// True if a non-zero roughness was given (rendered smooth).
-    pub rough: bool,
+    /// The microfacet distribution when a roughness is non-zero.
+    pub rough: Option<TrowbridgeReitz>,
 }
 
 impl Glass {
-    /// Reads `Kr` (1), `Kt` (1), roughness parameters (accepted), with index `eta`.
+    /// Reads `Kr` (1), `Kt` (1), `uroughness`/`vroughness` (0) and
+    /// `remaproughness` (true), with index `eta`.
     pub fn new(p: &ParamSet, t: &TextureTable, eta: f32) -> Result<Self, RenderError> {
         let ur = UROUGHNESS.read(p)?;
         let vr = VROUGHNESS.read(p)?;
-        let _ = REMAPROUGHNESS.read(p)?;
+        let remap = REMAPROUGHNESS.read(p)?;
+        for (d, r) in [(&UROUGHNESS, ur), (&VROUGHNESS, vr)] {
+            if !(r.is_finite() && r >= 0.0) {
+                return Err(p
+                    .error_at(
+                        d.name,
+                        format!("glass: \"{}\" must be a non-negative number, got {r}", d.name),
+                    )
+                    .into());
+            }
+        }
+        let alpha = |r: f32| if remap { roughness_to_alpha(r) } else { r };
         Ok(Glass {
             kr: rgb_tex(p, &KR, t)?,
             kt: rgb_tex(p, &KT, t)?,
             eta,
-            rough: ur != 0.0 || vr != 0.0,
+            rough: (ur != 0.0 || vr != 0.0).then(|| TrowbridgeReitz {
+                ax: alpha(ur),
+                ay: alpha(vr),
+            }),
         })
     }
 }
@@ -56,6 +78,17 @@ impl Material for Glass {
         let mut b = frame(si);
         let r = self.kr.evaluate(ctx);
         let t = self.kt.evaluate(ctx);
+        if let Some(distribution) = self.rough {
+            if !(r.is_black() && t.is_black()) {
+                b.add(Bxdf::Dielectric(DielectricBxdf {
+                    eta: self.eta,
+                    distribution,
+                    kr: r,
+                    kt: t,
+                }));
+            }
+            return Some(b);
+        }
         if !r.is_black() {
             b.add(Bxdf::SpecularReflection(SpecularReflection {
                 r,

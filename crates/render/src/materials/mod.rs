@@ -5,7 +5,7 @@
 //! | `matte` | Lambert (`sigma` = 0) or Oren–Nayar |
 //! | `plastic` | Lambert(Kd) + Torrance–Sparrow(Ks) with a dielectric Fresnel term |
 //! | `mirror` | specular reflection (Kr) |
-//! | `glass` | specular reflection (Kr) + transmission (Kt), Fresnel dielectric of `index`/`eta` |
+//! | `glass` | specular reflection (Kr) + transmission (Kt), Fresnel dielectric of `index`/`eta`; with `uroughness`/`vroughness` > 0 microfacet reflection and transmission (Walter et al. 2007), pbrt-v3's roughness mapping |
 //! | `metal` | Torrance–Sparrow with the conductor Fresnel term of (`eta`, `k`) |
 //! | `substrate` | Ashikhmin–Shirley `FresnelBlend` (Kd, Ks) |
 //! | `uber` | Lambert + glossy + specular reflection + transmission + opacity |
@@ -401,7 +401,7 @@ static MATERIAL_INFOS: &[ComponentInfo] = &[
     },
     ComponentInfo {
         name: "glass",
-        doc: "specular reflection and refraction with the dielectric Fresnel term",
+        doc: "dielectric: specular reflection and refraction with the Fresnel term, or rough (microfacet, Walter et al. 2007) when a roughness is non-zero",
         params: &[
             glass::KR.decl(),
             glass::KT.decl(),
@@ -725,16 +725,7 @@ pub fn create_material_with(
         "matte" => Arc::new(Matte::new(p, textures)?),
         "plastic" => Arc::new(Plastic::new(p, textures)?),
         "mirror" => Arc::new(Mirror::new(p, textures)?),
-        "glass" => {
-            let g = Glass::new(p, textures, index_param(p)?)?;
-            if g.rough {
-                warnings.push(warn_at(
-                    &loc,
-                    "glass: rough glass is not implemented; rendering it as smooth glass",
-                ));
-            }
-            Arc::new(g)
-        }
+        "glass" => Arc::new(Glass::new(p, textures, index_param(p)?)?),
         "metal" => Arc::new(Metal::new(p, textures)?),
         "substrate" => Arc::new(Substrate::new(p, textures)?),
         "uber" => Arc::new(Uber::new(p, textures, index_param(p)?)?),

@@ -277,3 +277,54 @@ fn pbrt_v4_conductor_defaults_to_fitted_copper() {
     let f0 = s.f * s.wi.z;
     assert!(f0.r > f0.g && f0.g > f0.b && f0.r > 0.9, "{f0:?}");
 }
+
+#[test]
+fn rough_glass_is_a_microfacet_dielectric_that_tends_to_smooth_glass() {
+    let s = si();
+    let ctx = TextureEvalContext::from_interaction(&s);
+    let glass = |params: ParamSet| {
+        let mut w = Vec::new();
+        let m = create_material(&desc("glass", params), &TextureTable::new(), &mut w).unwrap();
+        assert!(w.is_empty(), "{w:?}");
+        m.bsdf(&s, &ctx).unwrap()
+    };
+    let rough = |r: f64, remap: bool| {
+        ParamSet::new()
+            .with("uroughness", ParamData::Float(vec![r]))
+            .with("vroughness", ParamData::Float(vec![r]))
+            .with("remaproughness", ParamData::Bool(vec![remap]))
+    };
+    // Rough: one lobe, reflection and transmission, glossy; pbrt-v3's roughness mapping.
+    let b = glass(rough(0.3, false));
+    assert_eq!(b.len(), 1);
+    assert!(b.wants_uc());
+    // Nearly smooth (α = 0.01): at normal incidence the reflected share is
+    // the Fresnel reflectance ((1.5 - 1) / (1.5 + 1))² = 0.04 of smooth glass.
+    let b = glass(rough(0.01, false));
+    let wo = Vec3::Z;
+    let n = 20_000;
+    let (mut refl, mut count) = (0.0f64, 0);
+    for i in 0..n {
+        let u = [
+            (i as f32 + 0.5) / n as f32,
+            ((i as u64 * 2_654_435_761) % n as u64) as f32 / n as f32,
+        ];
+        let uc = ((i as u64 * 40_503) % n as u64) as f32 / n as f32;
+        if let Some(bs) = b.sample(wo, uc, u, crate::bxdf::flags::ALL) {
+            count += 1;
+            if bs.wi.z > 0.0 && bs.pdf > 0.0 {
+                refl += (bs.f.g * bs.wi.z.abs() / bs.pdf) as f64;
+            }
+        }
+    }
+    assert!(count > n * 9 / 10, "{count} samples of {n}");
+    let r = refl / n as f64;
+    assert!((r - 0.04).abs() < 0.002, "reflected share {r}");
+    // remaproughness maps the roughness as pbrt-v3 does: different α, different lobe.
+    let a = glass(rough(0.3, true));
+    let wi = Vec3::new(0.3, 0.1, 0.95).normalize();
+    let wo = Vec3::new(-0.2, 0.0, 0.98).normalize();
+    let fa = a.f(wo, wi, crate::bxdf::flags::ALL);
+    let fb = glass(rough(0.3, false)).f(wo, wi, crate::bxdf::flags::ALL);
+    assert_ne!(fa, fb);
+}
