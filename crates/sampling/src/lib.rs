@@ -79,6 +79,7 @@ pub mod sobol;
 pub mod sobol_sampler;
 pub mod stratified;
 pub mod suggest;
+pub mod table_pattern;
 pub mod zsobol;
 
 pub use param_info::{ParamDefault, ParamInfo};

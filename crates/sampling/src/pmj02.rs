@@ -46,11 +46,9 @@
 
 use std::sync::OnceLock;
 
-use crate::pattern::{ArrayLayout, PixelPattern, key2, pixel_key, stratum_value};
-use crate::permute::{Permutation, permutation_element, scratch_len};
-use crate::pixel_cache::ShuffleCache;
-use crate::radical_inverse::bits_to_f32;
+use crate::pattern::key2;
 use crate::rng::Pcg32;
+use crate::table_pattern::{PointTable, TablePattern};
 
 /// Number of independent pmj02 tables.
 pub const TABLE_SETS: usize = 8;
@@ -180,121 +178,32 @@ where
     Some(pts)
 }
 
-/// The pmj02 pattern.
-#[derive(Clone, Debug)]
-pub struct Pmj02Pattern {
-    spp: u32,
-    seed: u64,
-    key: u64,
-    /// The current pixel's shuffles of the `spp` points: slot `2 dim` for a
-    /// 1D dimension, `2 dim + 1` for a 2D pair.
-    shuffles: ShuffleCache,
-    /// The permutation table of the longest array (filled per sample).
-    scratch: Vec<u32>,
-}
+/// pmj02's tables, each point xor-scrambled by the hash (the pattern's
+/// [`PointTable`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Pmj02Tables;
 
-impl Pmj02Pattern {
-    /// `spp` (rounded up to a power of two, at most 4096) samples per pixel.
-    pub fn new(spp: u32, seed: u64) -> Self {
-        let spp = spp.clamp(1, TABLE_POINTS as u32).next_power_of_two();
-        Pmj02Pattern {
-            spp,
-            seed,
-            key: 0,
-            shuffles: ShuffleCache::new(spp),
-            scratch: Vec::new(),
-        }
-    }
+impl PointTable for Pmj02Tables {
+    const NAME: &'static str = "pmj02";
+    const POINTS: usize = TABLE_POINTS;
+    const DOMAINS: [u64; 4] = [0x1, 0x2, 0, 0];
 
-    /// The 32-bit point of a 2D pair for sample `index` (for tests and the lab).
-    pub fn point_bits(&self, index: u32, dim: u32) -> [u32; 2] {
-        let h = key2(self.key, dim as u64, 0x2);
+    #[inline]
+    fn point(&self, h: u64, j: u32) -> [u32; 2] {
         let set = (h % TABLE_SETS as u64) as usize;
-        let j = if dim == 0 {
-            index % self.spp
-        } else {
-            permutation_element(index, self.spp, (h >> 32) as u32)
-        };
         let p = pmj02_tables()[set][j as usize];
         let s = key2(h, 1, 1);
         [p[0] ^ s as u32, p[1] ^ (s >> 32) as u32]
     }
 }
 
-impl PixelPattern for Pmj02Pattern {
-    fn name(&self) -> &'static str {
-        "pmj02"
-    }
+/// The pmj02 pattern.
+pub type Pmj02Pattern = TablePattern<Pmj02Tables>;
 
-    fn samples_per_pixel(&self) -> u32 {
-        self.spp
-    }
-
-    fn round_count(&self, n: u32) -> u32 {
-        n.clamp(1, TABLE_POINTS as u32).next_power_of_two()
-    }
-
-    fn set_layout(&mut self, arrays: &[ArrayLayout]) {
-        let longest = arrays.iter().map(|a| a.len).max().unwrap_or(1);
-        self.scratch.resize(scratch_len(longest), 0);
-    }
-
-    fn start_pixel(&mut self, pixel: [i32; 2]) {
-        self.key = pixel_key(self.seed, pixel);
-        self.shuffles.start_pixel();
-    }
-
-    fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
-        let h = key2(self.key, dim as u64, 0x1);
-        let s = self.shuffles.element(2 * dim as usize, index, h as u32);
-        stratum_value(s, self.spp, key2(h, index as u64, 0) as u32)
-    }
-
-    fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
-        // point_bits with the shuffle from the pixel's cache.
-        let h = key2(self.key, dim as u64, 0x2);
-        let set = (h % TABLE_SETS as u64) as usize;
-        let j = if dim == 0 {
-            index % self.spp
-        } else {
-            self.shuffles
-                .element(2 * dim as usize + 1, index, (h >> 32) as u32)
-        };
-        let p = pmj02_tables()[set][j as usize];
-        let s = key2(h, 1, 1);
-        [
-            bits_to_f32(p[0] ^ s as u32),
-            bits_to_f32(p[1] ^ (s >> 32) as u32),
-        ]
-    }
-
-    fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
-        let n = out.len() as u32;
-        let h = key2(self.key, array.first_dim as u64, index as u64);
-        let perm = &mut self.scratch[..scratch_len(n)];
-        Permutation::new(n, h as u32).fill(perm);
-        for (t, (&s, v)) in perm.iter().zip(out.iter_mut()).enumerate() {
-            *v = stratum_value(s, n, key2(h, t as u64, 0) as u32);
-        }
-    }
-
-    fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
-        let tables = pmj02_tables();
-        let n = (out.len() as u32).min(TABLE_POINTS as u32);
-        let h = key2(self.key, array.first_dim as u64, index as u64);
-        let set = (h % TABLE_SETS as u64) as usize;
-        let s = key2(h, 1, 1);
-        let perm = &mut self.scratch[..scratch_len(n)];
-        Permutation::new(n, (h >> 32) as u32).fill(perm);
-        for (t, v) in out.iter_mut().enumerate() {
-            // Elements beyond the table's points repeat it (modulo n).
-            let j = perm[t % n as usize];
-            let p = tables[set][j as usize];
-            *v = [
-                bits_to_f32(p[0] ^ s as u32),
-                bits_to_f32(p[1] ^ (s >> 32) as u32),
-            ];
-        }
+impl Pmj02Pattern {
+    /// `spp` (rounded up to a power of two, at most 4096) samples per pixel.
+    pub fn new(spp: u32, seed: u64) -> Self {
+        Self::with_table(Pmj02Tables, spp, seed)
     }
 }
 

@@ -49,12 +49,10 @@
 
 use std::sync::OnceLock;
 
-use crate::pattern::{ArrayLayout, PixelPattern, key2, pixel_key, stratum_value};
-use crate::permute::{Permutation, permutation_element, scratch_len};
-use crate::pixel_cache::ShuffleCache;
+use crate::pattern::key2;
 use crate::pmj02::{generate_pmj02_with, point_in_cell};
-use crate::radical_inverse::bits_to_f32;
 use crate::rng::Pcg32;
+use crate::table_pattern::{PointTable, TablePattern};
 
 /// Number of independent pmj02bn tables.
 pub const TABLE_SETS: usize = 8;
@@ -237,40 +235,20 @@ impl Pmj02bnRandomization {
     }
 }
 
-/// The pmj02bn pattern.
-#[derive(Clone, Debug)]
-pub struct Pmj02bnPattern {
-    randomization: Pmj02bnRandomization,
-    spp: u32,
-    seed: u64,
-    key: u64,
-    /// The current pixel's shuffles of the `spp` points: slot `2 dim` for a
-    /// 1D dimension, `2 dim + 1` for a 2D pair.
-    shuffles: ShuffleCache,
-    /// The permutation table of the longest array (filled per sample).
-    scratch: Vec<u32>,
-}
+/// pmj02bn's tables with their randomisation (the pattern's [`PointTable`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Pmj02bnTables(pub Pmj02bnRandomization);
 
-impl Pmj02bnPattern {
-    /// `spp` (rounded up to a power of two, at most 4096) samples per pixel.
-    pub fn new(spp: u32, randomization: Pmj02bnRandomization, seed: u64) -> Self {
-        let spp = spp.clamp(1, TABLE_POINTS as u32).next_power_of_two();
-        Pmj02bnPattern {
-            randomization,
-            spp,
-            seed,
-            key: 0,
-            shuffles: ShuffleCache::new(spp),
-            scratch: Vec::new(),
-        }
-    }
+impl PointTable for Pmj02bnTables {
+    const NAME: &'static str = "pmj02bn";
+    const POINTS: usize = TABLE_POINTS;
+    const DOMAINS: [u64; 4] = [0x1b, 0x2b, 0xb1, 0xb2];
 
-    /// Point `j` of the table of a 2D pair with hash `h`, randomised.
     #[inline]
-    fn table_point(r: Pmj02bnRandomization, h: u64, j: u32) -> [u32; 2] {
+    fn point(&self, h: u64, j: u32) -> [u32; 2] {
         let set = (h % TABLE_SETS as u64) as usize;
         let p = pmj02bn_tables()[set][j as usize];
-        match r {
+        match self.0 {
             Pmj02bnRandomization::Symmetry => symmetry(p, (h >> 8) as u32 & 31),
             Pmj02bnRandomization::Rotation => {
                 let r = key2(h, 3, 3);
@@ -281,82 +259,15 @@ impl Pmj02bnPattern {
             }
         }
     }
-
-    /// The 32-bit point of a 2D pair for sample `index` (for tests and the lab).
-    pub fn point_bits(&self, index: u32, dim: u32) -> [u32; 2] {
-        let h = key2(self.key, dim as u64, 0x2b);
-        let j = if dim == 0 {
-            index % self.spp
-        } else {
-            permutation_element(index, self.spp, (h >> 32) as u32)
-        };
-        Self::table_point(self.randomization, h, j)
-    }
 }
 
-impl PixelPattern for Pmj02bnPattern {
-    fn name(&self) -> &'static str {
-        "pmj02bn"
-    }
+/// The pmj02bn pattern.
+pub type Pmj02bnPattern = TablePattern<Pmj02bnTables>;
 
-    fn samples_per_pixel(&self) -> u32 {
-        self.spp
-    }
-
-    fn round_count(&self, n: u32) -> u32 {
-        n.clamp(1, TABLE_POINTS as u32).next_power_of_two()
-    }
-
-    fn set_layout(&mut self, arrays: &[ArrayLayout]) {
-        let longest = arrays.iter().map(|a| a.len).max().unwrap_or(1);
-        self.scratch.resize(scratch_len(longest), 0);
-    }
-
-    fn start_pixel(&mut self, pixel: [i32; 2]) {
-        self.key = pixel_key(self.seed, pixel);
-        self.shuffles.start_pixel();
-    }
-
-    fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
-        let h = key2(self.key, dim as u64, 0x1b);
-        let s = self.shuffles.element(2 * dim as usize, index, h as u32);
-        stratum_value(s, self.spp, key2(h, index as u64, 0) as u32)
-    }
-
-    fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
-        // point_bits with the shuffle from the pixel's cache.
-        let h = key2(self.key, dim as u64, 0x2b);
-        let j = if dim == 0 {
-            index % self.spp
-        } else {
-            self.shuffles
-                .element(2 * dim as usize + 1, index, (h >> 32) as u32)
-        };
-        let p = Self::table_point(self.randomization, h, j);
-        [bits_to_f32(p[0]), bits_to_f32(p[1])]
-    }
-
-    fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
-        let n = out.len() as u32;
-        let h = key2(self.key, array.first_dim as u64, index as u64 ^ 0xb1);
-        let perm = &mut self.scratch[..scratch_len(n)];
-        Permutation::new(n, h as u32).fill(perm);
-        for (t, (&s, v)) in perm.iter().zip(out.iter_mut()).enumerate() {
-            *v = stratum_value(s, n, key2(h, t as u64, 0) as u32);
-        }
-    }
-
-    fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
-        let n = (out.len() as u32).min(TABLE_POINTS as u32);
-        let h = key2(self.key, array.first_dim as u64, index as u64 ^ 0xb2);
-        let r = self.randomization;
-        let perm = &mut self.scratch[..scratch_len(n)];
-        Permutation::new(n, (h >> 32) as u32).fill(perm);
-        for (t, v) in out.iter_mut().enumerate() {
-            // Elements beyond the table's points repeat it (modulo n).
-            let p = Self::table_point(r, h, perm[t % n as usize]);
-            *v = [bits_to_f32(p[0]), bits_to_f32(p[1])];
-        }
+impl Pmj02bnPattern {
+    /// `spp` (rounded up to a power of two, at most 4096) samples per pixel.
+    pub fn new(spp: u32, randomization: Pmj02bnRandomization, seed: u64) -> Self {
+        Self::with_table(Pmj02bnTables(randomization), spp, seed)
     }
 }
 

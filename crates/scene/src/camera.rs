@@ -212,11 +212,10 @@ const FOV: FloatParam = FloatParam::new(
     90.0,
     "field of view in degrees, spanning the shorter image axis",
 );
-const HALFFOV: ParamDoc = ParamDoc::derived(
+const HALFFOV: ParamDoc = ParamDoc::optional(
     "halffov",
     "float",
-    "fov / 2",
-    "half of fov (pbrt-v2/v3 alternative)",
+    "half of fov (pbrt-v2/v3 alternative; given, it sets fov)",
 );
 
 /// The perspective camera's parameters: its field of view, then the

@@ -57,8 +57,18 @@ fn list_overview_is_short_and_wrapped_to_the_width() {
             line.chars().count()
         );
     }
-    // Names and one line of doc each, no parameters: far shorter than the old 289-line dump.
-    assert!(out.lines().count() < 150, "{} lines", out.lines().count());
+    // Names and one line of doc each (at most two at 60 columns), no parameters:
+    // far shorter than the old 289-line dump of ~60 components with their parameters.
+    let components: usize = ["samplers", "filters", "integrators", "shapes", "materials", "textures", "lights", "cameras", "film", "media"]
+        .iter()
+        .map(|c| nyquist_env(&["list", c], &[("COLUMNS", "60")]).1.lines().filter(|l| l.starts_with("  ") && !l.starts_with("    ")).count())
+        .sum();
+    assert!(components > 40, "{components} components");
+    assert!(
+        out.lines().count() <= 3 * components,
+        "{} lines for {components} components",
+        out.lines().count()
+    );
     assert!(!out.contains("\"integer pixelsamples\""), "{out}");
     for heading in [
         "Samplers",
@@ -221,9 +231,7 @@ fn only_required_parameters_are_listed_as_required() {
         let mut given: Vec<String> = params.iter().map(|p| p.0.to_string()).collect();
         listed.sort();
         given.sort();
-        if name == "nurbs" {
-            given.retain(|p| p != "P"); // "[required unless Pw]"
-        }
+        // nurbs lists P as required: its doc says "(or Pw)", the rational alternative.
         assert_eq!(listed, given, "{cat} {name}");
         let all: Vec<&str> = params.iter().map(|p| p.1.as_str()).collect();
         let (code, err) = render(

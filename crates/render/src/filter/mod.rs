@@ -32,7 +32,7 @@ pub use sinc::LanczosSincFilter;
 pub use triangle::TriangleFilter;
 
 use nyquist_scene::ParamError;
-use nyquist_scene::info::{ComponentInfo, FloatParam};
+use nyquist_scene::info::{ComponentInfo, FloatParam, ParamDoc};
 use nyquist_scene::scene_desc::NamedDesc;
 
 /// A separable reconstruction filter.
@@ -70,10 +70,10 @@ const SINC_RADIUS: [FloatParam; 2] = [xwidth(4.0), ywidth(4.0)];
 const ALPHA: FloatParam = FloatParam::new("alpha", 2.0, "falloff rate");
 const B: FloatParam = FloatParam::new("B", 1.0 / 3.0, "blur parameter");
 const C: FloatParam = FloatParam::new("C", 1.0 / 3.0, "ringing parameter");
-const SIGMA: FloatParam = FloatParam::new(
+const SIGMA: ParamDoc = ParamDoc::optional(
     "sigma",
-    0.5,
-    "pbrt-v4: standard deviation (alpha = 1/(2 sigma^2)); given, it replaces alpha",
+    "float",
+    "pbrt-v4: standard deviation; given, alpha = 1/(2 sigma^2) (alpha is then ignored)",
 );
 const TAU: FloatParam = FloatParam::new("tau", 3.0, "number of sinc lobes in the window");
 
@@ -95,7 +95,7 @@ static FILTER_INFOS: &[ComponentInfo] = &[
             GAUSSIAN_RADIUS[0].decl(),
             GAUSSIAN_RADIUS[1].decl(),
             ALPHA.decl(),
-            SIGMA.decl(),
+            SIGMA,
         ],
     },
     ComponentInfo {
@@ -195,7 +195,8 @@ pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
         "triangle" => Box::new(TriangleFilter::new(radius(desc, &TRIANGLE_RADIUS)?)),
         "gaussian" => {
             let alpha = if desc.params.contains(SIGMA.name) {
-                let s = positive(desc, &SIGMA)?;
+                desc.params.mark_used(ALPHA.name);
+                let s = positive(desc, &FloatParam::new(SIGMA.name, 0.5, SIGMA.doc))?;
                 1.0 / (2.0 * s * s)
             } else {
                 positive(desc, &ALPHA)?

@@ -158,9 +158,20 @@ const CHECKER_TEX2: FloatParam = tex("tex2", 0.0, "odd checks");
 const AAMODE: StrParam = StrParam::new("aamode", "closedform", "none or closedform (2D)");
 const SCALE_TEX1: FloatParam = tex("tex1", 1.0, "first factor");
 const SCALE_TEX2: FloatParam = tex("tex2", 1.0, "second factor");
+/// pbrt-v4's form of `scale`: either of these given selects it (default 1 each).
 const SCALE_TEX: FloatParam = tex("tex", 1.0, "pbrt-v4: the texture");
 const SCALE_SCALE: FloatParam =
     FloatParam::new("scale", 1.0, "pbrt-v4: its scale").listed_as("float texture");
+const SCALE_TEX_DOC: ParamDoc = ParamDoc::optional(
+    "tex",
+    "float/rgb texture",
+    "pbrt-v4: the texture (1 when only scale is given); given, tex1/tex2 are not read",
+);
+const SCALE_SCALE_DOC: ParamDoc = ParamDoc::optional(
+    "scale",
+    "float texture",
+    "pbrt-v4: its scale (1 when only tex is given)",
+);
 const MIX_TEX1: FloatParam = tex("tex1", 0.0, "at amount 0");
 const MIX_TEX2: FloatParam = tex("tex2", 1.0, "at amount 1");
 const AMOUNT: FloatParam =
@@ -200,8 +211,8 @@ static TEXTURE_INFOS: &[ComponentInfo] = &[
         params: &[
             SCALE_TEX1.decl(),
             SCALE_TEX2.decl(),
-            SCALE_TEX.decl(),
-            SCALE_SCALE.decl(),
+            SCALE_TEX_DOC,
+            SCALE_SCALE_DOC,
         ],
     },
     ComponentInfo {

@@ -7,9 +7,9 @@
 use std::path::{Path, PathBuf};
 
 use nyquist_render::lights::{AreaLightSettings, create_light};
-use nyquist_render::materials::create_material;
+use nyquist_render::materials::{NamedMaterials, create_material, create_material_with};
 use nyquist_render::nyquist_scene::info::ComponentInfo;
-use nyquist_render::nyquist_scene::params::Param;
+use nyquist_render::nyquist_scene::params::{Param, ParamData};
 use nyquist_render::nyquist_scene::scene_desc::{LightDesc, MaterialDesc, NamedDesc, TextureDesc};
 use nyquist_render::nyquist_scene::{ParamSet, Transform};
 use nyquist_render::textures::TextureTable;
@@ -79,13 +79,31 @@ fn film_is_created_from_its_declarations() {
 
 #[test]
 fn materials_are_created_from_their_declarations() {
-    same("material", material_infos(), |i, ps| {
+    // `mix` picks between two named materials defined before it: it is
+    // created with its two names (and their defaults) given.
+    let t = TextureTable::new();
+    let mut named = NamedMaterials::new();
+    for name in ["a", "b"] {
+        let d = MaterialDesc {
+            name: Some(name.into()),
+            desc: NamedDesc::new("diffuse"),
+        };
+        named.insert(name.into(), create_material(&d, &t, &mut Vec::new()).unwrap());
+    }
+    same("material", material_infos(), |i, mut ps| {
+        if i.name == "mix" {
+            ps.add(Param::new(
+                "materials",
+                ParamData::Str(vec!["a".into(), "b".into()]),
+                None,
+            ));
+        }
         let desc = MaterialDesc {
             name: None,
             desc: NamedDesc::new(i.name).with_params(ps),
         };
         let mut warnings = Vec::new();
-        let m = create_material(&desc, &TextureTable::new(), &mut warnings);
+        let m = create_material_with(&desc, &t, &named, &mut warnings);
         assert!(warnings.is_empty(), "{}: {warnings:?}", i.name);
         m
     });
