@@ -4,7 +4,7 @@
 //! |---|---|
 //! | `directlighting` | emission + direct light at the first hit (MIS of light and BSDF samples, pbrt's `EstimateDirect`), perfect specular reflection and refraction followed to `maxdepth`; `strategy` `all` (every light, `nsamples` each, from sampler arrays) or `one` (one light chosen uniformly) |
 //! | `whitted` | emission + one sample per light at each hit (no MIS), specular recursion to `maxdepth` |
-//! | `path` | unidirectional path tracing with next-event estimation (one light chosen by `lightsamplestrategy`: `power` (default), `uniform` or `spatial`; MIS), Russian roulette after 3 bounces, `maxdepth` |
+//! | `path` | unidirectional path tracing with next-event estimation (one light chosen by `lightsamplestrategy`: `spatial` (pbrt-v3's default; nyquist's up to 64 lights, `power` above), `power` or `uniform`; MIS), Russian roulette after 3 bounces, `maxdepth` |
 //! | `volpath` | pbrt-v4's default: `path` through homogeneous participating media (see [`volpath`](VolPathIntegrator)); `simplepath`/`simplevolpath` are read as it |
 //!
 //! ## Sample dimensions
@@ -57,7 +57,7 @@ pub use whitted::Whitted;
 
 use glam::Vec3;
 use nyquist_sampling::Sampler;
-use nyquist_scene::info::{BoolParam, ComponentInfo, FloatParam, IntParam, StrParam};
+use nyquist_scene::info::{BoolParam, ComponentInfo, FloatParam, IntParam, ParamDoc, StrParam};
 use nyquist_scene::scene_desc::NamedDesc;
 use nyquist_scene::{Ray, RayDifferential, Rgb, SurfaceInteraction};
 
@@ -137,22 +137,21 @@ const RRTHRESHOLD: FloatParam = FloatParam::new(
     1.0,
     "roulette when the throughput's max component is below this",
 );
-const LIGHTSAMPLER: StrParam = StrParam::new(
+const LIGHTSAMPLER: ParamDoc = ParamDoc::optional(
     "lightsampler",
-    "bvh",
+    "string",
     "pbrt-v4's name of the light choice: path reads it as lightsamplestrategy (bvh as spatial); volpath accepts it and picks lights uniformly",
-);
-const REGULARIZE: BoolParam = BoolParam::new("regularize", false, "pbrt-v4: accepted, no effect");
+);const REGULARIZE: BoolParam = BoolParam::new("regularize", false, "pbrt-v4: accepted, no effect");
 const SAMPLELIGHTS: BoolParam =
     BoolParam::new("samplelights", true, "pbrt-v4 simplepath: accepted, lights are always sampled");
 const SAMPLEBSDF: BoolParam =
     BoolParam::new("samplebsdf", true, "pbrt-v4 simplepath: accepted, the BSDF is always sampled");
-const LIGHTSAMPLESTRATEGY: StrParam = StrParam::new(
+const LIGHTSAMPLESTRATEGY: ParamDoc = ParamDoc::derived(
     "lightsamplestrategy",
-    "power",
-    "how next-event estimation picks a light: uniform, power (by power Φ) or spatial (pbrt-v3's per-voxel estimate; its cost grows with lights × voxels; pbrt-v4's bvh reads as spatial)",
+    "string",
+    "spatial up to 64 lights, power above",
+    "how next-event estimation picks a light: spatial (pbrt-v3's default: per-voxel estimates of each light's contribution, built lazily; pbrt-v4's bvh reads as it), power (by power Φ) or uniform",
 );
-
 static INTEGRATOR_INFOS: &[ComponentInfo] = &[
     ComponentInfo {
         name: "directlighting",
@@ -170,8 +169,8 @@ static INTEGRATOR_INFOS: &[ComponentInfo] = &[
         params: &[
             PATH_MAXDEPTH.decl(),
             RRTHRESHOLD.decl(),
-            LIGHTSAMPLESTRATEGY.decl(),
-            LIGHTSAMPLER.decl(),
+            LIGHTSAMPLESTRATEGY,
+            LIGHTSAMPLER,
             REGULARIZE.decl(),
         ],
     },
@@ -180,7 +179,7 @@ static INTEGRATOR_INFOS: &[ComponentInfo] = &[
         doc: "pbrt-v4's default: path tracing through homogeneous participating media (also simplepath, simplevolpath)",
         params: &[
             PATH_MAXDEPTH.decl(),
-            LIGHTSAMPLER.decl(),
+            LIGHTSAMPLER,
             REGULARIZE.decl(),
             SAMPLELIGHTS.decl(),
             SAMPLEBSDF.decl(),
@@ -243,29 +242,32 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
         "whitted" => Box::new(Whitted::new(max_depth(desc, &MAXDEPTH)?)),
         "path" => {
             // pbrt-v4 names the choice `lightsampler`; `lightsamplestrategy` wins if both are given.
-            let decl = if p.contains(LIGHTSAMPLER.name) && !p.contains(LIGHTSAMPLESTRATEGY.name) {
-                LIGHTSAMPLER
+            let name = if p.contains(LIGHTSAMPLESTRATEGY.name) {
+                p.mark_used(LIGHTSAMPLER.name);
+                Some((LIGHTSAMPLESTRATEGY.name, p.string(LIGHTSAMPLESTRATEGY.name, "")?))
+            } else if p.contains(LIGHTSAMPLER.name) {
+                Some((LIGHTSAMPLER.name, p.string(LIGHTSAMPLER.name, "bvh")?))
             } else {
-                LIGHTSAMPLESTRATEGY
+                None
             };
-            let name = decl.read(p)?;
-            p.mark_used(LIGHTSAMPLER.name);
             let _ = REGULARIZE.read(p)?;
-            let strategy = LightStrategyKind::from_name(&name).ok_or_else(|| {
-                RenderError::from(p.error_at(
-                    decl.name,
-                    format!(
-                        "unknown light sample strategy \"{name}\" (uniform, power, spatial, bvh)"
-                    ),
-                ))
-            })?;
-            Box::new(
-                PathIntegrator::new(max_depth(desc, &PATH_MAXDEPTH)?, RRTHRESHOLD.read(p)?)
-                    .with_light_strategy(strategy),
-            )
+            let mut path =
+                PathIntegrator::new(max_depth(desc, &PATH_MAXDEPTH)?, RRTHRESHOLD.read(p)?);
+            if let Some((param, name)) = name {
+                let strategy = LightStrategyKind::from_name(&name).ok_or_else(|| {
+                    RenderError::from(p.error_at(
+                        param,
+                        format!(
+                            "unknown light sample strategy \"{name}\" (uniform, power, spatial, bvh)"
+                        ),
+                    ))
+                })?;
+                path = path.with_light_strategy(strategy);
+            }
+            Box::new(path)
         }
         "volpath" | "simplepath" | "simplevolpath" => {
-            let _ = LIGHTSAMPLER.read(p)?;
+            let _ = p.string(LIGHTSAMPLER.name, "bvh")?;
             let _ = REGULARIZE.read(p)?;
             let _ = SAMPLELIGHTS.read(p)?;
             let _ = SAMPLEBSDF.read(p)?;

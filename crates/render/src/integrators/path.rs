@@ -10,8 +10,9 @@ use crate::scene::Scene;
 
 /// Unidirectional path tracing: at each vertex, next-event estimation of
 /// one light (MIS with the BSDF) chosen by the light strategy
-/// (`lightsamplestrategy`, [`crate::lights::selection`]; `power` unless
-/// told otherwise), then a BSDF-sampled
+/// (`lightsamplestrategy`, [`crate::lights::selection`]; unless told
+/// otherwise [`LightStrategyKind::automatic`]: pbrt-v3's `spatial` for a
+/// scene of at most [`crate::lights::SPATIAL_MAX_LIGHTS`] lights, `power` above), then a BSDF-sampled
 /// continuation; emission is added only where next-event estimation could
 /// not have found it (the camera vertex and after specular bounces).
 /// Russian roulette after 3 bounces: continue with probability
@@ -21,25 +22,26 @@ use crate::scene::Scene;
 pub struct PathIntegrator {
     max_depth: u32,
     rr_threshold: f32,
-    strategy: LightStrategyKind,
+    /// The requested strategy; `None`: [`LightStrategyKind::automatic`].
+    strategy: Option<LightStrategyKind>,
     /// Built in `preprocess` for the scene.
     lights: Option<LightSampler>,
 }
 
 impl PathIntegrator {
-    /// `maxdepth` and `rrthreshold`, with light selection by power.
+    /// `maxdepth` and `rrthreshold`, with the automatic light selection.
     pub fn new(max_depth: u32, rr_threshold: f32) -> Self {
         PathIntegrator {
             max_depth,
             rr_threshold,
-            strategy: LightStrategyKind::Power,
+            strategy: None,
             lights: None,
         }
     }
 
     /// With the light-selection strategy `strategy`.
     pub fn with_light_strategy(mut self, strategy: LightStrategyKind) -> Self {
-        self.strategy = strategy;
+        self.strategy = Some(strategy);
         self
     }
 }
@@ -50,7 +52,8 @@ impl Integrator for PathIntegrator {
     }
     fn preprocess(&mut self, scene: &Scene, _sampler: &mut dyn Sampler) {
         self.lights = Some(LightSampler::new(
-            self.strategy,
+            self.strategy
+                .unwrap_or_else(|| LightStrategyKind::automatic(scene.lights.len())),
             &scene.lights,
             scene.bounds(),
         ));

@@ -33,7 +33,7 @@ pub use infinite_v4::{
     EqualAreaInfiniteLight, equal_area_sphere_to_square, equal_area_square_to_sphere,
 };
 pub use point::PointLight;
-pub use selection::{LightSampler, LightStrategyKind};
+pub use selection::{LightSampler, LightStrategyKind, SPATIAL_MAX_LIGHTS};
 pub use spot::SpotLight;
 
 use std::sync::Arc;

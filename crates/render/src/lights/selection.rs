@@ -18,12 +18,17 @@
 //! uses one value `u`; the estimator divides by the chosen light's
 //! probability, so all strategies are unbiased and differ in variance.
 //!
-//! nyquist's `path` defaults to `power`. pbrt-v3's own `path` defaults to
-//! `spatial`, but a voxel's distribution costs 128 light samples of every
-//! light, so a scene whose mesh emitter has thousands of triangles (one
-//! light each) spends minutes building distributions (a 4800-triangle
-//! emitter at 64×64 pixels, 4 spp: stopped after 9 minutes, against 0.1 s with
-//! `power`); `spatial` is there to be asked for.
+//! nyquist's `path` without a `lightsamplestrategy` uses
+//! [`LightStrategyKind::automatic`]: pbrt-v3's default `spatial` up to
+//! [`SPATIAL_MAX_LIGHTS`] lights, `power` above. A voxel's distribution
+//! costs 128 light samples of every light, so a scene whose mesh emitter has
+//! thousands of triangles (one light each) would spend minutes building
+//! distributions (a 4800-triangle emitter at 64×64 pixels, 4 spp: stopped
+//! after 9 minutes, against 0.1 s with `power`), while `power` alone is poor
+//! where lights of equal power differ in reach: on pbrt-v4's Veach MIS
+//! scene (a room light 200× the power of the four plate lights) at 16 spp,
+//! 8×8-block relative L1 against pbrt-v4's render is 4.42 % with `power`,
+//! 1.64 % with `spatial` and 1.61 % with `uniform`.
 
 use std::sync::{Arc, OnceLock};
 
@@ -44,7 +49,20 @@ pub enum LightStrategyKind {
     Spatial,
 }
 
+/// Most lights for which [`LightStrategyKind::automatic`] picks `spatial`.
+pub const SPATIAL_MAX_LIGHTS: usize = 64;
+
 impl LightStrategyKind {
+    /// The strategy when none is asked for: `spatial` for at most
+    /// [`SPATIAL_MAX_LIGHTS`] lights, else `power`.
+    pub fn automatic(light_count: usize) -> Self {
+        if light_count <= SPATIAL_MAX_LIGHTS {
+            LightStrategyKind::Spatial
+        } else {
+            LightStrategyKind::Power
+        }
+    }
+
     /// The strategy named by pbrt-v3's `lightsamplestrategy` (`uniform`,
     /// `power`, `spatial`; pbrt-v4's `bvh` is taken as `spatial`).
     pub fn from_name(name: &str) -> Option<Self> {

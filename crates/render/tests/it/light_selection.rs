@@ -102,7 +102,7 @@ fn power_and_spatial_light_choice_agree_with_uniform_and_are_less_noisy() {
 }
 
 #[test]
-fn path_defaults_to_power_and_rejects_unknown_strategies() {
+fn path_defaults_to_spatial_up_to_64_lights_and_rejects_unknown_strategies() {
     let e = nyquist_render::create_integrator(
         &nyquist_render::nyquist_scene::scene_desc::NamedDesc::new("path")
             .with_params(params(&[("lightsamplestrategy", string("nearest"))])),
@@ -122,7 +122,14 @@ fn path_defaults_to_power_and_rejects_unknown_strategies() {
         .iter()
         .find(|p| p.name == "lightsamplestrategy")
         .unwrap();
-    assert_eq!(p.default, nyquist_render::nyquist_scene::info::ParamDefault::Str("power"));
+    assert_eq!(
+        p.default,
+        nyquist_render::nyquist_scene::info::ParamDefault::Derived("spatial up to 64 lights, power above")
+    );
+    use nyquist_render::lights::LightStrategyKind;
+    assert_eq!(LightStrategyKind::automatic(1), LightStrategyKind::Spatial);
+    assert_eq!(LightStrategyKind::automatic(64), LightStrategyKind::Spatial);
+    assert_eq!(LightStrategyKind::automatic(65), LightStrategyKind::Power);
 }
 
 #[test]
