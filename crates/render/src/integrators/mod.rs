@@ -140,7 +140,7 @@ const RRTHRESHOLD: FloatParam = FloatParam::new(
 const LIGHTSAMPLER: ParamDoc = ParamDoc::optional(
     "lightsampler",
     "string",
-    "pbrt-v4's name of the light choice: path reads it as lightsamplestrategy (bvh as spatial); volpath accepts it and picks lights uniformly",
+    "pbrt-v4's name of the light choice, read as lightsamplestrategy (bvh as spatial)",
 );const REGULARIZE: BoolParam = BoolParam::new("regularize", false, "pbrt-v4: accepted, no effect");
 const SAMPLELIGHTS: BoolParam =
     BoolParam::new("samplelights", true, "pbrt-v4 simplepath: accepted, lights are always sampled");
@@ -192,6 +192,27 @@ pub fn integrator_infos() -> &'static [ComponentInfo] {
     INTEGRATOR_INFOS
 }
 
+/// The light strategy asked for by `lightsamplestrategy` (pbrt-v3) or
+/// `lightsampler` (pbrt-v4; the first wins if both are given), if any.
+fn light_strategy(
+    p: &nyquist_scene::params::ParamSet,
+) -> Result<Option<LightStrategyKind>, RenderError> {
+    let (param, name) = if p.contains(LIGHTSAMPLESTRATEGY.name) {
+        p.mark_used(LIGHTSAMPLER.name);
+        (LIGHTSAMPLESTRATEGY.name, p.string(LIGHTSAMPLESTRATEGY.name, "")?)
+    } else if p.contains(LIGHTSAMPLER.name) {
+        (LIGHTSAMPLER.name, p.string(LIGHTSAMPLER.name, "bvh")?)
+    } else {
+        return Ok(None);
+    };
+    LightStrategyKind::from_name(&name).map(Some).ok_or_else(|| {
+        RenderError::from(p.error_at(
+            param,
+            format!("unknown light sample strategy \"{name}\" (uniform, power, spatial, bvh)"),
+        ))
+    })
+}
+
 fn max_depth(desc: &NamedDesc, decl: &IntParam) -> Result<u32, RenderError> {
     let d = decl.read(&desc.params)?;
     if !(0..=10_000).contains(&d) {
@@ -241,37 +262,23 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
         }
         "whitted" => Box::new(Whitted::new(max_depth(desc, &MAXDEPTH)?)),
         "path" => {
-            // pbrt-v4 names the choice `lightsampler`; `lightsamplestrategy` wins if both are given.
-            let name = if p.contains(LIGHTSAMPLESTRATEGY.name) {
-                p.mark_used(LIGHTSAMPLER.name);
-                Some((LIGHTSAMPLESTRATEGY.name, p.string(LIGHTSAMPLESTRATEGY.name, "")?))
-            } else if p.contains(LIGHTSAMPLER.name) {
-                Some((LIGHTSAMPLER.name, p.string(LIGHTSAMPLER.name, "bvh")?))
-            } else {
-                None
-            };
             let _ = REGULARIZE.read(p)?;
             let mut path =
                 PathIntegrator::new(max_depth(desc, &PATH_MAXDEPTH)?, RRTHRESHOLD.read(p)?);
-            if let Some((param, name)) = name {
-                let strategy = LightStrategyKind::from_name(&name).ok_or_else(|| {
-                    RenderError::from(p.error_at(
-                        param,
-                        format!(
-                            "unknown light sample strategy \"{name}\" (uniform, power, spatial, bvh)"
-                        ),
-                    ))
-                })?;
+            if let Some(strategy) = light_strategy(p)? {
                 path = path.with_light_strategy(strategy);
             }
             Box::new(path)
         }
         "volpath" | "simplepath" | "simplevolpath" => {
-            let _ = p.string(LIGHTSAMPLER.name, "bvh")?;
-            let _ = REGULARIZE.read(p)?;
             let _ = SAMPLELIGHTS.read(p)?;
             let _ = SAMPLEBSDF.read(p)?;
-            Box::new(VolPathIntegrator::new(max_depth(desc, &PATH_MAXDEPTH)?))
+            let _ = REGULARIZE.read(p)?;
+            let mut v = VolPathIntegrator::new(max_depth(desc, &PATH_MAXDEPTH)?);
+            if let Some(strategy) = light_strategy(p)? {
+                v = v.with_light_strategy(strategy);
+            }
+            Box::new(v)
         }
         other => {
             return Err(RenderError::scene(

@@ -39,6 +39,11 @@ impl PathIntegrator {
         }
     }
 
+    /// The light sampler built by `preprocess`.
+    pub(crate) fn light_sampler(&self) -> Option<&LightSampler> {
+        self.lights.as_ref()
+    }
+
     /// With the light-selection strategy `strategy`.
     pub fn with_light_strategy(mut self, strategy: LightStrategyKind) -> Self {
         self.strategy = Some(strategy);

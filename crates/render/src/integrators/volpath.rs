@@ -25,7 +25,7 @@ use nyquist_scene::{Ray, RayDifferential, Rgb, SurfaceInteraction};
 
 use super::{Integrator, MAX_PASS_THROUGH, PathIntegrator, RayCounts, escaped, power_heuristic};
 use crate::bxdf::{Bsdf, flags, hg_p, sample_hg};
-use crate::lights::Visibility;
+use crate::lights::{LightSampler, LightStrategyKind, Visibility};
 use crate::scene::Scene;
 
 /// Volumetric path tracing (pbrt-v4's default integrator).
@@ -42,6 +42,13 @@ impl VolPathIntegrator {
             max_depth,
             path: PathIntegrator::new(max_depth, 1.0),
         }
+    }
+
+    /// With the light-selection strategy `strategy` (else the automatic one,
+    /// as `path`).
+    pub fn with_light_strategy(mut self, strategy: LightStrategyKind) -> Self {
+        self.path = self.path.with_light_strategy(strategy);
+        self
     }
 }
 
@@ -186,10 +193,11 @@ impl VolPathIntegrator {
         Rgb::BLACK
     }
 
-    /// Next-event estimation at `origin` (one light chosen uniformly),
+    /// Next-event estimation at `origin` (one light chosen by `lights`),
     /// multiple-importance sampled with the scattering function.
     #[allow(clippy::too_many_arguments)]
     fn direct(
+        lights: &LightSampler,
         scene: &Scene,
         origin: &SurfaceInteraction,
         wo: Vec3,
@@ -198,14 +206,15 @@ impl VolPathIntegrator {
         sampler: &mut dyn Sampler,
         counts: &mut RayCounts,
     ) -> Rgb {
-        let n = scene.lights.len();
-        if n == 0 {
+        if scene.lights.is_empty() {
             return Rgb::BLACK;
         }
         let u = sampler.get_1d();
-        let li_index = ((u * n as f32) as usize).min(n - 1);
         let ul = sampler.get_2d();
         let us = sampler.get_2d();
+        let Some((li_index, inv_pmf)) = lights.sample(origin.p, u) else {
+            return Rgb::BLACK;
+        };
         let light = scene.lights[li_index].as_ref();
         let on_surface = matches!(scatter, Scatter::Surface(_));
         let medium_towards = |w: Vec3| {
@@ -254,7 +263,7 @@ impl VolPathIntegrator {
                 }
             }
         }
-        ld * n as f32
+        ld * inv_pmf
     }
 
     fn li_media(
@@ -265,6 +274,14 @@ impl VolPathIntegrator {
         sampler: &mut dyn Sampler,
         counts: &mut RayCounts,
     ) -> Rgb {
+        let uniform;
+        let lights = match self.path.light_sampler() {
+            Some(l) => l,
+            None => {
+                uniform = LightSampler::uniform(scene.lights.len());
+                &uniform
+            }
+        };
         let mut l = Rgb::BLACK;
         let mut beta = Rgb::WHITE;
         let mut ray = *camera_ray;
@@ -309,6 +326,7 @@ impl VolPathIntegrator {
                     let origin = medium_point(p);
                     l += beta
                         * Self::direct(
+                            lights,
                             scene,
                             &origin,
                             wo,
@@ -360,6 +378,7 @@ impl VolPathIntegrator {
             if bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
                 l += beta
                     * Self::direct(
+                        lights,
                         scene,
                         &si,
                         wo,
