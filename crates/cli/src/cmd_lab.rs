@@ -213,7 +213,7 @@ pub fn discrepancy(a: DiscrepancyArgs) -> Result<(), String> {
             let t = lab(collect_points(
                 s.as_mut(),
                 &CollectSpec {
-                    pixels: block.clone(),
+                    pixels: block,
                     dims: i.max(j) + 1,
                     pattern: RequestPattern::pairs(),
                 },

@@ -128,7 +128,11 @@ pub fn camera() -> NamedDesc {
 
 /// The default film: `image` (pbrt-v1–v3), `rgb` (pbrt-v4).
 pub fn film(version: PbrtVersion) -> NamedDesc {
-    let kind = if version == PbrtVersion::V4 { "rgb" } else { "image" };
+    let kind = if version == PbrtVersion::V4 {
+        "rgb"
+    } else {
+        "image"
+    };
     let mut f = named(kind, ParamSet::new());
     complete_film(version, &mut f.params);
     f
@@ -137,7 +141,11 @@ pub fn film(version: PbrtVersion) -> NamedDesc {
 /// Adds the film parameters the version defaults, where the file did not
 /// give them: 640×480 (pbrt-v1–v3) or 1280×720 (pbrt-v4), `pbrt.exr`.
 pub fn complete_film(version: PbrtVersion, params: &mut ParamSet) {
-    let (w, h) = if version == PbrtVersion::V4 { (1280, 720) } else { (640, 480) };
+    let (w, h) = if version == PbrtVersion::V4 {
+        (1280, 720)
+    } else {
+        (640, 480)
+    };
     for (name, data) in [
         ("xresolution", int(w)),
         ("yresolution", int(h)),

@@ -9,8 +9,8 @@ use std::sync::Arc;
 use glam::{DMat4, DVec3};
 use nyquist_scene::params::{Param, ParamData, ParamSet};
 use nyquist_scene::scene_desc::{
-    CameraDesc, InstanceDesc, LightDesc, MaterialDesc, MediumDesc, MediumInterfaceDesc,
-    NamedDesc, ObjectDesc, SceneDescription, ShapeDesc, TextureDesc,
+    CameraDesc, InstanceDesc, LightDesc, MaterialDesc, MediumDesc, MediumInterfaceDesc, NamedDesc,
+    ObjectDesc, SceneDescription, ShapeDesc, TextureDesc,
 };
 use nyquist_scene::{SourceLoc, Transform};
 
@@ -403,7 +403,8 @@ impl<'o> Parser<'o> {
             Some(alt) if !own.is_file() && alt.is_file() => alt,
             _ => own,
         };
-        let looks_named = s.starts_with("metal-") || s.starts_with("glass-") || s.starts_with("stdillum-");
+        let looks_named =
+            s.starts_with("metal-") || s.starts_with("glass-") || s.starts_with("stdillum-");
         if looks_named && !path.exists() {
             let best = nyquist_scene::suggest::nearest(
                 &s,
@@ -444,12 +445,21 @@ impl<'o> Parser<'o> {
         let bytes = match read_limited(&path, self.opts.max_file_bytes) {
             Ok(b) => b,
             Err((kind, why)) => {
-                let kind = if kind == ErrorKind::Io { ErrorKind::Semantic } else { kind };
+                let kind = if kind == ErrorKind::Io {
+                    ErrorKind::Semantic
+                } else {
+                    kind
+                };
                 return Err(self.err(pos, kind, fail(why)));
             }
         };
-        let text = String::from_utf8(bytes)
-            .map_err(|_| self.err(pos, ErrorKind::Semantic, fail("it is not UTF-8 text".into())))?;
+        let text = String::from_utf8(bytes).map_err(|_| {
+            self.err(
+                pos,
+                ErrorKind::Semantic,
+                fail("it is not UTF-8 text".into()),
+            )
+        })?;
         match nyquist_scene::spectra::parse_spd(&text) {
             Ok(sp) => Ok(ParamData::Spectrum(sp.to_interleaved())),
             Err(why) => Err(self.err(pos, ErrorKind::Semantic, fail(why))),
@@ -1414,7 +1424,9 @@ impl<'o> Parser<'o> {
     /// smoothstep falloff.
     fn light_units(&mut self, desc: &mut NamedDesc) -> Result<(), PbrtError> {
         self.emission_units(&mut desc.params, &["L", "I"])?;
-        if self.version == PbrtVersion::V4 && desc.kind == "spot" && !desc.params.contains("falloff")
+        if self.version == PbrtVersion::V4
+            && desc.kind == "spot"
+            && !desc.params.contains("falloff")
         {
             desc.params.add(Param::new(
                 "falloff",
@@ -1457,7 +1469,10 @@ impl<'o> Parser<'o> {
         let kind = match all.find("type").map(|p| p.data.clone()) {
             Some(ParamData::Str(v)) if v.len() == 1 => v[0].clone(),
             Some(_) => {
-                let e = all.error_at("type", "\"type\" must be a single string, e.g. \"string type\" \"homogeneous\"");
+                let e = all.error_at(
+                    "type",
+                    "\"type\" must be a single string, e.g. \"string type\" \"homogeneous\"",
+                );
                 let loc = e.loc.unwrap_or_else(|| self.loc(pos));
                 return Err(self.err_loc(loc, ErrorKind::Semantic, e.message));
             }
@@ -1482,7 +1497,10 @@ impl<'o> Parser<'o> {
         if self.scene.media.iter().any(|m| m.name == name) {
             self.warn_at(
                 pos,
-                format!("medium \"{}\" is redefined; the new one replaces it", shorten(&name)),
+                format!(
+                    "medium \"{}\" is redefined; the new one replaces it",
+                    shorten(&name)
+                ),
             );
             self.scene.media.retain(|m| m.name != name);
         }
@@ -1502,8 +1520,14 @@ impl<'o> Parser<'o> {
     /// later directives of that kind in the same attribute block.
     fn attribute(&mut self, pos: Pos) -> Result<(), PbrtError> {
         self.not_after_world(pos, "Attribute")?;
-        let (target, tpos) = self.string_arg("Attribute", "a target (\"shape\", \"light\", \"material\", \"medium\" or \"texture\")")?;
-        if !matches!(target.as_str(), "shape" | "light" | "material" | "medium" | "texture") {
+        let (target, tpos) = self.string_arg(
+            "Attribute",
+            "a target (\"shape\", \"light\", \"material\", \"medium\" or \"texture\")",
+        )?;
+        if !matches!(
+            target.as_str(),
+            "shape" | "light" | "material" | "medium" | "texture"
+        ) {
             return Err(self.err(
                 tpos,
                 ErrorKind::Semantic,

@@ -71,8 +71,16 @@ pub fn compare_blocks(
     let l1: f64 = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).sum();
     let total: f64 = b.iter().sum();
     Ok(BlockComparison {
-        mean_error: if mb > 0.0 { ma / mb - 1.0 } else { f64::INFINITY },
-        block_rel_l1: if total > 0.0 { l1 / total } else { f64::INFINITY },
+        mean_error: if mb > 0.0 {
+            ma / mb - 1.0
+        } else {
+            f64::INFINITY
+        },
+        block_rel_l1: if total > 0.0 {
+            l1 / total
+        } else {
+            f64::INFINITY
+        },
         blocks: a.len(),
     })
 }

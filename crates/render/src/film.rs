@@ -124,7 +124,8 @@ const MAXCOMPONENTVALUE: FloatParam = FloatParam::new(
     f32::INFINITY,
     "clamp each sample's largest component",
 );
-const SAVEFP16: BoolParam = BoolParam::new("savefp16", true, "accepted; EXR output is 32-bit float");
+const SAVEFP16: BoolParam =
+    BoolParam::new("savefp16", true, "accepted; EXR output is 32-bit float");
 const CROPWINDOW: ParamDoc = ParamDoc::derived(
     "cropwindow",
     "float[4]",
@@ -214,7 +215,10 @@ impl FilmSettings {
     pub fn from_desc(desc: &NamedDesc) -> Result<Self, RenderError> {
         let p = &desc.params;
         let loc = desc.loc.clone().or_else(|| p.loc.clone());
-        if !matches!(desc.kind.as_str(), "image" | "rgb" | "gbuffer" | "spectral" | "") {
+        if !matches!(
+            desc.kind.as_str(),
+            "image" | "rgb" | "gbuffer" | "spectral" | ""
+        ) {
             return Err(RenderError::scene(
                 loc,
                 format!(
@@ -228,11 +232,7 @@ impl FilmSettings {
             pbrt_v4,
             ..FilmSettings::default()
         };
-        let resolution = if pbrt_v4 {
-            &V4_RESOLUTION
-        } else {
-            &RESOLUTION
-        };
+        let resolution = if pbrt_v4 { &V4_RESOLUTION } else { &RESOLUTION };
         for (i, decl) in resolution.iter().enumerate() {
             let name = decl.name;
             let v = decl.read(p)?;

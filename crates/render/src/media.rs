@@ -112,7 +112,10 @@ pub fn create_medium(
     for (n, v) in [("sigma_a", sigma_a), ("sigma_s", sigma_s)] {
         if !(v.is_finite() && v.r >= 0.0 && v.g >= 0.0 && v.b >= 0.0) {
             return Err(p
-                .error_at(n, format!("\"{n}\" must be finite and non-negative, got {v:?}"))
+                .error_at(
+                    n,
+                    format!("\"{n}\" must be finite and non-negative, got {v:?}"),
+                )
                 .into());
         }
     }

@@ -15,8 +15,8 @@ use crate::differentials::TextureEvalContext;
 use crate::error::RenderError;
 use crate::film::FilmSettings;
 use crate::lights::{AreaLightSettings, Light, create_light};
-use crate::media::{HomogeneousMedium, create_medium};
 use crate::materials::{Material, Matte, NamedMaterials, create_material_with};
+use crate::media::{HomogeneousMedium, create_medium};
 use crate::textures::TextureTable;
 
 const NO_LIGHT: u32 = u32::MAX;
@@ -83,11 +83,18 @@ impl Scene {
         let mut warnings = desc.warnings.clone();
         let mut film = FilmSettings::from_desc(&desc.film)?;
         if film.pbrt_v4 {
-            let floc = desc.film.loc.clone().or_else(|| desc.film.params.loc.clone());
+            let floc = desc
+                .film
+                .loc
+                .clone()
+                .or_else(|| desc.film.params.loc.clone());
             if matches!(desc.film.kind.as_str(), "gbuffer" | "spectral") {
                 warnings.push(crate::error::warn_at(
                     &floc,
-                    format!("Film \"{}\" is read as \"rgb\" (RGB output only)", desc.film.kind),
+                    format!(
+                        "Film \"{}\" is read as \"rgb\" (RGB output only)",
+                        desc.film.kind
+                    ),
                 ));
             }
             let sensor = desc.film.params.string("sensor", "cie1931")?;
@@ -276,8 +283,18 @@ impl Scene {
     /// in: for a surface between two media, the one on `w`'s side of the
     /// geometric normal; for any other surface, `current` (pbrt's rule).
     #[inline]
-    pub fn medium_after(&self, si: &SurfaceInteraction, w: Vec3, current: Option<u32>) -> Option<u32> {
-        match self.shape_media.get(si.shape_id as usize).copied().flatten() {
+    pub fn medium_after(
+        &self,
+        si: &SurfaceInteraction,
+        w: Vec3,
+        current: Option<u32>,
+    ) -> Option<u32> {
+        match self
+            .shape_media
+            .get(si.shape_id as usize)
+            .copied()
+            .flatten()
+        {
             Some([inside, outside]) => {
                 if w.dot(si.n) > 0.0 {
                     outside

@@ -112,7 +112,11 @@ impl<T: PointTable> PixelPattern for TablePattern<T> {
 
     fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let n = out.len() as u32;
-        let h = key2(self.key, array.first_dim as u64, index as u64 ^ T::DOMAINS[2]);
+        let h = key2(
+            self.key,
+            array.first_dim as u64,
+            index as u64 ^ T::DOMAINS[2],
+        );
         let perm = &mut self.scratch[..scratch_len(n)];
         Permutation::new(n, h as u32).fill(perm);
         for (t, (&s, v)) in perm.iter().zip(out.iter_mut()).enumerate() {
@@ -122,7 +126,11 @@ impl<T: PointTable> PixelPattern for TablePattern<T> {
 
     fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
         let n = (out.len() as u32).min(T::POINTS as u32);
-        let h = key2(self.key, array.first_dim as u64, index as u64 ^ T::DOMAINS[3]);
+        let h = key2(
+            self.key,
+            array.first_dim as u64,
+            index as u64 ^ T::DOMAINS[3],
+        );
         let perm = &mut self.scratch[..scratch_len(n)];
         Permutation::new(n, (h >> 32) as u32).fill(perm);
         for (t, v) in out.iter_mut().enumerate() {

@@ -295,6 +295,18 @@ impl RgbParam {
     }
 }
 
+/// The message for a component name that is not among `infos`:
+/// `unknown WHAT "NAME"; did you mean "…"? (known: a, b, …)`, the suggestion
+/// only where a known name is near ([`crate::suggest::did_you_mean`]).
+pub fn unknown_component(what: &str, name: &str, infos: &[ComponentInfo]) -> String {
+    let names: Vec<&str> = infos.iter().map(|i| i.name).collect();
+    format!(
+        "unknown {what} \"{name}\"{} (known: {})",
+        crate::suggest::did_you_mean(name, names.iter().copied()),
+        names.join(", ")
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -334,16 +346,4 @@ mod tests {
         assert_eq!(C.read(&empty).unwrap(), Rgb::new(0.5, 0.5, 0.5));
         assert_eq!(C.listed_as("rgb texture").decl().ty, "rgb texture");
     }
-}
-
-/// The message for a component name that is not among `infos`:
-/// `unknown WHAT "NAME"; did you mean "…"? (known: a, b, …)`, the suggestion
-/// only where a known name is near ([`crate::suggest::did_you_mean`]).
-pub fn unknown_component(what: &str, name: &str, infos: &[ComponentInfo]) -> String {
-    let names: Vec<&str> = infos.iter().map(|i| i.name).collect();
-    format!(
-        "unknown {what} \"{name}\"{} (known: {})",
-        crate::suggest::did_you_mean(name, names.iter().copied()),
-        names.join(", ")
-    )
 }

@@ -51,7 +51,6 @@
 //! ```
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
-#![forbid(unsafe_code)]
 
 pub mod backend;
 pub mod cache;

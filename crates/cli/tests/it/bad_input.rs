@@ -697,7 +697,11 @@ fn pbrt_v4_unknown_named_spectrum_is_located() {
     let o = nyquist(d.path(), &scene, &[]);
     assert_fails(
         &o,
-        &["scene.pbrt:7:", "unknown named spectrum", "did you mean \"metal-Au-eta\""],
+        &[
+            "scene.pbrt:7:",
+            "unknown named spectrum",
+            "did you mean \"metal-Au-eta\"",
+        ],
     );
 }
 
@@ -716,7 +720,11 @@ fn pbrt_v4_conductor_with_both_reflectance_and_eta() {
 #[test]
 fn pbrt_version_out_of_range_on_the_command_line() {
     let d = tmp();
-    let o = nyquist(d.path(), &world(r#"Shape "sphere""#), &["--pbrt-version", "5"]);
+    let o = nyquist(
+        d.path(),
+        &world(r#"Shape "sphere""#),
+        &["--pbrt-version", "5"],
+    );
     assert_fails(&o, &["--pbrt-version"]);
 }
 

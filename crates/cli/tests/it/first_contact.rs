@@ -59,10 +59,27 @@ fn list_overview_is_short_and_wrapped_to_the_width() {
     }
     // Names and one line of doc each (at most two at 60 columns), no parameters:
     // far shorter than the old 289-line dump of ~60 components with their parameters.
-    let components: usize = ["samplers", "filters", "integrators", "shapes", "materials", "textures", "lights", "cameras", "film", "media"]
-        .iter()
-        .map(|c| nyquist_env(&["list", c], &[("COLUMNS", "60")]).1.lines().filter(|l| l.starts_with("  ") && !l.starts_with("    ")).count())
-        .sum();
+    let components: usize = [
+        "samplers",
+        "filters",
+        "integrators",
+        "shapes",
+        "materials",
+        "textures",
+        "lights",
+        "cameras",
+        "film",
+        "media",
+    ]
+    .iter()
+    .map(|c| {
+        nyquist_env(&["list", c], &[("COLUMNS", "60")])
+            .1
+            .lines()
+            .filter(|l| l.starts_with("  ") && !l.starts_with("    "))
+            .count()
+    })
+    .sum();
     assert!(components > 40, "{components} components");
     assert!(
         out.lines().count() <= 3 * components,
@@ -188,7 +205,9 @@ fn only_required_parameters_are_listed_as_required() {
     )
     .unwrap();
     let quad = "[-1 -1 0  1 -1 0  -1 1 0  1 1 0]";
-    let cases: [(&str, &str, Vec<(&str, String)>); 5] = [
+    // (category, component, its required parameters as (name, scene text)).
+    type Case<'a> = (&'a str, &'a str, Vec<(&'a str, String)>);
+    let cases: [Case; 5] = [
         (
             "shape",
             "trianglemesh",

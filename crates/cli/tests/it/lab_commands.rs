@@ -292,7 +292,11 @@ fn spectrum_of_an_error_image() {
         let v: f64 = l.split(',').nth(2).unwrap().parse().unwrap();
         assert!((v - 1.0).abs() < 0.5, "{l}");
     }
-    assert!(std::fs::read_to_string(&plot).unwrap().contains("cycles per pixel"));
+    assert!(
+        std::fs::read_to_string(&plot)
+            .unwrap()
+            .contains("cycles per pixel")
+    );
     let (code, _, err) = nyquist(&[
         "spectrum",
         "--error",

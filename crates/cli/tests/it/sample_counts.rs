@@ -220,8 +220,7 @@ fn a_study_gives_its_samplers_the_count_render_gives() {
     // Relative paths, run from the study's folder (`nyquist study counts.toml`).
     std::fs::write(
         &study,
-        format!(
-            r#"[study]
+        r#"[study]
 name = "counts"
 title = "Counts"
 [[sampler]]
@@ -231,15 +230,14 @@ name = "stratified"
 id = "s"
 path = "scene.pbrt"
 pbrt_version = 3
-reference = {{ sampler = "jittered", spp = 4 }}
+reference = { sampler = "jittered", spp = 4 }
 [[experiment]]
 id = "e"
 title = "E"
 scene = "s"
 samplers = ["jittered"]
 spp = [2, 8]
-"#
-        ),
+"#,
     )
     .unwrap();
     let out = d.path().join("out");

@@ -22,6 +22,11 @@ fn pbrt_v4_study_loads_and_its_scenes_are_pbrt_v4() {
             return;
         }
         let parsed = nyquist_pbrt::parse_file(&path, &Default::default()).unwrap();
-        assert_eq!(parsed.version, nyquist_pbrt::PbrtVersion::V4, "{}", scene.id);
+        assert_eq!(
+            parsed.version,
+            nyquist_pbrt::PbrtVersion::V4,
+            "{}",
+            scene.id
+        );
     }
 }

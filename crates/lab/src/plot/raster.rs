@@ -54,7 +54,10 @@ impl RgbImage {
         if bytes.len() != 3 * width as usize * height as usize {
             return None;
         }
-        let pixels = bytes.chunks_exact(3).map(|c| Rgb([c[0], c[1], c[2]])).collect();
+        let pixels = bytes
+            .chunks_exact(3)
+            .map(|c| Rgb([c[0], c[1], c[2]]))
+            .collect();
         Some(Self {
             width,
             height,

@@ -126,7 +126,12 @@ fn pbrt_v4_scenes_parse_as_v4() {
         assert!(!s.shapes.is_empty(), "{}", p.display());
         assert_eq!(s.film.kind, "rgb", "{}", p.display());
         // pbrt-v4 has no WorldEnd: no warning about it, and no warning at all here.
-        assert!(parsed.warnings.is_empty(), "{}: {:?}", p.display(), parsed.warnings);
+        assert!(
+            parsed.warnings.is_empty(),
+            "{}: {:?}",
+            p.display(),
+            parsed.warnings
+        );
         // No PixelFilter anywhere: pbrt-v4's Gaussian.
         assert_eq!(s.filter.kind, "gaussian");
         assert_eq!(floats1(&s.filter, "xradius"), 1.5);
@@ -138,7 +143,11 @@ fn pbrt_v4_scenes_parse_as_v4() {
     let text = std::fs::read_to_string(dir.join("cornell-box/nyq-test.pbrt")).unwrap();
     let p = nyquist_pbrt::parse_str(&text, "/elsewhere/c.pbrt", &ParseOptions::default()).unwrap();
     assert_eq!(p.version, PbrtVersion::V4);
-    assert!(matches!(&p.version_reason, VersionReason::Syntax(w, 8) if w == "Film \"rgb\""), "{:?}", p.version_reason);
+    assert!(
+        matches!(&p.version_reason, VersionReason::Syntax(w, 8) if w == "Film \"rgb\""),
+        "{:?}",
+        p.version_reason
+    );
 }
 
 #[test]
@@ -172,7 +181,11 @@ fn pbrt_v4_killeroo_coated_gold_facts() {
     // The disk light 800 above, facing down (ReverseOrientation), rgb L kept.
     let disk = s.shapes.iter().find(|sh| sh.desc.kind == "disk").unwrap();
     assert!(disk.reverse_orientation);
-    assert!(close(disk.object_to_world.point(Vec3::ZERO), Vec3::new(0.0, 0.0, 800.0), 1e-4));
+    assert!(close(
+        disk.object_to_world.point(Vec3::ZERO),
+        Vec3::new(0.0, 0.0, 800.0),
+        1e-4
+    ));
     let al = disk.area_light.as_ref().unwrap();
     assert_eq!(al.kind, "diffuse");
     assert_eq!(data(al, "L"), &ParamData::Rgb(vec![[50.0; 3]]));
@@ -210,8 +223,14 @@ fn pbrt_v4_cornell_box_facts() {
         .find(|m| m.desc.kind == "conductor")
         .map(|m| &m.desc)
         .unwrap();
-    assert_eq!(&spectrum_pairs(silver, "eta")[..2], &[298.75705f32 as f64, 1.519f32 as f64]);
-    assert_eq!(&spectrum_pairs(silver, "k")[..2], &[298.75705f32 as f64, 1.08f32 as f64]);
+    assert_eq!(
+        &spectrum_pairs(silver, "eta")[..2],
+        &[298.75705f32 as f64, 1.519f32 as f64]
+    );
+    assert_eq!(
+        &spectrum_pairs(silver, "k")[..2],
+        &[298.75705f32 as f64, 1.08f32 as f64]
+    );
     assert_eq!(floats1(silver, "roughness"), 0.0025);
     // The quad light: rgb L and a float scale, one-sided.
     let light = s.shapes.iter().find(|sh| sh.area_light.is_some()).unwrap();
@@ -225,7 +244,11 @@ fn pbrt_v4_cornell_box_facts() {
 fn pbrt_v4_veach_mis_and_killeroo_simple_facts() {
     let p = scene("pbrt-v4/veach-mis/nyq-test.pbrt");
     let s = &p.scene;
-    let plates: Vec<_> = s.shapes.iter().filter(|sh| sh.desc.kind == "plymesh").collect();
+    let plates: Vec<_> = s
+        .shapes
+        .iter()
+        .filter(|sh| sh.desc.kind == "plymesh")
+        .collect();
     assert_eq!(plates.len(), 5);
     let rough: Vec<f64> = plates[..4]
         .iter()
@@ -248,7 +271,11 @@ fn pbrt_v4_veach_mis_and_killeroo_simple_facts() {
 
     let p = scene("pbrt-v4/killeroos/nyq-test-simple.pbrt");
     let s = &p.scene;
-    let loops: Vec<_> = s.shapes.iter().filter(|sh| sh.desc.kind == "loopsubdiv").collect();
+    let loops: Vec<_> = s
+        .shapes
+        .iter()
+        .filter(|sh| sh.desc.kind == "loopsubdiv")
+        .collect();
     assert_eq!(loops.len(), 2);
     let kinds: Vec<(&str, f64)> = loops
         .iter()

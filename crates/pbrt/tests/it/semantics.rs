@@ -497,7 +497,10 @@ fn pbrt_v1_materials_pass_through_and_translucent_gets_its_versions_defaults() {
 }
 
 fn param(d: &nyquist_scene::scene_desc::NamedDesc, n: &str) -> Option<ParamData> {
-    d.params.iter().find(|p| p.name == n).map(|p| p.data.clone())
+    d.params
+        .iter()
+        .find(|p| p.name == n)
+        .map(|p| p.data.clone())
 }
 
 #[test]
@@ -510,7 +513,10 @@ fn pbrt_v4_syntax_decides_the_version() {
     // pbrt-v4 syntax anywhere wins over pbrt-v3 syntax before it.
     assert_eq!(
         v("Integrator \"path\"\nFilm \"rgb\"\nWorldBegin\n"),
-        (PbrtVersion::V4, VersionReason::Syntax("Film \"rgb\"".into(), 2))
+        (
+            PbrtVersion::V4,
+            VersionReason::Syntax("Film \"rgb\"".into(), 2)
+        )
     );
     assert_eq!(
         v("WorldBegin\nShape \"sphere\" \"bool b\" [ false ]\n").0,
@@ -525,7 +531,10 @@ fn pbrt_v4_syntax_decides_the_version() {
     );
     assert_eq!(
         v("ColorSpace \"srgb\"\nWorldBegin\n"),
-        (PbrtVersion::V4, VersionReason::Syntax("ColorSpace".into(), 1))
+        (
+            PbrtVersion::V4,
+            VersionReason::Syntax("ColorSpace".into(), 1)
+        )
     );
     // A material name is only v4 syntax as a type, not as a texture name.
     assert_eq!(
@@ -557,22 +566,47 @@ fn pbrt_v4_defaults() {
         ],
         ["rgb", "zsobol", "gaussian", "volpath", "diffuse"]
     );
-    assert_eq!(param(&s.film, "xresolution"), Some(ParamData::Int(vec![1280])));
-    assert_eq!(param(&s.film, "yresolution"), Some(ParamData::Int(vec![720])));
-    assert_eq!(param(&s.sampler, "pixelsamples"), Some(ParamData::Int(vec![16])));
+    assert_eq!(
+        param(&s.film, "xresolution"),
+        Some(ParamData::Int(vec![1280]))
+    );
+    assert_eq!(
+        param(&s.film, "yresolution"),
+        Some(ParamData::Int(vec![720]))
+    );
+    assert_eq!(
+        param(&s.sampler, "pixelsamples"),
+        Some(ParamData::Int(vec![16]))
+    );
     assert_eq!(param(&s.filter, "sigma"), Some(ParamData::Float(vec![0.5])));
-    assert_eq!(param(&s.integrator, "maxdepth"), Some(ParamData::Int(vec![5])));
+    assert_eq!(
+        param(&s.integrator, "maxdepth"),
+        Some(ParamData::Int(vec![5]))
+    );
     // A filter named without parameters gets pbrt-v4's, not the renderer's.
     let s = parse_as(
         "PixelFilter \"gaussian\" \"float xradius\" [2]\nSampler \"pmj02bn\"\nWorldBegin\n",
         Some(PbrtVersion::V4),
     )
     .scene;
-    assert_eq!(param(&s.filter, "xradius"), Some(ParamData::Float(vec![2.0])));
-    assert_eq!(param(&s.filter, "yradius"), Some(ParamData::Float(vec![1.5])));
-    assert_eq!(param(&s.sampler, "pixelsamples"), Some(ParamData::Int(vec![16])));
+    assert_eq!(
+        param(&s.filter, "xradius"),
+        Some(ParamData::Float(vec![2.0]))
+    );
+    assert_eq!(
+        param(&s.filter, "yradius"),
+        Some(ParamData::Float(vec![1.5]))
+    );
+    assert_eq!(
+        param(&s.sampler, "pixelsamples"),
+        Some(ParamData::Int(vec![16]))
+    );
     // ... and a pbrt-v3 file keeps the renderer's defaults.
-    let s = parse_as("PixelFilter \"gaussian\"\nWorldBegin\n", Some(PbrtVersion::V3)).scene;
+    let s = parse_as(
+        "PixelFilter \"gaussian\"\nWorldBegin\n",
+        Some(PbrtVersion::V3),
+    )
+    .scene;
     assert!(!s.filter.params.contains("sigma"));
 }
 
@@ -604,9 +638,15 @@ fn pbrt_v4_light_units_attributes_and_media() {
     };
     let y = 0.212671 * bb[0][0] + 0.715160 * bb[0][1] + 0.072169 * bb[0][2];
     assert!((y - 1.0).abs() < 0.01 && bb[0][0] > bb[0][2], "{bb:?}");
-    assert_eq!(param(&s.lights[0].desc, "scale"), Some(ParamData::Float(vec![3.0])));
+    assert_eq!(
+        param(&s.lights[0].desc, "scale"),
+        Some(ParamData::Float(vec![3.0]))
+    );
     // rgb stays; spots get pbrt-v4's smoothstep falloff.
-    assert_eq!(param(&s.lights[1].desc, "I"), Some(ParamData::Rgb(vec![[1.0, 2.0, 3.0]])));
+    assert_eq!(
+        param(&s.lights[1].desc, "I"),
+        Some(ParamData::Rgb(vec![[1.0, 2.0, 3.0]]))
+    );
     assert_eq!(
         param(&s.lights[1].desc, "falloff"),
         Some(ParamData::Str(vec!["smoothstep".into()]))
@@ -619,7 +659,11 @@ fn pbrt_v4_light_units_attributes_and_media() {
         assert!((c - 1.0).abs() < 0.01, "{w:?}");
     }
     // Attribute "shape" defaults apply inside its block only; the file's own value wins.
-    let radii: Vec<Option<ParamData>> = s.shapes.iter().map(|sh| param(&sh.desc, "radius")).collect();
+    let radii: Vec<Option<ParamData>> = s
+        .shapes
+        .iter()
+        .map(|sh| param(&sh.desc, "radius"))
+        .collect();
     assert_eq!(
         radii,
         [
@@ -630,13 +674,22 @@ fn pbrt_v4_light_units_attributes_and_media() {
     );
     assert_eq!(s.media.len(), 1);
     // A medium's blackbody Le gets the same units as a light's.
-    assert!(matches!(param(&s.media[0].desc, "Le"), Some(ParamData::Rgb(_))));
+    assert!(matches!(
+        param(&s.media[0].desc, "Le"),
+        Some(ParamData::Rgb(_))
+    ));
     assert_eq!(s.camera_medium.as_deref(), Some("smoke"));
     let mi = s.shapes[0].medium_interface.as_ref().unwrap();
-    assert_eq!((mi.inside.as_deref(), mi.outside.as_deref()), (Some("smoke"), None));
+    assert_eq!(
+        (mi.inside.as_deref(), mi.outside.as_deref()),
+        (Some("smoke"), None)
+    );
     // Outside the attribute block the camera's interface ("" "smoke") is back.
     let mi = s.shapes[2].medium_interface.as_ref().unwrap();
-    assert_eq!((mi.inside.as_deref(), mi.outside.as_deref()), (None, Some("smoke")));
+    assert_eq!(
+        (mi.inside.as_deref(), mi.outside.as_deref()),
+        (None, Some("smoke"))
+    );
 }
 
 #[test]
@@ -664,7 +717,11 @@ fn imagemaps_without_a_filter_get_ewa_as_in_pbrt_v1_to_v3() {
     // pbrt-v4's own default is bilinear.
     let p = parse_as(text, Some(PbrtVersion::V4));
     assert_eq!(
-        p.scene.textures[0].desc.params.find("filter").map(|q| q.data.clone()),
+        p.scene.textures[0]
+            .desc
+            .params
+            .find("filter")
+            .map(|q| q.data.clone()),
         Some(ParamData::Str(vec!["bilinear".into()]))
     );
 }

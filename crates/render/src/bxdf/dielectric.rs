@@ -218,8 +218,8 @@ impl DielectricBxdf {
             let denom = (wi.dot(wm) + wo.dot(wm) / etap).powi(2);
             let dwm_dwi = wi.dot(wm).abs() / denom;
             let pdf = d.pdf(wo, wm) * dwm_dwi * pt / (pr + pt);
-            let mut ft = t * d.d(wm) * d.g(wo, wi)
-                * (wi.dot(wm) * wo.dot(wm) / (wi.z * wo.z * denom)).abs();
+            let mut ft =
+                t * d.d(wm) * d.g(wo, wi) * (wi.dot(wm) * wo.dot(wm) / (wi.z * wo.z * denom)).abs();
             if mode == Mode::Radiance {
                 ft /= etap * etap;
             }
@@ -376,11 +376,21 @@ mod tests {
                 let n = 20000;
                 for _ in 0..n {
                     let u = [rng.uniform_f32(), rng.uniform_f32()];
-                    if let Some(s) = b.sample(wo, rng.uniform_f32(), u, Mode::Importance, ReflTrans::ALL) {
+                    if let Some(s) =
+                        b.sample(wo, rng.uniform_f32(), u, Mode::Importance, ReflTrans::ALL)
+                    {
                         let f = b.f(wo, s.wi, Mode::Importance);
                         let p = b.pdf(wo, s.wi, ReflTrans::ALL);
-                        assert!((f.r - s.f.r).abs() <= 1e-3 * (1.0 + f.r), "f {f:?} vs {:?}", s.f);
-                        assert!((p - s.pdf).abs() <= 1e-3 * (1.0 + p), "pdf {p} vs {}", s.pdf);
+                        assert!(
+                            (f.r - s.f.r).abs() <= 1e-3 * (1.0 + f.r),
+                            "f {f:?} vs {:?}",
+                            s.f
+                        );
+                        assert!(
+                            (p - s.pdf).abs() <= 1e-3 * (1.0 + p),
+                            "pdf {p} vs {}",
+                            s.pdf
+                        );
                         total += (s.f.r * s.wi.z.abs() / s.pdf) as f64;
                     }
                 }
@@ -395,16 +405,22 @@ mod tests {
     fn smooth_dielectric_splits_by_fresnel() {
         let b = DielectricBxdf::new(1.5, TrowbridgeReitz::new(0.0, 0.0));
         let wo = Vec3::new(0.0, 0.0, 1.0);
-        let r = b.sample(wo, 0.01, [0.5, 0.5], Mode::Radiance, ReflTrans::ALL).unwrap();
+        let r = b
+            .sample(wo, 0.01, [0.5, 0.5], Mode::Radiance, ReflTrans::ALL)
+            .unwrap();
         assert_eq!(r.wi, Vec3::new(0.0, 0.0, 1.0));
         assert!((r.pdf - 0.04).abs() < 1e-6);
-        let t = b.sample(wo, 0.5, [0.5, 0.5], Mode::Radiance, ReflTrans::ALL).unwrap();
+        let t = b
+            .sample(wo, 0.5, [0.5, 0.5], Mode::Radiance, ReflTrans::ALL)
+            .unwrap();
         assert!((t.wi.z + 1.0).abs() < 1e-6);
         // Radiance is divided by η² on the way in: f cos / pdf = 1/2.25.
         assert!((t.f.r * t.wi.z.abs() / t.pdf - 1.0 / 2.25).abs() < 1e-5);
         // Total internal reflection from inside at grazing angles.
         let wo_in = Vec3::new(0.8, 0.0, -0.6);
-        let s = b.sample(wo_in, 0.99, [0.5, 0.5], Mode::Radiance, ReflTrans::ALL).unwrap();
+        let s = b
+            .sample(wo_in, 0.99, [0.5, 0.5], Mode::Radiance, ReflTrans::ALL)
+            .unwrap();
         assert!(s.wi.z < 0.0 && s.sampled & flags::REFLECTION != 0);
     }
 }

@@ -178,9 +178,7 @@ pub(crate) fn hg_p(wo: Vec3, wi: Vec3, g: f32) -> f32 {
 }
 
 fn hash_dir(v: Vec3) -> u64 {
-    mix64(
-        ((v.x.to_bits() as u64) << 32 | v.y.to_bits() as u64) ^ mix64(v.z.to_bits() as u64 + 1),
-    )
+    mix64(((v.x.to_bits() as u64) << 32 | v.y.to_bits() as u64) ^ mix64(v.z.to_bits() as u64 + 1))
 }
 
 fn rng_for(a: u64, b: u64) -> Pcg32 {
@@ -188,7 +186,8 @@ fn rng_for(a: u64, b: u64) -> Pcg32 {
 }
 
 fn uniform(rng: &mut Pcg32) -> f32 {
-    rng.uniform_f32().min(nyquist_sampling::rng::ONE_MINUS_EPSILON_F32)
+    rng.uniform_f32()
+        .min(nyquist_sampling::rng::ONE_MINUS_EPSILON_F32)
 }
 
 impl LayeredBxdf {
@@ -289,8 +288,7 @@ impl LayeredBxdf {
                         f += beta
                             * self.albedo
                             * wis.f
-                            * (hg_p(-w, -wis.wi, self.g) * wt * tr(zp - exit_z, wis.wi)
-                                / wis.pdf);
+                            * (hg_p(-w, -wis.wi, self.g) * wt * tr(zp - exit_z, wis.wi) / wis.pdf);
                         let (pwi, pp) = sample_hg(-w, self.g, [uniform(r), uniform(r)]);
                         if pp == 0.0 || pwi.z == 0.0 {
                             continue;
@@ -396,8 +394,7 @@ impl LayeredBxdf {
         let mut specular_path = first.sampled & flags::SPECULAR != 0;
         let mut rng = rng_for(
             hash_dir(wo),
-            mix64(((uc.to_bits() as u64) << 32) | u[0].to_bits() as u64)
-                ^ (u[1].to_bits() as u64),
+            mix64(((uc.to_bits() as u64) << 32) | u[0].to_bits() as u64) ^ (u[1].to_bits() as u64),
         );
         let r = &mut rng;
         let mut f = first.f * first.wi.z.abs();
@@ -439,7 +436,13 @@ impl LayeredBxdf {
                 f *= tr(thick, w);
             }
             let interface = if z == 0.0 { base } else { top };
-            let bs = interface.sample(-w, uniform(r), [uniform(r), uniform(r)], mode, ReflTrans::ALL)?;
+            let bs = interface.sample(
+                -w,
+                uniform(r),
+                [uniform(r), uniform(r)],
+                mode,
+                ReflTrans::ALL,
+            )?;
             f *= bs.f;
             pdf *= bs.pdf;
             specular_path &= bs.sampled & flags::SPECULAR != 0;
@@ -514,9 +517,13 @@ impl LayeredBxdf {
                 };
                 if t_if.is_specular() {
                     sum += r_if.pdf(-wos.wi, -wis.wi, ReflTrans::ALL);
-                } else if let Some(rs) =
-                    r_if.sample(-wos.wi, uniform(r), [uniform(r), uniform(r)], mode, ReflTrans::ALL)
-                {
+                } else if let Some(rs) = r_if.sample(
+                    -wos.wi,
+                    uniform(r),
+                    [uniform(r), uniform(r)],
+                    mode,
+                    ReflTrans::ALL,
+                ) {
                     if r_if.is_specular() {
                         sum += t_if.pdf(-rs.wi, wi, ReflTrans::ALL);
                     } else {
@@ -529,8 +536,13 @@ impl LayeredBxdf {
             } else {
                 // Transmission through both interfaces.
                 let (to, ti) = (top, base);
-                let Some(wos) = to.sample(wo, uniform(r), [uniform(r), uniform(r)], mode, ReflTrans::ALL)
-                else {
+                let Some(wos) = to.sample(
+                    wo,
+                    uniform(r),
+                    [uniform(r), uniform(r)],
+                    mode,
+                    ReflTrans::ALL,
+                ) else {
                     continue;
                 };
                 if wos.sampled & flags::REFLECTION != 0 {
@@ -553,7 +565,9 @@ impl LayeredBxdf {
                 } else if ti.is_specular() {
                     sum += to.pdf(wo, -wis.wi, ReflTrans::ALL);
                 } else {
-                    sum += 0.5 * (to.pdf(wo, -wis.wi, ReflTrans::ALL) + ti.pdf(-wos.wi, wi, ReflTrans::ALL));
+                    sum += 0.5
+                        * (to.pdf(wo, -wis.wi, ReflTrans::ALL)
+                            + ti.pdf(-wos.wi, wi, ReflTrans::ALL));
                 }
             }
         }
@@ -616,7 +630,10 @@ mod tests {
                 assert!(a < 1.0 && c < 1.0, "{a} {c}");
                 // The glossy coat's own peak is missed by cosine sampling of
                 // f: compare loosely, and tightly for the diffuse part.
-                assert!((a - c).abs() < 0.05 + 0.1 * a, "alpha {alpha} wo {wo}: sample {a} vs f {c}");
+                assert!(
+                    (a - c).abs() < 0.05 + 0.1 * a,
+                    "alpha {alpha} wo {wo}: sample {a} vs f {c}"
+                );
             }
         }
     }

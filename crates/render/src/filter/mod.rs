@@ -53,12 +53,20 @@ pub trait Filter: Send + Sync + std::fmt::Debug {
 
 /// `xwidth` with default `r`.
 const fn xwidth(r: f32) -> FloatParam {
-    FloatParam::new("xwidth", r, "radius in x, in pixels (pbrt's xwidth; pbrt-v4: xradius)")
+    FloatParam::new(
+        "xwidth",
+        r,
+        "radius in x, in pixels (pbrt's xwidth; pbrt-v4: xradius)",
+    )
 }
 
 /// `ywidth` with default `r`.
 const fn ywidth(r: f32) -> FloatParam {
-    FloatParam::new("ywidth", r, "radius in y, in pixels (pbrt's ywidth; pbrt-v4: yradius)")
+    FloatParam::new(
+        "ywidth",
+        r,
+        "radius in y, in pixels (pbrt's ywidth; pbrt-v4: yradius)",
+    )
 }
 
 /// The radii of each filter (pbrt's defaults).
@@ -182,7 +190,11 @@ pub const MAX_FILTER_RADIUS: f32 = 64.0;
 /// Creates the filter `desc.kind` from pbrt-named parameters; unknown
 /// parameters and unknown filters are errors located at the directive.
 pub fn create_filter(desc: &NamedDesc) -> Result<Box<dyn Filter>, ParamError> {
-    let kind = if desc.kind == "lanczos" { "sinc" } else { desc.kind.as_str() };
+    let kind = if desc.kind == "lanczos" {
+        "sinc"
+    } else {
+        desc.kind.as_str()
+    };
     let info = filter_infos()
         .iter()
         .find(|i| i.name == kind)

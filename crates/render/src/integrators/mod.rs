@@ -141,11 +141,18 @@ const LIGHTSAMPLER: ParamDoc = ParamDoc::optional(
     "lightsampler",
     "string",
     "pbrt-v4's name of the light choice, read as lightsamplestrategy (bvh as spatial)",
-);const REGULARIZE: BoolParam = BoolParam::new("regularize", false, "pbrt-v4: accepted, no effect");
-const SAMPLELIGHTS: BoolParam =
-    BoolParam::new("samplelights", true, "pbrt-v4 simplepath: accepted, lights are always sampled");
-const SAMPLEBSDF: BoolParam =
-    BoolParam::new("samplebsdf", true, "pbrt-v4 simplepath: accepted, the BSDF is always sampled");
+);
+const REGULARIZE: BoolParam = BoolParam::new("regularize", false, "pbrt-v4: accepted, no effect");
+const SAMPLELIGHTS: BoolParam = BoolParam::new(
+    "samplelights",
+    true,
+    "pbrt-v4 simplepath: accepted, lights are always sampled",
+);
+const SAMPLEBSDF: BoolParam = BoolParam::new(
+    "samplebsdf",
+    true,
+    "pbrt-v4 simplepath: accepted, the BSDF is always sampled",
+);
 const LIGHTSAMPLESTRATEGY: ParamDoc = ParamDoc::derived(
     "lightsamplestrategy",
     "string",
@@ -199,18 +206,23 @@ fn light_strategy(
 ) -> Result<Option<LightStrategyKind>, RenderError> {
     let (param, name) = if p.contains(LIGHTSAMPLESTRATEGY.name) {
         p.mark_used(LIGHTSAMPLER.name);
-        (LIGHTSAMPLESTRATEGY.name, p.string(LIGHTSAMPLESTRATEGY.name, "")?)
+        (
+            LIGHTSAMPLESTRATEGY.name,
+            p.string(LIGHTSAMPLESTRATEGY.name, "")?,
+        )
     } else if p.contains(LIGHTSAMPLER.name) {
         (LIGHTSAMPLER.name, p.string(LIGHTSAMPLER.name, "bvh")?)
     } else {
         return Ok(None);
     };
-    LightStrategyKind::from_name(&name).map(Some).ok_or_else(|| {
-        RenderError::from(p.error_at(
-            param,
-            format!("unknown light sample strategy \"{name}\" (uniform, power, spatial, bvh)"),
-        ))
-    })
+    LightStrategyKind::from_name(&name)
+        .map(Some)
+        .ok_or_else(|| {
+            RenderError::from(p.error_at(
+                param,
+                format!("unknown light sample strategy \"{name}\" (uniform, power, spatial, bvh)"),
+            ))
+        })
 }
 
 fn max_depth(desc: &NamedDesc, decl: &IntParam) -> Result<u32, RenderError> {

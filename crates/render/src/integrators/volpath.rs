@@ -89,7 +89,11 @@ impl Scatter<'_> {
                     return None;
                 }
                 let w = s.f * (s.wi.dot(b.shading_normal()).abs() / s.pdf);
-                let p = if s.proportional { b.pdf(wo, s.wi, bf) } else { s.pdf };
+                let p = if s.proportional {
+                    b.pdf(wo, s.wi, bf)
+                } else {
+                    s.pdf
+                };
                 Some((s.wi, w, p))
             }
             Scatter::Phase(g) => {

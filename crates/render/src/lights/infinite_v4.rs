@@ -154,7 +154,11 @@ impl Light for EqualAreaInfiniteLight {
                 sum[c] += t[c] as f64;
             }
         }
-        let mean = Rgb::new((sum[0] / n) as f32, (sum[1] / n) as f32, (sum[2] / n) as f32);
+        let mean = Rgb::new(
+            (sum[0] / n) as f32,
+            (sum[1] / n) as f32,
+            (sum[2] / n) as f32,
+        );
         self.scale * mean * (std::f32::consts::PI * scene_radius * scene_radius)
     }
     fn sample_li(&self, _p: Vec3, u: [f32; 2]) -> Option<LightSample> {
@@ -188,7 +192,10 @@ mod tests {
             let d = equal_area_square_to_sphere(p);
             assert!((d.length() - 1.0).abs() < 1e-5);
             let q = equal_area_sphere_to_square(d);
-            assert!((q[0] - p[0]).abs() < 1e-4 && (q[1] - p[1]).abs() < 1e-4, "{p:?} {q:?}");
+            assert!(
+                (q[0] - p[0]).abs() < 1e-4 && (q[1] - p[1]).abs() < 1e-4,
+                "{p:?} {q:?}"
+            );
         }
         // Equal area: the fraction of uniform square points with z > 0.5
         // equals the sphere's (1 - 0.5) / 2 = 0.25.

@@ -143,18 +143,18 @@ const ILLUMINANCE: ParamDoc = ParamDoc::optional(
     "float",
     "pbrt-v4: scale L to this irradiance at normal incidence",
 );
-const INFINITE_ILLUMINANCE: ParamDoc = ParamDoc::optional(
-    "illuminance",
-    "float",
-    "pbrt-v4: accepted, no effect",
-);
+const INFINITE_ILLUMINANCE: ParamDoc =
+    ParamDoc::optional("illuminance", "float", "pbrt-v4: accepted, no effect");
 const INFINITE_FILENAME: ParamDoc = ParamDoc::optional(
     "filename",
     "string",
     "pbrt-v4: square equal-area octahedral EXR/PNG map (importance sampled)",
 );
-const PORTAL: ParamDoc =
-    ParamDoc::optional("portal", "point3[4]", "pbrt-v4: accepted, ignored (warning)");
+const PORTAL: ParamDoc = ParamDoc::optional(
+    "portal",
+    "point3[4]",
+    "pbrt-v4: accepted, ignored (warning)",
+);
 const AREA_FILENAME: ParamDoc = ParamDoc::optional(
     "filename",
     "string",
@@ -246,7 +246,6 @@ fn scale(p: &ParamSet) -> Result<Rgb, RenderError> {
     Ok(SCALE.read(p)?)
 }
 
-
 /// pbrt-v4's `power` (W, photometric: the luminance-1 spectrum's units) of
 /// a light: the factor that makes its emitted power `power` given the
 /// power `k_e` it emits at scale 1, or 1 if `power` is absent.
@@ -258,7 +257,10 @@ fn power_factor(p: &ParamSet, colour: Rgb, k_e: f32) -> Result<f32, RenderError>
     let k = k_e * colour.luminance();
     if !(k > 0.0 && k.is_finite()) {
         return Err(p
-            .error_at("power", "\"power\" cannot be met: the light emits nothing at scale 1")
+            .error_at(
+                "power",
+                "\"power\" cannot be met: the light emits nothing at scale 1",
+            )
             .into());
     }
     Ok(phi / k)
@@ -319,10 +321,7 @@ pub fn create_light(
                 }
             };
             // pbrt-v4: power = I 2π (1 − ½(cos_start + cos_end)).
-            let (c0, c1) = (
-                (cone - delta).to_radians().cos(),
-                cone.to_radians().cos(),
-            );
+            let (c0, c1) = ((cone - delta).to_radians().cos(), cone.to_radians().cos());
             let k_e = 2.0 * std::f32::consts::PI * (1.0 - 0.5 * (c0 + c1));
             let i = i * scale(p)? * power_factor(p, i, k_e)?;
             let dir = t.vector(to - from).try_normalize().ok_or_else(|| {
@@ -353,14 +352,20 @@ pub fn create_light(
             // pbrt-v4: a square equal-area octahedral map.
             if p.contains("L") {
                 return Err(p
-                    .error_at("L", "infinite light: give either \"L\" or \"filename\", not both")
+                    .error_at(
+                        "L",
+                        "infinite light: give either \"L\" or \"filename\", not both",
+                    )
                     .into());
             }
             let n = nsamples(p)?;
             let s = scale(p)?;
             if p.contains("portal") {
                 p.mark_used("portal");
-                warnings.push(warn_at(&loc, "infinite light: \"portal\" is not supported and is ignored"));
+                warnings.push(warn_at(
+                    &loc,
+                    "infinite light: \"portal\" is not supported and is ignored",
+                ));
             }
             let _ = p.float("illuminance", -1.0)?;
             let path = p.filename("filename")?.expect("present");
@@ -446,7 +451,10 @@ impl AreaLightSettings {
             Some(path) => {
                 if p.contains("L") {
                     return Err(p
-                        .error_at("L", "AreaLightSource: give either \"L\" or \"filename\", not both")
+                        .error_at(
+                            "L",
+                            "AreaLightSource: give either \"L\" or \"filename\", not both",
+                        )
                         .into());
                 }
                 let img = crate::image_io::read_image(&path).map_err(|e| {

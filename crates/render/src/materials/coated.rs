@@ -84,7 +84,11 @@ impl Material for CoatedDiffuse {
         let mut b = frame(si);
         let r = self.reflectance.evaluate(ctx).map(|c| c.clamp(0.0, 1.0));
         let top = DielectricBxdf::new(self.eta, self.roughness.at(ctx));
-        b.add(Bxdf::Layered(self.slab.lobe(top, LayerBase::Diffuse(r), ctx)));
+        b.add(Bxdf::Layered(self.slab.lobe(
+            top,
+            LayerBase::Diffuse(r),
+            ctx,
+        )));
         Some(b)
     }
 }

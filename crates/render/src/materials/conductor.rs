@@ -30,7 +30,9 @@ impl Conductor {
 impl Material for Conductor {
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
-        b.add(Bxdf::Conductor(self.index.lobe(self.roughness.at(ctx), ctx)));
+        b.add(Bxdf::Conductor(
+            self.index.lobe(self.roughness.at(ctx), ctx),
+        ));
         Some(b)
     }
 }

@@ -55,7 +55,10 @@ impl Glass {
                 return Err(p
                     .error_at(
                         d.name,
-                        format!("glass: \"{}\" must be a non-negative number, got {r}", d.name),
+                        format!(
+                            "glass: \"{}\" must be a non-negative number, got {r}",
+                            d.name
+                        ),
                     )
                     .into());
             }

@@ -30,7 +30,8 @@ pub struct MixMaterial {
 fn hash_float(si: &SurfaceInteraction) -> f32 {
     let b = |v: f32| v.to_bits() as u64;
     let h = mix64(
-        mix64(b(si.p.x) << 32 | b(si.p.y)) ^ mix64(b(si.p.z) << 32 | b(si.wo.x))
+        mix64(b(si.p.x) << 32 | b(si.p.y))
+            ^ mix64(b(si.p.z) << 32 | b(si.wo.x))
             ^ mix64(b(si.wo.y) << 32 | b(si.wo.z)).rotate_left(17),
     );
     (h >> 40) as f32 / (1u64 << 24) as f32

@@ -63,12 +63,12 @@ pub use conductor::Conductor;
 pub use dielectric::{Dielectric, ThinDielectric};
 pub use diffuse::Diffuse;
 pub use diffuse_transmission::DiffuseTransmission;
-pub use mix::MixMaterial;
 pub use glass::Glass;
 pub use matte::Matte;
 pub use measured::Measured;
 pub use metal::Metal;
 pub use mirror::Mirror;
+pub use mix::MixMaterial;
 pub use plastic::Plastic;
 pub use shinymetal::ShinyMetal;
 pub use substrate::Substrate;
@@ -269,18 +269,23 @@ const fn anisotropic(colours: [ParamDoc; 2], rough: FloatParam) -> [ParamDoc; 8]
 }
 
 /// pbrt-v4's bump map (read as `bumpmap`).
-const DISPLACEMENT: ParamDoc =
-    ParamDoc::optional("displacement", "float texture", "pbrt-v4 bump map (as bumpmap)");
+const DISPLACEMENT: ParamDoc = ParamDoc::optional(
+    "displacement",
+    "float texture",
+    "pbrt-v4 bump map (as bumpmap)",
+);
 const V4_ETA: FloatParam = FloatParam::new(
     "eta",
     1.5,
     "index of refraction; a spectrum is averaged with weight y*D65",
 )
 .listed_as("float or spectrum");
-const V4_ROUGH: FloatParam =
-    FloatParam::new("roughness", 0.0, "microfacet roughness (0: smooth)").listed_as("float texture");
-const V4_UROUGH: ParamDoc = ParamDoc::derived("uroughness", "float texture", "roughness", "along u");
-const V4_VROUGH: ParamDoc = ParamDoc::derived("vroughness", "float texture", "roughness", "along v");
+const V4_ROUGH: FloatParam = FloatParam::new("roughness", 0.0, "microfacet roughness (0: smooth)")
+    .listed_as("float texture");
+const V4_UROUGH: ParamDoc =
+    ParamDoc::derived("uroughness", "float texture", "roughness", "along u");
+const V4_VROUGH: ParamDoc =
+    ParamDoc::derived("vroughness", "float texture", "roughness", "along v");
 const V4_REMAP: BoolParam = BoolParam::new(
     "remaproughness",
     true,
@@ -288,15 +293,24 @@ const V4_REMAP: BoolParam = BoolParam::new(
 );
 const THICKNESS: FloatParam =
     FloatParam::new("thickness", 0.01, "layer thickness").listed_as("float texture");
-const ALBEDO: RgbParam = RgbParam::new("albedo", [0.0; 3], "scattering albedo of the layer's medium")
-    .listed_as("spectrum texture");
-const G: FloatParam = FloatParam::new("g", 0.0, "Henyey-Greenstein asymmetry of the layer's medium")
-    .listed_as("float texture");
+const ALBEDO: RgbParam = RgbParam::new(
+    "albedo",
+    [0.0; 3],
+    "scattering albedo of the layer's medium",
+)
+.listed_as("spectrum texture");
+const G: FloatParam = FloatParam::new(
+    "g",
+    0.0,
+    "Henyey-Greenstein asymmetry of the layer's medium",
+)
+.listed_as("float texture");
 const LAYER_MAXDEPTH: IntParam =
     IntParam::new("maxdepth", 10, "most scattering events per random walk");
 const LAYER_NSAMPLES: IntParam = IntParam::new("nsamples", 1, "random walks per evaluation");
-const V4_REFLECTANCE: RgbParam = RgbParam::new("reflectance", [0.5; 3], "albedo (rgb, spectrum or texture)")
-    .listed_as("spectrum texture");
+const V4_REFLECTANCE: RgbParam =
+    RgbParam::new("reflectance", [0.5; 3], "albedo (rgb, spectrum or texture)")
+        .listed_as("spectrum texture");
 const CONDUCTOR_ETA: ParamDoc = ParamDoc::derived(
     "eta",
     "spectrum texture",
@@ -354,8 +368,12 @@ const CONDUCTOR_DOT_ETA: ParamDoc = ParamDoc::derived(
     "metal-Cu-eta",
     "base real index (relative to the coat)",
 );
-const CONDUCTOR_DOT_K: ParamDoc =
-    ParamDoc::derived("conductor.k", "spectrum texture", "metal-Cu-k", "base absorption");
+const CONDUCTOR_DOT_K: ParamDoc = ParamDoc::derived(
+    "conductor.k",
+    "spectrum texture",
+    "metal-Cu-k",
+    "base absorption",
+);
 const COATED_CONDUCTOR_REFLECTANCE: ParamDoc = ParamDoc::optional(
     "reflectance",
     "spectrum texture",
@@ -371,8 +389,11 @@ const MIX_MATERIALS: ParamDoc =
     ParamDoc::optional("materials", "string[2]", "pbrt-v4: the two named materials");
 const MIX_NAMED1: ParamDoc =
     ParamDoc::optional("namedmaterial1", "string", "pbrt-v3: weighted by amount");
-const MIX_NAMED2: ParamDoc =
-    ParamDoc::optional("namedmaterial2", "string", "pbrt-v3: weighted by 1 - amount");
+const MIX_NAMED2: ParamDoc = ParamDoc::optional(
+    "namedmaterial2",
+    "string",
+    "pbrt-v3: weighted by 1 - amount",
+);
 const MIX_AMOUNT: FloatParam =
     FloatParam::new("amount", 0.5, "mixing weight").listed_as("float texture");
 
@@ -647,10 +668,7 @@ type MaterialPair = (Arc<dyn Material>, Arc<dyn Material>);
 /// The two materials of a `mix`: pbrt-v4's `"string materials" [a b]`
 /// (b chosen with probability `amount`) or pbrt-v3's `namedmaterial1`/
 /// `namedmaterial2` (1 weighted by `amount`), as (first, second).
-fn mix_materials(
-    p: &ParamSet,
-    named: &NamedMaterials,
-) -> Result<MaterialPair, RenderError> {
+fn mix_materials(p: &ParamSet, named: &NamedMaterials) -> Result<MaterialPair, RenderError> {
     let (names, param): (Vec<String>, &str) = if p.contains("materials") {
         let v = match p.find("materials").map(|q| q.data.clone()) {
             Some(nyquist_scene::params::ParamData::Str(v)) => v,

@@ -223,14 +223,20 @@ fn pbrt_v4_mix_chooses_the_second_material_with_probability_amount() {
     let mut w = Vec::new();
     let mut named = NamedMaterials::new();
     for (name, r) in [("black", 0.0), ("white", 1.0)] {
-        let mut d = desc("diffuse", ParamSet::new().with("reflectance", ParamData::Float(vec![r])));
+        let mut d = desc(
+            "diffuse",
+            ParamSet::new().with("reflectance", ParamData::Float(vec![r])),
+        );
         d.name = Some(name.into());
         named.insert(name.into(), create_material(&d, &t, &mut w).unwrap());
     }
     let mix = desc(
         "mix",
         ParamSet::new()
-            .with("materials", ParamData::Str(vec!["black".into(), "white".into()]))
+            .with(
+                "materials",
+                ParamData::Str(vec!["black".into(), "white".into()]),
+            )
             .with("amount", ParamData::Float(vec![0.3])),
     );
     let m = create_material_with(&mix, &t, &named, &mut w).unwrap();
@@ -261,10 +267,16 @@ fn pbrt_v4_mix_chooses_the_second_material_with_probability_amount() {
     // An unknown name is an error at the parameter.
     let bad = desc(
         "mix",
-        ParamSet::new().with("materials", ParamData::Str(vec!["black".into(), "grey".into()])),
+        ParamSet::new().with(
+            "materials",
+            ParamData::Str(vec!["black".into(), "grey".into()]),
+        ),
     );
     let e = create_material_with(&bad, &t, &named, &mut w).unwrap_err();
-    assert!(e.to_string().contains("unknown named material \"grey\""), "{e}");
+    assert!(
+        e.to_string().contains("unknown named material \"grey\""),
+        "{e}"
+    );
 }
 
 #[test]
@@ -273,7 +285,9 @@ fn pbrt_v4_conductor_defaults_to_fitted_copper() {
     let m = create_material(&desc("conductor", ParamSet::new()), &t, &mut Vec::new()).unwrap();
     let b = m.bsdf(&si(), &TextureEvalContext::default()).unwrap();
     // Smooth (roughness 0): a mirror whose normal-incidence colour is copper's.
-    let s = b.sample(Vec3::Z, 0.5, [0.5, 0.5], crate::bxdf::flags::ALL).unwrap();
+    let s = b
+        .sample(Vec3::Z, 0.5, [0.5, 0.5], crate::bxdf::flags::ALL)
+        .unwrap();
     let f0 = s.f * s.wi.z;
     assert!(f0.r > f0.g && f0.g > f0.b && f0.r > 0.9, "{f0:?}");
 }

@@ -2,17 +2,16 @@
 //! `remaproughness`), indices of refraction given as a float or a spectrum,
 //! and conductor indices (η, k) given as spectra, RGB or a reflectance.
 
+use nyquist_scene::Rgb;
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::spectra::{self, Spectrum};
-use nyquist_scene::Rgb;
 
 use crate::bxdf::{ConductorBxdf, TrowbridgeReitz, roughness_to_alpha_v4};
 use crate::error::RenderError;
 use crate::textures::{
-    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable, float_param, reflectance_param,
-    spectrum_param,
+    FloatTexture, SpectrumTexture, TextureEvalContext, TextureTable, float_param,
+    reflectance_param, spectrum_param,
 };
-
 
 /// `[prefix]roughness` / `[prefix]uroughness` / `[prefix]vroughness` and
 /// `remaproughness`.
@@ -69,7 +68,10 @@ pub(crate) fn eta_param(p: &ParamSet, name: &str, default: f32) -> Result<f32, R
     };
     if !(eta.is_finite() && eta > 0.0) {
         return Err(p
-            .error_at(name, format!("index of refraction \"{name}\" must be positive, got {eta}"))
+            .error_at(
+                name,
+                format!("index of refraction \"{name}\" must be positive, got {eta}"),
+            )
             .into());
     }
     Ok(eta)
@@ -87,10 +89,7 @@ pub(crate) enum ConductorIndex {
         outside: f32,
     },
     /// pbrt-v4's `reflectance`: η = 1, k = 2√r/√(1−r) (relative to the outside index).
-    Reflectance {
-        r: SpectrumTexture,
-        outside: f32,
-    },
+    Reflectance { r: SpectrumTexture, outside: f32 },
 }
 
 impl ConductorIndex {

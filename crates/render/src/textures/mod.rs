@@ -287,7 +287,9 @@ pub fn reflectance_param(
     table: &TextureTable,
 ) -> Result<SpectrumTexture, RenderError> {
     if params.is_spectrum(name) {
-        return Ok(Arc::new(ConstantTexture(params.rgb_reflectance(name, default)?)));
+        return Ok(Arc::new(ConstantTexture(
+            params.rgb_reflectance(name, default)?,
+        )));
     }
     spectrum_param(params, name, default, table)
 }

@@ -88,7 +88,10 @@ fn materials_are_created_from_their_declarations() {
             name: Some(name.into()),
             desc: NamedDesc::new("diffuse"),
         };
-        named.insert(name.into(), create_material(&d, &t, &mut Vec::new()).unwrap());
+        named.insert(
+            name.into(),
+            create_material(&d, &t, &mut Vec::new()).unwrap(),
+        );
     }
     same("material", material_infos(), |i, mut ps| {
         if i.name == "mix" {

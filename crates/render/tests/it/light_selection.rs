@@ -124,7 +124,9 @@ fn path_defaults_to_spatial_up_to_64_lights_and_rejects_unknown_strategies() {
         .unwrap();
     assert_eq!(
         p.default,
-        nyquist_render::nyquist_scene::info::ParamDefault::Derived("spatial up to 64 lights, power above")
+        nyquist_render::nyquist_scene::info::ParamDefault::Derived(
+            "spatial up to 64 lights, power above"
+        )
     );
     use nyquist_render::lights::LightStrategyKind;
     assert_eq!(LightStrategyKind::automatic(1), LightStrategyKind::Spatial);

@@ -57,20 +57,40 @@ fn check(
 
 fn assert_within(c: Option<BlockComparison>, mean: f64, l1: f64) {
     if let Some(c) = c {
-        assert!(c.mean_error.abs() < mean, "mean off by {:.2} %", 100.0 * c.mean_error);
-        assert!(c.block_rel_l1 < l1, "block L1 {:.2} %", 100.0 * c.block_rel_l1);
+        assert!(
+            c.mean_error.abs() < mean,
+            "mean off by {:.2} %",
+            100.0 * c.mean_error
+        );
+        assert!(
+            c.block_rel_l1 < l1,
+            "block L1 {:.2} %",
+            100.0 * c.block_rel_l1
+        );
     }
 }
 
 #[test]
 fn cornell_box_matches_pbrt_v4() {
-    let c = check("cornell-box/nyq-test.pbrt", "cornell-box-ref.exr", 1, 10.0, Default::default());
+    let c = check(
+        "cornell-box/nyq-test.pbrt",
+        "cornell-box-ref.exr",
+        1,
+        10.0,
+        Default::default(),
+    );
     assert_within(c, 0.03, 0.06);
 }
 
 #[test]
 fn killeroo_coated_gold_matches_pbrt_v4() {
-    let c = check("killeroos/nyq-test.pbrt", "killeroos-ref.exr", 1, 10.0, Default::default());
+    let c = check(
+        "killeroos/nyq-test.pbrt",
+        "killeroos-ref.exr",
+        1,
+        10.0,
+        Default::default(),
+    );
     assert_within(c, 0.03, 0.06);
 }
 
@@ -88,7 +108,13 @@ fn killeroo_simple_matches_pbrt_v4() {
 
 #[test]
 fn veach_mis_matches_pbrt_v4() {
-    let c = check("veach-mis/nyq-test.pbrt", "veach-mis-ref.exr", 1, 10.0, Default::default());
+    let c = check(
+        "veach-mis/nyq-test.pbrt",
+        "veach-mis-ref.exr",
+        1,
+        10.0,
+        Default::default(),
+    );
     assert_within(c, 0.03, 0.06);
 }
 
@@ -104,7 +130,13 @@ fn every_sampler_renders_a_pbrt_v4_scene() {
             spp: Some(16),
             ..Default::default()
         };
-        let c = check("killeroos/nyq-test.pbrt", "killeroos-ref.exr", 4, 10.0, opts);
+        let c = check(
+            "killeroos/nyq-test.pbrt",
+            "killeroos-ref.exr",
+            4,
+            10.0,
+            opts,
+        );
         let Some(c) = c else { return };
         assert!(
             c.mean_error.abs() < 0.05,
@@ -211,8 +243,14 @@ fn pbrt_v4_film_imaging_ratio() {
     let base = mean_of("\"rgb\"", "");
     assert!((base - 0.5).abs() < 1e-5, "{base}");
     assert!((mean_of("\"rgb\" \"float iso\" [400]", "") - 2.0).abs() < 1e-5);
-    let half = mean_of("\"rgb\"", "\"float shutteropen\" [0] \"float shutterclose\" [0.5]");
+    let half = mean_of(
+        "\"rgb\"",
+        "\"float shutteropen\" [0] \"float shutterclose\" [0.5]",
+    );
     assert!((half - 0.25).abs() < 1e-5, "{half}");
-    let v3 = mean_of("\"image\"", "\"float shutteropen\" [0] \"float shutterclose\" [0.5]");
+    let v3 = mean_of(
+        "\"image\"",
+        "\"float shutteropen\" [0] \"float shutterclose\" [0.5]",
+    );
     assert!((v3 - 0.5).abs() < 1e-5, "{v3}");
 }

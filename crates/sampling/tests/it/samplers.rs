@@ -574,13 +574,10 @@ fn global_sobol_neighbours_share_their_error() {
     // crate README, question 3). Not a defect of the port: the same points.
     // At 16 spp the correlation is gone (r = -0.16 measured): only 4 spp is asserted.
     let print = std::env::var_os("NYQUIST_PRINT_CORRELATION").is_some();
-    for spp in [4] {
-        let r = neighbour_error_correlation("sobol", spp);
-        if print {
-            println!("sobol spp {spp}: r = {r:.3}");
-        }
-        if spp == 4 {
-            assert!(r > 0.5, "sobol spp {spp}: r = {r:.3}");
-        }
+    let spp = 4;
+    let r = neighbour_error_correlation("sobol", spp);
+    if print {
+        println!("sobol spp {spp}: r = {r:.3}");
     }
+    assert!(r > 0.5, "sobol spp {spp}: r = {r:.3}");
 }

@@ -128,8 +128,9 @@ pub fn read_ply(path: &Path) -> Result<MeshData, MeshError> {
         use std::io::Read;
         let mut out = Vec::new();
         let mut dec = flate2::read::GzDecoder::new(&bytes[..]).take(MAX_PLY_GZ_BYTES + 1);
-        dec.read_to_end(&mut out)
-            .map_err(|e| MeshError::format(path, format!("cannot decompress the gzip data: {e}")))?;
+        dec.read_to_end(&mut out).map_err(|e| {
+            MeshError::format(path, format!("cannot decompress the gzip data: {e}"))
+        })?;
         if out.len() as u64 > MAX_PLY_GZ_BYTES {
             return Err(MeshError::format(
                 path,

@@ -71,12 +71,8 @@ const MESH_UV: ParamDoc = ParamDoc::derived(
     "per-vertex (u, v); `st` is accepted too",
 );
 const MESH_ST: ParamDoc = ParamDoc::optional("st", "float[] or point2[]", "synonym of uv");
-const BILINEAR_P: ParamDoc = ParamDoc::required(
-    "P",
-    "point3[]",
-    Example::Points(PATCH),
-    "vertex positions",
-);
+const BILINEAR_P: ParamDoc =
+    ParamDoc::required("P", "point3[]", Example::Points(PATCH), "vertex positions");
 const BILINEAR_INDICES: ParamDoc = ParamDoc::derived(
     "indices",
     "integer[]",
@@ -566,18 +562,27 @@ fn read_bilinearmesh(ps: &ParamSet) -> Result<MeshData, ParamError> {
     };
     let corner_uv = [[0.0f32, 0.0], [1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
     for q in indices.chunks_exact(4) {
-        let p = [positions[q[0]], positions[q[1]], positions[q[2]], positions[q[3]]];
+        let p = [
+            positions[q[0]],
+            positions[q[1]],
+            positions[q[2]],
+            positions[q[3]],
+        ];
         let uv: [[f32; 2]; 4] = match &uvs {
             Some(u) => [u[q[0]], u[q[1]], u[q[2]], u[q[3]]],
             None => corner_uv,
         };
         // Planar if p11 lies in the plane of the other three.
         let nrm = (p[1] - p[0]).cross(p[2] - p[0]);
-        let size = (p[1] - p[0]).length().max((p[2] - p[0]).length()).max(1e-30);
+        let size = (p[1] - p[0])
+            .length()
+            .max((p[2] - p[0]).length())
+            .max(1e-30);
         let planar = nrm.length() > 0.0 && (nrm.normalize().dot(p[3] - p[0])).abs() <= 1e-5 * size;
         let k = if planar { 1 } else { BILINEAR_TESSELLATION };
         let base = out.positions.len() as u32;
-        let lerp2 = |a: [f32; 2], b: [f32; 2], t: f32| [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t];
+        let lerp2 =
+            |a: [f32; 2], b: [f32; 2], t: f32| [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t];
         for j in 0..=k {
             let v = j as f32 / k as f32;
             for i in 0..=k {
@@ -597,7 +602,8 @@ fn read_bilinearmesh(ps: &ParamSet) -> Result<MeshData, ParamError> {
             for i in 0..k as u32 {
                 let v00 = base + j * row + i;
                 let (v10, v01, v11) = (v00 + 1, v00 + row, v00 + row + 1);
-                out.indices.extend_from_slice(&[v00, v10, v11, v00, v11, v01]);
+                out.indices
+                    .extend_from_slice(&[v00, v10, v11, v00, v11, v01]);
             }
         }
     }

@@ -545,7 +545,11 @@ pub fn white_balance_srgb(kelvin: f64) -> [[f64; 3]; 3] {
             _ => e.b = 1.0,
         }
         let lms = mul(&M, linear_srgb_to_xyz(e));
-        let adapted = [lms[0] * dst[0] / src[0], lms[1] * dst[1] / src[1], lms[2] * dst[2] / src[2]];
+        let adapted = [
+            lms[0] * dst[0] / src[0],
+            lms[1] * dst[1] / src[1],
+            lms[2] * dst[2] / src[2],
+        ];
         let rgb = xyz_to_linear_srgb(mul(&inv, adapted));
         out[0][j] = rgb.r as f64;
         out[1][j] = rgb.g as f64;
@@ -558,9 +562,21 @@ fn invert3(m: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
     let [[a, b, c], [d, e, f], [g, h, i]] = *m;
     let det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
     [
-        [(e * i - f * h) / det, (c * h - b * i) / det, (b * f - c * e) / det],
-        [(f * g - d * i) / det, (a * i - c * g) / det, (c * d - a * f) / det],
-        [(d * h - e * g) / det, (b * g - a * h) / det, (a * e - b * d) / det],
+        [
+            (e * i - f * h) / det,
+            (c * h - b * i) / det,
+            (b * f - c * e) / det,
+        ],
+        [
+            (f * g - d * i) / det,
+            (a * i - c * g) / det,
+            (c * d - a * f) / det,
+        ],
+        [
+            (d * h - e * g) / det,
+            (b * g - a * h) / det,
+            (a * e - b * d) / det,
+        ],
     ]
 }
 
@@ -622,8 +638,13 @@ mod tests {
         let w = emission_to_rgb_photometric(&blackbody(3000.0 * 1.4388 / 1.4380));
         let m = white_balance_srgb(3000.0);
         let v = [w.r as f64, w.g as f64, w.b as f64];
-        let o: Vec<f64> = (0..3).map(|i| m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2]).collect();
-        assert!((o[0] - o[2]).abs() < 0.01 * o[1] && (o[0] - o[1]).abs() < 0.01 * o[1], "{o:?}");
+        let o: Vec<f64> = (0..3)
+            .map(|i| m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2])
+            .collect();
+        assert!(
+            (o[0] - o[2]).abs() < 0.01 * o[1] && (o[0] - o[1]).abs() < 0.01 * o[1],
+            "{o:?}"
+        );
     }
 
     #[test]
@@ -632,10 +653,16 @@ mod tests {
         let ps = ParamSet::new().with("s", ParamData::Spectrum(vec![300.0, 0.5, 900.0, 0.5]));
         // pbrt-v3's FromSampled: equal-energy white in sRGB is pinkish.
         let v3 = ps.rgb("s", Rgb::BLACK).unwrap();
-        assert!((v3.r - 0.5 * 1.2048).abs() < 2e-3 && (v3.b - 0.5 * 0.9088).abs() < 2e-3, "{v3:?}");
+        assert!(
+            (v3.r - 0.5 * 1.2048).abs() < 2e-3 && (v3.b - 0.5 * 0.9088).abs() < 2e-3,
+            "{v3:?}"
+        );
         // pbrt-v4's reflectance under D65: grey stays grey.
         let v4 = ps.rgb_reflectance("s", Rgb::BLACK).unwrap();
-        assert!((v4.r - 0.5).abs() < 2e-3 && (v4.b - 0.5).abs() < 2e-3, "{v4:?}");
+        assert!(
+            (v4.r - 0.5).abs() < 2e-3 && (v4.b - 0.5).abs() < 2e-3,
+            "{v4:?}"
+        );
     }
 
     #[test]

@@ -749,7 +749,12 @@ fn bilinear_patches_planar_and_warped() {
     // A planar 2 x 1 patch: two triangles, area 2, normal +z (dp/du x dp/dv).
     let planar = ParamSet::new().with(
         "P",
-        p3(&[[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [2.0, 1.0, 0.0]]),
+        p3(&[
+            [0.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [2.0, 1.0, 0.0],
+        ]),
     );
     let s = create_shape(&common::shape_desc("bilinearmesh", planar), &mut Vec::new()).unwrap();
     assert_eq!(s.part_count(), 2);
@@ -757,7 +762,10 @@ fn bilinear_patches_planar_and_warped() {
     let hit = s
         .part(0)
         .intersect(&Ray::new(Vec3::new(0.9, 0.2, 1.0), -Vec3::Z))
-        .or_else(|| s.part(1).intersect(&Ray::new(Vec3::new(0.9, 0.2, 1.0), -Vec3::Z)))
+        .or_else(|| {
+            s.part(1)
+                .intersect(&Ray::new(Vec3::new(0.9, 0.2, 1.0), -Vec3::Z))
+        })
         .unwrap();
     assert!((hit.n - Vec3::Z).length() < 1e-5);
     // A hyperbolic paraboloid z = xy over the unit square: 16 x 16 cells of
@@ -766,7 +774,12 @@ fn bilinear_patches_planar_and_warped() {
     let warped = ParamSet::new()
         .with(
             "P",
-            p3(&[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 1.0]]),
+            p3(&[
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [1.0, 1.0, 1.0],
+            ]),
         )
         .with("indices", ParamData::Int(vec![0, 1, 2, 3]));
     let s = create_shape(&common::shape_desc("bilinearmesh", warped), &mut Vec::new()).unwrap();

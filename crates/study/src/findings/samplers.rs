@@ -115,7 +115,7 @@ fn correlation_7_8(sampler: &PluginConfig, spp: u32, px: u32) -> Result<(f64, [f
     let t = collect_points(
         s.as_mut(),
         &CollectSpec {
-            pixels: block.clone(),
+            pixels: block,
             dims: 9,
             pattern: RequestPattern::pairs(),
         },

@@ -271,7 +271,10 @@ pub fn section(
     let mut plots = Vec::new();
     let mut plots_note = String::new();
     if has_curves(&configs) {
-        for (q, tag) in [(Quantity::Rmse, "rmse"), (Quantity::RelMseTrimmed, "relmse")] {
+        for (q, tag) in [
+            (Quantity::Rmse, "rmse"),
+            (Quantity::RelMseTrimmed, "relmse"),
+        ] {
             if let Some(svg) =
                 convergence_svg(&format!("{}: {} against spp", e.id, q.label()), &configs, q)
             {
