@@ -3,6 +3,7 @@
 
 #![forbid(unsafe_code)]
 
+mod cmd_bench;
 mod cmd_compare;
 mod cmd_lab;
 mod cmd_render;
@@ -42,6 +43,9 @@ enum Command {
     Convert(ConvertArgs),
     /// Compare an image with a reference: RMSE, relative MSE, mirrored check, error map.
     Compare(cmd_compare::CompareArgs),
+    /// Benchmark scenes: read, setup, BVH and render times, rays/s by kind, peak memory,
+    /// thread scaling; `--compare PROGRAM` times a pbrt binary on the same files.
+    Bench(cmd_bench::BenchArgs),
     /// List every sampler, filter, integrator, shape, material, light and camera with its parameters.
     List,
 }
@@ -163,6 +167,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Render(args) => render(args),
         Command::List => list(),
+        Command::Bench(args) => cmd_bench::run(args),
         Command::Compare(args) => cmd_compare::run(args),
         Command::Convert(args) => convert(args),
         Command::Study(args) => cmd_study::run(args),
