@@ -52,10 +52,63 @@ use crate::rng::{ONE_MINUS_EPSILON_F32, Pcg32};
 pub const TABLE_SIZE: usize = 4096;
 const GRID: usize = 64;
 
-/// The precomputed best-candidate table: `[x, y, time, lens u, lens v]`.
+/// Seed of the table's generator (the bytes of "bestcand").
+pub const TABLE_SEED: u64 = 0x6265_7374_6361_6e64;
+
+/// The best-candidate table: `[x, y, time, lens u, lens v]`, as
+/// [`compute_table`] makes it. It is shipped in
+/// `data/best_candidate_table.bin` (little-endian `f32` bits, 20 bytes a
+/// sample), because computing it takes about 1.4 G instructions — most of a
+/// small render — and decoded once per process. A test proves the file
+/// bit-identical to [`compute_table`]'s output; the example
+/// `write_best_candidate_table` rewrites it.
 pub fn best_candidate_table() -> &'static [[f32; 5]] {
     static T: OnceLock<Vec<[f32; 5]>> = OnceLock::new();
-    T.get_or_init(|| build_table(TABLE_SIZE, 0x6265_7374_6361_6e64))
+    T.get_or_init(|| {
+        decode_table(include_bytes!("../data/best_candidate_table.bin")).unwrap_or_else(|e| {
+            panic!(
+                "crates/sampling/data/best_candidate_table.bin: {e} (regenerate it: cargo run --release -p nyquist-sampling --example write_best_candidate_table)"
+            )
+        })
+    })
+}
+
+/// Computes the table from scratch: [`TABLE_SIZE`] samples by the
+/// best-candidate algorithm with [`TABLE_SEED`] (what the shipped file holds).
+pub fn compute_table() -> Vec<[f32; 5]> {
+    build_table(TABLE_SIZE, TABLE_SEED)
+}
+
+/// The bytes of a table as the shipped file holds them.
+pub fn encode_table(table: &[[f32; 5]]) -> Vec<u8> {
+    table
+        .iter()
+        .flat_map(|s| s.iter().flat_map(|v| v.to_bits().to_le_bytes()))
+        .collect()
+}
+
+/// Reads a table written by [`encode_table`]; it must hold [`TABLE_SIZE`] samples.
+pub fn decode_table(bytes: &[u8]) -> Result<Vec<[f32; 5]>, String> {
+    if bytes.len() != TABLE_SIZE * 20 {
+        return Err(format!(
+            "{} bytes, expected {} ({TABLE_SIZE} samples of 5 f32)",
+            bytes.len(),
+            TABLE_SIZE * 20
+        ));
+    }
+    Ok(bytes
+        .chunks_exact(20)
+        .map(|c| {
+            std::array::from_fn(|k| {
+                f32::from_bits(u32::from_le_bytes([
+                    c[4 * k],
+                    c[4 * k + 1],
+                    c[4 * k + 2],
+                    c[4 * k + 3],
+                ]))
+            })
+        })
+        .collect())
 }
 
 fn torus_d2(a: [f64; 2], b: [f64; 2]) -> f64 {

@@ -1,5 +1,6 @@
 //! The integration tests of this crate, one module each, linked into one test binary
 //! (one link step instead of one per file).
+mod best_candidate_table;
 mod bluenoise;
 #[path = "../common/mod.rs"]
 mod common;
