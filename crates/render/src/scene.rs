@@ -308,6 +308,7 @@ impl Scene {
 
     /// The BSDF at a hit (`None` for pass-through surfaces); textures are
     /// filtered with the footprint of `rd` when given.
+    #[inline]
     pub fn bsdf(&self, si: &SurfaceInteraction, rd: Option<&RayDifferential>) -> Option<Bsdf> {
         let m = &self.materials[self.shape_material[si.shape_id as usize] as usize];
         let ctx = TextureEvalContext::with_differentials(si, rd);

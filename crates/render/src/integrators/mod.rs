@@ -561,6 +561,7 @@ pub(crate) const MAX_PASS_THROUGH: u32 = 64;
 /// through surfaces of material `none`. `Err` carries the radiance to return
 /// instead: the infinite lights' when the ray escapes, black after more than
 /// [`MAX_PASS_THROUGH`] pass-throughs.
+#[inline]
 pub(crate) fn first_scattering_hit(
     scene: &Scene,
     ray: &Ray,

@@ -1,0 +1,191 @@
+"""nyquist against Mitsuba 3 on the simple open scene (issue 17): run by tools/mitsuba-compare.
+
+The scene is scenes/simple-open.pbrt for nyquist and the Mitsuba scene dict below, built to
+match it: the same camera, a diffuse sphere on a diffuse ground quad under a one-sided quad
+area light, the independent sampler, a box filter, and path tracing to the same depth (pbrt's
+maxdepth 5 = 5 bounces = Mitsuba's max_depth 6, which counts the camera segment). Times are
+render times only: nyquist's tile loop (from its summary line) and mi.render after one
+warm-up render per variant (so llvm's JIT compilation is excluded); runs alternate between
+the renderers. The images must agree in their whole-image mean within --tolerance.
+"""
+
+import argparse
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+import mitsuba as mi
+import numpy as np
+
+SCENE = "scenes/simple-open.pbrt"
+
+
+def transform(ops):
+    """A ScalarTransform4f from [(op, args)], applied right to left as written (T1 @ T2 @ ...)."""
+    t = mi.ScalarTransform4f()
+    for op, args in ops:
+        t = getattr(t, op)(*args)
+    return t
+
+
+def scene_dict(spp, res, pbrt_maxdepth):
+    """The Mitsuba version of scenes/simple-open.pbrt."""
+
+    def diffuse(rgb):
+        return {"type": "diffuse", "reflectance": {"type": "rgb", "value": rgb}}
+
+    return {
+        "type": "scene",
+        "integrator": {"type": "path", "max_depth": pbrt_maxdepth + 1},
+        "sensor": {
+            "type": "perspective",
+            "fov": 35.0,
+            "fov_axis": "smaller",
+            "to_world": mi.ScalarTransform4f().look_at(
+                origin=[0, 2.2, 7], target=[0, 0.7, 0], up=[0, 1, 0]
+            ),
+            "sampler": {"type": "independent", "sample_count": spp},
+            "film": {
+                "type": "hdrfilm",
+                "width": res,
+                "height": res,
+                "pixel_format": "rgb",
+                "rfilter": {"type": "box"},
+            },
+        },
+        # Mitsuba's rectangle is [-1,1]^2 in z = 0 with normal +z.
+        "light": {
+            "type": "rectangle",
+            "to_world": transform(
+                [("translate", ([0, 4, 0],)), ("rotate", ([1, 0, 0], 90)), ("scale", ([0.8, 0.8, 1],))]
+            ),
+            "emitter": {"type": "area", "radiance": {"type": "rgb", "value": [8, 8, 8]}},
+            "bsdf": diffuse([0, 0, 0]),
+        },
+        "ground": {
+            "type": "rectangle",
+            "to_world": transform([("rotate", ([1, 0, 0], -90)), ("scale", ([10, 10, 1],))]),
+            "bsdf": diffuse([0.5, 0.5, 0.5]),
+        },
+        "sphere": {
+            "type": "sphere",
+            "center": [0, 1, 0],
+            "radius": 1.0,
+            "bsdf": diffuse([0.7, 0.3, 0.2]),
+        },
+    }
+
+
+def run_nyquist(exe, out, spp, res, threads):
+    """One nyquist render: (render seconds from its summary, whole-process seconds)."""
+    cmd = [exe, "render", SCENE, "-o", out, "--spp", str(spp), "--resolution", f"{res}x{res}"]
+    if threads:
+        cmd += ["--threads", str(threads)]
+    t = time.perf_counter()
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    if p.returncode != 0:
+        sys.exit(f"nyquist failed:\n{p.stderr}")
+    m = re.search(r"^([0-9.]+) s on (\d+) thread", p.stderr, re.M)
+    if not m:
+        sys.exit(f"no render time in nyquist's summary:\n{p.stderr}")
+    return float(m.group(1)), wall
+
+
+def spread(v):
+    return f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--nyquist", required=True, help="the nyquist binary")
+    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--spp", type=int, default=64)
+    ap.add_argument("--resolution", type=int, default=512)
+    ap.add_argument("--maxdepth", type=int, default=5, help="pbrt's maxdepth (bounces)")
+    ap.add_argument("--threads", type=int, default=0, help="threads for all renderers (default: all cores)")
+    ap.add_argument("--variants", default="scalar_rgb,llvm_ad_rgb")
+    ap.add_argument("--tolerance", type=float, default=0.01, help="largest relative difference of the means")
+    a = ap.parse_args()
+    if a.maxdepth != 5:
+        sys.exit("--maxdepth: scenes/simple-open.pbrt says 5; change both together")
+
+    variants = [v for v in a.variants.split(",") if v]
+    available = mi.variants()
+    for v in list(variants):
+        if v not in available:
+            print(f"note: Mitsuba variant {v} is not available here; skipped", file=sys.stderr)
+            variants.remove(v)
+    threads = a.threads or os.cpu_count()
+    import drjit as dr
+
+    scenes = {}
+    for v in list(variants):
+        try:
+            mi.set_variant(v)
+            if v.startswith("llvm"):
+                dr.set_thread_count(threads)
+            scenes[v] = mi.load_dict(scene_dict(a.spp, a.resolution, a.maxdepth))
+            print(f"warming up {v} ...", file=sys.stderr)
+            mi.render(scenes[v], spp=a.spp)
+        except Exception as e:  # e.g. llvm_ad_rgb without a usable libLLVM
+            print(f"note: Mitsuba variant {v} cannot render here ({e}); skipped", file=sys.stderr)
+            variants.remove(v)
+            scenes.pop(v, None)
+    if a.threads and "scalar_rgb" in variants:
+        print("note: Mitsuba's scalar variants use all cores whatever --threads says", file=sys.stderr)
+
+    tmp = tempfile.mkdtemp(prefix="mitsuba-compare-")
+    ny_out = os.path.join(tmp, "nyquist.exr")
+    times = {"nyquist": [], "nyquist (whole process)": []}
+    images = {}
+    for v in variants:
+        times[f"mitsuba {v}"] = []
+    for run in range(a.runs):
+        order = ["nyquist"] + variants
+        if run % 2 == 1:
+            order.reverse()
+        for who in order:
+            if who == "nyquist":
+                r, w = run_nyquist(a.nyquist, ny_out, a.spp, a.resolution, a.threads)
+                times["nyquist"].append(r)
+                times["nyquist (whole process)"].append(w)
+            else:
+                mi.set_variant(who)
+                t = time.perf_counter()
+                img = mi.render(scenes[who], spp=a.spp, seed=run)
+                img = np.array(img)  # waits for the render to finish
+                times[f"mitsuba {who}"].append(time.perf_counter() - t)
+                images[who] = img
+        print(f"run {run + 1}/{a.runs} done", file=sys.stderr)
+
+    mi.set_variant(variants[0] if variants else "scalar_rgb")
+    ny = np.array(mi.Bitmap(ny_out))[:, :, :3].astype(np.float64)
+    print(f"\nscenes/simple-open.pbrt: {a.resolution}x{a.resolution}, {a.spp} spp, independent sampler, "
+          f"path depth {a.maxdepth}, box filter, {threads} thread(s); Mitsuba {mi.__version__}; {a.runs} run(s)\n")
+    print("| renderer | render s, median (min-max) | ratio to nyquist (median) |")
+    print("|---|---:|---:|")
+    base = statistics.median(times["nyquist"])
+    for who, v in times.items():
+        print(f"| {who} | {spread(v)} | {statistics.median(v) / base:.2f} |")
+    print("\n| image | mean R | mean G | mean B | mean (grey) | difference to nyquist |")
+    print("|---|---:|---:|---:|---:|---:|")
+    ny_mean = ny.mean()
+    print(f"| nyquist | {ny[..., 0].mean():.5f} | {ny[..., 1].mean():.5f} | {ny[..., 2].mean():.5f} | {ny_mean:.5f} | |")
+    ok = True
+    for v, img in images.items():
+        img = img[:, :, :3].astype(np.float64)
+        m = img.mean()
+        d = m / ny_mean - 1.0
+        ok &= abs(d) <= a.tolerance
+        print(f"| mitsuba {v} | {img[..., 0].mean():.5f} | {img[..., 1].mean():.5f} | {img[..., 2].mean():.5f} | {m:.5f} | {d * 100:+.2f} % |")
+    print(f"\nimages agree (means within {a.tolerance * 100:.1f} %): {'yes' if ok else 'NO'}")
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()
