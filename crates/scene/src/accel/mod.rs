@@ -19,6 +19,29 @@ use wide::{Node4, collapse};
 
 /// Traversal stack size (MAX_SAH_DEPTH + log2 of the largest primitive count).
 const STACK: usize = 96;
+
+thread_local! {
+    /// The nearest-hit traversal stack of this thread, reused by every query
+    /// (see [`with_stack`]).
+    static BINARY_STACK: std::cell::Cell<Option<Box<[u32; STACK]>>> =
+        const { std::cell::Cell::new(None) };
+}
+
+/// Runs `f` with this thread's reusable traversal stack of `N` entries,
+/// taken from `slot` for the duration of the query and put back after: a
+/// query does not zero a fresh stack (the entries above the stack pointer
+/// are never read). The stack is allocated on a thread's first query; a
+/// nested query on the same thread (none today) would get a fresh one.
+#[inline(always)]
+pub(crate) fn with_stack<T: Copy + Default, const N: usize, R>(
+    slot: &'static std::thread::LocalKey<std::cell::Cell<Option<Box<[T; N]>>>>,
+    f: impl FnOnce(&mut [T; N]) -> R,
+) -> R {
+    let mut stack = slot.take().unwrap_or_else(|| Box::new([T::default(); N]));
+    let r = f(&mut stack);
+    slot.set(Some(stack));
+    r
+}
 /// Marks a primitive that is a whole shape rather than a mesh triangle.
 const SINGLE: u32 = u32::MAX;
 /// A flattened node: a leaf holds `count > 0` primitives from `offset`; an
@@ -190,57 +213,58 @@ impl Bvh {
         let mut t_max = ray.t_max;
         let mut best_tri: Option<(u32, f32, [f32; 3])> = None;
         let mut best_single: Option<SurfaceInteraction> = None;
-        let mut stack = [0u32; STACK];
-        let mut sp = 0usize;
-        let mut i = 0usize;
-        loop {
-            let node = &self.nodes[i];
-            if hit_box(node, &br, t_max) {
-                if node.count() > 0 {
-                    let start = node.offset() as usize;
-                    for k in start..start + node.count() as usize {
-                        let id = self.prims[k].id;
-                        if id.sub != SINGLE {
-                            if let Some((t, b)) =
-                                intersect_triangle(&tri_ray, t_max, &self.prims[k].v)
-                            {
-                                t_max = t;
-                                best_tri = Some((k as u32, t, b));
-                                best_single = None;
-                            }
-                        } else if let BuiltShape::Single(s) = &self.shapes[id.shape as usize] {
-                            let r = Ray { t_max, ..*ray };
-                            if let Some(mut si) = s.intersect(&r) {
-                                t_max = si.t;
-                                si.shape_id = id.shape;
-                                si.sub_index = 0;
-                                best_single = Some(si);
-                                best_tri = None;
+        with_stack(&BINARY_STACK, |stack| {
+            let mut sp = 0usize;
+            let mut i = 0usize;
+            loop {
+                let node = &self.nodes[i];
+                if hit_box(node, &br, t_max) {
+                    if node.count() > 0 {
+                        let start = node.offset() as usize;
+                        for k in start..start + node.count() as usize {
+                            let id = self.prims[k].id;
+                            if id.sub != SINGLE {
+                                if let Some((t, b)) =
+                                    intersect_triangle(&tri_ray, t_max, &self.prims[k].v)
+                                {
+                                    t_max = t;
+                                    best_tri = Some((k as u32, t, b));
+                                    best_single = None;
+                                }
+                            } else if let BuiltShape::Single(s) = &self.shapes[id.shape as usize] {
+                                let r = Ray { t_max, ..*ray };
+                                if let Some(mut si) = s.intersect(&r) {
+                                    t_max = si.t;
+                                    si.shape_id = id.shape;
+                                    si.sub_index = 0;
+                                    best_single = Some(si);
+                                    best_tri = None;
+                                }
                             }
                         }
+                        if sp == 0 {
+                            break;
+                        }
+                        sp -= 1;
+                        i = stack[sp] as usize;
+                    } else if neg[node.axis()] {
+                        stack[sp] = (i + 1) as u32;
+                        sp += 1;
+                        i = node.offset() as usize;
+                    } else {
+                        stack[sp] = node.offset();
+                        sp += 1;
+                        i += 1;
                     }
+                } else {
                     if sp == 0 {
                         break;
                     }
                     sp -= 1;
                     i = stack[sp] as usize;
-                } else if neg[node.axis()] {
-                    stack[sp] = (i + 1) as u32;
-                    sp += 1;
-                    i = node.offset() as usize;
-                } else {
-                    stack[sp] = node.offset();
-                    sp += 1;
-                    i += 1;
                 }
-            } else {
-                if sp == 0 {
-                    break;
-                }
-                sp -= 1;
-                i = stack[sp] as usize;
             }
-        }
+        });
         if let Some(si) = best_single {
             return Some(si);
         }

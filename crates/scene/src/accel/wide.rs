@@ -12,6 +12,13 @@ use crate::shapes::{BuiltShape, TriRay, intersect_triangle};
 /// Traversal stack of the 4-wide tree (up to 3 pending children per level).
 const WIDE_STACK: usize = 256;
 
+thread_local! {
+    /// The any-hit traversal stack of this thread, reused by every query
+    /// (see [`super::with_stack`]).
+    static WIDE_STACK_SLOT: std::cell::Cell<Option<Box<[u64; WIDE_STACK]>>> =
+        const { std::cell::Cell::new(None) };
+}
+
 /// A 4-wide node: the boxes of up to four children as SIMD lanes, and per
 /// child a node index (`count == 0`), a primitive range (`count > 0`) or
 /// nothing (`count == EMPTY_SLOT`, with an empty box that no ray enters).
@@ -144,34 +151,35 @@ impl Bvh {
         }
         let wr = WideRay::new(&BoxRay::new(ray));
         let t_max = ray.t_max;
-        let mut stack = [0u64; WIDE_STACK];
-        let mut sp = 0usize;
-        let mut node = 0usize;
-        loop {
-            let n = &self.wide[node];
-            let mut mask = wr.test(n, t_max);
-            // Any-hit queries need no order: push every child entered.
-            while mask != 0 {
-                let c = mask.trailing_zeros() as usize;
-                mask &= mask - 1;
-                stack[sp] = n.child[c] as u64 | (n.count[c] as u64) << 32;
-                sp += 1;
-            }
+        super::with_stack(&WIDE_STACK_SLOT, |stack| {
+            let mut sp = 0usize;
+            let mut node = 0usize;
             loop {
-                if sp == 0 {
-                    return;
+                let n = &self.wide[node];
+                let mut mask = wr.test(n, t_max);
+                // Any-hit queries need no order: push every child entered.
+                while mask != 0 {
+                    let c = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    stack[sp] = n.child[c] as u64 | (n.count[c] as u64) << 32;
+                    sp += 1;
                 }
-                sp -= 1;
-                let (child, count) = (stack[sp] as u32, (stack[sp] >> 32) as u32);
-                if count == 0 {
-                    node = child as usize;
-                    break;
-                }
-                if leaf(child as usize, count as usize) {
-                    return;
+                loop {
+                    if sp == 0 {
+                        return;
+                    }
+                    sp -= 1;
+                    let (child, count) = (stack[sp] as u32, (stack[sp] >> 32) as u32);
+                    if count == 0 {
+                        node = child as usize;
+                        break;
+                    }
+                    if leaf(child as usize, count as usize) {
+                        return;
+                    }
                 }
             }
-        }
+        })
     }
 
     /// True if anything is hit with `0 < t < ray.t_max` (shadow rays),
