@@ -270,6 +270,7 @@ pub struct Bsdf {
 impl Bsdf {
     /// An empty BSDF with the frame of shading normal `ns` (tangent from
     /// `dpdu`, Gram–Schmidt) and geometric normal `ng`.
+    #[inline]
     pub fn new(ng: Vec3, ns: Vec3, dpdu: Vec3) -> Self {
         let t = dpdu - ns * ns.dot(dpdu);
         let ss = t.try_normalize().unwrap_or_else(|| coordinate_system(ns).0);

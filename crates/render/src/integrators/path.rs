@@ -86,11 +86,14 @@ impl Integrator for PathIntegrator {
                     None => l += beta * escaped(scene, ray.d),
                 }
             }
-            let Some(si) = hit else { break };
+            // Bound by reference: the hit and the BSDF stay where they were
+            // written (no copy of the 336-byte interaction or the 680-byte BSDF).
+            let Some(si) = &hit else { break };
             if bounces >= self.max_depth {
                 break;
             }
-            let Some(bsdf) = scene.bsdf(&si, if bounces == 0 { rd } else { None }) else {
+            let bsdf = scene.bsdf(si, if bounces == 0 { rd } else { None });
+            let Some(bsdf) = &bsdf else {
                 passes += 1;
                 if passes > MAX_PASS_THROUGH {
                     break;
@@ -101,7 +104,7 @@ impl Integrator for PathIntegrator {
             };
             let wo = si.wo;
             if bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
-                l += beta * sample_one_light(&si, &bsdf, wo, scene, lights, sampler, counts);
+                l += beta * sample_one_light(si, bsdf, wo, scene, lights, sampler, counts);
             }
             // pbrt-v4's lobes take a 1D sample first (as pbrt-v4 does).
             let bs = if bsdf.wants_uc() {

@@ -117,6 +117,7 @@ impl Material for NoMaterial {
 }
 
 /// The empty BSDF frame at a hit.
+#[inline]
 pub(crate) fn frame(si: &SurfaceInteraction) -> Bsdf {
     Bsdf::new(si.n, si.shading_n, si.shading_dpdu)
 }
