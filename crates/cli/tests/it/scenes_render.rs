@@ -167,3 +167,16 @@ scene_test!(
     [64, 48],
     [0.1177, 0.1041, 0.1022]
 );
+scene_test!(
+    shipped_simple_open,
+    repo().join("scenes/simple-open.pbrt"),
+    [64, 64],
+    // Mitsuba 3.9.1 scalar_rgb's whole-image means of the same scene (tools/mitsuba-compare,
+    // 512x512, 64 spp), an independent renderer's answer.
+    MITSUBA_SIMPLE_OPEN
+);
+
+/// Whole-image channel means of `scenes/simple-open.pbrt` rendered by Mitsuba 3.9.1
+/// `scalar_rgb` at 512×512 and 64 spp (`tools/mitsuba-compare`; nyquist's own render
+/// agreed within 0.02 %).
+const MITSUBA_SIMPLE_OPEN: [f64; 3] = [0.06233, 0.05096, 0.04813];
