@@ -99,13 +99,19 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
     }
     let files = scene_files(&args.scenes)?;
     if files.is_empty() {
-        return Err("no scene files found (give files or folders, or run from the repository)".into());
+        return Err(
+            "no scene files found (give files or folders, or run from the repository)".into(),
+        );
     }
     if let Some(program) = &args.compare {
         return compare(program, &files, &args);
     }
     let threads = args.threads.unwrap_or_else(available_threads);
-    let spp = if args.full { args.spp } else { Some(args.spp.unwrap_or(8)) };
+    let spp = if args.full {
+        args.spp
+    } else {
+        Some(args.spp.unwrap_or(8))
+    };
     eprintln!(
         "nyquist bench: {} scene(s), {}, {}, {} run(s) each, {} thread(s){}",
         files.len(),
@@ -368,7 +374,11 @@ fn format_table(rows: &[Row], threads: usize) -> String {
             mega(r.stats.rays.shadow, t),
             mega(r.stats.rays.secondary, t),
             r.peak_kib
-                .map(|k| format!("{:.1}{}", k as f64 / 1024.0, if r.peak_is_process { "*" } else { "" }))
+                .map(|k| format!(
+                    "{:.1}{}",
+                    k as f64 / 1024.0,
+                    if r.peak_is_process { "*" } else { "" }
+                ))
                 .unwrap_or_else(|| "-".into()),
         );
     }
@@ -445,7 +455,11 @@ fn time_process(mut cmd: Command) -> Result<Duration, String> {
         Ok(elapsed)
     } else {
         let err = String::from_utf8_lossy(&out.stderr);
-        let first = err.lines().rev().find(|l| !l.trim().is_empty()).unwrap_or("");
+        let first = err
+            .lines()
+            .rev()
+            .find(|l| !l.trim().is_empty())
+            .unwrap_or("");
         Err(format!("{} ({first})", out.status))
     }
 }
@@ -465,7 +479,8 @@ fn spread(v: &mut [f64]) -> String {
 /// spp), rendered by `nyquist render` and by PROGRAM as whole processes
 /// (reading included), alternating which goes first.
 fn compare(program: &Path, files: &[PathBuf], args: &BenchArgs) -> Result<(), String> {
-    let exe = std::env::current_exe().map_err(|e| format!("cannot find the nyquist binary: {e}"))?;
+    let exe =
+        std::env::current_exe().map_err(|e| format!("cannot find the nyquist binary: {e}"))?;
     let tmp = std::env::temp_dir().join(format!("nyquist-bench-{}", std::process::id()));
     std::fs::create_dir_all(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
     let ny_out = tmp.join("nyquist.exr");
@@ -480,13 +495,20 @@ fn compare(program: &Path, files: &[PathBuf], args: &BenchArgs) -> Result<(), St
     let _ = writeln!(
         out,
         "| scene | nyquist s (median) | {} s (median) | nyquist / peer: min / median / max |",
-        program.file_name().map(|n| n.to_string_lossy()).unwrap_or_default()
+        program
+            .file_name()
+            .map(|n| n.to_string_lossy())
+            .unwrap_or_default()
     );
     let _ = writeln!(out, "|---|---:|---:|---|");
     for file in files {
         let nyquist_cmd = || {
             let mut c = Command::new(&exe);
-            c.arg("render").arg(file).arg("-o").arg(&ny_out).arg("--quiet");
+            c.arg("render")
+                .arg(file)
+                .arg("-o")
+                .arg(&ny_out)
+                .arg("--quiet");
             if let Some(n) = args.threads {
                 c.arg("--threads").arg(n.to_string());
             }

@@ -7,7 +7,8 @@
 use nyquist_sampling::best_candidate::{compute_table, encode_table};
 
 fn main() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/best_candidate_table.bin");
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/best_candidate_table.bin");
     let bytes = encode_table(&compute_table());
     let tmp = path.with_extension("bin.tmp");
     std::fs::write(&tmp, &bytes).expect("write the temporary table");

@@ -71,7 +71,10 @@ fn num(row: &HashMap<String, String>, key: &str) -> f64 {
 fn bench_table_agrees_with_the_renderers_counts() {
     let dir = tempfile::tempdir().unwrap();
     let csv = dir.path().join("bench.csv");
-    let scenes = ["scenes/soft-shadow-mesh.pbrt", "scenes/checkerboard-horizon.pbrt"];
+    let scenes = [
+        "scenes/soft-shadow-mesh.pbrt",
+        "scenes/checkerboard-horizon.pbrt",
+    ];
     let (code, stdout, stderr) = nyquist(&[
         "bench",
         scenes[0],
@@ -90,8 +93,20 @@ fn bench_table_agrees_with_the_renderers_counts() {
     assert_eq!(code, 0, "{stderr}");
     let (header, rows) = table_rows(&stdout);
     assert_eq!(header.len(), 15, "{header:?}");
-    for h in ["scene", "read ms", "BVH ms", "scaling", "camera Mrays/s", "shadow Mrays/s", "secondary Mrays/s", "peak MB"] {
-        assert!(header.iter().any(|c| c == h), "no column {h:?} in {header:?}");
+    for h in [
+        "scene",
+        "read ms",
+        "BVH ms",
+        "scaling",
+        "camera Mrays/s",
+        "shadow Mrays/s",
+        "secondary Mrays/s",
+        "peak MB",
+    ] {
+        assert!(
+            header.iter().any(|c| c == h),
+            "no column {h:?} in {header:?}"
+        );
     }
     assert!(header.iter().any(|c| c == "render s (2 thr)"), "{header:?}");
     assert_eq!(rows.len(), 2, "{stdout}");
@@ -139,8 +154,16 @@ fn bench_table_agrees_with_the_renderers_counts() {
         )
         .unwrap();
         assert_eq!(num(row, "samples") as u64, result.stats.samples, "{scene}");
-        assert_eq!(num(row, "camera_rays") as u64, result.stats.rays.camera, "{scene}");
-        assert_eq!(num(row, "shadow_rays") as u64, result.stats.rays.shadow, "{scene}");
+        assert_eq!(
+            num(row, "camera_rays") as u64,
+            result.stats.rays.camera,
+            "{scene}"
+        );
+        assert_eq!(
+            num(row, "shadow_rays") as u64,
+            result.stats.rays.shadow,
+            "{scene}"
+        );
         assert_eq!(
             num(row, "secondary_rays") as u64,
             result.stats.rays.secondary,

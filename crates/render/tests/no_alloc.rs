@@ -1,0 +1,101 @@
+//! The render loop allocates nothing per sample: rendering a scene with 64
+//! samples per pixel performs fewer than one more heap allocation per 1000
+//! extra samples (plus 8) than with 1 (what is allocated per render, tile
+//! or pixel does not depend on the sample count; a few buffers sized by it
+//! grow a few more times). Checked with a counting global allocator,
+//! on the shipped scenes (path tracing; direct lighting with sample arrays,
+//! textures, a mesh, plastic, glass and mirror; the Mitchell and box filters;
+//! the random, stratified and low-discrepancy samplers) and the shared
+//! checkerboard (best-candidate sampler). A separate test binary with a
+//! single test, so that no other test thread allocates meanwhile.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use nyquist_pbrt::{ParseOptions, parse_file};
+use nyquist_render::{RenderOptions, Scene, render};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Heap allocations and samples of one render of `scene` at `spp` (32×24 pixels, one thread).
+fn allocations(scene: &Scene, spp: u32) -> (usize, u64) {
+    let opts = RenderOptions {
+        resolution: Some([32, 24]),
+        spp: Some(spp),
+        threads: Some(1),
+        ..RenderOptions::default()
+    };
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let result = render(scene, &opts).expect("render");
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    (after - before, result.stats.samples)
+}
+
+#[test]
+fn rendering_does_not_allocate_per_sample() {
+    // The counter sees allocations (so the test can fail).
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let v: Vec<u64> = Vec::with_capacity(std::hint::black_box(10));
+    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before && v.capacity() >= 10);
+
+    let shared = std::env::var_os("NYQUIST_SHARED")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| repo().join("../shared"));
+    let mut files: Vec<PathBuf> = [
+        "simple-open.pbrt",
+        "soft-shadow-mesh.pbrt",
+        "glass-mirror-spheres.pbrt",
+        "checkerboard-horizon.pbrt",
+    ]
+    .iter()
+    .map(|f| repo().join("scenes").join(f))
+    .collect();
+    let checkerboard = shared.join("scenes/checkerboard/pbrt-v1/checkerboard.pbrt");
+    if checkerboard.is_file() {
+        files.push(checkerboard);
+    }
+    for file in &files {
+        let parsed = parse_file(file, &ParseOptions::default()).expect("parse");
+        let scene = Scene::build(&parsed.scene).expect("build");
+        // Warm up what is built once per process (tables, the thread pool's first use).
+        allocations(&scene, 1);
+        let counts: Vec<(usize, u64)> =
+            [1, 8, 64].iter().map(|&n| allocations(&scene, n)).collect();
+        println!(
+            "{}: (allocations, samples) at 1, 8, 64 spp: {counts:?}",
+            file.display()
+        );
+        let (one, samples_one) = counts[0];
+        let (many, samples_many) = counts[2];
+        assert!(samples_many >= 63 * samples_one, "{}", file.display());
+        // Buffers sized by the sample count (a sampler's per-pixel arrays, the
+        // best-candidate pixel's entries) grow a few more times per tile, and the
+        // one-thread pool's start varies by a few; one allocation per sample,
+        // or even per 1000 samples, would exceed this bound.
+        let bound = one + 8 + (samples_many - samples_one) as usize / 1000;
+        assert!(
+            many <= bound,
+            "{}: {one} allocations at 1 spp ({samples_one} samples), {many} at 64 spp ({samples_many} samples)",
+            file.display()
+        );
+    }
+}
