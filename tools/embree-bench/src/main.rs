@@ -1,0 +1,308 @@
+//! nyquist's BVH against Embree 3 (issue 17 item 4): the same triangles and
+//! the same rays — camera rays from the scene's camera, shadow rays from the
+//! camera hits to a square light beside the model, and cosine-distributed
+//! bounce rays from the camera hits — traced one at a time on one thread
+//! through `nyquist_scene::Bvh` and through Embree (`rtcIntersect1` /
+//! `rtcOccluded1`, device with one build thread). Prints build times,
+//! rays/s of both, their ratio, and how many rays agree (same hit or miss,
+//! same t within 1e-4 relative; for shadow rays the same answer).
+//!
+//! nyquist's nearest-hit figure includes computing the full surface
+//! interaction of the nearest hit (what its renderer needs); Embree's
+//! returns t, barycentrics and ids only.
+//!
+//! Usage (from tools/embree-bench; needs Debian's libembree-dev 3.13.5):
+//!
+//!     cargo run --release -- [--size 512] [--passes 3] [SCENE.pbrt[:LEVELS] ...]
+//!
+//! `:LEVELS` Loop-subdivides the scene's meshes of more than 10,000
+//! triangles that many times first (the 1M-triangle case: the Killeroo at 2).
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use embree3::{
+    BufferUsage, Config, Device, Format, GeometryKind, IntersectContext, Ray as ERay, RayHit,
+    Scene as EScene,
+};
+use glam::Vec3;
+use nyquist_pbrt::{ParseOptions, parse_file};
+use nyquist_scene::mesh::loop_subdiv::subdivide;
+use nyquist_scene::warp::coordinate_system;
+use nyquist_scene::{BuiltShape, Bvh, Ray, Transform, TriangleMesh, create_camera, create_shape};
+
+/// A small deterministic generator (SplitMix64) for jitter and directions.
+struct Rng(u64);
+impl Rng {
+    fn next_f32(&mut self) -> f32 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        (z >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+/// One mesh's world-space vertices (shared where their bits agree) and triangles.
+fn indexed(mesh: &TriangleMesh) -> (Vec<Vec3>, Vec<u32>) {
+    let mut map: HashMap<[u32; 3], u32> = HashMap::new();
+    let mut pos = Vec::new();
+    let mut idx = Vec::with_capacity(mesh.triangle_count() * 3);
+    for t in 0..mesh.triangle_count() as u32 {
+        for v in mesh.triangle_vertices(t) {
+            let key = [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
+            let i = *map.entry(key).or_insert_with(|| {
+                pos.push(v);
+                (pos.len() - 1) as u32
+            });
+            idx.push(i);
+        }
+    }
+    (pos, idx)
+}
+
+struct Loaded {
+    name: String,
+    meshes: Vec<Arc<TriangleMesh>>,
+    camera: nyquist_scene::scene_desc::CameraDesc,
+}
+
+fn load(arg: &str) -> Result<Loaded, String> {
+    let (path, levels) = match arg.rsplit_once(':') {
+        Some((p, l)) if l.parse::<u32>().is_ok() => (p, l.parse::<u32>().unwrap()),
+        _ => (arg, 0),
+    };
+    let parsed = parse_file(path, &ParseOptions::default()).map_err(|e| e.to_string())?;
+    let desc = parsed.scene;
+    let mut warnings = Vec::new();
+    let mut meshes = Vec::new();
+    for sd in &desc.shapes {
+        if let BuiltShape::Mesh(m) = create_shape(sd, &mut warnings).map_err(|e| e.to_string())? {
+            meshes.push(m);
+        }
+    }
+    if levels > 0 {
+        for m in meshes.iter_mut() {
+            if m.triangle_count() > 10_000 {
+                let (pos, idx) = indexed(m);
+                let data = subdivide(&pos, &idx, levels).map_err(|e| e.to_string())?;
+                *m = Arc::new(
+                    TriangleMesh::new(data, &Transform::IDENTITY, false)
+                        .map_err(|e| e.to_string())?,
+                );
+            }
+        }
+    }
+    let name = PathBuf::from(path)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    Ok(Loaded {
+        name: if levels > 0 {
+            format!("{name} (Loop x{levels})")
+        } else {
+            name
+        },
+        meshes,
+        camera: desc.camera,
+    })
+}
+
+fn embree_scene<'a>(device: &Device, meshes: &[Arc<TriangleMesh>]) -> EScene<'a> {
+    let mut scene = device.create_scene().expect("embree scene");
+    for m in meshes {
+        let (pos, idx) = indexed(m);
+        let mut g = device
+            .create_geometry(GeometryKind::TRIANGLE)
+            .expect("embree geometry");
+        g.set_new_buffer::<[f32; 3]>(BufferUsage::VERTEX, 0, Format::FLOAT3, 12, pos.len())
+            .expect("vertex buffer")
+            .copy_from_slice(&pos.iter().map(|p| p.to_array()).collect::<Vec<_>>());
+        g.set_new_buffer::<[u32; 3]>(BufferUsage::INDEX, 0, Format::UINT3, 12, idx.len() / 3)
+            .expect("index buffer")
+            .copy_from_slice(
+                &idx.chunks_exact(3)
+                    .map(|c| [c[0], c[1], c[2]])
+                    .collect::<Vec<_>>(),
+            );
+        let g = g.commit();
+        scene.attach_geometry(&g);
+    }
+    scene.commit();
+    scene
+}
+
+/// Rays of one kind, and whether they are shadow (any-hit) rays.
+struct RaySet {
+    kind: &'static str,
+    rays: Vec<Ray>,
+    shadow: bool,
+}
+
+fn make_rays(l: &Loaded, bvh: &Bvh, size: u32) -> Result<Vec<RaySet>, String> {
+    let camera = create_camera(&l.camera, [size, size]).map_err(|e| e.to_string())?;
+    let mut rng = Rng(17);
+    let mut cam = Vec::new();
+    for y in 0..size {
+        for x in 0..size {
+            let p = [x as f32 + rng.next_f32(), y as f32 + rng.next_f32()];
+            if let Some((r, _)) = camera.generate_ray(p, [0.5, 0.5], 0.0) {
+                cam.push(r);
+            }
+        }
+    }
+    let b = bvh.bounds();
+    let ext = b.max - b.min;
+    let light_c = b.max + ext * 0.1;
+    let side = ext.length() * 0.2;
+    let mut shadow = Vec::new();
+    let mut bounce = Vec::new();
+    for r in &cam {
+        let Some(si) = bvh.intersect(r) else { continue };
+        let target = light_c
+            + Vec3::new((rng.next_f32() - 0.5) * side, (rng.next_f32() - 0.5) * side, 0.0);
+        shadow.push(si.spawn_ray_to(target));
+        let n = if si.n.dot(r.d) > 0.0 { -si.n } else { si.n };
+        let (s, t) = coordinate_system(n);
+        let (u1, u2) = (rng.next_f32(), rng.next_f32());
+        let (rad, phi) = (u1.sqrt(), 2.0 * std::f32::consts::PI * u2);
+        let local = Vec3::new(rad * phi.cos(), rad * phi.sin(), (1.0 - u1).max(0.0).sqrt());
+        bounce.push(si.spawn_ray(s * local.x + t * local.y + n * local.z));
+    }
+    Ok(vec![
+        RaySet { kind: "camera", rays: cam, shadow: false },
+        RaySet { kind: "shadow", rays: shadow, shadow: true },
+        RaySet { kind: "bounce", rays: bounce, shadow: false },
+    ])
+}
+
+fn eray(r: &Ray) -> ERay {
+    ERay::segment(r.o.to_array(), r.d.to_array(), 0.0, r.t_max)
+}
+
+/// Traces `set` `passes` times through both; (nyquist best time, Embree best time, agreeing rays).
+fn trace(set: &RaySet, bvh: &Bvh, scene: &EScene, passes: usize) -> (Duration, Duration, usize) {
+    let n = set.rays.len();
+    let mut ny_t = vec![f32::NAN; n];
+    let mut em_t = vec![f32::NAN; n];
+    let mut best = (Duration::MAX, Duration::MAX);
+    for _ in 0..passes {
+        let t0 = Instant::now();
+        if set.shadow {
+            for (r, out) in set.rays.iter().zip(ny_t.iter_mut()) {
+                *out = if bvh.intersect_p(r) { 1.0 } else { 0.0 };
+            }
+        } else {
+            for (r, out) in set.rays.iter().zip(ny_t.iter_mut()) {
+                *out = bvh.intersect(r).map_or(f32::INFINITY, |si| si.t);
+            }
+        }
+        best.0 = best.0.min(t0.elapsed());
+        let t0 = Instant::now();
+        if set.shadow {
+            let mut ctx = IntersectContext::incoherent();
+            for (r, out) in set.rays.iter().zip(em_t.iter_mut()) {
+                let mut er = eray(r);
+                *out = if scene.occluded(&mut ctx, &mut er) { 1.0 } else { 0.0 };
+            }
+        } else {
+            let mut ctx = if set.kind == "camera" {
+                IntersectContext::coherent()
+            } else {
+                IntersectContext::incoherent()
+            };
+            for (r, out) in set.rays.iter().zip(em_t.iter_mut()) {
+                let mut rh = RayHit::from(eray(r));
+                scene.intersect(&mut ctx, &mut rh);
+                *out = if rh.hit.is_valid() { rh.ray.tfar } else { f32::INFINITY };
+            }
+        }
+        best.1 = best.1.min(t0.elapsed());
+    }
+    let agree = ny_t
+        .iter()
+        .zip(&em_t)
+        .filter(|(a, b)| a == b || (a.is_finite() && b.is_finite() && (*a - *b).abs() <= 1e-4 * a.abs().max(b.abs())))
+        .count();
+    (best.0, best.1, agree)
+}
+
+fn main() {
+    let mut size = 512u32;
+    let mut passes = 3usize;
+    let mut scenes = Vec::new();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--size" => size = args.next().and_then(|v| v.parse().ok()).expect("--size N"),
+            "--passes" => passes = args.next().and_then(|v| v.parse().ok()).expect("--passes N"),
+            _ => scenes.push(a),
+        }
+    }
+    if scenes.is_empty() {
+        let shared = std::env::var("NYQUIST_SHARED").unwrap_or_else(|_| "../../../shared".into());
+        scenes = vec![
+            format!("{shared}/scenes/buddha/pbrt-v3/buddha.pbrt"),
+            format!("{shared}/scenes/killeroo/pbrt-v3/killeroo-simple.pbrt"),
+            format!("{shared}/scenes/killeroo/pbrt-v3/killeroo-simple.pbrt:2"),
+        ];
+    }
+    let device = Device::with_config(Config {
+        threads: 1,
+        ..Config::default()
+    })
+    .expect("embree device (is libembree-dev installed?)");
+    println!(
+        "One thread, one ray at a time; {size}x{size} camera rays per scene, best of {passes} passes.\n"
+    );
+    println!(
+        "| scene | triangles | build s nyquist | build s Embree | rays | count | nyquist Mrays/s | Embree Mrays/s | nyquist / Embree | agree |"
+    );
+    println!("|---|---:|---:|---:|---|---:|---:|---:|---:|---:|");
+    for arg in &scenes {
+        let l = match load(arg) {
+            Ok(l) => l,
+            Err(e) => {
+                eprintln!("{arg}: {e}");
+                std::process::exit(1);
+            }
+        };
+        let shapes: Vec<BuiltShape> = l.meshes.iter().map(|m| BuiltShape::Mesh(m.clone())).collect();
+        let tris: usize = l.meshes.iter().map(|m| m.triangle_count()).sum();
+        let t0 = Instant::now();
+        let bvh = Bvh::build(&shapes);
+        let ny_build = t0.elapsed();
+        let t0 = Instant::now();
+        let escene = embree_scene(&device, &l.meshes);
+        let em_build = t0.elapsed();
+        let sets = make_rays(&l, &bvh, size).unwrap_or_else(|e| {
+            eprintln!("{arg}: {e}");
+            std::process::exit(1)
+        });
+        for set in &sets {
+            let (ny, em, agree) = trace(set, &bvh, &escene, passes);
+            let n = set.rays.len() as f64;
+            let rate = |d: Duration| n / d.as_secs_f64() / 1e6;
+            println!(
+                "| {} | {} | {:.3} | {:.3} | {} | {} | {:.2} | {:.2} | {:.2} | {:.4} % |",
+                l.name,
+                tris,
+                ny_build.as_secs_f64(),
+                em_build.as_secs_f64(),
+                set.kind,
+                set.rays.len(),
+                rate(ny),
+                rate(em),
+                ny.as_secs_f64() / em.as_secs_f64(),
+                100.0 * agree as f64 / n.max(1.0)
+            );
+        }
+    }
+    println!(
+        "\nnyquist / Embree: time ratio (1 = as fast; above 1 nyquist is slower). Build times include Embree's \
+         commit with one build thread; nyquist's nearest-hit rays include building the hit's surface interaction."
+    );
+}
