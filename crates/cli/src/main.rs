@@ -3,6 +3,7 @@
 
 #![forbid(unsafe_code)]
 
+mod cmd_bench;
 mod cmd_compare;
 mod cmd_lab;
 mod cmd_list;
@@ -44,6 +45,9 @@ enum Command {
     Convert(ConvertArgs),
     /// Compare an image with a reference: RMSE, relative MSE, mirrored check, error map.
     Compare(cmd_compare::CompareArgs),
+    /// Benchmark scenes: read, setup, BVH and render times, rays/s by kind, peak memory,
+    /// thread scaling; `--compare PROGRAM` times a pbrt binary on the same files.
+    Bench(cmd_bench::BenchArgs),
     /// List samplers, filters, integrators, shapes, materials, textures, lights, cameras and
     /// film; `list CATEGORY` with parameters and defaults, `list CATEGORY NAME` for one.
     List(cmd_list::ListArgs),
@@ -227,6 +231,7 @@ fn main() -> ExitCode {
         Command::List(args) => cmd_list::run(args).map_err(Failure::from),
         Command::Completions(args) => completions(args).map_err(Failure::from),
         Command::Man(args) => man(args).map_err(Failure::from),
+        Command::Bench(args) => cmd_bench::run(args).map_err(Failure::from),
         Command::Compare(args) => cmd_compare::run(args).map_err(Failure::from),
         Command::Convert(args) => convert(args).map_err(Failure::from),
         Command::Study(args) => cmd_study::run(args).map_err(Failure::from),
