@@ -8,12 +8,22 @@
 //! the random, stratified and low-discrepancy samplers) and the shared
 //! checkerboard (best-candidate sampler). A separate test binary with a
 //! single test, so that no other test thread allocates meanwhile.
+//!
+//! The path tracer's `spatial` light choice (its default in scenes of up to
+//! 64 lights) fills a per-voxel cache the first time a shading point falls
+//! in a voxel: a few allocations per voxel, bounded by the grid (at most 64
+//! voxels along the widest axis), not by the sample count, but growing with
+//! it until the touched voxels are filled. Path-traced scenes are therefore
+//! checked with `lightsamplestrategy "power"`, and the spatial cache on its
+//! own: at most 3 allocations per voxel of the grid.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use nyquist_pbrt::{ParseOptions, parse_file};
+use nyquist_render::nyquist_scene::params::{Param, ParamData};
+use nyquist_render::nyquist_scene::scene_desc::NamedDesc;
 use nyquist_render::{RenderOptions, Scene, render};
 
 struct Counting;
@@ -36,12 +46,14 @@ fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// Heap allocations and samples of one render of `scene` at `spp` (32×24 pixels, one thread).
-fn allocations(scene: &Scene, spp: u32) -> (usize, u64) {
+/// Heap allocations and samples of one render of `scene` at `spp` (32×24
+/// pixels, one thread), with `integrator` if given.
+fn allocations(scene: &Scene, spp: u32, integrator: Option<&NamedDesc>) -> (usize, u64) {
     let opts = RenderOptions {
         resolution: Some([32, 24]),
         spp: Some(spp),
         threads: Some(1),
+        integrator: integrator.cloned(),
         ..RenderOptions::default()
     };
     let before = ALLOCATIONS.load(Ordering::SeqCst);
@@ -76,10 +88,23 @@ fn rendering_does_not_allocate_per_sample() {
     for file in &files {
         let parsed = parse_file(file, &ParseOptions::default()).expect("parse");
         let scene = Scene::build(&parsed.scene).expect("build");
+        // The path tracer with the light choice that has no per-voxel cache.
+        let integrator = (parsed.scene.integrator.kind == "path").then(|| {
+            let mut d = parsed.scene.integrator.clone();
+            d.params.add(Param::new(
+                "lightsamplestrategy",
+                ParamData::Str(vec!["power".into()]),
+                None,
+            ));
+            d
+        });
+        let integrator = integrator.as_ref();
         // Warm up what is built once per process (tables, the thread pool's first use).
-        allocations(&scene, 1);
-        let counts: Vec<(usize, u64)> =
-            [1, 8, 64].iter().map(|&n| allocations(&scene, n)).collect();
+        allocations(&scene, 1, integrator);
+        let counts: Vec<(usize, u64)> = [1, 8, 64]
+            .iter()
+            .map(|&n| allocations(&scene, n, integrator))
+            .collect();
         println!(
             "{}: (allocations, samples) at 1, 8, 64 spp: {counts:?}",
             file.display()
@@ -98,4 +123,29 @@ fn rendering_does_not_allocate_per_sample() {
             file.display()
         );
     }
+    // The spatial light choice's cache is bounded by its grid: the simple
+    // open scene (2 emitting triangles) at 64 spp, against 1 spp, adds at most
+    // 3 allocations per voxel of its 64-wide grid.
+    let parsed = parse_file(
+        &repo().join("scenes/simple-open.pbrt"),
+        &ParseOptions::default(),
+    )
+    .expect("parse");
+    assert_eq!(parsed.scene.integrator.kind, "path");
+    let scene = Scene::build(&parsed.scene).expect("build");
+    let (one, _) = allocations(&scene, 1, None);
+    let (many, _) = allocations(&scene, 64, None);
+    let b = scene.bounds().diagonal();
+    let voxels: usize = (0..3)
+        .map(|i| ((b[i] / b.max_element() * 64.0).round() as usize).max(1))
+        .product();
+    println!("spatial light cache: {one} allocations at 1 spp, {many} at 64 spp, {voxels} voxels");
+    assert!(
+        many > one,
+        "the spatial cache fills as more voxels are touched"
+    );
+    assert!(
+        many <= one + 3 * voxels,
+        "{many} allocations at 64 spp for {voxels} voxels"
+    );
 }
