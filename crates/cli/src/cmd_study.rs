@@ -1,9 +1,25 @@
 //! `nyquist study`: run a study file (sampler × spp × filter grids against
-//! cached references) and write its HTML report.
+//! cached references) and write its HTML report; or list its jobs
+//! (`--plan`), render one shard of them (`--shard I/N`) or build the report
+//! from the cache alone (`--report-only`), for a cluster.
 
 use std::path::PathBuf;
 
-use nyquist_study::{Progress, StudyOptions, run_study};
+use nyquist_study::listing::plan_listing;
+use nyquist_study::{
+    NyquistBackend, Progress, RenderBackend, Shard, Study, StudyOptions, run_report_only,
+    run_shard, run_study,
+};
+
+/// Output format of `--plan`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PlanFormat {
+    /// A plain-text table with a summary line.
+    #[default]
+    Table,
+    /// JSON (schema nyquist-study-plan/1).
+    Json,
+}
 
 /// Arguments of `nyquist study`.
 #[derive(clap::Args, Debug)]
@@ -28,6 +44,24 @@ pub struct StudyArgs {
     /// No progress bar.
     #[arg(short, long)]
     pub quiet: bool,
+    /// List the study's render jobs (index, cache key, role, scene, sampler, spp, seed,
+    /// estimated cost) and exit; with --shard, only that shard's jobs and the split's balance.
+    #[arg(long, conflicts_with = "report_only")]
+    pub plan: bool,
+    /// Format of --plan.
+    #[arg(long, value_enum, default_value_t = PlanFormat::Table, requires = "plan")]
+    pub format: PlanFormat,
+    /// Render only shard I of N (1 ≤ I ≤ N) into the cache and write no report; the split
+    /// depends only on the study file and N (e.g. Slurm: $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT).
+    #[arg(long, value_name = "I/N", value_parser = parse_shard, conflicts_with = "report_only")]
+    pub shard: Option<Shard>,
+    /// Build the report from the cache alone; lists the missing jobs and fails if any is missing.
+    #[arg(long, conflicts_with = "rerender")]
+    pub report_only: bool,
+}
+
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    s.parse()
 }
 
 /// Runs `nyquist study`.
@@ -47,7 +81,33 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
         threads: a.threads,
         rerender: a.rerender,
     };
-    let outcome = run_study(&a.study, &opts).map_err(|e| e.to_string())?;
+    if a.plan {
+        let study = Study::load(&a.study).map_err(|e| e.to_string())?;
+        let study = if a.quick { study.quick() } else { study };
+        let listing = plan_listing(&study, &NyquistBackend::new().id(), a.shard);
+        crate::print_stdout(&match a.format {
+            PlanFormat::Table => listing.to_table(),
+            PlanFormat::Json => listing.to_json() + "\n",
+        });
+        return Ok(());
+    }
+    if let Some(shard) = a.shard {
+        let outcome = run_shard(&a.study, &opts, shard).map_err(|e| e.to_string())?;
+        crate::print_stdout(&outcome.summary_text());
+        if !outcome.failures.is_empty() {
+            return Err(format!(
+                "shard {shard}: {} render(s) failed (see above)",
+                outcome.failures.len()
+            ));
+        }
+        return Ok(());
+    }
+    let outcome = if a.report_only {
+        run_report_only(&a.study, &opts)
+    } else {
+        run_study(&a.study, &opts)
+    }
+    .map_err(|e| e.to_string())?;
     crate::print_stdout(&outcome.summary_text());
     if !outcome.failures.is_empty() {
         return Err(format!(

@@ -182,7 +182,9 @@ pub fn encode_png_rgb8(width: u32, height: u32, rgb: &[u8]) -> Result<Vec<u8>, S
     Ok(out)
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder,
+/// Writes `bytes` to `path` atomically: a temporary file in the same folder
+/// (named by host, process and a counter, so that writers on several
+/// machines sharing the folder never write the same temporary file),
 /// flushed, then renamed over `path`. A destination that exists and is not a
 /// regular file (`/dev/null`, a named pipe, `/dev/stdout`) is written in
 /// place instead: renaming over it would replace the device with a file.
@@ -209,7 +211,7 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
         .ok_or_else(|| RenderError::io(path, "not a file name"))?
         .to_string_lossy()
         .into_owned();
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let tmp = dir.join(format!(".{name}.{}.tmp", temp_tag()));
     let result = (|| -> std::io::Result<()> {
         let mut f = std::fs::File::create(&tmp)?;
         f.write_all(bytes)?;
@@ -222,6 +224,29 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), RenderError> {
         return Err(RenderError::io(path, format!("cannot write image: {e}")));
     }
     Ok(())
+}
+
+/// A tag unique to this write among every process that may share the
+/// folder, also over a network file system: host name, process id and a
+/// per-process counter (process ids repeat across machines).
+fn temp_tag() -> String {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname")
+        .ok()
+        .or_else(|| std::env::var("HOSTNAME").ok())
+        .or_else(|| std::env::var("COMPUTERNAME").ok())
+        .unwrap_or_default();
+    let host: String = host
+        .trim()
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' { c } else { '_' })
+        .collect();
+    format!(
+        "{host}.{}.{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    )
 }
 
 /// Writes an image, choosing the format by extension: `.exr` (linear float
@@ -294,10 +319,16 @@ pub fn read_image(path: &Path) -> Result<Image, RenderError> {
 
 /// Reads the first RGB(A) layer of an OpenEXR file.
 pub fn read_exr(path: &Path) -> Result<Image, RenderError> {
-    use exr::prelude::*;
     let bytes =
         std::fs::read(path).map_err(|e| RenderError::io(path, format!("cannot read: {e}")))?;
-    let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(&bytes), false)
+    decode_exr(&bytes, path)
+}
+
+/// Decodes the first RGB(A) layer of OpenEXR bytes (read from `path`, which
+/// names the source in error messages).
+pub fn decode_exr(bytes: &[u8], path: &Path) -> Result<Image, RenderError> {
+    use exr::prelude::*;
+    let meta = exr::meta::MetaData::read_from_buffered(Cursor::new(bytes), false)
         .map_err(|e| RenderError::io(path, format!("not a valid OpenEXR file: {e}")))?;
     let header = meta
         .headers
@@ -324,7 +355,7 @@ pub fn read_exr(path: &Path) -> Result<Image, RenderError> {
         )
         .first_valid_layer()
         .all_attributes()
-        .from_buffered(Cursor::new(&bytes))
+        .from_buffered(Cursor::new(bytes))
         .map_err(|e| RenderError::io(path, format!("cannot decode OpenEXR: {e}")))?;
     let mut img = image.layer_data.channel_data.pixels;
     img.has_alpha = has_alpha;

@@ -6,9 +6,15 @@
 //!
 //! Every file is written atomically (a temporary file in the same folder,
 //! then a rename; `nyquist_render::image_io::write_atomically`), image
-//! before metadata, so several processes may share one cache folder: a
-//! reader sees either no entry or a whole one, and two writers of the same
-//! key write the same bytes.
+//! before metadata, so several processes (on several machines, over a
+//! shared folder) may share one cache: the metadata is the completion
+//! marker, written last, and it holds the FNV-1a digest of the image file's
+//! bytes, which [`Cache::load`] checks. A process killed at any point
+//! leaves at most an image without metadata, a stray temporary file or a
+//! metadata file whose digest does not match; none of them is trusted, and
+//! the job is rendered again. Two writers of the same key write the same
+//! image bytes (renders are deterministic), so whichever rename comes last
+//! leaves a valid entry.
 //!
 //! The key ([`cache_key`]) is FNV-1a (see [`crate::hash`]) over a canonical
 //! serialisation of everything that determines the image: a schema tag, the
@@ -17,7 +23,7 @@
 
 use std::path::{Path, PathBuf};
 
-use nyquist_render::image_io::{encode_exr, read_exr, write_atomically};
+use nyquist_render::image_io::{decode_exr, encode_exr, write_atomically};
 use serde::{Deserialize, Serialize};
 
 use crate::error::StudyError;
@@ -95,6 +101,10 @@ pub struct CacheMeta {
     /// older versions).
     #[serde(default)]
     pub array_dimensions: Vec<[u32; 2]>,
+    /// FNV-1a (16 hex digits) of the image file's bytes; an entry without
+    /// it, or whose image does not match it, is not trusted.
+    #[serde(default)]
+    pub image_fnv1a: String,
 }
 
 /// A folder of cached renders.
@@ -140,15 +150,21 @@ impl Cache {
         self.dir.join(format!("{key}.json"))
     }
 
-    /// The cached render of `key`, if both files exist and the metadata's
-    /// canonical text equals `canonical`. A damaged entry counts as absent.
+    /// The cached render of `key`, if both files exist, the metadata's
+    /// canonical text equals `canonical` and the image's bytes match the
+    /// metadata's digest. A damaged or half-written entry counts as absent.
     pub fn load(&self, key: &str, canonical: &str) -> Option<(Render, CacheMeta)> {
         let meta_text = std::fs::read_to_string(self.meta_path(key)).ok()?;
         let meta: CacheMeta = serde_json::from_str(&meta_text).ok()?;
         if meta.key != key || meta.canonical != canonical {
             return None;
         }
-        let image = read_exr(&self.image_path(key)).ok()?;
+        let path = self.image_path(key);
+        let bytes = std::fs::read(&path).ok()?;
+        if meta.image_fnv1a != format!("{:016x}", fnv1a(&bytes)) {
+            return None;
+        }
+        let image = decode_exr(&bytes, &path).ok()?;
         if (image.width as u32, image.height as u32) != (meta.width, meta.height) {
             return None;
         }
@@ -174,6 +190,11 @@ impl Cache {
         render: &Render,
     ) -> Result<CacheMeta, StudyError> {
         let img = &render.image;
+        let path = self.image_path(key);
+        let bytes = encode_exr(img).map_err(|message| StudyError::Image {
+            path: path.clone(),
+            message,
+        })?;
         let meta = CacheMeta {
             key: key.to_string(),
             backend: backend_id.to_string(),
@@ -186,12 +207,8 @@ impl Cache {
             samples: render.samples,
             mean_rgb: img.block_mean(0, 0, img.width, img.height),
             array_dimensions: render.array_dimensions.clone(),
+            image_fnv1a: format!("{:016x}", fnv1a(&bytes)),
         };
-        let path = self.image_path(key);
-        let bytes = encode_exr(img).map_err(|message| StudyError::Image {
-            path: path.clone(),
-            message,
-        })?;
         write_atomically(&path, &bytes).map_err(|e| StudyError::Image {
             path: path.clone(),
             message: e.to_string(),

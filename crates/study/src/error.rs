@@ -55,6 +55,16 @@ pub enum StudyError {
         /// The backend's message.
         message: String,
     },
+    /// A report from the cache alone found jobs missing.
+    #[error("{}: {} of the study's {total} render(s) are not in the cache (render the missing shards first):\n  {}", cache.display(), missing.len(), missing.join("\n  "))]
+    Incomplete {
+        /// The cache folder.
+        cache: PathBuf,
+        /// How many jobs the study has.
+        total: usize,
+        /// Each missing job: plan index, key and description.
+        missing: Vec<String>,
+    },
     /// Two images that must have the same size do not.
     #[error("image size mismatch: {what}: {a:?} vs {b:?}")]
     SizeMismatch {

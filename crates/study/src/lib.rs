@@ -12,6 +12,8 @@
 //! |---|---|
 //! | [`spec`] | the study file: format, loading, validation, `--quick` |
 //! | [`plan`] | job planning: the renders a study needs, with cache keys |
+//! | [`listing`] | `--plan`: the jobs as a table or JSON |
+//! | [`shard`] | splitting the jobs over machines (`--shard I/N`) |
 //! | [`cache`] | the render cache (atomic writes, shareable by processes) |
 //! | [`backend`] | rendering a job with nyquist |
 //! | [`runner`] | render what the cache lacks, then report |
@@ -60,11 +62,13 @@ pub mod error;
 pub mod findings;
 pub mod hash;
 pub mod job;
+pub mod listing;
 pub mod metrics;
 pub mod params;
 pub mod plan;
 pub mod report;
 pub mod runner;
+pub mod shard;
 pub mod spec;
 pub mod stats;
 
@@ -75,6 +79,8 @@ pub use metrics::{ImageMetrics, RELMSE_EPSILON};
 pub use params::{ParamValue, PluginConfig};
 pub use report::ReportSummary;
 pub use runner::{
-    Progress, StudyOptions, StudyOutcome, run_loaded_study, run_study, run_study_with,
+    Progress, ShardOutcome, StudyOptions, StudyOutcome, report_from_cache, run_loaded_shard,
+    run_loaded_study, run_report_only, run_shard, run_study, run_study_with,
 };
+pub use shard::Shard;
 pub use spec::{Study, StudySpec};

@@ -83,24 +83,63 @@ pub struct Plan {
     pub external_checks: Vec<ExternalCheck>,
 }
 
+/// Why a plan contains a job.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum JobRole {
+    /// A reference image experiment images are measured against.
+    Reference,
+    /// An experiment image.
+    Experiment,
+    /// A render of the timing table.
+    Timing,
+    /// A render compared with another renderer's image.
+    Check,
+}
+
+/// A distinct job of a plan and why it is there (the first reason, in
+/// [`Plan::planned_jobs`] order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannedJob {
+    /// The job.
+    pub job: RenderJob,
+    /// Its role.
+    pub role: JobRole,
+}
+
 impl Plan {
-    /// Every distinct job, references first, then experiment images, then
-    /// timing renders (equal jobs appear once).
-    pub fn unique_jobs(&self) -> Vec<RenderJob> {
-        let mut out: Vec<RenderJob> = Vec::new();
-        let mut push = |j: &RenderJob| {
-            if !out.contains(j) {
-                out.push(j.clone());
+    /// Every distinct job with its role: references first, then experiment
+    /// images, timing renders and renders for the checks against another
+    /// renderer (equal jobs appear once, under their first role).
+    pub fn planned_jobs(&self) -> Vec<PlannedJob> {
+        let mut out: Vec<PlannedJob> = Vec::new();
+        let mut push = |j: &RenderJob, role: JobRole| {
+            if !out.iter().any(|p| &p.job == j) {
+                out.push(PlannedJob {
+                    job: j.clone(),
+                    role,
+                });
             }
         };
-        self.runs.iter().for_each(|r| push(&r.reference));
-        self.runs.iter().for_each(|r| push(&r.job));
-        self.timing.iter().for_each(|t| push(&t.job));
+        self.runs
+            .iter()
+            .for_each(|r| push(&r.reference, JobRole::Reference));
+        self.runs
+            .iter()
+            .for_each(|r| push(&r.job, JobRole::Experiment));
+        self.timing
+            .iter()
+            .for_each(|t| push(&t.job, JobRole::Timing));
         self.external_checks
             .iter()
             .filter_map(|c| c.job.as_ref().ok())
-            .for_each(push);
+            .for_each(|j| push(j, JobRole::Check));
         out
+    }
+
+    /// Every distinct job, in [`Plan::planned_jobs`] order.
+    pub fn unique_jobs(&self) -> Vec<RenderJob> {
+        self.planned_jobs().into_iter().map(|p| p.job).collect()
     }
 }
 
@@ -120,18 +159,20 @@ pub struct JobKey {
 pub struct KeyedJob {
     /// The job.
     pub job: RenderJob,
+    /// Why the plan has it.
+    pub role: JobRole,
     /// Its cache identity (`Err`: the scene cannot be digested, e.g. the
     /// file is missing).
     pub key: Result<JobKey, String>,
 }
 
-/// Every distinct job of `plan` ([`Plan::unique_jobs`] order) with its cache
-/// key for `backend_id`; each scene folder is digested once.
+/// Every distinct job of `plan` ([`Plan::planned_jobs`] order) with its
+/// cache key for `backend_id`; each scene folder is digested once.
 pub fn keyed_jobs(plan: &Plan, backend_id: &str) -> Vec<KeyedJob> {
     let mut digests: HashMap<PathBuf, Result<String, String>> = HashMap::new();
-    plan.unique_jobs()
+    plan.planned_jobs()
         .into_iter()
-        .map(|job| {
+        .map(|PlannedJob { job, role }| {
             let digest = digests
                 .entry(job.scene.clone())
                 .or_insert_with(|| scene_digest(&job.scene).map_err(|e| e.to_string()))
@@ -141,7 +182,7 @@ pub fn keyed_jobs(plan: &Plan, backend_id: &str) -> Vec<KeyedJob> {
                 canonical: canonical_job_text(&job, &d, backend_id),
                 scene_digest: d,
             });
-            KeyedJob { job, key }
+            KeyedJob { job, role, key }
         })
         .collect()
 }

@@ -1,5 +1,7 @@
 //! Running a study: plan, render what the cache lacks (with a progress bar
-//! on a terminal), then write the report.
+//! on a terminal), then write the report; or, on a cluster, render one
+//! shard's jobs only ([`run_shard`]) and build the report from the cache
+//! alone once every shard is done ([`run_report_only`]).
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -8,7 +10,8 @@ use crate::backend::{NyquistBackend, RenderBackend};
 use crate::cache::Cache;
 use crate::error::StudyError;
 use crate::job::{Render, RenderJob};
-use crate::plan::{KeyedJob, Plan, keyed_jobs, plan};
+use crate::plan::{KeyedJob, Plan, PlannedJob, keyed_jobs, plan};
+use crate::shard::{Shard, estimated_cost, shard_jobs};
 use crate::report::{ReportContext, ReportSummary, write_report};
 use crate::spec::Study;
 
@@ -134,9 +137,7 @@ pub fn run_study_with(
     opts: &StudyOptions,
     backend: &dyn RenderBackend,
 ) -> Result<StudyOutcome, StudyError> {
-    let study = Study::load(path)?;
-    let study = if opts.quick { study.quick() } else { study };
-    run_loaded_study(&study, opts, backend)
+    run_loaded_study(&load(path, opts)?, opts, backend)
 }
 
 /// The default output folder of a study.
@@ -155,24 +156,31 @@ pub fn run_loaded_study(
     opts: &StudyOptions,
     backend: &dyn RenderBackend,
 ) -> Result<StudyOutcome, StudyError> {
-    let output_dir = opts
-        .output_dir
-        .clone()
-        .unwrap_or_else(|| default_output_dir(study));
-    let cache_dir = opts
-        .cache_dir
-        .clone()
-        .unwrap_or_else(|| output_dir.join("cache"));
-    let cache = Cache::open(&cache_dir)?;
+    let cache = Cache::open(&cache_dir(study, opts))?;
     let plan = plan(study);
     let renders = render_jobs(&plan, &cache, backend, opts.progress, opts.rerender)?;
-    let report_dir = output_dir.join("report");
     let ctx = ReportContext {
         backend: backend.id(),
         warnings: backend.warnings(),
         threads: opts.threads,
     };
-    let summary = write_report(study, &plan, &renders, &ctx, &report_dir)?;
+    finish(study, opts, &plan, renders, &ctx)
+}
+
+/// Writes the report of a rendered plan and counts what was done.
+fn finish(
+    study: &Study,
+    opts: &StudyOptions,
+    plan: &Plan,
+    renders: RenderSet,
+    ctx: &ReportContext,
+) -> Result<StudyOutcome, StudyError> {
+    let output_dir = opts
+        .output_dir
+        .clone()
+        .unwrap_or_else(|| default_output_dir(study));
+    let report_dir = output_dir.join("report");
+    let summary = write_report(study, plan, &renders, ctx, &report_dir)?;
     let mut failures = Vec::new();
     let (mut rendered, mut cached) = (0, 0);
     for (job, r) in renders.iter() {
@@ -212,9 +220,20 @@ pub fn render_jobs(
     progress: Progress,
     rerender: bool,
 ) -> Result<RenderSet, StudyError> {
+    let jobs = keyed_jobs(plan, &backend.id());
+    render_keyed(jobs, cache, backend, progress, rerender)
+}
+
+/// Renders (or loads from the cache) the given keyed jobs in order.
+fn render_keyed(
+    jobs: Vec<KeyedJob>,
+    cache: &Cache,
+    backend: &dyn RenderBackend,
+    progress: Progress,
+    rerender: bool,
+) -> Result<RenderSet, StudyError> {
     let backend_id = backend.id();
-    let jobs = keyed_jobs(plan, &backend_id);
-    let total: u64 = jobs.iter().map(|k| job_cost(&k.job)).sum();
+    let total: u64 = jobs.iter().map(|k| estimated_cost(&k.job)).sum();
     let bar = make_bar(total, progress);
     let mut set = RenderSet::default();
     for keyed in jobs {
@@ -223,11 +242,173 @@ pub fn render_jobs(
         if let Err(e) = &record.image {
             bar.println(format!("render failed: {}: {e}", keyed.job.describe()));
         }
-        bar.inc(job_cost(&keyed.job));
+        bar.inc(estimated_cost(&keyed.job));
         set.records.push((keyed.job, record));
     }
     bar.finish_and_clear();
     Ok(set)
+}
+
+/// What rendering one shard did.
+#[derive(Clone, Debug)]
+pub struct ShardOutcome {
+    /// The shard.
+    pub shard: Shard,
+    /// The cache folder it rendered into.
+    pub cache_dir: PathBuf,
+    /// The shard's jobs, as (1-based plan index, cache key) in render order.
+    pub jobs: Vec<(usize, String)>,
+    /// Renders done in this run.
+    pub rendered: usize,
+    /// Jobs already in the cache.
+    pub cached: usize,
+    /// Renders that failed: (job description, message).
+    pub failures: Vec<(String, String)>,
+}
+
+impl ShardOutcome {
+    /// A few lines for the terminal.
+    pub fn summary_text(&self) -> String {
+        let mut s = format!(
+            "shard {}: {} job(s), {} rendered, {} already in the cache, {} failed\n",
+            self.shard,
+            self.jobs.len(),
+            self.rendered,
+            self.cached,
+            self.failures.len()
+        );
+        for (job, message) in &self.failures {
+            s.push_str(&format!("  failed: {job}: {message}\n"));
+        }
+        s.push_str(&format!("cache: {}\n", self.cache_dir.display()));
+        s
+    }
+}
+
+/// The cache folder of a run: `opts.cache_dir`, else `<output>/cache`.
+pub fn cache_dir(study: &Study, opts: &StudyOptions) -> PathBuf {
+    opts.cache_dir.clone().unwrap_or_else(|| {
+        opts.output_dir
+            .clone()
+            .unwrap_or_else(|| default_output_dir(study))
+            .join("cache")
+    })
+}
+
+/// Loads the study in `path` (reduced with `opts.quick`).
+fn load(path: &Path, opts: &StudyOptions) -> Result<Study, StudyError> {
+    let study = Study::load(path)?;
+    Ok(if opts.quick { study.quick() } else { study })
+}
+
+/// Renders shard `shard` of the study in `path` into the cache with the
+/// renderer, skipping jobs already there; writes no report.
+pub fn run_shard(path: &Path, opts: &StudyOptions, shard: Shard) -> Result<ShardOutcome, StudyError> {
+    let mut backend = NyquistBackend::new();
+    backend.threads = opts.threads;
+    run_loaded_shard(&load(path, opts)?, opts, &backend, shard)
+}
+
+/// [`run_shard`] for a loaded study and any backend.
+pub fn run_loaded_shard(
+    study: &Study,
+    opts: &StudyOptions,
+    backend: &dyn RenderBackend,
+    shard: Shard,
+) -> Result<ShardOutcome, StudyError> {
+    let cache_dir = cache_dir(study, opts);
+    let cache = Cache::open(&cache_dir)?;
+    let keyed = keyed_jobs(&plan(study), &backend.id());
+    let planned: Vec<PlannedJob> = keyed
+        .iter()
+        .map(|k| PlannedJob {
+            job: k.job.clone(),
+            role: k.role,
+        })
+        .collect();
+    let mine = shard_jobs(&planned, shard);
+    let jobs: Vec<(usize, String)> = mine
+        .iter()
+        .map(|&i| {
+            let key = keyed[i].key.as_ref().map(|k| k.key.clone()).unwrap_or_default();
+            (i + 1, key)
+        })
+        .collect();
+    let selected: Vec<KeyedJob> = mine.iter().map(|&i| keyed[i].clone()).collect();
+    let set = render_keyed(selected, &cache, backend, opts.progress, opts.rerender)?;
+    let (mut rendered, mut cached, mut failures) = (0, 0, Vec::new());
+    for (job, r) in set.iter() {
+        match &r.image {
+            Ok(_) if r.cached => cached += 1,
+            Ok(_) => rendered += 1,
+            Err(e) => failures.push((job.describe(), e.clone())),
+        }
+    }
+    Ok(ShardOutcome {
+        shard,
+        cache_dir,
+        jobs,
+        rendered,
+        cached,
+        failures,
+    })
+}
+
+/// Builds the report of the study in `path` from the cache alone (renders
+/// nothing). Fails with [`StudyError::Incomplete`], listing every job the
+/// cache lacks, unless all are there.
+pub fn run_report_only(path: &Path, opts: &StudyOptions) -> Result<StudyOutcome, StudyError> {
+    let mut backend = NyquistBackend::new();
+    backend.threads = opts.threads;
+    report_from_cache(&load(path, opts)?, opts, &backend.id())
+}
+
+/// [`run_report_only`] for a loaded study and a backend id.
+pub fn report_from_cache(
+    study: &Study,
+    opts: &StudyOptions,
+    backend_id: &str,
+) -> Result<StudyOutcome, StudyError> {
+    let cache_dir = cache_dir(study, opts);
+    let cache = Cache::open(&cache_dir)?;
+    let plan = plan(study);
+    let keyed = keyed_jobs(&plan, backend_id);
+    let total = keyed.len();
+    let mut set = RenderSet::default();
+    let mut missing = Vec::new();
+    for (i, k) in keyed.into_iter().enumerate() {
+        let found = match &k.key {
+            Ok(jk) => cache
+                .load(&jk.key, &jk.canonical)
+                .map(|(image, _)| (jk.key.clone(), image))
+                .ok_or_else(|| jk.key.clone()),
+            Err(e) => Err(format!("no key: {e}")),
+        };
+        match found {
+            Ok((key, image)) => set.records.push((
+                k.job,
+                RenderRecord {
+                    key,
+                    image: Ok(image),
+                    cached: true,
+                },
+            )),
+            Err(what) => missing.push(format!("job {} ({what}): {}", i + 1, k.job.describe())),
+        }
+    }
+    if !missing.is_empty() {
+        return Err(StudyError::Incomplete {
+            cache: cache_dir,
+            total,
+            missing,
+        });
+    }
+    let ctx = ReportContext {
+        backend: backend_id.to_string(),
+        warnings: Vec::new(),
+        threads: opts.threads,
+    };
+    finish(study, opts, &plan, set, &ctx)
 }
 
 /// Loads one keyed job from the cache or renders and stores it.
@@ -272,14 +453,6 @@ fn render_one(
             cached: false,
         }),
     }
-}
-
-/// A job's expected cost for the progress bar: pixels × spp × (1 + light
-/// samples), with 256 × 256 pixels and 1 light sample where the job does not
-/// say.
-fn job_cost(job: &RenderJob) -> u64 {
-    let [w, h] = job.resolution.unwrap_or([256, 256]);
-    w as u64 * h as u64 * job.spp as u64 * (1 + job.light_samples.unwrap_or(1) as u64)
 }
 
 fn make_bar(len: u64, progress: Progress) -> indicatif::ProgressBar {
