@@ -1,6 +1,7 @@
 //! The integration tests of this crate, one module each, linked into one test binary
 //! (one link step instead of one per file).
 mod bad_input;
+mod cluster;
 mod crop;
 mod determinism;
 mod interrupt;

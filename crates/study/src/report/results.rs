@@ -104,3 +104,36 @@ impl<'a> Results<'a> {
         }
     }
 }
+
+/// Keys of `results.json` whose values a clock measured: `seconds` and
+/// `efficiency` (1 / (RMSE² × seconds)) wherever they appear.
+pub const CLOCK_KEYS: &[&str] = &["seconds", "efficiency"];
+
+/// A parsed `results.json` without what a clock measured: the `machine`
+/// block, every [`CLOCK_KEYS`] value and the findings of the timing section
+/// (ratios of seconds). Two runs of one study, on one machine or sharded over
+/// many, agree on the rest exactly; `tools/compare-results` applies the same
+/// rule from the shell.
+pub fn without_clock(results: &serde_json::Value) -> serde_json::Value {
+    use serde_json::Value;
+    fn strip(v: &Value) -> Value {
+        match v {
+            Value::Object(m) => Value::Object(
+                m.iter()
+                    .filter(|(k, _)| !CLOCK_KEYS.contains(&k.as_str()))
+                    .map(|(k, v)| (k.clone(), strip(v)))
+                    .collect(),
+            ),
+            Value::Array(a) => Value::Array(a.iter().map(strip).collect()),
+            other => other.clone(),
+        }
+    }
+    let mut out = strip(results);
+    if let Value::Object(m) = &mut out {
+        m.remove("machine");
+        if let Some(Value::Array(f)) = m.get_mut("findings") {
+            f.retain(|x| x["section"] != "timing");
+        }
+    }
+    out
+}

@@ -4,4 +4,5 @@ mod cache;
 mod common;
 mod failures;
 mod report;
+mod shard;
 mod study_file;
