@@ -84,7 +84,14 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
     if a.plan {
         let study = Study::load(&a.study).map_err(|e| e.to_string())?;
         let study = if a.quick { study.quick() } else { study };
-        let listing = plan_listing(&study, &NyquistBackend::new().id(), a.shard);
+        // Measured seconds come from the cache if it exists; --plan creates nothing.
+        let dir = nyquist_study::runner::cache_dir(&study, &opts);
+        let cache = dir
+            .join("CACHEDIR.TAG")
+            .is_file()
+            .then(|| nyquist_study::cache::Cache::open(&dir).ok())
+            .flatten();
+        let listing = plan_listing(&study, &NyquistBackend::new().id(), a.shard, cache.as_ref());
         crate::print_stdout(&match a.format {
             PlanFormat::Table => listing.to_table(),
             PlanFormat::Json => listing.to_json() + "\n",

@@ -177,6 +177,16 @@ impl Cache {
         Some((render, meta))
     }
 
+    /// The metadata of `key` alone (the image is not read or checked), if
+    /// present and readable: for listings such as the measured seconds of
+    /// `--plan`, never for the report.
+    pub fn meta(&self, key: &str) -> Option<CacheMeta> {
+        let text = std::fs::read_to_string(self.meta_path(key)).ok()?;
+        serde_json::from_str::<CacheMeta>(&text)
+            .ok()
+            .filter(|m| m.key == key)
+    }
+
     /// Stores a render and its metadata, each file atomically, image first,
     /// so an interrupted write never leaves an entry that [`Cache::load`]
     /// accepts.

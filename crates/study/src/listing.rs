@@ -1,10 +1,13 @@
 //! `nyquist study FILE --plan`: the jobs of a study (index, cache key,
 //! role, scene, sampler, spp, seed, estimated cost) as serde data, printed
 //! as a table or as JSON, optionally for one shard with the balance of the
-//! whole split. Planning renders nothing.
+//! whole split, and the render seconds of the jobs a cache already holds
+//! (per job and summed per shard: the measured balance). Planning renders
+//! nothing and writes nothing.
 
 use serde::Serialize;
 
+use crate::cache::Cache;
 use crate::plan::{PlannedJob, keyed_jobs, plan};
 use crate::shard::{Shard, assign, estimated_cost, shard_costs, shard_jobs};
 use crate::spec::Study;
@@ -41,6 +44,8 @@ pub struct ListedJob {
     pub cost: u64,
     /// The shard (1-based) that renders it, for the listing's shard count.
     pub shard: u32,
+    /// Render seconds of the cached entry (`None`: not in the cache).
+    pub seconds: Option<f64>,
 }
 
 /// The split over N shards.
@@ -54,6 +59,13 @@ pub struct Balance {
     pub jobs: Vec<usize>,
     /// Largest shard cost over the mean shard cost.
     pub max_over_mean: f64,
+    /// Jobs per shard whose render seconds the cache holds.
+    pub measured_jobs: Vec<usize>,
+    /// Sum of those render seconds per shard.
+    pub measured_seconds: Vec<f64>,
+    /// Largest over mean of `measured_seconds` (`None` unless the cache
+    /// holds every job).
+    pub measured_max_over_mean: Option<f64>,
 }
 
 /// What `--plan` prints.
@@ -82,9 +94,22 @@ pub struct PlanListing {
 }
 
 /// The listing of `study`'s plan for `backend_id`, of every job or of one
-/// shard's.
-pub fn plan_listing(study: &Study, backend_id: &str, shard: Option<Shard>) -> PlanListing {
+/// shard's, with the render seconds of the jobs `cache` holds.
+pub fn plan_listing(
+    study: &Study,
+    backend_id: &str,
+    shard: Option<Shard>,
+    cache: Option<&Cache>,
+) -> PlanListing {
     let keyed = keyed_jobs(&plan(study), backend_id);
+    let seconds: Vec<Option<f64>> = keyed
+        .iter()
+        .map(|k| {
+            let key = k.key.as_ref().ok()?;
+            let meta = cache?.meta(&key.key)?;
+            (meta.canonical == key.canonical).then_some(meta.seconds)
+        })
+        .collect();
     let planned: Vec<PlannedJob> = keyed
         .iter()
         .map(|k| PlannedJob {
@@ -96,7 +121,21 @@ pub fn plan_listing(study: &Study, backend_id: &str, shard: Option<Shard>) -> Pl
     let owner = assign(&planned, count);
     let costs = shard_costs(&planned, count);
     let mut per_shard = vec![0usize; count as usize];
-    owner.iter().for_each(|&s| per_shard[s as usize] += 1);
+    let mut measured_jobs = vec![0usize; count as usize];
+    let mut measured_seconds = vec![0f64; count as usize];
+    for (&s, t) in owner.iter().zip(&seconds) {
+        per_shard[s as usize] += 1;
+        if let Some(t) = t {
+            measured_jobs[s as usize] += 1;
+            measured_seconds[s as usize] += t;
+        }
+    }
+    let all_measured = measured_jobs.iter().sum::<usize>() == keyed.len();
+    let measured_max_over_mean = all_measured.then(|| {
+        let mean = measured_seconds.iter().sum::<f64>() / count as f64;
+        let max = measured_seconds.iter().copied().fold(0.0, f64::max);
+        if mean > 0.0 { max / mean } else { 1.0 }
+    });
     let total_cost: u64 = costs.iter().sum();
     let max = costs.iter().copied().max().unwrap_or(0);
     let mean = total_cost as f64 / count as f64;
@@ -127,6 +166,7 @@ pub fn plan_listing(study: &Study, backend_id: &str, shard: Option<Shard>) -> Pl
                 seed: j.seed,
                 cost: estimated_cost(j),
                 shard: owner[i] + 1,
+                seconds: seconds[i],
             }
         })
         .collect();
@@ -148,6 +188,9 @@ pub fn plan_listing(study: &Study, backend_id: &str, shard: Option<Shard>) -> Pl
             costs,
             jobs: per_shard,
             max_over_mean: if mean > 0.0 { max as f64 / mean } else { 1.0 },
+            measured_jobs,
+            measured_seconds,
+            measured_max_over_mean,
         },
         jobs,
     }
@@ -161,8 +204,9 @@ impl PlanListing {
 
     /// The listing as a plain-text table with a summary line.
     pub fn to_table(&self) -> String {
-        let mut rows: Vec<[String; 10]> = vec![[
+        let mut rows: Vec<[String; 11]> = vec![[
             "index", "key", "role", "scene", "sampler", "spp", "light", "filter", "seed", "cost",
+            "seconds",
         ]
         .map(String::from)];
         for j in &self.jobs {
@@ -177,9 +221,10 @@ impl PlanListing {
                 j.filter.clone().unwrap_or_else(|| "-".into()),
                 j.seed.to_string(),
                 j.cost.to_string(),
+                j.seconds.map_or("-".into(), |t| format!("{t:.3}")),
             ]);
         }
-        let mut widths = [0usize; 10];
+        let mut widths = [0usize; 11];
         for r in &rows {
             for (w, c) in widths.iter_mut().zip(r) {
                 *w = (*w).max(c.chars().count());
@@ -194,7 +239,7 @@ impl PlanListing {
                 .map(|(i, (c, w))| {
                     let pad = w - c.chars().count();
                     // numbers right-aligned
-                    if matches!(i, 0 | 5 | 6 | 8 | 9) {
+                    if matches!(i, 0 | 5 | 6 | 8 | 9 | 10) {
                         format!("{}{c}", " ".repeat(pad))
                     } else {
                         format!("{c}{}", " ".repeat(pad))
@@ -220,6 +265,17 @@ impl PlanListing {
                 "{} job(s), total cost {}, largest job {}\n",
                 self.total_jobs, self.total_cost, self.largest_cost
             )),
+        }
+        let measured: usize = b.measured_jobs.iter().sum();
+        if measured > 0 {
+            let secs: Vec<String> = b.measured_seconds.iter().map(|t| format!("{t:.1}")).collect();
+            out.push_str(&format!(
+                "measured (cache): {measured} of {} job(s); render seconds per shard: {}{}\n",
+                self.total_jobs,
+                secs.join(", "),
+                b.measured_max_over_mean
+                    .map_or(String::new(), |r| format!("; max/mean {r:.3}"))
+            ));
         }
         for j in self.jobs.iter().filter(|j| j.key.is_none()) {
             out.push_str(&format!(

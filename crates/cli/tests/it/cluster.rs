@@ -202,6 +202,15 @@ fn report_only_lists_the_missing_jobs_and_fails() {
     // after the other shard the report builds, rendering nothing
     let o = nyquist(&["study", s(&f), "--quiet", "--shard", "1/2", "--cache", s(&cache)]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // --plan with the cache: every job's measured seconds, summed per shard
+    let o = nyquist(&["study", s(&f), "--plan", "--format", "json", "--shard", "1/2", "--cache", s(&cache)]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["jobs"].as_array().unwrap().iter().all(|j| j["seconds"].as_f64().unwrap() > 0.0));
+    let b = &v["balance"];
+    assert_eq!(b["measured_jobs"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).sum::<u64>(), 9);
+    let mine: f64 = v["jobs"].as_array().unwrap().iter().map(|j| j["seconds"].as_f64().unwrap()).sum();
+    assert!((b["measured_seconds"][0].as_f64().unwrap() - mine).abs() < 1e-9);
+    assert!(b["measured_max_over_mean"].as_f64().unwrap() >= 1.0);
     let o = nyquist(&["study", s(&f), "--quiet", "--report-only", "--cache", s(&cache), "-o", s(&out)]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).starts_with("0 render(s) done, 9 from the cache, 0 failed"), "{}", stdout(&o));

@@ -96,8 +96,8 @@ fn seed_study_balance_at_4_and_16_shards() {
     // The figures of the README's cluster section (estimated cost).
     let study = seed_study(false);
     let id = NyquistBackend::new().id();
-    let four = plan_listing(&study, &id, Some(Shard { index: 1, count: 4 }));
-    let sixteen = plan_listing(&study, &id, Some(Shard { index: 1, count: 16 }));
+    let four = plan_listing(&study, &id, Some(Shard { index: 1, count: 4 }), None);
+    let sixteen = plan_listing(&study, &id, Some(Shard { index: 1, count: 16 }), None);
     assert_eq!(four.total_jobs, 933);
     assert!(four.balance.max_over_mean < 1.001, "{:?}", four.balance);
     // at 16 shards the timing table (all on one shard) is the largest unit
@@ -241,7 +241,7 @@ fn report_from_an_incomplete_cache_lists_the_missing_jobs() {
     let backend = NyquistBackend::new();
     let s1 = run_loaded_shard(&study, &o, &backend, Shard { index: 1, count: 3 }).unwrap();
     let s3 = run_loaded_shard(&study, &o, &backend, Shard { index: 3, count: 3 }).unwrap();
-    let listing = plan_listing(&study, &backend.id(), Some(Shard { index: 2, count: 3 }));
+    let listing = plan_listing(&study, &backend.id(), Some(Shard { index: 2, count: 3 }), None);
     let err = report_from_cache(&study, &o, &backend.id()).unwrap_err();
     let StudyError::Incomplete {
         total, missing, ..
@@ -279,7 +279,7 @@ fn a_half_written_or_damaged_entry_is_not_trusted() {
     run_loaded_shard(&study, &o, &backend, Shard { index: 1, count: 1 }).unwrap();
     let cache_dir = dir.path().join("out/cache");
     let cache = Cache::open(&cache_dir).unwrap();
-    let listing = plan_listing(&study, &backend.id(), None);
+    let listing = plan_listing(&study, &backend.id(), None, None);
     let keys: Vec<String> = listing.jobs.iter().map(|j| j.key.clone().unwrap()).collect();
     let canonical = |k: &str| -> String {
         let m: CacheMeta =
@@ -338,7 +338,7 @@ fn two_writers_of_one_key_leave_one_valid_entry() {
     let dir = tempfile::tempdir().unwrap();
     let study = tiny_study(dir.path());
     let backend = NyquistBackend::new();
-    let listing = plan_listing(&study, &backend.id(), None);
+    let listing = plan_listing(&study, &backend.id(), None, None);
     let job = plan(&study).planned_jobs()[0].job.clone();
     let key = listing.jobs[0].key.clone().unwrap();
     let cache = Cache::open(&dir.path().join("c")).unwrap();
