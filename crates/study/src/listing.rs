@@ -204,11 +204,13 @@ impl PlanListing {
 
     /// The listing as a plain-text table with a summary line.
     pub fn to_table(&self) -> String {
-        let mut rows: Vec<[String; 11]> = vec![[
-            "index", "key", "role", "scene", "sampler", "spp", "light", "filter", "seed", "cost",
-            "seconds",
-        ]
-        .map(String::from)];
+        let mut rows: Vec<[String; 11]> = vec![
+            [
+                "index", "key", "role", "scene", "sampler", "spp", "light", "filter", "seed",
+                "cost", "seconds",
+            ]
+            .map(String::from),
+        ];
         for j in &self.jobs {
             rows.push([
                 j.index.to_string(),
@@ -268,7 +270,11 @@ impl PlanListing {
         }
         let measured: usize = b.measured_jobs.iter().sum();
         if measured > 0 {
-            let secs: Vec<String> = b.measured_seconds.iter().map(|t| format!("{t:.1}")).collect();
+            let secs: Vec<String> = b
+                .measured_seconds
+                .iter()
+                .map(|t| format!("{t:.1}"))
+                .collect();
             out.push_str(&format!(
                 "measured (cache): {measured} of {} job(s); render seconds per shard: {}{}\n",
                 self.total_jobs,

@@ -11,8 +11,8 @@ use crate::cache::Cache;
 use crate::error::StudyError;
 use crate::job::{Render, RenderJob};
 use crate::plan::{KeyedJob, Plan, PlannedJob, keyed_jobs, plan};
-use crate::shard::{Shard, estimated_cost, shard_jobs};
 use crate::report::{ReportContext, ReportSummary, write_report};
+use crate::shard::{Shard, estimated_cost, shard_jobs};
 use crate::spec::Study;
 
 /// Whether to draw a progress bar.
@@ -303,7 +303,11 @@ fn load(path: &Path, opts: &StudyOptions) -> Result<Study, StudyError> {
 
 /// Renders shard `shard` of the study in `path` into the cache with the
 /// renderer, skipping jobs already there; writes no report.
-pub fn run_shard(path: &Path, opts: &StudyOptions, shard: Shard) -> Result<ShardOutcome, StudyError> {
+pub fn run_shard(
+    path: &Path,
+    opts: &StudyOptions,
+    shard: Shard,
+) -> Result<ShardOutcome, StudyError> {
     let mut backend = NyquistBackend::new();
     backend.threads = opts.threads;
     run_loaded_shard(&load(path, opts)?, opts, &backend, shard)
@@ -330,7 +334,11 @@ pub fn run_loaded_shard(
     let jobs: Vec<(usize, String)> = mine
         .iter()
         .map(|&i| {
-            let key = keyed[i].key.as_ref().map(|k| k.key.clone()).unwrap_or_default();
+            let key = keyed[i]
+                .key
+                .as_ref()
+                .map(|k| k.key.clone())
+                .unwrap_or_default();
             (i + 1, key)
         })
         .collect();

@@ -44,9 +44,11 @@ impl FromStr for Shard {
             .split_once('/')
             .ok_or_else(|| bad("expected I/N, e.g. 2/8 (shard 2 of 8)"))?;
         let parse = |t: &str, what: &str| {
-            t.trim()
-                .parse::<u32>()
-                .map_err(|_| bad(&format!("{what} \"{t}\" is not a whole number (expected I/N, e.g. 2/8)")))
+            t.trim().parse::<u32>().map_err(|_| {
+                bad(&format!(
+                    "{what} \"{t}\" is not a whole number (expected I/N, e.g. 2/8)"
+                ))
+            })
         };
         let index = parse(i, "the shard index")?;
         let count = parse(n, "the shard count")?;
@@ -93,9 +95,7 @@ pub fn assign(jobs: &[PlannedJob], count: u32) -> Vec<u32> {
     let mut load = vec![0u64; count];
     let mut out = vec![0u32; jobs.len()];
     for (cost, _, members) in units {
-        let s = (0..count)
-            .min_by_key(|&s| (load[s], s))
-            .expect("count ≥ 1");
+        let s = (0..count).min_by_key(|&s| (load[s], s)).expect("count ≥ 1");
         load[s] += cost;
         for m in members {
             out[m] = s as u32;

@@ -105,14 +105,29 @@ fn bad_shards_are_rejected_with_a_message() {
             "x/y",
             "bad shard \"x/y\": the shard index \"x\" is not a whole number (expected I/N, e.g. 2/8)",
         ),
-        ("2", "bad shard \"2\": expected I/N, e.g. 2/8 (shard 2 of 8)"),
-        ("1/0", "bad shard \"1/0\": the shard count must be at least 1"),
+        (
+            "2",
+            "bad shard \"2\": expected I/N, e.g. 2/8 (shard 2 of 8)",
+        ),
+        (
+            "1/0",
+            "bad shard \"1/0\": the shard count must be at least 1",
+        ),
     ] {
-        let o = nyquist(&["study", s(&f), "--shard", shard, "-o", s(&d.path().join("o"))]);
+        let o = nyquist(&[
+            "study",
+            s(&f),
+            "--shard",
+            shard,
+            "-o",
+            s(&d.path().join("o")),
+        ]);
         assert!(!o.status.success());
         let err = stderr(&o);
         assert!(
-            err.contains(&format!("invalid value '{shard}' for '--shard <I/N>': {why}")),
+            err.contains(&format!(
+                "invalid value '{shard}' for '--shard <I/N>': {why}"
+            )),
             "{shard}: {err}"
         );
     }
@@ -146,7 +161,15 @@ fn plan_lists_every_job_and_each_shard_its_share() {
     // shards: a partition of the jobs, each listing its own
     let mut seen = Vec::new();
     for i in 1..=3 {
-        let o = nyquist(&["study", s(&f), "--plan", "--format", "json", "--shard", &format!("{i}/3")]);
+        let o = nyquist(&[
+            "study",
+            s(&f),
+            "--plan",
+            "--format",
+            "json",
+            "--shard",
+            &format!("{i}/3"),
+        ]);
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
         assert_eq!(v["balance"]["count"], 3);
         let mine = v["jobs"].as_array().unwrap();
@@ -157,7 +180,10 @@ fn plan_lists_every_job_and_each_shard_its_share() {
             seen.push(j["key"].as_str().unwrap().to_string());
         }
     }
-    let mut keys: Vec<String> = jobs.iter().map(|j| j["key"].as_str().unwrap().to_string()).collect();
+    let mut keys: Vec<String> = jobs
+        .iter()
+        .map(|j| j["key"].as_str().unwrap().to_string())
+        .collect();
     seen.sort();
     keys.sort();
     assert_eq!(seen, keys);
@@ -167,7 +193,10 @@ fn plan_lists_every_job_and_each_shard_its_share() {
     let lines: Vec<&str> = text.lines().collect();
     assert!(lines[0].starts_with("index  key"), "{text}");
     assert_eq!(lines.len(), 1 + 9 + 1, "{text}");
-    assert!(lines[10].starts_with(&format!("9 job(s), total cost {total}")), "{text}");
+    assert!(
+        lines[10].starts_with(&format!("9 job(s), total cost {total}")),
+        "{text}"
+    );
     assert!(!d.path().join("out").exists(), "--plan writes nothing");
 }
 
@@ -177,13 +206,37 @@ fn report_only_lists_the_missing_jobs_and_fails() {
     let f = study(d.path(), [8, 8], "[1, 4]", 2, 16);
     let cache = d.path().join("cache");
     let out = d.path().join("out");
-    let o = nyquist(&["study", s(&f), "--quiet", "--shard", "2/2", "--cache", s(&cache)]);
+    let o = nyquist(&[
+        "study",
+        s(&f),
+        "--quiet",
+        "--shard",
+        "2/2",
+        "--cache",
+        s(&cache),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).starts_with("shard 2/2: "), "{}", stdout(&o));
-    let plan = nyquist(&["study", s(&f), "--plan", "--format", "json", "--shard", "1/2"]);
+    let plan = nyquist(&[
+        "study",
+        s(&f),
+        "--plan",
+        "--format",
+        "json",
+        "--shard",
+        "1/2",
+    ]);
     let plan: serde_json::Value = serde_json::from_slice(&plan.stdout).unwrap();
     let missing = plan["jobs"].as_array().unwrap();
-    let o = nyquist(&["study", s(&f), "--report-only", "--cache", s(&cache), "-o", s(&out)]);
+    let o = nyquist(&[
+        "study",
+        s(&f),
+        "--report-only",
+        "--cache",
+        s(&cache),
+        "-o",
+        s(&out),
+    ]);
     assert!(!o.status.success());
     let err = stderr(&o);
     assert!(
@@ -194,31 +247,89 @@ fn report_only_lists_the_missing_jobs_and_fails() {
         "{err}"
     );
     for j in missing {
-        let line = format!("job {} ({}): tiny: ", j["index"], j["key"].as_str().unwrap());
+        let line = format!(
+            "job {} ({}): tiny: ",
+            j["index"],
+            j["key"].as_str().unwrap()
+        );
         assert!(err.contains(&line), "{line} not in {err}");
     }
     assert_eq!(err.matches("\n  job ").count(), missing.len(), "{err}");
-    assert!(!out.join("report").exists(), "no report from an incomplete cache");
+    assert!(
+        !out.join("report").exists(),
+        "no report from an incomplete cache"
+    );
     // after the other shard the report builds, rendering nothing
-    let o = nyquist(&["study", s(&f), "--quiet", "--shard", "1/2", "--cache", s(&cache)]);
+    let o = nyquist(&[
+        "study",
+        s(&f),
+        "--quiet",
+        "--shard",
+        "1/2",
+        "--cache",
+        s(&cache),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     // --plan with the cache: every job's measured seconds, summed per shard
-    let o = nyquist(&["study", s(&f), "--plan", "--format", "json", "--shard", "1/2", "--cache", s(&cache)]);
+    let o = nyquist(&[
+        "study",
+        s(&f),
+        "--plan",
+        "--format",
+        "json",
+        "--shard",
+        "1/2",
+        "--cache",
+        s(&cache),
+    ]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert!(v["jobs"].as_array().unwrap().iter().all(|j| j["seconds"].as_f64().unwrap() > 0.0));
+    assert!(
+        v["jobs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|j| j["seconds"].as_f64().unwrap() > 0.0)
+    );
     let b = &v["balance"];
-    assert_eq!(b["measured_jobs"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).sum::<u64>(), 9);
-    let mine: f64 = v["jobs"].as_array().unwrap().iter().map(|j| j["seconds"].as_f64().unwrap()).sum();
+    assert_eq!(
+        b["measured_jobs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_u64().unwrap())
+            .sum::<u64>(),
+        9
+    );
+    let mine: f64 = v["jobs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j["seconds"].as_f64().unwrap())
+        .sum();
     assert!((b["measured_seconds"][0].as_f64().unwrap() - mine).abs() < 1e-9);
     assert!(b["measured_max_over_mean"].as_f64().unwrap() >= 1.0);
-    let o = nyquist(&["study", s(&f), "--quiet", "--report-only", "--cache", s(&cache), "-o", s(&out)]);
+    let o = nyquist(&[
+        "study",
+        s(&f),
+        "--quiet",
+        "--report-only",
+        "--cache",
+        s(&cache),
+        "-o",
+        s(&out),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).starts_with("0 render(s) done, 9 from the cache, 0 failed"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).starts_with("0 render(s) done, 9 from the cache, 0 failed"),
+        "{}",
+        stdout(&o)
+    );
     assert!(out.join("report/results.json").is_file());
 }
 
 fn results(out: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(out.join("report/results.json")).unwrap()).unwrap()
+    serde_json::from_str(&std::fs::read_to_string(out.join("report/results.json")).unwrap())
+        .unwrap()
 }
 
 fn exr_files(cache: &Path) -> Vec<(String, Vec<u8>)> {
@@ -229,7 +340,12 @@ fn exr_files(cache: &Path) -> Vec<(String, Vec<u8>)> {
             let n = e.file_name().to_string_lossy().into_owned();
             n.ends_with(".exr") && !n.starts_with('.')
         })
-        .map(|e| (e.file_name().to_string_lossy().into_owned(), std::fs::read(e.path()).unwrap()))
+        .map(|e| {
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                std::fs::read(e.path()).unwrap(),
+            )
+        })
         .collect();
     v.sort();
     v
@@ -243,7 +359,17 @@ fn a_shard_killed_mid_render_reruns_to_the_one_machine_result() {
     let f = study(d.path(), [96, 64], "[16, 32, 64]", 4, 256);
     let cache = d.path().join("cache");
     let mut child = Command::new(env!("CARGO_BIN_EXE_nyquist"))
-        .args(["study", s(&f), "--quiet", "--threads", "1", "--shard", "1/1", "--cache", s(&cache)])
+        .args([
+            "study",
+            s(&f),
+            "--quiet",
+            "--threads",
+            "1",
+            "--shard",
+            "1/1",
+            "--cache",
+            s(&cache),
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -253,7 +379,12 @@ fn a_shard_killed_mid_render_reruns_to_the_one_machine_result() {
     let done = |c: &Path| {
         std::fs::read_dir(c).map_or(0, |r| {
             r.filter(|e| {
-                let n = e.as_ref().unwrap().file_name().to_string_lossy().into_owned();
+                let n = e
+                    .as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .into_owned();
                 n.ends_with(".json") && !n.starts_with('.')
             })
             .count()
@@ -275,11 +406,31 @@ fn a_shard_killed_mid_render_reruns_to_the_one_machine_result() {
     let before = done(&cache);
     assert!(before < 25, "killed after the end");
     // a report now fails and lists what is missing
-    let o = nyquist(&["study", s(&f), "--report-only", "--cache", s(&cache), "-o", s(&d.path().join("k"))]);
+    let o = nyquist(&[
+        "study",
+        s(&f),
+        "--report-only",
+        "--cache",
+        s(&cache),
+        "-o",
+        s(&d.path().join("k")),
+    ]);
     assert!(!o.status.success());
-    assert!(stderr(&o).contains("are not in the cache"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("are not in the cache"),
+        "{}",
+        stderr(&o)
+    );
     // the rerun completes, rendering only what the killed run did not finish
-    let o = nyquist(&["study", s(&f), "--quiet", "--shard", "1/1", "--cache", s(&cache)]);
+    let o = nyquist(&[
+        "study",
+        s(&f),
+        "--quiet",
+        "--shard",
+        "1/1",
+        "--cache",
+        s(&cache),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = stdout(&o);
     let cached = before;
@@ -290,13 +441,25 @@ fn a_shard_killed_mid_render_reruns_to_the_one_machine_result() {
         )),
         "{text}"
     );
-    let o = nyquist(&["study", s(&f), "--quiet", "--report-only", "--cache", s(&cache), "-o", s(&d.path().join("k"))]);
+    let o = nyquist(&[
+        "study",
+        s(&f),
+        "--quiet",
+        "--report-only",
+        "--cache",
+        s(&cache),
+        "-o",
+        s(&d.path().join("k")),
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     // the same as one uninterrupted run on one machine
     let one = d.path().join("one");
     let o = nyquist(&["study", s(&f), "--quiet", "--threads", "1", "-o", s(&one)]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert_eq!(without_clock(&results(&d.path().join("k"))), without_clock(&results(&one)));
+    assert_eq!(
+        without_clock(&results(&d.path().join("k"))),
+        without_clock(&results(&one))
+    );
     let a = exr_files(&cache);
     let b = exr_files(&one.join("cache"));
     assert_eq!(a.len(), 25);
@@ -375,7 +538,10 @@ fn kubernetes_manifest_shards_over_one_volume_and_reports_from_it() {
     assert!(rargs.contains(&"--report-only"), "{rargs:?}");
     assert!(!rargs.iter().any(|a| a.starts_with("--shard")));
     // the same study file in both
-    assert!(line.contains(&format!("nyquist study {} ", rargs[2])), "{line} / {rargs:?}");
+    assert!(
+        line.contains(&format!("nyquist study {} ", rargs[2])),
+        "{line} / {rargs:?}"
+    );
     // the same cache folder on the same claim, mounted at the same place
     let cache_arg = |words: &[&str]| {
         let i = words.iter().position(|w| *w == "--cache").expect("--cache");
@@ -395,10 +561,16 @@ fn kubernetes_manifest_shards_over_one_volume_and_reports_from_it() {
             .expect("the mounted volume is declared");
         (
             m["mountPath"].as_str().unwrap().to_string(),
-            vol["persistentVolumeClaim"]["claimName"].as_str().unwrap().to_string(),
+            vol["persistentVolumeClaim"]["claimName"]
+                .as_str()
+                .unwrap()
+                .to_string(),
         )
     };
     let (path, claim) = mount(shards);
     assert_eq!(mount(report), (path.clone(), claim));
-    assert!(cache_arg(&words).starts_with(&format!("{path}/")), "cache on the volume");
+    assert!(
+        cache_arg(&words).starts_with(&format!("{path}/")),
+        "cache on the volume"
+    );
 }

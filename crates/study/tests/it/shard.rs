@@ -97,7 +97,15 @@ fn seed_study_balance_at_4_and_16_shards() {
     let study = seed_study(false);
     let id = NyquistBackend::new().id();
     let four = plan_listing(&study, &id, Some(Shard { index: 1, count: 4 }), None);
-    let sixteen = plan_listing(&study, &id, Some(Shard { index: 1, count: 16 }), None);
+    let sixteen = plan_listing(
+        &study,
+        &id,
+        Some(Shard {
+            index: 1,
+            count: 16,
+        }),
+        None,
+    );
     assert_eq!(four.total_jobs, 933);
     assert!(four.balance.max_over_mean < 1.001, "{:?}", four.balance);
     // at 16 shards the timing table (all on one shard) is the largest unit
@@ -105,7 +113,11 @@ fn seed_study_balance_at_4_and_16_shards() {
     let mean = sixteen.total_cost as f64 / 16.0;
     let bound = largest_unit(&jobs) as f64 / mean;
     assert!(sixteen.balance.max_over_mean <= bound.max(1.0) + 1e-9);
-    assert!(sixteen.balance.max_over_mean < 1.35, "{:?}", sixteen.balance);
+    assert!(
+        sixteen.balance.max_over_mean < 1.35,
+        "{:?}",
+        sixteen.balance
+    );
 }
 
 fn tiny_study(dir: &Path) -> Study {
@@ -187,8 +199,12 @@ fn opts(out: PathBuf) -> StudyOptions {
 fn shards_in_any_order_equal_one_machine() {
     let dir = tempfile::tempdir().unwrap();
     let study = tiny_study(dir.path());
-    let one = run_loaded_study(&study, &opts(dir.path().join("one")), &NyquistBackend::new())
-        .unwrap();
+    let one = run_loaded_study(
+        &study,
+        &opts(dir.path().join("one")),
+        &NyquistBackend::new(),
+    )
+    .unwrap();
     assert!(one.failures.is_empty());
     let one_files = files(&dir.path().join("one/cache"));
     let one_results = without_clock(&results(&one.report_dir));
@@ -213,7 +229,10 @@ fn shards_in_any_order_equal_one_machine() {
         // a shard run again renders nothing
         let again = Counting::default();
         let s = run_loaded_shard(&study, &o, &again, Shard { index: 1, count: n }).unwrap();
-        assert_eq!((again.calls.get(), s.rendered, s.cached), (0, 0, s.jobs.len()));
+        assert_eq!(
+            (again.calls.get(), s.rendered, s.cached),
+            (0, 0, s.jobs.len())
+        );
         // the same cache files: images byte for byte, metadata but for seconds
         let sharded = files(&out.join("cache"));
         assert_eq!(
@@ -226,10 +245,17 @@ fn shards_in_any_order_equal_one_machine() {
                 assert!(bytes == &one_files[name], "n={n}: {name} differs");
             }
         }
-        assert_eq!(metas(&out.join("cache")), metas(&dir.path().join("one/cache")));
+        assert_eq!(
+            metas(&out.join("cache")),
+            metas(&dir.path().join("one/cache"))
+        );
         let report = report_from_cache(&study, &o, &NyquistBackend::new().id()).unwrap();
         assert_eq!((report.rendered, report.cached), (0, jobs));
-        assert_eq!(without_clock(&results(&report.report_dir)), one_results, "n={n}");
+        assert_eq!(
+            without_clock(&results(&report.report_dir)),
+            one_results,
+            "n={n}"
+        );
     }
 }
 
@@ -241,12 +267,14 @@ fn report_from_an_incomplete_cache_lists_the_missing_jobs() {
     let backend = NyquistBackend::new();
     let s1 = run_loaded_shard(&study, &o, &backend, Shard { index: 1, count: 3 }).unwrap();
     let s3 = run_loaded_shard(&study, &o, &backend, Shard { index: 3, count: 3 }).unwrap();
-    let listing = plan_listing(&study, &backend.id(), Some(Shard { index: 2, count: 3 }), None);
+    let listing = plan_listing(
+        &study,
+        &backend.id(),
+        Some(Shard { index: 2, count: 3 }),
+        None,
+    );
     let err = report_from_cache(&study, &o, &backend.id()).unwrap_err();
-    let StudyError::Incomplete {
-        total, missing, ..
-    } = &err
-    else {
+    let StudyError::Incomplete { total, missing, .. } = &err else {
         panic!("{err}")
     };
     assert_eq!(*total, listing.total_jobs);
@@ -257,7 +285,10 @@ fn report_from_an_incomplete_cache_lists_the_missing_jobs() {
     assert_eq!(missing.len(), expected.len());
     for (m, j) in missing.iter().zip(expected) {
         let key = j.key.as_deref().unwrap();
-        assert!(m.starts_with(&format!("job {} ({key}): tiny: ", j.index)), "{m}");
+        assert!(
+            m.starts_with(&format!("job {} ({key}): tiny: ", j.index)),
+            "{m}"
+        );
     }
     let text = err.to_string();
     assert!(
@@ -280,7 +311,11 @@ fn a_half_written_or_damaged_entry_is_not_trusted() {
     let cache_dir = dir.path().join("out/cache");
     let cache = Cache::open(&cache_dir).unwrap();
     let listing = plan_listing(&study, &backend.id(), None, None);
-    let keys: Vec<String> = listing.jobs.iter().map(|j| j.key.clone().unwrap()).collect();
+    let keys: Vec<String> = listing
+        .jobs
+        .iter()
+        .map(|j| j.key.clone().unwrap())
+        .collect();
     let canonical = |k: &str| -> String {
         let m: CacheMeta =
             serde_json::from_str(&std::fs::read_to_string(cache.meta_path(k)).unwrap()).unwrap();
@@ -311,7 +346,11 @@ fn a_half_written_or_damaged_entry_is_not_trusted() {
     std::fs::write(cache.meta_path(&keys[4]), meta.to_string()).unwrap();
     assert!(cache.load(&keys[4], &c4).is_none());
     // 5. a stray temporary file of a killed writer is ignored
-    std::fs::write(cache_dir.join(format!(".{}.exr.vm.1.0.tmp", keys[0])), b"partial").unwrap();
+    std::fs::write(
+        cache_dir.join(format!(".{}.exr.vm.1.0.tmp", keys[0])),
+        b"partial",
+    )
+    .unwrap();
     assert!(cache.load(&keys[0], &canonical(&keys[0])).is_some());
     // the report sees exactly the four damaged entries as missing
     let err = report_from_cache(&study, &o, &backend.id()).unwrap_err();
