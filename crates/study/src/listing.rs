@@ -9,7 +9,7 @@ use serde::Serialize;
 
 use crate::cache::Cache;
 use crate::plan::{PlannedJob, keyed_jobs, plan};
-use crate::shard::{Shard, assign, estimated_cost, shard_costs, shard_jobs};
+use crate::shard::{Shard, assign, shard_costs, shard_jobs};
 use crate::spec::Study;
 
 /// Schema tag of the JSON listing.
@@ -40,7 +40,7 @@ pub struct ListedJob {
     pub resolution: Option<[u32; 2]>,
     /// Seed.
     pub seed: u64,
-    /// Estimated cost ([`crate::shard::estimated_cost`]).
+    /// Estimated cost ([`crate::shard::estimated_cost`], with the scene's `cost_scale`).
     pub cost: u64,
     /// The shard (1-based) that renders it, for the listing's shard count.
     pub shard: u32,
@@ -115,6 +115,7 @@ pub fn plan_listing(
         .map(|k| PlannedJob {
             job: k.job.clone(),
             role: k.role,
+            cost: k.cost,
         })
         .collect();
     let count = shard.map_or(1, |s| s.count);
@@ -164,7 +165,7 @@ pub fn plan_listing(
                 filter: j.filter.as_ref().map(|f| f.to_string()),
                 resolution: j.resolution,
                 seed: j.seed,
-                cost: estimated_cost(j),
+                cost: k.cost,
                 shard: owner[i] + 1,
                 seconds: seconds[i],
             }
@@ -177,11 +178,7 @@ pub fn plan_listing(
         backend: backend_id.to_string(),
         total_jobs: keyed.len(),
         total_cost,
-        largest_cost: planned
-            .iter()
-            .map(|p| estimated_cost(&p.job))
-            .max()
-            .unwrap_or(0),
+        largest_cost: planned.iter().map(|p| p.cost).max().unwrap_or(0),
         shard: shard.map(|s| s.to_string()),
         balance: Balance {
             count,

@@ -11,6 +11,7 @@ use crate::cache::{cache_key, canonical_job_text};
 use crate::hash::scene_digest;
 use crate::job::RenderJob;
 use crate::params::PluginConfig;
+use crate::shard::estimated_cost;
 use crate::spec::{ExperimentSpec, Pairing, SceneSpec, Study};
 
 /// One image of an experiment.
@@ -81,6 +82,8 @@ pub struct Plan {
     pub timing: Vec<TimingRun>,
     /// Checks against another renderer's image.
     pub external_checks: Vec<ExternalCheck>,
+    /// Each scene file's `cost_scale` (scenes not listed: 1).
+    pub cost_scales: Vec<(PathBuf, f64)>,
 }
 
 /// Why a plan contains a job.
@@ -97,14 +100,16 @@ pub enum JobRole {
     Check,
 }
 
-/// A distinct job of a plan and why it is there (the first reason, in
-/// [`Plan::planned_jobs`] order).
+/// A distinct job of a plan, why it is there (the first reason, in
+/// [`Plan::planned_jobs`] order) and its estimated cost.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlannedJob {
     /// The job.
     pub job: RenderJob,
     /// Its role.
     pub role: JobRole,
+    /// [`estimated_cost`] with its scene's `cost_scale`.
+    pub cost: u64,
 }
 
 impl Plan {
@@ -118,6 +123,7 @@ impl Plan {
                 out.push(PlannedJob {
                     job: j.clone(),
                     role,
+                    cost: 0,
                 });
             }
         };
@@ -134,7 +140,18 @@ impl Plan {
             .iter()
             .filter_map(|c| c.job.as_ref().ok())
             .for_each(|j| push(j, JobRole::Check));
+        for p in &mut out {
+            p.cost = estimated_cost(&p.job, self.cost_scale(&p.job.scene));
+        }
         out
+    }
+
+    /// The `cost_scale` of a scene file (1 if the study does not name it).
+    pub fn cost_scale(&self, scene: &std::path::Path) -> f64 {
+        self.cost_scales
+            .iter()
+            .find(|(p, _)| p == scene)
+            .map_or(1.0, |(_, s)| *s)
     }
 
     /// Every distinct job, in [`Plan::planned_jobs`] order.
@@ -161,6 +178,8 @@ pub struct KeyedJob {
     pub job: RenderJob,
     /// Why the plan has it.
     pub role: JobRole,
+    /// Its estimated cost ([`PlannedJob::cost`]).
+    pub cost: u64,
     /// Its cache identity (`Err`: the scene cannot be digested, e.g. the
     /// file is missing).
     pub key: Result<JobKey, String>,
@@ -172,7 +191,7 @@ pub fn keyed_jobs(plan: &Plan, backend_id: &str) -> Vec<KeyedJob> {
     let mut digests: HashMap<PathBuf, Result<String, String>> = HashMap::new();
     plan.planned_jobs()
         .into_iter()
-        .map(|PlannedJob { job, role }| {
+        .map(|PlannedJob { job, role, cost }| {
             let digest = digests
                 .entry(job.scene.clone())
                 .or_insert_with(|| scene_digest(&job.scene).map_err(|e| e.to_string()))
@@ -182,7 +201,12 @@ pub fn keyed_jobs(plan: &Plan, backend_id: &str) -> Vec<KeyedJob> {
                 canonical: canonical_job_text(&job, &d, backend_id),
                 scene_digest: d,
             });
-            KeyedJob { job, role, key }
+            KeyedJob {
+                job,
+                role,
+                cost,
+                key,
+            }
         })
         .collect()
 }
@@ -291,7 +315,15 @@ fn experiment_runs(study: &Study, e: &ExperimentSpec) -> Vec<ExperimentRun> {
 
 /// Expands a (validated) study into its renders.
 pub fn plan(study: &Study) -> Plan {
-    let mut p = Plan::default();
+    let mut p = Plan {
+        cost_scales: study
+            .spec
+            .scenes
+            .iter()
+            .map(|s| (study.scene_path(s), s.cost_scale))
+            .collect(),
+        ..Plan::default()
+    };
     for e in &study.spec.experiments {
         p.runs.extend(experiment_runs(study, e));
     }

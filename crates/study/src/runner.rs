@@ -12,7 +12,7 @@ use crate::error::StudyError;
 use crate::job::{Render, RenderJob};
 use crate::plan::{KeyedJob, Plan, PlannedJob, keyed_jobs, plan};
 use crate::report::{ReportContext, ReportSummary, write_report};
-use crate::shard::{Shard, estimated_cost, shard_jobs};
+use crate::shard::{Shard, shard_jobs};
 use crate::spec::Study;
 
 /// Whether to draw a progress bar.
@@ -233,7 +233,7 @@ fn render_keyed(
     rerender: bool,
 ) -> Result<RenderSet, StudyError> {
     let backend_id = backend.id();
-    let total: u64 = jobs.iter().map(|k| estimated_cost(&k.job)).sum();
+    let total: u64 = jobs.iter().map(|k| k.cost).sum();
     let bar = make_bar(total, progress);
     let mut set = RenderSet::default();
     for keyed in jobs {
@@ -242,7 +242,7 @@ fn render_keyed(
         if let Err(e) = &record.image {
             bar.println(format!("render failed: {}: {e}", keyed.job.describe()));
         }
-        bar.inc(estimated_cost(&keyed.job));
+        bar.inc(keyed.cost);
         set.records.push((keyed.job, record));
     }
     bar.finish_and_clear();
@@ -328,6 +328,7 @@ pub fn run_loaded_shard(
         .map(|k| PlannedJob {
             job: k.job.clone(),
             role: k.role,
+            cost: k.cost,
         })
         .collect();
     let mine = shard_jobs(&planned, shard);

@@ -1,6 +1,6 @@
 //! Splitting a study's jobs over machines: the shard a process renders
 //! (`--shard I/N`, [`Shard`]), the estimated cost of a job
-//! ([`estimated_cost`]) and the assignment of jobs to shards ([`assign`]).
+//! ([`estimated_cost`]: rays × the scene's `cost_scale`) and the assignment of jobs to shards ([`assign`]).
 //!
 //! The assignment depends only on the plan (that is, on the study file)
 //! and N, never on the cache, the machine or the time, so every shard of
@@ -64,12 +64,19 @@ impl FromStr for Shard {
     }
 }
 
-/// A job's estimated cost: pixels × spp × (1 + light samples), with
-/// 256 × 256 pixels and 1 light sample where the job does not say. The unit
-/// is arbitrary; only ratios matter (camera rays plus shadow rays).
-pub fn estimated_cost(job: &RenderJob) -> u64 {
+/// A job's rays: pixels × spp × (1 + light samples), with 256 × 256
+/// pixels and 1 light sample where the job does not say (camera rays plus
+/// shadow rays).
+pub fn rays(job: &RenderJob) -> u64 {
     let [w, h] = job.resolution.unwrap_or([256, 256]);
     w as u64 * h as u64 * job.spp as u64 * (1 + job.light_samples.unwrap_or(1) as u64)
+}
+
+/// A job's estimated cost: [`rays`] × the scene's `cost_scale` (what a ray
+/// costs there relative to the study's other scenes), rounded. The unit is
+/// arbitrary; only ratios matter.
+pub fn estimated_cost(job: &RenderJob, cost_scale: f64) -> u64 {
+    (rays(job) as f64 * cost_scale).round() as u64
 }
 
 /// The shard (0-based) of every job of `jobs` when split `count` ways
@@ -80,7 +87,7 @@ pub fn assign(jobs: &[PlannedJob], count: u32) -> Vec<u32> {
     let mut units: Vec<(u64, usize, Vec<usize>)> = Vec::new();
     let mut timing: Option<usize> = None;
     for (i, j) in jobs.iter().enumerate() {
-        let c = estimated_cost(&j.job);
+        let c = j.cost;
         if j.role == JobRole::Timing {
             if let Some(u) = timing {
                 units[u].0 += c;
@@ -119,7 +126,7 @@ pub fn shard_jobs(jobs: &[PlannedJob], shard: Shard) -> Vec<usize> {
 pub fn shard_costs(jobs: &[PlannedJob], count: u32) -> Vec<u64> {
     let mut costs = vec![0u64; count.max(1) as usize];
     for (j, s) in jobs.iter().zip(assign(jobs, count)) {
-        costs[s as usize] += estimated_cost(&j.job);
+        costs[s as usize] += j.cost;
     }
     costs
 }

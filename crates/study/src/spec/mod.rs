@@ -38,6 +38,7 @@
 //! pbrt_version = 1             # 1, 2 or 3
 //! resolution = [256, 512]      # optional override; --quick scales it
 //! exposure = 0.0               # stops, for the PNGs only (default 0)
+//! cost_scale = 2.9              # cost of a ray here relative to other scenes, for --shard (default 1)
 //! reference = { sampler = "lowdiscrepancy", spp = 64, light_samples = 16, seed = 24301 }
 //! external_reference = { path = "…/pbrt-v1/killeroo-simple-ld64.exr", label = "pbrt-v1" }  # optional
 //! [scene.crops.shadow]         # named regions, fractions [x0, x1, y0, y1] (y down)
@@ -253,6 +254,13 @@ pub struct SceneSpec {
     /// Exposure in stops for the report's PNGs (default 0).
     #[serde(default)]
     pub exposure: f32,
+    /// What one ray costs in this scene relative to the study's other
+    /// scenes (default 1), for splitting a study over machines: a job's
+    /// estimated cost is pixels × spp × (1 + light samples) × `cost_scale`
+    /// ([`crate::shard::estimated_cost`]). `--plan --cache` shows the measured
+    /// seconds to set it from.
+    #[serde(default = "one")]
+    pub cost_scale: f64,
     /// Named regions to zoom and measure.
     #[serde(default)]
     pub crops: BTreeMap<String, CropSpec>,
@@ -501,4 +509,8 @@ fn unique<'a>(
         }
     }
     Ok(())
+}
+
+fn one() -> f64 {
+    1.0
 }

@@ -60,6 +60,12 @@ impl Study {
             {
                 return Err(self.invalid(format!("{at}: resolution must be positive")));
             }
+            if !(scene.cost_scale.is_finite() && scene.cost_scale > 0.0) {
+                return Err(self.invalid(format!(
+                    "{at}: cost_scale = {}: expected a positive number",
+                    scene.cost_scale
+                )));
+            }
             self.check_sampler(
                 &format!("{at}: reference.sampler"),
                 &scene.reference.sampler,

@@ -13,7 +13,7 @@ use nyquist_study::cache::{Cache, CacheMeta};
 use nyquist_study::listing::plan_listing;
 use nyquist_study::plan::{JobRole, PlannedJob, plan};
 use nyquist_study::report::results::without_clock;
-use nyquist_study::shard::{assign, estimated_cost, shard_costs, shard_jobs};
+use nyquist_study::shard::{assign, rays, shard_costs, shard_jobs};
 use nyquist_study::{
     NyquistBackend, Progress, RenderBackend, Shard, Study, StudyError, StudyOptions,
     report_from_cache, run_loaded_shard, run_loaded_study,
@@ -30,11 +30,11 @@ fn largest_unit(jobs: &[PlannedJob]) -> u64 {
     let timing: u64 = jobs
         .iter()
         .filter(|j| j.role == JobRole::Timing)
-        .map(|j| estimated_cost(&j.job))
+        .map(|j| j.cost)
         .sum();
     jobs.iter()
         .filter(|j| j.role != JobRole::Timing)
-        .map(|j| estimated_cost(&j.job))
+        .map(|j| j.cost)
         .max()
         .unwrap_or(0)
         .max(timing)
@@ -44,7 +44,7 @@ fn largest_unit(jobs: &[PlannedJob]) -> u64 {
 fn seed_study_splits_into_disjoint_balanced_shards() {
     for quick in [true, false] {
         let jobs = plan(&seed_study(quick)).planned_jobs();
-        let total: u64 = jobs.iter().map(|j| estimated_cost(&j.job)).sum();
+        let total: u64 = jobs.iter().map(|j| j.cost).sum();
         let largest = largest_unit(&jobs);
         for n in 1..=16u32 {
             let owner = assign(&jobs, n);
@@ -108,15 +108,23 @@ fn seed_study_balance_at_4_and_16_shards() {
     );
     assert_eq!(four.total_jobs, 933);
     assert!(four.balance.max_over_mean < 1.001, "{:?}", four.balance);
-    // at 16 shards the timing table (all on one shard) is the largest unit
+    // Graham's bound, and the seed study's figures (README): with the
+    // scenes' cost_scale the timing unit no longer outweighs a shard's share
     let jobs = plan(&study).planned_jobs();
-    let mean = sixteen.total_cost as f64 / 16.0;
-    let bound = largest_unit(&jobs) as f64 / mean;
-    assert!(sixteen.balance.max_over_mean <= bound.max(1.0) + 1e-9);
+    for l in [&four, &sixteen] {
+        let mean = l.total_cost as f64 / l.balance.count as f64;
+        assert!(l.balance.max_over_mean <= 1.0 + largest_unit(&jobs) as f64 / mean);
+    }
     assert!(
-        sixteen.balance.max_over_mean < 1.35,
+        sixteen.balance.max_over_mean < 1.001,
         "{:?}",
         sixteen.balance
+    );
+    // the largest job: a Buddha reference, 256×512 at 64 spp × 16 light
+    // samples, 2.9 × its rays
+    assert_eq!(
+        four.largest_cost,
+        (256.0f64 * 512.0 * 64.0 * 17.0 * 2.9).round() as u64
     );
 }
 
@@ -405,4 +413,49 @@ fn two_writers_of_one_key_leave_one_valid_entry() {
     assert_eq!(back.image, a.image);
     let names: Vec<String> = files(&dir.path().join("c")).into_keys().collect();
     assert_eq!(names.len(), 3, "no temporary file left: {names:?}");
+}
+
+#[test]
+fn cost_scale_weighs_a_scene_and_must_be_positive() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = tiny_study(dir.path());
+    let base = plan(&study).planned_jobs();
+    assert!(base.iter().all(|j| j.cost == rays(&j.job)), "default 1");
+    let text = std::fs::read_to_string(dir.path().join("tiny.toml")).unwrap();
+    let with = |v: &str| {
+        text.replace(
+            "pbrt_version = 3\n",
+            &format!("pbrt_version = 3\ncost_scale = {v}\n"),
+        )
+    };
+    let p = dir.path().join("scaled.toml");
+    std::fs::write(&p, with("2.5")).unwrap();
+    let scaled = Study::load(&p).unwrap();
+    let jobs = plan(&scaled).planned_jobs();
+    assert_eq!(jobs.len(), base.len());
+    for (a, b) in base.iter().zip(&jobs) {
+        assert_eq!(a.job, b.job);
+        assert_eq!(b.cost, (a.cost as f64 * 2.5).round() as u64);
+    }
+    // the images and their keys do not depend on it
+    let id = NyquistBackend::new().id();
+    let keys = |s: &Study| -> Vec<Option<String>> {
+        plan_listing(s, &id, None, None)
+            .jobs
+            .into_iter()
+            .map(|j| j.key)
+            .collect()
+    };
+    assert_eq!(keys(&study), keys(&scaled));
+    for (bad, shown) in [("0", "0"), ("-1.5", "-1.5"), ("nan", "NaN"), ("inf", "inf")] {
+        std::fs::write(&p, with(bad)).unwrap();
+        let e = Study::load(&p).unwrap_err().to_string();
+        assert!(
+            e.ends_with(&format!(
+                "scene \"board\": cost_scale = {shown}: expected a positive number"
+            )),
+            "{e}"
+        );
+        assert!(e.starts_with(&p.display().to_string()), "{e}");
+    }
 }
