@@ -470,7 +470,7 @@ fn make_bar(len: u64, progress: Progress) -> indicatif::ProgressBar {
     }
     let bar = indicatif::ProgressBar::new(len);
     if let Ok(style) = indicatif::ProgressStyle::with_template(
-        "{spinner} {elapsed_precise} [{bar:30}] {percent:>3}% of the study's samples (eta {eta}) {wide_msg}",
+        "{spinner} {elapsed_precise} [{bar:30}] {percent:>3}% of the estimated work (eta {eta}) {wide_msg}",
     ) {
         bar.set_style(style.progress_chars("=> "));
     }
