@@ -2,6 +2,7 @@
 //! (one link step instead of one per file).
 mod bad_input;
 mod bench;
+mod cluster;
 mod crop;
 mod determinism;
 mod first_contact;
