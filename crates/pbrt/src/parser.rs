@@ -1242,17 +1242,26 @@ impl<'o> Parser<'o> {
         Ok(())
     }
 
-    fn make_named_material(&mut self, pos: Pos) -> Result<(), PbrtError> {
-        self.require_block(pos, "MakeNamedMaterial", Block::World)?;
-        let (name, _) = self.string_arg("MakeNamedMaterial", "a material name")?;
-        let mut all = self.params(pos)?;
-        self.apply_attributes("material", &mut all);
+    /// The `"string type"` of a named definition (`MakeNamedMaterial`,
+    /// `MakeNamedMedium`) and its other parameters; located errors for a type
+    /// that is missing or not one string.
+    #[allow(clippy::too_many_arguments)]
+    fn split_type(
+        &self,
+        pos: Pos,
+        all: &ParamSet,
+        name: &str,
+        directive: &str,
+        what: &str,
+        example: &str,
+        missing_hint: &str,
+    ) -> Result<(String, ParamSet), PbrtError> {
         let kind = match all.find("type").map(|p| p.data.clone()) {
             Some(ParamData::Str(v)) if v.len() == 1 => v[0].clone(),
             Some(_) => {
                 let e = all.error_at(
                     "type",
-                    "\"type\" must be a single string, e.g. \"string type\" \"matte\"",
+                    format!("\"type\" must be a single string, e.g. \"string type\" \"{example}\""),
                 );
                 let loc = e.loc.unwrap_or_else(|| self.loc(pos));
                 return Err(self.err_loc(loc, ErrorKind::Semantic, e.message));
@@ -1262,9 +1271,9 @@ impl<'o> Parser<'o> {
                     pos,
                     ErrorKind::Semantic,
                     format!(
-                        "MakeNamedMaterial \"{}\" needs a \"string type\" parameter naming the \
-                         material type",
-                        shorten(&name)
+                        "{directive} \"{}\" needs a \"string type\" parameter naming the \
+                         {what} type{missing_hint}",
+                        shorten(name)
                     ),
                 ));
             }
@@ -1274,6 +1283,23 @@ impl<'o> Parser<'o> {
         for p in all.iter().filter(|p| p.name != "type") {
             params.add(Param::new(p.name.clone(), p.data.clone(), p.loc.clone()));
         }
+        Ok((kind, params))
+    }
+
+    fn make_named_material(&mut self, pos: Pos) -> Result<(), PbrtError> {
+        self.require_block(pos, "MakeNamedMaterial", Block::World)?;
+        let (name, _) = self.string_arg("MakeNamedMaterial", "a material name")?;
+        let mut all = self.params(pos)?;
+        self.apply_attributes("material", &mut all);
+        let (kind, params) = self.split_type(
+            pos,
+            &all,
+            &name,
+            "MakeNamedMaterial",
+            "material",
+            "matte",
+            "",
+        )?;
         self.check_texture_refs(&params)?;
         if self.gs.named_materials.contains_key(&name) {
             self.warn_at(
@@ -1466,33 +1492,15 @@ impl<'o> Parser<'o> {
         let mut all = self.params(pos)?;
         self.apply_attributes("medium", &mut all);
         self.emission_units(&mut all, &["Le"])?;
-        let kind = match all.find("type").map(|p| p.data.clone()) {
-            Some(ParamData::Str(v)) if v.len() == 1 => v[0].clone(),
-            Some(_) => {
-                let e = all.error_at(
-                    "type",
-                    "\"type\" must be a single string, e.g. \"string type\" \"homogeneous\"",
-                );
-                let loc = e.loc.unwrap_or_else(|| self.loc(pos));
-                return Err(self.err_loc(loc, ErrorKind::Semantic, e.message));
-            }
-            None => {
-                return Err(self.err(
-                    pos,
-                    ErrorKind::Semantic,
-                    format!(
-                        "MakeNamedMedium \"{}\" needs a \"string type\" parameter naming the \
-                         medium type (e.g. \"homogeneous\")",
-                        shorten(&name)
-                    ),
-                ));
-            }
-        };
-        let mut params = ParamSet::new();
-        params.loc = all.loc.clone();
-        for p in all.iter().filter(|p| p.name != "type") {
-            params.add(Param::new(p.name.clone(), p.data.clone(), p.loc.clone()));
-        }
+        let (kind, params) = self.split_type(
+            pos,
+            &all,
+            &name,
+            "MakeNamedMedium",
+            "medium",
+            "homogeneous",
+            " (e.g. \"homogeneous\")",
+        )?;
         let medium_to_world = self.current_transform(pos, "MakeNamedMedium")?;
         if self.scene.media.iter().any(|m| m.name == name) {
             self.warn_at(
