@@ -371,12 +371,8 @@ fn error_spectrum(a: &SpectrumArgs) -> Result<(), String> {
                 ref_img.height
             ));
         }
-        let error: Vec<f64> = img
-            .pixels
-            .iter()
-            .zip(&ref_img.pixels)
-            .map(|(p, q)| (0..3).map(|c| p[c] as f64 - q[c] as f64).sum::<f64>() / 3.0)
-            .collect();
+        let error = nyquist_study::metrics::signed_errors(&img, &ref_img)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
         let s = lab(nyquist_lab::metrics::field_spectrum(
             &error, img.width, img.height,
         ))

@@ -7,8 +7,8 @@ use std::path::PathBuf;
 
 use nyquist_study::listing::plan_listing;
 use nyquist_study::{
-    NyquistBackend, Progress, RenderBackend, Shard, Study, StudyOptions, run_report_only,
-    run_shard, run_study,
+    NyquistBackend, Progress, RenderBackend, Shard, StudyOptions, run_report_only, run_shard,
+    run_study,
 };
 
 /// Output format of `--plan`.
@@ -58,6 +58,10 @@ pub struct StudyArgs {
     /// Build the report from the cache alone; lists the missing jobs and fails if any is missing.
     #[arg(long, conflicts_with = "rerender")]
     pub report_only: bool,
+    /// Only these experiments (ids, comma-separated or repeated), without the timing table and
+    /// pattern plots; renders go to the same cache as the whole study's.
+    #[arg(long, value_name = "ID", value_delimiter = ',')]
+    pub experiment: Vec<String>,
 }
 
 fn parse_shard(s: &str) -> Result<Shard, String> {
@@ -80,10 +84,10 @@ pub fn run(a: StudyArgs) -> Result<(), String> {
         },
         threads: a.threads,
         rerender: a.rerender,
+        experiments: a.experiment,
     };
     if a.plan {
-        let study = Study::load(&a.study).map_err(|e| e.to_string())?;
-        let study = if a.quick { study.quick() } else { study };
+        let study = nyquist_study::runner::load(&a.study, &opts).map_err(|e| e.to_string())?;
         // Measured seconds come from the cache if it exists; --plan creates nothing.
         let dir = nyquist_study::runner::cache_dir(&study, &opts);
         let cache = dir

@@ -115,6 +115,18 @@ impl NyquistBackend {
     }
 }
 
+/// The film resolution a scene file asks for (its `Film` directive, else
+/// the pbrt version's default film).
+pub fn film_resolution(path: &Path, version: u32) -> Result<[u32; 2], StudyError> {
+    let desc = load_description(path, version)?;
+    nyquist_render::FilmSettings::from_desc(&desc.film)
+        .map(|f| f.resolution)
+        .map_err(|e| StudyError::Render {
+            job: path.display().to_string(),
+            message: e.to_string(),
+        })
+}
+
 /// Reads a scene file as the given pbrt version (1, 2 or 3).
 pub fn load_description(path: &Path, version: u32) -> Result<SceneDescription, StudyError> {
     let opts = nyquist_pbrt::ParseOptions {

@@ -202,6 +202,20 @@ pub fn pixel_errors(image: &Image, reference: &Image) -> Result<Vec<f32>, StudyE
         .collect())
 }
 
+/// The signed per-pixel error `image − reference`, the mean of the three
+/// channels' differences, row by row: the field whose spectrum tells
+/// white-noise error from blue-noise error
+/// ([`nyquist_lab::metrics::field_spectrum`]).
+pub fn signed_errors(image: &Image, reference: &Image) -> Result<Vec<f64>, StudyError> {
+    check_sizes(image, reference)?;
+    Ok(image
+        .pixels
+        .iter()
+        .zip(&reference.pixels)
+        .map(|(a, r)| (0..3).map(|c| a[c] as f64 - r[c] as f64).sum::<f64>() / 3.0)
+        .collect())
+}
+
 /// The image mirrored left–right (a handedness mistake shows as a much
 /// smaller error against the mirrored reference).
 pub fn mirrored(img: &Image) -> Image {

@@ -44,6 +44,8 @@ pub struct StudyOptions {
     /// entry (e.g. after a change to the renderer, which the cache key cannot
     /// see).
     pub rerender: bool,
+    /// Only these experiments ([`Study::only_experiments`]); empty: all.
+    pub experiments: Vec<String>,
 }
 
 /// A finished render, from the cache or fresh.
@@ -295,9 +297,13 @@ pub fn cache_dir(study: &Study, opts: &StudyOptions) -> PathBuf {
     })
 }
 
-/// Loads the study in `path` (reduced with `opts.quick`).
-fn load(path: &Path, opts: &StudyOptions) -> Result<Study, StudyError> {
-    let study = Study::load(path)?;
+/// Loads the study in `path`, cut to `opts.experiments` and reduced with
+/// `opts.quick`.
+pub fn load(path: &Path, opts: &StudyOptions) -> Result<Study, StudyError> {
+    let mut study = Study::load(path)?;
+    if !opts.experiments.is_empty() {
+        study = study.only_experiments(&opts.experiments)?;
+    }
     Ok(if opts.quick { study.quick() } else { study })
 }
 

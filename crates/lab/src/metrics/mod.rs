@@ -16,7 +16,7 @@ pub use correlation::{correlation_matrix, pearson};
 pub use discrepancy::{centered_l2, l2_star, symmetric_l2, wrap_around_l2};
 pub use distance::{max_min_distance_2d, min_distance, min_distance_toroidal};
 pub use error_spectrum::{
-    FieldSpectrum, RadialFieldSpectrum, field_spectrum, neighbour_correlation,
+    FieldSpectrum, RadialBin, RadialFieldSpectrum, field_spectrum, neighbour_correlation,
 };
 pub use net::{ElementaryInterval, check_net_base2, check_strata, check_tnet_base2, t_value_base2};
 pub use report::{

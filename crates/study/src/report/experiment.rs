@@ -14,7 +14,9 @@ use crate::report::measure::{ConfigResult, measure};
 use crate::report::model::{
     Cell, CompareImage, CompareMap, CropSection, ExperimentSection, Figure, PlotRef, Table,
 };
-use crate::report::plots::{MIN_LEVELS, Quantity, convergence_svg, has_curves, time_svg};
+use crate::report::plots::{
+    MIN_LEVELS, Quantity, convergence_svg, error_spectrum_svg, has_curves, time_svg,
+};
 use crate::runner::RenderSet;
 use crate::spec::{CropSpec, ExperimentSpec, SceneSpec, Study};
 use crate::stats::ranks;
@@ -305,6 +307,25 @@ pub fn section(
         );
     }
 
+    // Error spectra, one plot per spp level.
+    let mut spectra = Vec::new();
+    let mut levels: Vec<u32> = configs.iter().map(|c| c.spp).collect();
+    levels.sort_unstable();
+    levels.dedup();
+    for spp in levels {
+        let at: Vec<&ConfigResult> = configs.iter().filter(|c| c.spp == spp).collect();
+        if let Some(svg) =
+            error_spectrum_svg(&format!("{}: error spectrum at {spp} spp", e.id), &at)
+        {
+            let rel = format!("plots/{}-spectrum-{spp}.svg", e.id);
+            out.text(&rel, &svg)?;
+            spectra.push(PlotRef {
+                src: rel,
+                alt: format!("error spectrum at {spp} spp"),
+            });
+        }
+    }
+
     let settings = format!(
         "Scene {} at {} pixels; {} spp; light samples: {}; reference {} {} spp{}; {} seed(s) per configuration ({}).",
         scene.id,
@@ -343,6 +364,7 @@ pub fn section(
         ),
         plots,
         plots_note,
+        spectra,
     };
     Ok((section, configs))
 }
@@ -374,6 +396,10 @@ pub fn table(configs: &[ConfigResult], crops: &[String]) -> Table {
         ),
         h("MAE", "mean absolute error"),
         h("FLIP", "mean LDR-FLIP of the tone-mapped images"),
+        h(
+            "low-freq. power",
+            "the error's power below 1/8 cycle per pixel relative to white noise of the same mean square (1: white noise; below 1: blue-noise error)",
+        ),
     ];
     for c in crops {
         t.headers
@@ -435,6 +461,7 @@ pub fn table(configs: &[ConfigResult], crops: &[String]) -> Table {
             ),
             num(&s.mae),
             num(&s.flip),
+            num(&s.low_frequency_power),
         ];
         for name in crops {
             let m = s.crops.iter().find(|x| &x.0 == name);

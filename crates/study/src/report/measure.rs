@@ -6,12 +6,20 @@ use std::collections::HashMap;
 
 use serde::Serialize;
 
-use crate::metrics::{ImageMetrics, PixelRect, crop_rect, flip_mean, image_metrics};
+use crate::metrics::{ImageMetrics, PixelRect, crop_rect, flip_mean, image_metrics, signed_errors};
 use crate::plan::ExperimentRun;
 use crate::report::images::tonemap;
 use crate::runner::RenderSet;
 use crate::spec::{CropSpec, SceneSpec};
 use crate::stats::Interval;
+
+/// Annuli of each image's radially averaged error spectrum, over
+/// 0 … 0.5 cycles per pixel.
+pub const SPECTRUM_BINS: usize = 32;
+
+/// The frequency (cycles per pixel) below which an image's low-frequency
+/// error power is measured against white noise's.
+pub const LOW_FREQUENCY: f64 = 0.125;
 
 /// The metrics of one crop of one image.
 #[derive(Clone, Debug, Serialize)]
@@ -47,6 +55,13 @@ pub struct SeedResult {
     pub rel_mse_worst_share: Option<f64>,
     /// Per-crop metrics.
     pub crops: Vec<CropResult>,
+    /// The radially averaged power spectrum of the signed per-pixel error,
+    /// normalised by its mean square (white noise: 1 at every frequency), as
+    /// (frequency in cycles per pixel, normalised power) per annulus.
+    pub error_spectrum: Vec<(f64, f64)>,
+    /// The error's power below [`LOW_FREQUENCY`] relative to white noise of
+    /// the same mean square (white noise ≈ 1, blue noise < 1).
+    pub low_frequency_power: Option<f64>,
     /// Render seconds.
     pub seconds: Option<f64>,
     /// 1 / (RMSE² × seconds).
@@ -72,6 +87,8 @@ pub struct Summary {
     pub mse_worst_share: Option<Interval>,
     /// Share of the relative MSE held by the worst 0.1 % of pixels.
     pub rel_mse_worst_share: Option<Interval>,
+    /// Low-frequency error power relative to white noise's.
+    pub low_frequency_power: Option<Interval>,
     /// Render seconds.
     pub seconds: Option<Interval>,
     /// 1 / (RMSE² × seconds).
@@ -198,6 +215,7 @@ pub fn summarise(seeds: &[SeedResult]) -> Summary {
         flip: interval(seeds.iter().map(|s| s.flip)),
         mse_worst_share: interval(seeds.iter().map(|s| s.mse_worst_share)),
         rel_mse_worst_share: interval(seeds.iter().map(|s| s.rel_mse_worst_share)),
+        low_frequency_power: interval(seeds.iter().map(|s| s.low_frequency_power)),
         seconds: interval(seeds.iter().map(|s| s.seconds)),
         efficiency: interval(seeds.iter().map(|s| s.efficiency)),
         crops: names
@@ -228,6 +246,8 @@ fn measure_seed(
         mse_worst_share: None,
         rel_mse_worst_share: None,
         crops: Vec::new(),
+        error_spectrum: Vec::new(),
+        low_frequency_power: None,
         seconds: None,
         efficiency: None,
         error: None,
@@ -261,6 +281,19 @@ fn measure_seed(
     s.rel_mse_worst_share = Some(m.rel_mse_worst_share);
     if m.rmse > 0.0 && img.seconds > 0.0 {
         s.efficiency = Some(1.0 / (m.rmse * m.rmse * img.seconds));
+    }
+    if let Ok(field) = signed_errors(&img.image, &reference.image)
+        && let Ok(spectrum) =
+            nyquist_lab::metrics::field_spectrum(&field, img.image.width, img.image.height)
+    {
+        let radial = spectrum.radial_average(SPECTRUM_BINS);
+        s.low_frequency_power =
+            Some(radial.low_frequency_ratio(LOW_FREQUENCY)).filter(|v| v.is_finite());
+        s.error_spectrum = radial
+            .bins
+            .iter()
+            .map(|b| (b.frequency, b.normalized))
+            .collect();
     }
     let ref_key = renders
         .get(&r.reference)

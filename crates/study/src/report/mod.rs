@@ -230,6 +230,7 @@ pub fn write_report(
         backend: ctx.backend.clone(),
         quick: study.quick,
         reductions: study.reductions.clone(),
+        subset: study.subset.clone(),
         machine,
         intro: paragraphs(&study.spec.study.description),
         epsilon: RELMSE_EPSILON,

@@ -22,6 +22,8 @@ pub struct ReportModel {
     pub quick: bool,
     /// What `--quick` changed, one sentence each.
     pub reductions: Vec<String>,
+    /// The experiments of an `--experiment` run (empty: the whole study).
+    pub subset: Vec<String>,
     /// Where and how the renders ran.
     pub machine: Machine,
     /// Introduction paragraphs.
@@ -177,6 +179,9 @@ pub struct ExperimentSection {
     pub plots: Vec<PlotRef>,
     /// Why there are no plots.
     pub plots_note: String,
+    /// Error spectra, one plot per spp level (experiments comparing at
+    /// least two configurations at a level).
+    pub spectra: Vec<PlotRef>,
 }
 
 /// The timing table.

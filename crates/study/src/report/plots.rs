@@ -1,10 +1,12 @@
 //! An experiment's plots, drawn with nyquist-lab's SVG plots: error against
 //! spp on log-log axes (RMSE and relative MSE, means over seeds with their
 //! 95 % intervals as error bars, a least-squares slope with its standard
-//! error per line, reference slopes) and error against render time.
+//! error per line, reference slopes), error against render time, and the
+//! per-pixel error's spectrum at one spp level.
 
 use nyquist_lab::convergence::fit_loglog;
-use nyquist_lab::plot::{Axis, Guide, LinePlot, Series};
+use nyquist_lab::metrics::{RadialBin, RadialFieldSpectrum};
+use nyquist_lab::plot::{Axis, Guide, LinePlot, Series, error_spectrum_plot};
 
 use crate::report::measure::{ConfigResult, SeedResult};
 use crate::stats::Interval;
@@ -215,4 +217,54 @@ pub fn time_svg(title: &str, configs: &[ConfigResult], q: Quantity) -> Option<St
         title,
     );
     plot.render().ok().map(|c| c.to_svg())
+}
+
+/// The seeds' mean of a configuration's normalised error spectra
+/// ([`crate::report::measure::SeedResult::error_spectrum`]); `None` if no
+/// seed has one or their annuli differ (images of different sizes).
+pub fn mean_error_spectrum(c: &ConfigResult) -> Option<RadialFieldSpectrum> {
+    let spectra: Vec<&Vec<(f64, f64)>> = c
+        .seeds
+        .iter()
+        .map(|s| &s.error_spectrum)
+        .filter(|s| !s.is_empty())
+        .collect();
+    let first = spectra.first()?;
+    let same = |s: &&Vec<(f64, f64)>| {
+        s.len() == first.len() && s.iter().zip(first.iter()).all(|(a, b)| a.0 == b.0)
+    };
+    if !spectra.iter().all(same) {
+        return None;
+    }
+    let n = spectra.len() as f64;
+    let bins = (0..first.len())
+        .map(|i| {
+            let mean = spectra.iter().map(|s| s[i].1).sum::<f64>() / n;
+            RadialBin {
+                frequency: first[i].0,
+                power: mean,
+                normalized: mean,
+                count: spectra.len(),
+            }
+        })
+        .collect();
+    Some(RadialFieldSpectrum {
+        bins,
+        mean_square: 1.0,
+    })
+}
+
+/// The error-spectrum plot (SVG) of the configurations at one spp level,
+/// one line per configuration series; `None` with fewer than two lines.
+pub fn error_spectrum_svg(title: &str, configs: &[&ConfigResult]) -> Option<String> {
+    let spectra: Vec<(String, RadialFieldSpectrum)> = configs
+        .iter()
+        .filter_map(|c| mean_error_spectrum(c).map(|s| (c.series(), s)))
+        .collect();
+    if spectra.len() < 2 {
+        return None;
+    }
+    error_spectrum_plot(&spectra, title)
+        .ok()
+        .map(|c| c.to_svg())
 }

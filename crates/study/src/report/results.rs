@@ -46,6 +46,8 @@ pub struct Results<'a> {
     pub quick: bool,
     /// What `--quick` changed.
     pub reductions: &'a [String],
+    /// The experiments of an `--experiment` run (empty: all of them).
+    pub subset: &'a [String],
     /// The backend's id.
     pub backend: &'a str,
     /// Where the renders ran.
@@ -93,6 +95,7 @@ impl<'a> Results<'a> {
             study: &study.spec.study.name,
             quick: study.quick,
             reductions: &study.reductions,
+            subset: &study.subset,
             backend,
             machine,
             relmse_epsilon: RELMSE_EPSILON,

@@ -99,6 +99,7 @@ use crate::error::StudyError;
 use crate::params::{Params, PluginConfig};
 
 mod quick;
+mod subset;
 mod validate;
 
 /// A whole study file.
@@ -433,6 +434,8 @@ pub struct Study {
     pub quick: bool,
     /// What [`Study::quick`] changed, one sentence each (empty for a full study).
     pub reductions: Vec<String>,
+    /// The experiments [`Study::only_experiments`] kept (empty: the whole study).
+    pub subset: Vec<String>,
 }
 
 impl Study {
@@ -463,6 +466,7 @@ impl Study {
             spec,
             quick: false,
             reductions: Vec::new(),
+            subset: Vec::new(),
         };
         study.validate()?;
         Ok(study)

@@ -13,7 +13,9 @@ fn list(v: &[u32]) -> String {
 
 impl Study {
     /// The reduced study `--quick` runs: resolutions scaled by
-    /// `quick.resolution_scale` (at least 8 pixels a side), spp lists cut at
+    /// `quick.resolution_scale` (at least 8 pixels a side; a scene without a
+    /// `resolution` is scaled from its file's film, and if that file cannot
+    /// be read it is left for the render to report), spp lists cut at
     /// `quick.max_spp`, references capped at `quick.reference_spp`, the first
     /// `quick.max_seeds` seeds, light samples capped at
     /// `quick.max_light_samples` (and the references' at
@@ -31,8 +33,13 @@ impl Study {
         };
         let cap_light = |n: u32| q.max_light_samples.map_or(n, |m| n.min(m));
         let (mut res, mut rspp, mut rlight) = (Vec::new(), Vec::new(), Vec::new());
+        let base = self.base_dir();
         for scene in &mut spec.scenes {
-            if let Some(r) = scene.resolution {
+            // A scene that keeps its file's film is scaled from that film.
+            let native = || {
+                crate::backend::film_resolution(&base.join(&scene.path), scene.pbrt_version).ok()
+            };
+            if let Some(r) = scene.resolution.or_else(native) {
                 let s = scale(r);
                 if s != r {
                     res.push(format!("{} {} → {}", scene.id, size(r), size(s)));
@@ -175,6 +182,7 @@ impl Study {
             spec,
             quick: true,
             reductions: notes,
+            subset: self.subset.clone(),
         }
     }
 }

@@ -74,6 +74,48 @@ caption = "{{ spp }} per pixel over {{ pixels }} pixels."
 }
 
 #[test]
+fn experiment_subset_keeps_those_experiments_and_names_them() {
+    let dir = tempfile::tempdir().unwrap();
+    tiny_scene(dir.path());
+    let path = dir.path().join("tiny.toml");
+    std::fs::write(&path, study_text()).unwrap();
+    let study = Study::load(&path).unwrap();
+    let err = study
+        .only_experiments(&["curv".to_string()])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("--experiment curv: no such experiment; did you mean \"curve\"? (the study has: curve, few)"),
+        "{err}"
+    );
+    let part = study.only_experiments(&["few".to_string()]).unwrap();
+    assert_eq!(part.subset, vec!["few".to_string()]);
+    assert_eq!(part.spec.experiments.len(), 1);
+    assert!(part.spec.timing.is_none() && part.spec.patterns.is_none());
+    // the scene "few" uses keeps its check against another renderer
+    assert!(part.scene("tiny").unwrap().external_reference.is_some());
+    let q = part.quick();
+    assert_eq!(q.subset, part.subset);
+    let opts = StudyOptions {
+        quick: true,
+        output_dir: Some(dir.path().join("out")),
+        progress: Progress::Never,
+        ..Default::default()
+    };
+    let outcome = run_loaded_study(&q, &opts, &NyquistBackend::new()).unwrap();
+    assert!(
+        outcome
+            .summary
+            .configs
+            .iter()
+            .all(|c| c.experiment == "few")
+    );
+    let html = std::fs::read_to_string(dir.path().join("out/report/index.html")).unwrap();
+    assert!(html.contains("Part of the study") && html.contains("experiment(s) few;"));
+    assert!(!html.contains("id=\"exp-curve\"") && !html.contains("id=\"timing\""));
+}
+
+#[test]
 fn quick_tiny_study_reports_intervals_plots_banner_and_findings() {
     let dir = tempfile::tempdir().unwrap();
     let scene = tiny_scene(dir.path());
@@ -167,6 +209,30 @@ fn quick_tiny_study_reports_intervals_plots_banner_and_findings() {
         svg.contains(">slope -0.5</text>") && svg.contains(">slope -1</text>"),
         "reference slopes"
     );
+    // error spectra: one plot per spp level of each two-sampler experiment, one line
+    // per sampler; every seed has its spectrum up to 0.5 cycles per pixel
+    for spp in [1, 2, 4, 8] {
+        let svg = std::fs::read_to_string(report.join(format!("plots/curve-spectrum-{spp}.svg")))
+            .unwrap();
+        assert!(svg.contains(">jittered</text>") && svg.contains(">random</text>"));
+    }
+    assert!(report.join("plots/few-spectrum-4.svg").is_file());
+    assert!(html.contains("<h3>Error spectra</h3>") && html.contains("low-freq. power"));
+    for c in &curve {
+        for s in &c.seeds {
+            assert!(!s.error_spectrum.is_empty());
+            assert!(
+                s.error_spectrum
+                    .iter()
+                    .all(|&(f, p)| f > 0.0 && f <= 0.5 && p.is_finite() && p >= 0.0)
+            );
+            assert!(
+                s.low_frequency_power
+                    .is_some_and(|p| p > 0.0 && p.is_finite())
+            );
+        }
+        assert_eq!(c.summary.low_frequency_power.unwrap().n, 3);
+    }
     // captions and titles from the rendered configuration
     assert!(html.contains("Convergence at 1, 2, 4 and 8 spp over 3 seeds"));
     assert!(html.contains("Rendered at 12×8 against 32 spp."));

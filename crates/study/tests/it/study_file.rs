@@ -236,6 +236,19 @@ fn quick_reduces_the_same_study() {
 }
 
 #[test]
+fn quick_scales_a_scene_that_keeps_its_files_film() {
+    // spheres-over-plane.pbrt asks for 638×383 and the study gives no resolution;
+    // the pbrt-v3 Killeroo's file asks for 700×700.
+    let study = Study::load(&common::studies_dir().join("samplers.toml")).unwrap();
+    assert_eq!(study.scene("spheres").unwrap().resolution, None);
+    let q = study.quick();
+    assert_eq!(q.scene("spheres").unwrap().resolution, Some([223, 134]));
+    assert_eq!(q.scene("killeroo-v3").unwrap().resolution, Some([245, 245]));
+    let r = q.reductions.join("\n");
+    assert!(r.contains("spheres 638×383 → 223×134"), "{r}");
+}
+
+#[test]
 fn a_sample_count_in_sampler_params_is_refused() {
     // The spp of each experiment sets the count (the registry's rule); a count among the
     // sampler's parameters would be silently replaced, so it is an error.
