@@ -13,7 +13,8 @@
 //!   bases) and how far each pixel's N values spread over [0, 1);
 //! - the ranking of samplers per scene at each spp (ties where the 95 %
 //!   intervals overlap) and where the worst 0.1 % of pixels own the relMSE;
-//! - the timing comparisons of the seed study.
+//! - the timing comparisons of the seed study;
+//! - the answers to the study's `[[question]]`s (listed first).
 
 mod samplers;
 
@@ -144,6 +145,122 @@ fn ranking_findings(configs: &[ConfigResult]) -> Vec<Finding> {
     out
 }
 
+/// The answers to the study's `[[question]]`s: per experiment, spp level,
+/// light samples and filter, the samplers outside the baseline whose
+/// relMSE without the worst 0.1 % of pixels lies significantly below every
+/// baseline sampler's (95 % intervals apart).
+fn question_findings(study: &Study, configs: &[ConfigResult]) -> Vec<Finding> {
+    let mut out = Vec::new();
+    for q in &study.spec.questions {
+        for id in &q.experiments {
+            let mine: Vec<&ConfigResult> = configs.iter().filter(|c| &c.experiment == id).collect();
+            let mut groups: Vec<(u32, Option<u32>, Option<String>)> = Vec::new();
+            for c in &mine {
+                let g = (c.spp, c.light_samples, c.filter.clone());
+                if (q.spp.is_empty() || q.spp.contains(&c.spp)) && !groups.contains(&g) {
+                    groups.push(g);
+                }
+            }
+            for g in groups {
+                let at: Vec<&ConfigResult> = mine
+                    .iter()
+                    .copied()
+                    .filter(|c| (c.spp, c.light_samples, c.filter.clone()) == g)
+                    .collect();
+                let rated =
+                    |c: &&ConfigResult| c.summary.rel_mse_trimmed.map(|i| (c.sampler.clone(), i));
+                let baseline: Vec<(String, crate::stats::Interval)> = at
+                    .iter()
+                    .filter(|c| q.baseline.contains(&c.sampler))
+                    .filter_map(rated)
+                    .collect();
+                let where_ = format!(
+                    "{id}, {} spp{}{}",
+                    g.0,
+                    g.1.map(|n| format!(" × {n} light")).unwrap_or_default(),
+                    g.2.as_ref().map(|f| format!(", {f}")).unwrap_or_default()
+                );
+                let section = Some(format!("exp-{id}"));
+                let missing: Vec<&String> = q
+                    .baseline
+                    .iter()
+                    .filter(|l| !baseline.iter().any(|b| &b.0 == *l))
+                    .collect();
+                if !missing.is_empty() {
+                    out.push(Finding {
+                        ok: None,
+                        text: format!(
+                            "{} {where_}: not answered, {} not measured in this run.",
+                            q.text,
+                            prose_list(&missing)
+                        ),
+                        section,
+                    });
+                    continue;
+                }
+                let (best_name, best) = baseline
+                    .iter()
+                    .min_by(|a, b| a.1.mean.total_cmp(&b.1.mean))
+                    .cloned()
+                    .expect("the baseline is not empty");
+                let mut others: Vec<(String, crate::stats::Interval)> = at
+                    .iter()
+                    .filter(|c| !q.baseline.contains(&c.sampler))
+                    .filter_map(rated)
+                    .collect();
+                others.sort_by(|a, b| a.1.mean.total_cmp(&b.1.mean));
+                let winners: Vec<String> = others
+                    .iter()
+                    .filter(|(_, i)| baseline.iter().all(|(_, b)| i.significantly_below(b)))
+                    .map(|(l, i)| {
+                        format!(
+                            "{l} ({}, {:.3}× the baseline's best)",
+                            opt_interval(&Some(*i)),
+                            i.mean / best.mean
+                        )
+                    })
+                    .collect();
+                let base = format!(
+                    "the baseline's best is {best_name} ({})",
+                    opt_interval(&Some(best))
+                );
+                let text = if !winners.is_empty() {
+                    format!(
+                        "{} {where_}: yes — {} below every baseline sampler (95 % intervals apart; relMSE without the worst 0.1 % of pixels); {base}.",
+                        q.text,
+                        prose_list(&winners)
+                    )
+                } else if let Some((l, i)) = others.first() {
+                    let relation = if i.significantly_below(&best) {
+                        "below the baseline's best but not below every baseline sampler"
+                    } else if best.significantly_below(i) {
+                        "significantly above it"
+                    } else {
+                        "within its 95 % interval"
+                    };
+                    format!(
+                        "{} {where_}: no — the best other sampler, {l} ({}, {:.3}× the baseline's best), is {relation}; {base}.",
+                        q.text,
+                        opt_interval(&Some(*i)),
+                        i.mean / best.mean
+                    )
+                } else {
+                    format!(
+                        "{} {where_}: no sampler outside the baseline was measured; {base}.",
+                        q.text
+                    )
+                };
+                out.push(Finding {
+                    ok: Some(!winners.is_empty()),
+                    text,
+                    section,
+                });
+            }
+        }
+    }
+    out
+}
+
 fn outlier_findings(configs: &[ConfigResult]) -> Vec<Finding> {
     let owned: Vec<&ConfigResult> = configs
         .iter()
@@ -242,7 +359,8 @@ pub fn findings(
     configs: &[ConfigResult],
     timing: &[(String, Vec<Option<f64>>)],
 ) -> Vec<Finding> {
-    let mut out = net_findings();
+    let mut out = question_findings(study, configs);
+    out.extend(net_findings());
     out.extend(correlation_findings(study));
     out.extend(light_findings(study, plan, renders));
     out.extend(outlier_findings(configs));
@@ -254,6 +372,115 @@ pub fn findings(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    use crate::report::measure::{SeedResult, Summary, summarise};
+
+    fn config(sampler: &str, spp: u32, values: &[f64]) -> ConfigResult {
+        let seeds: Vec<SeedResult> = values
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| SeedResult {
+                seed: i as u64,
+                key: String::new(),
+                rmse: None,
+                rel_mse: None,
+                rel_mse_trimmed: Some(v),
+                mae: None,
+                flip: None,
+                mse_worst_share: None,
+                rel_mse_worst_share: None,
+                crops: Vec::new(),
+                error_spectrum: Vec::new(),
+                low_frequency_power: None,
+                seconds: None,
+                efficiency: None,
+                error: None,
+            })
+            .collect();
+        let mut c = ConfigResult {
+            experiment: "shadow".into(),
+            scene: "board".into(),
+            sampler: sampler.into(),
+            filter: None,
+            spp,
+            light_samples: Some(16),
+            seeds,
+            summary: Summary::default(),
+        };
+        c.summary = summarise(&c.seeds);
+        c
+    }
+
+    #[test]
+    fn questions_are_answered_from_the_intervals() {
+        let text = r#"
+[study]
+name = "t"
+title = "T"
+[[sampler]]
+label = "a"
+name = "random"
+[[sampler]]
+label = "b"
+name = "stratified"
+[[sampler]]
+label = "c"
+name = "zsobol"
+[[scene]]
+id = "board"
+path = "board.pbrt"
+pbrt_version = 1
+reference = { sampler = "a", spp = 64 }
+[[experiment]]
+id = "shadow"
+title = "S"
+scene = "board"
+samplers = ["a", "b", "c"]
+spp = [4, 16]
+[[question]]
+text = "Does c beat a and b?"
+experiments = ["shadow"]
+baseline = ["a", "b"]
+"#;
+        let study = Study::from_toml(std::path::Path::new("t.toml"), text).unwrap();
+        // Seeds: mean 1.0 ± t(2)·0.1/√3 = 1.0 ± 0.2484 for [0.9, 1.0, 1.1].
+        let configs = vec![
+            config("a", 4, &[1.9, 2.0, 2.1]),
+            config("b", 4, &[0.9, 1.0, 1.1]),
+            config("c", 4, &[0.5, 0.6, 0.7]), // 0.6 ± 0.2484 reaches into b's interval
+            config("a", 16, &[1.9, 2.0, 2.1]),
+            config("b", 16, &[0.95, 1.0, 1.05]),
+            config("c", 16, &[0.45, 0.5, 0.55]),
+        ];
+        let f = question_findings(&study, &configs);
+        assert_eq!(f.len(), 2);
+        // 4 spp: c's interval [0.3516, 0.8484] overlaps b's [0.7516, 1.2484]
+        assert_eq!(f[0].ok, Some(false));
+        assert!(
+            f[0].text.starts_with("Does c beat a and b? shadow, 4 spp × 16 light: no — the best other sampler, c (")
+                && f[0].text.contains("0.600× the baseline's best), is within its 95 % interval; the baseline's best is b ("),
+            "{}",
+            f[0].text
+        );
+        // 16 spp: c [0.3758, 0.6242] lies below b [0.8758, 1.1242] and a
+        assert_eq!(f[1].ok, Some(true));
+        assert!(
+            f[1].text.contains("shadow, 16 spp × 16 light: yes — c (")
+                && f[1]
+                    .text
+                    .contains("0.500× the baseline's best) below every baseline sampler"),
+            "{}",
+            f[1].text
+        );
+        // a baseline sampler that was not measured leaves the question open
+        let f = question_findings(&study, &configs[1..3]);
+        assert_eq!(f[0].ok, None);
+        assert!(
+            f[0].text.contains("not answered, a not measured"),
+            "{}",
+            f[0].text
+        );
+    }
 
     #[test]
     fn ranges_read_as_runs() {

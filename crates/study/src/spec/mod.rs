@@ -60,6 +60,12 @@
 //! crops = ["shadow"]           # crops shown and measured; empty = all of the scene's
 //! notes = { "hammersley-cp" = "…" }  # per sampler label, under its images
 //!
+//! [[question]]                 # optional: a finding that answers it from the run
+//! text = "Does a sampler beat pbrt-v3's best and zsobol?"
+//! experiments = ["buddha"]     # experiment ids
+//! spp = [4, 16]                # levels asked about; empty = every level
+//! baseline = ["lowdiscrepancy", "zsobol"]  # sampler labels to beat, each of them
+//!
 //! [timing]                     # optional: rows = samplers, columns = spp
 //! scene = "checkerboard"
 //! resolution = [600, 600]
@@ -123,10 +129,31 @@ pub struct StudySpec {
     /// `[[experiment]]`: the comparisons, one report section each.
     #[serde(rename = "experiment", default)]
     pub experiments: Vec<ExperimentSpec>,
+    /// `[[question]]`: questions the findings answer from the run.
+    #[serde(rename = "question", default)]
+    pub questions: Vec<QuestionSpec>,
     /// `[timing]`: the timing table (optional).
     pub timing: Option<TimingSpec>,
     /// `[patterns]`: sample-pattern plots (optional).
     pub patterns: Option<PatternSpec>,
+}
+
+/// `[[question]]`: is some sampler of the experiments significantly better
+/// than every sampler of a baseline? Answered by
+/// [`crate::findings`] from the relMSE without the worst 0.1 % of pixels
+/// (the ranking's metric), per experiment and spp level.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuestionSpec {
+    /// The question as the report states it.
+    pub text: String,
+    /// The experiments it is asked of.
+    pub experiments: Vec<String>,
+    /// The spp levels it is asked at (empty: every level of the experiments).
+    #[serde(default)]
+    pub spp: Vec<u32>,
+    /// Sampler labels a winner must be significantly below, each of them.
+    pub baseline: Vec<String>,
 }
 
 /// `[study]`.

@@ -40,6 +40,10 @@ impl Study {
                 scene.external_reference = None;
             }
         }
+        for q in &mut out.spec.questions {
+            q.experiments.retain(|e| ids.contains(e));
+        }
+        out.spec.questions.retain(|q| !q.experiments.is_empty());
         out.spec.timing = None;
         out.spec.patterns = None;
         out.subset = out.spec.experiments.iter().map(|e| e.id.clone()).collect();

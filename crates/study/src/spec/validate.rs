@@ -142,6 +142,39 @@ impl Study {
                 }
             }
         }
+        for (i, q) in s.questions.iter().enumerate() {
+            let at = format!("question {}", i + 1);
+            if q.experiments.is_empty() || q.baseline.is_empty() {
+                return Err(
+                    self.invalid(format!("{at}: experiments and baseline must not be empty"))
+                );
+            }
+            for id in &q.experiments {
+                let Some(e) = s.experiments.iter().find(|e| &e.id == id) else {
+                    return Err(self.invalid(format!(
+                        "{at}: experiments: \"{id}\" is not an [[experiment]] id{}",
+                        nyquist_sampling::suggest::did_you_mean(
+                            id,
+                            s.experiments.iter().map(|e| e.id.as_str())
+                        )
+                    )));
+                };
+                for l in &q.baseline {
+                    if !e.samplers.contains(l) {
+                        return Err(self.invalid(format!(
+                            "{at}: baseline: \"{l}\" is not a sampler of experiment \"{id}\""
+                        )));
+                    }
+                }
+                for n in &q.spp {
+                    if !e.spp.contains(n) {
+                        return Err(self.invalid(format!(
+                            "{at}: spp: experiment \"{id}\" has no {n} spp level"
+                        )));
+                    }
+                }
+            }
+        }
         if let Some(t) = &s.timing {
             self.check_template("timing: caption", &t.caption)?;
             if self.scene(&t.scene).is_none() {

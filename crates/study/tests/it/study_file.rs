@@ -96,6 +96,29 @@ fn undefined_references_are_named() {
 }
 
 #[test]
+fn bad_questions_are_named() {
+    let exp = "\n[[experiment]]\nid = \"shadow\"\ntitle = \"E\"\nscene = \"board\"\nsamplers = [\"jittered\"]\nspp = [4, 16]\n";
+    let q = |body: &str| err(&format!("{BASE}{exp}\n[[question]]\ntext = \"Q?\"\n{body}"));
+    let msg = q("experiments = [\"shadw\"]\nbaseline = [\"jittered\"]");
+    assert!(
+        msg.contains("question 1: experiments: \"shadw\" is not an [[experiment]] id; did you mean \"shadow\"?"),
+        "{msg}"
+    );
+    let msg = q("experiments = [\"shadow\"]\nbaseline = [\"zsobol\"]");
+    assert!(
+        msg.contains("question 1: baseline: \"zsobol\" is not a sampler of experiment \"shadow\""),
+        "{msg}"
+    );
+    let msg = q("experiments = [\"shadow\"]\nspp = [64]\nbaseline = [\"jittered\"]");
+    assert!(
+        msg.contains("question 1: spp: experiment \"shadow\" has no 64 spp level"),
+        "{msg}"
+    );
+    let msg = q("experiments = []\nbaseline = [\"jittered\"]");
+    assert!(msg.contains("must not be empty"), "{msg}");
+}
+
+#[test]
 fn bad_crop_window_is_rejected() {
     let msg = err(&BASE.replace("[0.0, 1.0, 0.0, 0.5]", "[0.5, 0.2, 0.0, 0.5]"));
     assert!(msg.contains("crops.top.window"), "{msg}");
