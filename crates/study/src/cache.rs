@@ -12,7 +12,8 @@
 //! bytes, which [`Cache::load`] checks. A process killed at any point
 //! leaves at most an image without metadata, a stray temporary file or a
 //! metadata file whose digest does not match; none of them is trusted, and
-//! the job is rendered again. Two writers of the same key write the same
+//! the job is rendered again; [`Cache::open`] deletes temporary files older
+//! than a day ([`STALE_TEMPORARY_AGE`]). Two writers of the same key write the same
 //! image bytes (renders are deterministic), so whichever rename comes last
 //! leaves a valid entry.
 //!
@@ -107,6 +108,36 @@ pub struct CacheMeta {
     pub image_fnv1a: String,
 }
 
+/// How old a temporary file of the cache must be to count as left behind
+/// by a killed writer: a write takes seconds, so a day is far beyond any
+/// live one, on any machine sharing the folder.
+pub const STALE_TEMPORARY_AGE: std::time::Duration = std::time::Duration::from_secs(24 * 3600);
+
+/// Deletes the temporary files (`.<name>.<host>.<pid>.<n>.tmp`, see
+/// `write_atomically`) older than [`STALE_TEMPORARY_AGE`] in `dir`; errors
+/// are ignored (another process may delete the same file).
+fn remove_stale_temporaries(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let now = std::time::SystemTime::now();
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if !(name.starts_with('.') && name.ends_with(".tmp")) {
+            continue;
+        }
+        let old = e
+            .metadata()
+            .and_then(|m| m.modified())
+            .ok()
+            .and_then(|t| now.duration_since(t).ok())
+            .is_some_and(|age| age > STALE_TEMPORARY_AGE);
+        if old {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
 /// A folder of cached renders.
 #[derive(Clone, Debug)]
 pub struct Cache {
@@ -130,6 +161,7 @@ impl Cache {
                 message: e.to_string(),
             })?;
         }
+        remove_stale_temporaries(dir);
         Ok(Cache {
             dir: dir.to_path_buf(),
         })

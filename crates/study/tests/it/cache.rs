@@ -221,3 +221,28 @@ fn a_study_resumes_after_an_interruption() {
     run_loaded_study(&study, &opts, &fourth).unwrap();
     assert_eq!(fourth.calls.get(), 0);
 }
+
+#[test]
+fn opening_a_cache_deletes_only_temporaries_older_than_a_day() {
+    let dir = tempfile::tempdir().unwrap();
+    let old = dir.path().join(".0123456789abcdef.exr.host.4242.7.tmp");
+    let fresh = dir.path().join(".fedcba9876543210.exr.host.4243.1.tmp");
+    let hidden = dir.path().join(".keep");
+    for p in [&old, &fresh, &hidden] {
+        std::fs::write(p, b"partial").unwrap();
+    }
+    let two_days = std::time::Duration::from_secs(2 * 24 * 3600);
+    let then = std::time::SystemTime::now() - two_days;
+    for p in [&old, &hidden] {
+        std::fs::File::options()
+            .write(true)
+            .open(p)
+            .unwrap()
+            .set_modified(then)
+            .unwrap();
+    }
+    Cache::open(dir.path()).unwrap();
+    assert!(!old.exists(), "a writer killed two days ago left it");
+    assert!(fresh.exists(), "it may belong to a live writer");
+    assert!(hidden.exists(), "not a temporary file");
+}
