@@ -57,6 +57,9 @@ impl RenderJob {
         if let Some([w, h]) = self.resolution {
             s.push_str(&format!(", {w}x{h}"));
         }
+        if let Some([x0, x1, y0, y1]) = self.crop_window {
+            s.push_str(&format!(", crop {x0},{x1},{y0},{y1}"));
+        }
         s.push_str(&format!(", seed {}", self.seed));
         s
     }

@@ -226,6 +226,7 @@ pub fn reference_job(
     scene: &SceneSpec,
     filter: Option<PluginConfig>,
     integrator: Option<PluginConfig>,
+    crop_window: Option<[f64; 4]>,
 ) -> RenderJob {
     let r = &scene.reference;
     let sampler = study
@@ -241,7 +242,7 @@ pub fn reference_job(
         integrator,
         light_samples: r.light_samples,
         resolution: scene.resolution,
-        crop_window: None,
+        crop_window,
         seed: r.seed,
     }
 }
@@ -281,7 +282,13 @@ fn experiment_runs(study: &Study, e: &ExperimentSpec) -> Vec<ExperimentRun> {
         };
         for filter in &filters {
             let fp = filter_plugin(study, filter);
-            let reference = reference_job(study, scene, fp.clone(), e.integrator.clone());
+            let reference = reference_job(
+                study,
+                scene,
+                fp.clone(),
+                e.integrator.clone(),
+                e.crop_window,
+            );
             for &(spp, light) in &spp_light {
                 for &seed in &e.seeds {
                     let job = RenderJob {
@@ -293,7 +300,7 @@ fn experiment_runs(study: &Study, e: &ExperimentSpec) -> Vec<ExperimentRun> {
                         integrator: e.integrator.clone(),
                         light_samples: light,
                         resolution: scene.resolution,
-                        crop_window: None,
+                        crop_window: e.crop_window,
                         seed,
                     };
                     runs.push(ExperimentRun {
@@ -335,7 +342,7 @@ pub fn plan(study: &Study) -> Plan {
         // Compared at a common resolution: the other image's.
         let job = nyquist_render::image_io::read_exr(&path)
             .map(|img| {
-                let mut j = reference_job(study, scene, None, None);
+                let mut j = reference_job(study, scene, None, None, None);
                 j.resolution = Some([img.width as u32, img.height as u32]);
                 j
             })

@@ -66,10 +66,14 @@ impl FromStr for Shard {
 
 /// A job's rays: pixels × spp × (1 + light samples), with 256 × 256
 /// pixels and 1 light sample where the job does not say (camera rays plus
-/// shadow rays).
+/// shadow rays); the pixels of a crop window are its share of the film.
 pub fn rays(job: &RenderJob) -> u64 {
     let [w, h] = job.resolution.unwrap_or([256, 256]);
-    w as u64 * h as u64 * job.spp as u64 * (1 + job.light_samples.unwrap_or(1) as u64)
+    let share = job.crop_window.map_or(1.0, |c| {
+        (c[1] - c[0]).clamp(0.0, 1.0) * (c[3] - c[2]).clamp(0.0, 1.0)
+    });
+    let pixels = (w as f64 * h as f64 * share).round() as u64;
+    pixels * job.spp as u64 * (1 + job.light_samples.unwrap_or(1) as u64)
 }
 
 /// A job's estimated cost: [`rays`] × the scene's `cost_scale` (what a ray

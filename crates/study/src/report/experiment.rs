@@ -85,6 +85,24 @@ fn reference_label(scene: &SceneSpec, reference: &RenderJob) -> String {
     s
 }
 
+/// The part of `crop` inside the film window `w` (both `[x0, x1, y0, y1]`
+/// fractions of the film) in fractions of that window; `None` if they do
+/// not meet.
+pub fn crop_inside(crop: &CropSpec, w: [f64; 4]) -> Option<CropSpec> {
+    let c = crop.window;
+    let (x0, x1) = (c[0].max(w[0]), c[1].min(w[1]));
+    let (y0, y1) = (c[2].max(w[2]), c[3].min(w[3]));
+    if x0 >= x1 || y0 >= y1 {
+        return None;
+    }
+    let fx = |v: f64| (v - w[0]) / (w[1] - w[0]);
+    let fy = |v: f64| (v - w[2]) / (w[3] - w[2]);
+    Some(CropSpec {
+        window: [fx(x0), fx(x1), fy(y0), fy(y1)],
+        caption: crop.caption.clone(),
+    })
+}
+
 /// Builds the section of experiment `e` and writes its pictures and plots.
 pub fn section(
     study: &Study,
@@ -97,7 +115,7 @@ pub fn section(
     let scene = study.scene(&e.scene).ok_or_else(|| {
         study.invalid(format!("experiment \"{}\": no scene \"{}\"", e.id, e.scene))
     })?;
-    let crops: Vec<(&String, &CropSpec)> = if e.crops.is_empty() {
+    let chosen: Vec<(&String, &CropSpec)> = if e.crops.is_empty() {
         scene.crops.iter().collect()
     } else {
         e.crops
@@ -105,6 +123,15 @@ pub fn section(
             .filter_map(|c| scene.crops.get_key_value(c))
             .collect()
     };
+    // With a film crop window the images are that window: crops are taken inside it.
+    let inside: Vec<(&String, CropSpec)> = chosen
+        .iter()
+        .filter_map(|(n, c)| match e.crop_window {
+            Some(w) => crop_inside(c, w).map(|c| (*n, c)),
+            None => Some((*n, (*c).clone())),
+        })
+        .collect();
+    let crops: Vec<(&String, &CropSpec)> = inside.iter().map(|(n, c)| (*n, c)).collect();
     let configs = measure(&e.id, scene, &crops, runs, renders);
     let ctx = experiment_context(study, e);
     let title = fill(
@@ -326,8 +353,17 @@ pub fn section(
         }
     }
 
+    let window = e
+        .crop_window
+        .map(|w| {
+            format!(
+                ", only the film window x {}–{}, y {}–{} (pbrt cropwindow; the reference too)",
+                w[0], w[1], w[2], w[3]
+            )
+        })
+        .unwrap_or_default();
     let settings = format!(
-        "Scene {} at {} pixels; {} spp; light samples: {}; reference {} {} spp{}; {} seed(s) per configuration ({}).",
+        "Scene {} at {} pixels{window}; {} spp; light samples: {}; reference {} {} spp{}; {} seed(s) per configuration ({}).",
         scene.id,
         scene
             .resolution

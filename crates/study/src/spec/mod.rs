@@ -58,6 +58,7 @@
 //! pairing = "product"          # or "zip": spp[i] goes with light_samples[i]
 //! integrator = { name = "directlighting", params = { maxdepth = 5 } }  # optional
 //! crops = ["shadow"]           # crops shown and measured; empty = all of the scene's
+//! crop_window = [0.1, 0.9, 0.5, 1.0]  # render and measure only this film region (pbrt cropwindow)
 //! notes = { "hammersley-cp" = "…" }  # per sampler label, under its images
 //!
 //! [[question]]                 # optional: a finding that answers it from the run
@@ -392,6 +393,11 @@ pub struct ExperimentSpec {
     /// Crop names of the scene to show; empty = all.
     #[serde(default)]
     pub crops: Vec<String>,
+    /// Render and measure only this region of the film, `[x0, x1, y0, y1]`
+    /// in fractions (pbrt's `cropwindow`), the reference too; the scene's
+    /// crops are taken inside it. `None`: the whole film.
+    #[serde(default)]
+    pub crop_window: Option<[f64; 4]>,
     /// Notes per sampler label, shown under its images.
     #[serde(default)]
     pub notes: BTreeMap<String, String>,

@@ -74,14 +74,7 @@ impl Study {
                 return Err(self.invalid(format!("{at}: reference.spp must be at least 1")));
             }
             for (name, crop) in &scene.crops {
-                let [x0, x1, y0, y1] = crop.window;
-                let ok = (0.0..=1.0).contains(&x0)
-                    && (0.0..=1.0).contains(&x1)
-                    && (0.0..=1.0).contains(&y0)
-                    && (0.0..=1.0).contains(&y1)
-                    && x0 < x1
-                    && y0 < y1;
-                if !ok {
+                if !window_ok(crop.window) {
                     return Err(self.invalid(format!(
                         "{at}: crops.{name}.window = {:?}: expected [x0, x1, y0, y1] with 0 <= x0 < x1 <= 1 and 0 <= y0 < y1 <= 1",
                         crop.window
@@ -124,6 +117,13 @@ impl Study {
                     "{at}: pairing = \"zip\" needs spp and light_samples of equal length ({} vs {})",
                     e.spp.len(),
                     e.light_samples.len()
+                )));
+            }
+            if let Some(w) = e.crop_window
+                && !window_ok(w)
+            {
+                return Err(self.invalid(format!(
+                    "{at}: crop_window = {w:?}: expected [x0, x1, y0, y1] with 0 <= x0 < x1 <= 1 and 0 <= y0 < y1 <= 1"
                 )));
             }
             for c in &e.crops {
@@ -240,4 +240,10 @@ impl Study {
         }
         Ok(())
     }
+}
+
+/// True for `[x0, x1, y0, y1]` with 0 ≤ x0 < x1 ≤ 1 and 0 ≤ y0 < y1 ≤ 1.
+fn window_ok([x0, x1, y0, y1]: [f64; 4]) -> bool {
+    let unit = |v: f64| (0.0..=1.0).contains(&v);
+    unit(x0) && unit(x1) && unit(y0) && unit(y1) && x0 < x1 && y0 < y1
 }

@@ -74,6 +74,67 @@ caption = "{{ spp }} per pixel over {{ pixels }} pixels."
 }
 
 #[test]
+fn a_film_crop_window_renders_and_measures_only_that_region() {
+    let dir = tempfile::tempdir().unwrap();
+    tiny_scene(dir.path());
+    let path = dir.path().join("tiny.toml");
+    let text = study_text().replace(
+        "samplers = [\"jittered\", \"hammersley-cp\"]\nspp = [1, 4]\nlight_samples = [8]",
+        "samplers = [\"jittered\", \"hammersley-cp\"]\nspp = [1, 4]\nlight_samples = [8]\ncrop_window = [0.0, 1.0, 0.25, 1.0]",
+    );
+    std::fs::write(&path, &text).unwrap();
+    let study = Study::load(&path)
+        .unwrap()
+        .only_experiments(&["few".to_string()])
+        .unwrap();
+    let p = nyquist_study::plan::plan(&study);
+    assert!(
+        p.runs
+            .iter()
+            .all(|r| r.job.crop_window == Some([0.0, 1.0, 0.25, 1.0])
+                && r.reference.crop_window == r.job.crop_window)
+    );
+    // the estimated cost counts the window's share of the film: 24 × 12 of 24 × 16 pixels
+    let run = &p.runs[0];
+    assert_eq!(
+        nyquist_study::shard::rays(&run.job),
+        24 * 12 * run.job.spp as u64 * 9
+    );
+    let opts = StudyOptions {
+        output_dir: Some(dir.path().join("out")),
+        progress: Progress::Never,
+        ..Default::default()
+    };
+    let outcome = run_loaded_study(&study, &opts, &NyquistBackend::new()).unwrap();
+    assert!(outcome.failures.is_empty(), "{:?}", outcome.failures);
+    let report = dir.path().join("out/report");
+    let html = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(
+        html.contains("only the film window x 0–1, y 0.25–1"),
+        "settings say so"
+    );
+    // the images are the window (24 × 12) and the floor crop (y ≥ 0.5 of the film)
+    // is measured inside it, as its lower two thirds
+    for c in &outcome.summary.configs {
+        for s in &c.seeds {
+            assert!(s.error.is_none(), "{:?}", s.error);
+            assert!(s.crops.iter().any(|m| m.crop == "floor" && m.rmse > 0.0));
+        }
+    }
+    let key = &outcome.summary.configs[0].seeds[0].key;
+    let img = nyquist_render::read_image(&dir.path().join(format!("out/cache/{key}.exr"))).unwrap();
+    assert_eq!((img.width, img.height), (24, 12));
+    let floor = nyquist_study::spec::CropSpec {
+        window: [0.0, 1.0, 0.5, 1.0],
+        caption: String::new(),
+    };
+    let inside =
+        nyquist_study::report::experiment::crop_inside(&floor, [0.0, 1.0, 0.25, 1.0]).unwrap();
+    assert_eq!(inside.window, [0.0, 1.0, 1.0 / 3.0, 1.0]);
+    assert!(nyquist_study::report::experiment::crop_inside(&floor, [0.0, 1.0, 0.0, 0.5]).is_none());
+}
+
+#[test]
 fn experiment_subset_keeps_those_experiments_and_names_them() {
     let dir = tempfile::tempdir().unwrap();
     tiny_scene(dir.path());

@@ -125,6 +125,19 @@ fn bad_crop_window_is_rejected() {
 }
 
 #[test]
+fn a_bad_film_crop_window_is_rejected() {
+    let msg = err(&format!(
+        "{BASE}\n[[experiment]]\nid = \"e\"\ntitle = \"E\"\nscene = \"board\"\nsamplers = [\"jittered\"]\nspp = [1]\ncrop_window = [0.2, 0.8, 0.9, 0.1]\n"
+    ));
+    assert!(
+        msg.contains(
+            "experiment \"e\": crop_window = [0.2, 0.8, 0.9, 0.1]: expected [x0, x1, y0, y1]"
+        ),
+        "{msg}"
+    );
+}
+
+#[test]
 fn a_bad_caption_template_names_the_key() {
     let msg = err(&format!(
         "{BASE}\n[[experiment]]\nid = \"e\"\ntitle = \"E {{{{ spp \"\nscene = \"board\"\nsamplers = [\"jittered\"]\nspp = [1]\n"
