@@ -5,7 +5,9 @@
 //! the table's first `spp` points in a shuffled order (dimension 0 — the
 //! camera sample — in table order, so that every prefix of 2^k samples keeps
 //! the table's stratification); 1D values are a shuffled stratification of
-//! `spp` strata; arrays permute the first `n` points. What differs between
+//! `spp` strata; the arrays of a pixel's `spp` samples are together its first
+//! `spp · n` table points, each sample a shuffled block of `n` in a shuffled
+//! order (1D: `spp · n` strata, each sample every spp-th). What differs between
 //! the samplers is the table and its randomisation ([`PointTable`]) and the
 //! hash domains (so that two samplers draw independent values).
 
@@ -112,31 +114,72 @@ impl<T: PointTable> PixelPattern for TablePattern<T> {
 
     fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let n = out.len() as u32;
-        let h = key2(
-            self.key,
-            array.first_dim as u64,
-            index as u64 ^ T::DOMAINS[2],
-        );
+        let slot = 2 * array.first_dim as usize;
+        // Sample `index` takes every spp-th of the pixel's spp · n strata,
+        // from its shuffled block on: its own values span [0, 1).
+        let (block, samples, h) = match self.pixel_block(slot, index, n, array, T::DOMAINS[2]) {
+            Some((b, h)) => (b, self.spp, h),
+            None => (
+                0,
+                1,
+                key2(
+                    self.key,
+                    array.first_dim as u64,
+                    index as u64 ^ T::DOMAINS[2],
+                ),
+            ),
+        };
+        let order = key2(h, index as u64, 1);
         let perm = &mut self.scratch[..scratch_len(n)];
-        Permutation::new(n, h as u32).fill(perm);
+        Permutation::new(n, order as u32).fill(perm);
         for (t, (&s, v)) in perm.iter().zip(out.iter_mut()).enumerate() {
-            *v = stratum_value(s, n, key2(h, t as u64, 0) as u32);
+            let jitter = key2(order, t as u64, 0) as u32;
+            *v = stratum_value(s * samples + block, samples * n, jitter);
         }
     }
 
     fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
         let n = (out.len() as u32).min(T::POINTS as u32);
-        let h = key2(
-            self.key,
-            array.first_dim as u64,
-            index as u64 ^ T::DOMAINS[3],
-        );
+        let slot = 2 * array.first_dim as usize + 1;
+        let (block, h) = self
+            .pixel_block(slot, index, n, array, T::DOMAINS[3])
+            .unwrap_or_else(|| {
+                let h = key2(
+                    self.key,
+                    array.first_dim as u64,
+                    index as u64 ^ T::DOMAINS[3],
+                );
+                (0, h)
+            });
         let perm = &mut self.scratch[..scratch_len(n)];
-        Permutation::new(n, (h >> 32) as u32).fill(perm);
+        Permutation::new(n, (key2(h, index as u64, 1) >> 32) as u32).fill(perm);
         for (t, v) in out.iter_mut().enumerate() {
             // Elements beyond the table's points repeat it (modulo n).
-            let p = self.table.point(h, perm[t % n as usize]);
+            let p = self.table.point(h, block * n + perm[t % n as usize]);
             *v = [bits_to_f32(p[0]), bits_to_f32(p[1])];
         }
+    }
+}
+
+impl<T: PointTable> TablePattern<T> {
+    /// Where sample `index`'s `n` array values sit among the pixel's
+    /// `spp · n`: the shuffled block number and the pixel's hash of the array
+    /// (one randomisation for all its samples), so that together the pixel's
+    /// arrays are the first `spp · n` table points (1D: strata), stratified
+    /// as one set. `None` if they would exceed the table (each sample then
+    /// randomises its own `n` points).
+    fn pixel_block(
+        &mut self,
+        slot: usize,
+        index: u32,
+        n: u32,
+        array: &ArrayLayout,
+        domain: u64,
+    ) -> Option<(u32, u64)> {
+        if self.spp as u64 * n as u64 > T::POINTS as u64 {
+            return None;
+        }
+        let h = key2(self.key, array.first_dim as u64, domain ^ 0x0a77_a75e);
+        Some((self.shuffles.element(slot, index, h as u32), h))
     }
 }

@@ -280,32 +280,37 @@ pub(crate) const EXPECTED: &[(&str, [u64; 4])] = &[
             0x0e161b6388ffe0bd,
         ],
     ),
+    // The pmj02 family's arrays changed on purpose (session 4): a pixel's
+    // arrays are now together its first spp · n table points (1D: spp · n
+    // strata) instead of each sample's own randomised first n, a (0,m,2)-net
+    // over the pixel (test pmj02bn::table_samplers_arrays_are_one_net_per_pixel).
+    // Film, time, lens and get_1d/get_2d values are unchanged.
     (
         "pmj02",
         [
-            0x5589642bef70a95b,
-            0x33531b076295686d,
-            0x69663ebe7ea6b5d2,
-            0xce5b19240d04fb0d,
+            0xa9a1357d35d8c550,
+            0x24e20c9d85ca26bd,
+            0x70004636a2737c05,
+            0xd2ae7263cd892208,
         ],
     ),
     // Added with the sampler (not recorded before the caches; it never had them).
     (
         "pmj02bn",
         [
-            0x2ad60813e8f569eb,
-            0x91d18897d7a0f1a0,
-            0x49212163f780b1d5,
-            0xc9fe3e39ffd88d28,
+            0x357b6733b9982fb7,
+            0xf4a9026625bd0b37,
+            0x909602bb67aaef91,
+            0x2f29ea82a422f99d,
         ],
     ),
     (
         "pmj02bn randomization=Str(\"symmetry\")",
         [
-            0xed622114ce94c61f,
-            0x66e0a1bdd1f898e2,
-            0xca4887c818a473d8,
-            0x9e832e737945a036,
+            0x916076038dc82c83,
+            0xf56b437ae57267e5,
+            0x7214f6a14618a0f7,
+            0xd8f9df3d80328c21,
         ],
     ),
     (

@@ -134,3 +134,45 @@ fn pmj02bn_rotation_keeps_the_tables_distances() {
         assert!(matches, "pixel {pixel:?}: min distance {d} is no table's");
     }
 }
+
+#[test]
+fn table_samplers_arrays_are_one_net_per_pixel() {
+    // A pixel's 4 samples with 16 light samples each: the pixel's 64 array
+    // points together are a (0,6,2)-net (the table's first 64; a sample's 16
+    // are an aligned block of them, a net for the first two blocks only: the
+    // tables' progressive property covers prefixes), the 1D arrays one value
+    // per stratum (1/16 per sample, 1/64 together) — the stratification a
+    // soft shadow's 64 light samples per pixel need.
+    let fixed = |v: f32| (v as f64 * 4_294_967_296.0) as u32;
+    let sym = [("randomization", ParamValue::Str("symmetry".into()))];
+    for (name, params) in [("pmj02", &[][..]), ("pmj02bn", &sym[..])] {
+        let mut s = make(name, params, 4, [8, 8], 7);
+        let a1 = s.request_1d_array(16);
+        let a2 = s.request_2d_array(16);
+        for pixel in [[0, 0], [5, 3]] {
+            s.start_pixel(pixel);
+            let (mut all2, mut all1) = (Vec::new(), Vec::new());
+            for i in 0..4 {
+                s.start_sample(i);
+                let pts: Vec<[u32; 2]> = s
+                    .array_2d(a2)
+                    .iter()
+                    .map(|&[x, y]| [fixed(x), fixed(y)])
+                    .collect();
+                all2.extend(pts);
+                let strata: Vec<u32> = s.array_1d(a1).iter().map(|&v| (v * 16.0) as u32).collect();
+                let mut sorted = strata.clone();
+                sorted.sort_unstable();
+                assert_eq!(sorted, (0..16).collect::<Vec<_>>(), "{name} 1D sample {i}");
+                all1.extend(s.array_1d(a1).iter().map(|&v| (v * 64.0) as u32));
+            }
+            assert!(is_02_net(&all2, 6), "{name} pixel {pixel:?}: the 64 points");
+            all1.sort_unstable();
+            assert_eq!(
+                all1,
+                (0..64).collect::<Vec<_>>(),
+                "{name} 1D: the 64 values"
+            );
+        }
+    }
+}
