@@ -1,8 +1,8 @@
 //! A bounding volume hierarchy over shapes and mesh triangles: built with
 //! the binned surface-area heuristic, flattened to depth-first order for
-//! traversal, with triangles stored inline in traversal order. Nearest-hit
-//! queries walk the binary tree front to back; any-hit (shadow) queries walk
-//! a 4-wide collapse of it ([`wide`]).
+//! traversal, with triangles stored inline in traversal order. Queries walk a
+//! 4-wide collapse of it ([`wide`]): nearest hits front to back in the
+//! binary tree's order, any-hit (shadow) queries in no order.
 
 mod build;
 mod wide;
@@ -202,46 +202,39 @@ impl Bvh {
         &self.shapes
     }
 
-    /// The nearest hit with `0 < t < ray.t_max`.
+    /// The nearest hit with `0 < t < ray.t_max`, through the 4-wide tree
+    /// front to back (see [`wide`]); the same hit as
+    /// [`Bvh::intersect_binary`] on every ray.
+    #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        self.intersect4(ray)
+    }
+
+    /// The nearest hit with `0 < t < ray.t_max` through the binary tree,
+    /// children in the order of the ray's direction signs: the reference
+    /// that [`Bvh::intersect`] must match (tests, benchmarks).
+    pub fn intersect_binary(&self, ray: &Ray) -> Option<SurfaceInteraction> {
         if self.nodes.is_empty() {
             return None;
         }
         let tri_ray = TriRay::new(ray);
         let br = BoxRay::new(ray);
         let neg = br.neg;
-        let mut t_max = ray.t_max;
-        let mut best_tri: Option<(u32, f32, [f32; 3])> = None;
-        let mut best_single: Option<SurfaceInteraction> = None;
+        let mut near = Nearest::new(ray);
         with_stack(&BINARY_STACK, |stack| {
             let mut sp = 0usize;
             let mut i = 0usize;
             loop {
                 let node = &self.nodes[i];
-                if hit_box(node, &br, t_max) {
+                if hit_box(node, &br, near.t_max) {
                     if node.count() > 0 {
-                        let start = node.offset() as usize;
-                        for k in start..start + node.count() as usize {
-                            let id = self.prims[k].id;
-                            if id.sub != SINGLE {
-                                if let Some((t, b)) =
-                                    intersect_triangle(&tri_ray, t_max, &self.prims[k].v)
-                                {
-                                    t_max = t;
-                                    best_tri = Some((k as u32, t, b));
-                                    best_single = None;
-                                }
-                            } else if let BuiltShape::Single(s) = &self.shapes[id.shape as usize] {
-                                let r = Ray { t_max, ..*ray };
-                                if let Some(mut si) = s.intersect(&r) {
-                                    t_max = si.t;
-                                    si.shape_id = id.shape;
-                                    si.sub_index = 0;
-                                    best_single = Some(si);
-                                    best_tri = None;
-                                }
-                            }
-                        }
+                        self.leaf_nearest(
+                            ray,
+                            &tri_ray,
+                            node.offset() as usize,
+                            node.count() as usize,
+                            &mut near,
+                        );
                         if sp == 0 {
                             break;
                         }
@@ -265,10 +258,54 @@ impl Bvh {
                 }
             }
         });
-        if let Some(si) = best_single {
+        self.finish_nearest(ray, near)
+    }
+
+    /// Tests the primitives `start..start + count` for a nearer hit than
+    /// `near.t_max`: a primitive replaces the best one when its test passes
+    /// with the current `t_max` (so of two primitives at the same `t` the
+    /// first one tested whose test accepts it last wins; both traversals
+    /// test leaves in the same order).
+    #[inline(always)]
+    fn leaf_nearest(
+        &self,
+        ray: &Ray,
+        tri_ray: &TriRay,
+        start: usize,
+        count: usize,
+        near: &mut Nearest,
+    ) {
+        for k in start..start + count {
+            let p = &self.prims[k];
+            if p.id.sub != SINGLE {
+                if let Some((t, b)) = intersect_triangle(tri_ray, near.t_max, &p.v) {
+                    near.t_max = t;
+                    near.best_tri = Some((k as u32, t, b));
+                    near.best_single = None;
+                }
+            } else if let BuiltShape::Single(s) = &self.shapes[p.id.shape as usize] {
+                let r = Ray {
+                    t_max: near.t_max,
+                    ..*ray
+                };
+                if let Some(mut si) = s.intersect(&r) {
+                    near.t_max = si.t;
+                    si.shape_id = p.id.shape;
+                    si.sub_index = 0;
+                    near.best_single = Some(si);
+                    near.best_tri = None;
+                }
+            }
+        }
+    }
+
+    /// The surface interaction of a finished nearest-hit query.
+    #[inline(always)]
+    fn finish_nearest(&self, ray: &Ray, near: Nearest) -> Option<SurfaceInteraction> {
+        if let Some(si) = near.best_single {
             return Some(si);
         }
-        let (k, t, b) = best_tri?;
+        let (k, t, b) = near.best_tri?;
         let id = self.prims[k as usize].id;
         let BuiltShape::Mesh(m) = &self.shapes[id.shape as usize] else {
             unreachable!("triangle primitive of a non-mesh shape");
@@ -334,6 +371,26 @@ impl Bvh {
             i = stack[sp] as usize;
         }
         (nodes, prims)
+    }
+}
+
+/// The state of a nearest-hit query: the distance to beat and the best
+/// hit so far (a triangle by traversal index, distance and barycentrics,
+/// or a whole shape's interaction).
+struct Nearest {
+    t_max: f32,
+    best_tri: Option<(u32, f32, [f32; 3])>,
+    best_single: Option<SurfaceInteraction>,
+}
+
+impl Nearest {
+    #[inline(always)]
+    fn new(ray: &Ray) -> Nearest {
+        Nearest {
+            t_max: ray.t_max,
+            best_tri: None,
+            best_single: None,
+        }
     }
 }
 

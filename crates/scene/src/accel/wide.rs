@@ -1,37 +1,96 @@
-//! The 4-wide tree that any-hit (shadow) queries traverse: the binary tree
-//! collapsed so that one SIMD test decides which of up to four children a
-//! ray enters.
+//! The 4-wide tree that every query traverses: the binary tree collapsed so
+//! that one SIMD test decides which of up to four children a ray enters.
+//! Nearest-hit queries visit the children in the order the binary tree's
+//! traversal would (first child first unless the ray runs against the split
+//! axis), so they test leaves in the same order and find the same hit.
 
 use glam::Vec4;
 
-use super::{BoxRay, Bvh, Node, SINGLE};
+use super::{BoxRay, Bvh, Nearest, Node, SINGLE, STACK};
 use crate::fp::gamma;
 use crate::geometry::{Bounds3, Ray};
+use crate::interaction::SurfaceInteraction;
 use crate::shapes::{BuiltShape, TriRay, intersect_triangle};
 
-/// Traversal stack of the 4-wide tree (up to 3 pending children per level).
-const WIDE_STACK: usize = 256;
+/// Traversal stack of the 4-wide tree: up to 3 pending children per level,
+/// and the 4-wide tree is no deeper than the binary one.
+const WIDE_STACK: usize = 3 * STACK + 4;
+
+/// A pending child on the traversal stack: node index or primitive start
+/// (low 32 bits) and primitive count (high bits, 0 for a node), and the
+/// distance at which the ray enters its box.
+#[derive(Clone, Copy, Default)]
+struct Pending {
+    child: u64,
+    near: f32,
+}
 
 thread_local! {
-    /// The any-hit traversal stack of this thread, reused by every query
-    /// (see [`super::with_stack`]).
-    static WIDE_STACK_SLOT: std::cell::Cell<Option<Box<[u64; WIDE_STACK]>>> =
+    /// The traversal stack of this thread, reused by every query (see
+    /// [`super::with_stack`]).
+    static WIDE_STACK_SLOT: std::cell::Cell<Option<Box<[Pending; WIDE_STACK]>>> =
         const { std::cell::Cell::new(None) };
 }
 
-/// A 4-wide node: the boxes of up to four children as SIMD lanes, and per
-/// child a node index (`count == 0`), a primitive range (`count > 0`) or
-/// nothing (`count == EMPTY_SLOT`, with an empty box that no ray enters).
+/// A 4-wide node (128 bytes): the boxes of up to four children as SIMD
+/// lanes, and per child a node index (`count == 0`), a primitive range
+/// (`count > 0`) or nothing (`count == EMPTY_SLOT`, with an empty box that
+/// no ray enters); and per ray octant (bit `a` set when the direction's
+/// component `a` is negative) the order of the four slots in which the
+/// binary tree's traversal reaches them, 2 bits per slot, first in the
+/// lowest bits.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub(super) struct Node4 {
     lo: [Vec4; 3],
     hi: [Vec4; 3],
     child: [u32; 4],
-    count: [u32; 4],
+    count: [u16; 4],
+    order: [u8; 8],
 }
 
-const EMPTY_SLOT: u32 = u32::MAX;
+const EMPTY_SLOT: u16 = u16::MAX;
+
+/// A child of a 4-wide node being collapsed: its binary node and the path
+/// to it from the 4-wide node's binary root (at most 3 steps: per step the
+/// split axis and the side taken, 0 for the first child).
+#[derive(Clone, Copy, Default)]
+struct Kid {
+    node: usize,
+    depth: usize,
+    axis: [usize; 3],
+    side: [u8; 3],
+}
+
+impl Kid {
+    /// The child's rank key for a ray in `octant`: the sides it takes, each
+    /// flipped where the ray runs against that step's split axis, as bits
+    /// from the most significant down. No child's path is a prefix of
+    /// another's, so ordering by key is the binary traversal's order.
+    fn key(&self, octant: usize) -> u8 {
+        let mut key = 0;
+        for d in 0..3 {
+            if d < self.depth {
+                key |= (self.side[d] ^ ((octant >> self.axis[d]) & 1) as u8) << (2 - d);
+            }
+        }
+        key
+    }
+
+    /// The two children of this (interior) kid.
+    fn open(&self, bin: &[Node]) -> [Kid; 2] {
+        let n = &bin[self.node];
+        let mut first = *self;
+        first.node = self.node + 1;
+        first.axis[self.depth] = n.axis();
+        first.side[self.depth] = 0;
+        first.depth += 1;
+        let mut second = first;
+        second.node = n.offset() as usize;
+        second.side[self.depth] = 1;
+        [first, second]
+    }
+}
 
 /// Collapses the binary tree into 4-wide nodes: each node takes its two
 /// children and repeatedly opens the interior child of largest area.
@@ -50,34 +109,61 @@ pub(super) fn collapse(bin: &[Node]) -> Vec<Node4> {
         if let Some((p, slot)) = parent {
             out[p].child[slot] = me as u32;
         }
-        let mut kids: Vec<usize> = if bin[i].count() > 0 {
-            vec![i]
-        } else {
-            vec![i + 1, bin[i].offset() as usize]
+        let root = Kid {
+            node: i,
+            ..Kid::default()
         };
-        while kids.len() < 4 {
-            let open = kids
+        let mut kids = [Kid::default(); 4];
+        let mut len = if bin[i].count() > 0 {
+            kids[0] = root;
+            1
+        } else {
+            kids[..2].copy_from_slice(&root.open(bin));
+            2
+        };
+        while len < 4 {
+            let open = kids[..len]
                 .iter()
                 .enumerate()
-                .filter(|(_, k)| bin[**k].count() == 0)
+                .filter(|(_, k)| bin[k.node].count() == 0)
                 .max_by(|a, b| {
-                    bounds(*a.1)
+                    bounds(a.1.node)
                         .surface_area()
-                        .total_cmp(&bounds(*b.1).surface_area())
+                        .total_cmp(&bounds(b.1.node).surface_area())
                 })
                 .map(|(j, _)| j);
             let Some(j) = open else { break };
-            let k = kids.remove(j);
-            kids.push(k + 1);
-            kids.push(bin[k].offset() as usize);
+            let k = kids[j];
+            kids.copy_within(j + 1..len, j);
+            kids[len - 1..len + 1].copy_from_slice(&k.open(bin));
+            len += 1;
         }
+        let kids = &kids[..len];
         let mut n = Node4 {
             lo: [Vec4::splat(f32::INFINITY); 3],
             hi: [Vec4::splat(f32::NEG_INFINITY); 3],
             child: [0; 4],
             count: [EMPTY_SLOT; 4],
+            order: [0; 8],
         };
-        for (slot, &k) in kids.iter().enumerate() {
+        for (octant, o) in n.order.iter_mut().enumerate() {
+            // A slot's place is the number of kids before it; empty slots
+            // (never entered) take the last places.
+            let mut keys = [u8::MAX; 4];
+            for (key, k) in keys.iter_mut().zip(kids) {
+                *key = k.key(octant);
+            }
+            *o = (0..4)
+                .map(|s| {
+                    let place = (0..4)
+                        .filter(|&t| keys[t] < keys[s] || (keys[t] == keys[s] && t < s))
+                        .count();
+                    (s as u8) << (2 * place)
+                })
+                .sum();
+        }
+        for (slot, k) in kids.iter().enumerate() {
+            let k = k.node;
             let b = bounds(k);
             for a in 0..3 {
                 n.lo[a][slot] = b.min[a];
@@ -85,15 +171,15 @@ pub(super) fn collapse(bin: &[Node]) -> Vec<Node4> {
             }
             if bin[k].count() > 0 {
                 n.child[slot] = bin[k].offset();
-                n.count[slot] = bin[k].count() as u32;
+                n.count[slot] = bin[k].count();
             } else {
                 n.count[slot] = 0;
             }
         }
         out.push(n);
-        for (slot, &k) in kids.iter().enumerate().rev() {
-            if bin[k].count() == 0 {
-                todo.push((k, Some((me, slot))));
+        for (slot, k) in kids.iter().enumerate().rev() {
+            if bin[k.node].count() == 0 {
+                todo.push((k.node, Some((me, slot))));
             }
         }
     }
@@ -122,9 +208,9 @@ impl WideRay {
     }
 
     /// The bit mask of the four children whose boxes the ray enters within
-    /// `(0, t_max)` (far distances widened by 2γ₃).
+    /// `(0, t_max)` (far distances widened by 2γ₃), and the entry distances.
     #[inline(always)]
-    fn test(&self, n: &Node4, t_max: f32) -> u32 {
+    fn test(&self, n: &Node4, t_max: f32) -> (u32, Vec4) {
         let mut near = Vec4::ZERO;
         let mut far = Vec4::splat(t_max);
         for a in 0..3 {
@@ -136,7 +222,7 @@ impl WideRay {
             near = near.max((nb - self.o[a]) * self.inv[a]);
             far = far.min((fb - self.o[a]) * self.inv[a] * (1.0 + 2.0 * gamma(3)));
         }
-        near.cmple(far).bitmask()
+        (near.cmple(far).bitmask(), near)
     }
 }
 
@@ -156,12 +242,12 @@ impl Bvh {
             let mut node = 0usize;
             loop {
                 let n = &self.wide[node];
-                let mut mask = wr.test(n, t_max);
+                let (mut mask, _) = wr.test(n, t_max);
                 // Any-hit queries need no order: push every child entered.
                 while mask != 0 {
                     let c = mask.trailing_zeros() as usize;
                     mask &= mask - 1;
-                    stack[sp] = n.child[c] as u64 | (n.count[c] as u64) << 32;
+                    stack[sp].child = n.child[c] as u64 | (n.count[c] as u64) << 32;
                     sp += 1;
                 }
                 loop {
@@ -169,7 +255,8 @@ impl Bvh {
                         return;
                     }
                     sp -= 1;
-                    let (child, count) = (stack[sp] as u32, (stack[sp] >> 32) as u32);
+                    let e = stack[sp].child;
+                    let (child, count) = (e as u32, (e >> 32) as u32);
                     if count == 0 {
                         node = child as usize;
                         break;
@@ -180,6 +267,61 @@ impl Bvh {
                 }
             }
         })
+    }
+
+    /// The nearest hit with `0 < t < ray.t_max` through the 4-wide tree:
+    /// children in the binary traversal's order for the ray's octant, a
+    /// pending child skipped when the ray enters its box beyond the nearest
+    /// hit found since it was pushed.
+    pub(super) fn intersect4(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        if self.wide.is_empty() {
+            return None;
+        }
+        let br = BoxRay::new(ray);
+        let octant = br.neg[0] as usize | (br.neg[1] as usize) << 1 | (br.neg[2] as usize) << 2;
+        let wr = WideRay::new(&br);
+        let tri_ray = TriRay::new(ray);
+        let mut near = Nearest::new(ray);
+        super::with_stack(&WIDE_STACK_SLOT, |stack| {
+            let mut sp = 0usize;
+            let mut node = 0usize;
+            loop {
+                let n = &self.wide[node];
+                let (mask, t_near) = wr.test(n, near.t_max);
+                let t_near = t_near.to_array();
+                if mask != 0 {
+                    // Push in reverse order so that the first pops first.
+                    let order = n.order[octant];
+                    for j in (0..4).rev() {
+                        let c = ((order >> (2 * j)) & 3) as usize;
+                        if mask & (1 << c) != 0 {
+                            stack[sp] = Pending {
+                                child: n.child[c] as u64 | (n.count[c] as u64) << 32,
+                                near: t_near[c],
+                            };
+                            sp += 1;
+                        }
+                    }
+                }
+                loop {
+                    if sp == 0 {
+                        return;
+                    }
+                    sp -= 1;
+                    let Pending { child, near: t } = stack[sp];
+                    if t > near.t_max {
+                        continue;
+                    }
+                    let (child, count) = (child as u32, (child >> 32) as u32);
+                    if count == 0 {
+                        node = child as usize;
+                        break;
+                    }
+                    self.leaf_nearest(ray, &tri_ray, child as usize, count as usize, &mut near);
+                }
+            }
+        });
+        self.finish_nearest(ray, near)
     }
 
     /// True if anything is hit with `0 < t < ray.t_max` (shadow rays),

@@ -54,6 +54,8 @@ fn check_against_brute(shapes: &[BuiltShape], rays: &[Ray]) -> usize {
     let mut hits = 0;
     for ray in rays {
         let a = bvh.intersect(ray);
+        // The 4-wide traversal finds exactly the binary one's hit.
+        assert_eq!(a, bvh.intersect_binary(ray), "4-wide vs binary for {ray:?}");
         let b = brute(shapes, ray);
         assert_eq!(bvh.intersect_p(ray), b.is_some());
         match (a, b) {
@@ -171,6 +173,80 @@ fn empty_and_degenerate_scenes() {
     let bvh = Bvh::build(&[mesh(data, Transform::IDENTITY)]);
     let h = bvh.intersect(&Ray::new(Vec3::ZERO, Vec3::Z)).unwrap();
     assert_eq!(h.t, 5.0);
+    // Of the 100 equal-t candidates both traversals pick the same one.
+    assert_eq!(
+        Some(h),
+        bvh.intersect_binary(&Ray::new(Vec3::ZERO, Vec3::Z))
+    );
+}
+
+/// Nearest hits through the 4-wide tree are bit-identical to the binary
+/// tree's (same primitive on equal-t ties) for rays from inside the Buddha's
+/// bounds in every octant, axis-aligned rays (zero direction components)
+/// and rays grazing a grid of coplanar quads that share edges.
+#[test]
+fn wide_traversal_matches_binary_exactly() {
+    let data = read_obj(&scenes().join("meshes/buddha.obj")).unwrap();
+    let buddha = vec![mesh(data, Transform::rotate(30.0, Vec3::Y).unwrap())];
+    let bvh = Bvh::build(&buddha);
+    let b = bvh.bounds();
+    let mut rng = Pcg::new(41);
+    let mut hits = 0;
+    for k in 0..20_000 {
+        let o = rng.in_box(b.min, b.max);
+        let d = if k % 4 == 0 {
+            // Axis-aligned, either sign.
+            let mut d = Vec3::ZERO;
+            d[k / 4 % 3] = if k % 8 == 0 { 1.0 } else { -1.0 };
+            d
+        } else {
+            rng.dir()
+        };
+        let ray = Ray::new(o, d);
+        let a = bvh.intersect(&ray);
+        hits += a.is_some() as usize;
+        assert_eq!(a, bvh.intersect_binary(&ray), "{ray:?}");
+    }
+    assert!(hits > 10_000, "only {hits} hits");
+    // A 40 x 40 grid of unit quads in z = 0: rays through vertices and
+    // edges hit two to six triangles at the same t.
+    let n = 40u32;
+    let mut positions = Vec::new();
+    for y in 0..=n {
+        for x in 0..=n {
+            positions.push(Vec3::new(x as f32, y as f32, 0.0));
+        }
+    }
+    let mut indices = Vec::new();
+    for y in 0..n {
+        for x in 0..n {
+            let v = y * (n + 1) + x;
+            indices.extend_from_slice(&[v, v + 1, v + n + 2, v, v + n + 2, v + n + 1]);
+        }
+    }
+    let grid = vec![mesh(
+        MeshData {
+            positions,
+            indices,
+            ..Default::default()
+        },
+        Transform::IDENTITY,
+    )];
+    let bvh = Bvh::build(&grid);
+    let mut hits = 0;
+    for _ in 0..20_000 {
+        let target = Vec3::new(
+            (rng.range(0.0, n as f32) * 2.0).round() / 2.0,
+            (rng.range(0.0, n as f32) * 2.0).round() / 2.0,
+            0.0,
+        );
+        let o = target + rng.dir() * 7.0;
+        let ray = Ray::new(o, target - o);
+        let a = bvh.intersect(&ray);
+        hits += a.is_some() as usize;
+        assert_eq!(a, bvh.intersect_binary(&ray), "{ray:?}");
+    }
+    assert!(hits > 15_000, "only {hits} hits");
 }
 
 #[test]
