@@ -20,7 +20,7 @@ pub use cylinder::Cylinder;
 pub use disk::Disk;
 pub use factory::{create_shape, shape_infos};
 pub use sphere::Sphere;
-pub use triangle::{TriRay, Triangle, TriangleMesh, intersect_triangle};
+pub use triangle::{PreparedTriangle, TriRay, Triangle, TriangleMesh, intersect_triangle};
 
 /// A point sampled on a shape.
 #[derive(Clone, Copy, Debug, PartialEq)]

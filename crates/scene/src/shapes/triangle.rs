@@ -147,7 +147,13 @@ impl TriangleMesh {
     /// returns the interpolated shading normal.
     #[inline]
     fn oriented_normals(&self, v: [usize; 3], p: [Vec3; 3], b: [f32; 3]) -> (Vec3, Option<Vec3>) {
-        let mut n = (p[0] - p[2]).cross(p[1] - p[2]).normalize_or_zero();
+        self.orient(geometric_normal(p), v, b)
+    }
+
+    /// [`TriangleMesh::oriented_normals`] given the unit geometric normal
+    /// `n` of the triangle with vertex indices `v`.
+    #[inline]
+    fn orient(&self, mut n: Vec3, v: [usize; 3], b: [f32; 3]) -> (Vec3, Option<Vec3>) {
         match &self.normals {
             Some(ns) => {
                 let s = (ns[v[0]] * b[0] + ns[v[1]] * b[1] + ns[v[2]] * b[2]).normalize_or_zero();
@@ -259,24 +265,95 @@ impl TriangleMesh {
 
     /// A point uniform in area on triangle `i`.
     pub fn sample_triangle(&self, i: u32, u: [f32; 2]) -> ShapeSample {
+        self.sample_prepared(&self.prepare_triangle(i), u)
+    }
+
+    /// What sampling triangle `i` needs that does not depend on the sample
+    /// (vertices, unit geometric normal, area), for a [`Triangle`] to keep.
+    pub fn prepare_triangle(&self, i: u32) -> PreparedTriangle {
         let v = self.triangle_indices(i);
         let p = [
             self.positions[v[0]],
             self.positions[v[1]],
             self.positions[v[2]],
         ];
+        let n = geometric_normal(p);
+        PreparedTriangle {
+            v,
+            p,
+            n,
+            area: self.triangle_area(i),
+            oriented: self.fixed_orientation(n, v),
+        }
+    }
+
+    /// The oriented geometric normal of a triangle with unit normal `n` and
+    /// vertex indices `v` when provably the same at every point: without
+    /// vertex normals (the flip rule alone decides), or with three equal
+    /// vertex normals `m` of length in [0.5, 2] that are not nearly
+    /// perpendicular to `n` (|n·m̂| > 10⁻³). Then the interpolated normal
+    /// Σ bᵢ m (bᵢ ≥ 0, Σ bᵢ ≈ 1, terms of one sign per component) is `m`
+    /// scaled by a positive factor and perturbed by a few ulps, so its unit
+    /// vector is m̂ within ~10⁻⁶ and the sign of `n·s` that
+    /// [`TriangleMesh::orient`] tests cannot differ from that of `n·m̂`.
+    fn fixed_orientation(&self, n: Vec3, v: [usize; 3]) -> Option<Vec3> {
+        if n == Vec3::ZERO {
+            return None;
+        }
+        let Some(ns) = &self.normals else {
+            return Some(if self.flip { -n } else { n });
+        };
+        let m = ns[v[0]];
+        let len = m.length();
+        if ns[v[1]] != m || ns[v[2]] != m || !(0.5..=2.0).contains(&len) {
+            return None;
+        }
+        let c = n.dot(m / len);
+        if c.abs() <= 1e-3 {
+            return None;
+        }
+        Some(if c < 0.0 { -n } else { n })
+    }
+
+    /// [`TriangleMesh::sample_triangle`] of a prepared triangle (the same
+    /// values bit for bit: the prepared ones are computed the same way).
+    #[inline]
+    pub fn sample_prepared(&self, t: &PreparedTriangle, u: [f32; 2]) -> ShapeSample {
+        let p = t.p;
         let [b0, b1] = uniform_sample_triangle(u);
         let b = [b0, b1, (1.0 - b0 - b1).max(0.0)];
         let pt = p[0] * b[0] + p[1] * b[1] + p[2] * b[2];
         let abs_sum = (p[0] * b[0]).abs() + (p[1] * b[1]).abs() + (p[2] * b[2]).abs();
-        let (n, _) = self.oriented_normals(v, p, b);
+        let n = match t.oriented {
+            Some(n) => n,
+            None => self.orient(t.n, t.v, b).0,
+        };
         ShapeSample {
             p: pt,
             n,
             p_error: abs_sum * gamma(6),
-            pdf: 1.0 / self.triangle_area(i),
+            pdf: 1.0 / t.area,
         }
     }
+}
+
+/// The unit geometric normal of a triangle (zero if degenerate), before
+/// orientation.
+#[inline]
+fn geometric_normal(p: [Vec3; 3]) -> Vec3 {
+    (p[0] - p[2]).cross(p[1] - p[2]).normalize_or_zero()
+}
+
+/// A mesh triangle's sample-independent data: vertex indices, world
+/// vertices, unit geometric normal (unoriented), area, and the oriented
+/// normal where it does not depend on the point.
+#[derive(Clone, Copy, Debug)]
+pub struct PreparedTriangle {
+    v: [usize; 3],
+    p: [Vec3; 3],
+    n: Vec3,
+    area: f32,
+    oriented: Option<Vec3>,
 }
 
 /// A ray prepared for the watertight ray–triangle test (Woop, Benthin and
@@ -383,17 +460,24 @@ pub fn intersect_triangle(r: &TriRay, t_max: f32, p: &[Vec3; 3]) -> Option<(f32,
     Some((t, [e0 * inv_det, e1 * inv_det, e2 * inv_det]))
 }
 
-/// One triangle of a mesh as a [`Shape`] (what area lights on meshes use).
+/// One triangle of a mesh as a [`Shape`] (what area lights on meshes use),
+/// with its sampling data prepared once.
 #[derive(Clone, Debug)]
 pub struct Triangle {
     mesh: Arc<TriangleMesh>,
     index: u32,
+    prepared: PreparedTriangle,
 }
 
 impl Triangle {
     /// Triangle `index` of `mesh`.
     pub fn new(mesh: Arc<TriangleMesh>, index: u32) -> Triangle {
-        Triangle { mesh, index }
+        let prepared = mesh.prepare_triangle(index);
+        Triangle {
+            mesh,
+            index,
+            prepared,
+        }
     }
 
     /// Its index in the mesh.
@@ -404,26 +488,89 @@ impl Triangle {
 
 impl Shape for Triangle {
     fn bounds(&self) -> Bounds3 {
-        let [a, b, c] = self.mesh.triangle_vertices(self.index);
+        let [a, b, c] = self.prepared.p;
         Bounds3::from_point(a).union_point(b).union_point(c)
     }
 
     fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        let p = self.mesh.triangle_vertices(self.index);
-        let (t, b) = intersect_triangle(&TriRay::new(ray), ray.t_max, &p)?;
+        let (t, b) = intersect_triangle(&TriRay::new(ray), ray.t_max, &self.prepared.p)?;
         Some(self.mesh.interaction(self.index, ray, t, b))
     }
 
     fn intersect_p(&self, ray: &Ray) -> bool {
-        let p = self.mesh.triangle_vertices(self.index);
-        intersect_triangle(&TriRay::new(ray), ray.t_max, &p).is_some()
+        intersect_triangle(&TriRay::new(ray), ray.t_max, &self.prepared.p).is_some()
     }
 
     fn area(&self) -> f32 {
-        self.mesh.triangle_area(self.index)
+        self.prepared.area
     }
 
     fn sample_area(&self, u: [f32; 2]) -> ShapeSample {
-        self.mesh.sample_triangle(self.index, u)
+        self.mesh.sample_prepared(&self.prepared, u)
+    }
+
+    /// [`pdf_toward_by_area`](super::pdf_toward_by_area) without building
+    /// the hit's surface interaction: only the hit point and the normal's
+    /// line matter (the density uses |cos|, the same for either
+    /// orientation), computed as [`TriangleMesh::interaction`] does.
+    fn pdf_toward(&self, p: Vec3, wi: Vec3) -> f32 {
+        let ray = Ray::new(p, wi);
+        let v = &self.prepared.p;
+        let Some((_, b)) = intersect_triangle(&TriRay::new(&ray), ray.t_max, v) else {
+            return 0.0;
+        };
+        let q = v[0] * b[0] + v[1] * b[1] + v[2] * b[2];
+        super::area_to_solid_angle(1.0 / self.prepared.area, p, q, self.prepared.n).unwrap_or(0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The prepared orientation, where there is one, is the one
+    /// [`TriangleMesh::orient`] finds at every sampled point: flat-shaded,
+    /// smooth-shaded and unshaded triangles, both orientations.
+    #[test]
+    fn fixed_orientation_matches_orient_everywhere() {
+        let positions = vec![
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(1.0, 1.0, 0.3),
+        ];
+        let up = Vec3::Z;
+        let tilted = Vec3::new(0.3, -0.2, -0.9).normalize();
+        let cases: [(Option<Vec<Vec3>>, bool, bool); 6] = [
+            (None, false, true),
+            (None, true, true),
+            (Some(vec![up; 4]), false, true),
+            (Some(vec![-up; 4]), false, true),
+            (Some(vec![tilted; 4]), true, true),
+            (Some(vec![up, -up, up, tilted]), false, false),
+        ];
+        for (normals, reverse, fixed) in cases {
+            let data = MeshData {
+                positions: positions.clone(),
+                normals,
+                indices: vec![0, 1, 2, 1, 3, 2],
+                ..Default::default()
+            };
+            let mesh = TriangleMesh::new(data, &Transform::IDENTITY, reverse).unwrap();
+            for i in 0..2 {
+                let t = mesh.prepare_triangle(i);
+                assert_eq!(t.oriented.is_some(), fixed, "triangle {i}");
+                for k in 0..1000u32 {
+                    let u = [
+                        (k as f32 + 0.5) / 1000.0,
+                        ((k * 7919) % 1000) as f32 / 1000.0,
+                    ];
+                    let [b0, b1] = uniform_sample_triangle(u);
+                    let b = [b0, b1, (1.0 - b0 - b1).max(0.0)];
+                    let n = mesh.orient(t.n, t.v, b).0;
+                    assert_eq!(mesh.sample_prepared(&t, u).n, n);
+                }
+            }
+        }
     }
 }
