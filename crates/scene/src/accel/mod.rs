@@ -406,18 +406,18 @@ struct BoxRay {
 impl BoxRay {
     #[inline(always)]
     fn new(ray: &Ray) -> BoxRay {
-        let inv = |d: f32| {
-            if d == 0.0 {
-                f32::MAX.copysign(d)
-            } else {
-                1.0 / d
-            }
-        };
-        let inv_d = Vec3A::new(inv(ray.d.x), inv(ray.d.y), inv(ray.d.z));
+        // One SIMD division (the same quotients as three scalar ones).
+        let d = Vec3A::from(ray.d);
+        let inv_d = Vec3A::select(
+            d.cmpeq(Vec3A::ZERO),
+            Vec3A::splat(f32::MAX).copysign(d),
+            Vec3A::ONE / d,
+        );
+        let neg = inv_d.cmplt(Vec3A::ZERO).bitmask();
         BoxRay {
             o: Vec3A::from(ray.o),
             inv_d,
-            neg: [inv_d.x < 0.0, inv_d.y < 0.0, inv_d.z < 0.0],
+            neg: [neg & 1 != 0, neg & 2 != 0, neg & 4 != 0],
         }
     }
 }
