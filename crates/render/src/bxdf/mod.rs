@@ -142,6 +142,7 @@ fn uc_from(u: [f32; 2]) -> f32 {
 
 impl Bxdf {
     /// The lobe's kind bits.
+    #[inline]
     pub fn flags(&self) -> u8 {
         use flags::*;
         match self {
@@ -456,7 +457,6 @@ impl Bsdf {
             .enumerate()
             .filter(|(_, b)| b.flags() & f == b.flags())
             .nth(comp)?;
-        let chosen = *chosen;
         let wo = self.to_local(wo_w);
         if wo.z == 0.0 {
             return None;
