@@ -127,7 +127,7 @@ fn rendering_does_not_allocate_per_sample() {
     // open scene (2 emitting triangles) at 64 spp, against 1 spp, adds at most
     // 3 allocations per voxel of its 64-wide grid.
     let parsed = parse_file(
-        &repo().join("scenes/simple-open.pbrt"),
+        repo().join("scenes/simple-open.pbrt"),
         &ParseOptions::default(),
     )
     .expect("parse");
