@@ -273,15 +273,21 @@ fn quick_reduces_the_same_study() {
 
 #[test]
 fn quick_scales_a_scene_that_keeps_its_files_film() {
-    // spheres-over-plane.pbrt asks for 638×383 and the study gives no resolution;
-    // the pbrt-v3 Killeroo's file asks for 700×700.
-    let study = Study::load(&common::studies_dir().join("samplers.toml")).unwrap();
-    assert_eq!(study.scene("spheres").unwrap().resolution, None);
+    // The tiny scene's file asks for 24×16 and the study gives no resolution.
+    let dir = tempfile::tempdir().unwrap();
+    common::tiny_scene(dir.path());
+    let path = dir.path().join("t.toml");
+    let text = BASE.replace(
+        "path = \"board.pbrt\"\npbrt_version = 1",
+        "path = \"scene/tiny.pbrt\"\npbrt_version = 3",
+    ) + "[quick]\nresolution_scale = 0.5\n";
+    std::fs::write(&path, text).unwrap();
+    let study = Study::load(&path).unwrap();
+    assert_eq!(study.scene("board").unwrap().resolution, None);
     let q = study.quick();
-    assert_eq!(q.scene("spheres").unwrap().resolution, Some([223, 134]));
-    assert_eq!(q.scene("killeroo-v3").unwrap().resolution, Some([245, 245]));
+    assert_eq!(q.scene("board").unwrap().resolution, Some([12, 8]));
     let r = q.reductions.join("\n");
-    assert!(r.contains("spheres 638×383 → 223×134"), "{r}");
+    assert!(r.contains("board 24×16 → 12×8"), "{r}");
 }
 
 #[test]
