@@ -71,6 +71,8 @@ struct Row {
     spp: u32,
     /// Primitives in the BVH.
     primitives: usize,
+    /// Bytes of the meshes and the BVH.
+    geometry_bytes: usize,
     read: Duration,
     /// Scene::build: shapes, textures, lights and the BVH.
     setup: Duration,
@@ -313,6 +315,7 @@ fn bench_scene(
         resolution,
         spp: spp_used,
         primitives: scene.bvh.primitive_count(),
+        geometry_bytes: geometry_bytes(&scene),
         read: median(&mut reads),
         setup: median(&mut setups),
         bvh: median(&mut bvhs),
@@ -322,6 +325,22 @@ fn bench_scene(
         peak_kib: peak_memory_kib(),
         peak_is_process: !peak_reset,
     })
+}
+
+/// Bytes of a scene's triangle meshes (each once) and its BVH.
+fn geometry_bytes(scene: &Scene) -> usize {
+    let mut meshes: Vec<*const nyquist_scene::shapes::TriangleMesh> = Vec::new();
+    let mut bytes = scene.bvh.memory_bytes();
+    for s in &scene.shapes {
+        if let nyquist_scene::shapes::BuiltShape::Mesh(m) = s {
+            let p = std::sync::Arc::as_ptr(m);
+            if !meshes.contains(&p) {
+                meshes.push(p);
+                bytes += m.memory_bytes();
+            }
+        }
+    }
+    bytes
 }
 
 fn per_second(n: u64, t: Duration) -> f64 {
@@ -343,22 +362,23 @@ fn format_table(rows: &[Row], threads: usize) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "| scene | resolution | spp | primitives | read ms | setup ms | BVH ms | render s ({threads} thr) | render s (1 thr) | scaling | Msamples/s | camera Mrays/s | shadow Mrays/s | secondary Mrays/s | peak MB |"
+        "| scene | resolution | spp | primitives | B/prim | read ms | setup ms | BVH ms | render s ({threads} thr) | render s (1 thr) | scaling | Msamples/s | camera Mrays/s | shadow Mrays/s | secondary Mrays/s | peak MB |"
     );
     let _ = writeln!(
         out,
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
     );
     for r in rows {
         let t = r.render_all;
         let _ = writeln!(
             out,
-            "| {} | {}x{} | {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {}x{} | {} | {} | {:.0} | {} | {} | {} | {:.3} | {} | {} | {} | {} | {} | {} | {} |",
             r.name,
             r.resolution[0],
             r.resolution[1],
             r.spp,
             r.primitives,
+            r.geometry_bytes as f64 / r.primitives.max(1) as f64,
             ms(r.read),
             ms(r.setup),
             ms(r.bvh),
@@ -384,7 +404,7 @@ fn format_table(rows: &[Row], threads: usize) -> String {
     }
     let _ = writeln!(
         out,
-        "\nread: parsing the file and its includes; setup: shapes, textures, lights and BVH; BVH: the BVH build alone;"
+        "\nB/prim: bytes of the triangle meshes and the BVH per BVH primitive; read: parsing the file and its includes; setup: shapes, textures, lights and BVH; BVH: the BVH build alone;"
     );
     let _ = writeln!(
         out,
@@ -401,18 +421,19 @@ fn format_table(rows: &[Row], threads: usize) -> String {
 /// The CSV written by `--csv`: seconds, counts and KiB, one row per scene.
 fn format_csv(rows: &[Row], threads: usize) -> String {
     let mut out = String::from(
-        "scene,width,height,spp,primitives,read_s,setup_s,bvh_s,render_s,render_1thread_s,threads,samples,camera_rays,shadow_rays,secondary_rays,samples_per_s,camera_rays_per_s,shadow_rays_per_s,secondary_rays_per_s,peak_kib\n",
+        "scene,width,height,spp,primitives,geometry_bytes,read_s,setup_s,bvh_s,render_s,render_1thread_s,threads,samples,camera_rays,shadow_rays,secondary_rays,samples_per_s,camera_rays_per_s,shadow_rays_per_s,secondary_rays_per_s,peak_kib\n",
     );
     for r in rows {
         let t = r.render_all;
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{},{},{:.1},{:.1},{:.1},{:.1},{}",
+            "{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.6},{},{},{},{},{},{},{:.1},{:.1},{:.1},{:.1},{}",
             r.name,
             r.resolution[0],
             r.resolution[1],
             r.spp,
             r.primitives,
+            r.geometry_bytes,
             r.read.as_secs_f64(),
             r.setup.as_secs_f64(),
             r.bvh.as_secs_f64(),

@@ -92,9 +92,10 @@ fn bench_table_agrees_with_the_renderers_counts() {
     ]);
     assert_eq!(code, 0, "{stderr}");
     let (header, rows) = table_rows(&stdout);
-    assert_eq!(header.len(), 15, "{header:?}");
+    assert_eq!(header.len(), 16, "{header:?}");
     for h in [
         "scene",
+        "B/prim",
         "read ms",
         "BVH ms",
         "scaling",
@@ -167,6 +168,20 @@ fn bench_table_agrees_with_the_renderers_counts() {
         assert_eq!(
             num(row, "secondary_rays") as u64,
             result.stats.rays.secondary,
+            "{scene}"
+        );
+        // the geometry's bytes: the BVH's and each mesh's, once
+        let meshes: usize = built
+            .shapes
+            .iter()
+            .map(|s| match s {
+                nyquist_scene::shapes::BuiltShape::Mesh(m) => m.memory_bytes(),
+                _ => 0,
+            })
+            .sum();
+        assert_eq!(
+            num(row, "geometry_bytes") as usize,
+            built.bvh.memory_bytes() + meshes,
             "{scene}"
         );
         assert_eq!(

@@ -197,6 +197,19 @@ impl Bvh {
         self.nodes.len()
     }
 
+    /// Bytes of the BVH itself: its binary and 4-wide nodes, its packed
+    /// primitives (a triangle's three vertices are copied there) and its
+    /// list of shapes — not the meshes they point to
+    /// ([`crate::shapes::TriangleMesh::memory_bytes`]).
+    pub fn memory_bytes(&self) -> usize {
+        use std::mem::size_of;
+        size_of::<Self>()
+            + self.nodes.len() * size_of::<Node>()
+            + self.wide.len() * size_of::<Node4>()
+            + self.prims.len() * size_of::<PackedPrim>()
+            + self.shapes.len() * size_of::<BuiltShape>()
+    }
+
     /// The shapes it was built from.
     pub fn shapes(&self) -> &[BuiltShape] {
         &self.shapes

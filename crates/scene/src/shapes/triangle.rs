@@ -79,6 +79,22 @@ impl TriangleMesh {
         self.indices.len() / 3
     }
 
+    /// Bytes of the mesh: the struct and the data of its arrays (lengths,
+    /// not capacities).
+    pub fn memory_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let opt = |v: &Option<Vec<Vec3>>| v.as_ref().map_or(0, |v| v.len() * size_of::<Vec3>());
+        size_of::<Self>()
+            + self.positions.len() * size_of::<Vec3>()
+            + opt(&self.normals)
+            + opt(&self.tangents)
+            + self
+                .uvs
+                .as_ref()
+                .map_or(0, |v| v.len() * size_of::<[f32; 2]>())
+            + self.indices.len() * size_of::<u32>()
+    }
+
     /// World-space vertex positions.
     pub fn positions(&self) -> &[Vec3] {
         &self.positions

@@ -404,3 +404,53 @@ fn no_shadow_acne_on_a_study_like_scene() {
     }
     assert!(ground_hits > 5000, "{ground_hits}");
 }
+
+#[test]
+fn memory_per_triangle_is_exact_for_the_mesh_and_linear_for_the_bvh() {
+    // A grid of n × n quads (2 n² triangles, (n + 1)² vertices, positions only).
+    let grid = |n: u32| {
+        let positions: Vec<Vec3> = (0..=n)
+            .flat_map(|y| (0..=n).map(move |x| Vec3::new(x as f32, y as f32, 0.0)))
+            .collect();
+        let mut indices = Vec::new();
+        for y in 0..n {
+            for x in 0..n {
+                let v = y * (n + 1) + x;
+                indices.extend_from_slice(&[v, v + 1, v + n + 2, v, v + n + 2, v + n + 1]);
+            }
+        }
+        Arc::new(
+            TriangleMesh::new(
+                MeshData {
+                    positions,
+                    indices,
+                    ..Default::default()
+                },
+                &Transform::IDENTITY,
+                false,
+            )
+            .unwrap(),
+        )
+    };
+    let per_triangle = |n: u32| {
+        let m = grid(n);
+        let vertices = ((n + 1) * (n + 1)) as usize;
+        let triangles = (2 * n * n) as usize;
+        assert_eq!(
+            m.memory_bytes(),
+            std::mem::size_of::<TriangleMesh>() + 12 * vertices + 12 * triangles,
+            "positions (3 floats) and indices (3 u32) per triangle, n = {n}"
+        );
+        let bvh = Bvh::build(&[BuiltShape::Mesh(m)]);
+        assert_eq!(bvh.primitive_count(), triangles);
+        // at least the packed copy of each triangle's three vertices
+        assert!(bvh.memory_bytes() > 36 * triangles);
+        bvh.memory_bytes() as f64 / triangles as f64
+    };
+    let (small, large) = (per_triangle(32), per_triangle(128));
+    // the BVH's bytes per triangle do not grow with the mesh (within 10 %)
+    assert!(
+        (large / small - 1.0).abs() < 0.1,
+        "{small} vs {large} bytes per triangle"
+    );
+}
