@@ -236,7 +236,7 @@ fn question_findings(study: &Study, configs: &[ConfigResult]) -> Vec<Finding> {
                     } else if best.significantly_below(i) {
                         "significantly above it"
                     } else {
-                        "within its 95 % interval"
+                        "not significantly different from it (95 % intervals overlap)"
                     };
                     format!(
                         "{} {where_}: no — the best other sampler, {l} ({}, {:.3}× the baseline's best), is {relation}; {base}.",
@@ -458,7 +458,7 @@ baseline = ["a", "b"]
         assert_eq!(f[0].ok, Some(false));
         assert!(
             f[0].text.starts_with("Does c beat a and b? shadow, 4 spp × 16 light: no — the best other sampler, c (")
-                && f[0].text.contains("0.600× the baseline's best), is within its 95 % interval; the baseline's best is b ("),
+                && f[0].text.contains("0.600× the baseline's best), is not significantly different from it (95 % intervals overlap); the baseline's best is b ("),
             "{}",
             f[0].text
         );
