@@ -380,21 +380,8 @@ mod tests {
             .iter()
             .enumerate()
             .map(|(i, &v)| SeedResult {
-                seed: i as u64,
-                key: String::new(),
-                rmse: None,
-                rel_mse: None,
                 rel_mse_trimmed: Some(v),
-                mae: None,
-                flip: None,
-                mse_worst_share: None,
-                rel_mse_worst_share: None,
-                crops: Vec::new(),
-                error_spectrum: Vec::new(),
-                low_frequency_power: None,
-                seconds: None,
-                efficiency: None,
-                error: None,
+                ..SeedResult::unmeasured(i as u64, String::new())
             })
             .collect();
         let mut c = ConfigResult {

@@ -70,6 +70,29 @@ pub struct SeedResult {
     pub error: Option<String>,
 }
 
+impl SeedResult {
+    /// Seed `seed`'s result with render key `key` and no value measured yet.
+    pub fn unmeasured(seed: u64, key: String) -> SeedResult {
+        SeedResult {
+            seed,
+            key,
+            rmse: None,
+            rel_mse: None,
+            rel_mse_trimmed: None,
+            mae: None,
+            flip: None,
+            mse_worst_share: None,
+            rel_mse_worst_share: None,
+            crops: Vec::new(),
+            error_spectrum: Vec::new(),
+            low_frequency_power: None,
+            seconds: None,
+            efficiency: None,
+            error: None,
+        }
+    }
+}
+
 /// Means and 95 % intervals over the seeds of a configuration.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Summary {
@@ -232,26 +255,13 @@ fn measure_seed(
     renders: &RenderSet,
     refs8: &mut HashMap<String, crate::report::images::Rgb8>,
 ) -> SeedResult {
-    let mut s = SeedResult {
-        seed: r.seed,
-        key: renders
+    let mut s = SeedResult::unmeasured(
+        r.seed,
+        renders
             .get(&r.job)
             .map(|x| x.key.clone())
             .unwrap_or_default(),
-        rmse: None,
-        rel_mse: None,
-        rel_mse_trimmed: None,
-        mae: None,
-        flip: None,
-        mse_worst_share: None,
-        rel_mse_worst_share: None,
-        crops: Vec::new(),
-        error_spectrum: Vec::new(),
-        low_frequency_power: None,
-        seconds: None,
-        efficiency: None,
-        error: None,
-    };
+    );
     let (img, reference) = match (renders.image(&r.job), renders.image(&r.reference)) {
         (Ok(i), Ok(rf)) => (i, rf),
         (Ok(i), Err(e)) => {
