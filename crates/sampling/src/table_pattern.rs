@@ -115,71 +115,73 @@ impl<T: PointTable> PixelPattern for TablePattern<T> {
     fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
         let n = out.len() as u32;
         let slot = 2 * array.first_dim as usize;
-        // Sample `index` takes every spp-th of the pixel's spp · n strata,
-        // from its shuffled block on: its own values span [0, 1).
-        let (block, samples, h) = match self.pixel_block(slot, index, n, array, T::DOMAINS[2]) {
-            Some((b, h)) => (b, self.spp, h),
-            None => (
-                0,
-                1,
-                key2(
-                    self.key,
-                    array.first_dim as u64,
-                    index as u64 ^ T::DOMAINS[2],
-                ),
-            ),
-        };
-        let order = key2(h, index as u64, 1);
+        // Sample `index` takes every `samples`-th of the pixel's `samples · n`
+        // strata, from its block on: its own values span [0, 1).
+        let at = self.array_place(slot, index, n, array, T::DOMAINS[2]);
+        let order = key2(at.hash, index as u64, 1);
         let perm = &mut self.scratch[..scratch_len(n)];
         Permutation::new(n, order as u32).fill(perm);
         for (t, (&s, v)) in perm.iter().zip(out.iter_mut()).enumerate() {
             let jitter = key2(order, t as u64, 0) as u32;
-            *v = stratum_value(s * samples + block, samples * n, jitter);
+            *v = stratum_value(s * at.samples + at.block, at.samples * n, jitter);
         }
     }
 
     fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
         let n = (out.len() as u32).min(T::POINTS as u32);
         let slot = 2 * array.first_dim as usize + 1;
-        let (block, h) = self
-            .pixel_block(slot, index, n, array, T::DOMAINS[3])
-            .unwrap_or_else(|| {
-                let h = key2(
-                    self.key,
-                    array.first_dim as u64,
-                    index as u64 ^ T::DOMAINS[3],
-                );
-                (0, h)
-            });
+        let at = self.array_place(slot, index, n, array, T::DOMAINS[3]);
         let perm = &mut self.scratch[..scratch_len(n)];
-        Permutation::new(n, (key2(h, index as u64, 1) >> 32) as u32).fill(perm);
+        Permutation::new(n, (key2(at.hash, index as u64, 1) >> 32) as u32).fill(perm);
         for (t, v) in out.iter_mut().enumerate() {
             // Elements beyond the table's points repeat it (modulo n).
-            let p = self.table.point(h, block * n + perm[t % n as usize]);
+            let p = self
+                .table
+                .point(at.hash, at.block * n + perm[t % n as usize]);
             *v = [bits_to_f32(p[0]), bits_to_f32(p[1])];
         }
     }
 }
 
+/// Where one sample's `n` array values sit among its pixel's
+/// ([`TablePattern::array_place`]).
+struct ArrayPlace {
+    /// The sample's block among the pixel's `samples` blocks of `n`.
+    block: u32,
+    /// Samples sharing the array's points: spp, or 1 when each sample
+    /// randomises its own.
+    samples: u32,
+    /// The randomisation hash of the points.
+    hash: u64,
+}
+
 impl<T: PointTable> TablePattern<T> {
-    /// Where sample `index`'s `n` array values sit among the pixel's
-    /// `spp · n`: the shuffled block number and the pixel's hash of the array
-    /// (one randomisation for all its samples), so that together the pixel's
-    /// arrays are the first `spp · n` table points (1D: strata), stratified
-    /// as one set. `None` if they would exceed the table (each sample then
-    /// randomises its own `n` points).
-    fn pixel_block(
+    /// Where sample `index`'s `n` array values sit: normally a shuffled block
+    /// of the pixel's `spp · n`, with one hash of the array for all its
+    /// samples, so that together the pixel's arrays are the first `spp · n`
+    /// table points (1D: strata), stratified as one set; if those would
+    /// exceed the table, the sample's own `n` points with its own hash.
+    fn array_place(
         &mut self,
         slot: usize,
         index: u32,
         n: u32,
         array: &ArrayLayout,
         domain: u64,
-    ) -> Option<(u32, u64)> {
+    ) -> ArrayPlace {
+        let dim = array.first_dim as u64;
         if self.spp as u64 * n as u64 > T::POINTS as u64 {
-            return None;
+            return ArrayPlace {
+                block: 0,
+                samples: 1,
+                hash: key2(self.key, dim, index as u64 ^ domain),
+            };
         }
-        let h = key2(self.key, array.first_dim as u64, domain ^ 0x0a77_a75e);
-        Some((self.shuffles.element(slot, index, h as u32), h))
+        let hash = key2(self.key, dim, domain ^ 0x0a77_a75e);
+        ArrayPlace {
+            block: self.shuffles.element(slot, index, hash as u32),
+            samples: self.spp,
+            hash,
+        }
     }
 }
