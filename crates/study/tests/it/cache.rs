@@ -5,7 +5,7 @@
 
 use std::path::PathBuf;
 
-use crate::common::{Counting, tiny_scene};
+use crate::common::{self, Counting, tiny_scene};
 
 use nyquist_study::cache::{Cache, cache_key, canonical_job_text};
 use nyquist_study::plan::plan;
@@ -188,11 +188,7 @@ fn unchanged_jobs_are_not_rendered_again_and_changed_ones_are() {
 fn a_study_resumes_after_an_interruption() {
     let dir = tempfile::tempdir().unwrap();
     let study = tiny_study(dir.path(), "{ jitter = true }");
-    let opts = StudyOptions {
-        output_dir: Some(dir.path().join("out")),
-        progress: Progress::Never,
-        ..Default::default()
-    };
+    let opts = common::quiet_options(dir.path().join("out"));
     // a first run that stopped after the reference and one image: simulate by
     // rendering a sub-plan into the same cache
     let cache = Cache::open(&dir.path().join("out/cache")).unwrap();

@@ -4,7 +4,9 @@
 use std::cell::Cell;
 use std::path::{Path, PathBuf};
 
-use nyquist_study::{NyquistBackend, Render, RenderBackend, RenderJob, StudyError};
+use nyquist_study::{
+    NyquistBackend, Progress, Render, RenderBackend, RenderJob, StudyError, StudyOptions,
+};
 
 /// The repository's `studies/` folder.
 pub fn studies_dir() -> PathBuf {
@@ -74,5 +76,14 @@ impl RenderBackend for Counting {
     fn render(&self, job: &RenderJob) -> Result<Render, StudyError> {
         self.calls.set(self.calls.get() + 1);
         self.inner.render(job)
+    }
+}
+
+/// Quiet study options writing to `out` (the tests' usual run).
+pub fn quiet_options(out: PathBuf) -> StudyOptions {
+    StudyOptions {
+        output_dir: Some(out),
+        progress: Progress::Never,
+        ..Default::default()
     }
 }

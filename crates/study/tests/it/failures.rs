@@ -1,9 +1,9 @@
 //! A render that fails does not stop the study: the report lists it and
 //! the other images are measured as usual.
 
-use crate::common::tiny_scene;
+use crate::common::{self, tiny_scene};
 
-use nyquist_study::{NyquistBackend, Progress, Study, StudyOptions, run_loaded_study};
+use nyquist_study::{NyquistBackend, Study, run_loaded_study};
 
 #[test]
 fn failed_renders_are_reported_and_the_rest_is_measured() {
@@ -46,11 +46,7 @@ spp = [1]
     let path = dir.path().join("f.toml");
     std::fs::write(&path, text).unwrap();
     let study = Study::load(&path).unwrap();
-    let opts = StudyOptions {
-        output_dir: Some(dir.path().join("out")),
-        progress: Progress::Never,
-        ..Default::default()
-    };
+    let opts = common::quiet_options(dir.path().join("out"));
     let outcome = run_loaded_study(&study, &opts, &NyquistBackend::new()).unwrap();
     // the broken sampler, and the reference and image of the missing scene
     assert_eq!(outcome.failures.len(), 3, "{:?}", outcome.failures);

@@ -4,9 +4,9 @@
 //! renderer at a common resolution, findings, results.json and the page's
 //! table of contents.
 
-use crate::common::tiny_scene;
+use crate::common::{self, tiny_scene};
 
-use nyquist_study::{NyquistBackend, Progress, Study, StudyOptions, run_loaded_study};
+use nyquist_study::{NyquistBackend, Study, StudyOptions, run_loaded_study};
 
 fn study_text() -> String {
     r#"
@@ -100,11 +100,7 @@ fn a_film_crop_window_renders_and_measures_only_that_region() {
         nyquist_study::shard::rays(&run.job),
         24 * 12 * run.job.spp as u64 * 9
     );
-    let opts = StudyOptions {
-        output_dir: Some(dir.path().join("out")),
-        progress: Progress::Never,
-        ..Default::default()
-    };
+    let opts = common::quiet_options(dir.path().join("out"));
     let outcome = run_loaded_study(&study, &opts, &NyquistBackend::new()).unwrap();
     assert!(outcome.failures.is_empty(), "{:?}", outcome.failures);
     let report = dir.path().join("out/report");
@@ -159,9 +155,7 @@ fn experiment_subset_keeps_those_experiments_and_names_them() {
     assert_eq!(q.subset, part.subset);
     let opts = StudyOptions {
         quick: true,
-        output_dir: Some(dir.path().join("out")),
-        progress: Progress::Never,
-        ..Default::default()
+        ..common::quiet_options(dir.path().join("out"))
     };
     let outcome = run_loaded_study(&q, &opts, &NyquistBackend::new()).unwrap();
     assert!(
@@ -225,9 +219,7 @@ fn quick_tiny_study_reports_intervals_plots_banner_and_findings() {
     );
     let opts = StudyOptions {
         quick: true,
-        output_dir: Some(dir.path().join("out")),
-        progress: Progress::Never,
-        ..Default::default()
+        ..common::quiet_options(dir.path().join("out"))
     };
     let outcome = run_loaded_study(&study, &opts, &NyquistBackend::new()).unwrap();
     assert!(outcome.failures.is_empty(), "{:?}", outcome.failures);

@@ -15,8 +15,8 @@ use nyquist_study::plan::{JobRole, PlannedJob, plan};
 use nyquist_study::report::results::without_clock;
 use nyquist_study::shard::{assign, rays, shard_costs, shard_jobs};
 use nyquist_study::{
-    NyquistBackend, Progress, RenderBackend, Shard, Study, StudyError, StudyOptions,
-    report_from_cache, run_loaded_shard, run_loaded_study,
+    NyquistBackend, RenderBackend, Shard, Study, StudyError, StudyOptions, report_from_cache,
+    run_loaded_shard, run_loaded_study,
 };
 
 fn seed_study(quick: bool) -> Study {
@@ -196,11 +196,7 @@ fn metas(dir: &Path) -> BTreeMap<String, serde_json::Value> {
 }
 
 fn opts(out: PathBuf) -> StudyOptions {
-    StudyOptions {
-        output_dir: Some(out),
-        progress: Progress::Never,
-        ..Default::default()
-    }
+    crate::common::quiet_options(out)
 }
 
 #[test]
