@@ -15,7 +15,8 @@ use std::time::{Duration, Instant};
 
 use nyquist_pbrt::{ParseOptions, parse_file};
 use nyquist_render::{RenderOptions, RenderStats, Scene, render};
-use nyquist_scene::Bvh;
+use nyquist_scene::shapes::loop_subdivision_of;
+use nyquist_scene::{Bvh, SceneDescription};
 
 /// The shared pbrt scenes the bench renders by default (relative to the
 /// shared folder), one per scene family.
@@ -62,7 +63,16 @@ pub struct BenchArgs {
     /// Also write the table as CSV (one row per scene, seconds and counts).
     #[arg(long)]
     pub csv: Option<PathBuf>,
+    /// After each scene, bench it again with its meshes of at least 10,000
+    /// triangles Loop-subdivided this many times (comma-separated, e.g.
+    /// `1,2`: 4× and 16× the triangles), to see how time and memory grow
+    /// with the triangle count. A level at which no mesh qualifies is skipped.
+    #[arg(long, value_delimiter = ',', value_name = "LEVELS")]
+    pub subdivide: Vec<u32>,
 }
+
+/// Meshes with fewer triangles than this are left alone by `--subdivide`.
+pub const SUBDIVIDE_MIN_TRIANGLES: usize = 10_000;
 
 /// One scene's measurements.
 struct Row {
@@ -130,11 +140,30 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
         threads,
         if args.no_scaling { "" } else { " and 1 thread" }
     );
+    if let Some(&l) = args.subdivide.iter().find(|&&l| l == 0 || l > 4) {
+        return Err(format!(
+            "--subdivide {l}: levels must be 1 to 4 (each level makes 4× the triangles; the scene as written is always benched)"
+        ));
+    }
     let mut rows = Vec::new();
     for file in &files {
-        let row = bench_scene(file, &args, spp, threads)?;
+        let (desc, read) = read_scene(file, args.runs)?;
+        let row = bench_scene(display_name(file), file, &desc, read, &args, spp, threads)?;
         eprintln!("  {}: done", row.name);
         rows.push(row);
+        for &levels in &args.subdivide {
+            let Some(finer) = subdivided(&desc, levels).map_err(|e| e.to_string())? else {
+                eprintln!(
+                    "  {}: no mesh of {SUBDIVIDE_MIN_TRIANGLES} triangles or more to subdivide",
+                    display_name(file)
+                );
+                break;
+            };
+            let name = format!("{} (Loop ×{levels})", display_name(file));
+            let row = bench_scene(name, file, &finer, read, &args, spp, threads)?;
+            eprintln!("  {}: done", row.name);
+            rows.push(row);
+        }
     }
     let table = format_table(&rows, threads);
     crate::print_stdout(&table);
@@ -243,29 +272,57 @@ fn median(v: &mut [Duration]) -> Duration {
     v[v.len() / 2]
 }
 
-fn bench_scene(
-    file: &Path,
-    args: &BenchArgs,
-    spp: Option<u32>,
-    threads: usize,
-) -> Result<Row, String> {
-    let peak_reset = reset_peak_memory();
-    let name = display_name(file);
+/// Parses `file` `runs` times: its description and the median read time.
+fn read_scene(file: &Path, runs: usize) -> Result<(SceneDescription, Duration), String> {
     let mut reads = Vec::new();
     let mut parsed = None;
-    for _ in 0..args.runs {
+    for _ in 0..runs {
         let t = Instant::now();
         let p = parse_file(file, &ParseOptions::default()).map_err(|e| e.to_string())?;
         reads.push(t.elapsed());
         parsed = Some(p);
     }
-    let desc = parsed.expect("at least one run").scene;
+    Ok((parsed.expect("at least one run").scene, median(&mut reads)))
+}
+
+/// The scene with every mesh of at least [`SUBDIVIDE_MIN_TRIANGLES`]
+/// triangles (instanced objects' too) replaced by its Loop subdivision of
+/// `levels` levels; `None` if no mesh is that large.
+fn subdivided(
+    desc: &SceneDescription,
+    levels: u32,
+) -> Result<Option<SceneDescription>, nyquist_scene::ParamError> {
+    let mut out = desc.clone();
+    let mut changed = false;
+    let shapes = out
+        .shapes
+        .iter_mut()
+        .chain(out.objects.iter_mut().flat_map(|o| o.shapes.iter_mut()));
+    for sd in shapes {
+        if let Some(finer) = loop_subdivision_of(sd, levels, SUBDIVIDE_MIN_TRIANGLES)? {
+            *sd = finer;
+            changed = true;
+        }
+    }
+    Ok(changed.then_some(out))
+}
+
+fn bench_scene(
+    name: String,
+    file: &Path,
+    desc: &SceneDescription,
+    read: Duration,
+    args: &BenchArgs,
+    spp: Option<u32>,
+    threads: usize,
+) -> Result<Row, String> {
+    let peak_reset = reset_peak_memory();
     let mut setups = Vec::new();
     let mut scene = None;
     for _ in 0..args.runs {
         drop(scene.take());
         let t = Instant::now();
-        let s = Scene::build(&desc).map_err(|e| format!("{}: {e}", file.display()))?;
+        let s = Scene::build(desc).map_err(|e| format!("{}: {e}", file.display()))?;
         setups.push(t.elapsed());
         scene = Some(s);
     }
@@ -316,7 +373,7 @@ fn bench_scene(
         spp: spp_used,
         primitives: scene.bvh.primitive_count(),
         geometry_bytes: geometry_bytes(&scene),
-        read: median(&mut reads),
+        read,
         setup: median(&mut setups),
         bvh: median(&mut bvhs),
         stats,

@@ -15,10 +15,10 @@
 //!
 //!     cargo run --release -- [--size 512] [--passes 3] [SCENE.pbrt[:LEVELS] ...]
 //!
-//! `:LEVELS` Loop-subdivides the scene's meshes of more than 10,000
-//! triangles that many times first (the 1M-triangle case: the Killeroo at 2).
+//! `:LEVELS` Loop-subdivides the scene's meshes of at least 10,000
+//! triangles that many times more first, as `nyquist bench --subdivide`
+//! does (the 1M-triangle case: the Killeroo at 2).
 
-use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -29,9 +29,10 @@ use embree3::{
 };
 use glam::Vec3;
 use nyquist_pbrt::{ParseOptions, parse_file};
-use nyquist_scene::mesh::loop_subdiv::subdivide;
+use nyquist_scene::mesh::loop_subdiv::weld;
+use nyquist_scene::shapes::loop_subdivision_of;
 use nyquist_scene::warp::coordinate_system;
-use nyquist_scene::{BuiltShape, Bvh, Ray, Transform, TriangleMesh, create_camera, create_shape};
+use nyquist_scene::{BuiltShape, Bvh, Ray, TriangleMesh, create_camera, create_shape};
 
 /// A small deterministic generator (SplitMix64) for jitter and directions.
 struct Rng(u64);
@@ -48,20 +49,11 @@ impl Rng {
 
 /// One mesh's world-space vertices (shared where their bits agree) and triangles.
 fn indexed(mesh: &TriangleMesh) -> (Vec<Vec3>, Vec<u32>) {
-    let mut map: HashMap<[u32; 3], u32> = HashMap::new();
-    let mut pos = Vec::new();
-    let mut idx = Vec::with_capacity(mesh.triangle_count() * 3);
-    for t in 0..mesh.triangle_count() as u32 {
-        for v in mesh.triangle_vertices(t) {
-            let key = [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()];
-            let i = *map.entry(key).or_insert_with(|| {
-                pos.push(v);
-                (pos.len() - 1) as u32
-            });
-            idx.push(i);
-        }
-    }
-    (pos, idx)
+    let corners: Vec<Vec3> = (0..mesh.triangle_count() as u32)
+        .flat_map(|t| mesh.triangle_vertices(t))
+        .collect();
+    let all: Vec<u32> = (0..corners.len() as u32).collect();
+    weld(&corners, &all)
 }
 
 struct Loaded {
@@ -80,20 +72,14 @@ fn load(arg: &str) -> Result<Loaded, String> {
     let mut warnings = Vec::new();
     let mut meshes = Vec::new();
     for sd in &desc.shapes {
+        // The same rewrite as `nyquist bench --subdivide`.
+        let finer = match levels {
+            0 => None,
+            l => loop_subdivision_of(sd, l, 10_000).map_err(|e| e.to_string())?,
+        };
+        let sd = finer.as_ref().unwrap_or(sd);
         if let BuiltShape::Mesh(m) = create_shape(sd, &mut warnings).map_err(|e| e.to_string())? {
             meshes.push(m);
-        }
-    }
-    if levels > 0 {
-        for m in meshes.iter_mut() {
-            if m.triangle_count() > 10_000 {
-                let (pos, idx) = indexed(m);
-                let data = subdivide(&pos, &idx, levels).map_err(|e| e.to_string())?;
-                *m = Arc::new(
-                    TriangleMesh::new(data, &Transform::IDENTITY, false)
-                        .map_err(|e| e.to_string())?,
-                );
-            }
         }
     }
     let name = PathBuf::from(path)
@@ -163,7 +149,11 @@ fn make_rays(l: &Loaded, bvh: &Bvh, size: u32) -> Result<Vec<RaySet>, String> {
     for r in &cam {
         let Some(si) = bvh.intersect(r) else { continue };
         let target = light_c
-            + Vec3::new((rng.next_f32() - 0.5) * side, (rng.next_f32() - 0.5) * side, 0.0);
+            + Vec3::new(
+                (rng.next_f32() - 0.5) * side,
+                (rng.next_f32() - 0.5) * side,
+                0.0,
+            );
         shadow.push(si.spawn_ray_to(target));
         let n = if si.n.dot(r.d) > 0.0 { -si.n } else { si.n };
         let (s, t) = coordinate_system(n);
@@ -173,9 +163,21 @@ fn make_rays(l: &Loaded, bvh: &Bvh, size: u32) -> Result<Vec<RaySet>, String> {
         bounce.push(si.spawn_ray(s * local.x + t * local.y + n * local.z));
     }
     Ok(vec![
-        RaySet { kind: "camera", rays: cam, shadow: false },
-        RaySet { kind: "shadow", rays: shadow, shadow: true },
-        RaySet { kind: "bounce", rays: bounce, shadow: false },
+        RaySet {
+            kind: "camera",
+            rays: cam,
+            shadow: false,
+        },
+        RaySet {
+            kind: "shadow",
+            rays: shadow,
+            shadow: true,
+        },
+        RaySet {
+            kind: "bounce",
+            rays: bounce,
+            shadow: false,
+        },
     ])
 }
 
@@ -206,7 +208,11 @@ fn trace(set: &RaySet, bvh: &Bvh, scene: &EScene, passes: usize) -> (Duration, D
             let mut ctx = IntersectContext::incoherent();
             for (r, out) in set.rays.iter().zip(em_t.iter_mut()) {
                 let mut er = eray(r);
-                *out = if scene.occluded(&mut ctx, &mut er) { 1.0 } else { 0.0 };
+                *out = if scene.occluded(&mut ctx, &mut er) {
+                    1.0
+                } else {
+                    0.0
+                };
             }
         } else {
             let mut ctx = if set.kind == "camera" {
@@ -217,7 +223,11 @@ fn trace(set: &RaySet, bvh: &Bvh, scene: &EScene, passes: usize) -> (Duration, D
             for (r, out) in set.rays.iter().zip(em_t.iter_mut()) {
                 let mut rh = RayHit::from(eray(r));
                 scene.intersect(&mut ctx, &mut rh);
-                *out = if rh.hit.is_valid() { rh.ray.tfar } else { f32::INFINITY };
+                *out = if rh.hit.is_valid() {
+                    rh.ray.tfar
+                } else {
+                    f32::INFINITY
+                };
             }
         }
         best.1 = best.1.min(t0.elapsed());
@@ -225,7 +235,12 @@ fn trace(set: &RaySet, bvh: &Bvh, scene: &EScene, passes: usize) -> (Duration, D
     let agree = ny_t
         .iter()
         .zip(&em_t)
-        .filter(|(a, b)| a == b || (a.is_finite() && b.is_finite() && (*a - *b).abs() <= 1e-4 * a.abs().max(b.abs())))
+        .filter(|(a, b)| {
+            a == b
+                || (a.is_finite()
+                    && b.is_finite()
+                    && (*a - *b).abs() <= 1e-4 * a.abs().max(b.abs()))
+        })
         .count();
     (best.0, best.1, agree)
 }
@@ -238,7 +253,12 @@ fn main() {
     while let Some(a) = args.next() {
         match a.as_str() {
             "--size" => size = args.next().and_then(|v| v.parse().ok()).expect("--size N"),
-            "--passes" => passes = args.next().and_then(|v| v.parse().ok()).expect("--passes N"),
+            "--passes" => {
+                passes = args
+                    .next()
+                    .and_then(|v| v.parse().ok())
+                    .expect("--passes N")
+            }
             _ => scenes.push(a),
         }
     }
@@ -270,7 +290,11 @@ fn main() {
                 std::process::exit(1);
             }
         };
-        let shapes: Vec<BuiltShape> = l.meshes.iter().map(|m| BuiltShape::Mesh(m.clone())).collect();
+        let shapes: Vec<BuiltShape> = l
+            .meshes
+            .iter()
+            .map(|m| BuiltShape::Mesh(m.clone()))
+            .collect();
         let tris: usize = l.meshes.iter().map(|m| m.triangle_count()).sum();
         let t0 = Instant::now();
         let bvh = Bvh::build(&shapes);

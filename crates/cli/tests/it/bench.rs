@@ -194,6 +194,93 @@ fn bench_table_agrees_with_the_renderers_counts() {
     assert!(num(&csv[0], "shadow_rays") > num(&csv[0], "camera_rays") * 8.0);
 }
 
+/// A scene whose one mesh is an octahedron Loop-subdivided `levels` times
+/// (8 · 4^levels triangles), lit by a point light.
+fn octahedron_scene(levels: u32) -> String {
+    format!(
+        r#"LookAt 0 0 5  0 0 0  0 1 0
+Camera "perspective" "float fov" [40]
+Film "image" "integer xresolution" [32] "integer yresolution" [32]
+WorldBegin
+LightSource "point" "point from" [2 2 5] "color I" [20 20 20]
+Shape "loopsubdiv" "integer nlevels" [{levels}]
+  "point P" [1 0 0  -1 0 0  0 1 0  0 -1 0  0 0 1  0 0 -1]
+  "integer indices" [0 2 4  2 1 4  1 3 4  3 0 4  2 0 5  1 2 5  3 1 5  0 3 5]
+WorldEnd
+"#
+    )
+}
+
+#[test]
+fn bench_subdivide_adds_rows_with_the_finer_meshes() {
+    let dir = tempfile::tempdir().unwrap();
+    // 8 · 4^6 = 32768 triangles: over the 10,000 that --subdivide needs.
+    let scene = dir.path().join("octahedron.pbrt");
+    std::fs::write(&scene, octahedron_scene(6)).unwrap();
+    let csv = dir.path().join("bench.csv");
+    let (code, stdout, stderr) = nyquist(&[
+        "bench",
+        scene.to_str().unwrap(),
+        "scenes/checkerboard-horizon.pbrt",
+        "--size",
+        "16",
+        "--spp",
+        "1",
+        "--runs",
+        "1",
+        "--no-scaling",
+        "--subdivide",
+        "1",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{stderr}");
+    assert!(
+        stderr
+            .contains("checkerboard-horizon.pbrt: no mesh of 10000 triangles or more to subdivide"),
+        "{stderr}"
+    );
+    let (_, rows) = table_rows(&stdout);
+    let names: Vec<&str> = rows.iter().map(|r| r[0].as_str()).collect();
+    assert_eq!(names.len(), 3, "{stdout}");
+    assert!(names[0].ends_with("octahedron.pbrt"), "{names:?}");
+    assert_eq!(names[1], format!("{} (Loop ×1)", names[0]));
+    assert_eq!(names[2], "checkerboard-horizon.pbrt");
+
+    // The subdivided row measures what the file with one more level renders.
+    let csv = csv_rows(&std::fs::read_to_string(&csv).unwrap());
+    let finer = &csv[1];
+    assert_eq!(num(finer, "primitives"), 8.0 * 4f64.powi(7));
+    let seven = dir.path().join("seven.pbrt");
+    std::fs::write(&seven, octahedron_scene(7)).unwrap();
+    let parsed = parse_file(&seven, &ParseOptions::default()).unwrap();
+    let built = Scene::build(&parsed.scene).unwrap();
+    let mesh_bytes: usize = built
+        .shapes
+        .iter()
+        .map(|s| match s {
+            nyquist_scene::shapes::BuiltShape::Mesh(m) => m.memory_bytes(),
+            _ => 0,
+        })
+        .sum();
+    assert_eq!(
+        num(finer, "geometry_bytes") as usize,
+        built.bvh.memory_bytes() + mesh_bytes
+    );
+    let result = render(
+        &built,
+        &RenderOptions {
+            resolution: Some([16, 16]),
+            spp: Some(1),
+            threads: Some(1),
+            ..RenderOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(num(finer, "shadow_rays") as u64, result.stats.rays.shadow);
+    assert!(num(&csv[0], "primitives") == 8.0 * 4f64.powi(6));
+}
+
 fn write_script(dir: &Path, name: &str, body: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, format!("#!/bin/sh\n{body}\n")).unwrap();
@@ -275,4 +362,17 @@ fn bench_rejects_bad_arguments() {
     let (code, _, stderr) = nyquist(&["bench", "scenes/soft-shadow-mesh.pbrt", "--spp", "0"]);
     assert_ne!(code, 0);
     assert!(stderr.contains("--spp must be at least 1"), "{stderr}");
+    for level in ["0", "5"] {
+        let (code, _, stderr) = nyquist(&[
+            "bench",
+            "scenes/soft-shadow-mesh.pbrt",
+            "--subdivide",
+            &format!("1,{level}"),
+        ]);
+        assert_ne!(code, 0);
+        assert!(
+            stderr.contains(&format!("--subdivide {level}: levels must be 1 to 4")),
+            "{stderr}"
+        );
+    }
 }

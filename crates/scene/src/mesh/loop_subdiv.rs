@@ -199,6 +199,29 @@ fn ordered_ring(v: u32, faces: &[u32], indices: &[u32]) -> Option<(Vec<u32>, boo
     None
 }
 
+/// Merges the vertices of a triangle mesh whose positions are bit-identical
+/// (files often split vertices along uv or normal seams), so that
+/// subdivision sees one connected surface instead of creases at the seams.
+/// Returns the distinct positions in order of first use and the triangles
+/// re-indexed to them.
+pub fn weld(positions: &[Vec3], indices: &[u32]) -> (Vec<Vec3>, Vec<u32>) {
+    let mut first: HashMap<[u32; 3], u32> = HashMap::with_capacity(positions.len());
+    let mut welded = Vec::with_capacity(positions.len());
+    let remapped = indices
+        .iter()
+        .map(|&i| {
+            let v = positions[i as usize];
+            *first
+                .entry([v.x.to_bits(), v.y.to_bits(), v.z.to_bits()])
+                .or_insert_with(|| {
+                    welded.push(v);
+                    (welded.len() - 1) as u32
+                })
+        })
+        .collect();
+    (welded, remapped)
+}
+
 /// Subdivides the control mesh (`positions`, three `indices` per triangle)
 /// `levels` times and returns the mesh at its limit positions with limit
 /// normals.

@@ -383,6 +383,81 @@ pub fn create_shape(
     Ok(shape)
 }
 
+/// The shape rewritten as a `loopsubdiv` shape `levels` levels finer: a
+/// `trianglemesh`, `plymesh` or `objmesh` becomes the control mesh
+/// (vertices at bit-identical positions merged by
+/// [`mesh::loop_subdiv::weld`]) of a `levels`-level subdivision, and a
+/// `loopsubdiv` gets `levels` more levels. Only shapes of at least
+/// `min_triangles` triangles are rewritten; `None` for other shapes and
+/// smaller meshes. Texture coordinates and the file's shading normals are
+/// dropped: the limit surface has its own normals. Transform, material,
+/// area light and media stay those of `desc`. `nyquist bench --subdivide`
+/// makes heavier versions of scenes this way.
+pub fn loop_subdivision_of(
+    desc: &ShapeDesc,
+    levels: u32,
+    min_triangles: usize,
+) -> Result<Option<ShapeDesc>, ParamError> {
+    let ps = &desc.desc.params;
+    let (data, own_levels) = match desc.desc.kind.as_str() {
+        "trianglemesh" => (read_trianglemesh(ps)?, 0),
+        "plymesh" => (
+            mesh::ply::read_ply(&required_file(ps)?)
+                .map_err(|e| ps.error_at("filename", e.to_string()))?,
+            0,
+        ),
+        "objmesh" | "obj" => (
+            mesh::obj::read_obj(&required_file(ps)?)
+                .map_err(|e| ps.error_at("filename", e.to_string()))?,
+            0,
+        ),
+        "loopsubdiv" => {
+            let own = if ps.contains(LEVELS.name) {
+                LEVELS.read(ps)?
+            } else {
+                NLEVELS.read(ps)?
+            };
+            let positions = ps.vec3s("P")?.unwrap_or_default();
+            let indices = read_indices(ps, positions.len())?.unwrap_or_default();
+            let data = MeshData {
+                positions,
+                indices,
+                ..Default::default()
+            };
+            (data, own.clamp(0, 16) as u32)
+        }
+        _ => return Ok(None),
+    };
+    let triangles = (data.triangle_count() as u64).saturating_mul(1 << (2 * own_levels));
+    if triangles < min_triangles as u64 {
+        return Ok(None);
+    }
+    let (positions, indices) = mesh::loop_subdiv::weld(&data.positions, &data.indices);
+    let mut params = ParamSet::new()
+        .with(
+            LEVELS.name,
+            ParamData::Int(vec![(own_levels + levels) as i64]),
+        )
+        .with(
+            "P",
+            ParamData::Point3(
+                positions
+                    .iter()
+                    .map(|v| [v.x as f64, v.y as f64, v.z as f64])
+                    .collect(),
+            ),
+        )
+        .with(
+            "indices",
+            ParamData::Int(indices.iter().map(|&i| i as i64).collect()),
+        );
+    params.loc = ps.loc.clone();
+    let mut out = desc.clone();
+    out.desc.kind = "loopsubdiv".into();
+    out.desc.params = params;
+    Ok(Some(out))
+}
+
 fn positive(ps: &ParamSet, name: &str, v: f32) -> Result<f32, ParamError> {
     if v > 0.0 && v.is_finite() {
         Ok(v)

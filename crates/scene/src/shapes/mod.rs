@@ -18,7 +18,7 @@ use crate::interaction::SurfaceInteraction;
 
 pub use cylinder::Cylinder;
 pub use disk::Disk;
-pub use factory::{create_shape, shape_infos};
+pub use factory::{create_shape, loop_subdivision_of, shape_infos};
 pub use sphere::Sphere;
 pub use triangle::{PreparedTriangle, TriRay, Triangle, TriangleMesh, intersect_triangle};
 

@@ -6,11 +6,11 @@ use crate::common;
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use nyquist_scene::mesh::loop_subdiv::{MAX_LOOP_TRIANGLES, subdivide};
+use nyquist_scene::mesh::loop_subdiv::{MAX_LOOP_TRIANGLES, subdivide, weld};
 use nyquist_scene::mesh::nurbs::{NurbsPatch, tessellate};
 use nyquist_scene::mesh::{MeshData, obj::read_obj, ply::read_ply};
 use nyquist_scene::params::{Param, ParamData, SourceLoc};
-use nyquist_scene::shapes::{BuiltShape, create_shape};
+use nyquist_scene::shapes::{BuiltShape, create_shape, loop_subdivision_of};
 use nyquist_scene::{ParamSet, Ray};
 
 fn write(dir: &Path, name: &str, bytes: &[u8]) -> PathBuf {
@@ -400,6 +400,99 @@ fn loop_subdivided_octahedron_approaches_a_smooth_surface() {
     for (q, n) in m.positions.iter().zip(m.normals.as_ref().unwrap()) {
         assert!(n.dot(q.normalize()) > 0.9, "normal {n:?} at {q:?}");
     }
+}
+
+fn point_param(p: &[Vec3]) -> ParamData {
+    ParamData::Point3(
+        p.iter()
+            .map(|v| [v.x as f64, v.y as f64, v.z as f64])
+            .collect(),
+    )
+}
+
+fn index_param(i: &[u32]) -> ParamData {
+    ParamData::Int(i.iter().map(|&x| x as i64).collect())
+}
+
+fn mesh_vertices(s: &BuiltShape) -> Vec<[Vec3; 3]> {
+    let BuiltShape::Mesh(m) = s else {
+        panic!("not a mesh")
+    };
+    (0..m.triangle_count() as u32)
+        .map(|t| m.triangle_vertices(t))
+        .collect()
+}
+
+#[test]
+fn weld_merges_bit_identical_vertices_only() {
+    // A tetrahedron written as four separate triangles (12 corners), plus a
+    // corner 1 ulp away from vertex 0.
+    let (p, i) = tetra();
+    let mut corners: Vec<Vec3> = i.iter().map(|&k| p[k as usize]).collect();
+    corners.push(Vec3::new(f32::from_bits(1.0f32.to_bits() + 1), 1.0, 1.0));
+    let all: Vec<u32> = (0..corners.len() as u32).collect();
+    let (welded, idx) = weld(&corners, &all);
+    assert_eq!(welded.len(), 5);
+    assert_eq!(&idx[..12], &[0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2]);
+    assert_eq!(idx[12], 4);
+    assert_eq!(&welded[..4], &p[..]);
+}
+
+#[test]
+fn loop_subdivision_of_a_mesh_is_the_loopsubdiv_of_its_welded_triangles() {
+    let (p, i) = tetra();
+    // The tetrahedron with split vertices, as a file with uv seams has them.
+    let corners: Vec<Vec3> = i.iter().map(|&k| p[k as usize]).collect();
+    let all: Vec<u32> = (0..12).collect();
+    let mesh = common::shape_desc(
+        "trianglemesh",
+        ParamSet::new()
+            .with("P", point_param(&corners))
+            .with("indices", index_param(&all)),
+    );
+    let finer = loop_subdivision_of(&mesh, 2, 4).unwrap().unwrap();
+    assert_eq!(finer.desc.kind, "loopsubdiv");
+    let direct = common::shape_desc(
+        "loopsubdiv",
+        ParamSet::new()
+            .with("P", point_param(&p))
+            .with("indices", index_param(&i))
+            .with("levels", ParamData::Int(vec![2])),
+    );
+    let a = mesh_vertices(&create_shape(&finer, &mut vec![]).unwrap());
+    let b = mesh_vertices(&create_shape(&direct, &mut vec![]).unwrap());
+    assert_eq!(a.len(), 4 * 16);
+    assert_eq!(
+        a, b,
+        "welded control mesh subdivides as the shared-vertex one"
+    );
+    // A loopsubdiv gets more levels on the same control mesh: nlevels 1 + 2 = 3.
+    let coarse = common::shape_desc(
+        "loopsubdiv",
+        ParamSet::new()
+            .with("P", point_param(&p))
+            .with("indices", index_param(&i))
+            .with("nlevels", ParamData::Int(vec![1])),
+    );
+    let finer = loop_subdivision_of(&coarse, 2, 4).unwrap().unwrap();
+    let three = common::shape_desc(
+        "loopsubdiv",
+        ParamSet::new()
+            .with("P", point_param(&p))
+            .with("indices", index_param(&i))
+            .with("levels", ParamData::Int(vec![3])),
+    );
+    assert_eq!(
+        mesh_vertices(&create_shape(&finer, &mut vec![]).unwrap()),
+        mesh_vertices(&create_shape(&three, &mut vec![]).unwrap())
+    );
+    // Smaller meshes (the loopsubdiv counts 4 × 4 = 16 triangles) and other
+    // shapes are left alone.
+    assert!(loop_subdivision_of(&mesh, 2, 5).unwrap().is_none());
+    assert!(loop_subdivision_of(&coarse, 2, 16).unwrap().is_some());
+    assert!(loop_subdivision_of(&coarse, 2, 17).unwrap().is_none());
+    let sphere = common::shape_desc("sphere", ParamSet::new());
+    assert!(loop_subdivision_of(&sphere, 1, 0).unwrap().is_none());
 }
 
 #[test]
