@@ -67,6 +67,20 @@ fn num(row: &HashMap<String, String>, key: &str) -> f64 {
         .unwrap_or_else(|_| panic!("{key} = {:?}", row[key]))
 }
 
+/// The geometry's bytes as the library counts them: the BVH's and each
+/// mesh's (every mesh of these scenes is its own shape).
+fn geometry_bytes(built: &Scene) -> usize {
+    let meshes: usize = built
+        .shapes
+        .iter()
+        .map(|s| match s {
+            nyquist_scene::shapes::BuiltShape::Mesh(m) => m.memory_bytes(),
+            _ => 0,
+        })
+        .sum();
+    built.bvh.memory_bytes() + meshes
+}
+
 #[test]
 fn bench_table_agrees_with_the_renderers_counts() {
     let dir = tempfile::tempdir().unwrap();
@@ -170,18 +184,9 @@ fn bench_table_agrees_with_the_renderers_counts() {
             result.stats.rays.secondary,
             "{scene}"
         );
-        // the geometry's bytes: the BVH's and each mesh's, once
-        let meshes: usize = built
-            .shapes
-            .iter()
-            .map(|s| match s {
-                nyquist_scene::shapes::BuiltShape::Mesh(m) => m.memory_bytes(),
-                _ => 0,
-            })
-            .sum();
         assert_eq!(
             num(row, "geometry_bytes") as usize,
-            built.bvh.memory_bytes() + meshes,
+            geometry_bytes(&built),
             "{scene}"
         );
         assert_eq!(
@@ -255,17 +260,9 @@ fn bench_subdivide_adds_rows_with_the_finer_meshes() {
     std::fs::write(&seven, octahedron_scene(7)).unwrap();
     let parsed = parse_file(&seven, &ParseOptions::default()).unwrap();
     let built = Scene::build(&parsed.scene).unwrap();
-    let mesh_bytes: usize = built
-        .shapes
-        .iter()
-        .map(|s| match s {
-            nyquist_scene::shapes::BuiltShape::Mesh(m) => m.memory_bytes(),
-            _ => 0,
-        })
-        .sum();
     assert_eq!(
         num(finer, "geometry_bytes") as usize,
-        built.bvh.memory_bytes() + mesh_bytes
+        geometry_bytes(&built)
     );
     let result = render(
         &built,

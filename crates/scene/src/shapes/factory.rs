@@ -336,16 +336,7 @@ pub fn create_shape(
             mesh_shape(ps, "filename", data, desc)?
         }
         "loopsubdiv" => {
-            let levels = if ps.contains(LEVELS.name) {
-                LEVELS.read(ps)?
-            } else {
-                NLEVELS.read(ps)?
-            };
-            let lname = if ps.contains("levels") {
-                "levels"
-            } else {
-                "nlevels"
-            };
+            let (levels, lname) = loop_levels(ps)?;
             if ps.contains("levels") && ps.contains("nlevels") {
                 ps.mark_used("nlevels");
                 warnings.push(format!(
@@ -412,11 +403,7 @@ pub fn loop_subdivision_of(
             0,
         ),
         "loopsubdiv" => {
-            let own = if ps.contains(LEVELS.name) {
-                LEVELS.read(ps)?
-            } else {
-                NLEVELS.read(ps)?
-            };
+            let (own, _) = loop_levels(ps)?;
             let positions = ps.vec3s("P")?.unwrap_or_default();
             let indices = read_indices(ps, positions.len())?.unwrap_or_default();
             let data = MeshData {
@@ -456,6 +443,16 @@ pub fn loop_subdivision_of(
     out.desc.kind = "loopsubdiv".into();
     out.desc.params = params;
     Ok(Some(out))
+}
+
+/// A `loopsubdiv`'s level count and the name it was given under:
+/// pbrt-v3's `levels` if present, else pbrt-v1/v2's `nlevels` (or its default).
+fn loop_levels(ps: &ParamSet) -> Result<(i64, &'static str), ParamError> {
+    if ps.contains(LEVELS.name) {
+        Ok((LEVELS.read(ps)?, LEVELS.name))
+    } else {
+        Ok((NLEVELS.read(ps)?, NLEVELS.name))
+    }
 }
 
 fn positive(ps: &ParamSet, name: &str, v: f32) -> Result<f32, ParamError> {

@@ -10,6 +10,7 @@ use nyquist_scene::mesh::loop_subdiv::{MAX_LOOP_TRIANGLES, subdivide, weld};
 use nyquist_scene::mesh::nurbs::{NurbsPatch, tessellate};
 use nyquist_scene::mesh::{MeshData, obj::read_obj, ply::read_ply};
 use nyquist_scene::params::{Param, ParamData, SourceLoc};
+use nyquist_scene::scene_desc::ShapeDesc;
 use nyquist_scene::shapes::{BuiltShape, create_shape, loop_subdivision_of};
 use nyquist_scene::{ParamSet, Ray};
 
@@ -414,6 +415,18 @@ fn index_param(i: &[u32]) -> ParamData {
     ParamData::Int(i.iter().map(|&x| x as i64).collect())
 }
 
+/// A `loopsubdiv` shape on the control mesh `p`, `i` with `levels` given
+/// under the parameter name `name` (`levels` or `nlevels`).
+fn loopsubdiv(p: &[Vec3], i: &[u32], name: &str, levels: i64) -> ShapeDesc {
+    common::shape_desc(
+        "loopsubdiv",
+        ParamSet::new()
+            .with("P", point_param(p))
+            .with("indices", index_param(i))
+            .with(name, ParamData::Int(vec![levels])),
+    )
+}
+
 fn mesh_vertices(s: &BuiltShape) -> Vec<[Vec3; 3]> {
     let BuiltShape::Mesh(m) = s else {
         panic!("not a mesh")
@@ -452,13 +465,7 @@ fn loop_subdivision_of_a_mesh_is_the_loopsubdiv_of_its_welded_triangles() {
     );
     let finer = loop_subdivision_of(&mesh, 2, 4).unwrap().unwrap();
     assert_eq!(finer.desc.kind, "loopsubdiv");
-    let direct = common::shape_desc(
-        "loopsubdiv",
-        ParamSet::new()
-            .with("P", point_param(&p))
-            .with("indices", index_param(&i))
-            .with("levels", ParamData::Int(vec![2])),
-    );
+    let direct = loopsubdiv(&p, &i, "levels", 2);
     let a = mesh_vertices(&create_shape(&finer, &mut vec![]).unwrap());
     let b = mesh_vertices(&create_shape(&direct, &mut vec![]).unwrap());
     assert_eq!(a.len(), 4 * 16);
@@ -467,21 +474,9 @@ fn loop_subdivision_of_a_mesh_is_the_loopsubdiv_of_its_welded_triangles() {
         "welded control mesh subdivides as the shared-vertex one"
     );
     // A loopsubdiv gets more levels on the same control mesh: nlevels 1 + 2 = 3.
-    let coarse = common::shape_desc(
-        "loopsubdiv",
-        ParamSet::new()
-            .with("P", point_param(&p))
-            .with("indices", index_param(&i))
-            .with("nlevels", ParamData::Int(vec![1])),
-    );
+    let coarse = loopsubdiv(&p, &i, "nlevels", 1);
     let finer = loop_subdivision_of(&coarse, 2, 4).unwrap().unwrap();
-    let three = common::shape_desc(
-        "loopsubdiv",
-        ParamSet::new()
-            .with("P", point_param(&p))
-            .with("indices", index_param(&i))
-            .with("levels", ParamData::Int(vec![3])),
-    );
+    let three = loopsubdiv(&p, &i, "levels", 3);
     assert_eq!(
         mesh_vertices(&create_shape(&finer, &mut vec![]).unwrap()),
         mesh_vertices(&create_shape(&three, &mut vec![]).unwrap())
