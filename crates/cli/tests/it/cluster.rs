@@ -9,28 +9,8 @@ use std::process::{Command, Output, Stdio};
 
 use nyquist_study::report::results::without_clock;
 
-const TINY_SCENE: &str = r#"LookAt 0 2 -4  0 0.3 0  0 1 0
-Camera "perspective" "float fov" [45]
-Film "image" "integer xresolution" [24] "integer yresolution" [16]
-Sampler "random" "integer pixelsamples" [4]
-Integrator "directlighting"
-WorldBegin
-AttributeBegin
-  AreaLightSource "diffuse" "rgb L" [8 8 8] "integer nsamples" [2]
-  Translate 0.5 3 0
-  Rotate 90 1 0 0
-  Shape "disk" "float radius" [1]
-AttributeEnd
-Texture "checks" "spectrum" "checkerboard" "float uscale" [8] "float vscale" [8]
-    "rgb tex1" [0.9 0.9 0.9] "rgb tex2" [0.1 0.1 0.1]
-AttributeBegin
-  Material "matte" "texture Kd" "checks"
-  Shape "trianglemesh" "integer indices" [0 1 2 0 2 3]
-      "point P" [-4 0 -4  4 0 -4  4 0 4  -4 0 4] "float uv" [0 0 1 0 1 1 0 1]
-AttributeEnd
-WorldEnd
-"#;
-
+/// The study tests' small scene (a checkered floor, a sphere, a disk light).
+const TINY_SCENE: &str = include_str!("../../../study/tests/data/tiny.pbrt");
 /// Writes a small study (and its scene) into `dir`: 1 reference, 2 samplers
 /// × `spp` × `seeds` seeds at `res`.
 fn study(dir: &Path, res: [u32; 2], spp: &str, seeds: u32, reference_spp: u32) -> PathBuf {

@@ -21,34 +21,9 @@ pub fn shared_dir() -> PathBuf {
 }
 
 /// A small pbrt-v3 scene (a checkered floor, a sphere, a disk area light
-/// with 2 light samples): renders in milliseconds at the tests' sizes.
-pub const TINY_SCENE: &str = r#"LookAt 0 2 -4  0 0.3 0  0 1 0
-Camera "perspective" "float fov" [45]
-Film "image" "integer xresolution" [24] "integer yresolution" [16]
-Sampler "random" "integer pixelsamples" [4]
-Integrator "directlighting"
-WorldBegin
-AttributeBegin
-  AreaLightSource "diffuse" "rgb L" [8 8 8] "integer nsamples" [2]
-  Translate 0.5 3 0
-  Rotate 90 1 0 0
-  Shape "disk" "float radius" [1]
-AttributeEnd
-Texture "checks" "spectrum" "checkerboard" "float uscale" [8] "float vscale" [8]
-    "rgb tex1" [0.9 0.9 0.9] "rgb tex2" [0.1 0.1 0.1]
-AttributeBegin
-  Material "matte" "texture Kd" "checks"
-  Shape "trianglemesh" "integer indices" [0 1 2 0 2 3]
-      "point P" [-4 0 -4  4 0 -4  4 0 4  -4 0 4] "float uv" [0 0 1 0 1 1 0 1]
-AttributeEnd
-AttributeBegin
-  Material "matte" "rgb Kd" [0.5 0.2 0.1]
-  Translate 0 0.5 0
-  Shape "sphere" "float radius" [0.5]
-AttributeEnd
-WorldEnd
-"#;
-
+/// with 2 light samples): renders in milliseconds at the tests' sizes. The
+/// cluster tests of the CLI crate use the same file.
+pub const TINY_SCENE: &str = include_str!("../data/tiny.pbrt");
 /// Writes [`TINY_SCENE`] as `dir/scene/tiny.pbrt` and returns its path.
 pub fn tiny_scene(dir: &Path) -> PathBuf {
     let d = dir.join("scene");
