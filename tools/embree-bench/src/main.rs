@@ -34,6 +34,11 @@ use nyquist_scene::shapes::loop_subdivision_of;
 use nyquist_scene::warp::coordinate_system;
 use nyquist_scene::{BuiltShape, Bvh, Ray, TriangleMesh, create_camera, create_shape};
 
+/// Share of rays on which both must find the same hit (issue 17: 99.99 %);
+/// below it, by the hit-point criterion of [`Agreement::point`], the bench
+/// exits with 1.
+const MIN_AGREEMENT: f64 = 0.9999;
+
 /// A small deterministic generator (SplitMix64) for jitter and directions.
 struct Rng(u64);
 impl Rng {
@@ -185,8 +190,25 @@ fn eray(r: &Ray) -> ERay {
     ERay::segment(r.o.to_array(), r.d.to_array(), 0.0, r.t_max)
 }
 
-/// Traces `set` `passes` times through both; (nyquist best time, Embree best time, agreeing rays).
-fn trace(set: &RaySet, bvh: &Bvh, scene: &EScene, passes: usize) -> (Duration, Duration, usize) {
+/// How many rays of a set both find the same nearest hit (or the same
+/// answer, for shadow rays), by two criteria.
+#[derive(Clone, Copy)]
+struct Agreement {
+    /// The issue's: same t within 1e-4 relative (or both miss).
+    t: usize,
+    /// The same hit point within 1e-4 of its largest coordinate's
+    /// magnitude (at least 1): on a ray that starts at coordinates of 400
+    /// and hits at t = 0.1, one ulp of the coordinates is already 3e-4 of t.
+    point: usize,
+}
+
+/// Traces `set` `passes` times through both; (nyquist best time, Embree best time, agreement).
+fn trace(
+    set: &RaySet,
+    bvh: &Bvh,
+    scene: &EScene,
+    passes: usize,
+) -> (Duration, Duration, Agreement) {
     let n = set.rays.len();
     let mut ny_t = vec![f32::NAN; n];
     let mut em_t = vec![f32::NAN; n];
@@ -232,16 +254,21 @@ fn trace(set: &RaySet, bvh: &Bvh, scene: &EScene, passes: usize) -> (Duration, D
         }
         best.1 = best.1.min(t0.elapsed());
     }
-    let agree = ny_t
-        .iter()
-        .zip(&em_t)
-        .filter(|(a, b)| {
-            a == b
-                || (a.is_finite()
-                    && b.is_finite()
-                    && (*a - *b).abs() <= 1e-4 * a.abs().max(b.abs()))
-        })
-        .count();
+    let same_t = |a: f32, b: f32| {
+        a == b || (a.is_finite() && b.is_finite() && (a - b).abs() <= 1e-4 * a.abs().max(b.abs()))
+    };
+    let same_point = |r: &Ray, a: f32, b: f32| {
+        if !(a.is_finite() && b.is_finite()) {
+            return a == b;
+        }
+        let scale = (r.o + r.d * a).abs().max_element().max(1.0);
+        (a - b).abs() * r.d.length() <= 1e-4 * scale
+    };
+    let mut agree = Agreement { t: 0, point: 0 };
+    for ((r, &a), &b) in set.rays.iter().zip(&ny_t).zip(&em_t) {
+        agree.t += same_t(a, b) as usize;
+        agree.point += (same_t(a, b) || (!set.shadow && same_point(r, a, b))) as usize;
+    }
     (best.0, best.1, agree)
 }
 
@@ -250,15 +277,19 @@ fn main() {
     let mut passes = 3usize;
     let mut scenes = Vec::new();
     let mut args = std::env::args().skip(1);
+    let count = |flag: &str, value: Option<String>| -> usize {
+        match value.as_deref().map(str::parse::<usize>) {
+            Some(Ok(n)) if n > 0 => n,
+            _ => {
+                eprintln!("{flag} needs a positive whole number, got {value:?}");
+                std::process::exit(2)
+            }
+        }
+    };
     while let Some(a) = args.next() {
         match a.as_str() {
-            "--size" => size = args.next().and_then(|v| v.parse().ok()).expect("--size N"),
-            "--passes" => {
-                passes = args
-                    .next()
-                    .and_then(|v| v.parse().ok())
-                    .expect("--passes N")
-            }
+            "--size" => size = count("--size", args.next()) as u32,
+            "--passes" => passes = count("--passes", args.next()),
             _ => scenes.push(a),
         }
     }
@@ -279,9 +310,10 @@ fn main() {
         "One thread, one ray at a time; {size}x{size} camera rays per scene, best of {passes} passes.\n"
     );
     println!(
-        "| scene | triangles | build s nyquist | build s Embree | rays | count | nyquist Mrays/s | Embree Mrays/s | nyquist / Embree | agree |"
+        "| scene | triangles | build s nyquist | build s Embree | rays | count | nyquist Mrays/s | Embree Mrays/s | nyquist / Embree | same t | same point |"
     );
-    println!("|---|---:|---:|---:|---|---:|---:|---:|---:|---:|");
+    println!("|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|");
+    let mut disagreements = Vec::new();
     for arg in &scenes {
         let l = match load(arg) {
             Ok(l) => l,
@@ -308,10 +340,19 @@ fn main() {
         });
         for set in &sets {
             let (ny, em, agree) = trace(set, &bvh, &escene, passes);
+            if (agree.point as f64) < MIN_AGREEMENT * set.rays.len() as f64 {
+                disagreements.push(format!(
+                    "{} {} rays: only {} of {} find the same hit point",
+                    l.name,
+                    set.kind,
+                    agree.point,
+                    set.rays.len()
+                ));
+            }
             let n = set.rays.len() as f64;
             let rate = |d: Duration| n / d.as_secs_f64() / 1e6;
             println!(
-                "| {} | {} | {:.3} | {:.3} | {} | {} | {:.2} | {:.2} | {:.2} | {:.4} % |",
+                "| {} | {} | {:.3} | {:.3} | {} | {} | {:.2} | {:.2} | {:.2} | {:.4} % | {:.4} % |",
                 l.name,
                 tris,
                 ny_build.as_secs_f64(),
@@ -321,7 +362,8 @@ fn main() {
                 rate(ny),
                 rate(em),
                 ny.as_secs_f64() / em.as_secs_f64(),
-                100.0 * agree as f64 / n.max(1.0)
+                100.0 * agree.t as f64 / n.max(1.0),
+                100.0 * agree.point as f64 / n.max(1.0)
             );
         }
     }
@@ -329,4 +371,14 @@ fn main() {
         "\nnyquist / Embree: time ratio (1 = as fast; above 1 nyquist is slower). Build times include Embree's \
          commit with one build thread; nyquist's nearest-hit rays include building the hit's surface interaction."
     );
+    if !disagreements.is_empty() {
+        eprintln!(
+            "nyquist and Embree disagree on more than {:.2} % of the rays:",
+            100.0 * (1.0 - MIN_AGREEMENT)
+        );
+        for d in &disagreements {
+            eprintln!("  {d}");
+        }
+        std::process::exit(1);
+    }
 }
