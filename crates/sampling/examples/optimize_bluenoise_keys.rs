@@ -6,9 +6,11 @@
 //!     crates/sampling/data/bluenoise_keys.bin [SIDE] [SWEEPS]
 //! ```
 //!
-//! One tile per optimised 2D dimension pair (Sobol' dimensions 0–1 film,
-//! 5–6 the first array / get_2d) and pixel point count (1, 2, 4 … 256), on
-//! two threads. Prints the energy before and after and the swaps accepted.
+//! One tile per optimised 2D dimension pair (sampler dimensions 0–1 film,
+//! 5–6 the first array / get_2d; each pair's sequence is Sobol' 0–1 with its
+//! own scramble) and pixel point count (1, 2, 4 … 256), on two threads.
+//! Prints the energy before and after and the swaps accepted. The output is
+//! the same bytes on every run (about 40 s on 2 idle cores).
 
 use nyquist_sampling::bluenoise_keys::{OptimiseConfig, encode, optimise_tile};
 use nyquist_sampling::bluenoise_sobol::tile_order;
@@ -56,7 +58,7 @@ fn main() {
     }
     for (tile, rep) in &tiles {
         println!(
-            "Sobol' dims {}-{}, {} points: energy {:.4} -> {:.4} ({:.1} %), {} of {} swaps accepted",
+            "pair at dimensions {}-{}, {} points: energy {:.4} -> {:.4} ({:.1} %), {} of {} swaps accepted",
             tile.sobol_dim,
             tile.sobol_dim + 1,
             1u32 << tile.log2_count,

@@ -5,8 +5,9 @@
 //! Noise in Screen Space" (SIGGRAPH 2019 Talks), with nyquist's own
 //! optimiser. [`crate::bluenoise_sobol`] is the sampler that reads them.
 //!
-//! **Keys.** One Owen-scrambled Sobol' sequence is shared by every pixel
-//! ([`BASE_SEED`]). A pixel's key for a 2D dimension pair is a *ranking key*
+//! **Keys.** One Owen-scrambled Sobol' sequence per dimension pair is shared
+//! by every pixel ([`sequence_seed`]; Sobol' dimensions 0–1, scrambled from
+//! [`BASE_SEED`]). A pixel's key for a 2D dimension pair is a *ranking key*
 //! `r` and two *scrambling keys* `s_x, s_y` (16 bits each): the pixel's
 //! sample `i` is the sequence's point `i ⊕ r`, its top 16 bits XORed with
 //! `s_x`, `s_y` ([`key_point`]). For `N = 2^m` samples, `i ⊕ r` for
@@ -44,7 +45,8 @@
 use crate::owen::sobol_owen;
 use crate::rng::Pcg32;
 
-/// The scramble seed of the Owen-scrambled Sobol' sequence the keys index.
+/// The scramble seed of the Owen-scrambled Sobol' sequence the film pair's
+/// keys index (the other pairs' seeds are hashed from it: [`sequence_seed`]).
 pub const BASE_SEED: u32 = 0x4865_6974;
 /// Number of random half-plane test integrands.
 pub const TEST_INTEGRANDS: usize = 128;
@@ -66,13 +68,13 @@ pub struct Key {
     pub scramble: [u16; 2],
 }
 
-/// Keys of a `side × side` tile for the Sobol' dimensions
-/// `sobol_dim, sobol_dim + 1`.
+/// Keys of a `side × side` tile for the pair at sampler dimensions
+/// `sobol_dim, sobol_dim + 1` (its sequence: [`sequence_seed`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct KeyTile {
     /// Tile side in pixels.
     pub side: usize,
-    /// First of the two Sobol' dimensions the keys were optimised for.
+    /// First sampler dimension of the pair the keys were optimised for.
     pub sobol_dim: u32,
     /// The keys were optimised for pixels of `2^log2_count` points.
     pub log2_count: u32,
@@ -80,21 +82,41 @@ pub struct KeyTile {
     pub keys: Vec<Key>,
 }
 
-/// Sample `i` of a pixel with key `key` in Sobol' dimensions `dim, dim + 1`,
-/// as 32-bit fractions.
+/// The Owen-scramble seed of the sequence that the pair (or 1D value) at
+/// sampler dimension `dim` reads. Every pair reads Sobol' dimensions 0 and 1,
+/// a (0,2)-sequence, so that a pixel's aligned blocks are (0,m,2)-nets in
+/// every pair (pbrt-v4's padding); the pairs are scrambled independently,
+/// the film pair (dimension 0) with [`BASE_SEED`] itself. (Reading Sobol'
+/// dimensions `dim, dim + 1` instead, as the paper's 256-dimensional
+/// sequence does, gives t = 1 for 16 and 64 points at dimensions 5–6 and
+/// t = 3 for 16 points at 7–8: 1.7× zsobol's relMSE on the Buddha's soft
+/// shadow, measured.)
+#[inline]
+pub fn sequence_seed(dim: u32) -> u32 {
+    if dim == 0 {
+        BASE_SEED
+    } else {
+        (crate::rng::hash_keys(BASE_SEED as u64, &[dim as u64]) >> 32) as u32
+    }
+}
+
+/// Sample `i` of a pixel with key `key` in the pair at sampler dimensions
+/// `dim, dim + 1`, as 32-bit fractions.
 #[inline]
 pub fn key_point(key: Key, i: u32, dim: u32) -> [u32; 2] {
     let j = i ^ key.rank as u32;
+    let seed = sequence_seed(dim);
     [
-        sobol_owen(j, dim, BASE_SEED) ^ ((key.scramble[0] as u32) << 16),
-        sobol_owen(j, dim + 1, BASE_SEED) ^ ((key.scramble[1] as u32) << 16),
+        sobol_owen(j, 0, seed) ^ ((key.scramble[0] as u32) << 16),
+        sobol_owen(j, 1, seed) ^ ((key.scramble[1] as u32) << 16),
     ]
 }
 
-/// The 1D analogue of [`key_point`].
+/// The 1D analogue of [`key_point`] (Sobol' dimension 0 of the sequence of
+/// [`sequence_seed`]`(dim)`).
 #[inline]
 pub fn key_value(rank: u16, scramble: u16, i: u32, dim: u32) -> u32 {
-    sobol_owen(i ^ rank as u32, dim, BASE_SEED) ^ ((scramble as u32) << 16)
+    sobol_owen(i ^ rank as u32, 0, sequence_seed(dim)) ^ ((scramble as u32) << 16)
 }
 
 /// A half-plane `n · x < b` of the unit square with its exact area.
@@ -164,7 +186,7 @@ pub fn clipped_area(n: [f64; 2], b: f64) -> f64 {
 pub struct OptimiseConfig {
     /// Tile side in pixels.
     pub side: usize,
-    /// First of the two Sobol' dimensions.
+    /// First sampler dimension of the pair (its sequence: [`sequence_seed`]).
     pub sobol_dim: u32,
     /// The tile is optimised for pixels of `2^log2_count` points.
     pub log2_count: u32,

@@ -3,15 +3,19 @@
 //! Sampler that Distributes Monte Carlo Errors as a Blue Noise in Screen
 //! Space" (SIGGRAPH 2019 Talks).
 //!
-//! **Pattern.** Dimension `d` of every sample is Sobol' dimension `d` of one
-//! Owen-scrambled Sobol' sequence shared by all pixels
-//! ([`crate::bluenoise_keys::BASE_SEED`]); each pixel reads it through its own
-//! ranking and scrambling keys ([`crate::bluenoise_keys::key_point`]): sample
-//! `i` of a 2D pair is point `i ⊕ r`, its top 16 bits XORed with `s_x, s_y`.
-//! `spp` is rounded up to a power of two, so a pixel's samples are an aligned
-//! block of the sequence, digitally shifted: the film pair (Sobol' 0–1) is a
-//! (0, log2 spp, 2)-net in every pixel and for every power-of-two prefix
-//! (tested), the other pairs (t, m, 2)-nets of Sobol's higher dimensions.
+//! **Pattern.** Every 2D pair of dimensions reads Sobol' dimensions 0–1 of
+//! its own Owen-scrambled Sobol' sequence, shared by all pixels
+//! ([`crate::bluenoise_keys::sequence_seed`]; 1D values read Sobol'
+//! dimension 0); each pixel reads it through its own ranking and scrambling
+//! keys ([`crate::bluenoise_keys::key_point`]): sample `i` of a 2D pair is
+//! point `i ⊕ r`, its top 16 bits XORed with `s_x, s_y`. `spp` is rounded up
+//! to a power of two, so a pixel's samples are an aligned block of the
+//! sequence, digitally shifted: every pair is a (0, log2 spp, 2)-net in every
+//! pixel and for every power-of-two prefix (tested for the film and a light
+//! array). (The paper reads Sobol' dimension `d` for dimension `d`; its
+//! higher pairs are (t, m, 2)-nets with t up to 3, which cost 1.7×
+//! zsobol's relMSE on the Buddha's soft shadow: see
+//! [`crate::bluenoise_keys::sequence_seed`].)
 //!
 //! **Keys.** For the 2D pairs at [`OPTIMISED_DIMS`] — film 0–1 and 5–6 (the
 //! first requested 2D array, e.g. a direct-lighting render's first light
@@ -35,16 +39,14 @@
 //! what the optimiser's prefixes of 1 … 256 points describe.
 //!
 //! **Dimension layout.** Default ([`crate::sampler`]): film 0–1, time 2,
-//! lens 3–4, arrays from 5, then `get_*`. Beyond Sobol' dimension 1024 values
-//! are hashed uniform ([`crate::pattern::hashed_uniform`]).
+//! lens 3–4, arrays from 5, then `get_*`; every dimension is stratified.
 
 use std::sync::OnceLock;
 
 use crate::bluenoise_keys::{Key, KeyTile, LOG2_COUNTS, decode, key_point, key_value};
-use crate::pattern::{ArrayLayout, PixelPattern, hashed_uniform, key2, pixel_key};
+use crate::pattern::{ArrayLayout, PixelPattern, key2, pixel_key};
 use crate::radical_inverse::bits_to_f32;
 use crate::rng::hash_keys;
-use crate::sobol::SOBOL_DIMENSIONS;
 
 /// First dimensions of the 2D pairs whose keys are optimised: the film and
 /// the first requested 2D array (a direct-lighting render's first light
@@ -174,15 +176,8 @@ impl BlueNoiseSobolPattern {
     /// Point `i` of the pair at `dim` whose pixel holds `2^log2_count` points.
     #[inline]
     fn point(&self, i: u32, dim: u32, log2_count: u32) -> [f32; 2] {
-        if dim + 1 < SOBOL_DIMENSIONS as u32 {
-            let p = key_point(self.pair_key(dim, log2_count), i, dim);
-            [bits_to_f32(p[0]), bits_to_f32(p[1])]
-        } else {
-            [
-                hashed_uniform(self.key, i, dim),
-                hashed_uniform(self.key, i, dim + 1),
-            ]
-        }
+        let p = key_point(self.pair_key(dim, log2_count), i, dim);
+        [bits_to_f32(p[0]), bits_to_f32(p[1])]
     }
 }
 
@@ -206,9 +201,6 @@ impl PixelPattern for BlueNoiseSobolPattern {
     }
 
     fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
-        if dim >= SOBOL_DIMENSIONS as u32 {
-            return hashed_uniform(self.key, index, dim);
-        }
         let h = key2(self.key, dim as u64, 0x61);
         bits_to_f32(key_value(h as u16, (h >> 16) as u16, index, dim))
     }
@@ -239,11 +231,11 @@ impl PixelPattern for BlueNoiseSobolPattern {
         for (j, v) in out.iter_mut().enumerate() {
             let i = index.wrapping_mul(n).wrapping_add(j as u32);
             *v = match key {
-                Some(k) if dim + 1 < SOBOL_DIMENSIONS as u32 => {
+                Some(k) => {
                     let p = key_point(k, i, dim);
                     [bits_to_f32(p[0]), bits_to_f32(p[1])]
                 }
-                _ => self.point(i, dim, log2_count),
+                None => self.point(i, dim, log2_count),
             };
         }
     }

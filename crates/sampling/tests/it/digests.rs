@@ -316,10 +316,10 @@ pub(crate) const EXPECTED: &[(&str, [u64; 4])] = &[
     (
         "bluenoisesobol",
         [
-            0x24e5ca9cdac2010b,
-            0x387fbca3d4bfadd5,
-            0x135d91223abdcd5e,
-            0xdbfbc45a10025c66,
+            0x37173c7da6a8796c,
+            0xbde332300bd305aa,
+            0xbc4a2fbe466caeff,
+            0xe0516e2cce423821,
         ],
     ),
 ];

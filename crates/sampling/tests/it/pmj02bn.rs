@@ -145,7 +145,13 @@ fn table_samplers_arrays_are_one_net_per_pixel() {
     // soft shadow's 64 light samples per pixel need.
     let fixed = |v: f32| (v as f64 * 4_294_967_296.0) as u32;
     let sym = [("randomization", ParamValue::Str("symmetry".into()))];
-    for (name, params) in [("pmj02", &[][..]), ("pmj02bn", &sym[..])] {
+    for (name, params) in [
+        ("pmj02", &[][..]),
+        ("pmj02bn", &sym[..]),
+        ("bluenoisesobol", &[][..]),
+        ("zsobol", &[][..]),
+        ("paddedsobol", &[][..]),
+    ] {
         let mut s = make(name, params, 4, [8, 8], 7);
         let a1 = s.request_1d_array(16);
         let a2 = s.request_2d_array(16);
