@@ -350,7 +350,7 @@ static SAMPLER_INFOS: &[SamplerInfo] = &[
     SamplerInfo {
         name: "bluenoisesobol",
         aliases: &[],
-        doc: "Heitz et al. 2019: one Owen-scrambled Sobol' sequence read through per-pixel ranking and scrambling keys optimised over a 128x128 tile for blue-noise error",
+        doc: "Heitz et al. 2019: Owen-scrambled Sobol' (0,2)-sequences, one per dimension pair, read through per-pixel ranking and scrambling keys optimised over a 128x128 tile for blue-noise error",
         params: &[PIXELSAMPLES_POW2.info(), SEED.info()],
         count: SampleCountRule::PowerOfTwo,
     },
