@@ -28,7 +28,7 @@ use crate::report::captions::prose_list;
 use crate::report::format::{opt_interval, percent};
 use crate::report::measure::ConfigResult;
 use crate::runner::RenderSet;
-use crate::spec::Study;
+use crate::spec::{QuestionSpec, Study};
 use crate::stats::ranks;
 use samplers::{correlation_findings, light_findings, net_findings};
 
@@ -150,115 +150,158 @@ fn ranking_findings(configs: &[ConfigResult]) -> Vec<Finding> {
 /// relMSE without the worst 0.1 % of pixels lies significantly below every
 /// baseline sampler's (95 % intervals apart).
 fn question_findings(study: &Study, configs: &[ConfigResult]) -> Vec<Finding> {
-    let mut out = Vec::new();
-    for q in &study.spec.questions {
-        for id in &q.experiments {
-            let mine: Vec<&ConfigResult> = configs.iter().filter(|c| &c.experiment == id).collect();
-            let mut groups: Vec<(u32, Option<u32>, Option<String>)> = Vec::new();
-            for c in &mine {
-                let g = (c.spp, c.light_samples, c.filter.clone());
-                if (q.spp.is_empty() || q.spp.contains(&c.spp)) && !groups.contains(&g) {
-                    groups.push(g);
-                }
+    study
+        .spec
+        .questions
+        .iter()
+        .flat_map(|q| {
+            question_groups(q, configs)
+                .into_iter()
+                .map(move |g| answer(q, &g))
+        })
+        .collect()
+}
+
+/// The configurations of one experiment at one spp level (with its light
+/// sample count and filter): where a question gets one answer.
+struct QuestionGroup<'a> {
+    experiment: &'a str,
+    spp: u32,
+    light_samples: Option<u32>,
+    filter: Option<String>,
+    configs: Vec<&'a ConfigResult>,
+}
+
+impl QuestionGroup<'_> {
+    /// "buddha, 4 spp × 16 light, box".
+    fn place(&self) -> String {
+        format!(
+            "{}, {} spp{}{}",
+            self.experiment,
+            self.spp,
+            self.light_samples
+                .map(|n| format!(" × {n} light"))
+                .unwrap_or_default(),
+            self.filter
+                .as_ref()
+                .map(|f| format!(", {f}"))
+                .unwrap_or_default()
+        )
+    }
+
+    /// (sampler, trimmed relMSE) of the group's configurations that `keep`
+    /// accepts, where measured.
+    fn rated(&self, keep: impl Fn(&str) -> bool) -> Vec<(String, crate::stats::Interval)> {
+        self.configs
+            .iter()
+            .filter(|c| keep(&c.sampler))
+            .filter_map(|c| c.summary.rel_mse_trimmed.map(|i| (c.sampler.clone(), i)))
+            .collect()
+    }
+}
+
+/// The groups a question is asked of, in the order the configurations come.
+fn question_groups<'a>(q: &'a QuestionSpec, configs: &'a [ConfigResult]) -> Vec<QuestionGroup<'a>> {
+    let mut groups: Vec<QuestionGroup<'a>> = Vec::new();
+    for id in &q.experiments {
+        for c in configs.iter().filter(|c| &c.experiment == id) {
+            if !(q.spp.is_empty() || q.spp.contains(&c.spp)) {
+                continue;
             }
-            for g in groups {
-                let at: Vec<&ConfigResult> = mine
-                    .iter()
-                    .copied()
-                    .filter(|c| (c.spp, c.light_samples, c.filter.clone()) == g)
-                    .collect();
-                let rated =
-                    |c: &&ConfigResult| c.summary.rel_mse_trimmed.map(|i| (c.sampler.clone(), i));
-                let baseline: Vec<(String, crate::stats::Interval)> = at
-                    .iter()
-                    .filter(|c| q.baseline.contains(&c.sampler))
-                    .filter_map(rated)
-                    .collect();
-                let where_ = format!(
-                    "{id}, {} spp{}{}",
-                    g.0,
-                    g.1.map(|n| format!(" × {n} light")).unwrap_or_default(),
-                    g.2.as_ref().map(|f| format!(", {f}")).unwrap_or_default()
-                );
-                let section = Some(format!("exp-{id}"));
-                let missing: Vec<&String> = q
-                    .baseline
-                    .iter()
-                    .filter(|l| !baseline.iter().any(|b| &b.0 == *l))
-                    .collect();
-                if !missing.is_empty() {
-                    out.push(Finding {
-                        ok: None,
-                        text: format!(
-                            "{} {where_}: not answered, {} not measured in this run.",
-                            q.text,
-                            prose_list(&missing)
-                        ),
-                        section,
-                    });
-                    continue;
-                }
-                let (best_name, best) = baseline
-                    .iter()
-                    .min_by(|a, b| a.1.mean.total_cmp(&b.1.mean))
-                    .cloned()
-                    .expect("the baseline is not empty");
-                let mut others: Vec<(String, crate::stats::Interval)> = at
-                    .iter()
-                    .filter(|c| !q.baseline.contains(&c.sampler))
-                    .filter_map(rated)
-                    .collect();
-                others.sort_by(|a, b| a.1.mean.total_cmp(&b.1.mean));
-                let winners: Vec<String> = others
-                    .iter()
-                    .filter(|(_, i)| baseline.iter().all(|(_, b)| i.significantly_below(b)))
-                    .map(|(l, i)| {
-                        format!(
-                            "{l} ({}, {:.3}× the baseline's best)",
-                            opt_interval(&Some(*i)),
-                            i.mean / best.mean
-                        )
-                    })
-                    .collect();
-                let base = format!(
-                    "the baseline's best is {best_name} ({})",
-                    opt_interval(&Some(best))
-                );
-                let text = if !winners.is_empty() {
-                    format!(
-                        "{} {where_}: yes — {} below every baseline sampler (95 % intervals apart; relMSE without the worst 0.1 % of pixels); {base}.",
-                        q.text,
-                        prose_list(&winners)
-                    )
-                } else if let Some((l, i)) = others.first() {
-                    let relation = if i.significantly_below(&best) {
-                        "below the baseline's best but not below every baseline sampler"
-                    } else if best.significantly_below(i) {
-                        "significantly above it"
-                    } else {
-                        "not significantly different from it (95 % intervals overlap)"
-                    };
-                    format!(
-                        "{} {where_}: no — the best other sampler, {l} ({}, {:.3}× the baseline's best), is {relation}; {base}.",
-                        q.text,
-                        opt_interval(&Some(*i)),
-                        i.mean / best.mean
-                    )
-                } else {
-                    format!(
-                        "{} {where_}: no sampler outside the baseline was measured; {base}.",
-                        q.text
-                    )
-                };
-                out.push(Finding {
-                    ok: Some(!winners.is_empty()),
-                    text,
-                    section,
-                });
+            let same = |g: &QuestionGroup| {
+                g.experiment == id.as_str()
+                    && (g.spp, g.light_samples, &g.filter) == (c.spp, c.light_samples, &c.filter)
+            };
+            match groups.iter_mut().find(|g| same(g)) {
+                Some(g) => g.configs.push(c),
+                None => groups.push(QuestionGroup {
+                    experiment: id,
+                    spp: c.spp,
+                    light_samples: c.light_samples,
+                    filter: c.filter.clone(),
+                    configs: vec![c],
+                }),
             }
         }
     }
-    out
+    groups
+}
+
+/// The question's answer for one group: is some sampler outside the
+/// baseline significantly below every baseline sampler?
+fn answer(q: &QuestionSpec, g: &QuestionGroup) -> Finding {
+    let where_ = g.place();
+    let section = Some(format!("exp-{}", g.experiment));
+    let baseline = g.rated(|s| q.baseline.iter().any(|b| b == s));
+    let missing: Vec<&String> = q
+        .baseline
+        .iter()
+        .filter(|l| !baseline.iter().any(|b| &b.0 == *l))
+        .collect();
+    if !missing.is_empty() {
+        return Finding {
+            ok: None,
+            text: format!(
+                "{} {where_}: not answered, {} not measured in this run.",
+                q.text,
+                prose_list(&missing)
+            ),
+            section,
+        };
+    }
+    let (best_name, best) = baseline
+        .iter()
+        .min_by(|a, b| a.1.mean.total_cmp(&b.1.mean))
+        .cloned()
+        .expect("the baseline is not empty");
+    let mut others = g.rated(|s| !q.baseline.iter().any(|b| b == s));
+    others.sort_by(|a, b| a.1.mean.total_cmp(&b.1.mean));
+    let winners: Vec<String> = others
+        .iter()
+        .filter(|(_, i)| baseline.iter().all(|(_, b)| i.significantly_below(b)))
+        .map(|(l, i)| {
+            format!(
+                "{l} ({}, {:.3}× the baseline's best)",
+                opt_interval(&Some(*i)),
+                i.mean / best.mean
+            )
+        })
+        .collect();
+    let base = format!(
+        "the baseline's best is {best_name} ({})",
+        opt_interval(&Some(best))
+    );
+    let text = if !winners.is_empty() {
+        format!(
+            "{} {where_}: yes — {} below every baseline sampler (95 % intervals apart; relMSE without the worst 0.1 % of pixels); {base}.",
+            q.text,
+            prose_list(&winners)
+        )
+    } else if let Some((l, i)) = others.first() {
+        let relation = if i.significantly_below(&best) {
+            "below the baseline's best but not below every baseline sampler"
+        } else if best.significantly_below(i) {
+            "significantly above it"
+        } else {
+            "not significantly different from it (95 % intervals overlap)"
+        };
+        format!(
+            "{} {where_}: no — the best other sampler, {l} ({}, {:.3}× the baseline's best), is {relation}; {base}.",
+            q.text,
+            opt_interval(&Some(*i)),
+            i.mean / best.mean
+        )
+    } else {
+        format!(
+            "{} {where_}: no sampler outside the baseline was measured; {base}.",
+            q.text
+        )
+    };
+    Finding {
+        ok: Some(!winners.is_empty()),
+        text,
+        section,
+    }
 }
 
 fn outlier_findings(configs: &[ConfigResult]) -> Vec<Finding> {
