@@ -327,11 +327,12 @@ impl MipMap {
         if minor_len == 0.0 {
             return self.bilinear(0, st, wrap);
         }
-        let n = self.levels.len();
         let (w, h) = self.size();
-        let lod = (minor_len * w.max(h) as f32)
-            .log2()
-            .clamp(0.0, (n - 1) as f32);
+        // Not clamped above: a footprint whose minor axis spans more than
+        // the whole texture (lod ≥ levels) reads the top level's texel, as
+        // pbrt does; walking its ellipse over the 1 × 1 top level instead
+        // cost millions of texel visits per lookup behind glass at depth.
+        let lod = (minor_len * w.max(h) as f32).log2().max(0.0);
         let l0 = lod.floor() as usize;
         let d = lod - l0 as f32;
         let a = self.ewa_level(l0, st, major, minor, wrap);
@@ -589,6 +590,34 @@ mod tests {
         let default = fine.ewa(st, along_t, across, 8.0, WrapMode::Repeat)[0];
         assert!((sharp - 1.0).abs() < 1e-6, "{sharp}");
         assert!(default > 0.5 && default < sharp - 0.2, "{default}");
+    }
+
+    #[test]
+    fn ewa_footprints_beyond_the_texture_read_the_top_texel() {
+        // Texel values whose mean is not a short binary fraction, so that an
+        // average over many copies of it would round differently.
+        let m = MipMap::pyramid(
+            16,
+            16,
+            image(16, 16, |x, y| 0.1 + 0.7 * ((x * 7 + y * 3) % 11) as f32 / 11.0),
+            WrapMode::Repeat,
+        );
+        let top = m.texel(m.levels.len() - 1, 0, 0, WrapMode::Repeat)[0];
+        // Minor axes of 2, 1000 and 1e6 textures: past the last level.
+        for size in [2.0f32, 1e3, 1e6] {
+            let v = m.ewa(
+                [0.3, 0.6],
+                [size * 4.0, size],
+                [-size, size * 2.0],
+                8.0,
+                WrapMode::Repeat,
+            )[0];
+            assert_eq!(v, top, "minor axis {size}");
+        }
+        // Between the last level and beyond it (lod in (4, 5) for a 16²
+        // texture): a blend of the top level's EWA and its texel.
+        let v = m.ewa([0.3, 0.6], [1.4, 0.0], [0.0, 1.4], 8.0, WrapMode::Repeat)[0];
+        assert!((v - top).abs() < 1e-5, "{v} vs {top}");
     }
 
     #[test]
