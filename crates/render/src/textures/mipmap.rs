@@ -599,7 +599,9 @@ mod tests {
         let m = MipMap::pyramid(
             16,
             16,
-            image(16, 16, |x, y| 0.1 + 0.7 * ((x * 7 + y * 3) % 11) as f32 / 11.0),
+            image(16, 16, |x, y| {
+                0.1 + 0.7 * ((x * 7 + y * 3) % 11) as f32 / 11.0
+            }),
             WrapMode::Repeat,
         );
         let top = m.texel(m.levels.len() - 1, 0, 0, WrapMode::Repeat)[0];

@@ -283,7 +283,7 @@ pub(crate) const EXPECTED: &[(&str, [u64; 4])] = &[
     // The pmj02 family's arrays changed on purpose (session 4): a pixel's
     // arrays are now together its first spp · n table points (1D: spp · n
     // strata) instead of each sample's own randomised first n, a (0,m,2)-net
-    // over the pixel (test pmj02bn::table_samplers_arrays_are_one_net_per_pixel).
+    // over the pixel (test patterns::a_pixels_light_arrays_are_one_net).
     // Film, time, lens and get_1d/get_2d values are unchanged.
     (
         "pmj02",

@@ -461,3 +461,52 @@ fn halton_dimensions_beyond_the_stored_permutations_are_uniform() {
         assert!(chi2 < 70.0, "dim {dim}: χ² {chi2}");
     }
 }
+
+#[test]
+fn a_pixels_light_arrays_are_one_net() {
+    // A pixel's 4 samples with 16 light samples each: the pixel's 64 array
+    // points together are a (0,6,2)-net (for the pmj02 family the table's
+    // first 64; a sample's 16 are an aligned block of them), the 1D arrays
+    // one value per stratum (1/16 per sample, 1/64 together) — the
+    // stratification a soft shadow's 64 light samples per pixel need. For
+    // bluenoisesobol this holds since every pair reads Sobol' 0–1; reading
+    // Sobol' 5–6, as before session 5, the 64 points were a (1,6,2)-net.
+    let fixed = |v: f32| (v as f64 * 4_294_967_296.0) as u32;
+    let sym = [("randomization", ParamValue::Str("symmetry".into()))];
+    for (name, params) in [
+        ("pmj02", &[][..]),
+        ("pmj02bn", &sym[..]),
+        ("bluenoisesobol", &[][..]),
+        ("zsobol", &[][..]),
+        ("paddedsobol", &[][..]),
+    ] {
+        let mut s = make(name, params, 4, [8, 8], 7);
+        let a1 = s.request_1d_array(16);
+        let a2 = s.request_2d_array(16);
+        for pixel in [[0, 0], [5, 3]] {
+            s.start_pixel(pixel);
+            let (mut all2, mut all1) = (Vec::new(), Vec::new());
+            for i in 0..4 {
+                s.start_sample(i);
+                let pts: Vec<[u32; 2]> = s
+                    .array_2d(a2)
+                    .iter()
+                    .map(|&[x, y]| [fixed(x), fixed(y)])
+                    .collect();
+                all2.extend(pts);
+                let strata: Vec<u32> = s.array_1d(a1).iter().map(|&v| (v * 16.0) as u32).collect();
+                let mut sorted = strata.clone();
+                sorted.sort_unstable();
+                assert_eq!(sorted, (0..16).collect::<Vec<_>>(), "{name} 1D sample {i}");
+                all1.extend(s.array_1d(a1).iter().map(|&v| (v * 64.0) as u32));
+            }
+            assert!(is_02_net(&all2, 6), "{name} pixel {pixel:?}: the 64 points");
+            all1.sort_unstable();
+            assert_eq!(
+                all1,
+                (0..64).collect::<Vec<_>>(),
+                "{name} 1D: the 64 values"
+            );
+        }
+    }
+}
