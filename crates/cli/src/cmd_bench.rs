@@ -109,6 +109,11 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
     if args.threads == Some(0) {
         return Err("--threads must be at least 1".into());
     }
+    if let Some(&l) = args.subdivide.iter().find(|&&l| l == 0 || l > 4) {
+        return Err(format!(
+            "--subdivide {l}: levels must be 1 to 4 (each level makes 4× the triangles; the scene as written is always benched)"
+        ));
+    }
     let files = scene_files(&args.scenes)?;
     if files.is_empty() {
         return Err(
@@ -140,11 +145,6 @@ pub fn run(args: BenchArgs) -> Result<(), String> {
         threads,
         if args.no_scaling { "" } else { " and 1 thread" }
     );
-    if let Some(&l) = args.subdivide.iter().find(|&&l| l == 0 || l > 4) {
-        return Err(format!(
-            "--subdivide {l}: levels must be 1 to 4 (each level makes 4× the triangles; the scene as written is always benched)"
-        ));
-    }
     let mut rows = Vec::new();
     for file in &files {
         let (desc, read) = read_scene(file, args.runs)?;
