@@ -104,8 +104,15 @@ pub fn sequence_seed(dim: u32) -> u32 {
 /// `dim, dim + 1`, as 32-bit fractions.
 #[inline]
 pub fn key_point(key: Key, i: u32, dim: u32) -> [u32; 2] {
+    key_point_in(key, i, sequence_seed(dim))
+}
+
+/// [`key_point`] in the sequence of scramble seed `seed` (a
+/// [`sequence_seed`]): for loops over one pair's points, which hash the
+/// seed once.
+#[inline]
+pub fn key_point_in(key: Key, i: u32, seed: u32) -> [u32; 2] {
     let j = i ^ key.rank as u32;
-    let seed = sequence_seed(dim);
     [
         sobol_owen(j, 0, seed) ^ ((key.scramble[0] as u32) << 16),
         sobol_owen(j, 1, seed) ^ ((key.scramble[1] as u32) << 16),

@@ -43,7 +43,9 @@
 
 use std::sync::OnceLock;
 
-use crate::bluenoise_keys::{Key, KeyTile, LOG2_COUNTS, decode, key_point, key_value};
+use crate::bluenoise_keys::{
+    Key, KeyTile, LOG2_COUNTS, decode, key_point, key_point_in, key_value, sequence_seed,
+};
 use crate::pattern::{ArrayLayout, PixelPattern, key2, pixel_key};
 use crate::radical_inverse::bits_to_f32;
 use crate::rng::hash_keys;
@@ -228,15 +230,12 @@ impl PixelPattern for BlueNoiseSobolPattern {
             Some(t) => Some(self.tile_key(t, log2_count, self.pixel)),
             None => None,
         };
+        let key = key.unwrap_or_else(|| self.pair_key(dim, log2_count));
+        let seed = sequence_seed(dim);
         for (j, v) in out.iter_mut().enumerate() {
             let i = index.wrapping_mul(n).wrapping_add(j as u32);
-            *v = match key {
-                Some(k) => {
-                    let p = key_point(k, i, dim);
-                    [bits_to_f32(p[0]), bits_to_f32(p[1])]
-                }
-                None => self.point(i, dim, log2_count),
-            };
+            let p = key_point_in(key, i, seed);
+            *v = [bits_to_f32(p[0]), bits_to_f32(p[1])];
         }
     }
 }
