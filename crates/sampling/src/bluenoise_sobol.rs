@@ -226,11 +226,7 @@ impl PixelPattern for BlueNoiseSobolPattern {
         // The pixel's spp · n array points: the tile for that count.
         let log2_count = self.log2_spp + n.max(1).next_power_of_two().trailing_zeros();
         let dim = array.first_dim;
-        let key = match OPTIMISED_DIMS.iter().position(|&d| d == dim) {
-            Some(t) => Some(self.tile_key(t, log2_count, self.pixel)),
-            None => None,
-        };
-        let key = key.unwrap_or_else(|| self.pair_key(dim, log2_count));
+        let key = self.pair_key(dim, log2_count);
         let seed = sequence_seed(dim);
         for (j, v) in out.iter_mut().enumerate() {
             let i = index.wrapping_mul(n).wrapping_add(j as u32);
