@@ -7,6 +7,13 @@ maxdepth 5 = 5 bounces = Mitsuba's max_depth 6, which counts the camera segment)
 render times only: nyquist's tile loop (from its summary line) and mi.render after one
 warm-up render per variant (so llvm's JIT compilation is excluded); runs alternate between
 the renderers. The images must agree in their whole-image mean within --tolerance.
+
+Both renderers run the same estimator: the scene file asks for `"string mis" "pbrt-v4"` (the
+continuation ray is the BSDF side of next-event estimation's MIS, as in Mitsuba's `path`), and
+Mitsuba's `rr_depth` is 4 so that both play Russian roulette from the fourth bounce on with
+the same survival probability (min(0.95, largest throughput component); pbrt-v3's rule, which
+the file keeps). nyquist is also timed with `mis` pbrt-v3 (pbrt-v3's estimator: a BSDF sample of
+its own for every light sample), for reference.
 """
 
 import argparse
@@ -40,7 +47,8 @@ def scene_dict(spp, res, pbrt_maxdepth):
 
     return {
         "type": "scene",
-        "integrator": {"type": "path", "max_depth": pbrt_maxdepth + 1},
+        # rr_depth 4: roulette once 4 bounces are done, as the file's pbrt-v3 rule.
+        "integrator": {"type": "path", "max_depth": pbrt_maxdepth + 1, "rr_depth": 4},
         "sensor": {
             "type": "perspective",
             "fov": 35.0,
@@ -80,9 +88,9 @@ def scene_dict(spp, res, pbrt_maxdepth):
     }
 
 
-def run_nyquist(exe, out, spp, res, threads):
+def run_nyquist(exe, out, spp, res, threads, extra=()):
     """One nyquist render: (render seconds from its summary, whole-process seconds)."""
-    cmd = [exe, "render", SCENE, "-o", out, "--spp", str(spp), "--resolution", f"{res}x{res}"]
+    cmd = [exe, "render", SCENE, "-o", out, "--spp", str(spp), "--resolution", f"{res}x{res}", *extra]
     if threads:
         cmd += ["--threads", str(threads)]
     t = time.perf_counter()
@@ -141,12 +149,14 @@ def main():
 
     tmp = tempfile.mkdtemp(prefix="mitsuba-compare-")
     ny_out = os.path.join(tmp, "nyquist.exr")
-    times = {"nyquist": [], "nyquist (whole process)": []}
+    ny3_out = os.path.join(tmp, "nyquist-v3.exr")
+    v3 = "nyquist, mis pbrt-v3"
+    times = {"nyquist": [], "nyquist (whole process)": [], v3: []}
     images = {}
     for v in variants:
         times[f"mitsuba {v}"] = []
     for run in range(a.runs):
-        order = ["nyquist"] + variants
+        order = ["nyquist"] + variants + [v3]
         if run % 2 == 1:
             order.reverse()
         for who in order:
@@ -154,6 +164,10 @@ def main():
                 r, w = run_nyquist(a.nyquist, ny_out, a.spp, a.resolution, a.threads)
                 times["nyquist"].append(r)
                 times["nyquist (whole process)"].append(w)
+            elif who == v3:
+                r, _ = run_nyquist(a.nyquist, ny3_out, a.spp, a.resolution, a.threads,
+                                   ["--set", "integrator.mis=pbrt-v3"])
+                times[v3].append(r)
             else:
                 mi.set_variant(who)
                 t = time.perf_counter()
@@ -165,6 +179,7 @@ def main():
 
     mi.set_variant(variants[0] if variants else "scalar_rgb")
     ny = np.array(mi.Bitmap(ny_out))[:, :, :3].astype(np.float64)
+    images[v3] = np.array(mi.Bitmap(ny3_out))
     print(f"\nscenes/simple-open.pbrt: {a.resolution}x{a.resolution}, {a.spp} spp, independent sampler, "
           f"path depth {a.maxdepth}, box filter, {threads} thread(s); Mitsuba {mi.__version__}; {a.runs} run(s)\n")
     print("| renderer | render s, median (min-max) | ratio to nyquist (median) |")
@@ -182,7 +197,8 @@ def main():
         m = img.mean()
         d = m / ny_mean - 1.0
         ok &= abs(d) <= a.tolerance
-        print(f"| mitsuba {v} | {img[..., 0].mean():.5f} | {img[..., 1].mean():.5f} | {img[..., 2].mean():.5f} | {m:.5f} | {d * 100:+.2f} % |")
+        who = v if v == v3 else f"mitsuba {v}"
+        print(f"| {who} | {img[..., 0].mean():.5f} | {img[..., 1].mean():.5f} | {img[..., 2].mean():.5f} | {m:.5f} | {d * 100:+.2f} % |")
     print(f"\nimages agree (means within {a.tolerance * 100:.1f} %): {'yes' if ok else 'NO'}")
     sys.exit(0 if ok else 1)
 

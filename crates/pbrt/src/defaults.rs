@@ -11,7 +11,10 @@
 //! pbrt-v4 (`src/pbrt/scene.cpp`, `options.h` of the public source): film
 //! `rgb` 1280×720 `pbrt.exr`, sampler `zsobol` (16), filter `gaussian`
 //! (radius 1.5, sigma 0.5), integrator `volpath` (maxdepth 5), default
-//! material `diffuse` (reflectance 0.5).
+//! material `diffuse` (reflectance 0.5); its path tracers (`path`,
+//! `volpath`, `simplepath`, `simplevolpath`) pair light and BSDF samples
+//! and play Russian roulette as pbrt-v4 does (nyquist's `"string mis"` and
+//! `"string roulette"` `"pbrt-v4"`, see [`complete_integrator`]).
 
 use nyquist_scene::params::{ParamData, ParamSet};
 use nyquist_scene::scene_desc::NamedDesc;
@@ -117,7 +120,37 @@ pub fn integrator(version: PbrtVersion) -> NamedDesc {
                 .with("strategy", ParamData::Str(vec!["all".into()])),
         ),
         PbrtVersion::V3 => named("path", ParamSet::new().with("maxdepth", int(5))),
-        PbrtVersion::V4 => named("volpath", ParamSet::new().with("maxdepth", int(5))),
+        PbrtVersion::V4 => {
+            let mut i = named("volpath", ParamSet::new().with("maxdepth", int(5)));
+            complete_integrator(version, &mut i);
+            i
+        }
+    }
+}
+
+/// Adds pbrt-v4's path-tracing rules to a pbrt-v4 file's path tracer
+/// (`path`, `volpath`, `simplepath`, `simplevolpath`) where the file does
+/// not choose them: `"string mis" "pbrt-v4"` (the continuation ray is the
+/// BSDF side of next-event estimation's MIS) and `"string roulette"
+/// "pbrt-v4"` (Russian roulette after the first bounce). Other versions and
+/// integrators: nothing.
+pub fn complete_integrator(version: PbrtVersion, integrator: &mut NamedDesc) {
+    if version != PbrtVersion::V4
+        || !matches!(
+            integrator.kind.as_str(),
+            "path" | "volpath" | "simplepath" | "simplevolpath"
+        )
+    {
+        return;
+    }
+    for name in ["mis", "roulette"] {
+        if !integrator.params.contains(name) {
+            integrator.params.add(nyquist_scene::params::Param::new(
+                name,
+                ParamData::Str(vec!["pbrt-v4".into()]),
+                None,
+            ));
+        }
     }
 }
 

@@ -1682,7 +1682,9 @@ impl<'o> Parser<'o> {
         } else {
             self.scene.filter = defaults::filter(v);
         }
-        if !self.seen.integrator {
+        if self.seen.integrator {
+            defaults::complete_integrator(v, &mut self.scene.integrator);
+        } else {
             self.scene.integrator = defaults::integrator(v);
         }
         self.scene.warnings = self.warnings.iter().map(|w| w.to_string()).collect();

@@ -611,6 +611,33 @@ fn pbrt_v4_defaults() {
 }
 
 #[test]
+fn pbrt_v4_path_tracers_get_pbrt_v4_mis_and_roulette() {
+    let v4 = |s: &str| Some(ParamData::Str(vec![s.into()]));
+    for integrator in ["", "Integrator \"path\"\n", "Integrator \"volpath\"\n"] {
+        let s = parse_as(&format!("{integrator}WorldBegin\n"), Some(PbrtVersion::V4)).scene;
+        assert_eq!(param(&s.integrator, "mis"), v4("pbrt-v4"), "{integrator}");
+        assert_eq!(
+            param(&s.integrator, "roulette"),
+            v4("pbrt-v4"),
+            "{integrator}"
+        );
+    }
+    // The file's own choice stands.
+    let s = parse_as(
+        "Integrator \"path\" \"string mis\" \"pbrt-v3\"\nWorldBegin\n",
+        Some(PbrtVersion::V4),
+    )
+    .scene;
+    assert_eq!(param(&s.integrator, "mis"), v4("pbrt-v3"));
+    assert_eq!(param(&s.integrator, "roulette"), v4("pbrt-v4"));
+    // pbrt-v3 files, and other integrators, are left alone.
+    let s = parse_as("Integrator \"path\"\nWorldBegin\n", Some(PbrtVersion::V3)).scene;
+    assert!(!s.integrator.params.contains("mis"));
+    let s = parse_as("Integrator \"bdpt\"\nWorldBegin\n", Some(PbrtVersion::V4)).scene;
+    assert!(!s.integrator.params.contains("mis"));
+}
+
+#[test]
 fn pbrt_v4_light_units_attributes_and_media() {
     let p = parse_as(
         "MakeNamedMedium \"smoke\" \"string type\" \"homogeneous\" \"rgb sigma_a\" [1 2 3]

@@ -51,7 +51,7 @@ mod volpath;
 mod whitted;
 
 pub use direct_lighting::{DirectLighting, LightStrategy, SampleLayout};
-pub use path::PathIntegrator;
+pub use path::{DirectMis, PathIntegrator, Roulette};
 pub use volpath::VolPathIntegrator;
 pub use whitted::Whitted;
 
@@ -137,6 +137,16 @@ const RRTHRESHOLD: FloatParam = FloatParam::new(
     1.0,
     "roulette when the throughput's max component is below this",
 );
+const MIS: StrParam = StrParam::new(
+    "mis",
+    "pbrt-v3",
+    "nyquist: how light and BSDF samples share direct light: pbrt-v3 (each light sample has a BSDF sample of its own) or pbrt-v4 (the continuation ray is the BSDF sample, as in pbrt-v4 and Mitsuba 3); pbrt-v4 files default to pbrt-v4; with participating media volpath pairs as pbrt-v3",
+);
+const ROULETTE: StrParam = StrParam::new(
+    "roulette",
+    "pbrt-v3",
+    "nyquist: Russian roulette as pbrt-v3 (after 3 bounces, below rrthreshold, ending with probability at least 0.05) or pbrt-v4 (after 1 bounce, below 1); pbrt-v4 files default to pbrt-v4",
+);
 const LIGHTSAMPLER: ParamDoc = ParamDoc::optional(
     "lightsampler",
     "string",
@@ -179,6 +189,8 @@ static INTEGRATOR_INFOS: &[ComponentInfo] = &[
             LIGHTSAMPLESTRATEGY,
             LIGHTSAMPLER,
             REGULARIZE.decl(),
+            MIS.decl(),
+            ROULETTE.decl(),
         ],
     },
     ComponentInfo {
@@ -190,6 +202,8 @@ static INTEGRATOR_INFOS: &[ComponentInfo] = &[
             REGULARIZE.decl(),
             SAMPLELIGHTS.decl(),
             SAMPLEBSDF.decl(),
+            MIS.decl(),
+            ROULETTE.decl(),
         ],
     },
 ];
@@ -223,6 +237,36 @@ fn light_strategy(
                 format!("unknown light sample strategy \"{name}\" (uniform, power, spatial, bvh)"),
             ))
         })
+}
+
+/// The `mis` and `roulette` choices of a path integrator (`rrthreshold`
+/// belongs to pbrt-v3's roulette).
+fn path_rules(
+    p: &nyquist_scene::params::ParamSet,
+    rr_threshold: f32,
+) -> Result<(DirectMis, Roulette), RenderError> {
+    let mis_name = MIS.read(p)?;
+    let mis = DirectMis::from_name(&mis_name).ok_or_else(|| {
+        RenderError::from(p.error_at(
+            MIS.name,
+            format!("unknown \"mis\" \"{mis_name}\" (pbrt-v3 or pbrt-v4)"),
+        ))
+    })?;
+    let roulette = match ROULETTE.read(p)?.as_str() {
+        "pbrt-v3" | "v3" => Roulette::PbrtV3 {
+            threshold: rr_threshold,
+        },
+        "pbrt-v4" | "v4" => Roulette::PbrtV4,
+        other => {
+            return Err(p
+                .error_at(
+                    ROULETTE.name,
+                    format!("unknown \"roulette\" \"{other}\" (pbrt-v3 or pbrt-v4)"),
+                )
+                .into());
+        }
+    };
+    Ok((mis, roulette))
 }
 
 fn max_depth(desc: &NamedDesc, decl: &IntParam) -> Result<u32, RenderError> {
@@ -275,8 +319,11 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
         "whitted" => Box::new(Whitted::new(max_depth(desc, &MAXDEPTH)?)),
         "path" => {
             let _ = REGULARIZE.read(p)?;
-            let mut path =
-                PathIntegrator::new(max_depth(desc, &PATH_MAXDEPTH)?, RRTHRESHOLD.read(p)?);
+            let rr_threshold = RRTHRESHOLD.read(p)?;
+            let (mis, roulette) = path_rules(p, rr_threshold)?;
+            let mut path = PathIntegrator::new(max_depth(desc, &PATH_MAXDEPTH)?, rr_threshold)
+                .with_mis(mis)
+                .with_roulette(roulette);
             if let Some(strategy) = light_strategy(p)? {
                 path = path.with_light_strategy(strategy);
             }
@@ -286,7 +333,9 @@ pub fn create_integrator(desc: &NamedDesc) -> Result<Box<dyn Integrator>, Render
             let _ = SAMPLELIGHTS.read(p)?;
             let _ = SAMPLEBSDF.read(p)?;
             let _ = REGULARIZE.read(p)?;
-            let mut v = VolPathIntegrator::new(max_depth(desc, &PATH_MAXDEPTH)?);
+            let (mis, roulette) = path_rules(p, 1.0)?;
+            let mut v = VolPathIntegrator::new(max_depth(desc, &PATH_MAXDEPTH)?)
+                .with_path_rules(mis, roulette);
             if let Some(strategy) = light_strategy(p)? {
                 v = v.with_light_strategy(strategy);
             }
@@ -638,6 +687,25 @@ mod tests {
                 .to_string()
                 .contains("unknown parameter \"integer maxdepht\"")
         );
+        for (name, value, message) in [
+            (
+                "mis",
+                "pbrt-v5",
+                "unknown \"mis\" \"pbrt-v5\" (pbrt-v3 or pbrt-v4)",
+            ),
+            (
+                "roulette",
+                "always",
+                "unknown \"roulette\" \"always\" (pbrt-v3 or pbrt-v4)",
+            ),
+        ] {
+            for kind in ["path", "volpath"] {
+                let d = NamedDesc::new(kind)
+                    .with_params(ParamSet::new().with(name, ParamData::Str(vec![value.into()])));
+                let e = create_integrator(&d).unwrap_err().to_string();
+                assert!(e.contains(message), "{kind}: {e}");
+            }
+        }
         assert!(
             create_integrator(&NamedDesc::new("bdpt"))
                 .unwrap_err()

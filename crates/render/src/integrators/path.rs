@@ -1,12 +1,67 @@
 //! The path tracer (pbrt-v3's `path`).
 
+use glam::Vec3;
 use nyquist_sampling::Sampler;
-use nyquist_scene::{Ray, RayDifferential, Rgb};
+use nyquist_scene::{Ray, RayDifferential, Rgb, SurfaceInteraction};
 
-use super::{Integrator, MAX_PASS_THROUGH, RayCounts, escaped, sample_one_light};
-use crate::bxdf::flags;
+use super::{
+    Integrator, MAX_PASS_THROUGH, RayCounts, escaped, power_heuristic, sample_one_light, unoccluded,
+};
+use crate::bxdf::{Bsdf, BsdfSample, flags};
 use crate::lights::{LightSampler, LightStrategyKind};
 use crate::scene::Scene;
+
+/// How a path vertex's light sample and BSDF sampling share the direct
+/// light (`"string mis"`; both weigh by the power heuristic).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DirectMis {
+    /// pbrt-v3's `EstimateDirect`: each light sample has a BSDF sample of
+    /// its own, and a ray is traced for it when it points at the light; the
+    /// path continues with a third sample.
+    PbrtV3,
+    /// pbrt-v4's and Mitsuba 3's: the path's continuation ray is the BSDF
+    /// sample, and emission it finds is weighted against the density with
+    /// which the previous vertex's light sample could have found it.
+    PbrtV4,
+}
+
+impl DirectMis {
+    /// From its parameter value (`pbrt-v3`/`v3`, `pbrt-v4`/`v4`).
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "pbrt-v3" | "v3" => Some(DirectMis::PbrtV3),
+            "pbrt-v4" | "v4" => Some(DirectMis::PbrtV4),
+            _ => None,
+        }
+    }
+}
+
+/// When a path may end early (`"string roulette"`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Roulette {
+    /// pbrt-v3's: after 3 bounces, when the throughput's largest component
+    /// `m` is below the threshold, end with probability `max(0.05, 1 − m)`.
+    PbrtV3 {
+        /// `rrthreshold`.
+        threshold: f32,
+    },
+    /// pbrt-v4's: after 1 bounce, when `m` (of the throughput times the
+    /// squared relative index of refraction of the transmissions so far) is
+    /// below 1, end with probability `1 − m`.
+    PbrtV4,
+}
+
+/// What a path vertex samples for its BSDF-side MIS under [`DirectMis::PbrtV4`]:
+/// the density of the continuation direction and where it left from.
+#[derive(Clone, Copy)]
+struct PrevVertex {
+    /// The vertex (for the light selection's probability).
+    p: Vec3,
+    /// The continuation ray's (offset) origin (for the light's density).
+    o: Vec3,
+    /// The BSDF's density of the continuation direction.
+    pdf: f32,
+}
 
 /// Unidirectional path tracing: at each vertex, next-event estimation of
 /// one light (MIS with the BSDF) chosen by the light strategy
@@ -21,7 +76,8 @@ use crate::scene::Scene;
 #[derive(Debug)]
 pub struct PathIntegrator {
     max_depth: u32,
-    rr_threshold: f32,
+    mis: DirectMis,
+    roulette: Roulette,
     /// The requested strategy; `None`: [`LightStrategyKind::automatic`].
     strategy: Option<LightStrategyKind>,
     /// Built in `preprocess` for the scene.
@@ -30,13 +86,29 @@ pub struct PathIntegrator {
 
 impl PathIntegrator {
     /// `maxdepth` and `rrthreshold`, with the automatic light selection.
+    /// pbrt-v3's path tracer: [`DirectMis::PbrtV3`] and [`Roulette::PbrtV3`].
     pub fn new(max_depth: u32, rr_threshold: f32) -> Self {
         PathIntegrator {
             max_depth,
-            rr_threshold,
+            mis: DirectMis::PbrtV3,
+            roulette: Roulette::PbrtV3 {
+                threshold: rr_threshold,
+            },
             strategy: None,
             lights: None,
         }
+    }
+
+    /// With the pairing of light and BSDF samples `mis`.
+    pub fn with_mis(mut self, mis: DirectMis) -> Self {
+        self.mis = mis;
+        self
+    }
+
+    /// With the Russian roulette rule `roulette`.
+    pub fn with_roulette(mut self, roulette: Roulette) -> Self {
+        self.roulette = roulette;
+        self
     }
 
     /// The light sampler built by `preprocess`.
@@ -72,12 +144,6 @@ impl Integrator for PathIntegrator {
         sampler: &mut dyn Sampler,
         counts: &mut RayCounts,
     ) -> Rgb {
-        let mut l = Rgb::BLACK;
-        let mut beta = Rgb::WHITE;
-        let mut ray = *ray;
-        let mut specular = false;
-        let mut bounces = 0u32;
-        let mut passes = 0u32;
         let uniform;
         let lights = match &self.lights {
             Some(l) => l,
@@ -86,6 +152,32 @@ impl Integrator for PathIntegrator {
                 &uniform
             }
         };
+        match self.mis {
+            DirectMis::PbrtV3 => self.li_pbrt_v3(ray, rd, scene, lights, sampler, counts),
+            DirectMis::PbrtV4 => self.li_pbrt_v4(ray, rd, scene, lights, sampler, counts),
+        }
+    }
+}
+
+impl PathIntegrator {
+    /// [`DirectMis::PbrtV3`]: emission only at the camera vertex and after
+    /// specular bounces, since every other vertex's light sample and its own
+    /// BSDF sample account for it.
+    fn li_pbrt_v3(
+        &self,
+        ray: &Ray,
+        rd: Option<&RayDifferential>,
+        scene: &Scene,
+        lights: &LightSampler,
+        sampler: &mut dyn Sampler,
+        counts: &mut RayCounts,
+    ) -> Rgb {
+        let mut l = Rgb::BLACK;
+        let mut beta = Rgb::WHITE;
+        let mut ray = *ray;
+        let mut specular = false;
+        let mut bounces = 0u32;
+        let mut passes = 0u32;
         loop {
             let hit = scene.intersect(&ray);
             if bounces == 0 || specular {
@@ -132,15 +224,9 @@ impl Integrator for PathIntegrator {
             ray = si.spawn_ray(bs.wi);
             counts.secondary += 1;
             bounces += 1;
-            if bounces > 3 {
-                let m = beta.max_component();
-                if m < self.rr_threshold {
-                    let q = (1.0 - m).max(0.05);
-                    if sampler.get_1d() < q {
-                        break;
-                    }
-                    beta = beta / (1.0 - q);
-                }
+            match self.survive_roulette(beta, 1.0, bounces, sampler) {
+                Some(b) => beta = b,
+                None => break,
             }
             if beta.is_black() {
                 break;
@@ -148,4 +234,207 @@ impl Integrator for PathIntegrator {
         }
         l
     }
+
+    /// [`DirectMis::PbrtV4`]: emission found by the continuation ray is
+    /// weighted by the power heuristic against the light sample of the
+    /// vertex it left (the camera vertex and specular bounces: weight 1).
+    /// Sample use per vertex: `get_1d` (light choice) and `get_2d` (light
+    /// position) when the BSDF has a non-specular lobe, then `get_1d` and
+    /// `get_2d` (the BSDF sample), then `get_1d` for the roulette, as pbrt-v4.
+    fn li_pbrt_v4(
+        &self,
+        ray: &Ray,
+        rd: Option<&RayDifferential>,
+        scene: &Scene,
+        lights: &LightSampler,
+        sampler: &mut dyn Sampler,
+        counts: &mut RayCounts,
+    ) -> Rgb {
+        let mut l = Rgb::BLACK;
+        let mut beta = Rgb::WHITE;
+        let mut eta_scale = 1.0f32;
+        let mut ray = *ray;
+        // None at the camera vertex and after specular bounces.
+        let mut prev: Option<PrevVertex> = None;
+        let mut bounces = 0u32;
+        let mut passes = 0u32;
+        // The emission `le` of light `i` found along the ray, MIS-weighted.
+        let weighted = |le: Rgb, i: usize, d: Vec3, prev: &Option<PrevVertex>| -> Rgb {
+            match prev {
+                None => le,
+                Some(v) => {
+                    let p_l = lights.pmf(v.p, i) * scene.lights[i].pdf_li(v.o, d);
+                    le * power_heuristic(1.0, v.pdf, 1.0, p_l)
+                }
+            }
+        };
+        loop {
+            let hit = scene.intersect(&ray);
+            let Some(si) = &hit else {
+                for &i in &scene.infinite_lights {
+                    let le = scene.lights[i].le(ray.d);
+                    if !le.is_black() {
+                        l += beta * weighted(le, i, ray.d, &prev);
+                    }
+                }
+                break;
+            };
+            if let Some(i) = scene.area_light_index(si) {
+                let le = scene.lights[i].l_emit(si.n, si.wo);
+                if !le.is_black() {
+                    l += beta * weighted(le, i, ray.d, &prev);
+                }
+            }
+            // pbrt-v4 passes through surfaces without a BSDF even at the
+            // last depth.
+            if bounces >= self.max_depth && !scene.is_pass_through(si) {
+                break;
+            }
+            let bsdf = scene.bsdf(si, if bounces == 0 { rd } else { None });
+            let Some(bsdf) = &bsdf else {
+                passes += 1;
+                if passes > MAX_PASS_THROUGH {
+                    break;
+                }
+                ray = si.spawn_ray(ray.d);
+                counts.secondary += 1;
+                continue;
+            };
+            let wo = si.wo;
+            if bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
+                l += beta * light_sample_v4(si, bsdf, wo, scene, lights, sampler, counts);
+            }
+            let uc = sampler.get_1d();
+            let u = sampler.get_2d();
+            let bs = if bsdf.wants_uc() {
+                bsdf.sample(wo, uc, u, flags::ALL)
+            } else {
+                bsdf.sample_f(wo, u, flags::ALL)
+            };
+            let Some(bs) = bs else {
+                break;
+            };
+            if bs.f.is_black() || bs.pdf == 0.0 {
+                break;
+            }
+            let ns = bsdf.shading_normal();
+            beta *= bs.f * (bs.wi.dot(ns).abs() / bs.pdf);
+            eta_scale *= transmission_eta_scale(bsdf, &bs, wo);
+            ray = si.spawn_ray(bs.wi);
+            prev = (bs.sampled & flags::SPECULAR == 0).then(|| PrevVertex {
+                p: si.p,
+                o: ray.o,
+                // A layered sample's density is only proportional: MIS uses the BSDF's.
+                pdf: if bs.proportional {
+                    bsdf.pdf(wo, bs.wi, flags::ALL)
+                } else {
+                    bs.pdf
+                },
+            });
+            counts.secondary += 1;
+            bounces += 1;
+            match self.survive_roulette(beta, eta_scale, bounces, sampler) {
+                Some(b) => beta = b,
+                None => break,
+            }
+            if beta.is_black() {
+                break;
+            }
+        }
+        l
+    }
+
+    /// Russian roulette after `bounces` bounces with throughput `beta` (and
+    /// `eta_scale`, the squared relative indices of refraction crossed): the
+    /// throughput to go on with, or `None` if the path ends here.
+    #[inline]
+    fn survive_roulette(
+        &self,
+        beta: Rgb,
+        eta_scale: f32,
+        bounces: u32,
+        sampler: &mut dyn Sampler,
+    ) -> Option<Rgb> {
+        let q = match self.roulette {
+            Roulette::PbrtV3 { threshold } => {
+                if bounces <= 3 {
+                    return Some(beta);
+                }
+                let m = beta.max_component();
+                if m >= threshold {
+                    return Some(beta);
+                }
+                (1.0 - m).max(0.05)
+            }
+            Roulette::PbrtV4 => {
+                if bounces <= 1 {
+                    return Some(beta);
+                }
+                let m = beta.max_component() * eta_scale;
+                if m >= 1.0 {
+                    return Some(beta);
+                }
+                (1.0 - m).max(0.0)
+            }
+        };
+        if sampler.get_1d() < q {
+            None
+        } else {
+            Some(beta / (1.0 - q))
+        }
+    }
+}
+
+/// pbrt-v4's factor of a transmission to the roulette's scale: the squared
+/// relative index of refraction (η² entering, 1/η² leaving); 1 otherwise.
+fn transmission_eta_scale(bsdf: &Bsdf, bs: &BsdfSample, wo: Vec3) -> f32 {
+    if bs.sampled & flags::TRANSMISSION == 0 {
+        return 1.0;
+    }
+    match bsdf.eta() {
+        Some(eta) if eta > 0.0 => {
+            if wo.dot(bsdf.shading_normal()) > 0.0 {
+                eta * eta
+            } else {
+                1.0 / (eta * eta)
+            }
+        }
+        _ => 1.0,
+    }
+}
+
+/// [`DirectMis::PbrtV4`]'s light sample at `si`: a light chosen by `lights`
+/// (`get_1d`), a point on it (`get_2d`), weighted by the power heuristic
+/// against the BSDF's density of sampling the same direction.
+fn light_sample_v4(
+    si: &SurfaceInteraction,
+    bsdf: &Bsdf,
+    wo: Vec3,
+    scene: &Scene,
+    lights: &LightSampler,
+    sampler: &mut dyn Sampler,
+    counts: &mut RayCounts,
+) -> Rgb {
+    let u = sampler.get_1d();
+    let ul = sampler.get_2d();
+    let Some((i, inv_pmf)) = lights.sample(si.p, u) else {
+        return Rgb::BLACK;
+    };
+    let light = scene.lights[i].as_ref();
+    let Some(ls) = light.sample_li(si.p, ul) else {
+        return Rgb::BLACK;
+    };
+    if ls.pdf == 0.0 || ls.li.is_black() {
+        return Rgb::BLACK;
+    }
+    let f = bsdf.f(wo, ls.wi, flags::ALL) * ls.wi.dot(bsdf.shading_normal()).abs();
+    if f.is_black() || !unoccluded(si, ls.wi, &ls.vis, scene, counts) {
+        return Rgb::BLACK;
+    }
+    if light.is_delta() {
+        return f * ls.li * (inv_pmf / ls.pdf);
+    }
+    let p_l = ls.pdf / inv_pmf;
+    let w = power_heuristic(1.0, p_l, 1.0, bsdf.pdf(wo, ls.wi, flags::ALL));
+    f * ls.li * (w / p_l)
 }

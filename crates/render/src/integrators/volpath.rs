@@ -23,7 +23,10 @@ use glam::Vec3;
 use nyquist_sampling::Sampler;
 use nyquist_scene::{Ray, RayDifferential, Rgb, SurfaceInteraction};
 
-use super::{Integrator, MAX_PASS_THROUGH, PathIntegrator, RayCounts, escaped, power_heuristic};
+use super::{
+    DirectMis, Integrator, MAX_PASS_THROUGH, PathIntegrator, RayCounts, Roulette, escaped,
+    power_heuristic,
+};
 use crate::bxdf::{Bsdf, flags, hg_p, sample_hg};
 use crate::lights::{LightSampler, LightStrategyKind, Visibility};
 use crate::scene::Scene;
@@ -42,6 +45,13 @@ impl VolPathIntegrator {
             max_depth,
             path: PathIntegrator::new(max_depth, 1.0),
         }
+    }
+
+    /// With the path tracer's pairing of light and BSDF samples and its
+    /// roulette (for scenes without media, which the path tracer renders).
+    pub fn with_path_rules(mut self, mis: DirectMis, roulette: Roulette) -> Self {
+        self.path = self.path.with_mis(mis).with_roulette(roulette);
+        self
     }
 
     /// With the light-selection strategy `strategy` (else the automatic one,

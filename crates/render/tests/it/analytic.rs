@@ -48,6 +48,64 @@ fn white_furnace_path_tracer_returns_emission_over_one_minus_albedo() {
 }
 
 #[test]
+fn white_furnace_path_tracer_with_pbrt_v4_rules_returns_emission_over_one_minus_albedo() {
+    // Every hit is on the light: each vertex's light sample and the
+    // continuation ray's emission share it by MIS, weights summing to 1.
+    let mut b = furnace("path", 0.5, 1.0);
+    b.integrator(
+        "path",
+        params(&[
+            ("maxdepth", int(100)),
+            ("mis", string("pbrt-v4")),
+            ("roulette", string("pbrt-v4")),
+        ]),
+    );
+    let scene = Scene::build(&b.build()).unwrap();
+    let r = render(&scene, &RenderOptions::default()).unwrap();
+    let m = common::mean(&r.image);
+    assert!((m - 2.0).abs() < 0.02 * 2.0, "furnace mean {m}, expected 2");
+}
+
+/// A diffuse sphere of albedo `a` filling the view under a uniform infinite
+/// light of radiance 1: a convex surface sees the whole sky, so it reflects
+/// exactly `a` in every pixel. Tolerance: four standard errors of the image
+/// mean, estimated from the spread of the pixels (which all have mean `a`).
+#[test]
+fn sphere_under_a_uniform_sky_reflects_its_albedo_with_either_mis() {
+    let a = 0.6;
+    for mis in ["pbrt-v3", "pbrt-v4"] {
+        let mut b = SceneBuilder::new();
+        b.film(16, 16)
+            .look_at(Vec3::new(0.0, 0.0, -1.5), Vec3::ZERO, Vec3::Y)
+            .perspective(20.0);
+        b.sampler("random", params(&[("pixelsamples", int(64))]));
+        b.integrator(
+            "path",
+            params(&[("maxdepth", int(5)), ("mis", string(mis))]),
+        );
+        b.light(
+            "infinite",
+            params(&[("L", rgb(1.0, 1.0, 1.0))]),
+            Transform::IDENTITY,
+        );
+        let m = b.material("matte", params(&[("Kd", rgb(a, a, a))]));
+        b.shape("sphere", params(&[]), Transform::IDENTITY, m);
+        let scene = Scene::build(&b.build()).unwrap();
+        let r = render(&scene, &RenderOptions::default()).unwrap();
+        let values: Vec<f64> = r.image.pixels.iter().map(|p| p[1] as f64).collect();
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+        let se = (var / n).sqrt();
+        assert!(se < 0.01, "{mis}: standard error {se}");
+        assert!(
+            (mean - a).abs() < 4.0 * se,
+            "{mis}: mean {mean} ± {se}, expected {a}"
+        );
+    }
+}
+
+#[test]
 fn white_furnace_direct_lighting_returns_one_bounce() {
     // Emission plus one bounce of the enclosing emitter: Le (1 + a) = 1.5, for
     // light sampling and BSDF sampling combined by MIS.
@@ -134,7 +192,7 @@ fn disk_irradiance(l: f64, r: f64, h: f64, d: f64) -> f64 {
 
 #[test]
 fn disk_light_irradiance_on_a_plane_matches_the_closed_form() {
-    disk_irradiance_test("directlighting", 1024);
+    disk_irradiance_test("directlighting", &[], 1024);
 }
 
 #[test]
@@ -142,10 +200,23 @@ fn path_tracer_reproduces_the_disk_irradiance() {
     // Nothing else reflects (the disk is black): the path tracer's next-event
     // estimation with MIS must give the same closed form (one light sample
     // per camera sample, hence 4x the samples).
-    disk_irradiance_test("path", 4096);
+    disk_irradiance_test("path", &[], 4096);
 }
 
-fn disk_irradiance_test(integrator: &str, spp: i64) {
+#[test]
+fn path_tracer_with_pbrt_v4_mis_reproduces_the_disk_irradiance() {
+    // The continuation ray is the BSDF side of MIS: emission it finds is
+    // weighted against the light sample's density.
+    for roulette in ["pbrt-v3", "pbrt-v4"] {
+        disk_irradiance_test(
+            "path",
+            &[("mis", string("pbrt-v4")), ("roulette", string(roulette))],
+            4096,
+        );
+    }
+}
+
+fn disk_irradiance_test(integrator: &str, extra: &[(&str, ParamData)], spp: i64) {
     let (h, radius) = (2.0f64, 1.0f64);
     let half = 3.0f64;
     let n = 24u32;
@@ -160,7 +231,7 @@ fn disk_irradiance_test(integrator: &str, spp: i64) {
         )]),
     );
     b.sampler("random", params(&[("pixelsamples", int(spp))]));
-    b.integrator(integrator, params(&[]));
+    b.integrator(integrator, params(extra));
     let white = b.material("matte", params(&[("Kd", rgb(1.0, 1.0, 1.0))]));
     b.shape(
         "trianglemesh",
