@@ -268,6 +268,8 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
     let camera_ref = camera.as_ref();
     let proto_ref = &prototype;
     let diff_scale = (1.0 / (spp as f32).sqrt()).max(0.125);
+    // Without filtering textures the camera rays' differentials are not needed.
+    let differentials = scene.uses_differentials();
 
     let render_tile = |tile: &PixelBounds| -> Option<TileOut<'_>> {
         if cancelled() {
@@ -293,13 +295,27 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
                     let cs = sampler.camera_sample();
                     let p_film = [px as f32 + cs.film[0], py as f32 + cs.film[1]];
                     out.samples += 1;
-                    let Some((ray, rd)) = camera_ref.generate_ray(p_film, cs.lens, cs.time) else {
-                        continue;
+                    let (ray, rd) = if differentials {
+                        let Some((ray, rd)) = camera_ref.generate_ray(p_film, cs.lens, cs.time)
+                        else {
+                            continue;
+                        };
+                        (ray, Some(rd.scaled(&ray, diff_scale)))
+                    } else {
+                        let Some(ray) = camera_ref.generate_ray_only(p_film, cs.lens, cs.time)
+                        else {
+                            continue;
+                        };
+                        (ray, None)
                     };
-                    let rd = rd.scaled(&ray, diff_scale);
                     out.rays.camera += 1;
-                    let mut l =
-                        integrator_ref.li(&ray, Some(&rd), scene, sampler.as_mut(), &mut out.rays);
+                    let mut l = integrator_ref.li(
+                        &ray,
+                        rd.as_ref(),
+                        scene,
+                        sampler.as_mut(),
+                        &mut out.rays,
+                    );
                     if !l.is_finite() {
                         out.discarded += 1;
                         continue;

@@ -44,6 +44,8 @@ pub struct Scene {
     pub bvh: Bvh,
     shape_material: Vec<u32>,
     materials: Vec<Arc<dyn Material>>,
+    /// Per material: [`Material::uses_differentials`].
+    material_differentials: Vec<bool>,
     /// All lights: `LightSource`s first, then one per area-light shape part.
     pub lights: Vec<Arc<dyn Light>>,
     /// Indices into `lights` of infinite lights.
@@ -244,6 +246,7 @@ impl Scene {
             shapes,
             bvh,
             shape_material,
+            material_differentials: materials.iter().map(|m| m.uses_differentials()).collect(),
             materials,
             lights,
             infinite_lights,
@@ -327,9 +330,19 @@ impl Scene {
     /// filtered with the footprint of `rd` when given.
     #[inline]
     pub fn bsdf(&self, si: &SurfaceInteraction, rd: Option<&RayDifferential>) -> Option<Bsdf> {
-        let m = &self.materials[self.shape_material[si.shape_id as usize] as usize];
-        let ctx = TextureEvalContext::with_differentials(si, rd);
-        m.bsdf(si, &ctx)
+        let i = self.shape_material[si.shape_id as usize] as usize;
+        let ctx = if self.material_differentials[i] {
+            TextureEvalContext::with_differentials(si, rd)
+        } else {
+            TextureEvalContext::from_interaction(si)
+        };
+        self.materials[i].bsdf(si, &ctx)
+    }
+
+    /// True if some material's BSDF depends on texture differentials (so
+    /// camera rays need theirs).
+    pub fn uses_differentials(&self) -> bool {
+        self.material_differentials.iter().any(|&d| d)
     }
 
     /// Index into [`Scene::lights`] of the area light of the hit surface.

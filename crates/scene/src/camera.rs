@@ -24,6 +24,12 @@ pub trait Camera: Send + Sync {
         lens: [f32; 2],
         time: f32,
     ) -> Option<(Ray, RayDifferential)>;
+
+    /// The ray of [`Camera::generate_ray`] (the same bits) without its
+    /// differentials, for scenes whose textures do not filter.
+    fn generate_ray_only(&self, film: [f32; 2], lens: [f32; 2], time: f32) -> Option<Ray> {
+        self.generate_ray(film, lens, time).map(|(ray, _)| ray)
+    }
 }
 
 /// What perspective and orthographic cameras share: the raster-to-screen
@@ -142,6 +148,14 @@ impl Camera for PerspectiveCamera {
                 ry_d: ry.d,
             },
         ))
+    }
+
+    fn generate_ray_only(&self, film: [f32; 2], lens: [f32; 2], time: f32) -> Option<Ray> {
+        let p = &self.proj;
+        let d = self.camera_dir(p.screen(film));
+        let (o, d) = p.through_lens(Vec3::ZERO, d, lens);
+        let ray = p.to_world(o, d.normalize(), p.time(time));
+        ray.d.is_finite().then_some(ray)
     }
 }
 

@@ -32,4 +32,7 @@ impl Material for Diffuse {
         }
         Some(b)
     }
+    fn uses_differentials(&self) -> bool {
+        self.reflectance.constant_value().is_none()
+    }
 }

@@ -55,4 +55,7 @@ impl Material for Matte {
         }
         Some(b)
     }
+    fn uses_differentials(&self) -> bool {
+        self.kd.constant_value().is_none() || self.sigma.constant_value().is_none()
+    }
 }

@@ -102,6 +102,11 @@ pub trait Material: Send + Sync + std::fmt::Debug {
     fn is_interface(&self) -> bool {
         false
     }
+    /// False if the BSDF never depends on texture differentials (every
+    /// texture constant): the hit's differentials are then not computed.
+    fn uses_differentials(&self) -> bool {
+        true
+    }
 }
 
 /// A material with no surface (pbrt's `none`/`interface`).
@@ -114,6 +119,9 @@ impl Material for NoMaterial {
     }
     fn is_interface(&self) -> bool {
         true
+    }
+    fn uses_differentials(&self) -> bool {
+        false
     }
 }
 

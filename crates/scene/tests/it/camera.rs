@@ -153,3 +153,35 @@ fn shutter_maps_time() {
     assert_eq!(c.generate_ray([5.0, 5.0], LENS, 0.5).unwrap().0.time, 0.5);
     assert_eq!(c.generate_ray([5.0, 5.0], LENS, 0.0).unwrap().0.time, 0.25);
 }
+
+#[test]
+fn rays_without_differentials_are_the_same_rays() {
+    let xf = Transform::look_at(Vec3::new(1.0, 2.0, 3.0), Vec3::ZERO, Vec3::Y)
+        .unwrap()
+        .inverse();
+    for (kind, ps) in [
+        ("perspective", ParamSet::new()),
+        (
+            "perspective",
+            ParamSet::new()
+                .with("lensradius", ParamData::Float(vec![0.3]))
+                .with("focaldistance", ParamData::Float(vec![4.0])),
+        ),
+        ("orthographic", ParamSet::new()),
+    ] {
+        let c = create_camera(&cam(kind, ps, xf), [97, 61]).unwrap();
+        for i in 0..500u32 {
+            // Scattered film, lens and time samples.
+            let u = |k: u32| ((i * 7919 + k * 104_729) % 1000) as f32 / 1000.0;
+            let film = [u(1) * 97.0, u(2) * 61.0];
+            let (lens, time) = ([u(3), u(4)], u(5));
+            let (full, _) = c.generate_ray(film, lens, time).unwrap();
+            let only = c.generate_ray_only(film, lens, time).unwrap();
+            assert_eq!(
+                (full.o, full.d, full.t_max, full.time),
+                (only.o, only.d, only.t_max, only.time),
+                "{kind} at {film:?}"
+            );
+        }
+    }
+}
