@@ -393,6 +393,17 @@ pub struct FilmPixel {
     pub weight: f32,
 }
 
+impl FilmPixel {
+    /// Adds a sample of radiance `l` with filter weight `w`.
+    #[inline]
+    fn add(&mut self, w: f32, l: Rgb) {
+        self.sum[0] += w * l.r;
+        self.sum[1] += w * l.g;
+        self.sum[2] += w * l.b;
+        self.weight += w;
+    }
+}
+
 /// The whole film: the crop window's pixels.
 #[derive(Debug)]
 pub struct Film<'f> {
@@ -548,11 +559,25 @@ impl<'f> FilmTile<'f> {
     pub fn add_sample(&mut self, p: [f32; 2], l: Rgb) {
         let r = self.filter.radius();
         let pd = [p[0] - 0.5, p[1] - 0.5];
-        let x0 = ((pd[0] - r[0]).ceil() as i32).max(self.bounds.min[0]);
-        let x1 = ((pd[0] + r[0]).floor() as i32 + 1).min(self.bounds.max[0]);
-        let y0 = ((pd[1] - r[1]).ceil() as i32).max(self.bounds.min[1]);
-        let y1 = ((pd[1] + r[1]).floor() as i32 + 1).min(self.bounds.max[1]);
+        let x0 = ceil_i32(pd[0] - r[0]).max(self.bounds.min[0]);
+        let x1 = floor_i32(pd[0] + r[0])
+            .saturating_add(1)
+            .min(self.bounds.max[0]);
+        let y0 = ceil_i32(pd[1] - r[1]).max(self.bounds.min[1]);
+        let y1 = floor_i32(pd[1] + r[1])
+            .saturating_add(1)
+            .min(self.bounds.max[1]);
         if x0 >= x1 || y0 >= y1 {
+            return;
+        }
+        if x1 - x0 == 1 && y1 - y0 == 1 {
+            // One pixel (a box filter of radius 1/2): the same sums as below.
+            let wgt = self.filter.eval_x(x0 as f32 - pd[0]) * self.filter.eval_y(y0 as f32 - pd[1]);
+            if wgt != 0.0 {
+                let w = self.bounds.width();
+                let i = (y0 - self.bounds.min[1]) as usize * w + (x0 - self.bounds.min[0]) as usize;
+                self.pixels[i].add(wgt, l);
+            }
             return;
         }
         self.wx.clear();
@@ -573,19 +598,70 @@ impl<'f> FilmTile<'f> {
                 if wgt == 0.0 {
                     continue;
                 }
-                let px = &mut self.pixels[row + (x - self.bounds.min[0]) as usize];
-                px.sum[0] += wgt * l.r;
-                px.sum[1] += wgt * l.g;
-                px.sum[2] += wgt * l.b;
-                px.weight += wgt;
+                self.pixels[row + (x - self.bounds.min[0]) as usize].add(wgt, l);
             }
         }
+    }
+}
+
+/// `x.ceil() as i32` (saturating; NaN gives 0) without a call to libm's `ceilf`.
+#[inline]
+fn ceil_i32(x: f32) -> i32 {
+    let t = x as i32;
+    if (t as f32) < x {
+        t.saturating_add(1)
+    } else {
+        t
+    }
+}
+
+/// `x.floor() as i32` (saturating; NaN gives 0) without a call to libm's `floorf`.
+#[inline]
+fn floor_i32(x: f32) -> i32 {
+    let t = x as i32;
+    if (t as f32) > x {
+        t.saturating_sub(1)
+    } else {
+        t
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn inline_floor_and_ceil_match_libm() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            2.5e9,
+            -2.5e9,
+            f32::MAX,
+            f32::MIN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            f32::MIN_POSITIVE,
+            8_388_607.5,
+            -8_388_607.5,
+            16_777_217.0,
+        ];
+        let mut u = 0x1234_5678u32;
+        for _ in 0..10_000 {
+            u = u.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            xs.push((u as i32) as f32 / 65_536.0);
+            xs.push(f32::from_bits(u));
+        }
+        for x in xs {
+            assert_eq!(floor_i32(x), x.floor() as i32, "floor {x}");
+            assert_eq!(ceil_i32(x), x.ceil() as i32, "ceil {x}");
+        }
+    }
     use crate::filter::{BoxFilter, MitchellFilter};
 
     #[test]

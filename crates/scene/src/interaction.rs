@@ -104,15 +104,48 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     if w.dot(n) < 0.0 {
         offset = -offset;
     }
-    let mut po = p + offset;
-    for i in 0..3 {
-        if offset[i] > 0.0 {
-            po[i] = next_float_up(po[i]);
-        } else if offset[i] < 0.0 {
-            po[i] = next_float_down(po[i]);
-        }
-    }
-    po
+    let po = p + offset;
+    Vec3::new(
+        step_away(po.x, offset.x),
+        step_away(po.y, offset.y),
+        step_away(po.z, offset.z),
+    )
+}
+
+/// `v` moved to the next `f32` in the direction of `o`'s sign (kept if `o`
+/// is zero): [`next_float_up`] or [`next_float_down`], chosen without a
+/// branch (the sign of a ray's offset is unpredictable).
+#[inline(always)]
+fn step_away(v: f32, o: f32) -> f32 {
+    // Both neighbours, as the functions above compute them.
+    let bits_up = if v == 0.0 { 0 } else { v.to_bits() };
+    let up = if v >= 0.0 {
+        bits_up.wrapping_add(1)
+    } else {
+        bits_up.wrapping_sub(1)
+    };
+    let up = if v == f32::INFINITY { v.to_bits() } else { up };
+    let bits_down = if v == 0.0 {
+        (-0.0f32).to_bits()
+    } else {
+        v.to_bits()
+    };
+    let down = if v > 0.0 {
+        bits_down.wrapping_sub(1)
+    } else {
+        bits_down.wrapping_add(1)
+    };
+    let down = if v == f32::NEG_INFINITY {
+        v.to_bits()
+    } else {
+        down
+    };
+    let moved = if o > 0.0 { up } else { down };
+    f32::from_bits(if o > 0.0 || o < 0.0 {
+        moved
+    } else {
+        v.to_bits()
+    })
 }
 
 /// Fraction of a shadow ray's length kept, so that it stops just short of
@@ -163,6 +196,44 @@ impl SurfaceInteraction {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn step_away_is_next_float_up_or_down_by_the_offset_sign() {
+        let mut vs = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f32::MIN_POSITIVE,
+            -f32::MIN_POSITIVE,
+            f32::from_bits(1),
+            f32::from_bits(0x8000_0001),
+            f32::MAX,
+            f32::MIN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ];
+        let mut u = 0x9e37_79b9u32;
+        for _ in 0..20_000 {
+            u = u.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let v = f32::from_bits(u);
+            if !v.is_nan() {
+                vs.push(v);
+            }
+        }
+        for v in vs {
+            for o in [1e-7f32, -1e-7, 0.0, -0.0] {
+                let want = if o > 0.0 {
+                    next_float_up(v)
+                } else if o < 0.0 {
+                    next_float_down(v)
+                } else {
+                    v
+                };
+                assert_eq!(step_away(v, o).to_bits(), want.to_bits(), "{v:e} by {o}");
+            }
+        }
+    }
 
     #[test]
     fn next_float_steps_one_ulp() {
