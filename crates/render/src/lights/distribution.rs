@@ -6,6 +6,8 @@ pub struct Distribution1D {
     func: Vec<f32>,
     cdf: Vec<f32>,
     integral: f32,
+    /// Per cell: [`Distribution1D::discrete_pmf`] and its reciprocal, computed once.
+    discrete: Vec<[f32; 2]>,
 }
 
 impl Distribution1D {
@@ -33,11 +35,19 @@ impl Distribution1D {
                 *c /= integral;
             }
         }
-        Distribution1D {
+        let mut d = Distribution1D {
             func,
             cdf,
             integral,
-        }
+            discrete: Vec::new(),
+        };
+        d.discrete = (0..n)
+            .map(|i| {
+                let pmf = d.pdf_cell(i) / n as f32;
+                [pmf, 1.0 / pmf]
+            })
+            .collect();
+        d
     }
 
     /// Number of cells.
@@ -52,19 +62,8 @@ impl Distribution1D {
 
     /// A point in [0, 1) with density `f(x)/∫f`; returns (x, density, cell).
     pub fn sample(&self, u: f32) -> (f32, f32, usize) {
-        // Last cell whose cdf is <= u.
         let n = self.func.len();
-        let mut lo = 0usize;
-        let mut hi = n;
-        while hi - lo > 1 {
-            let mid = (lo + hi) / 2;
-            if self.cdf[mid] <= u {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
-        let off = lo;
+        let off = self.cell_of(u);
         let width = self.cdf[off + 1] - self.cdf[off];
         let du = if width > 0.0 {
             (u - self.cdf[off]) / width
@@ -79,16 +78,33 @@ impl Distribution1D {
         )
     }
 
-    /// A cell chosen with probability proportional to its value (uniform if
-    /// all are zero), and that probability (pbrt's `SampleDiscrete`).
-    pub fn sample_discrete(&self, u: f32) -> (usize, f32) {
-        let (_, _, cell) = self.sample(u);
-        (cell, self.discrete_pmf(cell))
+    /// A cell chosen with probability proportional to its value: (cell,
+    /// probability, 1 / probability).
+    pub fn sample_discrete(&self, u: f32) -> (usize, f32, f32) {
+        let cell = self.cell_of(u);
+        let [pmf, inv] = self.discrete[cell];
+        (cell, pmf, inv)
     }
 
     /// The probability of cell `i` under [`Distribution1D::sample_discrete`].
     pub fn discrete_pmf(&self, i: usize) -> f32 {
-        self.pdf_cell(i) / self.func.len() as f32
+        self.discrete[i][0]
+    }
+
+    /// The last cell whose cdf is ≤ `u` (binary search).
+    #[inline]
+    fn cell_of(&self, u: f32) -> usize {
+        let mut lo = 0usize;
+        let mut hi = self.func.len();
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            if self.cdf[mid] <= u {
+                lo = mid
+            } else {
+                hi = mid
+            }
+        }
+        lo
     }
 
     /// Density of cell `i`.

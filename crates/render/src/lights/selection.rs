@@ -244,14 +244,14 @@ impl LightSampler {
         if n == 0 {
             return None;
         }
-        let (i, pmf) = match &self.strategy {
+        let (i, pmf, inv_pmf) = match &self.strategy {
             Strategy::Uniform => {
                 return Some((((u * n as f32) as usize).min(n - 1), n as f32));
             }
             Strategy::Power(d) => d.sample_discrete(u),
             Strategy::Spatial(s) => s.distribution(p).sample_discrete(u),
         };
-        (pmf > 0.0).then(|| (i, 1.0 / pmf))
+        (pmf > 0.0).then_some((i, inv_pmf))
     }
 
     /// The probability that [`LightSampler::sample`] picks light `i` at `p`.
