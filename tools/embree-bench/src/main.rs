@@ -202,17 +202,27 @@ struct Agreement {
     point: usize,
 }
 
-/// Traces `set` `passes` times through both; (nyquist best time, Embree best time, agreement).
-fn trace(
-    set: &RaySet,
-    bvh: &Bvh,
-    scene: &EScene,
-    passes: usize,
-) -> (Duration, Duration, Agreement) {
+/// Best times of one ray set: nyquist's query, Embree's, and (nearest-hit
+/// sets) nyquist's query that also builds the hit's surface interaction.
+struct Times {
+    nyquist: Duration,
+    embree: Duration,
+    with_interaction: Option<Duration>,
+}
+
+/// Traces `set` `passes` times through both (nearest-hit rays through
+/// nyquist's `intersect_hit`, the counterpart of `rtcIntersect1`, and
+/// through its `intersect`); the best times and the agreement.
+fn trace(set: &RaySet, bvh: &Bvh, scene: &EScene, passes: usize) -> (Times, Agreement) {
     let n = set.rays.len();
     let mut ny_t = vec![f32::NAN; n];
+    let mut full_t = vec![f32::NAN; n];
     let mut em_t = vec![f32::NAN; n];
-    let mut best = (Duration::MAX, Duration::MAX);
+    let mut best = Times {
+        nyquist: Duration::MAX,
+        embree: Duration::MAX,
+        with_interaction: (!set.shadow).then_some(Duration::MAX),
+    };
     for _ in 0..passes {
         let t0 = Instant::now();
         if set.shadow {
@@ -221,10 +231,17 @@ fn trace(
             }
         } else {
             for (r, out) in set.rays.iter().zip(ny_t.iter_mut()) {
-                *out = bvh.intersect(r).map_or(f32::INFINITY, |si| si.t);
+                *out = bvh.intersect_hit(r).map_or(f32::INFINITY, |h| h.t);
             }
         }
-        best.0 = best.0.min(t0.elapsed());
+        best.nyquist = best.nyquist.min(t0.elapsed());
+        if let Some(full) = &mut best.with_interaction {
+            let t0 = Instant::now();
+            for (r, out) in set.rays.iter().zip(full_t.iter_mut()) {
+                *out = bvh.intersect(r).map_or(f32::INFINITY, |si| si.t);
+            }
+            *full = (*full).min(t0.elapsed());
+        }
         let t0 = Instant::now();
         if set.shadow {
             let mut ctx = IntersectContext::incoherent();
@@ -252,7 +269,12 @@ fn trace(
                 };
             }
         }
-        best.1 = best.1.min(t0.elapsed());
+        best.embree = best.embree.min(t0.elapsed());
+    }
+    if !set.shadow {
+        // Both nyquist queries find the same hits.
+        let same = ny_t.iter().zip(&full_t).filter(|(a, b)| a == b).count();
+        assert_eq!(same, n, "intersect_hit and intersect disagree");
     }
     let same_t = |a: f32, b: f32| {
         a == b || (a.is_finite() && b.is_finite() && (a - b).abs() <= 1e-4 * a.abs().max(b.abs()))
@@ -269,7 +291,7 @@ fn trace(
         agree.t += same_t(a, b) as usize;
         agree.point += (same_t(a, b) || (!set.shadow && same_point(r, a, b))) as usize;
     }
-    (best.0, best.1, agree)
+    (best, agree)
 }
 
 fn main() {
@@ -310,9 +332,9 @@ fn main() {
         "One thread, one ray at a time; {size}x{size} camera rays per scene, best of {passes} passes.\n"
     );
     println!(
-        "| scene | triangles | build s nyquist | build s Embree | rays | count | nyquist Mrays/s | Embree Mrays/s | nyquist / Embree | same t | same point |"
+        "| scene | triangles | build s nyquist | build s Embree | rays | count | nyquist Mrays/s | Embree Mrays/s | nyquist / Embree | with interaction Mrays/s | with interaction / Embree | same t | same point |"
     );
-    println!("|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|");
+    println!("|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|");
     let mut disagreements = Vec::new();
     for arg in &scenes {
         let l = match load(arg) {
@@ -339,7 +361,8 @@ fn main() {
             std::process::exit(1)
         });
         for set in &sets {
-            let (ny, em, agree) = trace(set, &bvh, &escene, passes);
+            let (times, agree) = trace(set, &bvh, &escene, passes);
+            let (ny, em) = (times.nyquist, times.embree);
             if (agree.point as f64) < MIN_AGREEMENT * set.rays.len() as f64 {
                 disagreements.push(format!(
                     "{} {} rays: only {} of {} find the same hit point",
@@ -351,8 +374,15 @@ fn main() {
             }
             let n = set.rays.len() as f64;
             let rate = |d: Duration| n / d.as_secs_f64() / 1e6;
+            let (full_rate, full_ratio) = match times.with_interaction {
+                Some(f) => (
+                    format!("{:.2}", rate(f)),
+                    format!("{:.2}", f.as_secs_f64() / em.as_secs_f64()),
+                ),
+                None => ("".to_string(), "".to_string()),
+            };
             println!(
-                "| {} | {} | {:.3} | {:.3} | {} | {} | {:.2} | {:.2} | {:.2} | {:.4} % | {:.4} % |",
+                "| {} | {} | {:.3} | {:.3} | {} | {} | {:.2} | {:.2} | {:.2} | {} | {} | {:.4} % | {:.4} % |",
                 l.name,
                 tris,
                 ny_build.as_secs_f64(),
@@ -362,6 +392,8 @@ fn main() {
                 rate(ny),
                 rate(em),
                 ny.as_secs_f64() / em.as_secs_f64(),
+                full_rate,
+                full_ratio,
                 100.0 * agree.t as f64 / n.max(1.0),
                 100.0 * agree.point as f64 / n.max(1.0)
             );
@@ -369,7 +401,9 @@ fn main() {
     }
     println!(
         "\nnyquist / Embree: time ratio (1 = as fast; above 1 nyquist is slower). Build times include Embree's \
-         commit with one build thread; nyquist's nearest-hit rays include building the hit's surface interaction."
+         commit with one build thread. Nearest-hit rays: nyquist's intersect_hit returns what rtcIntersect1 does \
+         (distance, primitive, barycentrics); `with interaction` is its intersect, which also builds the hit's \
+         surface interaction (what its renderer uses)."
     );
     if !disagreements.is_empty() {
         eprintln!(

@@ -223,6 +223,30 @@ impl Bvh {
         self.intersect4(ray)
     }
 
+    /// The nearest hit's distance and primitive, without its surface
+    /// interaction (what Embree's `rtcIntersect1` returns): the same hit as
+    /// [`Bvh::intersect`], through the same traversal.
+    #[inline]
+    pub fn intersect_hit(&self, ray: &Ray) -> Option<PrimitiveHit> {
+        let near = self.nearest4(ray);
+        if let Some(si) = &near.best_single {
+            return Some(PrimitiveHit {
+                t: si.t,
+                shape: si.shape_id,
+                sub: 0,
+                b: [0.0; 3],
+            });
+        }
+        let (k, t, b) = near.best_tri?;
+        let id = self.prims[k as usize].id;
+        Some(PrimitiveHit {
+            t,
+            shape: id.shape,
+            sub: id.sub,
+            b,
+        })
+    }
+
     /// The nearest hit with `0 < t < ray.t_max` through the binary tree,
     /// children in the order of the ray's direction signs: the reference
     /// that [`Bvh::intersect`] must match (tests, benchmarks).
@@ -387,10 +411,23 @@ impl Bvh {
     }
 }
 
+/// A nearest hit before its surface interaction is built.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PrimitiveHit {
+    /// Ray parameter of the hit.
+    pub t: f32,
+    /// Index of the shape (into the shapes the BVH was built over).
+    pub shape: u32,
+    /// The triangle within a mesh (0 for other shapes).
+    pub sub: u32,
+    /// Barycentric coordinates of the hit on a triangle (zero otherwise).
+    pub b: [f32; 3],
+}
+
 /// The state of a nearest-hit query: the distance to beat and the best
 /// hit so far (a triangle by traversal index, distance and barycentrics,
 /// or a whole shape's interaction).
-struct Nearest {
+pub(super) struct Nearest {
     t_max: f32,
     best_tri: Option<(u32, f32, [f32; 3])>,
     best_single: Option<SurfaceInteraction>,

@@ -274,14 +274,22 @@ impl Bvh {
     /// pending child skipped when the ray enters its box beyond the nearest
     /// hit found since it was pushed.
     pub(super) fn intersect4(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        self.finish_nearest(ray, self.nearest4(ray))
+    }
+
+    /// The nearest hit of [`Bvh::intersect4`] as the traversal leaves it:
+    /// a triangle's index, distance and barycentrics, or a single shape's
+    /// interaction.
+    #[inline(always)]
+    pub(super) fn nearest4(&self, ray: &Ray) -> Nearest {
+        let mut near = Nearest::new(ray);
         if self.wide.is_empty() {
-            return None;
+            return near;
         }
         let br = BoxRay::new(ray);
         let octant = br.neg[0] as usize | (br.neg[1] as usize) << 1 | (br.neg[2] as usize) << 2;
         let wr = WideRay::new(&br);
         let tri_ray = TriRay::new(ray);
-        let mut near = Nearest::new(ray);
         super::with_stack(&WIDE_STACK_SLOT, |stack| {
             let mut sp = 0usize;
             let mut node = 0usize;
@@ -321,7 +329,7 @@ impl Bvh {
                 }
             }
         });
-        self.finish_nearest(ray, near)
+        near
     }
 
     /// True if anything is hit with `0 < t < ray.t_max` (shadow rays),

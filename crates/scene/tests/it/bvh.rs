@@ -56,6 +56,13 @@ fn check_against_brute(shapes: &[BuiltShape], rays: &[Ray]) -> usize {
         let a = bvh.intersect(ray);
         // The 4-wide traversal finds exactly the binary one's hit.
         assert_eq!(a, bvh.intersect_binary(ray), "4-wide vs binary for {ray:?}");
+        // The hit without its interaction is the same hit.
+        let h = bvh.intersect_hit(ray);
+        assert_eq!(
+            h.map(|h| (h.t, h.shape, h.sub)),
+            a.as_ref().map(|a| (a.t, a.shape_id, a.sub_index)),
+            "intersect_hit vs intersect for {ray:?}"
+        );
         let b = brute(shapes, ray);
         assert_eq!(bvh.intersect_p(ray), b.is_some());
         match (a, b) {
