@@ -46,6 +46,8 @@ pub struct Scene {
     materials: Vec<Arc<dyn Material>>,
     /// Per material: [`Material::uses_differentials`].
     material_differentials: Vec<bool>,
+    /// True if some material uses [`Material::uses_normal_derivatives`].
+    normal_derivatives: bool,
     /// All lights: `LightSource`s first, then one per area-light shape part.
     pub lights: Vec<Arc<dyn Light>>,
     /// Indices into `lights` of infinite lights.
@@ -247,6 +249,7 @@ impl Scene {
             bvh,
             shape_material,
             material_differentials: materials.iter().map(|m| m.uses_differentials()).collect(),
+            normal_derivatives: materials.iter().any(|m| m.uses_normal_derivatives()),
             materials,
             lights,
             infinite_lights,
@@ -317,7 +320,8 @@ impl Scene {
     /// Nearest hit.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        self.bvh.intersect(ray)
+        // Meshes' normal derivatives only where bump mapping reads them.
+        self.bvh.intersect_with(ray, self.normal_derivatives)
     }
 
     /// Any hit.

@@ -76,6 +76,9 @@ impl Material for Bumped {
         let b = bump_interaction(si, ctx, &self.bump);
         self.inner.bsdf(&b, ctx)
     }
+    fn uses_normal_derivatives(&self) -> bool {
+        true
+    }
 }
 
 #[cfg(test)]

@@ -59,4 +59,7 @@ impl Material for MixMaterial {
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         self.choose(si, ctx).bsdf(si, ctx)
     }
+    fn uses_normal_derivatives(&self) -> bool {
+        self.first.uses_normal_derivatives() || self.second.uses_normal_derivatives()
+    }
 }

@@ -107,6 +107,11 @@ pub trait Material: Send + Sync + std::fmt::Debug {
     fn uses_differentials(&self) -> bool {
         true
     }
+    /// True if the BSDF reads the shading normal's derivatives (`dndu`,
+    /// `dndv`: bump mapping); otherwise hits leave them zero.
+    fn uses_normal_derivatives(&self) -> bool {
+        false
+    }
 }
 
 /// A material with no surface (pbrt's `none`/`interface`).

@@ -223,6 +223,18 @@ impl Bvh {
         self.intersect4(ray)
     }
 
+    /// [`Bvh::intersect`] with a mesh triangle's shading-normal derivatives
+    /// (`dndu`, `dndv`, which only bump mapping reads) left zero unless
+    /// `normal_derivatives` (see [`crate::shapes::TriangleMesh::interaction_with`]).
+    #[inline]
+    pub fn intersect_with(
+        &self,
+        ray: &Ray,
+        normal_derivatives: bool,
+    ) -> Option<SurfaceInteraction> {
+        self.finish_nearest(ray, self.nearest4(ray), normal_derivatives)
+    }
+
     /// The nearest hit's distance and primitive, without its surface
     /// interaction (what Embree's `rtcIntersect1` returns): the same hit as
     /// [`Bvh::intersect`], through the same traversal.
@@ -295,7 +307,7 @@ impl Bvh {
                 }
             }
         });
-        self.finish_nearest(ray, near)
+        self.finish_nearest(ray, near, true)
     }
 
     /// Tests the primitives `start..start + count` for a nearer hit than
@@ -338,7 +350,12 @@ impl Bvh {
 
     /// The surface interaction of a finished nearest-hit query.
     #[inline(always)]
-    fn finish_nearest(&self, ray: &Ray, near: Nearest) -> Option<SurfaceInteraction> {
+    fn finish_nearest(
+        &self,
+        ray: &Ray,
+        near: Nearest,
+        normal_derivatives: bool,
+    ) -> Option<SurfaceInteraction> {
         if let Some(si) = near.best_single {
             return Some(si);
         }
@@ -347,7 +364,7 @@ impl Bvh {
         let BuiltShape::Mesh(m) = &self.shapes[id.shape as usize] else {
             unreachable!("triangle primitive of a non-mesh shape");
         };
-        let mut si = m.interaction(id.sub, ray, t, b);
+        let mut si = m.interaction_with(id.sub, ray, t, b, normal_derivatives);
         si.shape_id = id.shape;
         Some(si)
     }

@@ -274,7 +274,7 @@ impl Bvh {
     /// pending child skipped when the ray enters its box beyond the nearest
     /// hit found since it was pushed.
     pub(super) fn intersect4(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        self.finish_nearest(ray, self.nearest4(ray))
+        self.finish_nearest(ray, self.nearest4(ray), true)
     }
 
     /// The nearest hit of [`Bvh::intersect4`] as the traversal leaves it:

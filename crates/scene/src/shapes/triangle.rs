@@ -196,6 +196,21 @@ impl TriangleMesh {
     /// The full surface interaction of triangle `i` hit by `ray` at `t`
     /// with barycentrics `b` (from [`intersect_triangle`]).
     pub fn interaction(&self, i: u32, ray: &Ray, t: f32, b: [f32; 3]) -> SurfaceInteraction {
+        self.interaction_with(i, ray, t, b, true)
+    }
+
+    /// [`TriangleMesh::interaction`], with the shading normal's derivatives
+    /// `dndu`, `dndv` (which only bump mapping reads) left zero unless
+    /// `normal_derivatives`; every other field is the same.
+    #[inline]
+    pub fn interaction_with(
+        &self,
+        i: u32,
+        ray: &Ray,
+        t: f32,
+        b: [f32; 3],
+        normal_derivatives: bool,
+    ) -> SurfaceInteraction {
         let v = self.triangle_indices(i);
         let p = [
             self.positions[v[0]],
@@ -234,7 +249,7 @@ impl TriangleMesh {
         let (n, ns) = self.oriented_normals(v, p, b);
         let shading_n = ns.unwrap_or(n);
         let (dndu, dndv) = match (&self.normals, ns) {
-            (Some(nv), Some(s)) if det.abs() >= 1e-8 => {
+            (Some(nv), Some(s)) if normal_derivatives && det.abs() >= 1e-8 => {
                 // ∂N/∂u, ∂N/∂v of the interpolated normal N = Σ bᵢ nᵢ by
                 // the same solve as ∂p/∂u, ∂p/∂v; then of N/|N|.
                 let (n0, n1, n2) = (nv[v[0]], nv[v[1]], nv[v[2]]);

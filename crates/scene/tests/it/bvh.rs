@@ -56,6 +56,21 @@ fn check_against_brute(shapes: &[BuiltShape], rays: &[Ray]) -> usize {
         let a = bvh.intersect(ray);
         // The 4-wide traversal finds exactly the binary one's hit.
         assert_eq!(a, bvh.intersect_binary(ray), "4-wide vs binary for {ray:?}");
+        // Without the normal derivatives: the same interaction otherwise.
+        assert_eq!(bvh.intersect_with(ray, true), a);
+        let lean = bvh.intersect_with(ray, false);
+        // (Meshes only: other shapes' derivatives cost little and stay.)
+        assert_eq!(
+            lean.map(|h| (h.dndu, h.dndv)),
+            a.map(|h| match shapes[h.shape_id as usize] {
+                BuiltShape::Mesh(_) => (Vec3::ZERO, Vec3::ZERO),
+                BuiltShape::Single(_) => (h.dndu, h.dndv),
+            })
+        );
+        assert_eq!(
+            lean.map(|h| (h.t, h.p, h.n, h.shading_n, h.uv, h.dpdu, h.dpdv, h.p_error)),
+            a.map(|h| (h.t, h.p, h.n, h.shading_n, h.uv, h.dpdu, h.dpdv, h.p_error))
+        );
         // The hit without its interaction is the same hit.
         let h = bvh.intersect_hit(ray);
         assert_eq!(

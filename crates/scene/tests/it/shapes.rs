@@ -659,8 +659,30 @@ fn normal_derivatives_match_finite_differences() {
             ParamData::Normal3(vec![[0.3, 0.0, 1.0], [-0.2, 0.4, 1.0], [0.0, -0.5, 0.8]]),
         )
         .with("uv", f(&[0.0, 0.0, 1.0, 0.0, 0.2, 0.9]));
-    let s = build("trianglemesh", ps, Transform::IDENTITY, false);
+    let s = build("trianglemesh", ps.clone(), Transform::IDENTITY, false);
     check(s.as_ref(), "triangle with normals", &mut rng);
+    // A BVH query may leave a mesh's normal derivatives out (renders
+    // without bump mapping): zero, and every other field the same.
+    let mut w = Vec::new();
+    let mesh = create_shape(
+        &desc("trianglemesh", ps, Transform::IDENTITY, false),
+        &mut w,
+    )
+    .unwrap();
+    let bvh = nyquist_scene::Bvh::build(std::slice::from_ref(&mesh));
+    let ray = Ray::new(Vec3::new(0.7, 0.5, 3.0), Vec3::new(0.0, 0.0, -1.0));
+    let full = bvh.intersect(&ray).unwrap();
+    let lean = bvh.intersect_with(&ray, false).unwrap();
+    assert!(full.dndu != Vec3::ZERO && full.dndv != Vec3::ZERO);
+    assert_eq!((lean.dndu, lean.dndv), (Vec3::ZERO, Vec3::ZERO));
+    assert_eq!(
+        nyquist_scene::SurfaceInteraction {
+            dndu: full.dndu,
+            dndv: full.dndv,
+            ..lean
+        },
+        full
+    );
     // Flat shapes have none.
     let flat = build("disk", ParamSet::new(), Transform::IDENTITY, false);
     let h = flat
