@@ -265,6 +265,10 @@ pub struct Bsdf {
     ss: Vec3,
     ts: Vec3,
     bxdfs: [Option<Bxdf>; MAX_BXDFS],
+    /// Per lobe: its [`Bxdf::flags`], read once when it is added.
+    lobe_flags: [u8; MAX_BXDFS],
+    /// True if some lobe is a pbrt-v4 lobe ([`Bxdf::is_v4`]).
+    any_v4: bool,
     n: usize,
 }
 
@@ -282,6 +286,8 @@ impl Bsdf {
             ss,
             ts,
             bxdfs: [None; MAX_BXDFS],
+            lobe_flags: [0; MAX_BXDFS],
+            any_v4: false,
             n: 0,
         }
     }
@@ -290,6 +296,8 @@ impl Bsdf {
     pub fn add(&mut self, b: Bxdf) {
         if self.n < MAX_BXDFS {
             self.bxdfs[self.n] = Some(b);
+            self.lobe_flags[self.n] = b.flags();
+            self.any_v4 |= b.is_v4();
             self.n += 1;
         }
     }
@@ -306,11 +314,19 @@ impl Bsdf {
 
     /// Number of lobes matching `flags`.
     pub fn num_components(&self, f: u8) -> usize {
-        self.lobes().filter(|b| b.flags() & f == b.flags()).count()
+        self.lobe_flags[..self.n]
+            .iter()
+            .filter(|&&bf| bf & f == bf)
+            .count()
     }
 
-    fn lobes(&self) -> impl Iterator<Item = &Bxdf> {
-        self.bxdfs[..self.n].iter().flatten()
+    /// The lobes with their flags.
+    #[inline]
+    fn lobes(&self) -> impl Iterator<Item = (u8, &Bxdf)> {
+        self.lobe_flags[..self.n]
+            .iter()
+            .copied()
+            .zip(self.bxdfs[..self.n].iter().flatten())
     }
 
     /// World to local.
@@ -333,7 +349,7 @@ impl Bsdf {
     /// Relative index of refraction (inside / outside) of the first
     /// specular transmission lobe, if any.
     pub fn eta(&self) -> Option<f32> {
-        self.lobes().find_map(|b| match b {
+        self.lobes().find_map(|(_, b)| match b {
             Bxdf::SpecularTransmission(t) => Some(t.eta_b / t.eta_a),
             Bxdf::Dielectric(d) => Some(d.eta),
             _ => None,
@@ -350,8 +366,7 @@ impl Bsdf {
         }
         let reflect = wi_w.dot(self.ng) * wo_w.dot(self.ng) > 0.0;
         let mut sum = Rgb::BLACK;
-        for b in self.lobes() {
-            let bf = b.flags();
+        for (bf, b) in self.lobes() {
             if bf & f == bf
                 && ((reflect && bf & flags::REFLECTION != 0)
                     || (!reflect && bf & flags::TRANSMISSION != 0))
@@ -371,8 +386,7 @@ impl Bsdf {
         }
         let mut pdf = 0.0;
         let mut n = 0;
-        for b in self.lobes() {
-            let bf = b.flags();
+        for (bf, b) in self.lobes() {
             if bf & f == bf {
                 n += 1;
                 pdf += b.pdf(wo, wi);
@@ -385,6 +399,14 @@ impl Bsdf {
     /// direction from it; for non-specular lobes the value and density
     /// include every matching lobe (pbrt's `BSDF::Sample_f`).
     pub fn sample_f(&self, wo_w: Vec3, u: [f32; 2], f: u8) -> Option<BsdfSample> {
+        if self.n == 1 {
+            if let Some(Bxdf::Lambertian(l)) = &self.bxdfs[0] {
+                let bf = self.lobe_flags[0];
+                if bf & f == bf {
+                    return self.sample_lone_lambertian(l, bf, wo_w, u);
+                }
+            }
+        }
         let n = self.num_components(f);
         if n == 0 {
             return None;
@@ -400,7 +422,7 @@ impl Bsdf {
     /// True if the BSDF holds a pbrt-v4 lobe, which wants a separate 1D
     /// sample ([`Bsdf::sample`]).
     pub fn wants_uc(&self) -> bool {
-        self.lobes().any(|b| b.is_v4())
+        self.any_v4
     }
 
     /// Samples a direction with a separate 1D value `uc` (pbrt-v4's
@@ -408,7 +430,8 @@ impl Bsdf {
     /// returned as it is; otherwise this is [`Bsdf::sample_f`] with `u`.
     pub fn sample(&self, wo_w: Vec3, uc: f32, u: [f32; 2], f: u8) -> Option<BsdfSample> {
         if self.n == 1 {
-            if let Some(b) = self.bxdfs[0].filter(|b| b.is_v4() && b.flags() & f == b.flags()) {
+            let bf = self.lobe_flags[0];
+            if let Some(b) = self.bxdfs[0].filter(|b| b.is_v4() && bf & f == bf) {
                 let wo = self.to_local(wo_w);
                 if wo.z == 0.0 {
                     return None;
@@ -444,6 +467,50 @@ impl Bsdf {
         self.sample_lobe(wo_w, comp, u, f)
     }
 
+    /// [`Bsdf::sample_f`] of a BSDF whose one lobe is Lambertian: the same
+    /// arithmetic as the general path (component choice, remapped sample,
+    /// lobe sample, value summed over the lobes of the sample's kind),
+    /// without its bookkeeping over lobes.
+    #[inline]
+    fn sample_lone_lambertian(
+        &self,
+        l: &Lambertian,
+        bf: u8,
+        wo_w: Vec3,
+        u: [f32; 2],
+    ) -> Option<BsdfSample> {
+        let u = [u[0].min(1.0 - f32::EPSILON / 2.0), u[1]];
+        let wo = self.to_local(wo_w);
+        if wo.z == 0.0 {
+            return None;
+        }
+        let mut wi = cosine_sample_hemisphere(u);
+        if wo.z < 0.0 {
+            wi.z = -wi.z;
+        }
+        let pdf = if same_hemisphere(wo, wi) {
+            wi.z.abs() * FRAC_1_PI
+        } else {
+            0.0
+        };
+        if !(pdf > 0.0) {
+            return None;
+        }
+        let wi_w = self.to_world(wi);
+        let reflect = wi_w.dot(self.ng) * wo_w.dot(self.ng) > 0.0;
+        let mut sum = Rgb::BLACK;
+        if (reflect && bf & flags::REFLECTION != 0) || (!reflect && bf & flags::TRANSMISSION != 0) {
+            sum += l.f(wo, wi);
+        }
+        Some(BsdfSample {
+            wi: wi_w,
+            f: sum,
+            pdf,
+            sampled: bf,
+            proportional: false,
+        })
+    }
+
     fn sample_lobe(
         &self,
         wo_w: Vec3,
@@ -452,10 +519,10 @@ impl Bsdf {
         f: u8,
     ) -> Option<BsdfSample> {
         let n = self.num_components(f);
-        let (chosen_idx, chosen) = self
+        let (chosen_idx, (cf, chosen)) = self
             .lobes()
             .enumerate()
-            .filter(|(_, b)| b.flags() & f == b.flags())
+            .filter(|(_, (bf, _))| bf & f == *bf)
             .nth(comp)?;
         let wo = self.to_local(wo_w);
         if wo.z == 0.0 {
@@ -471,11 +538,10 @@ impl Bsdf {
             // pbrt-v4's lobes return their own value and density.
             return Some(out);
         }
-        let cf = chosen.flags();
         if cf & flags::SPECULAR == 0 && n > 1 {
             let mut pdf = s.pdf;
-            for (i, b) in self.lobes().enumerate() {
-                if i != chosen_idx && b.flags() & f == b.flags() {
+            for (i, (bf, b)) in self.lobes().enumerate() {
+                if i != chosen_idx && bf & f == bf {
                     pdf += b.pdf(wo, s.wi);
                 }
             }
@@ -486,8 +552,7 @@ impl Bsdf {
         if cf & flags::SPECULAR == 0 {
             let reflect = wi_w.dot(self.ng) * wo_w.dot(self.ng) > 0.0;
             let mut sum = Rgb::BLACK;
-            for b in self.lobes() {
-                let bf = b.flags();
+            for (bf, b) in self.lobes() {
                 if bf & f == bf
                     && ((reflect && bf & flags::REFLECTION != 0)
                         || (!reflect && bf & flags::TRANSMISSION != 0))

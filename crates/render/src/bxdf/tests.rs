@@ -348,3 +348,36 @@ fn approximate_conductor_fresnel_inverts_approx_eta() {
     assert!((exact.r - approx.r).abs() < 1e-5 && (exact.b - approx.b).abs() < 1e-5);
     assert!((fr_conductor_approx(0.0, eta, k).g - 1.0).abs() < 1e-6);
 }
+
+#[test]
+fn a_lone_lambertian_samples_as_the_general_path() {
+    // Bsdf::sample_f's one-Lambertian path against the general one
+    // (sample_f_component with the component value 0 picks the same lobe
+    // with the sample unchanged), bit for bit, including shading normals
+    // that differ from the geometric one (samples of the other kind).
+    let mut u = 0x2545_f491u32;
+    let mut next = || {
+        u = u.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (u >> 8) as f32 / (1u32 << 24) as f32
+    };
+    for k in 0..2000 {
+        let ng = dir(next() * 3.0, next() * 6.2);
+        let ns = (ng + dir(next() * 3.0, next() * 6.2) * 0.4).normalize();
+        let mut b = Bsdf::new(ng, ns, dir(next() * 3.0, next() * 6.2));
+        b.add(Bxdf::Lambertian(Lambertian {
+            r: Rgb::new(next(), next(), next()),
+        }));
+        let wo = dir(next() * 3.1, next() * 6.2);
+        let s = [next(), next()];
+        let flags = if k % 2 == 0 {
+            flags::ALL
+        } else {
+            flags::ALL & !flags::SPECULAR
+        };
+        assert_eq!(
+            b.sample_f(wo, s, flags),
+            b.sample_f_component(wo, s, 0.0, flags),
+            "wo {wo:?}, u {s:?}"
+        );
+    }
+}
