@@ -141,11 +141,10 @@ fn step_away(v: f32, o: f32) -> f32 {
         down
     };
     let moved = if o > 0.0 { up } else { down };
-    f32::from_bits(if o > 0.0 || o < 0.0 {
-        moved
-    } else {
-        v.to_bits()
-    })
+    // Not `o != 0.0`: a NaN offset keeps `v`, as the branches did.
+    #[allow(clippy::double_comparisons)]
+    let offset = o > 0.0 || o < 0.0;
+    f32::from_bits(if offset { moved } else { v.to_bits() })
 }
 
 /// Fraction of a shadow ray's length kept, so that it stops just short of

@@ -493,7 +493,7 @@ impl Bsdf {
         } else {
             0.0
         };
-        if !(pdf > 0.0) {
+        if pdf.is_nan() || pdf <= 0.0 {
             return None;
         }
         let wi_w = self.to_world(wi);
