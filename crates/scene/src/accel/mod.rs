@@ -232,7 +232,9 @@ impl Bvh {
         ray: &Ray,
         normal_derivatives: bool,
     ) -> Option<SurfaceInteraction> {
-        self.finish_nearest(ray, self.nearest4(ray), normal_derivatives)
+        let mut near = Nearest::new(ray);
+        self.nearest4(ray, &mut near);
+        self.finish_nearest(ray, &mut near, normal_derivatives)
     }
 
     /// The nearest hit's distance and primitive, without its surface
@@ -240,7 +242,8 @@ impl Bvh {
     /// [`Bvh::intersect`], through the same traversal.
     #[inline]
     pub fn intersect_hit(&self, ray: &Ray) -> Option<PrimitiveHit> {
-        let near = self.nearest4(ray);
+        let mut near = Nearest::new(ray);
+        self.nearest4(ray, &mut near);
         if let Some(si) = &near.best_single {
             return Some(PrimitiveHit {
                 t: si.t,
@@ -307,7 +310,7 @@ impl Bvh {
                 }
             }
         });
-        self.finish_nearest(ray, near, true)
+        self.finish_nearest(ray, &mut near, true)
     }
 
     /// Tests the primitives `start..start + count` for a nearer hit than
@@ -353,10 +356,10 @@ impl Bvh {
     fn finish_nearest(
         &self,
         ray: &Ray,
-        near: Nearest,
+        near: &mut Nearest,
         normal_derivatives: bool,
     ) -> Option<SurfaceInteraction> {
-        if let Some(si) = near.best_single {
+        if let Some(si) = near.best_single.take() {
             return Some(si);
         }
         let (k, t, b) = near.best_tri?;

@@ -274,17 +274,19 @@ impl Bvh {
     /// pending child skipped when the ray enters its box beyond the nearest
     /// hit found since it was pushed.
     pub(super) fn intersect4(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        self.finish_nearest(ray, self.nearest4(ray), true)
+        let mut near = Nearest::new(ray);
+        self.nearest4(ray, &mut near);
+        self.finish_nearest(ray, &mut near, true)
     }
 
-    /// The nearest hit of [`Bvh::intersect4`] as the traversal leaves it:
-    /// a triangle's index, distance and barycentrics, or a single shape's
-    /// interaction.
+    /// The nearest hit of [`Bvh::intersect4`] as the traversal leaves it
+    /// in `near` (filled in place, not returned: it holds a whole
+    /// interaction): a triangle's index, distance and barycentrics, or a
+    /// single shape's interaction.
     #[inline(always)]
-    pub(super) fn nearest4(&self, ray: &Ray) -> Nearest {
-        let mut near = Nearest::new(ray);
+    pub(super) fn nearest4(&self, ray: &Ray, near: &mut Nearest) {
         if self.wide.is_empty() {
-            return near;
+            return;
         }
         let br = BoxRay::new(ray);
         let octant = br.neg[0] as usize | (br.neg[1] as usize) << 1 | (br.neg[2] as usize) << 2;
@@ -325,11 +327,10 @@ impl Bvh {
                         node = child as usize;
                         break;
                     }
-                    self.leaf_nearest(ray, &tri_ray, child as usize, count as usize, &mut near);
+                    self.leaf_nearest(ray, &tri_ray, child as usize, count as usize, near);
                 }
             }
         });
-        near
     }
 
     /// True if anything is hit with `0 < t < ray.t_max` (shadow rays),
