@@ -1,8 +1,10 @@
-"""nyquist against Mitsuba 3 on the simple open scene (issue 17): run by tools/mitsuba-compare.
+"""nyquist against Mitsuba 3 on issue 17's open scenes: run by tools/mitsuba-compare.
 
-The scene is scenes/simple-open.pbrt for nyquist and the Mitsuba scene dict below, built to
-match it: the same camera, a diffuse sphere on a diffuse ground quad under a one-sided quad
-area light, the independent sampler, a box filter, and path tracing to the same depth (pbrt's
+The scenes are scenes/simple-open.pbrt (a diffuse sphere) and scenes/mesh-open.pbrt (the
+diffuse torus-knot mesh, 7,680 triangles, from scenes/meshes/torus-knot.ply) for nyquist and the
+Mitsuba scene dicts below, built to match them: the same camera, the object on a diffuse ground
+quad under a one-sided quad area light, the independent sampler, a box filter, and path tracing
+to the same depth (pbrt's
 maxdepth 5 = 5 bounces = Mitsuba's max_depth 6, which counts the camera segment). Times are
 render times only: nyquist's tile loop (from its summary line) and mi.render after one
 warm-up render per variant (so llvm's JIT compilation is excluded); runs alternate between
@@ -28,7 +30,29 @@ import time
 import mitsuba as mi
 import numpy as np
 
-SCENE = "scenes/simple-open.pbrt"
+# Per scene: the nyquist file, the camera (origin, target) and the object of the Mitsuba dict.
+SCENES = {
+    "simple-open": {
+        "file": "scenes/simple-open.pbrt",
+        "camera": ([0, 2.2, 7], [0, 0.7, 0]),
+        "object": lambda diffuse: {
+            "type": "sphere",
+            "center": [0, 1, 0],
+            "radius": 1.0,
+            "bsdf": diffuse([0.7, 0.3, 0.2]),
+        },
+    },
+    "mesh-open": {
+        "file": "scenes/mesh-open.pbrt",
+        "camera": ([0, 2.6, 6.5], [0, 0.6, 0]),
+        "object": lambda diffuse: {
+            "type": "ply",
+            "filename": "scenes/meshes/torus-knot.ply",
+            "to_world": mi.ScalarTransform4f().translate([0, 0.62, 0]),
+            "bsdf": diffuse([0.2, 0.4, 0.7]),
+        },
+    },
+}
 
 
 def transform(ops):
@@ -39,8 +63,9 @@ def transform(ops):
     return t
 
 
-def scene_dict(spp, res, pbrt_maxdepth):
-    """The Mitsuba version of scenes/simple-open.pbrt."""
+def scene_dict(name, spp, res, pbrt_maxdepth):
+    """The Mitsuba version of scene `name` (a key of SCENES)."""
+    origin, target = SCENES[name]["camera"]
 
     def diffuse(rgb):
         return {"type": "diffuse", "reflectance": {"type": "rgb", "value": rgb}}
@@ -53,9 +78,7 @@ def scene_dict(spp, res, pbrt_maxdepth):
             "type": "perspective",
             "fov": 35.0,
             "fov_axis": "smaller",
-            "to_world": mi.ScalarTransform4f().look_at(
-                origin=[0, 2.2, 7], target=[0, 0.7, 0], up=[0, 1, 0]
-            ),
+            "to_world": mi.ScalarTransform4f().look_at(origin=origin, target=target, up=[0, 1, 0]),
             "sampler": {"type": "independent", "sample_count": spp},
             "film": {
                 "type": "hdrfilm",
@@ -79,18 +102,13 @@ def scene_dict(spp, res, pbrt_maxdepth):
             "to_world": transform([("rotate", ([1, 0, 0], -90)), ("scale", ([10, 10, 1],))]),
             "bsdf": diffuse([0.5, 0.5, 0.5]),
         },
-        "sphere": {
-            "type": "sphere",
-            "center": [0, 1, 0],
-            "radius": 1.0,
-            "bsdf": diffuse([0.7, 0.3, 0.2]),
-        },
+        "object": SCENES[name]["object"](diffuse),
     }
 
 
-def run_nyquist(exe, out, spp, res, threads, extra=()):
+def run_nyquist(exe, scene, out, spp, res, threads, extra=()):
     """One nyquist render: (render seconds from its summary, whole-process seconds)."""
-    cmd = [exe, "render", SCENE, "-o", out, "--spp", str(spp), "--resolution", f"{res}x{res}", *extra]
+    cmd = [exe, "render", scene, "-o", out, "--spp", str(spp), "--resolution", f"{res}x{res}", *extra]
     if threads:
         cmd += ["--threads", str(threads)]
     t = time.perf_counter()
@@ -108,44 +126,25 @@ def spread(v):
     return f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})"
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--nyquist", required=True, help="the nyquist binary")
-    ap.add_argument("--runs", type=int, default=3)
-    ap.add_argument("--spp", type=int, default=64)
-    ap.add_argument("--resolution", type=int, default=512)
-    ap.add_argument("--maxdepth", type=int, default=5, help="pbrt's maxdepth (bounces)")
-    ap.add_argument("--threads", type=int, default=0, help="threads for all renderers (default: all cores)")
-    ap.add_argument("--variants", default="scalar_rgb,llvm_ad_rgb")
-    ap.add_argument("--tolerance", type=float, default=0.01, help="largest relative difference of the means")
-    a = ap.parse_args()
-    if a.maxdepth != 5:
-        sys.exit("--maxdepth: scenes/simple-open.pbrt says 5; change both together")
-
-    variants = [v for v in a.variants.split(",") if v]
-    available = mi.variants()
-    for v in list(variants):
-        if v not in available:
-            print(f"note: Mitsuba variant {v} is not available here; skipped", file=sys.stderr)
-            variants.remove(v)
-    threads = a.threads or os.cpu_count()
+def compare(name, a, variants, threads):
+    """Renders scene `name` a.runs times with each renderer; prints its tables; True if the
+    images agree."""
     import drjit as dr
 
+    scene_file = SCENES[name]["file"]
     scenes = {}
     for v in list(variants):
         try:
             mi.set_variant(v)
             if v.startswith("llvm"):
                 dr.set_thread_count(threads)
-            scenes[v] = mi.load_dict(scene_dict(a.spp, a.resolution, a.maxdepth))
-            print(f"warming up {v} ...", file=sys.stderr)
+            scenes[v] = mi.load_dict(scene_dict(name, a.spp, a.resolution, a.maxdepth))
+            print(f"{name}: warming up {v} ...", file=sys.stderr)
             mi.render(scenes[v], spp=a.spp)
         except Exception as e:  # e.g. llvm_ad_rgb without a usable libLLVM
             print(f"note: Mitsuba variant {v} cannot render here ({e}); skipped", file=sys.stderr)
             variants.remove(v)
             scenes.pop(v, None)
-    if a.threads and "scalar_rgb" in variants:
-        print("note: Mitsuba's scalar variants use all cores whatever --threads says", file=sys.stderr)
 
     tmp = tempfile.mkdtemp(prefix="mitsuba-compare-")
     ny_out = os.path.join(tmp, "nyquist.exr")
@@ -161,11 +160,11 @@ def main():
             order.reverse()
         for who in order:
             if who == "nyquist":
-                r, w = run_nyquist(a.nyquist, ny_out, a.spp, a.resolution, a.threads)
+                r, w = run_nyquist(a.nyquist, scene_file, ny_out, a.spp, a.resolution, a.threads)
                 times["nyquist"].append(r)
                 times["nyquist (whole process)"].append(w)
             elif who == v3:
-                r, _ = run_nyquist(a.nyquist, ny3_out, a.spp, a.resolution, a.threads,
+                r, _ = run_nyquist(a.nyquist, scene_file, ny3_out, a.spp, a.resolution, a.threads,
                                    ["--set", "integrator.mis=pbrt-v3"])
                 times[v3].append(r)
             else:
@@ -174,13 +173,13 @@ def main():
                 img = mi.render(scenes[who], spp=a.spp, seed=run)
                 img = np.array(img)  # waits for the render to finish
                 times[f"mitsuba {who}"].append(time.perf_counter() - t)
-                images[who] = img
-        print(f"run {run + 1}/{a.runs} done", file=sys.stderr)
+                images[f"mitsuba {who}"] = img
+        print(f"{name}: run {run + 1}/{a.runs} done", file=sys.stderr)
 
     mi.set_variant(variants[0] if variants else "scalar_rgb")
     ny = np.array(mi.Bitmap(ny_out))[:, :, :3].astype(np.float64)
     images[v3] = np.array(mi.Bitmap(ny3_out))
-    print(f"\nscenes/simple-open.pbrt: {a.resolution}x{a.resolution}, {a.spp} spp, independent sampler, "
+    print(f"\n{scene_file}: {a.resolution}x{a.resolution}, {a.spp} spp, independent sampler, "
           f"path depth {a.maxdepth}, box filter, {threads} thread(s); Mitsuba {mi.__version__}; {a.runs} run(s)\n")
     print("| renderer | render s, median (min-max) | ratio to nyquist (median) |")
     print("|---|---:|---:|")
@@ -192,14 +191,47 @@ def main():
     ny_mean = ny.mean()
     print(f"| nyquist | {ny[..., 0].mean():.5f} | {ny[..., 1].mean():.5f} | {ny[..., 2].mean():.5f} | {ny_mean:.5f} | |")
     ok = True
-    for v, img in images.items():
+    for who, img in images.items():
         img = img[:, :, :3].astype(np.float64)
         m = img.mean()
         d = m / ny_mean - 1.0
         ok &= abs(d) <= a.tolerance
-        who = v if v == v3 else f"mitsuba {v}"
         print(f"| {who} | {img[..., 0].mean():.5f} | {img[..., 1].mean():.5f} | {img[..., 2].mean():.5f} | {m:.5f} | {d * 100:+.2f} % |")
     print(f"\nimages agree (means within {a.tolerance * 100:.1f} %): {'yes' if ok else 'NO'}")
+    return ok
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--nyquist", required=True, help="the nyquist binary")
+    ap.add_argument("--scenes", default=",".join(SCENES), help=f"comma-separated, of: {', '.join(SCENES)}")
+    ap.add_argument("--runs", type=int, default=3)
+    ap.add_argument("--spp", type=int, default=64)
+    ap.add_argument("--resolution", type=int, default=512)
+    ap.add_argument("--maxdepth", type=int, default=5, help="pbrt's maxdepth (bounces)")
+    ap.add_argument("--threads", type=int, default=0, help="threads for all renderers (default: all cores)")
+    ap.add_argument("--variants", default="scalar_rgb,llvm_ad_rgb")
+    ap.add_argument("--tolerance", type=float, default=0.01, help="largest relative difference of the means")
+    a = ap.parse_args()
+    if a.maxdepth != 5:
+        sys.exit("--maxdepth: the scene files say 5; change both together")
+    names = [n for n in a.scenes.split(",") if n]
+    for n in names:
+        if n not in SCENES:
+            sys.exit(f"--scenes: unknown scene {n!r} (known: {', '.join(SCENES)})")
+
+    variants = [v for v in a.variants.split(",") if v]
+    available = mi.variants()
+    for v in list(variants):
+        if v not in available:
+            print(f"note: Mitsuba variant {v} is not available here; skipped", file=sys.stderr)
+            variants.remove(v)
+    threads = a.threads or os.cpu_count()
+    if a.threads and "scalar_rgb" in variants:
+        print("note: Mitsuba's scalar variants use all cores whatever --threads says", file=sys.stderr)
+    ok = True
+    for n in names:
+        ok &= compare(n, a, list(variants), threads)
     sys.exit(0 if ok else 1)
 
 
