@@ -13,8 +13,9 @@ use crate::interaction::SurfaceInteraction;
 use crate::shapes::{BuiltShape, TriRay, intersect_triangle};
 
 /// Traversal stack of the 4-wide tree: up to 3 pending children per level,
-/// and the 4-wide tree is no deeper than the binary one.
-const WIDE_STACK: usize = 3 * STACK + 4;
+/// and the 4-wide tree is no deeper than the binary one (plus one slot: a
+/// node's pushes write one entry past those they keep).
+const WIDE_STACK: usize = 3 * STACK + 5;
 
 /// A pending child on the traversal stack: node index or primitive start
 /// (low 32 bits) and primitive count (high bits, 0 for a node), and the
@@ -300,17 +301,17 @@ impl Bvh {
                 let (mask, t_near) = wr.test(n, near.t_max);
                 let t_near = t_near.to_array();
                 if mask != 0 {
-                    // Push in reverse order so that the first pops first.
+                    // Push in reverse order so that the first pops first;
+                    // each slot is written and kept only if the ray enters
+                    // it (no branch per child).
                     let order = n.order[octant];
                     for j in (0..4).rev() {
                         let c = ((order >> (2 * j)) & 3) as usize;
-                        if mask & (1 << c) != 0 {
-                            stack[sp] = Pending {
-                                child: n.child[c] as u64 | (n.count[c] as u64) << 32,
-                                near: t_near[c],
-                            };
-                            sp += 1;
-                        }
+                        stack[sp] = Pending {
+                            child: n.child[c] as u64 | (n.count[c] as u64) << 32,
+                            near: t_near[c],
+                        };
+                        sp += ((mask >> c) & 1) as usize;
                     }
                 }
                 loop {
