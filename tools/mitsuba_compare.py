@@ -6,8 +6,8 @@ Mitsuba scene dicts below, built to match them: the same camera, the object on a
 quad under a one-sided quad area light, the independent sampler, a box filter, and path tracing
 to the same depth (pbrt's
 maxdepth 5 = 5 bounces = Mitsuba's max_depth 6, which counts the camera segment). Times are
-render times only: nyquist's tile loop (from its summary line) and mi.render after one
-warm-up render per variant (so llvm's JIT compilation is excluded); runs alternate between
+render times only: nyquist's tile loop (from its summary line, after one warm-up render) and
+mi.render after one warm-up render per variant (so llvm's JIT compilation is excluded); runs alternate between
 the renderers. The images must agree in their whole-image mean within --tolerance.
 
 Both renderers run the same estimator: the scene file asks for `"string mis" "pbrt-v4"` (the
@@ -154,6 +154,9 @@ def compare(name, a, variants, threads):
     images = {}
     for v in variants:
         times[f"mitsuba {v}"] = []
+    # nyquist warms up too: its first render after Mitsuba's warm-ups was always slow (by 40 %).
+    print(f"{name}: warming up nyquist ...", file=sys.stderr)
+    run_nyquist(a.nyquist, scene_file, ny_out, a.spp, a.resolution, a.threads)
     for run in range(a.runs):
         order = ["nyquist"] + variants + [v3]
         if run % 2 == 1:

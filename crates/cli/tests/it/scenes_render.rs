@@ -176,6 +176,15 @@ scene_test!(
     MITSUBA_SIMPLE_OPEN
 );
 
+scene_test!(
+    shipped_mesh_open,
+    repo().join("scenes/mesh-open.pbrt"),
+    [64, 64],
+    // Mitsuba 3.9.1 scalar_rgb's whole-image means of the same scene (tools/mitsuba-compare
+    // --scenes mesh-open, 512x512, 64 spp; nyquist's own render agreed within 0.2 %).
+    [0.04826, 0.05580, 0.06826]
+);
+
 /// Whole-image channel means of `scenes/simple-open.pbrt` rendered by Mitsuba 3.9.1
 /// `scalar_rgb` at 512×512 and 64 spp (`tools/mitsuba-compare`; nyquist's own render
 /// agreed within 0.02 %).

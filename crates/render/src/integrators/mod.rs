@@ -4,7 +4,7 @@
 //! |---|---|
 //! | `directlighting` | emission + direct light at the first hit (MIS of light and BSDF samples, pbrt's `EstimateDirect`), perfect specular reflection and refraction followed to `maxdepth`; `strategy` `all` (every light, `nsamples` each, from sampler arrays) or `one` (one light chosen uniformly) |
 //! | `whitted` | emission + one sample per light at each hit (no MIS), specular recursion to `maxdepth` |
-//! | `path` | unidirectional path tracing with next-event estimation (one light chosen by `lightsamplestrategy`: `spatial` (pbrt-v3's default; nyquist's up to 64 lights, `power` above), `power` or `uniform`; MIS), Russian roulette after 3 bounces, `maxdepth` |
+//! | `path` | unidirectional path tracing with next-event estimation (one light chosen by `lightsamplestrategy`: `spatial` (pbrt-v3's default; nyquist's up to 64 lights, `power` above), `power` or `uniform`; MIS with a BSDF sample of its own (`mis` `pbrt-v3`) or with the continuation ray (`pbrt-v4`, pbrt-v4 files' default)), Russian roulette after 3 bounces (`roulette` `pbrt-v4`: after 1), `maxdepth` |
 //! | `volpath` | pbrt-v4's default: `path` through homogeneous participating media (see [`volpath`](VolPathIntegrator)); `simplepath`/`simplevolpath` are read as it |
 //!
 //! ## Sample dimensions
@@ -43,7 +43,10 @@
 //! at each depth, `one`/`path` call `get_1d` (light choice), `get_2d`
 //! (light position), `get_2d` (BSDF sample for MIS), then `path` calls
 //! `get_2d` (the BSDF direction to continue) and, after 3 bounces, `get_1d`
-//! (Russian roulette); `whitted` calls `get_2d` once per light.
+//! (Russian roulette); `whitted` calls `get_2d` once per light. `path` with
+//! `mis` `pbrt-v4` calls, per vertex, `get_1d` and `get_2d` (light choice and
+//! position, when the BSDF has a non-specular lobe), `get_1d` and `get_2d`
+//! (the BSDF sample) and `get_1d` (roulette), as pbrt-v4's path tracer.
 
 mod direct_lighting;
 mod path;
