@@ -1,4 +1,5 @@
-//! The path tracer (pbrt-v3's `path`).
+//! The path tracer: pbrt-v3's `path`, and pbrt-v4's way of sharing direct
+//! light between light and BSDF samples (`"string mis" "pbrt-v4"`).
 
 use glam::Vec3;
 use nyquist_sampling::Sampler;
@@ -207,18 +208,9 @@ impl PathIntegrator {
                 l += beta * sample_one_light(si, bsdf, wo, scene, lights, sampler, counts);
             }
             // pbrt-v4's lobes take a 1D sample first (as pbrt-v4 does).
-            let bs = if bsdf.wants_uc() {
-                let uc = sampler.get_1d();
-                bsdf.sample(wo, uc, sampler.get_2d(), flags::ALL)
-            } else {
-                bsdf.sample_f(wo, sampler.get_2d(), flags::ALL)
-            };
-            let Some(bs) = bs else {
+            let Some(bs) = continuation(bsdf, wo, sampler, false) else {
                 break;
             };
-            if bs.f.is_black() || bs.pdf == 0.0 {
-                break;
-            }
             beta *= bs.f * (bs.wi.dot(bsdf.shading_normal()).abs() / bs.pdf);
             specular = bs.sampled & flags::SPECULAR != 0;
             ray = si.spawn_ray(bs.wi);
@@ -304,19 +296,9 @@ impl PathIntegrator {
             if bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
                 l += beta * light_sample_v4(si, bsdf, wo, scene, lights, sampler, counts);
             }
-            let uc = sampler.get_1d();
-            let u = sampler.get_2d();
-            let bs = if bsdf.wants_uc() {
-                bsdf.sample(wo, uc, u, flags::ALL)
-            } else {
-                bsdf.sample_f(wo, u, flags::ALL)
-            };
-            let Some(bs) = bs else {
+            let Some(bs) = continuation(bsdf, wo, sampler, true) else {
                 break;
             };
-            if bs.f.is_black() || bs.pdf == 0.0 {
-                break;
-            }
             let ns = bsdf.shading_normal();
             beta *= bs.f * (bs.wi.dot(ns).abs() / bs.pdf);
             eta_scale *= transmission_eta_scale(bsdf, &bs, wo);
@@ -383,6 +365,25 @@ impl PathIntegrator {
             Some(beta / (1.0 - q))
         }
     }
+}
+
+/// The BSDF sample that continues a path from a vertex, `None` if the path
+/// ends there (no sample, a black value or a zero density). Its 1D value
+/// (`get_1d`, then `get_2d`) is drawn if the BSDF holds a pbrt-v4 lobe, or
+/// always when `always_uc` (pbrt-v4's sample layout).
+fn continuation(
+    bsdf: &Bsdf,
+    wo: Vec3,
+    sampler: &mut dyn Sampler,
+    always_uc: bool,
+) -> Option<BsdfSample> {
+    let uc = (always_uc || bsdf.wants_uc()).then(|| sampler.get_1d());
+    let u = sampler.get_2d();
+    let bs = match uc {
+        Some(uc) if bsdf.wants_uc() => bsdf.sample(wo, uc, u, flags::ALL),
+        _ => bsdf.sample_f(wo, u, flags::ALL),
+    }?;
+    (!bs.f.is_black() && bs.pdf != 0.0).then_some(bs)
 }
 
 /// pbrt-v4's factor of a transmission to the roulette's scale: the squared
