@@ -74,23 +74,13 @@ impl Default for SurfaceInteraction {
 /// The next `f32` towards +∞ (−0 and +0 go to the smallest positive value).
 #[inline]
 pub fn next_float_up(v: f32) -> f32 {
-    if v.is_infinite() && v > 0.0 {
-        return v;
-    }
-    let v = if v == -0.0 { 0.0 } else { v };
-    let bits = v.to_bits();
-    f32::from_bits(if v >= 0.0 { bits + 1 } else { bits - 1 })
+    step_away(v, 1.0)
 }
 
-/// The next `f32` towards −∞.
+/// The next `f32` towards −∞ (+0 and −0 go to the smallest negative value).
 #[inline]
 pub fn next_float_down(v: f32) -> f32 {
-    if v.is_infinite() && v < 0.0 {
-        return v;
-    }
-    let v = if v == 0.0 { -0.0 } else { v };
-    let bits = v.to_bits();
-    f32::from_bits(if v > 0.0 { bits - 1 } else { bits + 1 })
+    step_away(v, -1.0)
 }
 
 /// Moves `p` off its surface along `n` far enough that a ray leaving in
@@ -113,11 +103,11 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
 }
 
 /// `v` moved to the next `f32` in the direction of `o`'s sign (kept if `o`
-/// is zero): [`next_float_up`] or [`next_float_down`], chosen without a
-/// branch (the sign of a ray's offset is unpredictable).
+/// is zero or NaN; infinities in their own direction stay): both
+/// neighbours are computed and one is chosen without a branch, since the
+/// sign of a ray's offset is unpredictable.
 #[inline(always)]
 fn step_away(v: f32, o: f32) -> f32 {
-    // Both neighbours, as the functions above compute them.
     let bits_up = if v == 0.0 { 0 } else { v.to_bits() };
     let up = if v >= 0.0 {
         bits_up.wrapping_add(1)
@@ -196,6 +186,26 @@ impl SurfaceInteraction {
 mod tests {
     use super::*;
 
+    /// pbrt's definitions of the next float up and down, by branches: the
+    /// reference for the branch-free [`step_away`].
+    fn reference_up(v: f32) -> f32 {
+        if v.is_infinite() && v > 0.0 {
+            return v;
+        }
+        let v = if v == -0.0 { 0.0 } else { v };
+        let bits = v.to_bits();
+        f32::from_bits(if v >= 0.0 { bits + 1 } else { bits - 1 })
+    }
+
+    fn reference_down(v: f32) -> f32 {
+        if v.is_infinite() && v < 0.0 {
+            return v;
+        }
+        let v = if v == 0.0 { -0.0 } else { v };
+        let bits = v.to_bits();
+        f32::from_bits(if v > 0.0 { bits - 1 } else { bits + 1 })
+    }
+
     #[test]
     fn step_away_is_next_float_up_or_down_by_the_offset_sign() {
         let mut vs = vec![
@@ -223,13 +233,15 @@ mod tests {
         for v in vs {
             for o in [1e-7f32, -1e-7, 0.0, -0.0] {
                 let want = if o > 0.0 {
-                    next_float_up(v)
+                    reference_up(v)
                 } else if o < 0.0 {
-                    next_float_down(v)
+                    reference_down(v)
                 } else {
                     v
                 };
                 assert_eq!(step_away(v, o).to_bits(), want.to_bits(), "{v:e} by {o}");
+                assert_eq!(next_float_up(v).to_bits(), reference_up(v).to_bits());
+                assert_eq!(next_float_down(v).to_bits(), reference_down(v).to_bits());
             }
         }
     }
