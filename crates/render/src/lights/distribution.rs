@@ -6,7 +6,9 @@ pub struct Distribution1D {
     func: Vec<f32>,
     cdf: Vec<f32>,
     integral: f32,
-    /// Per cell: [`Distribution1D::discrete_pmf`] and its reciprocal, computed once.
+    /// Per cell: [`Distribution1D::discrete_pmf`] and its reciprocal, computed
+    /// once ([`Distribution1D::with_discrete_table`]; empty otherwise, so that
+    /// an environment map's rows do not carry it).
     discrete: Vec<[f32; 2]>,
 }
 
@@ -35,19 +37,29 @@ impl Distribution1D {
                 *c /= integral;
             }
         }
-        let mut d = Distribution1D {
+        Distribution1D {
             func,
             cdf,
             integral,
             discrete: Vec::new(),
-        };
-        d.discrete = (0..n)
-            .map(|i| {
-                let pmf = d.pdf_cell(i) / n as f32;
-                [pmf, 1.0 / pmf]
-            })
+        }
+    }
+
+    /// With each cell's discrete probability and its reciprocal tabulated
+    /// (for a light choice, which asks for them at every shading point; the
+    /// values are the same as computed on demand).
+    pub fn with_discrete_table(mut self) -> Self {
+        self.discrete = (0..self.func.len())
+            .map(|i| self.discrete_entry(i))
             .collect();
-        d
+        self
+    }
+
+    /// Cell `i`'s discrete probability and its reciprocal.
+    #[inline]
+    fn discrete_entry(&self, i: usize) -> [f32; 2] {
+        let pmf = self.pdf_cell(i) / self.func.len() as f32;
+        [pmf, 1.0 / pmf]
     }
 
     /// Number of cells.
@@ -82,13 +94,19 @@ impl Distribution1D {
     /// probability, 1 / probability).
     pub fn sample_discrete(&self, u: f32) -> (usize, f32, f32) {
         let cell = self.cell_of(u);
-        let [pmf, inv] = self.discrete[cell];
+        let [pmf, inv] = match self.discrete.get(cell) {
+            Some(&e) => e,
+            None => self.discrete_entry(cell),
+        };
         (cell, pmf, inv)
     }
 
     /// The probability of cell `i` under [`Distribution1D::sample_discrete`].
     pub fn discrete_pmf(&self, i: usize) -> f32 {
-        self.discrete[i][0]
+        match self.discrete.get(i) {
+            Some(e) => e[0],
+            None => self.discrete_entry(i)[0],
+        }
     }
 
     /// The last cell whose cdf is ≤ `u` (binary search).
@@ -155,5 +173,36 @@ impl Distribution2D {
         let nv = self.conditional.len();
         let row = ((p[1] * nv as f32) as usize).min(nv - 1);
         self.marginal.pdf_cell(row) * self.conditional[row].pdf(p[0])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_discrete_table_holds_the_values_computed_on_demand() {
+        let func = [0.0, 3.5, 1.0, 0.25, 7.0, 0.0, 2.0];
+        let plain = Distribution1D::new(&func);
+        let table = Distribution1D::new(&func).with_discrete_table();
+        let mut total = 0.0;
+        for i in 0..func.len() {
+            assert_eq!(
+                plain.discrete_pmf(i).to_bits(),
+                table.discrete_pmf(i).to_bits()
+            );
+            total += table.discrete_pmf(i) as f64;
+        }
+        assert!((total - 1.0).abs() < 1e-6, "probabilities sum to {total}");
+        for k in 0..1000 {
+            let u = k as f32 / 1000.0;
+            let (a, b) = (plain.sample_discrete(u), table.sample_discrete(u));
+            assert_eq!(
+                (a.0, a.1.to_bits(), a.2.to_bits()),
+                (b.0, b.1.to_bits(), b.2.to_bits())
+            );
+            assert!(func[a.0] > 0.0, "a cell of value 0 was chosen at u = {u}");
+            assert!((a.1 * a.2 - 1.0).abs() <= 2.0 * f32::EPSILON);
+        }
     }
 }

@@ -159,7 +159,7 @@ impl Spatial {
         let mean = contrib.iter().sum::<f64>() / (SPATIAL_SAMPLES as f64 * contrib.len() as f64);
         let floor = if mean > 0.0 { 0.001 * mean } else { 1.0 };
         let func: Vec<f32> = contrib.iter().map(|&c| c.max(floor) as f32).collect();
-        Distribution1D::new(&func)
+        Distribution1D::new(&func).with_discrete_table()
     }
 }
 
@@ -208,7 +208,7 @@ impl LightSampler {
                             if y.is_finite() { y.max(0.0) } else { 0.0 }
                         })
                         .collect();
-                    Strategy::Power(Distribution1D::new(&func))
+                    Strategy::Power(Distribution1D::new(&func).with_discrete_table())
                 }
                 LightStrategyKind::Spatial => {
                     Strategy::Spatial(Box::new(Spatial::new(lights, bounds)))
