@@ -1,18 +1,29 @@
 //! `start_sample`, `get_1d`, `get_2d` and `camera_sample` never allocate
-//! (checked with a counting global allocator; a single test in this binary,
-//! so no other test thread allocates meanwhile).
+//! (checked with a counting global allocator that counts the allocations of
+//! each thread apart: the test harness's own threads may allocate meanwhile,
+//! and once did, in CI).
 
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    /// Allocations made by this thread (a const-initialised thread local:
+    /// reading it allocates nothing).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Allocations made so far by the calling thread.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -26,9 +37,9 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn hot_calls_do_not_allocate() {
     // The counter sees allocations (so the test can fail).
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     let v: Vec<u64> = Vec::with_capacity(std::hint::black_box(10));
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > before && v.capacity() >= 10);
+    assert!(allocations() > before && v.capacity() >= 10);
     for (name, params) in common::configurations() {
         let lbl = common::label(name, &params);
         let mut s = common::make(name, &params, 16, [32, 32], 1);
@@ -42,7 +53,7 @@ fn hot_calls_do_not_allocate() {
             s.get_1d();
         }
         s.start_pixel([5, 6]);
-        let before = ALLOCATIONS.load(Ordering::SeqCst);
+        let before = allocations();
         let mut acc = 0.0f32;
         for i in 0..s.pixel_sample_count() {
             s.start_sample(i);
@@ -54,7 +65,7 @@ fn hot_calls_do_not_allocate() {
                 acc += s.get_2d()[1];
             }
         }
-        let after = ALLOCATIONS.load(Ordering::SeqCst);
+        let after = allocations();
         assert_eq!(
             after,
             before,
