@@ -630,6 +630,26 @@ pub(crate) fn escaped(scene: &Scene, d: Vec3) -> Rgb {
 /// Limit on consecutive pass-through hits of `none` surfaces.
 pub(crate) const MAX_PASS_THROUGH: u32 = 64;
 
+/// Moves `ray` on through the hit `si` of a surface without a BSDF, in the
+/// same direction, counting the pass in `passes` and the new ray in
+/// `counts`; false (and `ray` unchanged) once this would be more than
+/// [`MAX_PASS_THROUGH`] passes: the path ends there.
+#[inline]
+pub(crate) fn pass_through(
+    si: &SurfaceInteraction,
+    ray: &mut Ray,
+    passes: &mut u32,
+    counts: &mut RayCounts,
+) -> bool {
+    *passes += 1;
+    if *passes > MAX_PASS_THROUGH {
+        return false;
+    }
+    *ray = si.spawn_ray(ray.d);
+    counts.secondary += 1;
+    true
+}
+
 /// The first surface along `ray` that scatters light (has a BSDF), passing
 /// through surfaces of material `none`. `Err` carries the radiance to return
 /// instead: the infinite lights' when the ray escapes, black after more than
@@ -650,12 +670,9 @@ pub(crate) fn first_scattering_hit(
         if let Some(b) = scene.bsdf(&si, rd) {
             return Ok((si, b));
         }
-        passes += 1;
-        if passes > MAX_PASS_THROUGH {
+        if !pass_through(&si, &mut ray, &mut passes, counts) {
             return Err(Rgb::BLACK);
         }
-        ray = si.spawn_ray(ray.d);
-        counts.secondary += 1;
     }
 }
 

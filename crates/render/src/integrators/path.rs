@@ -6,7 +6,7 @@ use nyquist_sampling::Sampler;
 use nyquist_scene::{Ray, RayDifferential, Rgb, SurfaceInteraction};
 
 use super::{
-    Integrator, MAX_PASS_THROUGH, RayCounts, escaped, power_heuristic, sample_one_light, unoccluded,
+    Integrator, RayCounts, escaped, pass_through, power_heuristic, sample_one_light, unoccluded,
 };
 use crate::bxdf::{Bsdf, BsdfSample, flags};
 use crate::lights::{LightSampler, LightStrategyKind};
@@ -195,13 +195,10 @@ impl PathIntegrator {
             }
             let bsdf = scene.bsdf(si, if bounces == 0 { rd } else { None });
             let Some(bsdf) = &bsdf else {
-                passes += 1;
-                if passes > MAX_PASS_THROUGH {
-                    break;
+                if pass_through(si, &mut ray, &mut passes, counts) {
+                    continue;
                 }
-                ray = si.spawn_ray(ray.d);
-                counts.secondary += 1;
-                continue;
+                break;
             };
             let wo = si.wo;
             if bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
@@ -284,13 +281,10 @@ impl PathIntegrator {
             }
             let bsdf = scene.bsdf(si, if bounces == 0 { rd } else { None });
             let Some(bsdf) = &bsdf else {
-                passes += 1;
-                if passes > MAX_PASS_THROUGH {
-                    break;
+                if pass_through(si, &mut ray, &mut passes, counts) {
+                    continue;
                 }
-                ray = si.spawn_ray(ray.d);
-                counts.secondary += 1;
-                continue;
+                break;
             };
             let wo = si.wo;
             if bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {

@@ -25,7 +25,7 @@ use nyquist_scene::{Ray, RayDifferential, Rgb, SurfaceInteraction};
 
 use super::{
     DirectMis, Integrator, MAX_PASS_THROUGH, PathIntegrator, RayCounts, Roulette, escaped,
-    power_heuristic,
+    pass_through, power_heuristic,
 };
 use crate::bxdf::{Bsdf, flags, hg_p, sample_hg};
 use crate::lights::{LightSampler, LightStrategyKind, Visibility};
@@ -376,13 +376,11 @@ impl VolPathIntegrator {
                 l += beta * scene.emitted(&si, si.wo);
             }
             let Some(bsdf) = scene.bsdf(&si, if depth == 0 { rd } else { None }) else {
-                passes += 1;
-                if passes > MAX_PASS_THROUGH {
+                if !pass_through(&si, &mut ray, &mut passes, counts) {
                     break;
                 }
+                // (The ray keeps its direction.)
                 medium = scene.medium_after(&si, ray.d, medium);
-                ray = si.spawn_ray(ray.d);
-                counts.secondary += 1;
                 continue;
             };
             if depth >= self.max_depth {
