@@ -85,6 +85,28 @@ pub fn cosine_sample_hemisphere(u: [f32; 2]) -> Vec3 {
     Vec3::new(d[0], d[1], z)
 }
 
+/// A cosine-distributed direction on `wo`'s side of the shading plane and
+/// its density (0 if it lies in the plane): the sampling of the diffuse
+/// lobes (Lambertian, Oren–Nayar, Lafortune), whose density is this too.
+#[inline]
+fn cosine_lobe_sample(wo: Vec3, u: [f32; 2]) -> (Vec3, f32) {
+    let mut wi = cosine_sample_hemisphere(u);
+    if wo.z < 0.0 {
+        wi.z = -wi.z;
+    }
+    (wi, cosine_lobe_pdf(wo, wi))
+}
+
+/// The density of [`cosine_lobe_sample`]: |cos θᵢ|/π on `wo`'s side, else 0.
+#[inline]
+fn cosine_lobe_pdf(wo: Vec3, wi: Vec3) -> f32 {
+    if same_hemisphere(wo, wi) {
+        wi.z.abs() * FRAC_1_PI
+    } else {
+        0.0
+    }
+}
+
 /// A sampled direction with its BSDF value and density.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BsdfSample {
@@ -209,11 +231,7 @@ impl Bxdf {
     pub fn sample_f(&self, wo: Vec3, u: [f32; 2]) -> Option<BsdfSample> {
         match self {
             Bxdf::Lambertian(_) | Bxdf::OrenNayar(_) | Bxdf::Lafortune(_) => {
-                let mut wi = cosine_sample_hemisphere(u);
-                if wo.z < 0.0 {
-                    wi.z = -wi.z;
-                }
-                let pdf = self.pdf(wo, wi);
+                let (wi, pdf) = cosine_lobe_sample(wo, u);
                 (pdf > 0.0).then(|| BsdfSample {
                     wi,
                     f: self.f(wo, wi),
@@ -235,11 +253,7 @@ impl Bxdf {
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
         match self {
             Bxdf::Lambertian(_) | Bxdf::OrenNayar(_) | Bxdf::Lafortune(_) => {
-                if same_hemisphere(wo, wi) {
-                    wi.z.abs() * FRAC_1_PI
-                } else {
-                    0.0
-                }
+                cosine_lobe_pdf(wo, wi)
             }
             Bxdf::TorranceSparrow(b) => b.pdf(wo, wi),
             Bxdf::FresnelBlend(b) => b.pdf(wo, wi),
@@ -367,10 +381,7 @@ impl Bsdf {
         let reflect = wi_w.dot(self.ng) * wo_w.dot(self.ng) > 0.0;
         let mut sum = Rgb::BLACK;
         for (bf, b) in self.lobes() {
-            if bf & f == bf
-                && ((reflect && bf & flags::REFLECTION != 0)
-                    || (!reflect && bf & flags::TRANSMISSION != 0))
-            {
+            if bf & f == bf && kind_fits(bf, reflect) {
                 sum += b.f(wo, wi);
             }
         }
@@ -469,8 +480,8 @@ impl Bsdf {
 
     /// [`Bsdf::sample_f`] of a BSDF whose one lobe is Lambertian: the same
     /// arithmetic as the general path (component choice, remapped sample,
-    /// lobe sample, value summed over the lobes of the sample's kind),
-    /// without its bookkeeping over lobes.
+    /// the lobe's own sample, value summed over the lobes of the sample's
+    /// kind), without its bookkeeping over lobes.
     #[inline]
     fn sample_lone_lambertian(
         &self,
@@ -484,22 +495,14 @@ impl Bsdf {
         if wo.z == 0.0 {
             return None;
         }
-        let mut wi = cosine_sample_hemisphere(u);
-        if wo.z < 0.0 {
-            wi.z = -wi.z;
-        }
-        let pdf = if same_hemisphere(wo, wi) {
-            wi.z.abs() * FRAC_1_PI
-        } else {
-            0.0
-        };
+        let (wi, pdf) = cosine_lobe_sample(wo, u);
         if pdf.is_nan() || pdf <= 0.0 {
             return None;
         }
         let wi_w = self.to_world(wi);
         let reflect = wi_w.dot(self.ng) * wo_w.dot(self.ng) > 0.0;
         let mut sum = Rgb::BLACK;
-        if (reflect && bf & flags::REFLECTION != 0) || (!reflect && bf & flags::TRANSMISSION != 0) {
+        if kind_fits(bf, reflect) {
             sum += l.f(wo, wi);
         }
         Some(BsdfSample {
@@ -553,10 +556,7 @@ impl Bsdf {
             let reflect = wi_w.dot(self.ng) * wo_w.dot(self.ng) > 0.0;
             let mut sum = Rgb::BLACK;
             for (bf, b) in self.lobes() {
-                if bf & f == bf
-                    && ((reflect && bf & flags::REFLECTION != 0)
-                        || (!reflect && bf & flags::TRANSMISSION != 0))
-                {
+                if bf & f == bf && kind_fits(bf, reflect) {
                     sum += b.f(wo, s.wi);
                 }
             }
@@ -564,6 +564,14 @@ impl Bsdf {
         }
         Some(out)
     }
+}
+
+/// True if a lobe of flags `bf` contributes to a pair of directions on the
+/// same side of the geometric surface (`reflect`) or on opposite sides: pbrt's
+/// test against light leaking through shading normals.
+#[inline]
+fn kind_fits(bf: u8, reflect: bool) -> bool {
+    (reflect && bf & flags::REFLECTION != 0) || (!reflect && bf & flags::TRANSMISSION != 0)
 }
 
 /// `1/π`, for lobes.
