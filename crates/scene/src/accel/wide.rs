@@ -14,16 +14,30 @@ use crate::shapes::{BuiltShape, TriRay, intersect_triangle};
 
 /// Traversal stack of the 4-wide tree: up to 3 pending children per level,
 /// and the 4-wide tree is no deeper than the binary one (plus one slot: a
-/// node's pushes write one entry past those they keep).
-const WIDE_STACK: usize = 3 * STACK + 5;
+/// node's pushes write one entry past those they keep), rounded up to a
+/// power of two so that masking an index with `WIDE_STACK - 1` (which never
+/// changes it) stands in for a bounds check.
+const WIDE_STACK: usize = (3 * STACK + 5).next_power_of_two();
 
-/// A pending child on the traversal stack: node index or primitive start
-/// (low 32 bits) and primitive count (high bits, 0 for a node), and the
-/// distance at which the ray enters its box.
+/// A pending child on the traversal stack: node index or primitive start,
+/// primitive count (0 for a node), and the distance at which the ray
+/// enters its box.
 #[derive(Clone, Copy, Default)]
 struct Pending {
-    child: u64,
+    child: u32,
+    count: u32,
     near: f32,
+}
+
+impl Pending {
+    /// The 4-wide node `index`.
+    fn node(index: u32) -> Pending {
+        Pending {
+            child: index,
+            count: 0,
+            near: 0.0,
+        }
+    }
 }
 
 thread_local! {
@@ -34,7 +48,8 @@ thread_local! {
 }
 
 /// A 4-wide node (128 bytes): the boxes of up to four children as SIMD
-/// lanes, and per child a node index (`count == 0`), a primitive range
+/// lanes (`bounds[a]` the lower corners' coordinate `a`, `bounds[3 + a]`
+/// the upper ones'), and per child a node index (`count == 0`), a primitive range
 /// (`count > 0`) or nothing (`count == EMPTY_SLOT`, with an empty box that
 /// no ray enters); and per ray octant (bit `a` set when the direction's
 /// component `a` is negative) the order of the four slots in which the
@@ -43,14 +58,25 @@ thread_local! {
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub(super) struct Node4 {
-    lo: [Vec4; 3],
-    hi: [Vec4; 3],
+    bounds: [Vec4; 6],
     child: [u32; 4],
     count: [u16; 4],
     order: [u8; 8],
 }
 
 const EMPTY_SLOT: u16 = u16::MAX;
+
+impl Node4 {
+    /// Slot `c` as a pending child entered at distance `near`.
+    #[inline(always)]
+    fn pending(&self, c: usize, near: f32) -> Pending {
+        Pending {
+            child: self.child[c & 3],
+            count: self.count[c & 3] as u32,
+            near,
+        }
+    }
+}
 
 /// A child of a 4-wide node being collapsed: its binary node and the path
 /// to it from the 4-wide node's binary root (at most 3 steps: per step the
@@ -141,8 +167,14 @@ pub(super) fn collapse(bin: &[Node]) -> Vec<Node4> {
         }
         let kids = &kids[..len];
         let mut n = Node4 {
-            lo: [Vec4::splat(f32::INFINITY); 3],
-            hi: [Vec4::splat(f32::NEG_INFINITY); 3],
+            bounds: [
+                Vec4::splat(f32::INFINITY),
+                Vec4::splat(f32::INFINITY),
+                Vec4::splat(f32::INFINITY),
+                Vec4::splat(f32::NEG_INFINITY),
+                Vec4::splat(f32::NEG_INFINITY),
+                Vec4::splat(f32::NEG_INFINITY),
+            ],
             child: [0; 4],
             count: [EMPTY_SLOT; 4],
             order: [0; 8],
@@ -167,8 +199,8 @@ pub(super) fn collapse(bin: &[Node]) -> Vec<Node4> {
             let k = k.node;
             let b = bounds(k);
             for a in 0..3 {
-                n.lo[a][slot] = b.min[a];
-                n.hi[a][slot] = b.max[a];
+                n.bounds[a][slot] = b.min[a];
+                n.bounds[3 + a][slot] = b.max[a];
             }
             if bin[k].count() > 0 {
                 n.child[slot] = bin[k].offset();
@@ -187,7 +219,10 @@ pub(super) fn collapse(bin: &[Node]) -> Vec<Node4> {
     out
 }
 
-/// A ray's origin and reciprocal direction splatted across SIMD lanes.
+/// A ray's origin and reciprocal direction splatted across SIMD lanes, and
+/// its direction's signs: the ray enters a box through its lower corner's
+/// slab on an axis where the direction is positive, its upper one's where
+/// negative.
 struct WideRay {
     o: [Vec4; 3],
     inv: [Vec4; 3],
@@ -215,11 +250,10 @@ impl WideRay {
         let mut near = Vec4::ZERO;
         let mut far = Vec4::splat(t_max);
         for a in 0..3 {
-            let (nb, fb) = if self.neg[a] {
-                (n.hi[a], n.lo[a])
-            } else {
-                (n.lo[a], n.hi[a])
-            };
+            // Indices below 6 by construction (a bool is 0 or 1): no
+            // bounds check, no select.
+            let nb = n.bounds[a + 3 * self.neg[a] as usize];
+            let fb = n.bounds[a + 3 * !self.neg[a] as usize];
             near = near.max((nb - self.o[a]) * self.inv[a]);
             far = far.min((fb - self.o[a]) * self.inv[a] * (1.0 + 2.0 * gamma(3)));
         }
@@ -240,32 +274,33 @@ impl Bvh {
         let t_max = ray.t_max;
         super::with_stack(&WIDE_STACK_SLOT, |stack| {
             let mut sp = 0usize;
-            let mut node = 0usize;
+            let mut cur = Pending::node(0);
             loop {
-                let n = &self.wide[node];
-                let (mut mask, _) = wr.test(n, t_max);
-                // Any-hit queries need no order: push every child entered.
-                while mask != 0 {
-                    let c = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    stack[sp].child = n.child[c] as u64 | (n.count[c] as u64) << 32;
-                    sp += 1;
+                if cur.count == 0 {
+                    let n = &self.wide[cur.child as usize];
+                    let (mut mask, _) = wr.test(n, t_max);
+                    if mask != 0 {
+                        // Any-hit queries need no order: visit the last
+                        // child entered now and push the others.
+                        let last = 31 - mask.leading_zeros() as usize;
+                        mask &= !(1 << last);
+                        while mask != 0 {
+                            let c = mask.trailing_zeros() as usize;
+                            mask &= mask - 1;
+                            stack[sp & (WIDE_STACK - 1)] = n.pending(c, 0.0);
+                            sp += 1;
+                        }
+                        cur = n.pending(last, 0.0);
+                        continue;
+                    }
+                } else if leaf(cur.child as usize, cur.count as usize) {
+                    return;
                 }
-                loop {
-                    if sp == 0 {
-                        return;
-                    }
-                    sp -= 1;
-                    let e = stack[sp].child;
-                    let (child, count) = (e as u32, (e >> 32) as u32);
-                    if count == 0 {
-                        node = child as usize;
-                        break;
-                    }
-                    if leaf(child as usize, count as usize) {
-                        return;
-                    }
+                if sp == 0 {
+                    return;
                 }
+                sp -= 1;
+                cur = stack[sp & (WIDE_STACK - 1)];
             }
         })
     }
@@ -295,40 +330,51 @@ impl Bvh {
         let tri_ray = TriRay::new(ray);
         super::with_stack(&WIDE_STACK_SLOT, |stack| {
             let mut sp = 0usize;
-            let mut node = 0usize;
+            // The child being visited: the root, then the first entered
+            // child of each node, without a trip through the stack.
+            let mut cur = Pending::node(0);
             loop {
-                let n = &self.wide[node];
-                let (mask, t_near) = wr.test(n, near.t_max);
-                let t_near = t_near.to_array();
-                if mask != 0 {
-                    // Push in reverse order so that the first pops first;
-                    // each slot is written and kept only if the ray enters
-                    // it (no branch per child).
-                    let order = n.order[octant];
-                    for j in (0..4).rev() {
-                        let c = ((order >> (2 * j)) & 3) as usize;
-                        stack[sp] = Pending {
-                            child: n.child[c] as u64 | (n.count[c] as u64) << 32,
-                            near: t_near[c],
-                        };
-                        sp += ((mask >> c) & 1) as usize;
+                if cur.count == 0 {
+                    let n = &self.wide[cur.child as usize];
+                    let (mask, t_near) = wr.test(n, near.t_max);
+                    if mask & (mask.wrapping_sub(1)) == 0 {
+                        if mask != 0 {
+                            // One child entered: visit it next.
+                            cur = n.pending(mask.trailing_zeros() as usize, 0.0);
+                            continue;
+                        }
+                    } else {
+                        // Push in reverse order so that the first pops
+                        // first; each slot is written and kept only if the
+                        // ray enters it (no branch per child). The first
+                        // child popped needs no distance test: the ray
+                        // entered its box within the current `t_max`.
+                        let t_near = t_near.to_array();
+                        let order = n.order[octant & 7];
+                        for j in (0..4).rev() {
+                            let c = ((order >> (2 * j)) & 3) as usize;
+                            stack[sp & (WIDE_STACK - 1)] = n.pending(c, t_near[c]);
+                            sp += ((mask >> c) & 1) as usize;
+                        }
+                        sp -= 1;
+                        cur = stack[sp & (WIDE_STACK - 1)];
+                        continue;
                     }
+                } else {
+                    self.leaf_nearest(ray, &tri_ray, cur.child as usize, cur.count as usize, near);
                 }
+                // Next: the last pending child the ray enters before the
+                // nearest hit found since it was pushed.
                 loop {
                     if sp == 0 {
                         return;
                     }
                     sp -= 1;
-                    let Pending { child, near: t } = stack[sp];
-                    if t > near.t_max {
-                        continue;
-                    }
-                    let (child, count) = (child as u32, (child >> 32) as u32);
-                    if count == 0 {
-                        node = child as usize;
+                    let p = stack[sp & (WIDE_STACK - 1)];
+                    if p.near <= near.t_max {
+                        cur = p;
                         break;
                     }
-                    self.leaf_nearest(ray, &tri_ray, child as usize, count as usize, near);
                 }
             }
         });
