@@ -7,11 +7,11 @@ use super::Node;
 use crate::geometry::Bounds3;
 
 /// Cost of a node visit relative to one primitive test.
-const TRAVERSAL_COST: f32 = 1.0;
+const TRAVERSAL_COST: f32 = 0.5;
 /// SAH bins per axis.
 const BINS: usize = 16;
 /// Largest leaf the SAH may choose.
-pub(super) const MAX_LEAF: usize = 8;
+pub(super) const MAX_LEAF: usize = 16;
 /// Depth beyond which splits are by count (keeps the traversal stack bounded).
 const MAX_SAH_DEPTH: usize = 48;
 /// A primitive being sorted into the tree; `id` is carried along.
@@ -26,6 +26,12 @@ pub(super) struct BuildPrim {
 struct Bin {
     bounds: Bounds3,
     count: usize,
+}
+
+/// Cost of testing `n` primitives: the leaves' groups of four are tested
+/// by one SIMD pass each ([`super::leaf4`]).
+fn leaf_cost(n: usize) -> f32 {
+    n.div_ceil(4) as f32
 }
 
 fn push_leaf(nodes: &mut Vec<Node>, bounds: Bounds3, start: usize, count: usize) {
@@ -86,8 +92,8 @@ pub(super) fn build_recursive(
                 if cnt == 0 || right_count[b + 1] == 0 {
                     continue;
                 }
-                let cost =
-                    cnt as f32 * acc.surface_area() + right_count[b + 1] as f32 * right_area[b + 1];
+                let cost = leaf_cost(cnt) * acc.surface_area()
+                    + leaf_cost(right_count[b + 1]) * right_area[b + 1];
                 if cost < best.0 {
                     best = (cost, axis, b);
                 }
@@ -95,8 +101,13 @@ pub(super) fn build_recursive(
         }
         let area = bounds.surface_area();
         if best.0.is_finite() {
-            let cost = TRAVERSAL_COST + if area > 0.0 { best.0 / area } else { n as f32 };
-            if n <= MAX_LEAF && cost >= n as f32 {
+            let cost = TRAVERSAL_COST
+                + if area > 0.0 {
+                    best.0 / area
+                } else {
+                    leaf_cost(n)
+                };
+            if n <= MAX_LEAF && cost >= leaf_cost(n) {
                 push_leaf(nodes, bounds, start, n);
                 return;
             }

@@ -5,6 +5,7 @@
 //! binary tree's order, any-hit (shadow) queries in no order.
 
 mod build;
+mod leaf4;
 mod wide;
 
 use glam::{Vec3, Vec3A, Vec4};
@@ -15,6 +16,7 @@ use crate::interaction::SurfaceInteraction;
 use crate::shapes::BuiltShape;
 use crate::shapes::{TriRay, intersect_triangle};
 use build::{BuildPrim, MAX_LEAF, build_recursive};
+use leaf4::{Tri4, TriRay4, group_leaves, intersect_lane, intersect4};
 use wide::{Node4, collapse};
 
 /// Traversal stack size (MAX_SAH_DEPTH + log2 of the largest primitive count).
@@ -81,15 +83,17 @@ impl Node {
     }
 }
 
-/// A primitive in traversal order: a triangle's world vertices next to
-/// its ids (one cache line or two at most); unused vertices for shapes.
+/// A primitive in traversal order as the build hands it to the leaf groups
+/// ([`leaf4`]): a triangle's world vertices and its ids; unused vertices for
+/// shapes.
 #[derive(Clone, Copy, Debug)]
-#[repr(C, align(16))]
 struct PackedPrim {
     v: [Vec3; 3],
     id: PrimId,
 }
 
+/// A primitive's shape and, for a mesh triangle, its index in the mesh
+/// ([`SINGLE`] for a whole shape).
 #[derive(Clone, Copy, Debug)]
 struct PrimId {
     shape: u32,
@@ -100,8 +104,12 @@ struct PrimId {
 pub struct Bvh {
     nodes: Vec<Node>,
     wide: Vec<Node4>,
-    /// Triangle vertices in traversal order (unused entries for shapes).
-    prims: Vec<PackedPrim>,
+    /// The leaves' primitives in groups of four, in traversal order (what
+    /// the 4-wide tree's leaf slots point to).
+    groups: Vec<Tri4>,
+    /// The primitives' ids in traversal order (their vertices are in
+    /// `groups`).
+    prims: Vec<PrimId>,
     shapes: Vec<BuiltShape>,
 }
 
@@ -157,7 +165,7 @@ impl Bvh {
             let n = prims.len();
             build_recursive(&mut prims, 0, n, 0, &mut nodes);
         }
-        let packed = prims
+        let packed: Vec<PackedPrim> = prims
             .iter()
             .map(|p| PackedPrim {
                 v: match &shapes[p.id.shape as usize] {
@@ -167,11 +175,19 @@ impl Bvh {
                 id: p.id,
             })
             .collect();
-        let wide = collapse(&nodes);
+        let (groups, first_group) = group_leaves(
+            &packed,
+            nodes
+                .iter()
+                .filter(|n| n.count() > 0)
+                .map(|n| (n.offset() as usize, n.count() as usize)),
+        );
+        let wide = collapse(&nodes, &first_group);
         Bvh {
             nodes,
             wide,
-            prims: packed,
+            groups,
+            prims: packed.iter().map(|p| p.id).collect(),
             shapes: shapes.to_vec(),
         }
     }
@@ -206,7 +222,8 @@ impl Bvh {
         size_of::<Self>()
             + self.nodes.len() * size_of::<Node>()
             + self.wide.len() * size_of::<Node4>()
-            + self.prims.len() * size_of::<PackedPrim>()
+            + self.groups.len() * size_of::<Tri4>()
+            + self.prims.len() * size_of::<PrimId>()
             + self.shapes.len() * size_of::<BuiltShape>()
     }
 
@@ -253,7 +270,7 @@ impl Bvh {
             });
         }
         let (k, t, b) = near.best_tri?;
-        let id = self.prims[k as usize].id;
+        let id = self.prims[k as usize];
         Some(PrimitiveHit {
             t,
             shape: id.shape,
@@ -328,25 +345,103 @@ impl Bvh {
         near: &mut Nearest,
     ) {
         for k in start..start + count {
-            let p = &self.prims[k];
-            if p.id.sub != SINGLE {
-                if let Some((t, b)) = intersect_triangle(tri_ray, near.t_max, &p.v) {
-                    near.t_max = t;
-                    near.best_tri = Some((k as u32, t, b));
-                    near.best_single = None;
+            if self.prims[k].sub != SINGLE {
+                if let Some((t, b)) = intersect_triangle(tri_ray, near.t_max, &self.vertices(k)) {
+                    near.set_triangle(k, t, b);
                 }
-            } else if let BuiltShape::Single(s) = &self.shapes[p.id.shape as usize] {
-                let r = Ray {
-                    t_max: near.t_max,
-                    ..*ray
+            } else {
+                self.single_nearest(ray, k, near);
+            }
+        }
+    }
+
+    /// [`Bvh::leaf_nearest`] for a leaf of the 4-wide tree: its `count`
+    /// primitives in the groups from `first`, each group's triangles in one
+    /// SIMD test, then its lanes in primitive order (the same hits as the
+    /// scalar loop, ties included).
+    #[inline(always)]
+    fn leaf_nearest4(
+        &self,
+        ray: &Ray,
+        r4: &TriRay4,
+        first: usize,
+        count: usize,
+        near: &mut Nearest,
+    ) {
+        for g in &self.groups[first..first + count.div_ceil(4)] {
+            let lanes = intersect4(r4, near.t_max, g);
+            let mut todo = lanes.hit | lanes.exact | g.others();
+            while todo != 0 {
+                let lane = todo.trailing_zeros() as usize;
+                todo &= todo - 1;
+                let k = g.prim(lane);
+                if lanes.exact >> lane & 1 != 0 {
+                    if let Some((t, b)) = intersect_lane(r4, near.t_max, g, lane) {
+                        near.set_triangle(k, t, b);
+                    }
+                } else if g.others() >> lane & 1 != 0 {
+                    self.single_nearest(ray, k, near);
+                } else if lanes.accepts(lane, near.t_max) {
+                    let (t, b) = lanes.hit_of(lane);
+                    near.set_triangle(k, t, b);
+                }
+            }
+        }
+    }
+
+    /// True if a primitive of the 4-wide tree's leaf (`count` primitives in
+    /// the groups from `first`) is hit with `0 < t < ray.t_max`.
+    #[inline(always)]
+    fn leaf_any4(&self, ray: &Ray, r4: &TriRay4, first: usize, count: usize) -> bool {
+        for g in &self.groups[first..first + count.div_ceil(4)] {
+            let lanes = intersect4(r4, ray.t_max, g);
+            if lanes.hit != 0 {
+                return true;
+            }
+            let mut todo = lanes.exact | g.others();
+            while todo != 0 {
+                let lane = todo.trailing_zeros() as usize;
+                todo &= todo - 1;
+                let hit = if lanes.exact >> lane & 1 != 0 {
+                    intersect_lane(r4, ray.t_max, g, lane).is_some()
+                } else {
+                    let id = self.prims[g.prim(lane)];
+                    matches!(&self.shapes[id.shape as usize], BuiltShape::Single(s) if s.intersect_p(ray))
                 };
-                if let Some(mut si) = s.intersect(&r) {
-                    near.t_max = si.t;
-                    si.shape_id = p.id.shape;
-                    si.sub_index = 0;
-                    near.best_single = Some(si);
-                    near.best_tri = None;
+                if hit {
+                    return true;
                 }
+            }
+        }
+        false
+    }
+
+    /// The world vertices of primitive `k`, a mesh triangle (for the binary
+    /// tree's reference traversal; the 4-wide tree reads them from its
+    /// groups).
+    fn vertices(&self, k: usize) -> [Vec3; 3] {
+        let id = self.prims[k];
+        match &self.shapes[id.shape as usize] {
+            BuiltShape::Mesh(m) => m.triangle_vertices(id.sub),
+            BuiltShape::Single(_) => [Vec3::ZERO; 3],
+        }
+    }
+
+    /// Tests primitive `k`, a whole shape, for a nearer hit than `near.t_max`.
+    #[inline(never)]
+    fn single_nearest(&self, ray: &Ray, k: usize, near: &mut Nearest) {
+        let id = self.prims[k];
+        if let BuiltShape::Single(s) = &self.shapes[id.shape as usize] {
+            let r = Ray {
+                t_max: near.t_max,
+                ..*ray
+            };
+            if let Some(mut si) = s.intersect(&r) {
+                near.t_max = si.t;
+                si.shape_id = id.shape;
+                si.sub_index = 0;
+                near.best_single = Some(si);
+                near.best_tri = None;
             }
         }
     }
@@ -363,7 +458,7 @@ impl Bvh {
             return Some(si);
         }
         let (k, t, b) = near.best_tri?;
-        let id = self.prims[k as usize].id;
+        let id = self.prims[k as usize];
         let BuiltShape::Mesh(m) = &self.shapes[id.shape as usize] else {
             unreachable!("triangle primitive of a non-mesh shape");
         };
@@ -394,14 +489,14 @@ impl Bvh {
                     let start = node.offset() as usize;
                     for k in start..start + node.count() as usize {
                         prims += 1;
-                        if self.prims[k].id.sub != SINGLE {
+                        if self.prims[k].sub != SINGLE {
                             if let Some((t, _)) =
-                                intersect_triangle(&tri_ray, t_max, &self.prims[k].v)
+                                intersect_triangle(&tri_ray, t_max, &self.vertices(k))
                             {
                                 t_max = t;
                             }
                         } else if let BuiltShape::Single(s) =
-                            &self.shapes[self.prims[k].id.shape as usize]
+                            &self.shapes[self.prims[k].shape as usize]
                         {
                             let r = Ray { t_max, ..*ray };
                             if let Some(si) = s.intersect(&r) {
@@ -461,6 +556,15 @@ impl Nearest {
             best_tri: None,
             best_single: None,
         }
+    }
+
+    /// Makes triangle primitive `k`, hit at `t` with barycentrics `b`, the
+    /// best hit.
+    #[inline(always)]
+    fn set_triangle(&mut self, k: usize, t: f32, b: [f32; 3]) {
+        self.t_max = t;
+        self.best_tri = Some((k as u32, t, b));
+        self.best_single = None;
     }
 }
 

@@ -6,11 +6,12 @@
 
 use glam::Vec4;
 
-use super::{BoxRay, Bvh, Nearest, Node, SINGLE, STACK};
+use super::leaf4::TriRay4;
+use super::{BoxRay, Bvh, Nearest, Node, STACK};
 use crate::fp::gamma;
 use crate::geometry::{Bounds3, Ray};
 use crate::interaction::SurfaceInteraction;
-use crate::shapes::{BuiltShape, TriRay, intersect_triangle};
+use crate::shapes::TriRay;
 
 /// Traversal stack of the 4-wide tree: up to 3 pending children per level,
 /// and the 4-wide tree is no deeper than the binary one (plus one slot: a
@@ -120,8 +121,10 @@ impl Kid {
 }
 
 /// Collapses the binary tree into 4-wide nodes: each node takes its two
-/// children and repeatedly opens the interior child of largest area.
-pub(super) fn collapse(bin: &[Node]) -> Vec<Node4> {
+/// children and repeatedly opens the interior child of largest area. A leaf
+/// slot points to the leaf's first group of four primitives:
+/// `first_group[start]` for the binary leaf of primitives from `start`.
+pub(super) fn collapse(bin: &[Node], first_group: &[u32]) -> Vec<Node4> {
     if bin.is_empty() {
         return Vec::new();
     }
@@ -203,7 +206,7 @@ pub(super) fn collapse(bin: &[Node]) -> Vec<Node4> {
                 n.bounds[3 + a][slot] = b.max[a];
             }
             if bin[k].count() > 0 {
-                n.child[slot] = bin[k].offset();
+                n.child[slot] = first_group[bin[k].offset() as usize];
                 n.count[slot] = bin[k].count();
             } else {
                 n.count[slot] = 0;
@@ -327,7 +330,7 @@ impl Bvh {
         let br = BoxRay::new(ray);
         let octant = br.neg[0] as usize | (br.neg[1] as usize) << 1 | (br.neg[2] as usize) << 2;
         let wr = WideRay::new(&br);
-        let tri_ray = TriRay::new(ray);
+        let r4 = TriRay4::new(TriRay::new(ray));
         super::with_stack(&WIDE_STACK_SLOT, |stack| {
             let mut sp = 0usize;
             // The child being visited: the root, then the first entered
@@ -361,7 +364,7 @@ impl Bvh {
                         continue;
                     }
                 } else {
-                    self.leaf_nearest(ray, &tri_ray, cur.child as usize, cur.count as usize, near);
+                    self.leaf_nearest4(ray, &r4, cur.child as usize, cur.count as usize, near);
                 }
                 // Next: the last pending child the ray enters before the
                 // nearest hit found since it was pushed.
@@ -383,24 +386,11 @@ impl Bvh {
     /// True if anything is hit with `0 < t < ray.t_max` (shadow rays),
     /// through the 4-wide tree in no particular order.
     pub fn intersect_p(&self, ray: &Ray) -> bool {
-        let tri_ray = TriRay::new(ray);
+        let r4 = TriRay4::new(TriRay::new(ray));
         let mut blocked = false;
-        let t_max = ray.t_max;
-        self.traverse4(ray, |start, count| {
-            for p in &self.prims[start..start + count] {
-                let hit = if p.id.sub != SINGLE {
-                    intersect_triangle(&tri_ray, t_max, &p.v).is_some()
-                } else if let BuiltShape::Single(s) = &self.shapes[p.id.shape as usize] {
-                    s.intersect_p(ray)
-                } else {
-                    false
-                };
-                if hit {
-                    blocked = true;
-                    return true;
-                }
-            }
-            false
+        self.traverse4(ray, |first, count| {
+            blocked = self.leaf_any4(ray, &r4, first, count);
+            blocked
         });
         blocked
     }

@@ -418,6 +418,23 @@ impl TriRay {
             shear: Vec3::new(-d.x / d.z, -d.y / d.z, 1.0 / d.z),
         }
     }
+
+    /// The ray's origin.
+    pub fn origin(&self) -> Vec3 {
+        self.o
+    }
+
+    /// The axes (kx, ky, kz) that the test maps to x, y and z: z the
+    /// direction's dominant axis, then the cyclic order.
+    pub fn axes(&self) -> [usize; 3] {
+        self.k
+    }
+
+    /// The shear (sx, sy, sz): x += sx·z, y += sy·z, z *= sz maps the ray
+    /// to the +z axis.
+    pub fn shear(&self) -> Vec3 {
+        self.shear
+    }
 }
 
 /// Watertight ray–triangle intersection: `Some((t, [b0, b1, b2]))` for a hit
