@@ -1,7 +1,7 @@
 //! A bounding volume hierarchy over shapes and mesh triangles: built with
 //! the binned surface-area heuristic, flattened to depth-first order for
 //! traversal, with triangles stored inline in traversal order. Queries walk a
-//! 4-wide collapse of it ([`wide`]): nearest hits front to back in the
+//! 8-wide collapse of it ([`wide`]): nearest hits front to back in the
 //! binary tree's order, any-hit (shadow) queries in no order.
 
 mod build;
@@ -17,7 +17,7 @@ use crate::shapes::BuiltShape;
 use crate::shapes::{TriRay, intersect_triangle};
 use build::{BuildPrim, MAX_LEAF, build_recursive};
 use leaf4::{Tri4, TriRay4, group_leaves, intersect_lane, intersect4};
-use wide::{Node4, collapse};
+use wide::{WideNode, collapse};
 
 /// Traversal stack size (MAX_SAH_DEPTH + log2 of the largest primitive count).
 const STACK: usize = 96;
@@ -103,9 +103,9 @@ struct PrimId {
 /// The scene's acceleration structure.
 pub struct Bvh {
     nodes: Vec<Node>,
-    wide: Vec<Node4>,
+    wide: Vec<WideNode>,
     /// The leaves' primitives in groups of four, in traversal order (what
-    /// the 4-wide tree's leaf slots point to).
+    /// the 8-wide tree's leaf slots point to).
     groups: Vec<Tri4>,
     /// The primitives' ids in traversal order (their vertices are in
     /// `groups`).
@@ -213,7 +213,7 @@ impl Bvh {
         self.nodes.len()
     }
 
-    /// Bytes of the BVH itself: its binary and 4-wide nodes, its packed
+    /// Bytes of the BVH itself: its binary and 8-wide nodes, its packed
     /// primitives (a triangle's three vertices are copied there) and its
     /// list of shapes — not the meshes they point to
     /// ([`crate::shapes::TriangleMesh::memory_bytes`]).
@@ -221,7 +221,7 @@ impl Bvh {
         use std::mem::size_of;
         size_of::<Self>()
             + self.nodes.len() * size_of::<Node>()
-            + self.wide.len() * size_of::<Node4>()
+            + self.wide.len() * size_of::<WideNode>()
             + self.groups.len() * size_of::<Tri4>()
             + self.prims.len() * size_of::<PrimId>()
             + self.shapes.len() * size_of::<BuiltShape>()
@@ -232,12 +232,12 @@ impl Bvh {
         &self.shapes
     }
 
-    /// The nearest hit with `0 < t < ray.t_max`, through the 4-wide tree
+    /// The nearest hit with `0 < t < ray.t_max`, through the 8-wide tree
     /// front to back (see [`wide`]); the same hit as
     /// [`Bvh::intersect_binary`] on every ray.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        self.intersect4(ray)
+        self.intersect_wide(ray)
     }
 
     /// [`Bvh::intersect`] with a mesh triangle's shading-normal derivatives
@@ -250,7 +250,7 @@ impl Bvh {
         normal_derivatives: bool,
     ) -> Option<SurfaceInteraction> {
         let mut near = Nearest::new(ray);
-        self.nearest4(ray, &mut near);
+        self.nearest_wide(ray, &mut near);
         self.finish_nearest(ray, &mut near, normal_derivatives)
     }
 
@@ -260,7 +260,7 @@ impl Bvh {
     #[inline]
     pub fn intersect_hit(&self, ray: &Ray) -> Option<PrimitiveHit> {
         let mut near = Nearest::new(ray);
-        self.nearest4(ray, &mut near);
+        self.nearest_wide(ray, &mut near);
         if let Some(si) = &near.best_single {
             return Some(PrimitiveHit {
                 t: si.t,
@@ -355,12 +355,12 @@ impl Bvh {
         }
     }
 
-    /// [`Bvh::leaf_nearest`] for a leaf of the 4-wide tree: its `count`
+    /// [`Bvh::leaf_nearest`] for a leaf of the 8-wide tree: its `count`
     /// primitives in the groups from `first`, each group's triangles in one
     /// SIMD test, then its lanes in primitive order (the same hits as the
     /// scalar loop, ties included).
     #[inline(always)]
-    fn leaf_nearest4(
+    fn leaf_nearest_wide(
         &self,
         ray: &Ray,
         r4: &TriRay4,
@@ -389,7 +389,7 @@ impl Bvh {
         }
     }
 
-    /// True if a primitive of the 4-wide tree's leaf (`count` primitives in
+    /// True if a primitive of the 8-wide tree's leaf (`count` primitives in
     /// the groups from `first`) is hit with `0 < t < ray.t_max`.
     #[inline(always)]
     fn leaf_any4(&self, ray: &Ray, r4: &TriRay4, first: usize, count: usize) -> bool {
@@ -417,7 +417,7 @@ impl Bvh {
     }
 
     /// The world vertices of primitive `k`, a mesh triangle (for the binary
-    /// tree's reference traversal; the 4-wide tree reads them from its
+    /// tree's reference traversal; the 8-wide tree reads them from its
     /// groups).
     fn vertices(&self, k: usize) -> [Vec3; 3] {
         let id = self.prims[k];

@@ -1,5 +1,11 @@
-//! The 4-wide tree that every query traverses: the binary tree collapsed so
-//! that one SIMD test decides which of up to four children a ray enters.
+//! The 8-wide tree that every query traverses: the binary tree collapsed so
+//! that one test of two 4-lane SIMD halves decides which of up to eight
+//! children a ray enters (SSE2, so no CPU-dependent code path: the same
+//! hits on every x86-64 machine).
+//!
+//! Measured against the 4-wide collapse it replaced (the same code with
+//! `WIDTH` 4): mesh-open 512² × 64 spp 7.10 s → 6.77 s, and nyquist/Embree
+//! time ratios 1.27–1.52 → 1.22–1.41 (README, "Speed").
 //! Nearest-hit queries visit the children in the order the binary tree's
 //! traversal would (first child first unless the ray runs against the split
 //! axis), so they test leaves in the same order and find the same hit.
@@ -13,12 +19,21 @@ use crate::geometry::{Bounds3, Ray};
 use crate::interaction::SurfaceInteraction;
 use crate::shapes::TriRay;
 
-/// Traversal stack of the 4-wide tree: up to 3 pending children per level,
-/// and the 4-wide tree is no deeper than the binary one (plus one slot: a
+/// Traversal stack of the 8-wide tree: up to `WIDTH - 1` pending children per level,
+/// and the 8-wide tree is no deeper than the binary one (plus one slot: a
 /// node's pushes write one entry past those they keep), rounded up to a
 /// power of two so that masking an index with `WIDE_STACK - 1` (which never
 /// changes it) stands in for a bounds check.
-const WIDE_STACK: usize = (3 * STACK + 5).next_power_of_two();
+const WIDE_STACK: usize = ((WIDTH - 1) * STACK + WIDTH + 1).next_power_of_two();
+
+/// Children per node of the wide tree.
+const WIDTH: usize = 8;
+/// SIMD vectors (of four lanes) per coordinate of a node's boxes.
+const HALVES: usize = WIDTH / 4;
+/// Bits per slot of a node's per-octant visiting order.
+const ORDER_BITS: usize = WIDTH.trailing_zeros() as usize;
+// Whole SIMD halves, and rank keys (`Kid::key`) of at most 7 path bits.
+const _: () = assert!(WIDTH % 4 == 0 && WIDTH <= 8);
 
 /// A pending child on the traversal stack: node index or primitive start,
 /// primitive count (0 for a node), and the distance at which the ray
@@ -31,7 +46,7 @@ struct Pending {
 }
 
 impl Pending {
-    /// The 4-wide node `index`.
+    /// The 8-wide node `index`.
     fn node(index: u32) -> Pending {
         Pending {
             child: index,
@@ -48,46 +63,57 @@ thread_local! {
         const { std::cell::Cell::new(None) };
 }
 
-/// A 4-wide node (128 bytes): the boxes of up to four children as SIMD
-/// lanes (`bounds[a]` the lower corners' coordinate `a`, `bounds[3 + a]`
-/// the upper ones'), and per child a node index (`count == 0`), a primitive range
-/// (`count > 0`) or nothing (`count == EMPTY_SLOT`, with an empty box that
-/// no ray enters); and per ray octant (bit `a` set when the direction's
-/// component `a` is negative) the order of the four slots in which the
-/// binary tree's traversal reaches them, 2 bits per slot, first in the
-/// lowest bits.
+/// An 8-wide node (256 bytes, four cache lines): the boxes of up to eight
+/// children as SIMD lanes (`bounds[a][h]` the lower corners' coordinate `a`
+/// of slots `4h..4h + 4`, `bounds[3 + a][h]` the upper ones'); per slot a
+/// child packed by [`pack`] (a node, a leaf's groups, or nothing: an unused
+/// slot has an empty box that no ray enters); and per ray octant (bit `a`
+/// set when the direction's component `a` is negative) the order of the
+/// slots in which the binary tree's traversal reaches them, `ORDER_BITS`
+/// bits per slot, first in the lowest bits.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
-pub(super) struct Node4 {
-    bounds: [Vec4; 6],
-    child: [u32; 4],
-    count: [u16; 4],
-    order: [u8; 8],
+pub(super) struct WideNode {
+    bounds: [[Vec4; HALVES]; 6],
+    slot: [u32; WIDTH],
+    order: [u32; 8],
 }
 
-const EMPTY_SLOT: u16 = u16::MAX;
+/// Bits of a slot that hold a leaf's primitive count (the rest hold the
+/// node or first group index).
+const COUNT_BITS: u32 = 5;
 
-impl Node4 {
+/// A slot's child: node `index` (`count == 0`) or the leaf of `count`
+/// primitives in the groups from `index`.
+fn pack(index: usize, count: usize) -> u32 {
+    assert!(
+        index < 1 << (32 - COUNT_BITS) && count < 1 << COUNT_BITS,
+        "BVH too large: node or group index {index}, leaf of {count} primitives"
+    );
+    (index as u32) << COUNT_BITS | count as u32
+}
+
+impl WideNode {
     /// Slot `c` as a pending child entered at distance `near`.
     #[inline(always)]
     fn pending(&self, c: usize, near: f32) -> Pending {
         Pending {
-            child: self.child[c & 3],
-            count: self.count[c & 3] as u32,
+            child: self.slot[c % WIDTH] >> COUNT_BITS,
+            count: self.slot[c % WIDTH] & ((1 << COUNT_BITS) - 1),
             near,
         }
     }
 }
 
-/// A child of a 4-wide node being collapsed: its binary node and the path
-/// to it from the 4-wide node's binary root (at most 3 steps: per step the
-/// split axis and the side taken, 0 for the first child).
+/// A child of an 8-wide node being collapsed: its binary node and the path
+/// to it from the 8-wide node's binary root (at most `WIDTH - 1` steps: per
+/// step the split axis and the side taken, 0 for the first child).
 #[derive(Clone, Copy, Default)]
 struct Kid {
     node: usize,
     depth: usize,
-    axis: [usize; 3],
-    side: [u8; 3],
+    axis: [usize; WIDTH - 1],
+    side: [u8; WIDTH - 1],
 }
 
 impl Kid {
@@ -97,9 +123,9 @@ impl Kid {
     /// another's, so ordering by key is the binary traversal's order.
     fn key(&self, octant: usize) -> u8 {
         let mut key = 0;
-        for d in 0..3 {
+        for d in 0..WIDTH - 1 {
             if d < self.depth {
-                key |= (self.side[d] ^ ((octant >> self.axis[d]) & 1) as u8) << (2 - d);
+                key |= (self.side[d] ^ ((octant >> self.axis[d]) & 1) as u8) << (WIDTH - 2 - d);
             }
         }
         key
@@ -120,15 +146,15 @@ impl Kid {
     }
 }
 
-/// Collapses the binary tree into 4-wide nodes: each node takes its two
+/// Collapses the binary tree into 8-wide nodes: each node takes its two
 /// children and repeatedly opens the interior child of largest area. A leaf
 /// slot points to the leaf's first group of four primitives:
 /// `first_group[start]` for the binary leaf of primitives from `start`.
-pub(super) fn collapse(bin: &[Node], first_group: &[u32]) -> Vec<Node4> {
+pub(super) fn collapse(bin: &[Node], first_group: &[u32]) -> Vec<WideNode> {
     if bin.is_empty() {
         return Vec::new();
     }
-    let mut out: Vec<Node4> = Vec::with_capacity(bin.len() / 2 + 1);
+    let mut out: Vec<WideNode> = Vec::with_capacity(bin.len() / 2 + 1);
     let bounds = |i: usize| Bounds3 {
         min: bin[i].lo.truncate(),
         max: bin[i].hi.truncate(),
@@ -137,13 +163,13 @@ pub(super) fn collapse(bin: &[Node], first_group: &[u32]) -> Vec<Node4> {
     while let Some((i, parent)) = todo.pop() {
         let me = out.len();
         if let Some((p, slot)) = parent {
-            out[p].child[slot] = me as u32;
+            out[p].slot[slot] = pack(me, 0);
         }
         let root = Kid {
             node: i,
             ..Kid::default()
         };
-        let mut kids = [Kid::default(); 4];
+        let mut kids = [Kid::default(); WIDTH];
         let mut len = if bin[i].count() > 0 {
             kids[0] = root;
             1
@@ -151,7 +177,7 @@ pub(super) fn collapse(bin: &[Node], first_group: &[u32]) -> Vec<Node4> {
             kids[..2].copy_from_slice(&root.open(bin));
             2
         };
-        while len < 4 {
+        while len < WIDTH {
             let open = kids[..len]
                 .iter()
                 .enumerate()
@@ -169,32 +195,26 @@ pub(super) fn collapse(bin: &[Node], first_group: &[u32]) -> Vec<Node4> {
             len += 1;
         }
         let kids = &kids[..len];
-        let mut n = Node4 {
-            bounds: [
-                Vec4::splat(f32::INFINITY),
-                Vec4::splat(f32::INFINITY),
-                Vec4::splat(f32::INFINITY),
-                Vec4::splat(f32::NEG_INFINITY),
-                Vec4::splat(f32::NEG_INFINITY),
-                Vec4::splat(f32::NEG_INFINITY),
-            ],
-            child: [0; 4],
-            count: [EMPTY_SLOT; 4],
+        let lo = [Vec4::splat(f32::INFINITY); HALVES];
+        let hi = [Vec4::splat(f32::NEG_INFINITY); HALVES];
+        let mut n = WideNode {
+            bounds: [lo, lo, lo, hi, hi, hi],
+            slot: [0; WIDTH],
             order: [0; 8],
         };
         for (octant, o) in n.order.iter_mut().enumerate() {
             // A slot's place is the number of kids before it; empty slots
             // (never entered) take the last places.
-            let mut keys = [u8::MAX; 4];
+            let mut keys = [u8::MAX; WIDTH];
             for (key, k) in keys.iter_mut().zip(kids) {
                 *key = k.key(octant);
             }
-            *o = (0..4)
+            *o = (0..WIDTH)
                 .map(|s| {
-                    let place = (0..4)
+                    let place = (0..WIDTH)
                         .filter(|&t| keys[t] < keys[s] || (keys[t] == keys[s] && t < s))
                         .count();
-                    (s as u8) << (2 * place)
+                    (s as u32) << (ORDER_BITS * place)
                 })
                 .sum();
         }
@@ -202,14 +222,14 @@ pub(super) fn collapse(bin: &[Node], first_group: &[u32]) -> Vec<Node4> {
             let k = k.node;
             let b = bounds(k);
             for a in 0..3 {
-                n.bounds[a][slot] = b.min[a];
-                n.bounds[3 + a][slot] = b.max[a];
+                n.bounds[a][slot / 4][slot % 4] = b.min[a];
+                n.bounds[3 + a][slot / 4][slot % 4] = b.max[a];
             }
             if bin[k].count() > 0 {
-                n.child[slot] = first_group[bin[k].offset() as usize];
-                n.count[slot] = bin[k].count();
-            } else {
-                n.count[slot] = 0;
+                n.slot[slot] = pack(
+                    first_group[bin[k].offset() as usize] as usize,
+                    bin[k].count() as usize,
+                );
             }
         }
         out.push(n);
@@ -246,30 +266,36 @@ impl WideRay {
         }
     }
 
-    /// The bit mask of the four children whose boxes the ray enters within
+    /// The bit mask of the children whose boxes the ray enters within
     /// `(0, t_max)` (far distances widened by 2γ₃), and the entry distances.
     #[inline(always)]
-    fn test(&self, n: &Node4, t_max: f32) -> (u32, Vec4) {
-        let mut near = Vec4::ZERO;
-        let mut far = Vec4::splat(t_max);
-        for a in 0..3 {
-            // Indices below 6 by construction (a bool is 0 or 1): no
-            // bounds check, no select.
-            let nb = n.bounds[a + 3 * self.neg[a] as usize];
-            let fb = n.bounds[a + 3 * !self.neg[a] as usize];
-            near = near.max((nb - self.o[a]) * self.inv[a]);
-            far = far.min((fb - self.o[a]) * self.inv[a] * (1.0 + 2.0 * gamma(3)));
+    fn test(&self, n: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
+        let mut mask = 0;
+        let mut nears = [0.0; WIDTH];
+        for (h, lanes) in nears.chunks_exact_mut(4).enumerate() {
+            let mut near = Vec4::ZERO;
+            let mut far = Vec4::splat(t_max);
+            for a in 0..3 {
+                // Indices below 6 by construction (a bool is 0 or 1): no
+                // bounds check, no select.
+                let nb = n.bounds[a + 3 * self.neg[a] as usize][h];
+                let fb = n.bounds[a + 3 * !self.neg[a] as usize][h];
+                near = near.max((nb - self.o[a]) * self.inv[a]);
+                far = far.min((fb - self.o[a]) * self.inv[a] * (1.0 + 2.0 * gamma(3)));
+            }
+            mask |= near.cmple(far).bitmask() << (4 * h);
+            lanes.copy_from_slice(&near.to_array());
         }
-        (near.cmple(far).bitmask(), near)
+        (mask, nears)
     }
 }
 
 impl Bvh {
-    /// Traversal of the 4-wide tree for any-hit queries (children in no
+    /// Traversal of the 8-wide tree for any-hit queries (children in no
     /// particular order); `leaf(start, count)` tests a primitive range,
     /// returning true to stop.
     #[inline(always)]
-    fn traverse4(&self, ray: &Ray, mut leaf: impl FnMut(usize, usize) -> bool) {
+    fn traverse_wide(&self, ray: &Ray, mut leaf: impl FnMut(usize, usize) -> bool) {
         if self.wide.is_empty() {
             return;
         }
@@ -308,22 +334,22 @@ impl Bvh {
         })
     }
 
-    /// The nearest hit with `0 < t < ray.t_max` through the 4-wide tree:
+    /// The nearest hit with `0 < t < ray.t_max` through the 8-wide tree:
     /// children in the binary traversal's order for the ray's octant, a
     /// pending child skipped when the ray enters its box beyond the nearest
     /// hit found since it was pushed.
-    pub(super) fn intersect4(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+    pub(super) fn intersect_wide(&self, ray: &Ray) -> Option<SurfaceInteraction> {
         let mut near = Nearest::new(ray);
-        self.nearest4(ray, &mut near);
+        self.nearest_wide(ray, &mut near);
         self.finish_nearest(ray, &mut near, true)
     }
 
-    /// The nearest hit of [`Bvh::intersect4`] as the traversal leaves it
+    /// The nearest hit of [`Bvh::intersect_wide`] as the traversal leaves it
     /// in `near` (filled in place, not returned: it holds a whole
     /// interaction): a triangle's index, distance and barycentrics, or a
     /// single shape's interaction.
     #[inline(always)]
-    pub(super) fn nearest4(&self, ray: &Ray, near: &mut Nearest) {
+    pub(super) fn nearest_wide(&self, ray: &Ray, near: &mut Nearest) {
         if self.wide.is_empty() {
             return;
         }
@@ -352,10 +378,9 @@ impl Bvh {
                         // ray enters it (no branch per child). The first
                         // child popped needs no distance test: the ray
                         // entered its box within the current `t_max`.
-                        let t_near = t_near.to_array();
                         let order = n.order[octant & 7];
-                        for j in (0..4).rev() {
-                            let c = ((order >> (2 * j)) & 3) as usize;
+                        for j in (0..WIDTH).rev() {
+                            let c = ((order >> (ORDER_BITS * j)) as usize) % WIDTH;
                             stack[sp & (WIDE_STACK - 1)] = n.pending(c, t_near[c]);
                             sp += ((mask >> c) & 1) as usize;
                         }
@@ -364,7 +389,7 @@ impl Bvh {
                         continue;
                     }
                 } else {
-                    self.leaf_nearest4(ray, &r4, cur.child as usize, cur.count as usize, near);
+                    self.leaf_nearest_wide(ray, &r4, cur.child as usize, cur.count as usize, near);
                 }
                 // Next: the last pending child the ray enters before the
                 // nearest hit found since it was pushed.
@@ -384,11 +409,11 @@ impl Bvh {
     }
 
     /// True if anything is hit with `0 < t < ray.t_max` (shadow rays),
-    /// through the 4-wide tree in no particular order.
+    /// through the 8-wide tree in no particular order.
     pub fn intersect_p(&self, ray: &Ray) -> bool {
         let r4 = TriRay4::new(TriRay::new(ray));
         let mut blocked = false;
-        self.traverse4(ray, |first, count| {
+        self.traverse_wide(ray, |first, count| {
             blocked = self.leaf_any4(ray, &r4, first, count);
             blocked
         });

@@ -54,8 +54,8 @@ fn check_against_brute(shapes: &[BuiltShape], rays: &[Ray]) -> usize {
     let mut hits = 0;
     for ray in rays {
         let a = bvh.intersect(ray);
-        // The 4-wide traversal finds exactly the binary one's hit.
-        assert_eq!(a, bvh.intersect_binary(ray), "4-wide vs binary for {ray:?}");
+        // The 8-wide traversal finds exactly the binary one's hit.
+        assert_eq!(a, bvh.intersect_binary(ray), "8-wide vs binary for {ray:?}");
         // Without the normal derivatives: the same interaction otherwise.
         assert_eq!(bvh.intersect_with(ray, true), a);
         let lean = bvh.intersect_with(ray, false);
@@ -202,7 +202,7 @@ fn empty_and_degenerate_scenes() {
     );
 }
 
-/// Nearest hits through the 4-wide tree are bit-identical to the binary
+/// Nearest hits through the 8-wide tree are bit-identical to the binary
 /// tree's (same primitive on equal-t ties) for rays from inside the Buddha's
 /// bounds in every octant, axis-aligned rays (zero direction components)
 /// and rays grazing a grid of coplanar quads that share edges.
@@ -469,10 +469,13 @@ fn memory_per_triangle_is_exact_for_the_mesh_and_linear_for_the_bvh() {
         assert!(bvh.memory_bytes() > 36 * triangles);
         bvh.memory_bytes() as f64 / triangles as f64
     };
-    let (small, large) = (per_triangle(32), per_triangle(128));
-    // the BVH's bytes per triangle do not grow with the mesh (within 10 %)
-    assert!(
-        (large / small - 1.0).abs() < 0.1,
-        "{small} vs {large} bytes per triangle"
-    );
+    // The BVH's bytes per triangle do not grow with the mesh: on these
+    // perfectly balanced grids they oscillate with the binary tree's depth
+    // (a depth that is not a multiple of 3 leaves the 8-wide nodes above
+    // the last level half full), within 1.5× from 512 to 131,072 triangles.
+    let sizes: Vec<f64> = [16, 32, 64, 128, 256].map(per_triangle).to_vec();
+    let (lo, hi) = sizes
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(lo, hi), &b| (lo.min(b), hi.max(b)));
+    assert!(hi / lo < 1.5, "bytes per triangle {sizes:?}");
 }
