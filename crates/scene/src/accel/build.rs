@@ -26,12 +26,15 @@ pub(super) struct BuildPrim {
 struct Bin {
     bounds: Bounds3,
     count: usize,
+    /// Of `count`, the whole shapes (not mesh triangles).
+    singles: usize,
 }
 
-/// Cost of testing `n` primitives: the leaves' groups of four are tested
-/// by one SIMD pass each ([`super::leaf4`]).
-fn leaf_cost(n: usize) -> f32 {
-    n.div_ceil(4) as f32
+/// Cost of testing `n` primitives of which `singles` are whole shapes: the
+/// triangles in groups of four, each group one SIMD pass
+/// ([`super::leaf4`]), and each other shape one test of its own.
+fn leaf_cost(n: usize, singles: usize) -> f32 {
+    ((n - singles).div_ceil(4) + singles) as f32
 }
 
 fn push_leaf(nodes: &mut Vec<Node>, bounds: Bounds3, start: usize, count: usize) {
@@ -71,43 +74,46 @@ pub(super) fn build_recursive(
             for p in slice.iter() {
                 let b = (((p.centroid[axis] - cbounds.min[axis]) * scale) as usize).min(BINS - 1);
                 bins[b].count += 1;
+                bins[b].singles += (p.id.sub == super::SINGLE) as usize;
                 bins[b].bounds = bins[b].bounds.union(p.bounds);
             }
             // Sweep from the right to get suffix areas, then from the left.
             let mut right_area = [0.0f32; BINS];
-            let mut right_count = [0usize; BINS];
+            let mut right_count = [(0usize, 0usize); BINS];
             let mut acc = Bounds3::EMPTY;
-            let mut cnt = 0;
+            let mut cnt = (0, 0);
             for b in (1..BINS).rev() {
                 acc = acc.union(bins[b].bounds);
-                cnt += bins[b].count;
+                cnt = (cnt.0 + bins[b].count, cnt.1 + bins[b].singles);
                 right_area[b] = acc.surface_area();
                 right_count[b] = cnt;
             }
             let mut acc = Bounds3::EMPTY;
-            let mut cnt = 0;
+            let mut cnt = (0, 0);
             for b in 0..BINS - 1 {
                 acc = acc.union(bins[b].bounds);
-                cnt += bins[b].count;
-                if cnt == 0 || right_count[b + 1] == 0 {
+                cnt = (cnt.0 + bins[b].count, cnt.1 + bins[b].singles);
+                let right = right_count[b + 1];
+                if cnt.0 == 0 || right.0 == 0 {
                     continue;
                 }
-                let cost = leaf_cost(cnt) * acc.surface_area()
-                    + leaf_cost(right_count[b + 1]) * right_area[b + 1];
+                let cost = leaf_cost(cnt.0, cnt.1) * acc.surface_area()
+                    + leaf_cost(right.0, right.1) * right_area[b + 1];
                 if cost < best.0 {
                     best = (cost, axis, b);
                 }
             }
         }
         let area = bounds.surface_area();
+        let singles = slice.iter().filter(|p| p.id.sub == super::SINGLE).count();
         if best.0.is_finite() {
             let cost = TRAVERSAL_COST
                 + if area > 0.0 {
                     best.0 / area
                 } else {
-                    leaf_cost(n)
+                    leaf_cost(n, singles)
                 };
-            if n <= MAX_LEAF && cost >= leaf_cost(n) {
+            if n <= MAX_LEAF && cost >= leaf_cost(n, singles) {
                 push_leaf(nodes, bounds, start, n);
                 return;
             }

@@ -63,6 +63,12 @@ impl Tri4 {
         self.first as usize + lane
     }
 
+    /// True if some lane holds a mesh triangle.
+    #[inline(always)]
+    pub(super) fn has_triangles(&self) -> bool {
+        self.triangles != 0
+    }
+
     /// Lanes holding shapes other than mesh triangles.
     pub(super) fn others(&self) -> u32 {
         self.others as u32
@@ -127,6 +133,16 @@ pub(super) struct Lanes {
 }
 
 impl Lanes {
+    /// No lane hits (a group without triangles).
+    pub(super) const NONE: Lanes = Lanes {
+        hit: 0,
+        exact: 0,
+        t_scaled: [0.0; 4],
+        det: [0.0; 4],
+        t: [0.0; 4],
+        b: [[0.0; 4]; 3],
+    };
+
     /// True if the hit in `lane` (found with a larger or equal `t_max`)
     /// passes the scalar test with `t_max`: its only conditions that depend
     /// on `t_max` (each rejects more as `t_max` shrinks).
@@ -183,6 +199,12 @@ pub(super) fn intersect4(r: &TriRay4, t_max: f32, g: &Tri4) -> Lanes {
     let outside = (e0.cmplt(zero) | e1.cmplt(zero) | e2.cmplt(zero))
         & (e0.cmpgt(zero) | e1.cmpgt(zero) | e2.cmpgt(zero));
     let det = e0 + e1 + e2;
+    let exact_lanes = exact.bitmask() & g.triangles as u32;
+    if (!(outside | det.cmpeq(zero)).bitmask() & g.triangles as u32) == 0 && exact_lanes == 0 {
+        // No lane's edge functions enclose the ray (the common case): skip
+        // the distance and its error bound.
+        return Lanes::NONE;
+    }
     let (p0z, p1z, p2z) = (p0z * sz, p1z * sz, p2z * sz);
     let t_scaled = e0 * p0z + e1 * p1z + e2 * p2z;
     let t_max_det = Vec4::splat(t_max) * det;
@@ -206,7 +228,7 @@ pub(super) fn intersect4(r: &TriRay4, t_max: f32, g: &Tri4) -> Lanes {
     let miss: BVec4A = exact | outside | det.cmpeq(zero) | beyond_neg | beyond_pos | near_or_far;
     Lanes {
         hit: !miss.bitmask() & g.triangles as u32,
-        exact: exact.bitmask() & g.triangles as u32,
+        exact: exact_lanes,
         t_scaled: t_scaled.to_array(),
         det: det.to_array(),
         t: t.to_array(),

@@ -16,7 +16,7 @@ use crate::interaction::SurfaceInteraction;
 use crate::shapes::BuiltShape;
 use crate::shapes::{TriRay, intersect_triangle};
 use build::{BuildPrim, MAX_LEAF, build_recursive};
-use leaf4::{Tri4, TriRay4, group_leaves, intersect_lane, intersect4};
+use leaf4::{Lanes, Tri4, TriRay4, group_leaves, intersect_lane, intersect4};
 use wide::{WideNode, collapse};
 
 /// Traversal stack size (MAX_SAH_DEPTH + log2 of the largest primitive count).
@@ -240,18 +240,19 @@ impl Bvh {
         self.intersect_wide(ray)
     }
 
-    /// [`Bvh::intersect`] with a mesh triangle's shading-normal derivatives
-    /// (`dndu`, `dndv`, which only bump mapping reads) left zero unless
-    /// `normal_derivatives` (see [`crate::shapes::TriangleMesh::interaction_with`]).
+    /// [`Bvh::intersect`] with the hit's normal derivatives (`dndu`, `dndv`,
+    /// which only bump mapping reads) left zero unless `normal_derivatives`
+    /// (see [`crate::shapes::TriangleMesh::interaction_with`] and
+    /// [`crate::shapes::Shape::intersect_with`]).
     #[inline]
     pub fn intersect_with(
         &self,
         ray: &Ray,
         normal_derivatives: bool,
     ) -> Option<SurfaceInteraction> {
-        let mut near = Nearest::new(ray);
+        let mut near = Nearest::new(ray, normal_derivatives);
         self.nearest_wide(ray, &mut near);
-        self.finish_nearest(ray, &mut near, normal_derivatives)
+        self.finish_nearest(ray, &mut near)
     }
 
     /// The nearest hit's distance and primitive, without its surface
@@ -259,7 +260,7 @@ impl Bvh {
     /// [`Bvh::intersect`], through the same traversal.
     #[inline]
     pub fn intersect_hit(&self, ray: &Ray) -> Option<PrimitiveHit> {
-        let mut near = Nearest::new(ray);
+        let mut near = Nearest::new(ray, false);
         self.nearest_wide(ray, &mut near);
         if let Some(si) = &near.best_single {
             return Some(PrimitiveHit {
@@ -289,7 +290,7 @@ impl Bvh {
         let tri_ray = TriRay::new(ray);
         let br = BoxRay::new(ray);
         let neg = br.neg;
-        let mut near = Nearest::new(ray);
+        let mut near = Nearest::new(ray, true);
         with_stack(&BINARY_STACK, |stack| {
             let mut sp = 0usize;
             let mut i = 0usize;
@@ -327,7 +328,7 @@ impl Bvh {
                 }
             }
         });
-        self.finish_nearest(ray, &mut near, true)
+        self.finish_nearest(ray, &mut near)
     }
 
     /// Tests the primitives `start..start + count` for a nearer hit than
@@ -369,7 +370,11 @@ impl Bvh {
         near: &mut Nearest,
     ) {
         for g in &self.groups[first..first + count.div_ceil(4)] {
-            let lanes = intersect4(r4, near.t_max, g);
+            let lanes = if g.has_triangles() {
+                intersect4(r4, near.t_max, g)
+            } else {
+                Lanes::NONE
+            };
             let mut todo = lanes.hit | lanes.exact | g.others();
             while todo != 0 {
                 let lane = todo.trailing_zeros() as usize;
@@ -394,7 +399,11 @@ impl Bvh {
     #[inline(always)]
     fn leaf_any4(&self, ray: &Ray, r4: &TriRay4, first: usize, count: usize) -> bool {
         for g in &self.groups[first..first + count.div_ceil(4)] {
-            let lanes = intersect4(r4, ray.t_max, g);
+            let lanes = if g.has_triangles() {
+                intersect4(r4, ray.t_max, g)
+            } else {
+                Lanes::NONE
+            };
             if lanes.hit != 0 {
                 return true;
             }
@@ -436,7 +445,7 @@ impl Bvh {
                 t_max: near.t_max,
                 ..*ray
             };
-            if let Some(mut si) = s.intersect(&r) {
+            if let Some(mut si) = s.intersect_with(&r, near.normal_derivatives) {
                 near.t_max = si.t;
                 si.shape_id = id.shape;
                 si.sub_index = 0;
@@ -448,12 +457,7 @@ impl Bvh {
 
     /// The surface interaction of a finished nearest-hit query.
     #[inline(always)]
-    fn finish_nearest(
-        &self,
-        ray: &Ray,
-        near: &mut Nearest,
-        normal_derivatives: bool,
-    ) -> Option<SurfaceInteraction> {
+    fn finish_nearest(&self, ray: &Ray, near: &mut Nearest) -> Option<SurfaceInteraction> {
         if let Some(si) = near.best_single.take() {
             return Some(si);
         }
@@ -462,7 +466,7 @@ impl Bvh {
         let BuiltShape::Mesh(m) = &self.shapes[id.shape as usize] else {
             unreachable!("triangle primitive of a non-mesh shape");
         };
-        let mut si = m.interaction_with(id.sub, ray, t, b, normal_derivatives);
+        let mut si = m.interaction_with(id.sub, ray, t, b, near.normal_derivatives);
         si.shape_id = id.shape;
         Some(si)
     }
@@ -543,6 +547,9 @@ pub struct PrimitiveHit {
 /// hit so far (a triangle by traversal index, distance and barycentrics,
 /// or a whole shape's interaction).
 pub(super) struct Nearest {
+    /// Whether whole shapes' hits need their normal derivatives
+    /// ([`Shape::intersect_with`]).
+    normal_derivatives: bool,
     t_max: f32,
     best_tri: Option<(u32, f32, [f32; 3])>,
     best_single: Option<SurfaceInteraction>,
@@ -550,8 +557,9 @@ pub(super) struct Nearest {
 
 impl Nearest {
     #[inline(always)]
-    fn new(ray: &Ray) -> Nearest {
+    fn new(ray: &Ray, normal_derivatives: bool) -> Nearest {
         Nearest {
+            normal_derivatives,
             t_max: ray.t_max,
             best_tri: None,
             best_single: None,

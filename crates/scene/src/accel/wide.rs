@@ -339,9 +339,9 @@ impl Bvh {
     /// pending child skipped when the ray enters its box beyond the nearest
     /// hit found since it was pushed.
     pub(super) fn intersect_wide(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        let mut near = Nearest::new(ray);
+        let mut near = Nearest::new(ray, true);
         self.nearest_wide(ray, &mut near);
-        self.finish_nearest(ray, &mut near, true)
+        self.finish_nearest(ray, &mut near)
     }
 
     /// The nearest hit of [`Bvh::intersect_wide`] as the traversal leaves it

@@ -94,13 +94,21 @@ impl Shape for Cylinder {
     }
 
     fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        self.intersect_with(ray, true)
+    }
+
+    fn intersect_with(&self, ray: &Ray, normal_derivatives: bool) -> Option<SurfaceInteraction> {
         let (p, t) = self.hit(ray)?;
         let u = phi_of(p) / self.phi_max;
         let v = (p.z - self.z_min) / (self.z_max - self.z_min);
         let dpdu = DVec3::new(-self.phi_max * p.y, self.phi_max * p.x, 0.0);
         let dpdv = DVec3::new(0.0, 0.0, self.z_max - self.z_min);
         // n = (x, y, 0) / r changes around the axis only.
-        let dn = [dpdu / self.radius, DVec3::ZERO];
+        let dn = if normal_derivatives {
+            [dpdu / self.radius, DVec3::ZERO]
+        } else {
+            [DVec3::ZERO; 2]
+        };
         Some(self.placement.interaction(
             p,
             DVec3::new(p.x, p.y, 0.0) / self.radius,

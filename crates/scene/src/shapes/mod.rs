@@ -42,6 +42,13 @@ pub trait Shape: Send + Sync {
     fn bounds(&self) -> Bounds3;
     /// The nearest hit with `0 < t < ray.t_max`.
     fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction>;
+    /// [`Shape::intersect`] with the normal's derivatives `dndu`, `dndv`
+    /// (which only bump mapping reads) left zero unless
+    /// `normal_derivatives`; every other field the same.
+    fn intersect_with(&self, ray: &Ray, normal_derivatives: bool) -> Option<SurfaceInteraction> {
+        let _ = normal_derivatives;
+        self.intersect(ray)
+    }
     /// True if the ray hits the shape at some `0 < t < ray.t_max`.
     fn intersect_p(&self, ray: &Ray) -> bool;
     /// World-space surface area.

@@ -121,7 +121,15 @@ impl Sphere {
         self.phi_max >= 2.0 * PI || phi_of(p) <= self.phi_max
     }
 
-    fn interaction(&self, p: DVec3, t: f64, ray: &Ray) -> SurfaceInteraction {
+    /// The interaction at the hit `p`, `t`; its normal derivatives zero
+    /// unless `normal_derivatives`.
+    fn interaction(
+        &self,
+        p: DVec3,
+        t: f64,
+        ray: &Ray,
+        normal_derivatives: bool,
+    ) -> SurfaceInteraction {
         let phi = phi_of(p);
         let u = phi / self.phi_max;
         let cos_theta = (p.z / self.radius).clamp(-1.0, 1.0);
@@ -134,7 +142,11 @@ impl Sphere {
         let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
         let dpdv = dtheta * DVec3::new(p.z * cos_phi, p.z * sin_phi, -self.radius * sin_theta);
         // n = p / r: its derivatives are the position's over r.
-        let dn = [dpdu / self.radius, dpdv / self.radius];
+        let dn = if normal_derivatives {
+            [dpdu / self.radius, dpdv / self.radius]
+        } else {
+            [DVec3::ZERO; 2]
+        };
         self.placement
             .interaction(p, p / self.radius, dpdu, dpdv, dn, [u, v], t, ray)
     }
@@ -163,8 +175,12 @@ impl Shape for Sphere {
     }
 
     fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        self.intersect_with(ray, true)
+    }
+
+    fn intersect_with(&self, ray: &Ray, normal_derivatives: bool) -> Option<SurfaceInteraction> {
         let (p, t) = self.hit(ray)?;
-        Some(self.interaction(p, t, ray))
+        Some(self.interaction(p, t, ray, normal_derivatives))
     }
 
     fn intersect_p(&self, ray: &Ray) -> bool {

@@ -59,13 +59,10 @@ fn check_against_brute(shapes: &[BuiltShape], rays: &[Ray]) -> usize {
         // Without the normal derivatives: the same interaction otherwise.
         assert_eq!(bvh.intersect_with(ray, true), a);
         let lean = bvh.intersect_with(ray, false);
-        // (Meshes only: other shapes' derivatives cost little and stay.)
+        // Meshes and whole shapes alike (the spheres here) leave them zero.
         assert_eq!(
             lean.map(|h| (h.dndu, h.dndv)),
-            a.map(|h| match shapes[h.shape_id as usize] {
-                BuiltShape::Mesh(_) => (Vec3::ZERO, Vec3::ZERO),
-                BuiltShape::Single(_) => (h.dndu, h.dndv),
-            })
+            a.map(|_| (Vec3::ZERO, Vec3::ZERO))
         );
         assert_eq!(
             lean.map(|h| (h.t, h.p, h.n, h.shading_n, h.uv, h.dpdu, h.dpdv, h.p_error)),
