@@ -7,7 +7,7 @@ use super::Node;
 use crate::geometry::Bounds3;
 
 /// Cost of a node visit relative to one primitive test.
-const TRAVERSAL_COST: f32 = 0.5;
+const TRAVERSAL_COST: f32 = 0.25;
 /// SAH bins per axis.
 const BINS: usize = 16;
 /// Largest leaf the SAH may choose.
