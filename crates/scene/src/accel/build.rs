@@ -6,7 +6,8 @@ use glam::Vec3;
 use super::Node;
 use crate::geometry::Bounds3;
 
-/// Cost of a node visit relative to one primitive test.
+/// Cost of a node visit relative to one test of a group of four triangles
+/// (measured against Embree on the shared meshes: 0.25 beat 0.5, 1 and 2).
 const TRAVERSAL_COST: f32 = 0.25;
 /// SAH bins per axis.
 const BINS: usize = 16;
