@@ -1,8 +1,9 @@
 //! A bounding volume hierarchy over shapes and mesh triangles: built with
 //! the binned surface-area heuristic, flattened to depth-first order for
-//! traversal, with triangles stored inline in traversal order. Queries walk a
-//! 8-wide collapse of it ([`wide`]): nearest hits front to back in the
-//! binary tree's order, any-hit (shadow) queries in no order.
+//! traversal, with the leaves' triangles stored in traversal order as groups
+//! of four ([`leaf4`]). Queries walk an 8-wide collapse of it ([`wide`]):
+//! nearest hits front to back in the binary tree's order, any-hit (shadow)
+//! queries in no order.
 
 mod build;
 mod leaf4;
