@@ -5,6 +5,7 @@
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
+use super::any_varies;
 use super::v4_params::{ConductorIndex, RoughnessV4, eta_param};
 use super::{Material, frame};
 use crate::bxdf::{Bsdf, Bxdf, DielectricBxdf, LayerBase, LayeredBxdf};
@@ -21,6 +22,12 @@ struct Slab {
     g: FloatTexture,
     max_depth: u32,
     n_samples: u32,
+}
+
+impl super::Varies for Slab {
+    fn varies(&self) -> bool {
+        super::any_varies(&[&self.thickness, &self.albedo, &self.g])
+    }
 }
 
 impl Slab {
@@ -80,6 +87,9 @@ impl CoatedDiffuse {
 }
 
 impl Material for CoatedDiffuse {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[&self.reflectance, &self.roughness, &self.slab])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         let r = self.reflectance.evaluate(ctx).map(|c| c.clamp(0.0, 1.0));
@@ -122,6 +132,9 @@ impl CoatedConductor {
 }
 
 impl Material for CoatedConductor {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[&self.interface, &self.conductor, &self.index, &self.slab])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         let top = DielectricBxdf::new(self.interface_eta, self.interface.at(ctx));

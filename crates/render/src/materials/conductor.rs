@@ -3,6 +3,7 @@
 use nyquist_scene::SurfaceInteraction;
 use nyquist_scene::params::ParamSet;
 
+use super::any_varies;
 use super::v4_params::{ConductorIndex, RoughnessV4};
 use super::{Material, frame};
 use crate::bxdf::{Bsdf, Bxdf};
@@ -28,6 +29,9 @@ impl Conductor {
 }
 
 impl Material for Conductor {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[&self.index, &self.roughness])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         b.add(Bxdf::Conductor(

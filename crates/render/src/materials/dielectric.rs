@@ -3,6 +3,7 @@
 use nyquist_scene::SurfaceInteraction;
 use nyquist_scene::params::ParamSet;
 
+use super::any_varies;
 use super::v4_params::{RoughnessV4, eta_param};
 use super::{Material, frame};
 use crate::bxdf::{Bsdf, Bxdf, DielectricBxdf, ThinDielectricBxdf};
@@ -28,6 +29,9 @@ impl Dielectric {
 }
 
 impl Material for Dielectric {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[&self.roughness])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         b.add(Bxdf::Dielectric(DielectricBxdf::new(
@@ -55,6 +59,9 @@ impl ThinDielectric {
 }
 
 impl Material for ThinDielectric {
+    fn uses_differentials(&self) -> bool {
+        false
+    }
     fn bsdf(&self, si: &SurfaceInteraction, _ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         b.add(Bxdf::ThinDielectric(ThinDielectricBxdf { eta: self.eta }));

@@ -3,6 +3,7 @@
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
+use super::any_varies;
 use super::{Material, frame};
 use crate::bxdf::{Bsdf, Bxdf, Lambertian};
 use crate::error::RenderError;
@@ -33,6 +34,6 @@ impl Material for Diffuse {
         Some(b)
     }
     fn uses_differentials(&self) -> bool {
-        self.reflectance.constant_value().is_none()
+        any_varies(&[&self.reflectance])
     }
 }

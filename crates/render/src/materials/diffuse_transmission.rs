@@ -3,6 +3,7 @@
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
+use super::any_varies;
 use super::{Material, frame};
 use crate::bxdf::{Bsdf, Bxdf, DiffuseTransmissionBxdf};
 use crate::error::RenderError;
@@ -28,6 +29,9 @@ impl DiffuseTransmission {
 }
 
 impl Material for DiffuseTransmission {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[&self.reflectance, &self.transmittance])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         let c = |v: Rgb| (v * self.scale).map(|x| x.clamp(0.0, 1.0));

@@ -4,6 +4,7 @@ use nyquist_scene::SurfaceInteraction;
 use nyquist_scene::info::{BoolParam, FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
 
+use super::any_varies;
 use super::{Material, frame, rgb_tex};
 use crate::bxdf::{
     Bsdf, Bxdf, DielectricBxdf, Fresnel, SpecularReflection, SpecularTransmission, TrowbridgeReitz,
@@ -77,6 +78,9 @@ impl Glass {
 }
 
 impl Material for Glass {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[&self.kr, &self.kt])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         let r = self.kr.evaluate(ctx);

@@ -5,6 +5,7 @@ use nyquist_scene::{Rgb, SurfaceInteraction};
 
 use nyquist_scene::info::{FloatParam, RgbParam};
 
+use super::any_varies;
 use super::{Material, float_tex, frame, rgb_tex};
 use crate::bxdf::{Bsdf, Bxdf, Lambertian, OrenNayar};
 use crate::error::RenderError;
@@ -56,6 +57,6 @@ impl Material for Matte {
         Some(b)
     }
     fn uses_differentials(&self) -> bool {
-        self.kd.constant_value().is_none() || self.sigma.constant_value().is_none()
+        any_varies(&[&self.kd, &self.sigma])
     }
 }

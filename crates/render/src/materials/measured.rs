@@ -193,6 +193,9 @@ impl Measured {
 }
 
 impl Material for Measured {
+    fn uses_differentials(&self) -> bool {
+        false
+    }
     fn bsdf(&self, si: &SurfaceInteraction, _ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         b.add(Bxdf::Lafortune(self.lobe));

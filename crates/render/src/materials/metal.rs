@@ -4,6 +4,7 @@ use nyquist_scene::info::{FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
+use super::any_varies;
 use super::{Material, Roughness, frame, rgb_tex};
 use crate::bxdf::{Bsdf, Bxdf, Fresnel, TorranceSparrow};
 use crate::error::RenderError;
@@ -49,6 +50,9 @@ impl Metal {
 }
 
 impl Material for Metal {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[&self.eta, &self.k, &self.rough])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         b.add(Bxdf::TorranceSparrow(TorranceSparrow {

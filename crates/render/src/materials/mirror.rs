@@ -4,6 +4,7 @@ use nyquist_scene::SurfaceInteraction;
 use nyquist_scene::info::RgbParam;
 use nyquist_scene::params::ParamSet;
 
+use super::any_varies;
 use super::{Material, frame, rgb_tex};
 use crate::bxdf::{Bsdf, Bxdf, Fresnel, SpecularReflection};
 use crate::error::RenderError;
@@ -28,6 +29,9 @@ impl Mirror {
 }
 
 impl Material for Mirror {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[&self.kr])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         let r = self.kr.evaluate(ctx);

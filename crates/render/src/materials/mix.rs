@@ -12,6 +12,7 @@ use nyquist_sampling::rng::mix64;
 use nyquist_scene::SurfaceInteraction;
 
 use super::Material;
+use super::Varies;
 use crate::bxdf::Bsdf;
 use crate::textures::{FloatTexture, TextureEvalContext};
 
@@ -56,6 +57,9 @@ impl MixMaterial {
 }
 
 impl Material for MixMaterial {
+    fn uses_differentials(&self) -> bool {
+        self.amount.varies() || self.first.uses_differentials() || self.second.uses_differentials()
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         self.choose(si, ctx).bsdf(si, ctx)
     }

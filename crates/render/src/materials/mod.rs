@@ -136,6 +136,31 @@ pub(crate) fn frame(si: &SurfaceInteraction) -> Bsdf {
     Bsdf::new(si.n, si.shading_n, si.shading_dpdu)
 }
 
+/// A material parameter that may vary over the surface: one that a texture
+/// lookup, and so the texture differentials, can change.
+pub(crate) trait Varies {
+    /// False if the parameter is the same at every hit.
+    fn varies(&self) -> bool;
+}
+
+impl<T: 'static> Varies for Arc<dyn crate::textures::Texture<T>> {
+    fn varies(&self) -> bool {
+        self.constant_value().is_none()
+    }
+}
+
+impl Varies for Roughness {
+    fn varies(&self) -> bool {
+        self.u.varies() || self.v.varies()
+    }
+}
+
+/// True if some parameter varies: [`Material::uses_differentials`] of a
+/// material with these parameters and no other use of differentials.
+pub(crate) fn any_varies(params: &[&dyn Varies]) -> bool {
+    params.iter().any(|p| p.varies())
+}
+
 /// Which microfacet distribution a glossy lobe uses, and how roughness maps to it.
 #[derive(Debug, Clone)]
 pub(crate) struct Roughness {

@@ -5,6 +5,7 @@ use nyquist_scene::{Rgb, SurfaceInteraction};
 
 use nyquist_scene::info::{FloatParam, RgbParam};
 
+use super::any_varies;
 use super::{Material, float_tex, frame, rgb_tex};
 use crate::bxdf::{
     Bsdf, Bxdf, Fresnel, MicrofacetDistribution, SpecularReflection, TorranceSparrow, approx_eta,
@@ -53,6 +54,9 @@ pub(crate) fn clamp_positive(c: Rgb) -> Rgb {
 }
 
 impl Material for ShinyMetal {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[&self.ks, &self.kr, &self.roughness])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         let spec = clamp_positive(self.ks.evaluate(ctx));

@@ -4,6 +4,7 @@ use nyquist_scene::SurfaceInteraction;
 use nyquist_scene::info::{FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
 
+use super::any_varies;
 use super::{Material, Roughness, frame, rgb_tex};
 use crate::bxdf::{Bsdf, Bxdf, FresnelBlend};
 use crate::error::RenderError;
@@ -37,6 +38,9 @@ impl Substrate {
 }
 
 impl Material for Substrate {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[&self.kd, &self.ks, &self.rough])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         let rd = self.kd.evaluate(ctx);

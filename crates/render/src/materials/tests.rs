@@ -342,3 +342,67 @@ fn rough_glass_is_a_microfacet_dielectric_that_tends_to_smooth_glass() {
     let fb = glass(rough(0.3, false)).f(wo, wi, crate::bxdf::flags::ALL);
     assert_ne!(fa, fb);
 }
+
+/// A texture that is not a constant (what differentials would filter).
+#[derive(Debug)]
+struct Varying;
+
+impl crate::textures::Texture<f32> for Varying {
+    fn evaluate(&self, _ctx: &TextureEvalContext) -> f32 {
+        0.5
+    }
+}
+
+impl crate::textures::Texture<Rgb> for Varying {
+    fn evaluate(&self, _ctx: &TextureEvalContext) -> Rgb {
+        Rgb::splat(0.5)
+    }
+}
+
+/// Every material asks for texture differentials exactly when one of its
+/// texture parameters is bound to a texture that is not constant: with
+/// its defaults (constants) it asks for none, and with any one declared
+/// texture parameter bound to a varying texture it asks for them. Bump
+/// mapping (`bumpmap`) always asks (its step follows the differentials).
+#[test]
+fn materials_use_differentials_exactly_when_a_texture_varies() {
+    let mut textures = TextureTable::new();
+    textures.floats.insert("varying".into(), Arc::new(Varying));
+    textures.spectra.insert("varying".into(), Arc::new(Varying));
+    let build = |kind: &str, params: ParamSet| {
+        let mut w = Vec::new();
+        create_material(&desc(kind, params), &textures, &mut w)
+    };
+    let mut checked = 0;
+    for info in material_infos() {
+        let Ok(m) = build(info.name, ParamSet::new()) else {
+            // Materials that need a parameter of their own to exist.
+            assert!(
+                ["mix", "measured"].contains(&info.name),
+                "{} cannot be built from its defaults",
+                info.name
+            );
+            continue;
+        };
+        assert!(
+            !m.uses_differentials(),
+            "{} with constant parameters",
+            info.name
+        );
+        for p in info.params.iter().filter(|p| p.ty.ends_with("texture")) {
+            let m = build(
+                info.name,
+                ParamSet::new().with(p.name, ParamData::Texture("varying".into())),
+            )
+            .unwrap_or_else(|e| panic!("{} with texture {}: {e}", info.name, p.name));
+            assert!(
+                m.uses_differentials(),
+                "{} with a varying texture for {}",
+                info.name,
+                p.name
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 30, "{checked} texture parameters checked");
+}

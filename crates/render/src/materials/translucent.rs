@@ -6,6 +6,7 @@ use nyquist_scene::{Rgb, SurfaceInteraction};
 use super::shinymetal::clamp_positive;
 use nyquist_scene::info::{FloatParam, RgbParam};
 
+use super::any_varies;
 use super::{Material, float_tex, frame, rgb_tex};
 use crate::bxdf::{
     BrdfToBtdf, Bsdf, Bxdf, Fresnel, Lambertian, MicrofacetDistribution, ReflectionLobe,
@@ -52,6 +53,15 @@ impl Translucent {
 }
 
 impl Material for Translucent {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[
+            &self.kd,
+            &self.ks,
+            &self.reflect,
+            &self.transmit,
+            &self.roughness,
+        ])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         let r = clamp_positive(self.reflect.evaluate(ctx));

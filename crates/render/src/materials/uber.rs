@@ -4,6 +4,7 @@ use nyquist_scene::info::{FloatParam, RgbParam};
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::{Rgb, SurfaceInteraction};
 
+use super::any_varies;
 use super::{Material, Roughness, frame, rgb_tex};
 use crate::bxdf::{
     Bsdf, Bxdf, Fresnel, Lambertian, SpecularReflection, SpecularTransmission, TorranceSparrow,
@@ -51,6 +52,16 @@ impl Uber {
 }
 
 impl Material for Uber {
+    fn uses_differentials(&self) -> bool {
+        any_varies(&[
+            &self.kd,
+            &self.ks,
+            &self.kr,
+            &self.kt,
+            &self.opacity,
+            &self.rough,
+        ])
+    }
     fn bsdf(&self, si: &SurfaceInteraction, ctx: &TextureEvalContext) -> Option<Bsdf> {
         let mut b = frame(si);
         let op = self.opacity.evaluate(ctx);

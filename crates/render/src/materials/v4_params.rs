@@ -176,3 +176,19 @@ impl ConductorIndex {
         }
     }
 }
+
+impl super::Varies for RoughnessV4 {
+    fn varies(&self) -> bool {
+        super::any_varies(&[&self.u, &self.v])
+    }
+}
+
+impl super::Varies for ConductorIndex {
+    fn varies(&self) -> bool {
+        match self {
+            ConductorIndex::Fitted { .. } => false,
+            ConductorIndex::Rgb { eta, k, .. } => super::any_varies(&[eta, k]),
+            ConductorIndex::Reflectance { r, .. } => r.varies(),
+        }
+    }
+}
