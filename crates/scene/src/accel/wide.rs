@@ -146,9 +146,89 @@ impl Kid {
     }
 }
 
-/// Collapses the binary tree into 8-wide nodes: each node takes its two
-/// children and repeatedly opens the interior child of largest area. A leaf
-/// slot points to the leaf's first group of four primitives:
+/// Cost of visiting a wide node, relative to testing one group of four
+/// triangles, in the collapse's surface-area cost.
+const WIDE_NODE_COST: f32 = 1.0;
+
+/// The collapse's choice of every wide node's children: for a fixed binary
+/// tree, the cut of each subtree into at most `WIDTH` children that
+/// minimises the surface-area cost of the whole wide tree (the dynamic
+/// programme of Ylitie, Karras and Laine 2017, without their leaf
+/// re-packing: binary leaves stay whole). Per binary node and budget `k`
+/// (1..=`WIDTH` children), `split[n][k]` is how many of the `k` its first
+/// child gets, or 0 if the subtree is best one child: a leaf or a wide
+/// node of its own.
+struct Plan {
+    split: Vec<[u8; WIDTH + 1]>,
+    /// For an interior node that becomes a wide node: its first child's
+    /// share of the `WIDTH` slots.
+    open_split: Vec<u8>,
+}
+
+impl Plan {
+    fn new(bin: &[Node]) -> Plan {
+        let n = bin.len();
+        let mut cost = vec![[0.0f32; WIDTH + 1]; n];
+        let mut split = vec![[0u8; WIDTH + 1]; n];
+        let mut open_split = vec![0u8; n];
+        // Children follow their parents in the depth-first order.
+        for i in (0..n).rev() {
+            let node = &bin[i];
+            let area = Bounds3 {
+                min: node.lo.truncate(),
+                max: node.hi.truncate(),
+            }
+            .surface_area();
+            if node.count() > 0 {
+                let c = area * (node.count() as usize).div_ceil(4) as f32;
+                cost[i] = [c; WIDTH + 1];
+                continue;
+            }
+            let (cl, cr) = (cost[i + 1], cost[node.offset() as usize]);
+            // Best split of a budget of k children between the two.
+            let best = |k: usize| {
+                (1..k)
+                    .map(|j| (cl[j] + cr[k - j], j))
+                    .min_by(|a, b| a.0.total_cmp(&b.0))
+                    .unwrap_or((f32::INFINITY, 0))
+            };
+            let (open, j) = best(WIDTH);
+            open_split[i] = j as u8;
+            let whole = area * WIDE_NODE_COST + open;
+            cost[i][1] = whole;
+            for k in 2..=WIDTH {
+                let (c, j) = best(k);
+                if c < whole {
+                    cost[i][k] = c;
+                    split[i][k] = j as u8;
+                } else {
+                    cost[i][k] = whole;
+                }
+            }
+        }
+        Plan { split, open_split }
+    }
+
+    /// Appends to `kids` the children that `kid`'s subtree becomes with a
+    /// budget of `k`, in binary order.
+    fn expand(&self, bin: &[Node], kid: Kid, k: usize, kids: &mut [Kid; WIDTH], len: &mut usize) {
+        let j = self.split[kid.node][k] as usize;
+        if j == 0 {
+            kids[*len] = kid;
+            *len += 1;
+            return;
+        }
+        let [a, b] = kid.open(bin);
+        self.expand(bin, a, j, kids, len);
+        self.expand(bin, b, k - j, kids, len);
+    }
+}
+
+/// Collapses the binary tree into 8-wide nodes, each node's children the
+/// cut of its binary subtree that [`Plan`] found cheapest (5.9 children a
+/// node on the shared meshes; the greedy collapse it replaced, which opened
+/// the child of largest area until eight, reached 4.2–4.6). A leaf slot
+/// points to the leaf's first group of four primitives:
 /// `first_group[start]` for the binary leaf of primitives from `start`.
 pub(super) fn collapse(bin: &[Node], first_group: &[u32]) -> Vec<WideNode> {
     if bin.is_empty() {
@@ -159,6 +239,7 @@ pub(super) fn collapse(bin: &[Node], first_group: &[u32]) -> Vec<WideNode> {
         min: bin[i].lo.truncate(),
         max: bin[i].hi.truncate(),
     };
+    let plan = Plan::new(bin);
     let mut todo: Vec<(usize, Option<(usize, usize)>)> = vec![(0, None)];
     while let Some((i, parent)) = todo.pop() {
         let me = out.len();
@@ -170,29 +251,15 @@ pub(super) fn collapse(bin: &[Node], first_group: &[u32]) -> Vec<WideNode> {
             ..Kid::default()
         };
         let mut kids = [Kid::default(); WIDTH];
-        let mut len = if bin[i].count() > 0 {
+        let mut len = 0;
+        if bin[i].count() > 0 {
             kids[0] = root;
-            1
+            len = 1;
         } else {
-            kids[..2].copy_from_slice(&root.open(bin));
-            2
-        };
-        while len < WIDTH {
-            let open = kids[..len]
-                .iter()
-                .enumerate()
-                .filter(|(_, k)| bin[k.node].count() == 0)
-                .max_by(|a, b| {
-                    bounds(a.1.node)
-                        .surface_area()
-                        .total_cmp(&bounds(b.1.node).surface_area())
-                })
-                .map(|(j, _)| j);
-            let Some(j) = open else { break };
-            let k = kids[j];
-            kids.copy_within(j + 1..len, j);
-            kids[len - 1..len + 1].copy_from_slice(&k.open(bin));
-            len += 1;
+            let [a, b] = root.open(bin);
+            let j = plan.open_split[i] as usize;
+            plan.expand(bin, a, j, &mut kids, &mut len);
+            plan.expand(bin, b, WIDTH - j, &mut kids, &mut len);
         }
         let kids = &kids[..len];
         let lo = [Vec4::splat(f32::INFINITY); HALVES];

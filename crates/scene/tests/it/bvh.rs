@@ -466,13 +466,13 @@ fn memory_per_triangle_is_exact_for_the_mesh_and_linear_for_the_bvh() {
         assert!(bvh.memory_bytes() > 36 * triangles);
         bvh.memory_bytes() as f64 / triangles as f64
     };
-    // The BVH's bytes per triangle do not grow with the mesh: on these
-    // perfectly balanced grids they oscillate with the binary tree's depth
-    // (a depth that is not a multiple of 3 leaves the 8-wide nodes above
-    // the last level half full), within 1.5× from 512 to 131,072 triangles.
+    // The BVH's bytes per triangle do not grow with the mesh: within 5 %
+    // from 512 to 131,072 triangles (73.1–73.7 bytes). (The greedy collapse
+    // that the SAH-optimal one replaced swung by 1.38× with the binary
+    // depth modulo 3.)
     let sizes: Vec<f64> = [16, 32, 64, 128, 256].map(per_triangle).to_vec();
     let (lo, hi) = sizes
         .iter()
         .fold((f64::MAX, 0.0f64), |(lo, hi), &b| (lo.min(b), hi.max(b)));
-    assert!(hi / lo < 1.5, "bytes per triangle {sizes:?}");
+    assert!(hi / lo < 1.05, "bytes per triangle {sizes:?}");
 }
