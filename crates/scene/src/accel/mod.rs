@@ -214,9 +214,9 @@ impl Bvh {
         self.nodes.len()
     }
 
-    /// Bytes of the BVH itself: its binary and 8-wide nodes, its packed
-    /// primitives (a triangle's three vertices are copied there) and its
-    /// list of shapes — not the meshes they point to
+    /// Bytes of the BVH itself: its binary and 8-wide nodes, its leaf groups
+    /// (a triangle's three vertices are copied there), its primitives' ids
+    /// and its list of shapes — not the meshes they point to
     /// ([`crate::shapes::TriangleMesh::memory_bytes`]).
     pub fn memory_bytes(&self) -> usize {
         use std::mem::size_of;

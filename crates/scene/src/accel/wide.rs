@@ -1,14 +1,14 @@
 //! The 8-wide tree that every query traverses: the binary tree collapsed so
 //! that one test of two 4-lane SIMD halves decides which of up to eight
 //! children a ray enters (SSE2, so no CPU-dependent code path: the same
-//! hits on every x86-64 machine).
+//! hits on every x86-64 machine). Nearest-hit queries visit the children in
+//! the order the binary tree's traversal would (first child first unless the
+//! ray runs against the split axis), so they test leaves in the same order
+//! and find the same hit.
 //!
-//! Measured against the 4-wide collapse it replaced (the same code with
-//! `WIDTH` 4): mesh-open 512² × 64 spp 7.10 s → 6.77 s, and nyquist/Embree
-//! time ratios 1.27–1.52 → 1.22–1.41 (README, "Speed").
-//! Nearest-hit queries visit the children in the order the binary tree's
-//! traversal would (first child first unless the ray runs against the split
-//! axis), so they test leaves in the same order and find the same hit.
+//! Measured against the 4-wide tree it replaced (the same code with `WIDTH`
+//! 4): mesh-open 512² × 64 spp 7.10 s → 6.77 s, and nyquist/Embree time
+//! ratios 1.27–1.52 → 1.22–1.41 (README, "Speed").
 
 use glam::Vec4;
 
