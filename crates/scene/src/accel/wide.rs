@@ -340,6 +340,11 @@ impl WideRay {
         let mut mask = 0;
         let mut nears = [0.0; WIDTH];
         for (h, lanes) in nears.chunks_exact_mut(4).enumerate() {
+            // Slots fill from the first: a half whose first box is empty
+            // (lower corner +∞) is all empty, and no ray enters it.
+            if h > 0 && n.bounds[0][h].x == f32::INFINITY {
+                break;
+            }
             let mut near = Vec4::ZERO;
             let mut far = Vec4::splat(t_max);
             for a in 0..3 {
