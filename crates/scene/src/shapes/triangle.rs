@@ -402,15 +402,14 @@ impl TriRay {
     #[inline]
     pub fn new(ray: &Ray) -> TriRay {
         let a = ray.d.abs();
-        let kz = if a.x > a.y && a.x > a.z {
-            0
-        } else if a.y > a.z {
-            1
-        } else {
-            2
-        };
-        let kx = (kz + 1) % 3;
-        let ky = (kx + 1) % 3;
+        // The dominant axis (x if it beats both, else y if it beats z, else
+        // z) and the cyclic order after it, chosen without branches: the
+        // axis is a different one for each bounce ray.
+        let x_max = a.x > a.y && a.x > a.z;
+        let y_max = !x_max && a.y > a.z;
+        let kz = 2 - y_max as usize - 2 * x_max as usize;
+        let kx = [1, 2, 0][kz];
+        let ky = [2, 0, 1][kz];
         let d = Vec3::new(ray.d[kx], ray.d[ky], ray.d[kz]);
         TriRay {
             o: ray.o,
