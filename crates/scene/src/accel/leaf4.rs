@@ -63,12 +63,6 @@ impl Tri4 {
         self.first as usize + lane
     }
 
-    /// True if some lane holds a mesh triangle.
-    #[inline(always)]
-    pub(super) fn has_triangles(&self) -> bool {
-        self.triangles != 0
-    }
-
     /// Lanes holding shapes other than mesh triangles.
     pub(super) fn others(&self) -> u32 {
         self.others as u32
@@ -168,9 +162,12 @@ impl Lanes {
 
 /// Tests the triangles of `g` against `r` with `0 < t < t_max`, lane by
 /// lane as [`intersect_triangle`] does (the lanes without a triangle never
-/// hit).
+/// hit; a group of other shapes only is not tested).
 #[inline(always)]
 pub(super) fn intersect4(r: &TriRay4, t_max: f32, g: &Tri4) -> Lanes {
+    if g.triangles == 0 {
+        return Lanes::NONE;
+    }
     let [sx, sy, sz] = r.shear;
     // Translate, permute (the per-ray axis choice picks arrays, not lanes:
     // a branch that is the same for every group of the ray) and shear, as

@@ -17,7 +17,7 @@ use crate::interaction::SurfaceInteraction;
 use crate::shapes::BuiltShape;
 use crate::shapes::{TriRay, intersect_triangle};
 use build::{BuildPrim, MAX_LEAF, build_recursive};
-use leaf4::{Lanes, Tri4, TriRay4, group_leaves, intersect_lane, intersect4};
+use leaf4::{Tri4, TriRay4, group_leaves, intersect_lane, intersect4};
 use wide::{WideNode, collapse};
 
 /// Traversal stack size (MAX_SAH_DEPTH + log2 of the largest primitive count).
@@ -238,7 +238,7 @@ impl Bvh {
     /// [`Bvh::intersect_binary`] on every ray.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        self.intersect_wide(ray)
+        self.intersect_with(ray, true)
     }
 
     /// [`Bvh::intersect`] with the hit's normal derivatives (`dndu`, `dndv`,
@@ -370,12 +370,8 @@ impl Bvh {
         count: usize,
         near: &mut Nearest,
     ) {
-        for g in &self.groups[first..first + count.div_ceil(4)] {
-            let lanes = if g.has_triangles() {
-                intersect4(r4, near.t_max, g)
-            } else {
-                Lanes::NONE
-            };
+        for g in self.leaf_groups(first, count) {
+            let lanes = intersect4(r4, near.t_max, g);
             let mut todo = lanes.hit | lanes.exact | g.others();
             while todo != 0 {
                 let lane = todo.trailing_zeros() as usize;
@@ -398,13 +394,9 @@ impl Bvh {
     /// True if a primitive of the 8-wide tree's leaf (`count` primitives in
     /// the groups from `first`) is hit with `0 < t < ray.t_max`.
     #[inline(always)]
-    fn leaf_any4(&self, ray: &Ray, r4: &TriRay4, first: usize, count: usize) -> bool {
-        for g in &self.groups[first..first + count.div_ceil(4)] {
-            let lanes = if g.has_triangles() {
-                intersect4(r4, ray.t_max, g)
-            } else {
-                Lanes::NONE
-            };
+    fn leaf_any_wide(&self, ray: &Ray, r4: &TriRay4, first: usize, count: usize) -> bool {
+        for g in self.leaf_groups(first, count) {
+            let lanes = intersect4(r4, ray.t_max, g);
             if lanes.hit != 0 {
                 return true;
             }
@@ -424,6 +416,13 @@ impl Bvh {
             }
         }
         false
+    }
+
+    /// The groups of the 8-wide tree's leaf of `count` primitives whose
+    /// groups start at `first`.
+    #[inline(always)]
+    fn leaf_groups(&self, first: usize, count: usize) -> &[Tri4] {
+        &self.groups[first..first + count.div_ceil(4)]
     }
 
     /// The world vertices of primitive `k`, a mesh triangle (for the binary

@@ -16,7 +16,6 @@ use super::leaf4::TriRay4;
 use super::{BoxRay, Bvh, Nearest, Node, STACK};
 use crate::fp::gamma;
 use crate::geometry::{Bounds3, Ray};
-use crate::interaction::SurfaceInteraction;
 use crate::shapes::TriRay;
 
 /// Traversal stack of the 8-wide tree: up to `WIDTH - 1` pending children per level,
@@ -406,20 +405,13 @@ impl Bvh {
         })
     }
 
-    /// The nearest hit with `0 < t < ray.t_max` through the 8-wide tree:
-    /// children in the binary traversal's order for the ray's octant, a
+    /// The nearest hit with `0 < t < near.t_max` through the 8-wide tree
+    /// (children in the binary traversal's order for the ray's octant, a
     /// pending child skipped when the ray enters its box beyond the nearest
-    /// hit found since it was pushed.
-    pub(super) fn intersect_wide(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        let mut near = Nearest::new(ray, true);
-        self.nearest_wide(ray, &mut near);
-        self.finish_nearest(ray, &mut near)
-    }
-
-    /// The nearest hit of [`Bvh::intersect_wide`] as the traversal leaves it
-    /// in `near` (filled in place, not returned: it holds a whole
-    /// interaction): a triangle's index, distance and barycentrics, or a
-    /// single shape's interaction.
+    /// hit found since it was pushed), as the traversal leaves it in `near`
+    /// (filled in place, not returned: it holds a whole interaction): a
+    /// triangle's index, distance and barycentrics, or a single shape's
+    /// interaction.
     #[inline(always)]
     pub(super) fn nearest_wide(&self, ray: &Ray, near: &mut Nearest) {
         if self.wide.is_empty() {
@@ -486,7 +478,7 @@ impl Bvh {
         let r4 = TriRay4::new(TriRay::new(ray));
         let mut blocked = false;
         self.traverse_wide(ray, |first, count| {
-            blocked = self.leaf_any4(ray, &r4, first, count);
+            blocked = self.leaf_any_wide(ray, &r4, first, count);
             blocked
         });
         blocked
