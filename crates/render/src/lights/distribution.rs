@@ -6,10 +6,6 @@ pub struct Distribution1D {
     func: Vec<f32>,
     cdf: Vec<f32>,
     integral: f32,
-    /// Per cell: [`Distribution1D::discrete_pmf`] and its reciprocal, computed
-    /// once ([`Distribution1D::with_discrete_table`]; empty otherwise, so that
-    /// an environment map's rows do not carry it).
-    discrete: Vec<[f32; 2]>,
 }
 
 impl Distribution1D {
@@ -41,25 +37,7 @@ impl Distribution1D {
             func,
             cdf,
             integral,
-            discrete: Vec::new(),
         }
-    }
-
-    /// With each cell's discrete probability and its reciprocal tabulated
-    /// (for a light choice, which asks for them at every shading point; the
-    /// values are the same as computed on demand).
-    pub fn with_discrete_table(mut self) -> Self {
-        self.discrete = (0..self.func.len())
-            .map(|i| self.discrete_entry(i))
-            .collect();
-        self
-    }
-
-    /// Cell `i`'s discrete probability and its reciprocal.
-    #[inline]
-    fn discrete_entry(&self, i: usize) -> [f32; 2] {
-        let pmf = self.pdf_cell(i) / self.func.len() as f32;
-        [pmf, 1.0 / pmf]
     }
 
     /// Number of cells.
@@ -90,39 +68,10 @@ impl Distribution1D {
         )
     }
 
-    /// A cell chosen with probability proportional to its value: (cell,
-    /// probability, 1 / probability).
-    pub fn sample_discrete(&self, u: f32) -> (usize, f32, f32) {
-        let cell = self.cell_of(u);
-        let [pmf, inv] = match self.discrete.get(cell) {
-            Some(&e) => e,
-            None => self.discrete_entry(cell),
-        };
-        (cell, pmf, inv)
-    }
-
-    /// The probability of cell `i` under [`Distribution1D::sample_discrete`].
-    pub fn discrete_pmf(&self, i: usize) -> f32 {
-        match self.discrete.get(i) {
-            Some(e) => e[0],
-            None => self.discrete_entry(i)[0],
-        }
-    }
-
-    /// The last cell whose cdf is ≤ `u` (binary search).
+    /// The last cell whose cdf is ≤ `u`.
     #[inline]
     fn cell_of(&self, u: f32) -> usize {
-        let mut lo = 0usize;
-        let mut hi = self.func.len();
-        while hi - lo > 1 {
-            let mid = (lo + hi) / 2;
-            if self.cdf[mid] <= u {
-                lo = mid
-            } else {
-                hi = mid
-            }
-        }
-        lo
+        last_cell_at_most(&self.cdf, u)
     }
 
     /// Density of cell `i`.
@@ -138,6 +87,69 @@ impl Distribution1D {
     pub fn pdf(&self, x: f32) -> f32 {
         let i = ((x * self.func.len() as f32) as usize).min(self.func.len() - 1);
         self.pdf_cell(i)
+    }
+}
+
+/// The last cell `i` of a cdf (`cdf.len() - 1` cells, `cdf[0] = 0`) with
+/// `cdf[i] ≤ u`, by binary search.
+#[inline]
+fn last_cell_at_most(cdf: &[f32], u: f32) -> usize {
+    let mut lo = 0usize;
+    let mut hi = cdf.len() - 1;
+    while hi - lo > 1 {
+        let mid = (lo + hi) / 2;
+        if cdf[mid] <= u { lo = mid } else { hi = mid }
+    }
+    lo
+}
+
+/// A choice of one of `n` cells with probability proportional to its value
+/// (a light for a shading point), tabulated for sampling at every shading
+/// point: [`Distribution1D`]'s cdf, then each cell's probability and its
+/// reciprocal, in one allocation, so that a choice reads one or two cache
+/// lines. Probabilities are [`Distribution1D::pdf_cell`] / n.
+#[derive(Clone, Debug)]
+pub struct DiscreteDistribution {
+    /// `[cdf_0, …, cdf_n, pmf_0, 1/pmf_0, …, pmf_{n-1}, 1/pmf_{n-1}]`.
+    table: Box<[f32]>,
+}
+
+impl DiscreteDistribution {
+    /// From non-negative cell values (all zero: uniform), as
+    /// [`Distribution1D::new`].
+    pub fn new(func: &[f32]) -> Self {
+        let d = Distribution1D::new(func);
+        let n = d.count();
+        let mut table = Vec::with_capacity(3 * n + 1);
+        table.extend_from_slice(&d.cdf);
+        for i in 0..n {
+            let pmf = d.pdf_cell(i) / n as f32;
+            table.extend_from_slice(&[pmf, 1.0 / pmf]);
+        }
+        DiscreteDistribution {
+            table: table.into_boxed_slice(),
+        }
+    }
+
+    /// Number of cells.
+    #[inline]
+    pub fn count(&self) -> usize {
+        self.table.len() / 3
+    }
+
+    /// A cell chosen from `u` in [0, 1): (cell, probability, 1 / probability).
+    #[inline]
+    pub fn sample(&self, u: f32) -> (usize, f32, f32) {
+        let n = self.count();
+        let cell = last_cell_at_most(&self.table[..=n], u);
+        let e = n + 1 + 2 * cell;
+        (cell, self.table[e], self.table[e + 1])
+    }
+
+    /// The probability of cell `i` under [`DiscreteDistribution::sample`].
+    #[inline]
+    pub fn pmf(&self, i: usize) -> f32 {
+        self.table[self.count() + 1 + 2 * i]
     }
 }
 
@@ -181,28 +193,34 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_discrete_table_holds_the_values_computed_on_demand() {
+    fn the_discrete_table_holds_the_distributions_values() {
         let func = [0.0, 3.5, 1.0, 0.25, 7.0, 0.0, 2.0];
         let plain = Distribution1D::new(&func);
-        let table = Distribution1D::new(&func).with_discrete_table();
+        let table = DiscreteDistribution::new(&func);
+        let n = func.len();
+        assert_eq!(table.count(), n);
         let mut total = 0.0;
-        for i in 0..func.len() {
+        for i in 0..n {
             assert_eq!(
-                plain.discrete_pmf(i).to_bits(),
-                table.discrete_pmf(i).to_bits()
+                table.pmf(i).to_bits(),
+                (plain.pdf_cell(i) / n as f32).to_bits()
             );
-            total += table.discrete_pmf(i) as f64;
+            total += table.pmf(i) as f64;
         }
         assert!((total - 1.0).abs() < 1e-6, "probabilities sum to {total}");
         for k in 0..1000 {
             let u = k as f32 / 1000.0;
-            let (a, b) = (plain.sample_discrete(u), table.sample_discrete(u));
-            assert_eq!(
-                (a.0, a.1.to_bits(), a.2.to_bits()),
-                (b.0, b.1.to_bits(), b.2.to_bits())
-            );
-            assert!(func[a.0] > 0.0, "a cell of value 0 was chosen at u = {u}");
-            assert!((a.1 * a.2 - 1.0).abs() <= 2.0 * f32::EPSILON);
+            let (cell, pmf, inv) = table.sample(u);
+            // The cell whose cdf interval holds u, as Distribution1D::sample finds it.
+            assert_eq!(cell, plain.sample(u).2);
+            assert!(plain.cdf[cell] <= u && (u < plain.cdf[cell + 1] || cell == n - 1));
+            assert_eq!(pmf.to_bits(), table.pmf(cell).to_bits());
+            assert_eq!(inv.to_bits(), (1.0 / pmf).to_bits());
+            assert!(func[cell] > 0.0, "a cell of value 0 was chosen at u = {u}");
         }
+        // One cell, and all cells zero (uniform).
+        assert_eq!(DiscreteDistribution::new(&[5.0]).sample(0.7), (0, 1.0, 1.0));
+        let zero = DiscreteDistribution::new(&[0.0; 4]);
+        assert_eq!(zero.sample(0.6), (2, 0.25, 4.0));
     }
 }

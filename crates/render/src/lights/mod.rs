@@ -27,7 +27,7 @@ mod spot;
 
 pub use diffuse_area::DiffuseAreaLight;
 pub use distant::DistantLight;
-pub use distribution::{Distribution1D, Distribution2D};
+pub use distribution::{DiscreteDistribution, Distribution1D, Distribution2D};
 pub use infinite::InfiniteLight;
 pub use infinite_v4::{
     EqualAreaInfiniteLight, equal_area_sphere_to_square, equal_area_square_to_sphere,

@@ -36,7 +36,7 @@ use glam::Vec3;
 use nyquist_sampling::radical_inverse::radical_inverse_f32;
 use nyquist_scene::Bounds3;
 
-use super::{Distribution1D, Light};
+use super::{DiscreteDistribution, Light};
 
 /// Which light-selection strategy.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -83,8 +83,12 @@ const SPATIAL_MAX_VOXELS: f32 = 64.0;
 /// The per-voxel distributions of the spatial strategy.
 struct Spatial {
     bounds: Bounds3,
+    /// `bounds.diagonal()`.
+    diagonal: Vec3,
     n_voxels: [usize; 3],
-    voxels: Vec<OnceLock<Distribution1D>>,
+    /// One small allocation per voxel (a choice reads the voxel's slot and
+    /// its table: two cache misses on a large scene, not four).
+    voxels: Vec<OnceLock<DiscreteDistribution>>,
     lights: Vec<Arc<dyn Light>>,
 }
 
@@ -101,6 +105,7 @@ impl Spatial {
         let count = n_voxels[0] * n_voxels[1] * n_voxels[2];
         Spatial {
             bounds,
+            diagonal: diag,
             n_voxels,
             voxels: (0..count).map(|_| OnceLock::new()).collect(),
             lights: lights.to_vec(),
@@ -108,7 +113,7 @@ impl Spatial {
     }
 
     fn voxel_of(&self, p: Vec3) -> [usize; 3] {
-        let d = self.bounds.diagonal();
+        let d = self.diagonal;
         let mut v = [0usize; 3];
         for i in 0..3 {
             let o = if d[i] > 0.0 {
@@ -126,14 +131,14 @@ impl Spatial {
         v
     }
 
-    fn distribution(&self, p: Vec3) -> &Distribution1D {
+    fn distribution(&self, p: Vec3) -> &DiscreteDistribution {
         let v = self.voxel_of(p);
         let index = (v[2] * self.n_voxels[1] + v[1]) * self.n_voxels[0] + v[0];
         self.voxels[index].get_or_init(|| self.compute(v))
     }
 
-    fn compute(&self, v: [usize; 3]) -> Distribution1D {
-        let d = self.bounds.diagonal();
+    fn compute(&self, v: [usize; 3]) -> DiscreteDistribution {
+        let d = self.diagonal;
         let lo = |i: usize, t: f32| {
             self.bounds.min[i] + d[i] * (v[i] as f32 + t) / self.n_voxels[i] as f32
         };
@@ -159,13 +164,13 @@ impl Spatial {
         let mean = contrib.iter().sum::<f64>() / (SPATIAL_SAMPLES as f64 * contrib.len() as f64);
         let floor = if mean > 0.0 { 0.001 * mean } else { 1.0 };
         let func: Vec<f32> = contrib.iter().map(|&c| c.max(floor) as f32).collect();
-        Distribution1D::new(&func).with_discrete_table()
+        DiscreteDistribution::new(&func)
     }
 }
 
 enum Strategy {
     Uniform,
-    Power(Distribution1D),
+    Power(DiscreteDistribution),
     Spatial(Box<Spatial>),
 }
 
@@ -208,7 +213,7 @@ impl LightSampler {
                             if y.is_finite() { y.max(0.0) } else { 0.0 }
                         })
                         .collect();
-                    Strategy::Power(Distribution1D::new(&func).with_discrete_table())
+                    Strategy::Power(DiscreteDistribution::new(&func))
                 }
                 LightStrategyKind::Spatial => {
                     Strategy::Spatial(Box::new(Spatial::new(lights, bounds)))
@@ -248,8 +253,8 @@ impl LightSampler {
             Strategy::Uniform => {
                 return Some((((u * n as f32) as usize).min(n - 1), n as f32));
             }
-            Strategy::Power(d) => d.sample_discrete(u),
-            Strategy::Spatial(s) => s.distribution(p).sample_discrete(u),
+            Strategy::Power(d) => d.sample(u),
+            Strategy::Spatial(s) => s.distribution(p).sample(u),
         };
         (pmf > 0.0).then_some((i, inv_pmf))
     }
@@ -261,8 +266,8 @@ impl LightSampler {
         }
         match &self.strategy {
             Strategy::Uniform => 1.0 / self.n as f32,
-            Strategy::Power(d) => d.discrete_pmf(i),
-            Strategy::Spatial(s) => s.distribution(p).discrete_pmf(i),
+            Strategy::Power(d) => d.pmf(i),
+            Strategy::Spatial(s) => s.distribution(p).pmf(i),
         }
     }
 }
