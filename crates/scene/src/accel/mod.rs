@@ -458,17 +458,22 @@ impl Bvh {
     /// The surface interaction of a finished nearest-hit query.
     #[inline(always)]
     fn finish_nearest(&self, ray: &Ray, near: &mut Nearest) -> Option<SurfaceInteraction> {
-        if let Some(si) = near.best_single.take() {
-            return Some(si);
+        // Tested before it is taken: `take` would copy the whole option
+        // (148 bytes) on every query, most of which end on a triangle.
+        if near.best_single.is_some() {
+            return near.best_single.take();
         }
         let (k, t, b) = near.best_tri?;
         let id = self.prims[k as usize];
         let BuiltShape::Mesh(m) = &self.shapes[id.shape as usize] else {
             unreachable!("triangle primitive of a non-mesh shape");
         };
-        let mut si = m.interaction_with(id.sub, ray, t, b, near.normal_derivatives);
-        si.shape_id = id.shape;
-        Some(si)
+        // Built where the caller's option holds it (no copy of the interaction).
+        let mut out = Some(m.interaction_with(id.sub, ray, t, b, near.normal_derivatives));
+        if let Some(si) = &mut out {
+            si.shape_id = id.shape;
+        }
+        out
     }
 
     /// Work of one nearest-hit query: (nodes visited, primitives tested),

@@ -202,7 +202,7 @@ impl TriangleMesh {
     /// [`TriangleMesh::interaction`], with the shading normal's derivatives
     /// `dndu`, `dndv` (which only bump mapping reads) left zero unless
     /// `normal_derivatives`; every other field is the same.
-    #[inline]
+    #[inline(always)]
     pub fn interaction_with(
         &self,
         i: u32,
