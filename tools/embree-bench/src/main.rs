@@ -238,7 +238,11 @@ fn trace(set: &RaySet, bvh: &Bvh, scene: &EScene, passes: usize) -> (Times, Agre
         if let Some(full) = &mut best.with_interaction {
             let t0 = Instant::now();
             for (r, out) in set.rays.iter().zip(full_t.iter_mut()) {
-                *out = bvh.intersect(r).map_or(f32::INFINITY, |si| si.t);
+                // The whole interaction kept (`black_box`): once inlined, the
+                // fields a distance alone does not read would be left unbuilt.
+                *out = bvh
+                    .intersect(r)
+                    .map_or(f32::INFINITY, |si| std::hint::black_box(si).t);
             }
             *full = (*full).min(t0.elapsed());
         }
