@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
 use super::{Shape, ShapeSample};
 use crate::fp::gamma;
@@ -157,34 +157,36 @@ impl TriangleMesh {
         }
     }
 
-    /// Geometric normal of triangle `i` at barycentrics `b`, oriented by
-    /// pbrt-v3's rule (towards the interpolated shading normal if the mesh
-    /// has normals, else flipped by the reverse/handedness rule); also
-    /// returns the interpolated shading normal.
+    /// The shading normal interpolated at barycentrics `b` of the triangle
+    /// with vertex indices `v`, not normalised (`None` without normals).
     #[inline]
-    fn oriented_normals(&self, v: [usize; 3], p: [Vec3; 3], b: [f32; 3]) -> (Vec3, Option<Vec3>) {
-        self.orient(geometric_normal(p), v, b)
+    fn interpolated_normal(&self, v: [usize; 3], b: [f32; 3]) -> Option<Vec3> {
+        let ns = self.normals.as_ref()?;
+        Some(ns[v[0]] * b[0] + ns[v[1]] * b[1] + ns[v[2]] * b[2])
     }
 
-    /// [`TriangleMesh::oriented_normals`] given the unit geometric normal
-    /// `n` of the triangle with vertex indices `v`.
+    /// The unit geometric normal `n` of the triangle with vertex indices `v`
+    /// oriented by pbrt-v3's rule (towards the interpolated shading normal
+    /// if the mesh has normals, else flipped by the reverse/handedness
+    /// rule), and the unit shading normal at barycentrics `b`.
     #[inline]
-    fn orient(&self, mut n: Vec3, v: [usize; 3], b: [f32; 3]) -> (Vec3, Option<Vec3>) {
-        match &self.normals {
-            Some(ns) => {
-                let s = (ns[v[0]] * b[0] + ns[v[1]] * b[1] + ns[v[2]] * b[2]).normalize_or_zero();
-                if s == Vec3::ZERO {
-                    if self.flip {
-                        n = -n;
-                    }
-                    return (n, None);
-                }
+    fn orient(&self, n: Vec3, v: [usize; 3], b: [f32; 3]) -> (Vec3, Option<Vec3>) {
+        let s = self.interpolated_normal(v, b).map(Vec3::normalize_or_zero);
+        self.orient_unit(n, s)
+    }
+
+    /// [`TriangleMesh::orient`] given the normalised shading normal `s`
+    /// (zero if it could not be normalised; `None` without normals).
+    #[inline(always)]
+    fn orient_unit(&self, mut n: Vec3, s: Option<Vec3>) -> (Vec3, Option<Vec3>) {
+        match s {
+            Some(s) if s != Vec3::ZERO => {
                 if n.dot(s) < 0.0 {
                     n = -n;
                 }
                 (n, Some(s))
             }
-            None => {
+            _ => {
                 if self.flip {
                     n = -n;
                 }
@@ -246,7 +248,15 @@ impl TriangleMesh {
             b[0] * uv[0][0] + b[1] * uv[1][0] + b[2] * uv[2][0],
             b[0] * uv[0][1] + b[1] * uv[1][1] + b[2] * uv[2][1],
         ];
-        let (n, ns) = self.oriented_normals(v, p, b);
+        // The geometric normal, the shading normal and `wo` normalised
+        // together (one square root and one division for the three).
+        let raw_ns = self.interpolated_normal(v, b);
+        let [ng, s, wo] = normalize3_or_zero([
+            (p[0] - p[2]).cross(p[1] - p[2]),
+            raw_ns.unwrap_or(Vec3::ZERO),
+            -ray.d,
+        ]);
+        let (n, ns) = self.orient_unit(ng, raw_ns.map(|_| s));
         let shading_n = ns.unwrap_or(n);
         let (dndu, dndv) = match (&self.normals, ns) {
             (Some(nv), Some(s)) if normal_derivatives && det.abs() >= 1e-8 => {
@@ -280,7 +290,7 @@ impl TriangleMesh {
             p_error,
             t,
             time: ray.time,
-            wo: (-ray.d).normalize_or_zero(),
+            wo,
             n,
             shading_n,
             uv: uv_hit,
@@ -373,6 +383,23 @@ impl TriangleMesh {
 #[inline]
 fn geometric_normal(p: [Vec3; 3]) -> Vec3 {
     (p[0] - p[2]).cross(p[1] - p[2]).normalize_or_zero()
+}
+
+/// `normalize_or_zero` of three vectors with one SIMD square root and one
+/// SIMD division: the same bits as three calls (square roots and quotients
+/// are correctly rounded lane by lane), a third of the divider's work.
+#[inline(always)]
+fn normalize3_or_zero(v: [Vec3; 3]) -> [Vec3; 3] {
+    let squares = Vec4::new(v[0].dot(v[0]), v[1].dot(v[1]), v[2].dot(v[2]), 1.0);
+    let roots = Vec4::from_array(squares.to_array().map(f32::sqrt));
+    let rcp = (Vec4::ONE / roots).to_array();
+    std::array::from_fn(|i| {
+        if rcp[i].is_finite() && rcp[i] > 0.0 {
+            v[i] * rcp[i]
+        } else {
+            Vec3::ZERO
+        }
+    })
 }
 
 /// A mesh triangle's sample-independent data: vertex indices, world
@@ -574,6 +601,40 @@ impl Shape for Triangle {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn three_normalisations_at_once_give_glams_bits() {
+        // Random directions over many magnitudes, and the edge cases: zero,
+        // underflowing and overflowing squares, infinities and NaN.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let mut cases: Vec<Vec3> = (0..30_000)
+            .map(|i| {
+                let scale = 10f32.powi(i % 90 - 45);
+                Vec3::new(next(), next(), next()) * scale
+            })
+            .collect();
+        cases.extend([
+            Vec3::ZERO,
+            Vec3::new(1e-30, 0.0, 0.0),
+            Vec3::new(3e38, 3e38, 0.0),
+            Vec3::new(f32::INFINITY, 0.0, 0.0),
+            Vec3::new(f32::NAN, 1.0, 0.0),
+            Vec3::new(-0.0, 0.0, -1.0),
+        ]);
+        let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+        for w in cases.chunks_exact(3) {
+            let got = normalize3_or_zero([w[0], w[1], w[2]]);
+            for (g, v) in got.iter().zip(w) {
+                assert_eq!(bits(*g), bits(v.normalize_or_zero()), "{v:?}");
+            }
+        }
+    }
 
     /// The prepared orientation, where there is one, is the one
     /// [`TriangleMesh::orient`] finds at every sampled point: flat-shaded,
