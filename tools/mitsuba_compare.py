@@ -14,8 +14,10 @@ Both renderers run the same estimator: the scene file asks for `"string mis" "pb
 continuation ray is the BSDF side of next-event estimation's MIS, as in Mitsuba's `path`), and
 Mitsuba's `rr_depth` is 4 so that both play Russian roulette from the fourth bounce on with
 the same survival probability (min(0.95, largest throughput component); pbrt-v3's rule, which
-the file keeps). nyquist is also timed with `mis` pbrt-v3 (pbrt-v3's estimator: a BSDF sample of
-its own for every light sample), for reference.
+the file keeps); and the files choose between the light quad's two triangles (two lights in
+pbrt) uniformly, as Mitsuba samples its one mesh emitter (triangles by area: equal here). nyquist
+is also timed with pbrt-v3's estimator, for reference: `mis` pbrt-v3 (a BSDF sample of its own for
+every light sample) and the `spatial` light choice (per voxel of the scene, pbrt-v3's default).
 """
 
 import argparse
@@ -149,7 +151,7 @@ def compare(name, a, variants, threads):
     tmp = tempfile.mkdtemp(prefix="mitsuba-compare-")
     ny_out = os.path.join(tmp, "nyquist.exr")
     ny3_out = os.path.join(tmp, "nyquist-v3.exr")
-    v3 = "nyquist, mis pbrt-v3"
+    v3 = "nyquist, pbrt-v3's estimator"
     times = {"nyquist": [], "nyquist (whole process)": [], v3: []}
     images = {}
     for v in variants:
@@ -168,7 +170,8 @@ def compare(name, a, variants, threads):
                 times["nyquist (whole process)"].append(w)
             elif who == v3:
                 r, _ = run_nyquist(a.nyquist, scene_file, ny3_out, a.spp, a.resolution, a.threads,
-                                   ["--set", "integrator.mis=pbrt-v3"])
+                                   ["--set", "integrator.mis=pbrt-v3",
+                                    "--set", "integrator.lightsamplestrategy=spatial"])
                 times[v3].append(r)
             else:
                 mi.set_variant(who)

@@ -133,8 +133,15 @@ fn rendering_does_not_allocate_per_sample() {
     .expect("parse");
     assert_eq!(parsed.scene.integrator.kind, "path");
     let scene = Scene::build(&parsed.scene).expect("build");
-    let (one, _) = allocations(&scene, 1, None);
-    let (many, _) = allocations(&scene, 64, None);
+    // The file asks for the uniform choice (Mitsuba's, for tools/mitsuba-compare).
+    let mut spatial = parsed.scene.integrator.clone();
+    spatial.params.add(Param::new(
+        "lightsamplestrategy",
+        ParamData::Str(vec!["spatial".into()]),
+        None,
+    ));
+    let (one, _) = allocations(&scene, 1, Some(&spatial));
+    let (many, _) = allocations(&scene, 64, Some(&spatial));
     let b = scene.bounds().diagonal();
     let voxels: usize = (0..3)
         .map(|i| ((b[i] / b.max_element() * 64.0).round() as usize).max(1))
