@@ -104,9 +104,14 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
         },
         ..RenderOptions::default()
     };
-    // Switching sampler keeps the scene's sample count unless --spp says otherwise,
-    // so that `--sampler a` and `--sampler b` compare at the same spp.
-    if args.sampler.is_some() && args.spp.is_none() {
+    // Switching sampler keeps the scene's sample count unless --spp (or a --set of a
+    // count parameter, which would lose to it) says otherwise, so that `--sampler a` and
+    // `--sampler b` compare at the same spp.
+    let sets_count = sets.iter().any(|s| {
+        s.target.is_none_or(|t| t == Target::Sampler)
+            && nyquist_sampling::registry::COUNT_PARAMS.contains(&s.key.as_str())
+    });
+    if args.sampler.is_some() && args.spp.is_none() && !sets_count {
         opts.spp = scene_sample_count(&desc.sampler);
     }
     if args.spp == Some(0) {
@@ -200,9 +205,11 @@ fn set_light_samples(desc: &mut SceneDescription, n: u32) -> Result<(), String> 
         .chain(desc.objects.iter_mut().flat_map(|o| o.shapes.iter_mut()));
     for shape in shapes {
         if let Some(light) = &mut shape.area_light {
-            light
-                .params
-                .add(Param::new("nsamples", ParamData::Int(vec![n as i64]), None));
+            light.params.add(Param::from_command_line(
+                "nsamples",
+                ParamData::Int(vec![n as i64]),
+                &format!("--light-samples {n}"),
+            ));
         }
     }
     Ok(())
@@ -317,7 +324,14 @@ fn apply_sets(
             Target::Filter => desc.filter.clone(),
             Target::Integrator => desc.integrator.clone(),
         });
-        current.params.add(Param::new(set.key.clone(), data, None));
+        current.params.add(Param::from_command_line(
+            set.key.clone(),
+            data,
+            &match set.target {
+                Some(t) => format!("--set {t}.{}={}", set.key, set.value),
+                None => format!("--set {}={}", set.key, set.value),
+            },
+        ));
     }
     Ok(())
 }

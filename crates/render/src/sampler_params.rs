@@ -39,8 +39,9 @@ pub fn to_sampler_params(p: &ParamSet) -> Result<SamplerParams, RenderError> {
     Ok(out)
 }
 
-/// Creates the sampler of `desc`; errors carry the directive's location.
-/// A given `spp` replaces the directive's own count (`pixelsamples`, or
+/// Creates the sampler of `desc`; errors carry the directive's location,
+/// or the parameter's own (its line, or the command-line option that set
+/// it) when they are about one. A given `spp` replaces the directive's own count (`pixelsamples`, or
 /// `xsamples` × `ysamples`) by the registry's rule, [`set_spp`]: a grid
 /// sampler gets the most nearly square grid.
 pub fn make_sampler(
@@ -48,9 +49,18 @@ pub fn make_sampler(
     spp: Option<u32>,
     ctx: SamplerContext,
 ) -> Result<Box<dyn Sampler>, RenderError> {
-    let err = |e: nyquist_sampling::SamplerError| RenderError::Sampler {
-        loc: desc.loc.clone().or_else(|| desc.params.loc.clone()),
-        message: e.to_string(),
+    let err = |e: nyquist_sampling::SamplerError| match e.param() {
+        Some(name) if desc.params.contains(name) => {
+            let located = desc.params.error_at(name, e.to_string());
+            RenderError::Sampler {
+                loc: located.loc,
+                message: located.message,
+            }
+        }
+        _ => RenderError::Sampler {
+            loc: desc.loc.clone().or_else(|| desc.params.loc.clone()),
+            message: e.to_string(),
+        },
     };
     let mut params = to_sampler_params(&desc.params)?;
     if let Some(n) = spp {

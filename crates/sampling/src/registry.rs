@@ -85,6 +85,17 @@ pub enum SamplerError {
     },
 }
 
+impl SamplerError {
+    /// The parameter the error is about, if it is about one.
+    pub fn param(&self) -> Option<&str> {
+        match self {
+            SamplerError::UnknownSampler { .. } => None,
+            SamplerError::UnknownParameter { param, .. }
+            | SamplerError::BadParameter { param, .. } => Some(param),
+        }
+    }
+}
+
 /// A sampler the registry can create.
 #[derive(Clone, Debug)]
 pub struct SamplerInfo {

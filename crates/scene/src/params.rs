@@ -123,6 +123,10 @@ pub struct Param {
     pub data: ParamData,
     /// Where the parameter's declaration string starts, if read from a file.
     pub loc: Option<SourceLoc>,
+    /// What set it, if not a file: the command-line option as written
+    /// (`--set integrator.maxdepth=-3`), which its errors then name instead
+    /// of the directive's line.
+    pub origin: Option<Arc<str>>,
     used: UsedFlag,
 }
 
@@ -133,7 +137,16 @@ impl Param {
             name: name.into(),
             data,
             loc,
+            origin: None,
             used: UsedFlag::default(),
+        }
+    }
+
+    /// A parameter set by a command-line option, `origin` as written.
+    pub fn from_command_line(name: impl Into<String>, data: ParamData, origin: &str) -> Self {
+        Param {
+            origin: Some(origin.into()),
+            ..Param::new(name, data, None)
         }
     }
 }
@@ -222,10 +235,15 @@ impl ParamSet {
 
     /// An error located at parameter `name` if present, else at the directive.
     pub fn error_at(&self, name: &str, message: impl Into<String>) -> ParamError {
-        let loc = self
-            .params
-            .iter()
-            .find(|p| p.name == name)
+        let param = self.params.iter().find(|p| p.name == name);
+        if let Some(origin) = param.and_then(|p| p.origin.as_ref()) {
+            // Set on the command line: the option is what to correct.
+            return ParamError {
+                loc: None,
+                message: format!("{origin}: {}", message.into()),
+            };
+        }
+        let loc = param
             .and_then(|p| p.loc.clone())
             .or_else(|| self.loc.clone());
         ParamError {

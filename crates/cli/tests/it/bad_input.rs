@@ -465,6 +465,60 @@ fn badly_typed_set_value() {
     assert_fails(&o, &["jitter", "true or false"]);
 }
 
+/// A value the command line set and the component refuses names the option
+/// that set it, not the scene file's directive (whose own value was fine).
+#[test]
+fn out_of_range_set_values_name_the_option() {
+    let d = tmp();
+    for (args, fragments) in [
+        (
+            &["--set", "integrator.maxdepth=-3"][..],
+            &[
+                "--set integrator.maxdepth=-3:",
+                "\"maxdepth\" must be in 0..=10000",
+            ][..],
+        ),
+        (
+            &["--set", "maxdepth=-3"],
+            &["--set maxdepth=-3:", "maxdepth"],
+        ),
+        (
+            &["--set", "integrator.lightsamplestrategy=nearest"],
+            &[
+                "--set integrator.lightsamplestrategy=nearest:",
+                "\"nearest\"",
+            ],
+        ),
+        (
+            &["--set", "sampler.pixelsamples=0"],
+            &["--set sampler.pixelsamples=0:", "at least 1"],
+        ),
+        // With another sampler the --set count is not replaced by the scene's.
+        (
+            &["--sampler", "halton", "--set", "pixelsamples=0"],
+            &["--set pixelsamples=0:", "halton", "at least 1"],
+        ),
+        (
+            &["--light-samples", "100000"],
+            &["--light-samples 100000:", "1..=65536"],
+        ),
+    ] {
+        let o = nyquist(
+            d.path(),
+            &world(
+                r#"AttributeBegin
+AreaLightSource "diffuse" "rgb L" [1 1 1]
+Shape "sphere"
+AttributeEnd"#,
+            )
+            .replace(r#"Integrator "directlighting""#, r#"Integrator "path""#),
+            args,
+        );
+        assert_fails(&o, fragments);
+        assert!(!o.stderr.contains("scene.pbrt"), "{args:?}: {}", o.stderr);
+    }
+}
+
 #[test]
 fn bad_sampler_string_value() {
     let d = tmp();
