@@ -372,13 +372,22 @@ impl Bvh {
         }
         let wr = WideRay::new(&BoxRay::new(ray));
         let t_max = ray.t_max;
+        // The root first: a ray that enters none of its children costs one
+        // node test, without the stack.
+        let mut root = Some(wr.test(&self.wide[0], t_max).0);
+        if root == Some(0) {
+            return;
+        }
         super::with_stack(&WIDE_STACK_SLOT, |stack| {
             let mut sp = 0usize;
             let mut cur = Pending::node(0);
             loop {
                 if cur.count == 0 {
                     let n = &self.wide[cur.child as usize];
-                    let (mut mask, _) = wr.test(n, t_max);
+                    let mut mask = match root.take() {
+                        Some(m) => m,
+                        None => wr.test(n, t_max).0,
+                    };
                     if mask != 0 {
                         // Any-hit queries need no order: visit the last
                         // child entered now and push the others.
@@ -420,6 +429,13 @@ impl Bvh {
         let br = BoxRay::new(ray);
         let octant = br.neg[0] as usize | (br.neg[1] as usize) << 1 | (br.neg[2] as usize) << 2;
         let wr = WideRay::new(&br);
+        // The root first: a ray that enters none of its children (most rays
+        // leaving a ground plane for the sky) costs one node test, without
+        // the triangle test's set-up or the stack.
+        let mut root = Some(wr.test(&self.wide[0], near.t_max));
+        if root.is_some_and(|(mask, _)| mask == 0) {
+            return;
+        }
         let r4 = TriRay4::new(TriRay::new(ray));
         super::with_stack(&WIDE_STACK_SLOT, |stack| {
             let mut sp = 0usize;
@@ -429,7 +445,10 @@ impl Bvh {
             loop {
                 if cur.count == 0 {
                     let n = &self.wide[cur.child as usize];
-                    let (mask, t_near) = wr.test(n, near.t_max);
+                    let (mask, t_near) = match root.take() {
+                        Some(tested) => tested,
+                        None => wr.test(n, near.t_max),
+                    };
                     if mask & (mask.wrapping_sub(1)) == 0 {
                         if mask != 0 {
                             // One child entered: visit it next.
@@ -475,10 +494,12 @@ impl Bvh {
     /// True if anything is hit with `0 < t < ray.t_max` (shadow rays),
     /// through the 8-wide tree in no particular order.
     pub fn intersect_p(&self, ray: &Ray) -> bool {
-        let r4 = TriRay4::new(TriRay::new(ray));
+        // Prepared at the first leaf: most shadow rays reach none.
+        let mut r4 = None;
         let mut blocked = false;
         self.traverse_wide(ray, |first, count| {
-            blocked = self.leaf_any_wide(ray, &r4, first, count);
+            let r4 = r4.get_or_insert_with(|| TriRay4::new(TriRay::new(ray)));
+            blocked = self.leaf_any_wide(ray, r4, first, count);
             blocked
         });
         blocked
