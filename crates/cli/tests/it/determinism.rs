@@ -54,3 +54,44 @@ fn soft_shadow_scene_is_bit_identical_for_1_2_4_threads() {
 fn glass_scene_is_bit_identical_for_1_2_4_threads() {
     check_scene("scenes/glass-mirror-spheres.pbrt");
 }
+
+/// glibc picks its `sin`/`cos`/`atan2`/`exp` code by CPU at run time (variants using FMA
+/// and AVX2 where the CPU has them), so a cluster of mixed CPU generations could run
+/// different libm code. `GLIBC_TUNABLES` makes this machine use the variants of a CPU
+/// without FMA, AVX or AVX2: the images must not change. (Where glibc or those CPU
+/// features are absent, both renders run the same code and the check holds trivially.)
+#[test]
+fn images_do_not_depend_on_glibcs_cpu_specific_libm() {
+    let d = tempfile::tempdir().unwrap();
+    let render_with = |scene: &str, out: &std::path::Path, tunables: Option<&str>| {
+        let mut cmd = Command::new(env!("CARGO_BIN_EXE_nyquist"));
+        cmd.args(["render", "--quiet", "--resolution", "96x64", "--spp", "4"])
+            .arg("-o")
+            .arg(out)
+            .arg(format!("{}/../../{scene}", env!("CARGO_MANIFEST_DIR")));
+        if let Some(t) = tunables {
+            cmd.env("GLIBC_TUNABLES", t);
+        }
+        assert!(cmd.status().expect("run nyquist").success(), "{scene}");
+        std::fs::read(out).unwrap()
+    };
+    // Spheres (atan2, acos), glass (Fresnel, refraction), the Mitchell filter, cosine
+    // sampling (sin, cos) in all of them. (`perf` shows the switch: `__sincosf_fma` becomes
+    // `__sincosf_sse2` under these tunables on this machine.)
+    for scene in [
+        "scenes/glass-mirror-spheres.pbrt",
+        "scenes/simple-open.pbrt",
+        "scenes/checkerboard-horizon.pbrt",
+    ] {
+        let native = render_with(scene, &d.path().join("native.exr"), None);
+        let baseline = render_with(
+            scene,
+            &d.path().join("baseline.exr"),
+            Some("glibc.cpu.hwcaps=-AVX2,-FMA,-AVX,-AVX_Fast_Unaligned_Load"),
+        );
+        assert!(
+            native == baseline,
+            "{scene}: glibc's libm variants for CPUs without FMA/AVX2 changed the image"
+        );
+    }
+}
