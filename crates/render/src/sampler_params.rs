@@ -41,9 +41,9 @@ pub fn to_sampler_params(p: &ParamSet) -> Result<SamplerParams, RenderError> {
 
 /// Creates the sampler of `desc`; errors carry the directive's location,
 /// or the parameter's own (its line, or the command-line option that set
-/// it) when they are about one. A given `spp` replaces the directive's own count (`pixelsamples`, or
-/// `xsamples` × `ysamples`) by the registry's rule, [`set_spp`]: a grid
-/// sampler gets the most nearly square grid.
+/// it) when they are about one. A given `spp` replaces the directive's own
+/// count (`pixelsamples`, or `xsamples` × `ysamples`) by the registry's
+/// rule, [`set_spp`]: a grid sampler gets the most nearly square grid.
 pub fn make_sampler(
     desc: &NamedDesc,
     spp: Option<u32>,

@@ -251,11 +251,8 @@ impl TriangleMesh {
         // The geometric normal, the shading normal and `wo` normalised
         // together (one square root and one division for the three).
         let raw_ns = self.interpolated_normal(v, b);
-        let [ng, s, wo] = normalize3_or_zero([
-            (p[0] - p[2]).cross(p[1] - p[2]),
-            raw_ns.unwrap_or(Vec3::ZERO),
-            -ray.d,
-        ]);
+        let [ng, s, wo] =
+            normalize3_or_zero([geometric_cross(p), raw_ns.unwrap_or(Vec3::ZERO), -ray.d]);
         let (n, ns) = self.orient_unit(ng, raw_ns.map(|_| s));
         let shading_n = ns.unwrap_or(n);
         let (dndu, dndv) = match (&self.normals, ns) {
@@ -382,12 +379,19 @@ impl TriangleMesh {
 /// orientation.
 #[inline]
 fn geometric_normal(p: [Vec3; 3]) -> Vec3 {
-    (p[0] - p[2]).cross(p[1] - p[2]).normalize_or_zero()
+    geometric_cross(p).normalize_or_zero()
 }
 
-/// `normalize_or_zero` of three vectors with one SIMD square root and one
-/// SIMD division: the same bits as three calls (square roots and quotients
-/// are correctly rounded lane by lane), a third of the divider's work.
+/// The triangle's edge cross product, normal to it (not normalised).
+#[inline(always)]
+fn geometric_cross(p: [Vec3; 3]) -> Vec3 {
+    (p[0] - p[2]).cross(p[1] - p[2])
+}
+
+/// `normalize_or_zero` of three vectors with one SIMD square root (the
+/// compiler makes one `sqrtps` of the four lanes) and one SIMD division: the
+/// same bits as three calls (square roots and quotients are correctly rounded
+/// lane by lane), a third of the divider's work.
 #[inline(always)]
 fn normalize3_or_zero(v: [Vec3; 3]) -> [Vec3; 3] {
     let squares = Vec4::new(v[0].dot(v[0]), v[1].dot(v[1]), v[2].dot(v[2]), 1.0);
