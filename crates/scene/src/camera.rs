@@ -195,6 +195,13 @@ impl Camera for OrthographicCamera {
             },
         ))
     }
+
+    fn generate_ray_only(&self, film: [f32; 2], lens: [f32; 2], time: f32) -> Option<Ray> {
+        let p = &self.proj;
+        let s = p.screen(film);
+        let (o, d) = p.through_lens(Vec3::new(s[0], s[1], 0.0), Vec3::Z, lens);
+        Some(p.to_world(o, d, p.time(time)))
+    }
 }
 
 const LENSRADIUS: FloatParam =

@@ -168,6 +168,12 @@ fn rays_without_differentials_are_the_same_rays() {
                 .with("focaldistance", ParamData::Float(vec![4.0])),
         ),
         ("orthographic", ParamSet::new()),
+        (
+            "orthographic",
+            ParamSet::new()
+                .with("lensradius", ParamData::Float(vec![0.2]))
+                .with("focaldistance", ParamData::Float(vec![3.0])),
+        ),
     ] {
         let c = create_camera(&cam(kind, ps, xf), [97, 61]).unwrap();
         for i in 0..500u32 {
