@@ -243,6 +243,11 @@ impl Scene {
             .filter(|(_, l)| l.is_infinite())
             .map(|(i, _)| i)
             .collect();
+        Bvh::check_size(&shapes).map_err(|message| RenderError::Limit {
+            loc: None,
+            message,
+            limit: None,
+        })?;
         let bvh = Bvh::build(&shapes);
         Ok(Scene {
             shapes,

@@ -25,7 +25,7 @@ pub mod warp;
 /// "Did you mean" suggestions (shared with the sampler registry).
 pub use nyquist_sampling::suggest;
 
-pub use accel::{Bvh, PrimitiveHit};
+pub use accel::{Bvh, MAX_PRIMITIVES, PrimitiveHit};
 pub use camera::{Camera, create_camera};
 pub use geometry::{Bounds3, Ray, RayDifferential, Transform};
 pub use interaction::SurfaceInteraction;

@@ -123,10 +123,32 @@ impl std::fmt::Debug for Bvh {
     }
 }
 
+/// The most primitives (triangles and whole shapes) a [`Bvh`] holds: its
+/// 8-wide nodes address children and leaf groups with 27 bits, and a tree
+/// over n primitives has fewer than n wide nodes and at most n groups.
+pub const MAX_PRIMITIVES: usize = 1 << 27;
+
+/// [`Bvh::check_size`] for `n` primitives.
+fn check_primitive_count(n: usize) -> Result<(), String> {
+    if n > MAX_PRIMITIVES {
+        return Err(format!(
+            "the scene has {n} primitives (triangles and other shapes); nyquist's BVH holds at most {MAX_PRIMITIVES}"
+        ));
+    }
+    Ok(())
+}
+
 impl Bvh {
+    /// Checks that `shapes` fit in a BVH ([`MAX_PRIMITIVES`]), before
+    /// anything is built; the error says how many primitives there are.
+    pub fn check_size(shapes: &[BuiltShape]) -> Result<(), String> {
+        check_primitive_count(shapes.iter().map(|s| s.part_count()).sum())
+    }
+
     /// Builds the hierarchy over every triangle of the meshes and every other
     /// shape. Hits report `shape_id` = index into `shapes` and `sub_index` =
-    /// the triangle index in a mesh (0 otherwise).
+    /// the triangle index in a mesh (0 otherwise). Panics beyond
+    /// [`MAX_PRIMITIVES`] ([`Bvh::check_size`] says so first).
     pub fn build(shapes: &[BuiltShape]) -> Bvh {
         let mut prims = Vec::with_capacity(shapes.iter().map(|s| s.part_count()).sum());
         for (si, s) in shapes.iter().enumerate() {
@@ -620,4 +642,21 @@ fn hit_box(node: &Node, r: &BoxRay, t_max: f32) -> bool {
     let t_near = near.max_element().max(0.0);
     let t_far = far.min_element().min(t_max);
     t_near <= t_far
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_primitive_limit_is_the_wide_trees_index_range() {
+        assert_eq!(check_primitive_count(0), Ok(()));
+        assert_eq!(check_primitive_count(MAX_PRIMITIVES), Ok(()));
+        let e = check_primitive_count(MAX_PRIMITIVES + 1).unwrap_err();
+        assert!(
+            e.contains("134217729 primitives") && e.contains("at most 134217728"),
+            "{e}"
+        );
+        assert_eq!(Bvh::check_size(&[]), Ok(()));
+    }
 }

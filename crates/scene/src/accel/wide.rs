@@ -81,6 +81,8 @@ pub(super) struct WideNode {
 /// Bits of a slot that hold a leaf's primitive count (the rest hold the
 /// node or first group index).
 const COUNT_BITS: u32 = 5;
+// The index bits address MAX_PRIMITIVES nodes or groups.
+const _: () = assert!(1usize << (32 - COUNT_BITS) == super::MAX_PRIMITIVES);
 
 /// A slot's child: node `index` (`count == 0`) or the leaf of `count`
 /// primitives in the groups from `index`.
