@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 use nyquist_scene::scene_desc::{CameraDesc, NamedDesc, ShapeDesc};
+use nyquist_scene::shapes::Triangle;
 use nyquist_scene::{
     Bounds3, BuiltShape, Bvh, Ray, RayDifferential, Rgb, SceneDescription, SurfaceInteraction,
     create_camera, create_shape,
@@ -196,8 +197,15 @@ impl Scene {
                     let area: f32 = (0..built.part_count()).map(|i| built.part(i).area()).sum();
                     let s = s.scaled_for_area(area);
                     let base = lights.len() as u32;
-                    for i in 0..built.part_count() {
-                        lights.push(Arc::new(s.light(built.part(i))));
+                    match &built {
+                        // Concrete triangles: their sampling inlines into the light's.
+                        BuiltShape::Mesh(m) => {
+                            for i in 0..m.triangle_count() as u32 {
+                                lights
+                                    .push(Arc::new(s.light(Arc::new(Triangle::new(m.clone(), i)))));
+                            }
+                        }
+                        BuiltShape::Single(shape) => lights.push(Arc::new(s.light(shape.clone()))),
                     }
                     base
                 }

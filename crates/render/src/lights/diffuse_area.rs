@@ -9,11 +9,16 @@ use super::{Light, LightSample, Visibility};
 
 /// Uniform emitted radiance `L` from one shape (or one mesh triangle), on
 /// the side its normal points to unless two-sided. Sampled with the
-/// shape's [`Shape::sample_toward`] (solid-angle density).
+/// shape's [`Shape::sample_toward`] (solid-angle density). A mesh's
+/// triangles are lights of the concrete [`Triangle`] type, whose sampling
+/// then compiles into the light's (one square root for the distance that
+/// both the density and the direction need); other shapes are `dyn Shape`.
+///
+/// [`Triangle`]: nyquist_scene::shapes::Triangle
 #[derive(Clone)]
-pub struct DiffuseAreaLight {
+pub struct DiffuseAreaLight<S: ?Sized = dyn Shape> {
     /// The emitter.
-    pub shape: Arc<dyn Shape>,
+    pub shape: Arc<S>,
     /// Emitted radiance.
     pub l: Rgb,
     /// Emits on both sides.
@@ -22,7 +27,7 @@ pub struct DiffuseAreaLight {
     pub n_samples: u32,
 }
 
-impl std::fmt::Debug for DiffuseAreaLight {
+impl<S: Shape + ?Sized> std::fmt::Debug for DiffuseAreaLight<S> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("DiffuseAreaLight")
             .field("l", &self.l)
@@ -33,7 +38,7 @@ impl std::fmt::Debug for DiffuseAreaLight {
     }
 }
 
-impl Light for DiffuseAreaLight {
+impl<S: Shape + ?Sized> Light for DiffuseAreaLight<S> {
     fn is_delta(&self) -> bool {
         false
     }

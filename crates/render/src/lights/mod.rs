@@ -493,7 +493,7 @@ impl AreaLightSettings {
     }
 
     /// The light of one shape part.
-    pub fn light(&self, shape: Arc<dyn Shape>) -> DiffuseAreaLight {
+    pub fn light<S: Shape + ?Sized>(&self, shape: Arc<S>) -> DiffuseAreaLight<S> {
         DiffuseAreaLight {
             shape,
             l: self.l,
