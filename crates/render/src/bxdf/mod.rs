@@ -268,6 +268,16 @@ impl Bxdf {
     }
 }
 
+/// Two directions at a BSDF in its local frame, with the world ones they
+/// came from ([`Bsdf::pair`]).
+#[derive(Clone, Copy, Debug)]
+pub struct LocalPair {
+    wo: Vec3,
+    wi: Vec3,
+    wo_w: Vec3,
+    wi_w: Vec3,
+}
+
 /// Most lobes a [`Bsdf`] holds (uber has five).
 pub const MAX_BXDFS: usize = 6;
 
@@ -373,8 +383,25 @@ impl Bsdf {
     /// `f(wo, wi)` summed over the lobes matching `f` whose kind
     /// (reflection or transmission, by the geometric normal) fits.
     pub fn f(&self, wo_w: Vec3, wi_w: Vec3, f: u8) -> Rgb {
-        let wo = self.to_local(wo_w);
-        let wi = self.to_local(wi_w);
+        self.f_of(&self.pair(wo_w, wi_w), f)
+    }
+
+    /// `wo` and `wi` in the local frame, for [`Bsdf::f_of`] and
+    /// [`Bsdf::pdf_of`] of the same pair (a light sample's value and its MIS
+    /// density transform them once).
+    #[inline]
+    pub fn pair(&self, wo_w: Vec3, wi_w: Vec3) -> LocalPair {
+        LocalPair {
+            wo: self.to_local(wo_w),
+            wi: self.to_local(wi_w),
+            wo_w,
+            wi_w,
+        }
+    }
+
+    /// [`Bsdf::f`] of a [`Bsdf::pair`].
+    pub fn f_of(&self, pair: &LocalPair, f: u8) -> Rgb {
+        let LocalPair { wo, wi, wo_w, wi_w } = *pair;
         if wo.z == 0.0 {
             return Rgb::BLACK;
         }
@@ -390,8 +417,12 @@ impl Bsdf {
 
     /// Density of [`Bsdf::sample_f`] with the same `f`.
     pub fn pdf(&self, wo_w: Vec3, wi_w: Vec3, f: u8) -> f32 {
-        let wo = self.to_local(wo_w);
-        let wi = self.to_local(wi_w);
+        self.pdf_of(&self.pair(wo_w, wi_w), f)
+    }
+
+    /// [`Bsdf::pdf`] of a [`Bsdf::pair`].
+    pub fn pdf_of(&self, pair: &LocalPair, f: u8) -> f32 {
+        let (wo, wi) = (pair.wo, pair.wi);
         if wo.z == 0.0 {
             return 0.0;
         }

@@ -417,12 +417,13 @@ pub(crate) fn estimate_direct(
     let mut ld = Rgb::BLACK;
     if let Some(ls) = light.sample_li(si.p, u_light) {
         if ls.pdf > 0.0 && !ls.li.is_black() {
-            let f = bsdf.f(wo, ls.wi, bf) * ls.wi.dot(ns).abs();
+            let pair = bsdf.pair(wo, ls.wi);
+            let f = bsdf.f_of(&pair, bf) * ls.wi.dot(ns).abs();
             if !f.is_black() && unoccluded(si, ls.wi, &ls.vis, scene, counts) {
                 if light.is_delta() {
                     ld += f * ls.li / ls.pdf;
                 } else {
-                    let sp = bsdf.pdf(wo, ls.wi, bf);
+                    let sp = bsdf.pdf_of(&pair, bf);
                     let w = power_heuristic(1.0, ls.pdf, 1.0, sp);
                     ld += f * ls.li * (w / ls.pdf);
                 }

@@ -422,7 +422,8 @@ fn light_sample_v4(
     if ls.pdf == 0.0 || ls.li.is_black() {
         return Rgb::BLACK;
     }
-    let f = bsdf.f(wo, ls.wi, flags::ALL) * ls.wi.dot(bsdf.shading_normal()).abs();
+    let pair = bsdf.pair(wo, ls.wi);
+    let f = bsdf.f_of(&pair, flags::ALL) * ls.wi.dot(bsdf.shading_normal()).abs();
     if f.is_black() || !unoccluded(si, ls.wi, &ls.vis, scene, counts) {
         return Rgb::BLACK;
     }
@@ -430,6 +431,6 @@ fn light_sample_v4(
         return f * ls.li * (inv_pmf / ls.pdf);
     }
     let p_l = ls.pdf / inv_pmf;
-    let w = power_heuristic(1.0, p_l, 1.0, bsdf.pdf(wo, ls.wi, flags::ALL));
+    let w = power_heuristic(1.0, p_l, 1.0, bsdf.pdf_of(&pair, flags::ALL));
     f * ls.li * (w / p_l)
 }
