@@ -15,7 +15,6 @@ use super::{Light, LightSample, Visibility};
 /// both the density and the direction need); other shapes are `dyn Shape`.
 ///
 /// [`Triangle`]: nyquist_scene::shapes::Triangle
-#[derive(Clone)]
 pub struct DiffuseAreaLight<S: ?Sized = dyn Shape> {
     /// The emitter.
     pub shape: Arc<S>,
@@ -25,6 +24,18 @@ pub struct DiffuseAreaLight<S: ?Sized = dyn Shape> {
     pub two_sided: bool,
     /// Samples per shading point.
     pub n_samples: u32,
+}
+
+// By hand: derived, it would ask for `S: Clone`, which `dyn Shape` is not.
+impl<S: ?Sized> Clone for DiffuseAreaLight<S> {
+    fn clone(&self) -> Self {
+        DiffuseAreaLight {
+            shape: self.shape.clone(),
+            l: self.l,
+            two_sided: self.two_sided,
+            n_samples: self.n_samples,
+        }
+    }
 }
 
 impl<S: Shape + ?Sized> std::fmt::Debug for DiffuseAreaLight<S> {
@@ -77,5 +88,17 @@ impl<S: Shape + ?Sized> Light for DiffuseAreaLight<S> {
         } else {
             Rgb::BLACK
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lights_of_any_shape_type_clone() {
+        fn clones<T: Clone>() {}
+        clones::<DiffuseAreaLight>();
+        clones::<DiffuseAreaLight<nyquist_scene::shapes::Triangle>>();
     }
 }
