@@ -4,6 +4,7 @@
 use std::sync::Arc;
 
 use glam::Vec3;
+use nyquist_scene::Shape as _;
 use nyquist_scene::scene_desc::{CameraDesc, NamedDesc, ShapeDesc};
 use nyquist_scene::shapes::Triangle;
 use nyquist_scene::{
@@ -194,18 +195,22 @@ impl Scene {
                              supported; the image's mean colour is emitted uniformly",
                         ));
                     }
-                    let area: f32 = (0..built.part_count()).map(|i| built.part(i).area()).sum();
-                    let s = s.scaled_for_area(area);
                     let base = lights.len() as u32;
                     match &built {
                         // Concrete triangles: their sampling inlines into the light's.
                         BuiltShape::Mesh(m) => {
-                            for i in 0..m.triangle_count() as u32 {
-                                lights
-                                    .push(Arc::new(s.light(Arc::new(Triangle::new(m.clone(), i)))));
+                            let triangles: Vec<Arc<Triangle>> = (0..m.triangle_count() as u32)
+                                .map(|i| Arc::new(Triangle::new(m.clone(), i)))
+                                .collect();
+                            let s = s.scaled_for_area(triangles.iter().map(|t| t.area()).sum());
+                            for t in triangles {
+                                lights.push(Arc::new(s.light(t)));
                             }
                         }
-                        BuiltShape::Single(shape) => lights.push(Arc::new(s.light(shape.clone()))),
+                        BuiltShape::Single(shape) => {
+                            let s = s.scaled_for_area(shape.area());
+                            lights.push(Arc::new(s.light(shape.clone())));
+                        }
                     }
                     base
                 }

@@ -128,6 +128,15 @@ impl std::fmt::Debug for Bvh {
 /// over n primitives has fewer than n wide nodes and at most n groups.
 pub const MAX_PRIMITIVES: usize = 1 << 27;
 
+/// The world vertices of primitive `id` of `shapes` if it is a mesh
+/// triangle (zero for a whole shape).
+fn prim_vertices(shapes: &[BuiltShape], id: PrimId) -> [Vec3; 3] {
+    match &shapes[id.shape as usize] {
+        BuiltShape::Mesh(m) => m.triangle_vertices(id.sub),
+        BuiltShape::Single(_) => [Vec3::ZERO; 3],
+    }
+}
+
 /// [`Bvh::check_size`] for `n` primitives.
 fn check_primitive_count(n: usize) -> Result<(), String> {
     if n > MAX_PRIMITIVES {
@@ -191,10 +200,7 @@ impl Bvh {
         let packed: Vec<PackedPrim> = prims
             .iter()
             .map(|p| PackedPrim {
-                v: match &shapes[p.id.shape as usize] {
-                    BuiltShape::Mesh(m) => m.triangle_vertices(p.id.sub),
-                    BuiltShape::Single(_) => [Vec3::ZERO; 3],
-                },
+                v: prim_vertices(shapes, p.id),
                 id: p.id,
             })
             .collect();
@@ -451,11 +457,7 @@ impl Bvh {
     /// tree's reference traversal; the 8-wide tree reads them from its
     /// groups).
     fn vertices(&self, k: usize) -> [Vec3; 3] {
-        let id = self.prims[k];
-        match &self.shapes[id.shape as usize] {
-            BuiltShape::Mesh(m) => m.triangle_vertices(id.sub),
-            BuiltShape::Single(_) => [Vec3::ZERO; 3],
-        }
+        prim_vertices(&self.shapes, self.prims[k])
     }
 
     /// Tests primitive `k`, a whole shape, for a nearer hit than `near.t_max`.
