@@ -152,15 +152,21 @@ def compare(name, a, variants, threads):
     ny_out = os.path.join(tmp, "nyquist.exr")
     ny3_out = os.path.join(tmp, "nyquist-v3.exr")
     v3 = "nyquist, pbrt-v3's estimator"
+    pgo = "nyquist, PGO build"
+    pgo_out = os.path.join(tmp, "nyquist-pgo.exr")
     times = {"nyquist": [], "nyquist (whole process)": [], v3: []}
+    if a.nyquist_pgo:
+        times[pgo] = []
     images = {}
     for v in variants:
         times[f"mitsuba {v}"] = []
     # nyquist warms up too: its first render after Mitsuba's warm-ups was always slow (by 40 %).
     print(f"{name}: warming up nyquist ...", file=sys.stderr)
     run_nyquist(a.nyquist, scene_file, ny_out, a.spp, a.resolution, a.threads)
+    if a.nyquist_pgo:
+        run_nyquist(a.nyquist_pgo, scene_file, pgo_out, a.spp, a.resolution, a.threads)
     for run in range(a.runs):
-        order = ["nyquist"] + variants + [v3]
+        order = ["nyquist"] + ([pgo] if a.nyquist_pgo else []) + variants + [v3]
         if run % 2 == 1:
             order.reverse()
         for who in order:
@@ -168,6 +174,9 @@ def compare(name, a, variants, threads):
                 r, w = run_nyquist(a.nyquist, scene_file, ny_out, a.spp, a.resolution, a.threads)
                 times["nyquist"].append(r)
                 times["nyquist (whole process)"].append(w)
+            elif who == pgo:
+                r, _ = run_nyquist(a.nyquist_pgo, scene_file, pgo_out, a.spp, a.resolution, a.threads)
+                times[pgo].append(r)
             elif who == v3:
                 r, _ = run_nyquist(a.nyquist, scene_file, ny3_out, a.spp, a.resolution, a.threads,
                                    ["--set", "integrator.mis=pbrt-v3",
@@ -203,6 +212,11 @@ def compare(name, a, variants, threads):
         d = m / ny_mean - 1.0
         ok &= abs(d) <= a.tolerance
         print(f"| {who} | {img[..., 0].mean():.5f} | {img[..., 1].mean():.5f} | {img[..., 2].mean():.5f} | {m:.5f} | {d * 100:+.2f} % |")
+    if a.nyquist_pgo:
+        with open(ny_out, "rb") as f1, open(pgo_out, "rb") as f2:
+            same = f1.read() == f2.read()
+        ok &= same
+        print(f"\nthe PGO build's image is byte-identical to the other build's: {'yes' if same else 'NO'}")
     print(f"\nimages agree (means within {a.tolerance * 100:.1f} %): {'yes' if ok else 'NO'}")
     return ok
 
@@ -210,6 +224,8 @@ def compare(name, a, variants, threads):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--nyquist", required=True, help="the nyquist binary")
+    ap.add_argument("--nyquist-pgo", help="a second nyquist binary (tools/pgo-build), timed alongside; "
+                    "its images must be byte-identical to the first's")
     ap.add_argument("--scenes", default=",".join(SCENES), help=f"comma-separated, of: {', '.join(SCENES)}")
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--spp", type=int, default=64)
