@@ -87,7 +87,7 @@ pub fn next_float_down(v: f32) -> f32 {
 /// direction `w` cannot re-hit the surface it starts on, given the error
 /// bound `p_error` of `p` (the method of pbrt-v3 §3.9.5: offset by the error
 /// box projected on the normal, then round away from the surface).
-#[inline]
+#[inline(always)]
 pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
     let d = n.abs().dot(p_error);
     let mut offset = n * d;
@@ -169,7 +169,7 @@ impl SurfaceInteraction {
 
     /// A shadow ray between this surface and a point on another surface
     /// (both ends offset by their error bounds).
-    #[inline]
+    #[inline(always)]
     pub fn spawn_ray_to_surface(&self, target: Vec3, target_error: Vec3, target_n: Vec3) -> Ray {
         let o = offset_ray_origin(self.p, self.p_error, self.n, target - self.p);
         let t = offset_ray_origin(target, target_error, target_n, o - target);

@@ -400,6 +400,7 @@ impl Bsdf {
     }
 
     /// [`Bsdf::f`] of a [`Bsdf::pair`].
+    #[inline]
     pub fn f_of(&self, pair: &LocalPair, f: u8) -> Rgb {
         let LocalPair { wo, wi, wo_w, wi_w } = *pair;
         if wo.z == 0.0 {

@@ -375,6 +375,7 @@ pub fn power_heuristic(nf: f32, f_pdf: f32, ng: f32, g_pdf: f32) -> f32 {
 }
 
 /// True if the shadow ray for a light sample is unblocked.
+#[inline]
 pub(crate) fn unoccluded(
     si: &SurfaceInteraction,
     wi: Vec3,

@@ -205,7 +205,10 @@ impl PathIntegrator {
                 l += beta * sample_one_light(si, bsdf, wo, scene, lights, sampler, counts);
             }
             // pbrt-v4's lobes take a 1D sample first (as pbrt-v4 does).
-            let Some(bs) = continuation(bsdf, wo, sampler, false) else {
+            // By reference, as the hit and the BSDF: the sample stays where
+            // the BSDF wrote it.
+            let sample = continuation(bsdf, wo, sampler, false);
+            let Some(bs) = &sample else {
                 break;
             };
             beta *= bs.f * (bs.wi.dot(bsdf.shading_normal()).abs() / bs.pdf);
@@ -290,12 +293,15 @@ impl PathIntegrator {
             if bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
                 l += beta * light_sample_v4(si, bsdf, wo, scene, lights, sampler, counts);
             }
-            let Some(bs) = continuation(bsdf, wo, sampler, true) else {
+            // By reference, as the hit and the BSDF: the sample is read where
+            // the BSDF wrote it, not copied out of that slot first.
+            let sample = continuation(bsdf, wo, sampler, true);
+            let Some(bs) = &sample else {
                 break;
             };
             let ns = bsdf.shading_normal();
             beta *= bs.f * (bs.wi.dot(ns).abs() / bs.pdf);
-            eta_scale *= transmission_eta_scale(bsdf, &bs, wo);
+            eta_scale *= transmission_eta_scale(bsdf, bs, wo);
             ray = si.spawn_ray(bs.wi);
             prev = (bs.sampled & flags::SPECULAR == 0).then(|| PrevVertex {
                 p: si.p,
@@ -416,7 +422,10 @@ fn light_sample_v4(
         return Rgb::BLACK;
     };
     let light = scene.lights[i].as_ref();
-    let Some(ls) = light.sample_li(si.p, ul) else {
+    // By reference: read where the light wrote it (perf showed the copy out
+    // of that slot waiting on the light's field-by-field stores).
+    let sample = light.sample_li(si.p, ul);
+    let Some(ls) = &sample else {
         return Rgb::BLACK;
     };
     if ls.pdf == 0.0 || ls.li.is_black() {

@@ -40,10 +40,20 @@ pub(crate) fn with_stack<T: Copy + Default, const N: usize, R>(
     slot: &'static std::thread::LocalKey<std::cell::Cell<Option<Box<[T; N]>>>>,
     f: impl FnOnce(&mut [T; N]) -> R,
 ) -> R {
-    let mut stack = slot.take().unwrap_or_else(|| Box::new([T::default(); N]));
+    let mut stack = take_stack(slot);
     let r = f(&mut stack);
     slot.set(Some(stack));
     r
+}
+
+/// The first half of [`with_stack`] for a caller that puts the stack back
+/// itself (`slot.set(Some(stack))`), so that its traversal is not a
+/// closure (which the compiler keeps a call of its own when it is large).
+#[inline(always)]
+pub(crate) fn take_stack<T: Copy + Default, const N: usize>(
+    slot: &'static std::thread::LocalKey<std::cell::Cell<Option<Box<[T; N]>>>>,
+) -> Box<[T; N]> {
+    slot.take().unwrap_or_else(|| Box::new([T::default(); N]))
 }
 /// Marks a primitive that is a whole shape rather than a mesh triangle.
 const SINGLE: u32 = u32::MAX;

@@ -434,63 +434,83 @@ impl Bvh {
         // The root first: a ray that enters none of its children (most rays
         // leaving a ground plane for the sky) costs one node test, without
         // the triangle test's set-up or the stack.
-        let mut root = Some(wr.test(&self.wide[0], near.t_max));
+        let root = Some(wr.test(&self.wide[0], near.t_max));
         if root.is_some_and(|(mask, _)| mask == 0) {
             return;
         }
         let r4 = TriRay4::new(TriRay::new(ray));
-        super::with_stack(&WIDE_STACK_SLOT, |stack| {
-            let mut sp = 0usize;
-            // The child being visited: the root, then the first entered
-            // child of each node, without a trip through the stack.
-            let mut cur = Pending::node(0);
-            loop {
-                if cur.count == 0 {
-                    let n = &self.wide[cur.child as usize];
-                    let (mask, t_near) = match root.take() {
-                        Some(tested) => tested,
-                        None => wr.test(n, near.t_max),
-                    };
-                    if mask & (mask.wrapping_sub(1)) == 0 {
-                        if mask != 0 {
-                            // One child entered: visit it next.
-                            cur = n.pending(mask.trailing_zeros() as usize, 0.0);
-                            continue;
-                        }
-                    } else {
-                        // Push in reverse order so that the first pops
-                        // first; each slot is written and kept only if the
-                        // ray enters it (no branch per child). The first
-                        // child popped needs no distance test: the ray
-                        // entered its box within the current `t_max`.
-                        let order = n.order[octant & 7];
-                        for j in (0..WIDTH).rev() {
-                            let c = ((order >> (ORDER_BITS * j)) as usize) % WIDTH;
-                            stack[sp & (WIDE_STACK - 1)] = n.pending(c, t_near[c]);
-                            sp += ((mask >> c) & 1) as usize;
-                        }
-                        sp -= 1;
-                        cur = stack[sp & (WIDE_STACK - 1)];
+        // Not through `with_stack`'s closure: the traversal inlines into the
+        // query (as profile-guided builds chose), and the query's caller does
+        // not reload through a pointer what a separate function wrote.
+        let mut stack = super::take_stack(&WIDE_STACK_SLOT);
+        self.nearest_from(ray, &wr, &r4, octant, root, near, &mut stack);
+        WIDE_STACK_SLOT.set(Some(stack));
+    }
+
+    /// [`Bvh::nearest_wide`]'s traversal below the root (whose test is
+    /// `root`) with the thread's stack.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn nearest_from(
+        &self,
+        ray: &Ray,
+        wr: &WideRay,
+        r4: &TriRay4,
+        octant: usize,
+        mut root: Option<(u32, [f32; WIDTH])>,
+        near: &mut Nearest,
+        stack: &mut [Pending; WIDE_STACK],
+    ) {
+        let mut sp = 0usize;
+        // The child being visited: the root, then the first entered
+        // child of each node, without a trip through the stack.
+        let mut cur = Pending::node(0);
+        loop {
+            if cur.count == 0 {
+                let n = &self.wide[cur.child as usize];
+                let (mask, t_near) = match root.take() {
+                    Some(tested) => tested,
+                    None => wr.test(n, near.t_max),
+                };
+                if mask & (mask.wrapping_sub(1)) == 0 {
+                    if mask != 0 {
+                        // One child entered: visit it next.
+                        cur = n.pending(mask.trailing_zeros() as usize, 0.0);
                         continue;
                     }
                 } else {
-                    self.leaf_nearest_wide(ray, &r4, cur.child as usize, cur.count as usize, near);
-                }
-                // Next: the last pending child the ray enters before the
-                // nearest hit found since it was pushed.
-                loop {
-                    if sp == 0 {
-                        return;
+                    // Push in reverse order so that the first pops
+                    // first; each slot is written and kept only if the
+                    // ray enters it (no branch per child). The first
+                    // child popped needs no distance test: the ray
+                    // entered its box within the current `t_max`.
+                    let order = n.order[octant & 7];
+                    for j in (0..WIDTH).rev() {
+                        let c = ((order >> (ORDER_BITS * j)) as usize) % WIDTH;
+                        stack[sp & (WIDE_STACK - 1)] = n.pending(c, t_near[c]);
+                        sp += ((mask >> c) & 1) as usize;
                     }
                     sp -= 1;
-                    let p = stack[sp & (WIDE_STACK - 1)];
-                    if p.near <= near.t_max {
-                        cur = p;
-                        break;
-                    }
+                    cur = stack[sp & (WIDE_STACK - 1)];
+                    continue;
+                }
+            } else {
+                self.leaf_nearest_wide(ray, r4, cur.child as usize, cur.count as usize, near);
+            }
+            // Next: the last pending child the ray enters before the
+            // nearest hit found since it was pushed.
+            loop {
+                if sp == 0 {
+                    return;
+                }
+                sp -= 1;
+                let p = stack[sp & (WIDE_STACK - 1)];
+                if p.near <= near.t_max {
+                    cur = p;
+                    break;
                 }
             }
-        });
+        }
     }
 
     /// True if anything is hit with `0 < t < ray.t_max` (shadow rays),
