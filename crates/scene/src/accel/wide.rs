@@ -56,8 +56,9 @@ impl Pending {
 }
 
 thread_local! {
-    /// The traversal stack of this thread, reused by every query (see
-    /// [`super::with_stack`]).
+    /// The traversal stack of this thread, reused by every query (any-hit
+    /// queries through [`super::with_stack`], nearest-hit ones through
+    /// [`super::take_stack`]).
     static WIDE_STACK_SLOT: std::cell::Cell<Option<Box<[Pending; WIDE_STACK]>>> =
         const { std::cell::Cell::new(None) };
 }
