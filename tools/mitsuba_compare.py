@@ -1,20 +1,21 @@
-"""nyquist against Mitsuba 3 on issue 17's open scenes: run by tools/mitsuba-compare.
+"""nyquist against Mitsuba 3 on issue 17's scenes: run by tools/mitsuba-compare.
 
-The scenes are scenes/simple-open.pbrt (a diffuse sphere) and scenes/mesh-open.pbrt (the
-diffuse torus-knot mesh, 7,680 triangles, from scenes/meshes/torus-knot.ply) for nyquist and the
-Mitsuba scene dicts below, built to match them: the same camera, the object on a diffuse ground
-quad under a one-sided quad area light, the independent sampler, a box filter, and path tracing
-to the same depth (pbrt's
-maxdepth 5 = 5 bounces = Mitsuba's max_depth 6, which counts the camera segment). Times are
-render times only: nyquist's tile loop (from its summary line, after one warm-up render) and
-mi.render after one warm-up render per variant (so llvm's JIT compilation is excluded); runs alternate between
-the renderers. The images must agree in their whole-image mean within --tolerance.
+The scenes are scenes/simple-open.pbrt (a diffuse sphere), scenes/mesh-open.pbrt (the diffuse
+torus-knot mesh, 7,680 triangles, from scenes/meshes/torus-knot.ply), both on a diffuse ground
+quad under a one-sided quad area light, and scenes/closed-box.pbrt (a diffuse sphere in a
+closed diffuse room under a small quad light: no path escapes), for nyquist, and the Mitsuba
+scene dicts below, built to match them: the same camera and shapes, the independent sampler, a
+box filter, and path tracing to the same depth (pbrt's maxdepth 5 = 5 bounces = Mitsuba's
+max_depth 6, which counts the camera segment). Times are render times only: nyquist's tile loop
+(from its summary line, after one warm-up render) and mi.render after one warm-up render per
+variant (so llvm's JIT compilation is excluded); runs alternate between the renderers. The
+images must agree in their whole-image mean within --tolerance.
 
-Both renderers run the same estimator: the scene file asks for `"string mis" "pbrt-v4"` (the
+Both renderers run the same estimator: the scene files ask for `"string mis" "pbrt-v4"` (the
 continuation ray is the BSDF side of next-event estimation's MIS, as in Mitsuba's `path`), and
 Mitsuba's `rr_depth` is 4 so that both play Russian roulette from the fourth bounce on with
 the same survival probability (min(0.95, largest throughput component); pbrt-v3's rule, which
-the file keeps); and the files choose between the light quad's two triangles (two lights in
+the files keep); and the files choose between the light quad's two triangles (two lights in
 pbrt) uniformly, as Mitsuba samples its one mesh emitter (triangles by area: equal here). nyquist
 is also timed with pbrt-v3's estimator, for reference: `mis` pbrt-v3 (a BSDF sample of its own for
 every light sample) and the `spatial` light choice (per voxel of the scene, pbrt-v3's default).
@@ -32,29 +33,79 @@ import time
 import mitsuba as mi
 import numpy as np
 
-# Per scene: the nyquist file, the camera (origin, target) and the object of the Mitsuba dict.
+# Per scene: the nyquist file, the camera (origin, target, vertical field of view), the shapes of
+# the Mitsuba dict (a function of `diffuse`, which makes a diffuse BSDF of an RGB reflectance),
+# and the samples per pixel unless --spp says otherwise.
 SCENES = {
     "simple-open": {
         "file": "scenes/simple-open.pbrt",
-        "camera": ([0, 2.2, 7], [0, 0.7, 0]),
-        "object": lambda diffuse: {
+        "camera": ([0, 2.2, 7], [0, 0.7, 0], 35.0),
+        "shapes": lambda diffuse: open_scene(diffuse, {
             "type": "sphere",
             "center": [0, 1, 0],
             "radius": 1.0,
             "bsdf": diffuse([0.7, 0.3, 0.2]),
-        },
+        }),
+        "spp": 64,
     },
     "mesh-open": {
         "file": "scenes/mesh-open.pbrt",
-        "camera": ([0, 2.6, 6.5], [0, 0.6, 0]),
-        "object": lambda diffuse: {
+        "camera": ([0, 2.6, 6.5], [0, 0.6, 0], 35.0),
+        "shapes": lambda diffuse: open_scene(diffuse, {
             "type": "ply",
             "filename": "scenes/meshes/torus-knot.ply",
             "to_world": mi.ScalarTransform4f().translate([0, 0.62, 0]),
             "bsdf": diffuse([0.2, 0.4, 0.7]),
-        },
+        }),
+        "spp": 64,
+    },
+    # Every path stays in the room, so this one times bounces: 16 spp give about the open
+    # scenes' render times.
+    "closed-box": {
+        "file": "scenes/closed-box.pbrt",
+        "camera": ([0, 1, 2.7], [0, 0.8, 0], 50.0),
+        "shapes": lambda diffuse: closed_box(diffuse),
+        "spp": 16,
     },
 }
+
+
+def rectangle(ops, bsdf, emitter=None):
+    """Mitsuba's rectangle ([-1,1]^2 in z = 0, normal +z) moved by `ops` (see `transform`)."""
+    r = {"type": "rectangle", "to_world": transform(ops), "bsdf": bsdf}
+    if emitter:
+        r["emitter"] = emitter
+    return r
+
+
+def open_scene(diffuse, obj):
+    """The open scenes: `obj` on a 20 x 20 ground quad under a 1.6 x 1.6 quad light at height 4."""
+    return {
+        "light": rectangle([("translate", ([0, 4, 0],)), ("rotate", ([1, 0, 0], 90)), ("scale", ([0.8, 0.8, 1],))],
+                           diffuse([0, 0, 0]),
+                           {"type": "area", "radiance": {"type": "rgb", "value": [8, 8, 8]}}),
+        "ground": rectangle([("rotate", ([1, 0, 0], -90)), ("scale", ([10, 10, 1],))], diffuse([0.5, 0.5, 0.5])),
+        "object": obj,
+    }
+
+
+def closed_box(diffuse):
+    """scenes/closed-box.pbrt: the room x in [-1,1], y in [0,2], z in [-1,3], walls facing in."""
+    grey = diffuse([0.6, 0.6, 0.6])
+    return {
+        "light": rectangle([("translate", ([0, 1.98, 0.2],)), ("rotate", ([1, 0, 0], 90)), ("scale", ([0.3, 0.3, 1],))],
+                           diffuse([0, 0, 0]),
+                           {"type": "area", "radiance": {"type": "rgb", "value": [12, 12, 12]}}),
+        "floor": rectangle([("translate", ([0, 0, 1],)), ("rotate", ([1, 0, 0], -90)), ("scale", ([1, 2, 1],))], grey),
+        "ceiling": rectangle([("translate", ([0, 2, 1],)), ("rotate", ([1, 0, 0], 90)), ("scale", ([1, 2, 1],))], grey),
+        "back": rectangle([("translate", ([0, 1, -1],))], grey),
+        "front": rectangle([("translate", ([0, 1, 3],)), ("rotate", ([0, 1, 0], 180))], grey),
+        "left": rectangle([("translate", ([-1, 1, 1],)), ("rotate", ([0, 1, 0], 90)), ("scale", ([2, 1, 1],))],
+                          diffuse([0.6, 0.1, 0.1])),
+        "right": rectangle([("translate", ([1, 1, 1],)), ("rotate", ([0, 1, 0], -90)), ("scale", ([2, 1, 1],))],
+                           diffuse([0.1, 0.6, 0.1])),
+        "sphere": {"type": "sphere", "center": [0, 0.45, 0], "radius": 0.45, "bsdf": diffuse([0.7, 0.7, 0.7])},
+    }
 
 
 def transform(ops):
@@ -67,7 +118,7 @@ def transform(ops):
 
 def scene_dict(name, spp, res, pbrt_maxdepth):
     """The Mitsuba version of scene `name` (a key of SCENES)."""
-    origin, target = SCENES[name]["camera"]
+    origin, target, fov = SCENES[name]["camera"]
 
     def diffuse(rgb):
         return {"type": "diffuse", "reflectance": {"type": "rgb", "value": rgb}}
@@ -78,7 +129,7 @@ def scene_dict(name, spp, res, pbrt_maxdepth):
         "integrator": {"type": "path", "max_depth": pbrt_maxdepth + 1, "rr_depth": 4},
         "sensor": {
             "type": "perspective",
-            "fov": 35.0,
+            "fov": fov,
             "fov_axis": "smaller",
             "to_world": mi.ScalarTransform4f().look_at(origin=origin, target=target, up=[0, 1, 0]),
             "sampler": {"type": "independent", "sample_count": spp},
@@ -90,21 +141,7 @@ def scene_dict(name, spp, res, pbrt_maxdepth):
                 "rfilter": {"type": "box"},
             },
         },
-        # Mitsuba's rectangle is [-1,1]^2 in z = 0 with normal +z.
-        "light": {
-            "type": "rectangle",
-            "to_world": transform(
-                [("translate", ([0, 4, 0],)), ("rotate", ([1, 0, 0], 90)), ("scale", ([0.8, 0.8, 1],))]
-            ),
-            "emitter": {"type": "area", "radiance": {"type": "rgb", "value": [8, 8, 8]}},
-            "bsdf": diffuse([0, 0, 0]),
-        },
-        "ground": {
-            "type": "rectangle",
-            "to_world": transform([("rotate", ([1, 0, 0], -90)), ("scale", ([10, 10, 1],))]),
-            "bsdf": diffuse([0.5, 0.5, 0.5]),
-        },
-        "object": SCENES[name]["object"](diffuse),
+        **SCENES[name]["shapes"](diffuse),
     }
 
 
@@ -134,15 +171,16 @@ def compare(name, a, variants, threads):
     import drjit as dr
 
     scene_file = SCENES[name]["file"]
+    spp = a.spp or SCENES[name]["spp"]
     scenes = {}
     for v in list(variants):
         try:
             mi.set_variant(v)
             if v.startswith("llvm"):
                 dr.set_thread_count(threads)
-            scenes[v] = mi.load_dict(scene_dict(name, a.spp, a.resolution, a.maxdepth))
+            scenes[v] = mi.load_dict(scene_dict(name, spp, a.resolution, a.maxdepth))
             print(f"{name}: warming up {v} ...", file=sys.stderr)
-            mi.render(scenes[v], spp=a.spp)
+            mi.render(scenes[v], spp=spp)
         except Exception as e:  # e.g. llvm_ad_rgb without a usable libLLVM
             print(f"note: Mitsuba variant {v} cannot render here ({e}); skipped", file=sys.stderr)
             variants.remove(v)
@@ -162,30 +200,30 @@ def compare(name, a, variants, threads):
         times[f"mitsuba {v}"] = []
     # nyquist warms up too: its first render after Mitsuba's warm-ups was always slow (by 40 %).
     print(f"{name}: warming up nyquist ...", file=sys.stderr)
-    run_nyquist(a.nyquist, scene_file, ny_out, a.spp, a.resolution, a.threads)
+    run_nyquist(a.nyquist, scene_file, ny_out, spp, a.resolution, a.threads)
     if a.nyquist_pgo:
-        run_nyquist(a.nyquist_pgo, scene_file, pgo_out, a.spp, a.resolution, a.threads)
+        run_nyquist(a.nyquist_pgo, scene_file, pgo_out, spp, a.resolution, a.threads)
     for run in range(a.runs):
         order = ["nyquist"] + ([pgo] if a.nyquist_pgo else []) + variants + [v3]
         if run % 2 == 1:
             order.reverse()
         for who in order:
             if who == "nyquist":
-                r, w = run_nyquist(a.nyquist, scene_file, ny_out, a.spp, a.resolution, a.threads)
+                r, w = run_nyquist(a.nyquist, scene_file, ny_out, spp, a.resolution, a.threads)
                 times["nyquist"].append(r)
                 times["nyquist (whole process)"].append(w)
             elif who == pgo:
-                r, _ = run_nyquist(a.nyquist_pgo, scene_file, pgo_out, a.spp, a.resolution, a.threads)
+                r, _ = run_nyquist(a.nyquist_pgo, scene_file, pgo_out, spp, a.resolution, a.threads)
                 times[pgo].append(r)
             elif who == v3:
-                r, _ = run_nyquist(a.nyquist, scene_file, ny3_out, a.spp, a.resolution, a.threads,
+                r, _ = run_nyquist(a.nyquist, scene_file, ny3_out, spp, a.resolution, a.threads,
                                    ["--set", "integrator.mis=pbrt-v3",
                                     "--set", "integrator.lightsamplestrategy=spatial"])
                 times[v3].append(r)
             else:
                 mi.set_variant(who)
                 t = time.perf_counter()
-                img = mi.render(scenes[who], spp=a.spp, seed=run)
+                img = mi.render(scenes[who], spp=spp, seed=run)
                 img = np.array(img)  # waits for the render to finish
                 times[f"mitsuba {who}"].append(time.perf_counter() - t)
                 images[f"mitsuba {who}"] = img
@@ -194,7 +232,7 @@ def compare(name, a, variants, threads):
     mi.set_variant(variants[0] if variants else "scalar_rgb")
     ny = np.array(mi.Bitmap(ny_out))[:, :, :3].astype(np.float64)
     images[v3] = np.array(mi.Bitmap(ny3_out))
-    print(f"\n{scene_file}: {a.resolution}x{a.resolution}, {a.spp} spp, independent sampler, "
+    print(f"\n{scene_file}: {a.resolution}x{a.resolution}, {spp} spp, independent sampler, "
           f"path depth {a.maxdepth}, box filter, {threads} thread(s); Mitsuba {mi.__version__}; {a.runs} run(s)\n")
     print("| renderer | render s, median (min-max) | ratio to nyquist (median) |")
     print("|---|---:|---:|")
@@ -228,7 +266,7 @@ def main():
                     "its images must be byte-identical to the first's")
     ap.add_argument("--scenes", default=",".join(SCENES), help=f"comma-separated, of: {', '.join(SCENES)}")
     ap.add_argument("--runs", type=int, default=3)
-    ap.add_argument("--spp", type=int, default=64)
+    ap.add_argument("--spp", type=int, default=0, help="samples per pixel (default: the scene's, 64 for the open scenes, 16 for closed-box)")
     ap.add_argument("--resolution", type=int, default=512)
     ap.add_argument("--maxdepth", type=int, default=5, help="pbrt's maxdepth (bounces)")
     ap.add_argument("--threads", type=int, default=0, help="threads for all renderers (default: all cores)")

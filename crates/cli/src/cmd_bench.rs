@@ -180,20 +180,13 @@ fn available_threads() -> usize {
         .unwrap_or(1)
 }
 
-/// The shared folder: $NYQUIST_SHARED, else ../shared beside the current folder.
-fn shared_dir() -> PathBuf {
-    std::env::var_os("NYQUIST_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("../shared"))
-}
-
 /// The scene files to run: the arguments (folders expanded to their .pbrt
 /// files, sorted), or the default set.
 fn scene_files(args: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
     let mut files = Vec::new();
     if args.is_empty() {
         files.extend(pbrt_files_in(Path::new("scenes"))?);
-        let shared = shared_dir().join("scenes");
+        let shared = nyquist_scene::shared_folder().join("scenes");
         for rel in SHARED_SCENES {
             let p = shared.join(rel);
             if p.is_file() {

@@ -17,8 +17,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use nyquist_sampling::SamplerContext;
-use nyquist_scene::create_camera;
 use nyquist_scene::scene_desc::NamedDesc;
+use nyquist_scene::{Camera, create_camera};
 use rayon::prelude::*;
 
 use crate::error::RenderError;
@@ -265,7 +265,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
     let max_comp = scene.film.max_component_value;
     let film_ref = &film;
     let integrator_ref = integrator.as_ref();
-    let camera_ref = camera.as_ref();
+    let camera_ref = &camera;
     let proto_ref = &prototype;
     let diff_scale = (1.0 / (spp as f32).sqrt()).max(0.125);
     // Without filtering textures the camera rays' differentials are not needed.

@@ -69,9 +69,7 @@ fn rendering_does_not_allocate_per_sample() {
     let v: Vec<u64> = Vec::with_capacity(std::hint::black_box(10));
     assert!(ALLOCATIONS.load(Ordering::SeqCst) > before && v.capacity() >= 10);
 
-    let shared = std::env::var_os("NYQUIST_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("../shared"));
+    let shared = nyquist_scene::shared_folder();
     let mut files: Vec<PathBuf> = [
         "simple-open.pbrt",
         "soft-shadow-mesh.pbrt",

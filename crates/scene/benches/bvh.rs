@@ -10,7 +10,7 @@ use std::time::Duration;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::Vec3;
-use nyquist_scene::camera::create_camera;
+use nyquist_scene::camera::{Camera, create_camera};
 use nyquist_scene::mesh::obj::read_obj;
 use nyquist_scene::params::ParamData;
 use nyquist_scene::scene_desc::{CameraDesc, NamedDesc};
@@ -18,10 +18,7 @@ use nyquist_scene::shapes::{BuiltShape, TriangleMesh};
 use nyquist_scene::{Bvh, ParamSet, Ray, Transform};
 
 fn shared() -> PathBuf {
-    match std::env::var_os("NYQUIST_SHARED") {
-        Some(p) => PathBuf::from(p),
-        None => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared")),
-    }
+    nyquist_scene::shared_folder()
 }
 
 /// Width and height of the benchmark image (one ray per pixel).

@@ -117,6 +117,7 @@ impl PerspectiveCamera {
 }
 
 impl Camera for PerspectiveCamera {
+    #[inline]
     fn generate_ray(
         &self,
         film: [f32; 2],
@@ -150,6 +151,7 @@ impl Camera for PerspectiveCamera {
         ))
     }
 
+    #[inline]
     fn generate_ray_only(&self, film: [f32; 2], lens: [f32; 2], time: f32) -> Option<Ray> {
         let p = &self.proj;
         let d = self.camera_dir(p.screen(film));
@@ -166,6 +168,7 @@ pub struct OrthographicCamera {
 }
 
 impl Camera for OrthographicCamera {
+    #[inline]
     fn generate_ray(
         &self,
         film: [f32; 2],
@@ -196,6 +199,7 @@ impl Camera for OrthographicCamera {
         ))
     }
 
+    #[inline]
     fn generate_ray_only(&self, film: [f32; 2], lens: [f32; 2], time: f32) -> Option<Ray> {
         let p = &self.proj;
         let s = p.screen(film);
@@ -341,12 +345,47 @@ fn read_projection(
     })
 }
 
+/// The cameras a scene can have, as one type: the render loop calls them
+/// through this `match`, which the compiler inlines, instead of through a
+/// trait object (a `dyn` call cannot be inlined, and the camera's ray starts
+/// every path's chain of dependent work).
+#[derive(Clone, Debug)]
+pub enum SceneCamera {
+    /// pbrt's `perspective`.
+    Perspective(PerspectiveCamera),
+    /// pbrt's `orthographic`.
+    Orthographic(OrthographicCamera),
+}
+
+impl Camera for SceneCamera {
+    #[inline]
+    fn generate_ray(
+        &self,
+        film: [f32; 2],
+        lens: [f32; 2],
+        time: f32,
+    ) -> Option<(Ray, RayDifferential)> {
+        match self {
+            SceneCamera::Perspective(c) => c.generate_ray(film, lens, time),
+            SceneCamera::Orthographic(c) => c.generate_ray(film, lens, time),
+        }
+    }
+
+    #[inline]
+    fn generate_ray_only(&self, film: [f32; 2], lens: [f32; 2], time: f32) -> Option<Ray> {
+        match self {
+            SceneCamera::Perspective(c) => c.generate_ray_only(film, lens, time),
+            SceneCamera::Orthographic(c) => c.generate_ray_only(film, lens, time),
+        }
+    }
+}
+
 /// Builds the camera of `desc` for a film of `full_resolution` pixels
 /// (before any crop window): `perspective` or `orthographic`.
 pub fn create_camera(
     desc: &CameraDesc,
     full_resolution: [u32; 2],
-) -> Result<Box<dyn Camera>, ParamError> {
+) -> Result<SceneCamera, ParamError> {
     let ps = &desc.desc.params;
     match desc.desc.kind.as_str() {
         "perspective" => {
@@ -362,7 +401,7 @@ pub fn create_camera(
                 ));
             }
             ps.check_all_used("Camera \"perspective\"", &CAMERA_INFOS[0].param_names())?;
-            Ok(Box::new(PerspectiveCamera {
+            Ok(SceneCamera::Perspective(PerspectiveCamera {
                 proj,
                 tan_half_fov: (fov.to_radians() * 0.5).tan(),
             }))
@@ -370,7 +409,7 @@ pub fn create_camera(
         "orthographic" => {
             let proj = read_projection(ps, desc, full_resolution)?;
             ps.check_all_used("Camera \"orthographic\"", &CAMERA_INFOS[1].param_names())?;
-            Ok(Box::new(OrthographicCamera { proj }))
+            Ok(SceneCamera::Orthographic(OrthographicCamera { proj }))
         }
         other => Err(ParamError {
             loc: desc.desc.loc.clone().or_else(|| ps.loc.clone()),

@@ -32,7 +32,7 @@ use nyquist_pbrt::{ParseOptions, parse_file};
 use nyquist_scene::mesh::loop_subdiv::weld;
 use nyquist_scene::shapes::loop_subdivision_of;
 use nyquist_scene::warp::coordinate_system;
-use nyquist_scene::{BuiltShape, Bvh, Ray, TriangleMesh, create_camera, create_shape};
+use nyquist_scene::{BuiltShape, Bvh, Camera, Ray, TriangleMesh, create_camera, create_shape};
 
 /// Share of rays on which both must find the same hit (issue 17: 99.99 %);
 /// below it, by the hit-point criterion of [`Agreement::point`], the bench

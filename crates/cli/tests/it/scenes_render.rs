@@ -14,9 +14,7 @@ fn repo() -> PathBuf {
 }
 
 fn shared() -> PathBuf {
-    std::env::var_os("NYQUIST_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| repo().join("../shared"))
+    nyquist_scene::shared_folder()
 }
 
 /// Renders `path` at `res` with 4 random samples per pixel and seed 7;
@@ -183,6 +181,15 @@ scene_test!(
     // Mitsuba 3.9.1 scalar_rgb's whole-image means of the same scene (tools/mitsuba-compare
     // --scenes mesh-open, 512x512, 64 spp; nyquist's own render agreed within 0.2 %).
     [0.04826, 0.05580, 0.06826]
+);
+
+scene_test!(
+    shipped_closed_box,
+    repo().join("scenes/closed-box.pbrt"),
+    [64, 64],
+    // Mitsuba 3.9.1 scalar_rgb's whole-image means of the same room (tools/mitsuba-compare
+    // --scenes closed-box, 512x512, 16 spp; nyquist's own render agreed within 0.04 %).
+    [0.24369, 0.24364, 0.19734]
 );
 
 /// Whole-image channel means of `scenes/simple-open.pbrt` rendered by Mitsuba 3.9.1

@@ -7,10 +7,7 @@ use std::path::PathBuf;
 use nyquist_pbrt::{ParseOptions, parse_bytes};
 
 fn shared() -> PathBuf {
-    match std::env::var_os("NYQUIST_SHARED") {
-        Some(p) => PathBuf::from(p),
-        None => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared")),
-    }
+    nyquist_scene::shared_folder()
 }
 
 /// xorshift64* (Vigna), a small deterministic generator for the test.

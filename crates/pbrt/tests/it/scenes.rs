@@ -8,10 +8,7 @@ use nyquist_scene::params::ParamData;
 use nyquist_scene::scene_desc::{NamedDesc, ShapeDesc};
 
 fn shared() -> PathBuf {
-    match std::env::var_os("NYQUIST_SHARED") {
-        Some(p) => PathBuf::from(p),
-        None => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared")),
-    }
+    nyquist_scene::shared_folder()
 }
 
 fn scene(rel: &str) -> ParsedScene {

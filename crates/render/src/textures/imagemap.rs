@@ -389,11 +389,9 @@ mod tests {
 
     #[test]
     fn loads_the_shared_lines_texture_exr_and_png() {
-        let shared = std::env::var("NYQUIST_SHARED").unwrap_or_else(|_| {
-            concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared").to_string()
-        });
-        let exr = Path::new(&shared).join("scenes/spheres/pbrt-v1/textures/lines.exr");
-        let png = Path::new(&shared).join("scenes/spheres/pbrt-v3/textures/lines.png");
+        let shared = nyquist_scene::shared_folder();
+        let exr = shared.join("scenes/spheres/pbrt-v1/textures/lines.exr");
+        let png = shared.join("scenes/spheres/pbrt-v3/textures/lines.png");
         for f in [&exr, &png] {
             assert!(
                 f.exists(),

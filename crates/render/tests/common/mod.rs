@@ -5,9 +5,7 @@ use std::path::PathBuf;
 
 /// The shared folder (scenes, references).
 pub fn shared() -> PathBuf {
-    std::env::var("NYQUIST_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared")))
+    nyquist_scene::shared_folder()
 }
 
 /// A file of the shared folder (`rel` below it). Panics, naming the path,

@@ -54,10 +54,7 @@ impl Pcg {
 
 /// The shared folder (scenes, references, data).
 pub fn shared() -> PathBuf {
-    match std::env::var_os("NYQUIST_SHARED") {
-        Some(p) => PathBuf::from(p),
-        None => PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared")),
-    }
+    nyquist_scene::shared_folder()
 }
 
 pub fn scenes() -> PathBuf {

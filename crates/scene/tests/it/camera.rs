@@ -1,7 +1,7 @@
 //! Camera conventions: pbrt-v3 raster/screen/camera spaces.
 
 use glam::Vec3;
-use nyquist_scene::camera::{camera_infos, create_camera};
+use nyquist_scene::camera::{Camera, camera_infos, create_camera};
 use nyquist_scene::params::ParamData;
 use nyquist_scene::scene_desc::{CameraDesc, NamedDesc};
 use nyquist_scene::{ParamSet, Transform};

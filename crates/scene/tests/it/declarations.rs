@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use crate::common;
 use glam::Vec3;
-use nyquist_scene::camera::{camera_infos, create_camera};
+use nyquist_scene::camera::{Camera, camera_infos, create_camera};
 use nyquist_scene::info::{ComponentInfo, ParamDefault};
 use nyquist_scene::params::Param;
 use nyquist_scene::scene_desc::{CameraDesc, NamedDesc};

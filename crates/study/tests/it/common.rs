@@ -15,9 +15,7 @@ pub fn studies_dir() -> PathBuf {
 
 /// The shared folder (scenes), honouring NYQUIST_SHARED.
 pub fn shared_dir() -> PathBuf {
-    std::env::var_os("NYQUIST_SHARED")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared")))
+    nyquist_scene::shared_folder()
 }
 
 /// A small pbrt-v3 scene (a checkered floor, a sphere, a disk area light

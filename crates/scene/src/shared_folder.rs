@@ -1,0 +1,40 @@
+//! Where the shared folder is: the scenes, references and data that sit
+//! beside a clone of the repository (`../shared`), used by the tests, the
+//! benches and `nyquist bench`'s default scene list.
+
+use std::path::PathBuf;
+
+/// The environment variable that moves the shared folder.
+pub const SHARED_ENV: &str = "NYQUIST_SHARED";
+
+/// The shared folder: `$NYQUIST_SHARED` if set, else `shared` beside the
+/// workspace this crate was built in (`<clone>/../shared`). The folder may
+/// not exist; callers say what they need from it.
+pub fn shared_folder() -> PathBuf {
+    std::env::var_os(SHARED_ENV)
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_to_the_folder_beside_the_clone() {
+        // The test process may have NYQUIST_SHARED set (CI does not); both
+        // answers are checked against what they must be.
+        let got = shared_folder();
+        match std::env::var_os(SHARED_ENV) {
+            Some(p) => assert_eq!(got, PathBuf::from(p)),
+            None => {
+                let clone = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+                assert_eq!(
+                    got.canonicalize().ok(),
+                    clone.join("../shared").canonicalize().ok()
+                );
+                assert!(got.ends_with("shared"));
+            }
+        }
+    }
+}
