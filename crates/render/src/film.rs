@@ -538,6 +538,8 @@ pub struct FilmTile<'f> {
     /// The film pixels this tile covers.
     pub bounds: PixelBounds,
     filter: &'f dyn Filter,
+    /// The filter's radius, read once.
+    radius: [f32; 2],
     pixels: Vec<FilmPixel>,
     wx: Vec<f32>,
     wy: Vec<f32>,
@@ -549,6 +551,7 @@ impl<'f> FilmTile<'f> {
         FilmTile {
             bounds,
             filter,
+            radius: r,
             pixels: vec![FilmPixel::default(); bounds.area()],
             wx: Vec::with_capacity(2 * r[0].ceil() as usize + 2),
             wy: Vec::with_capacity(2 * r[1].ceil() as usize + 2),
@@ -557,7 +560,7 @@ impl<'f> FilmTile<'f> {
 
     /// Splats radiance `l` taken at continuous raster position `p`.
     pub fn add_sample(&mut self, p: [f32; 2], l: Rgb) {
-        let r = self.filter.radius();
+        let r = self.radius;
         let pd = [p[0] - 0.5, p[1] - 0.5];
         let x0 = ceil_i32(pd[0] - r[0]).max(self.bounds.min[0]);
         let x1 = floor_i32(pd[0] + r[0])
@@ -580,25 +583,28 @@ impl<'f> FilmTile<'f> {
             }
             return;
         }
+        // The offsets, then their weights in one call per axis.
         self.wx.clear();
-        self.wx
-            .extend((x0..x1).map(|x| self.filter.eval_x(x as f32 - pd[0])));
+        self.wx.extend((x0..x1).map(|x| x as f32 - pd[0]));
+        self.filter.eval_x_in_place(&mut self.wx);
         self.wy.clear();
-        self.wy
-            .extend((y0..y1).map(|y| self.filter.eval_y(y as f32 - pd[1])));
+        self.wy.extend((y0..y1).map(|y| y as f32 - pd[1]));
+        self.filter.eval_y_in_place(&mut self.wy);
         let w = self.bounds.width();
-        for (j, y) in (y0..y1).enumerate() {
-            let fy = self.wy[j];
+        let first = (x0 - self.bounds.min[0]) as usize;
+        let rows = self.pixels[(y0 - self.bounds.min[1]) as usize * w..]
+            .chunks_mut(w)
+            .zip(&self.wy);
+        for (row, &fy) in rows {
             if fy == 0.0 {
                 continue;
             }
-            let row = (y - self.bounds.min[1]) as usize * w;
-            for (i, x) in (x0..x1).enumerate() {
-                let wgt = self.wx[i] * fy;
+            for (pixel, &fx) in row[first..first + self.wx.len()].iter_mut().zip(&self.wx) {
+                let wgt = fx * fy;
                 if wgt == 0.0 {
                     continue;
                 }
-                self.pixels[row + (x - self.bounds.min[0]) as usize].add(wgt, l);
+                pixel.add(wgt, l);
             }
         }
     }
@@ -793,5 +799,82 @@ mod tests {
                 max: [4, 4]
             }
         );
+    }
+
+    /// The splat written out pixel by pixel, one filter call per factor:
+    /// the definition [`FilmTile::add_sample`] must match to the bit.
+    fn splat_by_definition(tile: &mut FilmTile, p: [f32; 2], l: Rgb) {
+        let r = tile.filter.radius();
+        let pd = [p[0] - 0.5, p[1] - 0.5];
+        let b = tile.bounds;
+        let x0 = ceil_i32(pd[0] - r[0]).max(b.min[0]);
+        let x1 = (floor_i32(pd[0] + r[0]) + 1).min(b.max[0]);
+        let y0 = ceil_i32(pd[1] - r[1]).max(b.min[1]);
+        let y1 = (floor_i32(pd[1] + r[1]) + 1).min(b.max[1]);
+        for y in y0..y1 {
+            let fy = tile.filter.eval_y(y as f32 - pd[1]);
+            if fy == 0.0 {
+                continue;
+            }
+            for x in x0..x1 {
+                let wgt = tile.filter.eval_x(x as f32 - pd[0]) * fy;
+                if wgt != 0.0 {
+                    let i = (y - b.min[1]) as usize * b.width() + (x - b.min[0]) as usize;
+                    tile.pixels[i].add(wgt, l);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn splats_match_their_definition_to_the_bit() {
+        use crate::filter::{GaussianFilter, LanczosSincFilter, TriangleFilter};
+        let filters: Vec<Box<dyn Filter>> = vec![
+            Box::new(BoxFilter::new([0.5, 0.5])),
+            Box::new(BoxFilter::new([1.0, 0.75])),
+            Box::new(MitchellFilter::new([2.0, 2.0], 1.0 / 3.0, 1.0 / 3.0)),
+            Box::new(MitchellFilter::new([1.5, 2.5], 0.2, 0.4)),
+            Box::new(GaussianFilter::new([1.5, 1.5], 2.0)),
+            Box::new(TriangleFilter::new([2.0, 1.0])),
+            Box::new(LanczosSincFilter::new([4.0, 4.0], 3.0)),
+        ];
+        let mut u = 0x9e37_79b9u32;
+        let mut next = || {
+            u = u.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (u >> 8) as f32 / (1u32 << 24) as f32
+        };
+        for f in &filters {
+            let film = Film::new(
+                [40, 30],
+                [0.0, 1.0, 0.0, 1.0],
+                f.as_ref(),
+                &FilmLimits::default(),
+            )
+            .unwrap();
+            let bounds = PixelBounds {
+                min: [8, 4],
+                max: [24, 20],
+            };
+            let (mut fast, mut slow) = (film.tile(bounds), film.tile(bounds));
+            for k in 0..20_000 {
+                // Sample positions inside the tile's pixels, every fourth on
+                // a pixel edge (as a sampler's first sample often is).
+                let mut p = [8.0 + 16.0 * next(), 4.0 + 16.0 * next()];
+                if k % 4 == 0 {
+                    p = [p[0].floor(), p[1].floor()];
+                } else if k % 4 == 1 {
+                    p[0] = p[0].floor() + 0.5;
+                }
+                let l = Rgb::new(next(), 2.0 * next() - 0.5, 10.0 * next());
+                fast.add_sample(p, l);
+                splat_by_definition(&mut slow, p, l);
+            }
+            for (a, b) in fast.pixels.iter().zip(&slow.pixels) {
+                assert_eq!(a.weight.to_bits(), b.weight.to_bits(), "{}", f.name());
+                for c in 0..3 {
+                    assert_eq!(a.sum[c].to_bits(), b.sum[c].to_bits(), "{}", f.name());
+                }
+            }
+        }
     }
 }

@@ -49,6 +49,20 @@ pub trait Filter: Send + Sync + std::fmt::Debug {
     fn evaluate(&self, p: [f32; 2]) -> f32 {
         self.eval_x(p[0]) * self.eval_y(p[1])
     }
+    /// Replaces each x offset in `xs` by [`Filter::eval_x`] of it: the film
+    /// asks for a sample's whole row of weights in one call (one dynamic
+    /// call, and `eval_x` inlined into this loop, for each filter type).
+    fn eval_x_in_place(&self, xs: &mut [f32]) {
+        for x in xs {
+            *x = self.eval_x(*x);
+        }
+    }
+    /// [`Filter::eval_x_in_place`] for y offsets and [`Filter::eval_y`].
+    fn eval_y_in_place(&self, ys: &mut [f32]) {
+        for y in ys {
+            *y = self.eval_y(*y);
+        }
+    }
 }
 
 /// `xwidth` with default `r`.
