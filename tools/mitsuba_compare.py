@@ -172,6 +172,8 @@ def compare(name, a, variants, threads):
 
     scene_file = SCENES[name]["file"]
     spp = a.spp or SCENES[name]["spp"]
+    # The files say maxdepth 5; another depth is set on nyquist's command line.
+    depth = [] if a.maxdepth == 5 else ["--set", f"integrator.maxdepth={a.maxdepth}"]
     scenes = {}
     for v in list(variants):
         try:
@@ -200,25 +202,25 @@ def compare(name, a, variants, threads):
         times[f"mitsuba {v}"] = []
     # nyquist warms up too: its first render after Mitsuba's warm-ups was always slow (by 40 %).
     print(f"{name}: warming up nyquist ...", file=sys.stderr)
-    run_nyquist(a.nyquist, scene_file, ny_out, spp, a.resolution, a.threads)
+    run_nyquist(a.nyquist, scene_file, ny_out, spp, a.resolution, a.threads, depth)
     if a.nyquist_pgo:
-        run_nyquist(a.nyquist_pgo, scene_file, pgo_out, spp, a.resolution, a.threads)
+        run_nyquist(a.nyquist_pgo, scene_file, pgo_out, spp, a.resolution, a.threads, depth)
     for run in range(a.runs):
         order = ["nyquist"] + ([pgo] if a.nyquist_pgo else []) + variants + [v3]
         if run % 2 == 1:
             order.reverse()
         for who in order:
             if who == "nyquist":
-                r, w = run_nyquist(a.nyquist, scene_file, ny_out, spp, a.resolution, a.threads)
+                r, w = run_nyquist(a.nyquist, scene_file, ny_out, spp, a.resolution, a.threads, depth)
                 times["nyquist"].append(r)
                 times["nyquist (whole process)"].append(w)
             elif who == pgo:
-                r, _ = run_nyquist(a.nyquist_pgo, scene_file, pgo_out, spp, a.resolution, a.threads)
+                r, _ = run_nyquist(a.nyquist_pgo, scene_file, pgo_out, spp, a.resolution, a.threads, depth)
                 times[pgo].append(r)
             elif who == v3:
                 r, _ = run_nyquist(a.nyquist, scene_file, ny3_out, spp, a.resolution, a.threads,
-                                   ["--set", "integrator.mis=pbrt-v3",
-                                    "--set", "integrator.lightsamplestrategy=spatial"])
+                                   depth + ["--set", "integrator.mis=pbrt-v3",
+                                            "--set", "integrator.lightsamplestrategy=spatial"])
                 times[v3].append(r)
             else:
                 mi.set_variant(who)
@@ -247,7 +249,8 @@ def compare(name, a, variants, threads):
     for who, img in images.items():
         img = img[:, :, :3].astype(np.float64)
         m = img.mean()
-        d = m / ny_mean - 1.0
+        # A black image (no light seen directly at --maxdepth 0) agrees only with black.
+        d = m / ny_mean - 1.0 if ny_mean > 0 else (0.0 if m == 0 else float("inf"))
         ok &= abs(d) <= a.tolerance
         print(f"| {who} | {img[..., 0].mean():.5f} | {img[..., 1].mean():.5f} | {img[..., 2].mean():.5f} | {m:.5f} | {d * 100:+.2f} % |")
     if a.nyquist_pgo:
@@ -268,13 +271,16 @@ def main():
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--spp", type=int, default=0, help="samples per pixel (default: the scene's, 64 for the open scenes, 16 for closed-box)")
     ap.add_argument("--resolution", type=int, default=512)
-    ap.add_argument("--maxdepth", type=int, default=5, help="pbrt's maxdepth (bounces)")
+    ap.add_argument("--maxdepth", type=int, default=5,
+                    help="pbrt's maxdepth (bounces; Mitsuba's max_depth is one more): 0 times camera rays "
+                    "and their hits alone, 1 adds the first bounce's direct light, so that runs at 0, 1 "
+                    "and 5 split the render time into stages")
     ap.add_argument("--threads", type=int, default=0, help="threads for all renderers (default: all cores)")
     ap.add_argument("--variants", default="scalar_rgb,llvm_ad_rgb")
     ap.add_argument("--tolerance", type=float, default=0.01, help="largest relative difference of the means")
     a = ap.parse_args()
-    if a.maxdepth != 5:
-        sys.exit("--maxdepth: the scene files say 5; change both together")
+    if a.maxdepth < 0:
+        sys.exit("--maxdepth: must be at least 0")
     names = [n for n in a.scenes.split(",") if n]
     for n in names:
         if n not in SCENES:
