@@ -252,6 +252,45 @@ mod tests {
     use super::*;
     use nyquist_scene::params::{ParamData, ParamSet};
 
+    /// Mitchell and Netravali's cubic written out from B and C, term by
+    /// term in the order `MitchellFilter::cubic` evaluates it.
+    fn mitchell_by_definition(b: f32, c: f32, t: f32) -> f32 {
+        let t = t.abs();
+        let v = if t < 1.0 {
+            (12.0 - 9.0 * b - 6.0 * c) * t * t * t
+                + (-18.0 + 12.0 * b + 6.0 * c) * t * t
+                + (6.0 - 2.0 * b)
+        } else if t < 2.0 {
+            (-b - 6.0 * c) * t * t * t
+                + (6.0 * b + 30.0 * c) * t * t
+                + (-12.0 * b - 48.0 * c) * t
+                + (8.0 * b + 24.0 * c)
+        } else {
+            0.0
+        };
+        v / 6.0
+    }
+
+    #[test]
+    fn mitchell_coefficients_computed_once_give_the_same_bits() {
+        for (b, c) in [(1.0 / 3.0, 1.0 / 3.0), (0.0, 0.5), (1.0, 0.0), (0.2, 0.4)] {
+            let f = MitchellFilter::new([2.0, 2.0], b, c);
+            for i in 0..=40_000 {
+                let t = -2.1 + 4.2 * i as f32 / 40_000.0;
+                assert_eq!(
+                    f.cubic(t).to_bits(),
+                    mitchell_by_definition(b, c, t).to_bits(),
+                    "B {b} C {c} t {t}"
+                );
+            }
+            // Every offset the film asks for, through the in-place row.
+            let mut xs: Vec<f32> = (0..400).map(|i| -2.0 + i as f32 / 100.0).collect();
+            let expected: Vec<f32> = xs.iter().map(|&x| f.eval_x(x)).collect();
+            f.eval_x_in_place(&mut xs);
+            assert_eq!(xs, expected);
+        }
+    }
+
     /// Midpoint-rule integral of a 1D factor over its support.
     fn integral(f: &dyn Fn(f32) -> f32, r: f32) -> f64 {
         let n = 200_000;
