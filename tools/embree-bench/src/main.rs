@@ -301,6 +301,8 @@ fn trace(set: &RaySet, bvh: &Bvh, scene: &EScene, passes: usize) -> (Times, Agre
 fn main() {
     let mut size = 512u32;
     let mut passes = 3usize;
+    let mut work = false;
+    let mut work_lines = Vec::new();
     let mut scenes = Vec::new();
     let mut args = std::env::args().skip(1);
     let count = |flag: &str, value: Option<String>| -> usize {
@@ -316,15 +318,17 @@ fn main() {
         match a.as_str() {
             "--size" => size = count("--size", args.next()) as u32,
             "--passes" => passes = count("--passes", args.next()),
+            "--work" => work = true,
             _ => scenes.push(a),
         }
     }
     if scenes.is_empty() {
-        let shared = std::env::var("NYQUIST_SHARED").unwrap_or_else(|_| "../../../shared".into());
+        let shared = nyquist_scene::shared_folder().join("scenes");
+        let shared = shared.display();
         scenes = vec![
-            format!("{shared}/scenes/buddha/pbrt-v3/buddha.pbrt"),
-            format!("{shared}/scenes/killeroo/pbrt-v3/killeroo-simple.pbrt"),
-            format!("{shared}/scenes/killeroo/pbrt-v3/killeroo-simple.pbrt:2"),
+            format!("{shared}/buddha/pbrt-v3/buddha.pbrt"),
+            format!("{shared}/killeroo/pbrt-v3/killeroo-simple.pbrt"),
+            format!("{shared}/killeroo/pbrt-v3/killeroo-simple.pbrt:2"),
         ];
     }
     let device = Device::with_config(Config {
@@ -365,6 +369,26 @@ fn main() {
             std::process::exit(1)
         });
         for set in &sets {
+            if work && !set.shadow {
+                let mut w = [[0u64; 2]; 2];
+                for r in &set.rays {
+                    for (k, by) in [false, true].into_iter().enumerate() {
+                        let (n, l) = bvh.nearest_work(r, by);
+                        w[k][0] += n as u64;
+                        w[k][1] += l as u64;
+                    }
+                }
+                let m = set.rays.len() as f64;
+                work_lines.push(format!(
+                    "{arg}, {} rays: per ray {:.2} nodes and {:.2} leaves tested in the tree's order, \
+                     {:.2} and {:.2} nearest box first",
+                    set.kind,
+                    w[0][0] as f64 / m,
+                    w[0][1] as f64 / m,
+                    w[1][0] as f64 / m,
+                    w[1][1] as f64 / m
+                ));
+            }
             let (times, agree) = trace(set, &bvh, &escene, passes);
             let (ny, em) = (times.nyquist, times.embree);
             if (agree.point as f64) < MIN_AGREEMENT * set.rays.len() as f64 {
@@ -409,6 +433,12 @@ fn main() {
          (distance, primitive, barycentrics); `with interaction` is its intersect, which also builds the hit's \
          surface interaction (what its renderer uses)."
     );
+    if !work_lines.is_empty() {
+        println!("\nTraversal work of nyquist's nearest-hit queries (--work):");
+        for l in &work_lines {
+            println!("- {l}");
+        }
+    }
     if !disagreements.is_empty() {
         eprintln!(
             "nyquist and Embree disagree on more than {:.2} % of the rays:",

@@ -514,6 +514,48 @@ impl Bvh {
         }
     }
 
+    /// Work of a nearest-hit query through the 8-wide tree: (nodes tested,
+    /// leaves tested). The entered children of a node are visited in the
+    /// tree's order (as [`Bvh::intersect`] does) or, with `by_distance`,
+    /// nearest box first. Diagnostics for studies of the traversal order.
+    pub fn nearest_work(&self, ray: &Ray, by_distance: bool) -> (u32, u32) {
+        if self.wide.is_empty() {
+            return (0, 0);
+        }
+        let br = BoxRay::new(ray);
+        let octant = br.neg[0] as usize | (br.neg[1] as usize) << 1 | (br.neg[2] as usize) << 2;
+        let wr = WideRay::new(&br);
+        let r4 = TriRay4::new(TriRay::new(ray));
+        let mut near = Nearest::new(ray, false);
+        let mut stack: Vec<Pending> = Vec::with_capacity(WIDE_STACK);
+        stack.push(Pending::node(0));
+        let (mut nodes, mut leaves) = (0u32, 0u32);
+        while let Some(p) = stack.pop() {
+            if p.near > near.t_max {
+                continue;
+            }
+            if p.count > 0 {
+                leaves += 1;
+                self.leaf_nearest_wide(ray, &r4, p.child as usize, p.count as usize, &mut near);
+                continue;
+            }
+            nodes += 1;
+            let n = &self.wide[p.child as usize];
+            let (mask, t_near) = wr.test(n, near.t_max);
+            let order = n.order[octant & 7];
+            let mut kids: Vec<Pending> = (0..WIDTH)
+                .map(|j| ((order >> (ORDER_BITS * j)) as usize) % WIDTH)
+                .filter(|&c| (mask >> c) & 1 == 1)
+                .map(|c| n.pending(c, t_near[c]))
+                .collect();
+            if by_distance {
+                kids.sort_by(|a, b| a.near.total_cmp(&b.near));
+            }
+            stack.extend(kids.into_iter().rev());
+        }
+        (nodes, leaves)
+    }
+
     /// True if anything is hit with `0 < t < ray.t_max` (shadow rays),
     /// through the 8-wide tree in no particular order.
     pub fn intersect_p(&self, ray: &Ray) -> bool {

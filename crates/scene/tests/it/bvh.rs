@@ -476,3 +476,46 @@ fn memory_per_triangle_is_exact_for_the_mesh_and_linear_for_the_bvh() {
         .fold((f64::MAX, 0.0f64), |(lo, hi), &b| (lo.min(b), hi.max(b)));
     assert!(hi / lo < 1.05, "bytes per triangle {sizes:?}");
 }
+
+#[test]
+fn traversal_work_counts_nodes_and_leaves() {
+    // A 20 x 20 grid of unit quads in z = 0 (800 triangles, several levels).
+    let n = 20u32;
+    let mut positions = Vec::new();
+    for y in 0..=n {
+        for x in 0..=n {
+            positions.push(Vec3::new(x as f32, y as f32, 0.0));
+        }
+    }
+    let mut indices = Vec::new();
+    for y in 0..n {
+        for x in 0..n {
+            let v = y * (n + 1) + x;
+            indices.extend_from_slice(&[v, v + 1, v + n + 2, v, v + n + 2, v + n + 1]);
+        }
+    }
+    let grid = vec![mesh(
+        MeshData {
+            positions,
+            indices,
+            ..Default::default()
+        },
+        Transform::IDENTITY,
+    )];
+    let bvh = Bvh::build(&grid);
+    // Leaving the grid's plane: the root's test only, in either order.
+    let away = Ray::new(Vec3::new(5.5, 5.5, 1.0), Vec3::Z);
+    assert_eq!(bvh.nearest_work(&away, false), (1, 0));
+    assert_eq!(bvh.nearest_work(&away, true), (1, 0));
+    // Straight down onto one quad: a node below the root and a leaf, in
+    // either order (a ray that enters one child of each node has no choice
+    // of order); the hit is the query's.
+    let down = Ray::new(Vec3::new(7.25, 3.75, 1.0), -Vec3::Z);
+    assert!(
+        bvh.intersect(&down)
+            .is_some_and(|h| (h.t - 1.0).abs() < 1e-6)
+    );
+    let (nodes, leaves) = bvh.nearest_work(&down, false);
+    assert!(nodes >= 2 && leaves >= 1, "{nodes} nodes {leaves} leaves");
+    assert_eq!(bvh.nearest_work(&down, true), (nodes, leaves));
+}
