@@ -28,12 +28,17 @@ mod tests {
         match std::env::var_os(SHARED_ENV) {
             Some(p) => assert_eq!(got, PathBuf::from(p)),
             None => {
+                // `shared` in the folder that holds the clone (which exists
+                // even where the shared folder does not).
                 let clone = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
-                assert_eq!(
-                    got.canonicalize().ok(),
-                    clone.join("../shared").canonicalize().ok()
-                );
-                assert!(got.ends_with("shared"));
+                let beside = clone
+                    .canonicalize()
+                    .unwrap()
+                    .parent()
+                    .unwrap()
+                    .to_path_buf();
+                assert_eq!(got.parent().unwrap().canonicalize().unwrap(), beside);
+                assert_eq!(got.file_name().unwrap(), "shared");
             }
         }
     }
