@@ -125,6 +125,32 @@ fn mesh(data: MeshData, xf: Transform) -> BuiltShape {
     BuiltShape::Mesh(Arc::new(TriangleMesh::new(data, &xf, false).unwrap()))
 }
 
+/// An `n` x `n` grid of unit quads (two triangles each) in the plane z = 0,
+/// from the origin to (n, n).
+fn unit_grid(n: u32) -> Vec<BuiltShape> {
+    let mut positions = Vec::new();
+    for y in 0..=n {
+        for x in 0..=n {
+            positions.push(Vec3::new(x as f32, y as f32, 0.0));
+        }
+    }
+    let mut indices = Vec::new();
+    for y in 0..n {
+        for x in 0..n {
+            let v = y * (n + 1) + x;
+            indices.extend_from_slice(&[v, v + 1, v + n + 2, v, v + n + 2, v + n + 1]);
+        }
+    }
+    vec![mesh(
+        MeshData {
+            positions,
+            indices,
+            ..Default::default()
+        },
+        Transform::IDENTITY,
+    )]
+}
+
 #[test]
 fn random_scene_matches_brute_force() {
     let mut rng = Pcg::new(11);
@@ -230,28 +256,7 @@ fn wide_traversal_matches_binary_exactly() {
     // A 40 x 40 grid of unit quads in z = 0: rays through vertices and
     // edges hit two to six triangles at the same t.
     let n = 40u32;
-    let mut positions = Vec::new();
-    for y in 0..=n {
-        for x in 0..=n {
-            positions.push(Vec3::new(x as f32, y as f32, 0.0));
-        }
-    }
-    let mut indices = Vec::new();
-    for y in 0..n {
-        for x in 0..n {
-            let v = y * (n + 1) + x;
-            indices.extend_from_slice(&[v, v + 1, v + n + 2, v, v + n + 2, v + n + 1]);
-        }
-    }
-    let grid = vec![mesh(
-        MeshData {
-            positions,
-            indices,
-            ..Default::default()
-        },
-        Transform::IDENTITY,
-    )];
-    let bvh = Bvh::build(&grid);
+    let bvh = Bvh::build(&unit_grid(n));
     let mut hits = 0;
     for _ in 0..20_000 {
         let target = Vec3::new(
@@ -479,30 +484,8 @@ fn memory_per_triangle_is_exact_for_the_mesh_and_linear_for_the_bvh() {
 
 #[test]
 fn traversal_work_counts_nodes_and_leaves() {
-    // A 20 x 20 grid of unit quads in z = 0 (800 triangles, several levels).
-    let n = 20u32;
-    let mut positions = Vec::new();
-    for y in 0..=n {
-        for x in 0..=n {
-            positions.push(Vec3::new(x as f32, y as f32, 0.0));
-        }
-    }
-    let mut indices = Vec::new();
-    for y in 0..n {
-        for x in 0..n {
-            let v = y * (n + 1) + x;
-            indices.extend_from_slice(&[v, v + 1, v + n + 2, v, v + n + 2, v + n + 1]);
-        }
-    }
-    let grid = vec![mesh(
-        MeshData {
-            positions,
-            indices,
-            ..Default::default()
-        },
-        Transform::IDENTITY,
-    )];
-    let bvh = Bvh::build(&grid);
+    // 800 triangles: several levels.
+    let bvh = Bvh::build(&unit_grid(20));
     // Leaving the grid's plane: the root's test only, in either order.
     let away = Ray::new(Vec3::new(5.5, 5.5, 1.0), Vec3::Z);
     assert_eq!(bvh.nearest_work(&away, false), (1, 0));
