@@ -1,5 +1,5 @@
-//! BVH diagnostics on a mesh (e.g. the Buddha): build time, nodes and
-//! primitives visited per ray, and single-thread rays per second measured in
+//! BVH diagnostics on a mesh (e.g. the Buddha): build time, 8-wide nodes
+//! and leaves tested per ray, and single-thread rays per second measured in
 //! thread CPU time (less disturbed by other processes than wall-clock time).
 //!
 //! `cargo run --release -p nyquist-scene --example bvh_stats -- ../shared/scenes/meshes/buddha.obj`
@@ -31,14 +31,14 @@ fn main() {
                 0.0,
             );
             let r = Ray::new(eye, (target - eye).normalize());
-            let (a, bb) = bvh.traversal_cost(&r);
+            let (a, bb) = bvh.nearest_work(&r, false);
             pn += a as u64;
             pp += bb as u64;
             n += 1;
             if let Some(h) = bvh.intersect(&r) {
                 hits += 1;
                 let s = h.spawn_ray_to(light);
-                let (a, bb) = bvh.traversal_cost(&s);
+                let (a, bb) = bvh.nearest_work(&s, false);
                 sn += a as u64;
                 sp += bb as u64;
             }
@@ -98,7 +98,7 @@ fn main() {
     }
     {
         let r = shad[shad.len() / 2];
-        let (nn, pp2) = bvh.traversal_cost(&r);
+        let (nn, pp2) = bvh.nearest_work(&r, false);
         let t = cpu();
         let mut k = 0;
         for _ in 0..200000 {
@@ -106,18 +106,18 @@ fn main() {
         }
         let e = cpu() - t;
         println!(
-            "one ray repeated: {:.1} ns/ray, {nn} nodes {pp2} prims -> {:.2} ns/node ({k})",
+            "one ray repeated: {:.1} ns/ray, {nn} nodes {pp2} leaves -> {:.2} ns/node ({k})",
             e / 200000.0 * 1e9,
             e / 200000.0 * 1e9 / nn as f64
         );
     }
     println!(
-        "primary: {:.1} nodes {:.1} prims per ray; hits {hits}/{n}",
+        "primary: {:.1} nodes {:.1} leaves per ray; hits {hits}/{n}",
         pn as f64 / n as f64,
         pp as f64 / n as f64
     );
     println!(
-        "shadow (full traversal): {:.1} nodes {:.1} prims per ray",
+        "shadow rays as nearest-hit queries: {:.1} nodes {:.1} leaves per ray",
         sn as f64 / hits as f64,
         sp as f64 / hits as f64
     );

@@ -509,64 +509,6 @@ impl Bvh {
         }
         out
     }
-
-    /// Work of one nearest-hit query: (nodes visited, primitives tested),
-    /// for diagnostics and studies of traversal cost.
-    pub fn traversal_cost(&self, ray: &Ray) -> (u32, u32) {
-        if self.nodes.is_empty() {
-            return (0, 0);
-        }
-        let tri_ray = TriRay::new(ray);
-        let br = BoxRay::new(ray);
-        let neg = br.neg;
-        let mut t_max = ray.t_max;
-        let (mut nodes, mut prims) = (0u32, 0u32);
-        let mut stack = [0u32; STACK];
-        let mut sp = 0usize;
-        let mut i = 0usize;
-        loop {
-            nodes += 1;
-            let node = &self.nodes[i];
-            if hit_box(node, &br, t_max) {
-                if node.count() > 0 {
-                    let start = node.offset() as usize;
-                    for k in start..start + node.count() as usize {
-                        prims += 1;
-                        if self.prims[k].sub != SINGLE {
-                            if let Some((t, _)) =
-                                intersect_triangle(&tri_ray, t_max, &self.vertices(k))
-                            {
-                                t_max = t;
-                            }
-                        } else if let BuiltShape::Single(s) =
-                            &self.shapes[self.prims[k].shape as usize]
-                        {
-                            let r = Ray { t_max, ..*ray };
-                            if let Some(si) = s.intersect(&r) {
-                                t_max = si.t;
-                            }
-                        }
-                    }
-                } else if neg[node.axis()] {
-                    stack[sp] = (i + 1) as u32;
-                    sp += 1;
-                    i = node.offset() as usize;
-                    continue;
-                } else {
-                    stack[sp] = node.offset();
-                    sp += 1;
-                    i += 1;
-                    continue;
-                }
-            }
-            if sp == 0 {
-                break;
-            }
-            sp -= 1;
-            i = stack[sp] as usize;
-        }
-        (nodes, prims)
-    }
 }
 
 /// A nearest hit before its surface interaction is built.
