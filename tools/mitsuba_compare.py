@@ -33,7 +33,7 @@ import time
 import mitsuba as mi
 import numpy as np
 
-# Per scene: the nyquist file, the camera (origin, target, vertical field of view), the shapes of
+# Per scene: the nyquist file, the camera (origin, target, field of view of the shorter side), the shapes of
 # the Mitsuba dict (a function of `diffuse`, which makes a diffuse BSDF of an RGB reflectance),
 # and the samples per pixel unless --spp says otherwise.
 SCENES = {
