@@ -4,7 +4,6 @@
 //!
 //! Run: `cargo bench -p nyquist-scene --bench bvh`
 
-use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -15,11 +14,8 @@ use nyquist_scene::mesh::obj::read_obj;
 use nyquist_scene::params::ParamData;
 use nyquist_scene::scene_desc::{CameraDesc, NamedDesc};
 use nyquist_scene::shapes::{BuiltShape, TriangleMesh};
+use nyquist_scene::shared_folder as shared;
 use nyquist_scene::{Bvh, ParamSet, Ray, Transform};
-
-fn shared() -> PathBuf {
-    nyquist_scene::shared_folder()
-}
 
 /// Width and height of the benchmark image (one ray per pixel).
 const RES: u32 = 256;

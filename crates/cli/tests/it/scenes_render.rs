@@ -8,13 +8,10 @@ use std::path::PathBuf;
 
 use nyquist_pbrt::{ParseOptions, parse_file};
 use nyquist_render::{RenderOptions, Scene, render};
+use nyquist_scene::shared_folder as shared;
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn shared() -> PathBuf {
-    nyquist_scene::shared_folder()
 }
 
 /// Renders `path` at `res` with 4 random samples per pixel and seed 7;

@@ -5,10 +5,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
 use nyquist_pbrt::{ParseOptions, parse_bytes};
-
-fn shared() -> PathBuf {
-    nyquist_scene::shared_folder()
-}
+use nyquist_scene::shared_folder as shared;
 
 /// xorshift64* (Vigna), a small deterministic generator for the test.
 struct Rng(u64);

@@ -1,15 +1,10 @@
 //! Every shared pbrt scene parses, with concrete facts checked.
 
-use std::path::PathBuf;
-
 use glam::{Mat4, Vec3};
 use nyquist_pbrt::{ParseOptions, ParsedScene, PbrtVersion, VersionReason, parse_file};
 use nyquist_scene::params::ParamData;
 use nyquist_scene::scene_desc::{NamedDesc, ShapeDesc};
-
-fn shared() -> PathBuf {
-    nyquist_scene::shared_folder()
-}
+use nyquist_scene::shared_folder as shared;
 
 fn scene(rel: &str) -> ParsedScene {
     scene_with(rel, &ParseOptions::default())

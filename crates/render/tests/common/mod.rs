@@ -4,9 +4,7 @@
 use std::path::PathBuf;
 
 /// The shared folder (scenes, references).
-pub fn shared() -> PathBuf {
-    nyquist_scene::shared_folder()
-}
+pub use nyquist_scene::shared_folder as shared;
 
 /// A file of the shared folder (`rel` below it). Panics, naming the path,
 /// when it is missing: these tests need `../shared` beside the clone or

@@ -53,9 +53,7 @@ impl Pcg {
 }
 
 /// The shared folder (scenes, references, data).
-pub fn shared() -> PathBuf {
-    nyquist_scene::shared_folder()
-}
+pub use nyquist_scene::shared_folder as shared;
 
 pub fn scenes() -> PathBuf {
     shared().join("scenes")

@@ -13,11 +13,6 @@ pub fn studies_dir() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../studies"))
 }
 
-/// The shared folder (scenes), honouring NYQUIST_SHARED.
-pub fn shared_dir() -> PathBuf {
-    nyquist_scene::shared_folder()
-}
-
 /// A small pbrt-v3 scene (a checkered floor, a sphere, a disk area light
 /// with 2 light samples): renders in milliseconds at the tests' sizes. The
 /// cluster tests of the CLI crate use the same file.
