@@ -34,13 +34,13 @@ const ORDER_BITS: usize = WIDTH.trailing_zeros() as usize;
 // Whole SIMD halves, and rank keys (`Kid::key`) of at most 7 path bits.
 const _: () = assert!(WIDTH % 4 == 0 && WIDTH <= 8);
 
-/// A pending child on the traversal stack: node index or primitive start,
-/// primitive count (0 for a node), and the distance at which the ray
+/// A pending child on the traversal stack (8 bytes): its slot as [`pack`]
+/// stored it (node index, or a leaf's first group and primitive count),
+/// decoded only when it is visited, and the distance at which the ray
 /// enters its box.
 #[derive(Clone, Copy, Default)]
 struct Pending {
-    child: u32,
-    count: u32,
+    slot: u32,
     near: f32,
 }
 
@@ -48,10 +48,21 @@ impl Pending {
     /// The 8-wide node `index`.
     fn node(index: u32) -> Pending {
         Pending {
-            child: index,
-            count: 0,
+            slot: index << COUNT_BITS,
             near: 0.0,
         }
+    }
+
+    /// The node index, or the leaf's first group.
+    #[inline(always)]
+    fn child(self) -> u32 {
+        self.slot >> COUNT_BITS
+    }
+
+    /// The leaf's primitive count (0 for a node).
+    #[inline(always)]
+    fn count(self) -> u32 {
+        self.slot & ((1 << COUNT_BITS) - 1)
     }
 }
 
@@ -100,8 +111,7 @@ impl WideNode {
     #[inline(always)]
     fn pending(&self, c: usize, near: f32) -> Pending {
         Pending {
-            child: self.slot[c % WIDTH] >> COUNT_BITS,
-            count: self.slot[c % WIDTH] & ((1 << COUNT_BITS) - 1),
+            slot: self.slot[c % WIDTH],
             near,
         }
     }
@@ -311,26 +321,30 @@ pub(super) fn collapse(bin: &[Node], first_group: &[u32]) -> Vec<WideNode> {
     out
 }
 
-/// A ray's origin and reciprocal direction splatted across SIMD lanes, and
-/// its direction's signs: the ray enters a box through its lower corner's
-/// slab on an axis where the direction is positive, its upper one's where
-/// negative.
+/// A ray's origin and reciprocal direction splatted across SIMD lanes (the
+/// reciprocal also widened by 1 + 2γ₃ for the far distances, once per ray
+/// rather than once per box), and its direction's signs: the ray enters a
+/// box through its lower corner's slab on an axis where the direction is
+/// positive, its upper one's where negative.
 struct WideRay {
     o: [Vec4; 3],
     inv: [Vec4; 3],
+    inv_far: [Vec4; 3],
     neg: [bool; 3],
 }
 
 impl WideRay {
     #[inline(always)]
     fn new(b: &BoxRay) -> WideRay {
+        let inv = [
+            Vec4::splat(b.inv_d.x),
+            Vec4::splat(b.inv_d.y),
+            Vec4::splat(b.inv_d.z),
+        ];
         WideRay {
             o: [Vec4::splat(b.o.x), Vec4::splat(b.o.y), Vec4::splat(b.o.z)],
-            inv: [
-                Vec4::splat(b.inv_d.x),
-                Vec4::splat(b.inv_d.y),
-                Vec4::splat(b.inv_d.z),
-            ],
+            inv,
+            inv_far: inv.map(|i| i * (1.0 + 2.0 * gamma(3))),
             neg: b.neg,
         }
     }
@@ -355,7 +369,7 @@ impl WideRay {
                 let nb = n.bounds[a + 3 * self.neg[a] as usize][h];
                 let fb = n.bounds[a + 3 * !self.neg[a] as usize][h];
                 near = near.max((nb - self.o[a]) * self.inv[a]);
-                far = far.min((fb - self.o[a]) * self.inv[a] * (1.0 + 2.0 * gamma(3)));
+                far = far.min((fb - self.o[a]) * self.inv_far[a]);
             }
             mask |= near.cmple(far).bitmask() << (4 * h);
             lanes.copy_from_slice(&near.to_array());
@@ -385,8 +399,8 @@ impl Bvh {
             let mut sp = 0usize;
             let mut cur = Pending::node(0);
             loop {
-                if cur.count == 0 {
-                    let n = &self.wide[cur.child as usize];
+                if cur.count() == 0 {
+                    let n = &self.wide[cur.child() as usize];
                     let mut mask = match root.take() {
                         Some(m) => m,
                         None => wr.test(n, t_max).0,
@@ -405,7 +419,7 @@ impl Bvh {
                         cur = n.pending(last, 0.0);
                         continue;
                     }
-                } else if leaf(cur.child as usize, cur.count as usize) {
+                } else if leaf(cur.child() as usize, cur.count() as usize) {
                     return;
                 }
                 if sp == 0 {
@@ -467,8 +481,8 @@ impl Bvh {
         // child of each node, without a trip through the stack.
         let mut cur = Pending::node(0);
         loop {
-            if cur.count == 0 {
-                let n = &self.wide[cur.child as usize];
+            if cur.count() == 0 {
+                let n = &self.wide[cur.child() as usize];
                 let (mask, t_near) = match root.take() {
                     Some(tested) => tested,
                     None => wr.test(n, near.t_max),
@@ -496,7 +510,7 @@ impl Bvh {
                     continue;
                 }
             } else {
-                self.leaf_nearest_wide(ray, r4, cur.child as usize, cur.count as usize, near);
+                self.leaf_nearest_wide(ray, r4, cur.child() as usize, cur.count() as usize, near);
             }
             // Next: the last pending child the ray enters before the
             // nearest hit found since it was pushed.
@@ -534,13 +548,13 @@ impl Bvh {
             if p.near > near.t_max {
                 continue;
             }
-            if p.count > 0 {
+            if p.count() > 0 {
                 leaves += 1;
-                self.leaf_nearest_wide(ray, &r4, p.child as usize, p.count as usize, &mut near);
+                self.leaf_nearest_wide(ray, &r4, p.child() as usize, p.count() as usize, &mut near);
                 continue;
             }
             nodes += 1;
-            let n = &self.wide[p.child as usize];
+            let n = &self.wide[p.child() as usize];
             let (mask, t_near) = wr.test(n, near.t_max);
             let order = n.order[octant & 7];
             let mut kids: Vec<Pending> = (0..WIDTH)
