@@ -103,38 +103,29 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
 }
 
 /// `v` moved to the next `f32` in the direction of `o`'s sign (kept if `o`
-/// is zero or NaN; infinities in their own direction stay): both
-/// neighbours are computed and one is chosen without a branch, since the
-/// sign of a ray's offset is unpredictable.
+/// is zero or NaN; infinities in their own direction stay), with selects
+/// rather than branches, since the sign of a ray's offset is unpredictable:
+/// a step away from zero adds one to the bits, a step towards it subtracts
+/// one, and a zero steps to the smallest value of the step's sign.
 #[inline(always)]
 fn step_away(v: f32, o: f32) -> f32 {
-    let bits_up = if v == 0.0 { 0 } else { v.to_bits() };
-    let up = if v >= 0.0 {
-        bits_up.wrapping_add(1)
-    } else {
-        bits_up.wrapping_sub(1)
+    let bits = v.to_bits();
+    let up = o > 0.0;
+    let outward = (v > 0.0) == up;
+    let step = match (outward, v.is_infinite()) {
+        (true, true) => 0,
+        (true, false) => 1,
+        (false, _) => u32::MAX,
     };
-    let up = if v == f32::INFINITY { v.to_bits() } else { up };
-    let bits_down = if v == 0.0 {
-        (-0.0f32).to_bits()
+    let moved = if v == 0.0 {
+        if up { 1 } else { 0x8000_0001 }
     } else {
-        v.to_bits()
+        bits.wrapping_add(step)
     };
-    let down = if v > 0.0 {
-        bits_down.wrapping_sub(1)
-    } else {
-        bits_down.wrapping_add(1)
-    };
-    let down = if v == f32::NEG_INFINITY {
-        v.to_bits()
-    } else {
-        down
-    };
-    let moved = if o > 0.0 { up } else { down };
-    // Not `o != 0.0`: a NaN offset keeps `v`, as the branches did.
+    // Not `o != 0.0`: a NaN offset keeps `v`.
     #[allow(clippy::double_comparisons)]
     let offset = o > 0.0 || o < 0.0;
-    f32::from_bits(if offset { moved } else { v.to_bits() })
+    f32::from_bits(if offset { moved } else { bits })
 }
 
 /// Fraction of a shadow ray's length kept, so that it stops just short of
