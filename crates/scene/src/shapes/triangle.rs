@@ -396,9 +396,12 @@ fn geometric_cross(p: [Vec3; 3]) -> Vec3 {
 fn normalize3_or_zero(v: [Vec3; 3]) -> [Vec3; 3] {
     let squares = Vec4::new(v[0].dot(v[0]), v[1].dot(v[1]), v[2].dot(v[2]), 1.0);
     let roots = Vec4::from_array(squares.to_array().map(f32::sqrt));
-    let rcp = (Vec4::ONE / roots).to_array();
+    let rcp4 = Vec4::ONE / roots;
+    // Per lane: finite and positive (a NaN fails both comparisons).
+    let usable = (rcp4.cmplt(Vec4::INFINITY) & rcp4.cmpgt(Vec4::ZERO)).bitmask();
+    let rcp = rcp4.to_array();
     std::array::from_fn(|i| {
-        if rcp[i].is_finite() && rcp[i] > 0.0 {
+        if usable >> i & 1 == 1 {
             v[i] * rcp[i]
         } else {
             Vec3::ZERO
