@@ -11,7 +11,7 @@ use glam::{BVec4A, Vec3, Vec4};
 
 use super::{PackedPrim, SINGLE};
 use crate::fp::gamma;
-use crate::shapes::{TriRay, intersect_triangle};
+use crate::shapes::{TriRay, cyclic, intersect_triangle};
 
 /// Four consecutive primitives of a leaf (160 bytes): the triangles'
 /// vertices as SIMD lanes (`v[i][a]`: coordinate `a` of vertex `i`), the
@@ -103,10 +103,10 @@ impl TriRay4 {
     #[inline(always)]
     pub(super) fn new(r: TriRay) -> TriRay4 {
         let k = r.axes();
-        let o = r.origin();
+        let o = cyclic(r.origin(), k[2]);
         let s = r.shear();
         TriRay4 {
-            o: k.map(|a| Vec4::splat(o[a])),
+            o: [Vec4::splat(o.x), Vec4::splat(o.y), Vec4::splat(o.z)],
             k,
             shear: [Vec4::splat(s.x), Vec4::splat(s.y), Vec4::splat(s.z)],
             scalar: r,

@@ -20,6 +20,7 @@ pub use cylinder::Cylinder;
 pub use disk::Disk;
 pub use factory::{create_shape, loop_subdivision_of, shape_infos};
 pub use sphere::Sphere;
+pub(crate) use triangle::cyclic;
 pub use triangle::{PreparedTriangle, TriRay, Triangle, TriangleMesh, intersect_triangle};
 
 /// A point sampled on a shape.

@@ -444,7 +444,7 @@ impl TriRay {
         let kz = 2 - y_max as usize - 2 * x_max as usize;
         let kx = [1, 2, 0][kz];
         let ky = [2, 0, 1][kz];
-        let d = Vec3::new(ray.d[kx], ray.d[ky], ray.d[kz]);
+        let d = cyclic(ray.d, kz);
         TriRay {
             o: ray.o,
             k: [kx, ky, kz],
@@ -470,22 +470,25 @@ impl TriRay {
     }
 }
 
+/// `v`'s components in the cyclic order (kx, ky, kz) = (kz+1, kz+2, kz)
+/// mod 3 of [`TriRay::axes`]: a branch on `kz`, which is the same for every
+/// triangle of a ray, rather than indexing by a run-time axis.
+#[inline(always)]
+pub(crate) fn cyclic(v: Vec3, kz: usize) -> Vec3 {
+    match kz {
+        0 => Vec3::new(v.y, v.z, v.x),
+        1 => Vec3::new(v.z, v.x, v.y),
+        _ => v,
+    }
+}
+
 /// Watertight ray–triangle intersection: `Some((t, [b0, b1, b2]))` for a hit
 /// with a conservatively positive `t < t_max` (the `t` error bound of
 /// pbrt-v3 §3.9.6 keeps spawned rays from re-hitting their own triangle).
 #[inline(always)]
 pub fn intersect_triangle(r: &TriRay, t_max: f32, p: &[Vec3; 3]) -> Option<(f32, [f32; 3])> {
-    // The cyclic permutation (kx, ky, kz) = (kz+1, kz+2, kz) mod 3, as a
-    // branch that is the same for every triangle of the ray.
     let kz = r.k[2];
-    let perm = |v: Vec3| {
-        let w = v - r.o;
-        match kz {
-            0 => Vec3::new(w.y, w.z, w.x),
-            1 => Vec3::new(w.z, w.x, w.y),
-            _ => w,
-        }
-    };
+    let perm = |v: Vec3| cyclic(v - r.o, kz);
     let mut p0 = perm(p[0]);
     let mut p1 = perm(p[1]);
     let mut p2 = perm(p[2]);
