@@ -10,7 +10,8 @@
 # NYQUIST_SHARDS must be the same number (the test in crates/cli checks it).
 # The report fails, listing the missing renders, if any shard is incomplete.
 # The image is any image with the nyquist binary at /usr/local/bin, the
-# repository at /nyquist and the shared scenes beside it (/shared); the
+# repository at /nyquist and the shared scenes at /shared (NYQUIST_SHARED,
+# which the study files' $NYQUIST_SHARED/… paths resolve against); the
 # volume is a ReadWriteMany claim (NFS, CephFS …) that every pod mounts.
 apiVersion: batch/v1
 kind: Job
@@ -38,6 +39,8 @@ spec:
           env:
             - name: NYQUIST_SHARDS
               value: "16"
+            - name: NYQUIST_SHARED
+              value: /shared
           command: ["/bin/sh", "-c"]
           args:
             - >-
@@ -78,6 +81,9 @@ spec:
         - name: report
           image: nyquist:latest
           workingDir: /nyquist
+          env:
+            - name: NYQUIST_SHARED
+              value: /shared
           command: ["nyquist"]
           args:
             - study

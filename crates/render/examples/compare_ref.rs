@@ -6,7 +6,7 @@ use nyquist_render::{RenderOptions, Scene, read_image, render, write_image};
 
 fn main() {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    let shared = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared"));
+    let shared = nyquist_render::nyquist_scene::shared_folder();
     let scene_path = shared.join("scenes").join(&a[0]);
     let stem = scene_path
         .file_stem()

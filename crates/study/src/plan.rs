@@ -338,7 +338,7 @@ pub fn plan(study: &Study) -> Plan {
         let Some(ext) = &scene.external_reference else {
             continue;
         };
-        let path = study.base_dir().join(&ext.path);
+        let path = study.resolve(&ext.path);
         // Compared at a common resolution: the other image's.
         let job = nyquist_render::image_io::read_exr(&path)
             .map(|img| {

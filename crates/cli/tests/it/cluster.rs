@@ -517,6 +517,19 @@ fn kubernetes_manifest_shards_over_one_volume_and_reports_from_it() {
     assert_eq!(&rargs[..2], ["nyquist", "study"]);
     assert!(rargs.contains(&"--report-only"), "{rargs:?}");
     assert!(!rargs.iter().any(|a| a.starts_with("--shard")));
+    // the same shared folder, where the study files' $NYQUIST_SHARED paths point
+    let shared_of = |c: &Value| {
+        c["env"]
+            .as_sequence()
+            .and_then(|env| {
+                env.iter()
+                    .find(|e| e["name"].as_str() == Some("NYQUIST_SHARED"))
+            })
+            .and_then(|e| e["value"].as_str())
+            .map(str::to_owned)
+    };
+    assert_eq!(shared_of(c).as_deref(), Some("/shared"));
+    assert_eq!(shared_of(rc), shared_of(c));
     // the same study file in both
     assert!(
         line.contains(&format!("nyquist study {} ", rargs[2])),

@@ -612,6 +612,24 @@ impl Shape for Triangle {
 mod tests {
     use super::*;
 
+    /// The permutation by one branch is the ray's axis order: component
+    /// `i` of `cyclic(v, kz)` is `v[axes()[i]]`, for each dominant axis.
+    #[test]
+    fn cyclic_order_is_the_rays_axis_order() {
+        let v = Vec3::new(1.0, 2.0, 3.0);
+        for (d, kz) in [
+            (Vec3::X, 0),
+            (Vec3::NEG_Y, 1),
+            (Vec3::new(0.1, 0.2, -0.9), 2),
+        ] {
+            let r = TriRay::new(&Ray::new(Vec3::ZERO, d));
+            let k = r.axes();
+            assert_eq!(k[2], kz);
+            assert_eq!(cyclic(v, kz), Vec3::new(v[k[0]], v[k[1]], v[k[2]]), "{d:?}");
+            assert_eq!(r.shear().z, 1.0 / d[kz]);
+        }
+    }
+
     #[test]
     fn three_normalisations_at_once_give_glams_bits() {
         // Random directions over many magnitudes, and the edge cases: zero,

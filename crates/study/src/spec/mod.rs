@@ -3,7 +3,11 @@
 //!
 //! Every table rejects keys it does not know (the error names the file, the
 //! line and the key). Relative paths are resolved against the study file's
-//! folder. The shipped example is `studies/seed.toml`.
+//! folder, except those that start with `$NYQUIST_SHARED/`, which are
+//! resolved against the shared folder of scenes and references
+//! ([`nyquist_scene::shared_folder`]: the `NYQUIST_SHARED` environment
+//! variable, else `../shared` beside the clone nyquist was built in), as the
+//! shipped studies' are. The shipped example is `studies/seed.toml`.
 //!
 //! ```toml
 //! [study]                      # required
@@ -34,7 +38,7 @@
 //!
 //! [[scene]]
 //! id = "buddha"
-//! path = "../../shared/scenes/buddha/pbrt-v1/buddha.pbrt"
+//! path = "$NYQUIST_SHARED/scenes/buddha/pbrt-v1/buddha.pbrt"
 //! pbrt_version = 1             # 1, 2 or 3
 //! resolution = [256, 512]      # optional override; --quick scales it
 //! exposure = 0.0               # stops, for the PNGs only (default 0)
@@ -273,7 +277,8 @@ pub struct FilterSpec {
 pub struct SceneSpec {
     /// The id experiments refer to.
     pub id: String,
-    /// The scene file, relative to the study file.
+    /// The scene file, relative to the study file (or to the shared
+    /// folder: [`Study::resolve`]).
     pub path: PathBuf,
     /// Its pbrt version (1, 2 or 3).
     pub pbrt_version: u32,
@@ -306,7 +311,8 @@ pub struct SceneSpec {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ExternalReference {
-    /// The EXR file, relative to the study file.
+    /// The EXR file, relative to the study file (or to the shared folder:
+    /// [`Study::resolve`]).
     pub path: PathBuf,
     /// What it is.
     pub label: String,
@@ -528,9 +534,28 @@ impl Study {
         self.spec.filters.iter().find(|s| s.label == label)
     }
 
-    /// The scene file of `scene`, resolved against the study's folder.
+    /// The scene file of `scene` ([`Study::resolve`]d).
     pub fn scene_path(&self, scene: &SceneSpec) -> PathBuf {
-        self.base_dir().join(&scene.path)
+        self.resolve(&scene.path)
+    }
+
+    /// A path of the study file: under the shared folder if it starts with
+    /// [`SHARED_PREFIX`], else against the study's folder (an absolute path
+    /// stays as it is).
+    pub fn resolve(&self, path: &Path) -> PathBuf {
+        resolve_in(&self.base_dir(), &nyquist_scene::shared_folder(), path)
+    }
+}
+
+/// The first component of a study path that stands for the shared folder.
+pub const SHARED_PREFIX: &str = "$NYQUIST_SHARED";
+
+/// [`Study::resolve`] with the study's folder `base` and the shared folder
+/// `shared` given.
+pub fn resolve_in(base: &Path, shared: &Path, path: &Path) -> PathBuf {
+    match path.strip_prefix(SHARED_PREFIX) {
+        Ok(rest) => shared.join(rest),
+        Err(_) => base.join(path),
     }
 }
 

@@ -33,11 +33,10 @@ impl Study {
         };
         let cap_light = |n: u32| q.max_light_samples.map_or(n, |m| n.min(m));
         let (mut res, mut rspp, mut rlight) = (Vec::new(), Vec::new(), Vec::new());
-        let base = self.base_dir();
         for scene in &mut spec.scenes {
             // A scene that keeps its file's film is scaled from that film.
             let native = || {
-                crate::backend::film_resolution(&base.join(&scene.path), scene.pbrt_version).ok()
+                crate::backend::film_resolution(&self.resolve(&scene.path), scene.pbrt_version).ok()
             };
             if let Some(r) = scene.resolution.or_else(native) {
                 let s = scale(r);

@@ -306,3 +306,63 @@ fn a_sample_count_in_sampler_params_is_refused() {
         );
     }
 }
+
+/// Paths that start with `$NYQUIST_SHARED` resolve under the shared folder
+/// (scene files and external references alike); other relative paths
+/// against the study file's folder, absolute ones as they are.
+#[test]
+fn shared_prefix_resolves_under_the_shared_folder() {
+    use nyquist_study::spec::{SHARED_PREFIX, resolve_in};
+    let (base, shared) = (Path::new("studies"), Path::new("/data/shared"));
+    assert_eq!(
+        resolve_in(base, shared, Path::new("$NYQUIST_SHARED/scenes/a/b.pbrt")),
+        Path::new("/data/shared/scenes/a/b.pbrt")
+    );
+    assert_eq!(
+        resolve_in(base, shared, Path::new("../scenes/b.pbrt")),
+        Path::new("studies/../scenes/b.pbrt")
+    );
+    assert_eq!(
+        resolve_in(base, shared, Path::new("/abs/b.pbrt")),
+        Path::new("/abs/b.pbrt")
+    );
+    // Only a whole first component counts.
+    assert_eq!(
+        resolve_in(base, shared, Path::new("$NYQUIST_SHAREDX/b.pbrt")),
+        Path::new("studies/$NYQUIST_SHAREDX/b.pbrt")
+    );
+    let text = BASE.replace(
+        "path = \"board.pbrt\"",
+        &format!(
+            "path = \"{SHARED_PREFIX}/scenes/board.pbrt\"\nexternal_reference = {{ path = \"{SHARED_PREFIX}/references/board.exr\", label = \"x\" }}"
+        ),
+    );
+    let study = Study::from_toml(Path::new("studies/t.toml"), &text).unwrap();
+    let scene = study.scene("board").unwrap();
+    let shared = nyquist_scene::shared_folder();
+    assert_eq!(study.scene_path(scene), shared.join("scenes/board.pbrt"));
+    let ext = scene.external_reference.as_ref().unwrap();
+    assert_eq!(
+        study.resolve(&ext.path),
+        shared.join("references/board.exr")
+    );
+}
+
+/// The shipped studies name the shared scenes through the prefix, so that
+/// `NYQUIST_SHARED` moves them with the tests' scenes.
+#[test]
+fn shipped_studies_find_their_scenes_in_the_shared_folder() {
+    for name in ["seed.toml", "samplers.toml", "pbrt-v4.toml"] {
+        let study = Study::load(&common::studies_dir().join(name)).unwrap();
+        for scene in &study.spec.scenes {
+            let p = study.scene_path(scene);
+            assert!(
+                p.starts_with(nyquist_scene::shared_folder()) || !scene.path.starts_with(".."),
+                "{name}: {} resolves to {}",
+                scene.path.display(),
+                p.display()
+            );
+            assert!(p.is_file(), "{name}: {} not found", p.display());
+        }
+    }
+}
