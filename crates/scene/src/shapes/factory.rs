@@ -350,7 +350,7 @@ pub fn create_shape(
             let positions = ps
                 .vec3s("P")?
                 .ok_or_else(|| ps.error_at("P", "loopsubdiv needs \"point P\""))?;
-            let indices = read_indices(ps, positions.len())?
+            let indices = read_indices(ps, positions.len(), 3)?
                 .ok_or_else(|| ps.error_at("indices", "loopsubdiv needs \"integer indices\""))?;
             ps.check_all_used("Shape \"loopsubdiv\"", &info("loopsubdiv").param_names())?;
             let data = mesh::loop_subdiv::subdivide(&positions, &indices, levels as u32)
@@ -405,7 +405,7 @@ pub fn loop_subdivision_of(
         "loopsubdiv" => {
             let (own, _) = loop_levels(ps)?;
             let positions = ps.vec3s("P")?.unwrap_or_default();
-            let indices = read_indices(ps, positions.len())?.unwrap_or_default();
+            let indices = read_indices(ps, positions.len(), 3)?.unwrap_or_default();
             let data = MeshData {
                 positions,
                 indices,
@@ -488,15 +488,23 @@ fn alpha_warnings(ps: &ParamSet, at: &str, warnings: &mut Vec<String>) {
     }
 }
 
-/// `integer indices`, checked against the vertex count.
-fn read_indices(ps: &ParamSet, vertex_count: usize) -> Result<Option<Vec<u32>>, ParamError> {
+/// `integer indices`, `per_face` a face (3 for triangles, 4 for bilinear
+/// patches), checked against the vertex count.
+fn read_indices(
+    ps: &ParamSet,
+    vertex_count: usize,
+    per_face: usize,
+) -> Result<Option<Vec<u32>>, ParamError> {
     let Some(idx) = ps.ints("indices")? else {
         return Ok(None);
     };
-    if idx.len() % 3 != 0 {
+    if idx.len() % per_face != 0 {
         return Err(ps.error_at(
             "indices",
-            format!("\"indices\" has {} values, not a multiple of 3", idx.len()),
+            format!(
+                "\"indices\" has {} values, not a multiple of {per_face}",
+                idx.len()
+            ),
         ));
     }
     let mut out = Vec::with_capacity(idx.len());
@@ -510,6 +518,24 @@ fn read_indices(ps: &ParamSet, vertex_count: usize) -> Result<Option<Vec<u32>>, 
         out.push(v as u32);
     }
     Ok(Some(out))
+}
+
+/// A per-vertex `Vec3` parameter (`N`, `S`), checked against the vertex count.
+fn read_per_vertex(
+    ps: &ParamSet,
+    name: &str,
+    vertex_count: usize,
+) -> Result<Option<Vec<Vec3>>, ParamError> {
+    match ps.vec3s(name)? {
+        Some(v) if v.len() != vertex_count => Err(ps.error_at(
+            name,
+            format!(
+                "\"{name}\" has {} values for {vertex_count} points in \"P\"",
+                v.len()
+            ),
+        )),
+        v => Ok(v),
+    }
 }
 
 /// Per-vertex (u, v) from `uv` or `st`, given as `float` pairs (pbrt-v1–v3)
@@ -553,22 +579,13 @@ fn read_trianglemesh(ps: &ParamSet) -> Result<MeshData, ParamError> {
         .vec3s("P")?
         .ok_or_else(|| ps.error_at("P", "trianglemesh needs \"point P\""))?;
     let n = positions.len();
-    let indices = match read_indices(ps, n)? {
+    let indices = match read_indices(ps, n, 3)? {
         Some(i) => i,
         None if n == 3 => vec![0, 1, 2],
         None => return Err(ps.error_at("indices", "trianglemesh needs \"integer indices\"")),
     };
-    let per_vertex = |name: &str| -> Result<Option<Vec<Vec3>>, ParamError> {
-        match ps.vec3s(name)? {
-            Some(v) if v.len() != n => Err(ps.error_at(
-                name,
-                format!("\"{name}\" has {} values for {n} points in \"P\"", v.len()),
-            )),
-            v => Ok(v),
-        }
-    };
-    let normals = per_vertex("N")?;
-    let tangents = per_vertex("S")?;
+    let normals = read_per_vertex(ps, "N", n)?;
+    let tangents = read_per_vertex(ps, "S", n)?;
     let uvs = read_uvs(ps, n)?;
     Ok(MeshData {
         positions,
@@ -592,40 +609,14 @@ fn read_bilinearmesh(ps: &ParamSet) -> Result<MeshData, ParamError> {
         .vec3s("P")?
         .ok_or_else(|| ps.error_at("P", "bilinearmesh needs \"point3 P\""))?;
     let n = positions.len();
-    let indices: Vec<usize> = match ps.ints("indices")? {
-        Some(idx) => {
-            if idx.len() % 4 != 0 {
-                return Err(ps.error_at(
-                    "indices",
-                    format!("\"indices\" has {} values, not a multiple of 4", idx.len()),
-                ));
-            }
-            let mut out = Vec::with_capacity(idx.len());
-            for (i, &v) in idx.iter().enumerate() {
-                if v < 0 || v as usize >= n {
-                    return Err(ps.error_at(
-                        "indices",
-                        format!("index {v} (entry {i}) is out of range: \"P\" has {n} points"),
-                    ));
-                }
-                out.push(v as usize);
-            }
-            out
-        }
+    let indices: Vec<usize> = match read_indices(ps, n, 4)? {
+        Some(idx) => idx.into_iter().map(|v| v as usize).collect(),
         None if n == 4 => vec![0, 1, 2, 3],
         None => {
             return Err(ps.error_at("indices", "bilinearmesh needs \"integer indices\""));
         }
     };
-    let normals = match ps.vec3s("N")? {
-        Some(v) if v.len() != n => {
-            return Err(ps.error_at(
-                "N",
-                format!("\"N\" has {} values for {n} points in \"P\"", v.len()),
-            ));
-        }
-        v => v,
-    };
+    let normals = read_per_vertex(ps, "N", n)?;
     let uvs = read_uvs(ps, n)?;
     let mut out = MeshData {
         normals: normals.as_ref().map(|_| Vec::new()),
