@@ -140,15 +140,7 @@ impl Camera for PerspectiveCamera {
         }
         let rx = p.to_world(ox, dx.normalize(), time);
         let ry = p.to_world(oy, dy.normalize(), time);
-        Some((
-            ray,
-            RayDifferential {
-                rx_o: rx.o,
-                rx_d: rx.d,
-                ry_o: ry.o,
-                ry_d: ry.d,
-            },
-        ))
+        Some((ray, RayDifferential::between(&rx, &ry)))
     }
 
     #[inline]
@@ -188,15 +180,7 @@ impl Camera for OrthographicCamera {
         let ray = p.to_world(o, d, time);
         let rx = p.to_world(ox, dx, time);
         let ry = p.to_world(oy, dy, time);
-        Some((
-            ray,
-            RayDifferential {
-                rx_o: rx.o,
-                rx_d: rx.d,
-                ry_o: ry.o,
-                ry_d: ry.d,
-            },
-        ))
+        Some((ray, RayDifferential::between(&rx, &ry)))
     }
 
     #[inline]

@@ -51,6 +51,18 @@ pub struct RayDifferential {
 }
 
 impl RayDifferential {
+    /// The differentials of the rays one pixel to the right (`rx`) and one
+    /// pixel down (`ry`).
+    #[inline]
+    pub fn between(rx: &Ray, ry: &Ray) -> RayDifferential {
+        RayDifferential {
+            rx_o: rx.o,
+            rx_d: rx.d,
+            ry_o: ry.o,
+            ry_d: ry.d,
+        }
+    }
+
     /// Scales the offsets from the main ray `r` by `s` (pbrt's
     /// `ScaleDifferentials`, used with `1/sqrt(samples per pixel)`).
     pub fn scaled(&self, r: &Ray, s: f32) -> RayDifferential {
