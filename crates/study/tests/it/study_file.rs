@@ -314,23 +314,22 @@ fn a_sample_count_in_sampler_params_is_refused() {
 fn shared_prefix_resolves_under_the_shared_folder() {
     use nyquist_study::spec::{SHARED_PREFIX, resolve_in};
     let (base, shared) = (Path::new("studies"), Path::new("/data/shared"));
-    assert_eq!(
-        resolve_in(base, shared, Path::new("$NYQUIST_SHARED/scenes/a/b.pbrt")),
-        Path::new("/data/shared/scenes/a/b.pbrt")
-    );
-    assert_eq!(
-        resolve_in(base, shared, Path::new("../scenes/b.pbrt")),
-        Path::new("studies/../scenes/b.pbrt")
-    );
-    assert_eq!(
-        resolve_in(base, shared, Path::new("/abs/b.pbrt")),
-        Path::new("/abs/b.pbrt")
-    );
-    // Only a whole first component counts.
-    assert_eq!(
-        resolve_in(base, shared, Path::new("$NYQUIST_SHAREDX/b.pbrt")),
-        Path::new("studies/$NYQUIST_SHAREDX/b.pbrt")
-    );
+    for (path, want) in [
+        (
+            "$NYQUIST_SHARED/scenes/a/b.pbrt",
+            "/data/shared/scenes/a/b.pbrt",
+        ),
+        ("../scenes/b.pbrt", "studies/../scenes/b.pbrt"),
+        ("/abs/b.pbrt", "/abs/b.pbrt"),
+        // Only a whole first component counts.
+        ("$NYQUIST_SHAREDX/b.pbrt", "studies/$NYQUIST_SHAREDX/b.pbrt"),
+    ] {
+        assert_eq!(
+            resolve_in(base, shared, Path::new(path)),
+            Path::new(want),
+            "{path}"
+        );
+    }
     let text = BASE.replace(
         "path = \"board.pbrt\"",
         &format!(
