@@ -45,13 +45,8 @@ struct Pending {
 }
 
 impl Pending {
-    /// The 8-wide node `index`.
-    fn node(index: u32) -> Pending {
-        Pending {
-            slot: index << COUNT_BITS,
-            near: 0.0,
-        }
-    }
+    /// The root, node 0 ([`pack`]`(0, 0)`), where every query starts.
+    const ROOT: Pending = Pending { slot: 0, near: 0.0 };
 
     /// The node index, or the leaf's first group.
     #[inline(always)]
@@ -397,7 +392,7 @@ impl Bvh {
         }
         super::with_stack(&WIDE_STACK_SLOT, |stack| {
             let mut sp = 0usize;
-            let mut cur = Pending::node(0);
+            let mut cur = Pending::ROOT;
             loop {
                 if cur.count() == 0 {
                     let n = &self.wide[cur.child() as usize];
@@ -479,7 +474,7 @@ impl Bvh {
         let mut sp = 0usize;
         // The child being visited: the root, then the first entered
         // child of each node, without a trip through the stack.
-        let mut cur = Pending::node(0);
+        let mut cur = Pending::ROOT;
         loop {
             if cur.count() == 0 {
                 let n = &self.wide[cur.child() as usize];
@@ -542,7 +537,7 @@ impl Bvh {
         let r4 = TriRay4::new(TriRay::new(ray));
         let mut near = Nearest::new(ray, false);
         let mut stack: Vec<Pending> = Vec::with_capacity(WIDE_STACK);
-        stack.push(Pending::node(0));
+        stack.push(Pending::ROOT);
         let (mut nodes, mut leaves) = (0u32, 0u32);
         while let Some(p) = stack.pop() {
             if p.near > near.t_max {
