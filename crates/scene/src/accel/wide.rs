@@ -386,10 +386,19 @@ impl Bvh {
         let t_max = ray.t_max;
         // The root first: a ray that enters none of its children costs one
         // node test, without the stack.
-        let mut root = Some(wr.test(&self.wide[0], t_max).0);
-        if root == Some(0) {
+        let mask = wr.test(&self.wide[0], t_max).0;
+        if mask == 0 {
             return;
         }
+        // One leaf entered below the root (small scenes): no stack.
+        if mask & (mask - 1) == 0 {
+            let only = self.wide[0].pending(mask.trailing_zeros() as usize, 0.0);
+            if only.count() > 0 {
+                leaf(only.child() as usize, only.count() as usize);
+                return;
+            }
+        }
+        let mut root = Some(mask);
         super::with_stack(&WIDE_STACK_SLOT, |stack| {
             let mut sp = 0usize;
             let mut cur = Pending::ROOT;
@@ -444,16 +453,27 @@ impl Bvh {
         // The root first: a ray that enters none of its children (most rays
         // leaving a ground plane for the sky) costs one node test, without
         // the triangle test's set-up or the stack.
-        let root = Some(wr.test(&self.wide[0], near.t_max));
-        if root.is_some_and(|(mask, _)| mask == 0) {
+        let root = wr.test(&self.wide[0], near.t_max);
+        let mask = root.0;
+        if mask == 0 {
             return;
         }
         let r4 = TriRay4::new(TriRay::new(ray));
+        // One leaf entered below the root (small scenes): its test is the
+        // whole query, without the stack.
+        if mask & (mask - 1) == 0 {
+            let only = self.wide[0].pending(mask.trailing_zeros() as usize, 0.0);
+            if only.count() > 0 {
+                let (first, count) = (only.child() as usize, only.count() as usize);
+                self.leaf_nearest_wide(ray, &r4, first, count, near);
+                return;
+            }
+        }
         // Not through `with_stack`'s closure: the traversal inlines into the
         // query (as profile-guided builds chose), and the query's caller does
         // not reload through a pointer what a separate function wrote.
         let mut stack = super::take_stack(&WIDE_STACK_SLOT);
-        self.nearest_from(ray, &wr, &r4, octant, root, near, &mut stack);
+        self.nearest_from(ray, &wr, &r4, octant, Some(root), near, &mut stack);
         WIDE_STACK_SLOT.set(Some(stack));
     }
 

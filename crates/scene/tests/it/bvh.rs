@@ -199,6 +199,73 @@ fn random_scene_matches_brute_force() {
     assert!(bvh.bounds().min.cmple(b.min).all() && bvh.bounds().max.cmpge(b.max).all());
 }
 
+/// A scene as small as the shipped open scenes (a ground quad, a light
+/// quad, a sphere): the 8-wide root's children are all leaves, so a ray
+/// that enters one of them is answered by that leaf's test alone, without
+/// the traversal stack; nearest and any-hit queries still match brute force.
+#[test]
+fn small_scene_with_only_leaves_below_the_root_matches_brute_force() {
+    let quad = |y: f32, half: f32, up: bool| {
+        let mut positions = vec![
+            Vec3::new(-half, y, -half),
+            Vec3::new(half, y, -half),
+            Vec3::new(half, y, half),
+            Vec3::new(-half, y, half),
+        ];
+        if !up {
+            positions.reverse();
+        }
+        mesh(
+            MeshData {
+                positions,
+                indices: vec![0, 1, 2, 0, 2, 3],
+                ..Default::default()
+            },
+            Transform::IDENTITY,
+        )
+    };
+    let sphere: Arc<dyn Shape> = Arc::new(Sphere::new(
+        &Transform::translate(Vec3::new(0.0, 1.0, 0.0)),
+        false,
+        1.0,
+        -1.0,
+        1.0,
+        360.0,
+    ));
+    let shapes = vec![
+        quad(0.0, 10.0, true),
+        quad(4.0, 0.8, false),
+        BuiltShape::Single(sphere),
+    ];
+    let bvh = Bvh::build(&shapes);
+    let b = bvh.bounds();
+    let mut rays = rays_at(b, 2000, 31);
+    // Rays from points on the ground, up and towards the light (shadow-ray
+    // like), and from the sphere's top outwards.
+    let mut rng = Pcg::new(32);
+    for _ in 0..2000 {
+        let o = Vec3::new(rng.range(-9.0, 9.0), 1e-3, rng.range(-9.0, 9.0));
+        let target = rng.in_box(Vec3::new(-0.8, 4.0, -0.8), Vec3::new(0.8, 4.0, 0.8));
+        rays.push(Ray::new(o, (target - o).normalize()));
+        rays.push(Ray::new(Vec3::new(0.0, 2.001, 0.0), rng.dir()));
+    }
+    let mut one_leaf = 0;
+    for ray in &rays {
+        let (nodes, leaves) = bvh.nearest_work(ray, false);
+        assert!(
+            nodes <= 1,
+            "{nodes} nodes tested: the root is not the only inner node"
+        );
+        one_leaf += (leaves == 1) as usize;
+    }
+    assert!(
+        one_leaf > 500,
+        "only {one_leaf} rays enter exactly one leaf"
+    );
+    let hits = check_against_brute(&shapes, &rays);
+    assert!(hits > 2000, "only {hits} hits");
+}
+
 #[test]
 fn empty_and_degenerate_scenes() {
     let bvh = Bvh::build(&[]);
