@@ -1,7 +1,7 @@
 //! The independent ("random") sampler: every value uniform and independent,
 //! from a PCG32 stream seeded by (seed, pixel, sample index).
 
-use crate::rng::{Pcg32, hash_keys};
+use crate::rng::{Pcg32, hash_extend, hash_keys};
 use crate::sampler::{ArrayId, Sampler, dims};
 
 /// Bookkeeping shared by samplers for requested arrays: sizes, request
@@ -50,7 +50,8 @@ pub struct RandomSampler {
     spp: u32,
     seed: u64,
     arrays: ArrayRequests,
-    pixel: [i32; 2],
+    /// `hash_keys(seed, [x, y])` of the current pixel.
+    pixel_key: u64,
     rng: Pcg32,
     dimension: u32,
     values_1d: Vec<Vec<f32>>,
@@ -64,7 +65,7 @@ impl RandomSampler {
             spp,
             seed,
             arrays: ArrayRequests::default(),
-            pixel: [0, 0],
+            pixel_key: hash_keys(seed, &[0, 0]),
             rng: Pcg32::new(seed, 0),
             dimension: 0,
             values_1d: Vec::new(),
@@ -105,18 +106,12 @@ impl Sampler for RandomSampler {
     }
 
     fn start_pixel(&mut self, pixel: [i32; 2]) {
-        self.pixel = pixel;
+        self.pixel_key = hash_keys(self.seed, &[pixel[0] as u32 as u64, pixel[1] as u32 as u64]);
     }
 
     fn start_sample(&mut self, index: u32) {
-        let key = hash_keys(
-            self.seed,
-            &[
-                self.pixel[0] as u32 as u64,
-                self.pixel[1] as u32 as u64,
-                index as u64,
-            ],
-        );
+        // hash_keys(seed, [x, y, index]), the pixel's part hashed once.
+        let key = hash_extend(self.pixel_key, index as u64);
         self.rng = Pcg32::new(key, 0);
         self.dimension = 0;
         for v in self.values_1d.iter_mut().flatten() {

@@ -76,11 +76,18 @@ pub fn mix64(mut z: u64) -> u64 {
 /// A 64-bit hash of a seed and any number of integer keys (pixel x, y, …).
 #[inline]
 pub fn hash_keys(seed: u64, keys: &[u64]) -> u64 {
-    let mut h = mix64(seed ^ 0x9e37_79b9_7f4a_7c15);
-    for &k in keys {
-        h = mix64(h ^ k.wrapping_mul(0x9e37_79b9_7f4a_7c15));
-    }
-    h
+    keys.iter()
+        .fold(mix64(seed ^ 0x9e37_79b9_7f4a_7c15), |h, &k| {
+            hash_extend(h, k)
+        })
+}
+
+/// The hash of the keys of `h` (a [`hash_keys`] value) followed by `key`:
+/// `hash_extend(hash_keys(s, &[a, b]), c) == hash_keys(s, &[a, b, c])`, so
+/// that a caller can hash a shared prefix (a pixel) once.
+#[inline]
+pub fn hash_extend(h: u64, key: u64) -> u64 {
+    mix64(h ^ key.wrapping_mul(0x9e37_79b9_7f4a_7c15))
 }
 
 /// The largest `f32` below 1.0; values are clamped to it so that [0, 1) holds.
@@ -98,6 +105,23 @@ mod tests {
         assert_eq!(r.next_u32(), 0xa15c02b7);
         assert_eq!(r.next_u32(), 0x7b47f409);
         assert_eq!(r.next_u32(), 0xba1d3330);
+    }
+
+    #[test]
+    fn extending_a_hash_is_hashing_the_longer_key_list() {
+        let mut rng = Pcg32::new(5, 0);
+        for n in 0..6 {
+            let seed = (rng.next_u32() as u64) << 32 | rng.next_u32() as u64;
+            let keys: Vec<u64> = (0..n).map(|_| rng.next_u32() as u64 * 977).collect();
+            let extended = keys
+                .iter()
+                .fold(hash_keys(seed, &[]), |h, &k| hash_extend(h, k));
+            assert_eq!(extended, hash_keys(seed, &keys));
+        }
+        // The value itself (SplitMix64 over the seed, then each key): fixed.
+        // (Computed independently from the definitions of SplitMix64 and
+        // the key chain.)
+        assert_eq!(hash_keys(0, &[1, 2, 3]), 0x3e4e_44b4_a926_063c);
     }
 
     #[test]
