@@ -37,6 +37,9 @@ pub trait Camera: Send + Sync {
 #[derive(Clone, Debug)]
 struct Projection {
     camera_to_world: Transform,
+    /// The camera-space origin in world space (`camera_to_world.point` of
+    /// zero, kept: every pinhole perspective ray starts there).
+    eye: Vec3,
     /// Screen window (x0, x1, y0, y1).
     window: [f32; 4],
     resolution: [f32; 2],
@@ -93,7 +96,13 @@ impl Projection {
 
     fn to_world(&self, o: Vec3, d: Vec3, time: f32) -> Ray {
         Ray {
-            o: self.camera_to_world.point(o),
+            // The pinhole's origin (+0 exactly, not -0): bit for bit what
+            // the transform gives.
+            o: if o.to_array().map(f32::to_bits) == [0; 3] {
+                self.eye
+            } else {
+                self.camera_to_world.point(o)
+            },
             d: self.camera_to_world.vector(d).normalize(),
             t_max: f32::INFINITY,
             time,
@@ -321,6 +330,7 @@ fn read_projection(
     YON.read(ps)?;
     Ok(Projection {
         camera_to_world: desc.camera_to_world,
+        eye: desc.camera_to_world.point(Vec3::ZERO),
         window,
         resolution: res,
         lens_radius,
