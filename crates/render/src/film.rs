@@ -540,6 +540,8 @@ pub struct FilmTile<'f> {
     filter: &'f dyn Filter,
     /// The filter's radius, read once.
     radius: [f32; 2],
+    /// [`Filter::is_pixel_box`], read once.
+    pixel_box: bool,
     pixels: Vec<FilmPixel>,
     wx: Vec<f32>,
     wy: Vec<f32>,
@@ -552,6 +554,7 @@ impl<'f> FilmTile<'f> {
             bounds,
             filter,
             radius: r,
+            pixel_box: filter.is_pixel_box(),
             pixels: vec![FilmPixel::default(); bounds.area()],
             wx: Vec::with_capacity(2 * r[0].ceil() as usize + 2),
             wy: Vec::with_capacity(2 * r[1].ceil() as usize + 2),
@@ -560,6 +563,9 @@ impl<'f> FilmTile<'f> {
 
     /// Splats radiance `l` taken at continuous raster position `p`.
     pub fn add_sample(&mut self, p: [f32; 2], l: Rgb) {
+        if self.pixel_box && self.add_inside_pixel(p, l) {
+            return;
+        }
         let r = self.radius;
         let pd = [p[0] - 0.5, p[1] - 0.5];
         let x0 = ceil_i32(pd[0] - r[0]).max(self.bounds.min[0]);
@@ -607,6 +613,33 @@ impl<'f> FilmTile<'f> {
                 pixel.add(wgt, l);
             }
         }
+    }
+}
+
+impl FilmTile<'_> {
+    /// [`FilmTile::add_sample`] for a box filter of radius ½ and a sample
+    /// with 1 ≤ x, y < 2²² not on a pixel edge (else false, and nothing
+    /// done): then `x - ½` is exact, so the general splat's range is
+    /// `⌈x - 1⌉ = ⌊x⌋` to `⌊x⌋ + 1` (the same for y), one pixel, of weight
+    /// 1 (its centre is less than ½ away); it is added if the tile holds it.
+    #[inline]
+    fn add_inside_pixel(&mut self, p: [f32; 2], l: Rgb) -> bool {
+        const LIMIT: f32 = (1 << 22) as f32;
+        let [x, y] = p;
+        if !((1.0..LIMIT).contains(&x) && (1.0..LIMIT).contains(&y)) {
+            return false;
+        }
+        // Truncation is the floor for positive values.
+        let (px, py) = (x as i32, y as i32);
+        if px as f32 == x || py as f32 == y {
+            return false;
+        }
+        let b = &self.bounds;
+        if (b.min[0]..b.max[0]).contains(&px) && (b.min[1]..b.max[1]).contains(&py) {
+            let i = (py - b.min[1]) as usize * b.width() + (px - b.min[0]) as usize;
+            self.pixels[i].add(1.0, l);
+        }
+        true
     }
 }
 
@@ -858,14 +891,30 @@ mod tests {
             let (mut fast, mut slow) = (film.tile(bounds), film.tile(bounds));
             for k in 0..20_000 {
                 // Sample positions inside the tile's pixels, every fourth on
-                // a pixel edge (as a sampler's first sample often is).
+                // a pixel corner (as a sampler's first sample often is), some
+                // on a horizontal edge only.
                 let mut p = [8.0 + 16.0 * next(), 4.0 + 16.0 * next()];
                 if k % 4 == 0 {
                     p = [p[0].floor(), p[1].floor()];
                 } else if k % 4 == 1 {
                     p[0] = p[0].floor() + 0.5;
+                } else if k % 8 == 2 {
+                    p[1] = p[1].floor();
                 }
                 let l = Rgb::new(next(), 2.0 * next() - 0.5, 10.0 * next());
+                fast.add_sample(p, l);
+                splat_by_definition(&mut slow, p, l);
+            }
+            // Beside and far from the tile, near zero and at the limits of
+            // the pixel-box shortcut (`FilmTile::add_inside_pixel`).
+            for k in 0..4_000 {
+                let mut p = [-2.0 + 36.0 * next(), -2.0 + 26.0 * next()];
+                if k % 3 == 0 {
+                    p[k % 2] = [
+                        0.0, 1e-30, 0.3, 0.75, 1.0, 1.5, 4194303.5, 4194304.0, 5e6, -0.5,
+                    ][k / 3 % 10];
+                }
+                let l = Rgb::new(next(), next(), next());
                 fast.add_sample(p, l);
                 splat_by_definition(&mut slow, p, l);
             }

@@ -28,4 +28,7 @@ impl Filter for BoxFilter {
     fn eval_y(&self, y: f32) -> f32 {
         if y.abs() <= self.radius[1] { 1.0 } else { 0.0 }
     }
+    fn is_pixel_box(&self) -> bool {
+        self.radius == [0.5, 0.5]
+    }
 }

@@ -45,6 +45,13 @@ pub trait Filter: Send + Sync + std::fmt::Debug {
     fn eval_x(&self, x: f32) -> f32;
     /// The y factor at offset `y` from the pixel centre (0 outside the radius).
     fn eval_y(&self, y: f32) -> f32;
+    /// True if the filter is a box of radius ½ (radius `[0.5, 0.5]`, weight
+    /// 1 wherever |x| ≤ ½ and |y| ≤ ½): then the film puts a sample that
+    /// lies inside a pixel (not on its edge) into that pixel with weight 1,
+    /// without evaluating the filter — what the general splat computes.
+    fn is_pixel_box(&self) -> bool {
+        false
+    }
     /// The filter's value at offset `p` = `eval_x(p[0]) * eval_y(p[1])`.
     fn evaluate(&self, p: [f32; 2]) -> f32 {
         self.eval_x(p[0]) * self.eval_y(p[1])
