@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use glam::{Vec3, Vec4};
+use glam::{Vec3, Vec3A, Vec4};
 
 use super::{Shape, ShapeSample};
 use crate::fp::gamma;
@@ -162,7 +162,9 @@ impl TriangleMesh {
     #[inline]
     fn interpolated_normal(&self, v: [usize; 3], b: [f32; 3]) -> Option<Vec3> {
         let ns = self.normals.as_ref()?;
-        Some(ns[v[0]] * b[0] + ns[v[1]] * b[1] + ns[v[2]] * b[2])
+        // In SIMD lanes: the same operations per component as `Vec3`'s.
+        let n = v.map(|i| Vec3A::from(ns[i]));
+        Some((n[0] * b[0] + n[1] * b[1] + n[2] * b[2]).into())
     }
 
     /// The unit geometric normal `n` of the triangle with vertex indices `v`
@@ -220,14 +222,17 @@ impl TriangleMesh {
             self.positions[v[2]],
         ];
         let uv = self.vertex_uvs(v);
+        // In SIMD lanes (`Vec3A`): the same operations per component as
+        // `Vec3`'s, so the same bits.
+        let pa = p.map(Vec3A::from);
         // Partial derivatives from the uv parameterisation.
         let duv02 = [uv[0][0] - uv[2][0], uv[0][1] - uv[2][1]];
         let duv12 = [uv[1][0] - uv[2][0], uv[1][1] - uv[2][1]];
-        let dp02 = p[0] - p[2];
-        let dp12 = p[1] - p[2];
+        let dp02 = pa[0] - pa[2];
+        let dp12 = pa[1] - pa[2];
         let det = duv02[0] * duv12[1] - duv02[1] * duv12[0];
-        let mut dpdu = Vec3::ZERO;
-        let mut dpdv = Vec3::ZERO;
+        let mut dpdu = Vec3A::ZERO;
+        let mut dpdv = Vec3A::ZERO;
         let mut ok = det.abs() >= 1e-8;
         if ok {
             let inv = 1.0 / det;
@@ -235,15 +240,15 @@ impl TriangleMesh {
             dpdv = (dp12 * duv02[0] - dp02 * duv12[0]) * inv;
             ok = dpdu.cross(dpdv).length_squared() > 0.0 && dpdu.is_finite() && dpdv.is_finite();
         }
-        if !ok {
+        let (dpdu, dpdv) = if ok {
+            (Vec3::from(dpdu), Vec3::from(dpdv))
+        } else {
             let ng = (p[2] - p[0]).cross(p[1] - p[0]).normalize_or_zero();
-            let (a, c) = coordinate_system(if ng == Vec3::ZERO { Vec3::Z } else { ng });
-            dpdu = a;
-            dpdv = c;
-        }
-        let p_hit = p[0] * b[0] + p[1] * b[1] + p[2] * b[2];
-        let abs_sum = (p[0] * b[0]).abs() + (p[1] * b[1]).abs() + (p[2] * b[2]).abs();
-        let p_error = abs_sum * gamma(7);
+            coordinate_system(if ng == Vec3::ZERO { Vec3::Z } else { ng })
+        };
+        let p_hit = Vec3::from(pa[0] * b[0] + pa[1] * b[1] + pa[2] * b[2]);
+        let abs_sum = (pa[0] * b[0]).abs() + (pa[1] * b[1]).abs() + (pa[2] * b[2]).abs();
+        let p_error = Vec3::from(abs_sum * gamma(7));
         let uv_hit = [
             b[0] * uv[0][0] + b[1] * uv[1][0] + b[2] * uv[2][0],
             b[0] * uv[0][1] + b[1] * uv[1][1] + b[2] * uv[2][1],
@@ -385,7 +390,10 @@ fn geometric_normal(p: [Vec3; 3]) -> Vec3 {
 /// The triangle's edge cross product, normal to it (not normalised).
 #[inline(always)]
 fn geometric_cross(p: [Vec3; 3]) -> Vec3 {
-    (p[0] - p[2]).cross(p[1] - p[2])
+    // In SIMD lanes: the same products and differences per component as
+    // `Vec3::cross`.
+    let p = p.map(Vec3A::from);
+    (p[0] - p[2]).cross(p[1] - p[2]).into()
 }
 
 /// `normalize_or_zero` of three vectors with one SIMD square root (the
@@ -661,6 +669,56 @@ mod tests {
             for (g, v) in got.iter().zip(w) {
                 assert_eq!(bits(*g), bits(v.normalize_or_zero()), "{v:?}");
             }
+        }
+    }
+
+    /// The interaction's arithmetic in SIMD lanes (`Vec3A`) gives what the
+    /// same expressions on `Vec3` give, bit for bit: the edge cross product,
+    /// the interpolated normal, and the sums behind the hit point and its
+    /// error bound, over many magnitudes and with signed zeros, infinities
+    /// and NaN among the inputs.
+    #[test]
+    fn simd_lane_arithmetic_gives_vec3s_bits() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let specials = [0.0, -0.0, 1e-30, 3e38, f32::INFINITY, f32::NAN];
+        let bits = |v: Vec3| v.to_array().map(f32::to_bits);
+        for i in 0..20_000usize {
+            let scale = 10f32.powi((i % 80) as i32 - 40);
+            let mut p = [0; 3].map(|_| Vec3::new(next(), next(), next()) * scale);
+            if i % 50 == 0 {
+                p[i / 50 % 3][i / 150 % 3] = specials[i / 450 % specials.len()];
+            }
+            let b = [next().abs(), next().abs(), next().abs()];
+            let want = (p[0] - p[2]).cross(p[1] - p[2]);
+            assert_eq!(bits(geometric_cross(p)), bits(want), "{p:?}");
+            let data = MeshData {
+                positions: p.to_vec(),
+                normals: Some(p.to_vec()),
+                indices: vec![0, 1, 2],
+                ..Default::default()
+            };
+            let Ok(m) = TriangleMesh::new(data, &Transform::IDENTITY, false) else {
+                continue;
+            };
+            let want = m
+                .normals
+                .as_ref()
+                .map(|n| n[0] * b[0] + n[1] * b[1] + n[2] * b[2]);
+            assert_eq!(
+                m.interpolated_normal([0, 1, 2], b).map(bits),
+                want.map(bits)
+            );
+            let pa = p.map(Vec3A::from);
+            let sum = Vec3::from(pa[0] * b[0] + pa[1] * b[1] + pa[2] * b[2]);
+            assert_eq!(bits(sum), bits(p[0] * b[0] + p[1] * b[1] + p[2] * b[2]));
+            let abs = Vec3::from((pa[0] * b[0]).abs() + (pa[1] * b[1]).abs());
+            assert_eq!(bits(abs), bits((p[0] * b[0]).abs() + (p[1] * b[1]).abs()));
         }
     }
 
