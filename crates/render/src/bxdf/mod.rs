@@ -45,7 +45,7 @@ pub use trowbridge::{TrowbridgeReitz, roughness_to_alpha_v4};
 
 use std::f32::consts::{FRAC_1_PI, PI};
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 use nyquist_scene::Rgb;
 use nyquist_scene::warp::{concentric_sample_disk, coordinate_system};
 
@@ -284,10 +284,12 @@ pub const MAX_BXDFS: usize = 6;
 /// The BSDF at a surface point: a shading frame and its lobes.
 #[derive(Clone, Copy, Debug)]
 pub struct Bsdf {
-    ng: Vec3,
-    ns: Vec3,
-    ss: Vec3,
-    ts: Vec3,
+    // The frame in SIMD lanes (`Vec3A`): the same operations per component
+    // as `Vec3`'s, so the same bits.
+    ng: Vec3A,
+    ns: Vec3A,
+    ss: Vec3A,
+    ts: Vec3A,
     bxdfs: [Option<Bxdf>; MAX_BXDFS],
     /// Per lobe: its [`Bxdf::flags`], read once when it is added.
     lobe_flags: [u8; MAX_BXDFS],
@@ -301,11 +303,14 @@ impl Bsdf {
     /// `dpdu`, Gram–Schmidt) and geometric normal `ng`.
     #[inline]
     pub fn new(ng: Vec3, ns: Vec3, dpdu: Vec3) -> Self {
+        let (ns_v, ns, dpdu) = (ns, Vec3A::from(ns), Vec3A::from(dpdu));
         let t = dpdu - ns * ns.dot(dpdu);
-        let ss = t.try_normalize().unwrap_or_else(|| coordinate_system(ns).0);
+        let ss = t
+            .try_normalize()
+            .unwrap_or_else(|| coordinate_system(ns_v).0.into());
         let ts = ns.cross(ss);
         Bsdf {
-            ng,
+            ng: ng.into(),
             ns,
             ss,
             ts,
@@ -356,18 +361,19 @@ impl Bsdf {
     /// World to local.
     #[inline]
     pub fn to_local(&self, v: Vec3) -> Vec3 {
+        let v = Vec3A::from(v);
         Vec3::new(v.dot(self.ss), v.dot(self.ts), v.dot(self.ns))
     }
 
     /// Local to world.
     #[inline]
     pub fn to_world(&self, v: Vec3) -> Vec3 {
-        self.ss * v.x + self.ts * v.y + self.ns * v.z
+        (self.ss * v.x + self.ts * v.y + self.ns * v.z).into()
     }
 
     /// The shading normal.
     pub fn shading_normal(&self) -> Vec3 {
-        self.ns
+        self.ns.into()
     }
 
     /// Relative index of refraction (inside / outside) of the first
@@ -406,7 +412,7 @@ impl Bsdf {
         if wo.z == 0.0 {
             return Rgb::BLACK;
         }
-        let reflect = wi_w.dot(self.ng) * wo_w.dot(self.ng) > 0.0;
+        let reflect = Vec3A::from(wi_w).dot(self.ng) * Vec3A::from(wo_w).dot(self.ng) > 0.0;
         let mut sum = Rgb::BLACK;
         for (bf, b) in self.lobes() {
             if bf & f == bf && kind_fits(bf, reflect) {
@@ -532,7 +538,7 @@ impl Bsdf {
             return None;
         }
         let wi_w = self.to_world(wi);
-        let reflect = wi_w.dot(self.ng) * wo_w.dot(self.ng) > 0.0;
+        let reflect = Vec3A::from(wi_w).dot(self.ng) * Vec3A::from(wo_w).dot(self.ng) > 0.0;
         let mut sum = Rgb::BLACK;
         if kind_fits(bf, reflect) {
             sum += l.f(wo, wi);
@@ -585,7 +591,7 @@ impl Bsdf {
             out.pdf = s.pdf / n as f32;
         }
         if cf & flags::SPECULAR == 0 {
-            let reflect = wi_w.dot(self.ng) * wo_w.dot(self.ng) > 0.0;
+            let reflect = Vec3A::from(wi_w).dot(self.ng) * Vec3A::from(wo_w).dot(self.ng) > 0.0;
             let mut sum = Rgb::BLACK;
             for (bf, b) in self.lobes() {
                 if bf & f == bf && kind_fits(bf, reflect) {
