@@ -118,9 +118,8 @@ mod tests {
                 .fold(hash_keys(seed, &[]), |h, &k| hash_extend(h, k));
             assert_eq!(extended, hash_keys(seed, &keys));
         }
-        // The value itself (SplitMix64 over the seed, then each key): fixed.
-        // (Computed independently from the definitions of SplitMix64 and
-        // the key chain.)
+        // The value itself, computed independently (in Python) from the
+        // definitions of SplitMix64 and of the key chain.
         assert_eq!(hash_keys(0, &[1, 2, 3]), 0x3e4e_44b4_a926_063c);
     }
 

@@ -374,6 +374,19 @@ impl WideRay {
 }
 
 impl Bvh {
+    /// The leaf (first group, primitive count) if `mask`, the root's test,
+    /// enters exactly one child and that child is a leaf: then that leaf's
+    /// test is the whole query, without the traversal stack (small scenes,
+    /// whose root holds only leaves).
+    #[inline(always)]
+    fn lone_root_leaf(&self, mask: u32) -> Option<(usize, usize)> {
+        if mask & mask.wrapping_sub(1) != 0 {
+            return None;
+        }
+        let only = self.wide[0].pending(mask.trailing_zeros() as usize, 0.0);
+        (only.count() > 0).then(|| (only.child() as usize, only.count() as usize))
+    }
+
     /// Traversal of the 8-wide tree for any-hit queries (children in no
     /// particular order); `leaf(start, count)` tests a primitive range,
     /// returning true to stop.
@@ -390,13 +403,9 @@ impl Bvh {
         if mask == 0 {
             return;
         }
-        // One leaf entered below the root (small scenes): no stack.
-        if mask & (mask - 1) == 0 {
-            let only = self.wide[0].pending(mask.trailing_zeros() as usize, 0.0);
-            if only.count() > 0 {
-                leaf(only.child() as usize, only.count() as usize);
-                return;
-            }
+        if let Some((first, count)) = self.lone_root_leaf(mask) {
+            leaf(first, count);
+            return;
         }
         let mut root = Some(mask);
         super::with_stack(&WIDE_STACK_SLOT, |stack| {
@@ -459,15 +468,9 @@ impl Bvh {
             return;
         }
         let r4 = TriRay4::new(TriRay::new(ray));
-        // One leaf entered below the root (small scenes): its test is the
-        // whole query, without the stack.
-        if mask & (mask - 1) == 0 {
-            let only = self.wide[0].pending(mask.trailing_zeros() as usize, 0.0);
-            if only.count() > 0 {
-                let (first, count) = (only.child() as usize, only.count() as usize);
-                self.leaf_nearest_wide(ray, &r4, first, count, near);
-                return;
-            }
+        if let Some((first, count)) = self.lone_root_leaf(mask) {
+            self.leaf_nearest_wide(ray, &r4, first, count, near);
+            return;
         }
         // Not through `with_stack`'s closure: the traversal inlines into the
         // query (as profile-guided builds chose), and the query's caller does
