@@ -246,9 +246,8 @@ impl TriangleMesh {
             let ng = (p[2] - p[0]).cross(p[1] - p[0]).normalize_or_zero();
             coordinate_system(if ng == Vec3::ZERO { Vec3::Z } else { ng })
         };
-        let p_hit = Vec3::from(pa[0] * b[0] + pa[1] * b[1] + pa[2] * b[2]);
-        let abs_sum = (pa[0] * b[0]).abs() + (pa[1] * b[1]).abs() + (pa[2] * b[2]).abs();
-        let p_error = Vec3::from(abs_sum * gamma(7));
+        let (p_hit, abs_sum) = barycentric_point(p, b);
+        let p_error = abs_sum * gamma(7);
         let uv_hit = [
             b[0] * uv[0][0] + b[1] * uv[1][0] + b[2] * uv[2][0],
             b[0] * uv[0][1] + b[1] * uv[1][1] + b[2] * uv[2][1],
@@ -365,8 +364,7 @@ impl TriangleMesh {
         let p = t.p;
         let [b0, b1] = uniform_sample_triangle(u);
         let b = [b0, b1, (1.0 - b0 - b1).max(0.0)];
-        let pt = p[0] * b[0] + p[1] * b[1] + p[2] * b[2];
-        let abs_sum = (p[0] * b[0]).abs() + (p[1] * b[1]).abs() + (p[2] * b[2]).abs();
+        let (pt, abs_sum) = barycentric_point(p, b);
         let n = match t.oriented {
             Some(n) => n,
             None => self.orient(t.n, t.v, b).0,
@@ -378,6 +376,18 @@ impl TriangleMesh {
             pdf: 1.0 / t.area,
         }
     }
+}
+
+/// The point of barycentrics `b` on the triangle `p`, Σ bᵢ pᵢ, and the sum
+/// of the terms' magnitudes Σ |bᵢ pᵢ| that bounds its rounding error, in
+/// SIMD lanes (the same operations per component as on `Vec3`).
+#[inline(always)]
+fn barycentric_point(p: [Vec3; 3], b: [f32; 3]) -> (Vec3, Vec3) {
+    let t = [0, 1, 2].map(|i| Vec3A::from(p[i]) * b[i]);
+    (
+        (t[0] + t[1] + t[2]).into(),
+        (t[0].abs() + t[1].abs() + t[2].abs()).into(),
+    )
 }
 
 /// The unit geometric normal of a triangle (zero if degenerate), before
@@ -611,7 +621,7 @@ impl Shape for Triangle {
         let Some((_, b)) = intersect_triangle(&TriRay::new(&ray), ray.t_max, v) else {
             return 0.0;
         };
-        let q = v[0] * b[0] + v[1] * b[1] + v[2] * b[2];
+        let q = barycentric_point(*v, b).0;
         super::area_to_solid_angle(1.0 / self.prepared.area, p, q, self.prepared.n).unwrap_or(0.0)
     }
 }
@@ -674,8 +684,8 @@ mod tests {
 
     /// The interaction's arithmetic in SIMD lanes (`Vec3A`) gives what the
     /// same expressions on `Vec3` give, bit for bit: the edge cross product,
-    /// the interpolated normal, and the sums behind the hit point and its
-    /// error bound, over many magnitudes and with signed zeros, infinities
+    /// the interpolated normal, and the barycentric point with its error
+    /// sum (hit points and light samples), over many magnitudes and with signed zeros, infinities
     /// and NaN among the inputs.
     #[test]
     fn simd_lane_arithmetic_gives_vec3s_bits() {
@@ -714,11 +724,10 @@ mod tests {
                 m.interpolated_normal([0, 1, 2], b).map(bits),
                 want.map(bits)
             );
-            let pa = p.map(Vec3A::from);
-            let sum = Vec3::from(pa[0] * b[0] + pa[1] * b[1] + pa[2] * b[2]);
+            let (sum, abs) = barycentric_point(p, b);
             assert_eq!(bits(sum), bits(p[0] * b[0] + p[1] * b[1] + p[2] * b[2]));
-            let abs = Vec3::from((pa[0] * b[0]).abs() + (pa[1] * b[1]).abs());
-            assert_eq!(bits(abs), bits((p[0] * b[0]).abs() + (p[1] * b[1]).abs()));
+            let want = (p[0] * b[0]).abs() + (p[1] * b[1]).abs() + (p[2] * b[2]).abs();
+            assert_eq!(bits(abs), bits(want));
         }
     }
 
