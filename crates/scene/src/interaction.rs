@@ -1,6 +1,6 @@
 //! The record of a ray hitting a surface, and robust spawning of rays from it.
 
-use glam::Vec3;
+use glam::{Vec3, Vec3A};
 
 use crate::geometry::Ray;
 
@@ -89,12 +89,15 @@ pub fn next_float_down(v: f32) -> f32 {
 /// box projected on the normal, then round away from the surface).
 #[inline(always)]
 pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
-    let d = n.abs().dot(p_error);
+    // In SIMD lanes (`Vec3A`): the same operations per component as
+    // `Vec3`'s, so the same bits.
+    let n = Vec3A::from(n);
+    let d = n.abs().dot(p_error.into());
     let mut offset = n * d;
-    if w.dot(n) < 0.0 {
+    if Vec3A::from(w).dot(n) < 0.0 {
         offset = -offset;
     }
-    let po = p + offset;
+    let po = Vec3A::from(p) + offset;
     Vec3::new(
         step_away(po.x, offset.x),
         step_away(po.y, offset.y),
