@@ -648,17 +648,26 @@ mod tests {
         }
     }
 
-    #[test]
-    fn three_normalisations_at_once_give_glams_bits() {
-        // Random directions over many magnitudes, and the edge cases: zero,
-        // underflowing and overflowing squares, infinities and NaN.
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
+    /// Uniform values in [-1, 1) from a xorshift64 stream started at `state`.
+    fn signed_uniforms(mut state: u64) -> impl FnMut() -> f32 {
+        move || {
             state ^= state << 13;
             state ^= state >> 7;
             state ^= state << 17;
             (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
-        };
+        }
+    }
+
+    /// A vector's bits, for comparisons that tell -0 from 0 and NaN from NaN.
+    fn bits(v: Vec3) -> [u32; 3] {
+        v.to_array().map(f32::to_bits)
+    }
+
+    #[test]
+    fn three_normalisations_at_once_give_glams_bits() {
+        // Random directions over many magnitudes, and the edge cases: zero,
+        // underflowing and overflowing squares, infinities and NaN.
+        let mut next = signed_uniforms(0x2545_f491_4f6c_dd1d);
         let mut cases: Vec<Vec3> = (0..30_000)
             .map(|i| {
                 let scale = 10f32.powi(i % 90 - 45);
@@ -673,7 +682,6 @@ mod tests {
             Vec3::new(f32::NAN, 1.0, 0.0),
             Vec3::new(-0.0, 0.0, -1.0),
         ]);
-        let bits = |v: Vec3| v.to_array().map(f32::to_bits);
         for w in cases.chunks_exact(3) {
             let got = normalize3_or_zero([w[0], w[1], w[2]]);
             for (g, v) in got.iter().zip(w) {
@@ -685,19 +693,12 @@ mod tests {
     /// The interaction's arithmetic in SIMD lanes (`Vec3A`) gives what the
     /// same expressions on `Vec3` give, bit for bit: the edge cross product,
     /// the interpolated normal, and the barycentric point with its error
-    /// sum (hit points and light samples), over many magnitudes and with signed zeros, infinities
-    /// and NaN among the inputs.
+    /// sum (hit points and light samples), over many magnitudes and with
+    /// signed zeros, infinities and NaN among the inputs.
     #[test]
     fn simd_lane_arithmetic_gives_vec3s_bits() {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
-        };
+        let mut next = signed_uniforms(0x9e37_79b9_7f4a_7c15);
         let specials = [0.0, -0.0, 1e-30, 3e38, f32::INFINITY, f32::NAN];
-        let bits = |v: Vec3| v.to_array().map(f32::to_bits);
         for i in 0..20_000usize {
             let scale = 10f32.powi((i % 80) as i32 - 40);
             let mut p = [0; 3].map(|_| Vec3::new(next(), next(), next()) * scale);
