@@ -8,8 +8,8 @@ use nyquist_scene::Shape as _;
 use nyquist_scene::scene_desc::{CameraDesc, NamedDesc, ShapeDesc};
 use nyquist_scene::shapes::Triangle;
 use nyquist_scene::{
-    Bounds3, BuiltShape, Bvh, Ray, RayDifferential, Rgb, SceneDescription, SurfaceInteraction,
-    create_camera, create_shape,
+    Bounds3, BuiltShape, Bvh, HitDetail, Ray, RayDifferential, Rgb, SceneDescription,
+    SurfaceInteraction, create_camera, create_shape,
 };
 
 use crate::bxdf::Bsdf;
@@ -48,8 +48,11 @@ pub struct Scene {
     materials: Vec<Arc<dyn Material>>,
     /// Per material: [`Material::uses_differentials`].
     material_differentials: Vec<bool>,
-    /// True if some material uses [`Material::uses_normal_derivatives`].
-    normal_derivatives: bool,
+    /// What the materials read of a hit: its normal derivatives if some
+    /// material uses [`Material::uses_normal_derivatives`], the quadrics'
+    /// (u, v) if some material has a texture ([`Material::uses_differentials`]:
+    /// only texture lookups read them).
+    hit_detail: HitDetail,
     /// All lights: `LightSource`s first, then one per area-light shape part.
     pub lights: Vec<Arc<dyn Light>>,
     /// Indices into `lights` of infinite lights.
@@ -267,7 +270,10 @@ impl Scene {
             bvh,
             shape_material,
             material_differentials: materials.iter().map(|m| m.uses_differentials()).collect(),
-            normal_derivatives: materials.iter().any(|m| m.uses_normal_derivatives()),
+            hit_detail: HitDetail {
+                normal_derivatives: materials.iter().any(|m| m.uses_normal_derivatives()),
+                uv: materials.iter().any(|m| m.uses_differentials()),
+            },
             materials,
             lights,
             infinite_lights,
@@ -338,8 +344,9 @@ impl Scene {
     /// Nearest hit.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        // Meshes' normal derivatives only where bump mapping reads them.
-        self.bvh.intersect_with(ray, self.normal_derivatives)
+        // Normal derivatives only where bump mapping reads them, the
+        // quadrics' (u, v) only where textures do.
+        self.bvh.intersect_with(ray, self.hit_detail)
     }
 
     /// Any hit.

@@ -71,6 +71,32 @@ impl Default for SurfaceInteraction {
     }
 }
 
+/// Which optional parts of a hit's [`SurfaceInteraction`] a nearest-hit
+/// query computes (what the scene's materials read); the others are left
+/// zero. Every other field is the same either way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct HitDetail {
+    /// The normal's derivatives `dndu`, `dndv` (only bump mapping reads them).
+    pub normal_derivatives: bool,
+    /// The quadrics' surface parameters `uv` (only texture lookups read
+    /// them; their angles cost an `atan2` and an `acos`). Meshes' `uv` are
+    /// always computed: they cost a few multiplies.
+    pub uv: bool,
+}
+
+impl HitDetail {
+    /// Everything.
+    pub const ALL: HitDetail = HitDetail {
+        normal_derivatives: true,
+        uv: true,
+    };
+    /// Nothing optional (a query that reads only the hit's distance).
+    pub const NONE: HitDetail = HitDetail {
+        normal_derivatives: false,
+        uv: false,
+    };
+}
+
 /// The next `f32` towards +∞ (−0 and +0 go to the smallest positive value).
 #[inline]
 pub fn next_float_up(v: f32) -> f32 {
@@ -98,10 +124,36 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
         offset = -offset;
     }
     let po = Vec3A::from(p) + offset;
-    Vec3::new(
-        step_away(po.x, offset.x),
-        step_away(po.y, offset.y),
-        step_away(po.z, offset.z),
+    step_away_lanes(po, offset).into()
+}
+
+/// [`step_away`] of each lane of `v` by the same lane of `o`: the same
+/// rule on each lane's bits, written branch-free over four lanes so that
+/// the compiler can keep them in one SIMD register (x86-64's SSE2 integer
+/// lanes).
+#[inline(always)]
+fn step_away_lanes(v: Vec3A, o: Vec3A) -> Vec3A {
+    let (v, o) = (v.extend(0.0).to_array(), o.extend(0.0).to_array());
+    let mut out = [0u32; 4];
+    for l in 0..4 {
+        let bits = v[l].to_bits();
+        // All ones where true, as a SIMD comparison gives.
+        let mask = |c: bool| 0u32.wrapping_sub(c as u32);
+        let up = mask(o[l] > 0.0);
+        let offset = up | mask(o[l] < 0.0);
+        let outward = !(mask(v[l] > 0.0) ^ up);
+        let infinite = mask(bits & 0x7fff_ffff == 0x7f80_0000);
+        // +1 outward (0 for an infinity), −1 (all ones) inward.
+        let step = (outward & !infinite & 1) | !outward;
+        let zero = mask(v[l] == 0.0);
+        let from_zero = (up & 1) | (!up & 0x8000_0001);
+        let moved = (zero & from_zero) | (!zero & bits.wrapping_add(step));
+        out[l] = (offset & moved) | (!offset & bits);
+    }
+    Vec3A::new(
+        f32::from_bits(out[0]),
+        f32::from_bits(out[1]),
+        f32::from_bits(out[2]),
     )
 }
 
@@ -236,6 +288,54 @@ mod tests {
                 assert_eq!(step_away(v, o).to_bits(), want.to_bits(), "{v:e} by {o}");
                 assert_eq!(next_float_up(v).to_bits(), reference_up(v).to_bits());
                 assert_eq!(next_float_down(v).to_bits(), reference_down(v).to_bits());
+            }
+        }
+    }
+
+    #[test]
+    fn lane_steps_are_the_scalar_steps() {
+        let mut vs = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f32::from_bits(1),
+            f32::from_bits(0x8000_0001),
+            f32::MAX,
+            f32::MIN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            f32::NAN,
+            -f32::NAN,
+        ];
+        let mut u = 0x2545_f491u32;
+        for _ in 0..30_000 {
+            u ^= u << 13;
+            u ^= u >> 17;
+            u ^= u << 5;
+            vs.push(f32::from_bits(u));
+        }
+        let offsets = [
+            1e-7f32,
+            -1e-7,
+            0.0,
+            -0.0,
+            f32::NAN,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+        ];
+        for (i, w) in vs.windows(3).enumerate() {
+            let v = Vec3A::new(w[0], w[1], w[2]);
+            let o = Vec3A::new(offsets[i % 7], offsets[(i / 7) % 7], offsets[(i / 49) % 7]);
+            let got = step_away_lanes(v, o);
+            for a in 0..3 {
+                assert_eq!(
+                    got[a].to_bits(),
+                    step_away(v[a], o[a]).to_bits(),
+                    "{:e} by {}",
+                    v[a],
+                    o[a]
+                );
             }
         }
     }

@@ -29,7 +29,7 @@ pub use nyquist_sampling::suggest;
 pub use accel::{Bvh, MAX_PRIMITIVES, PrimitiveHit};
 pub use camera::{Camera, SceneCamera, create_camera};
 pub use geometry::{Bounds3, Ray, RayDifferential, Transform};
-pub use interaction::SurfaceInteraction;
+pub use interaction::{HitDetail, SurfaceInteraction};
 pub use params::{ParamError, ParamSet, SourceLoc};
 pub use scene_desc::SceneDescription;
 pub use shapes::{BuiltShape, Shape, ShapeSample, TriangleMesh, create_shape};

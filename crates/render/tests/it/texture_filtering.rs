@@ -137,3 +137,55 @@ fn far_checks_filter_to_their_average_with_ewa_and_trilinear() {
         "ewa {ewa:?} vs trilinear {tri:?}"
     );
 }
+
+/// A scene's hits carry the quadrics' (u, v) when some material has a
+/// texture (texture lookups read them): the sphere's own (u, v), bit for
+/// bit. When every material is constant nothing reads them, and the hits
+/// leave them zero (the sphere's angles cost an `atan2` and an `acos`).
+#[test]
+fn scene_hits_carry_uv_where_a_texture_reads_them() {
+    use nyquist_render::nyquist_scene::{BuiltShape, Ray};
+    for textured in [false, true] {
+        let mut b = SceneBuilder::new();
+        b.film(8, 8)
+            .look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y)
+            .perspective(40.0);
+        let kd = if textured {
+            b.texture(
+                "checks",
+                "spectrum",
+                "checkerboard",
+                params(&[]),
+                Transform::IDENTITY,
+            );
+            ParamData::Texture("checks".into())
+        } else {
+            rgb(0.5, 0.5, 0.5)
+        };
+        let m = b.material("matte", params(&[("Kd", kd)]));
+        b.shape(
+            "sphere",
+            params(&[("radius", float(1.0))]),
+            Transform::IDENTITY,
+            m,
+        );
+        let scene = Scene::build(&b.build()).unwrap();
+        let BuiltShape::Single(sphere) = &scene.shapes[0] else {
+            panic!("the sphere is one shape");
+        };
+        let ray = Ray::new(Vec3::new(0.3, 0.2, 5.0), -Vec3::Z);
+        let own = sphere.intersect(&ray).unwrap();
+        let hit = scene.intersect(&ray).unwrap();
+        assert!(own.uv[0] > 0.0 && own.uv[1] > 0.0, "{:?}", own.uv);
+        let want = if textured { own.uv } else { [0.0; 2] };
+        assert_eq!(
+            hit.uv.map(f32::to_bits),
+            want.map(f32::to_bits),
+            "textured: {textured}"
+        );
+        assert_eq!(
+            (hit.p, hit.n, hit.dpdu, hit.t),
+            (own.p, own.n, own.dpdu, own.t)
+        );
+    }
+}

@@ -13,7 +13,7 @@ use glam::{Vec3, Vec3A, Vec4};
 
 use crate::fp::gamma;
 use crate::geometry::{Bounds3, Ray};
-use crate::interaction::SurfaceInteraction;
+use crate::interaction::{HitDetail, SurfaceInteraction};
 use crate::shapes::BuiltShape;
 use crate::shapes::{TriRay, intersect_triangle};
 use build::{BuildPrim, MAX_LEAF, build_recursive};
@@ -276,20 +276,16 @@ impl Bvh {
     /// [`Bvh::intersect_binary`] on every ray.
     #[inline]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        self.intersect_with(ray, true)
+        self.intersect_with(ray, HitDetail::ALL)
     }
 
-    /// [`Bvh::intersect`] with the hit's normal derivatives (`dndu`, `dndv`,
-    /// which only bump mapping reads) left zero unless `normal_derivatives`
-    /// (see [`crate::shapes::TriangleMesh::interaction_with`] and
+    /// [`Bvh::intersect`] with only the optional parts of the hit that
+    /// `detail` asks for (see [`HitDetail`],
+    /// [`crate::shapes::TriangleMesh::interaction_with`] and
     /// [`crate::shapes::Shape::intersect_with`]).
     #[inline]
-    pub fn intersect_with(
-        &self,
-        ray: &Ray,
-        normal_derivatives: bool,
-    ) -> Option<SurfaceInteraction> {
-        let mut near = Nearest::new(ray, normal_derivatives);
+    pub fn intersect_with(&self, ray: &Ray, detail: HitDetail) -> Option<SurfaceInteraction> {
+        let mut near = Nearest::new(ray, detail);
         self.nearest_wide(ray, &mut near);
         self.finish_nearest(ray, &mut near)
     }
@@ -299,7 +295,7 @@ impl Bvh {
     /// [`Bvh::intersect`], through the same traversal.
     #[inline]
     pub fn intersect_hit(&self, ray: &Ray) -> Option<PrimitiveHit> {
-        let mut near = Nearest::new(ray, false);
+        let mut near = Nearest::new(ray, HitDetail::NONE);
         self.nearest_wide(ray, &mut near);
         if let Some(si) = &near.best_single {
             return Some(PrimitiveHit {
@@ -329,7 +325,7 @@ impl Bvh {
         let tri_ray = TriRay::new(ray);
         let br = BoxRay::new(ray);
         let neg = br.neg;
-        let mut near = Nearest::new(ray, true);
+        let mut near = Nearest::new(ray, HitDetail::ALL);
         with_stack(&BINARY_STACK, |stack| {
             let mut sp = 0usize;
             let mut i = 0usize;
@@ -479,7 +475,7 @@ impl Bvh {
                 t_max: near.t_max,
                 ..*ray
             };
-            if let Some(mut si) = s.intersect_with(&r, near.normal_derivatives) {
+            if let Some(mut si) = s.intersect_with(&r, near.detail) {
                 near.t_max = si.t;
                 si.shape_id = id.shape;
                 si.sub_index = 0;
@@ -503,7 +499,7 @@ impl Bvh {
             unreachable!("triangle primitive of a non-mesh shape");
         };
         // Built where the caller's option holds it (no copy of the interaction).
-        let mut out = Some(m.interaction_with(id.sub, ray, t, b, near.normal_derivatives));
+        let mut out = Some(m.interaction_with(id.sub, ray, t, b, near.detail.normal_derivatives));
         if let Some(si) = &mut out {
             si.shape_id = id.shape;
         }
@@ -528,9 +524,9 @@ pub struct PrimitiveHit {
 /// hit so far (a triangle by traversal index, distance and barycentrics,
 /// or a whole shape's interaction).
 pub(super) struct Nearest {
-    /// Whether whole shapes' hits need their normal derivatives
+    /// The optional parts of the hit's interaction to compute
     /// ([`Shape::intersect_with`]).
-    normal_derivatives: bool,
+    detail: HitDetail,
     t_max: f32,
     best_tri: Option<(u32, f32, [f32; 3])>,
     best_single: Option<SurfaceInteraction>,
@@ -538,9 +534,9 @@ pub(super) struct Nearest {
 
 impl Nearest {
     #[inline(always)]
-    fn new(ray: &Ray, normal_derivatives: bool) -> Nearest {
+    fn new(ray: &Ray, detail: HitDetail) -> Nearest {
         Nearest {
-            normal_derivatives,
+            detail,
             t_max: ray.t_max,
             best_tri: None,
             best_single: None,

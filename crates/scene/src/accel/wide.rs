@@ -16,6 +16,7 @@ use super::leaf4::TriRay4;
 use super::{BoxRay, Bvh, Nearest, Node, STACK};
 use crate::fp::gamma;
 use crate::geometry::{Bounds3, Ray};
+use crate::interaction::HitDetail;
 use crate::shapes::TriRay;
 
 /// Traversal stack of the 8-wide tree: up to `WIDTH - 1` pending children per level,
@@ -558,7 +559,7 @@ impl Bvh {
         let octant = br.neg[0] as usize | (br.neg[1] as usize) << 1 | (br.neg[2] as usize) << 2;
         let wr = WideRay::new(&br);
         let r4 = TriRay4::new(TriRay::new(ray));
-        let mut near = Nearest::new(ray, false);
+        let mut near = Nearest::new(ray, HitDetail::NONE);
         let mut stack: Vec<Pending> = Vec::with_capacity(WIDE_STACK);
         stack.push(Pending::ROOT);
         let (mut nodes, mut leaves) = (0u32, 0u32);

@@ -9,7 +9,7 @@ use super::placement::{Placement, world_area};
 use super::sphere::solve_quadratic;
 use super::{Shape, ShapeSample};
 use crate::geometry::{Bounds3, Ray, Transform};
-use crate::interaction::SurfaceInteraction;
+use crate::interaction::{HitDetail, SurfaceInteraction};
 
 /// An open cylinder (no caps).
 #[derive(Clone, Debug)]
@@ -94,17 +94,23 @@ impl Shape for Cylinder {
     }
 
     fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        self.intersect_with(ray, true)
+        self.intersect_with(ray, HitDetail::ALL)
     }
 
-    fn intersect_with(&self, ray: &Ray, normal_derivatives: bool) -> Option<SurfaceInteraction> {
+    fn intersect_with(&self, ray: &Ray, detail: HitDetail) -> Option<SurfaceInteraction> {
         let (p, t) = self.hit(ray)?;
-        let u = phi_of(p) / self.phi_max;
-        let v = (p.z - self.z_min) / (self.z_max - self.z_min);
+        let uv = if detail.uv {
+            [
+                phi_of(p) / self.phi_max,
+                (p.z - self.z_min) / (self.z_max - self.z_min),
+            ]
+        } else {
+            [0.0; 2]
+        };
         let dpdu = DVec3::new(-self.phi_max * p.y, self.phi_max * p.x, 0.0);
         let dpdv = DVec3::new(0.0, 0.0, self.z_max - self.z_min);
         // n = (x, y, 0) / r changes around the axis only.
-        let dn = if normal_derivatives {
+        let dn = if detail.normal_derivatives {
             [dpdu / self.radius, DVec3::ZERO]
         } else {
             [DVec3::ZERO; 2]
@@ -115,7 +121,7 @@ impl Shape for Cylinder {
             dpdu,
             dpdv,
             dn,
-            [u, v],
+            uv,
             t,
             ray,
         ))

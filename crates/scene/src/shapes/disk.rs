@@ -8,7 +8,7 @@ use glam::DVec3;
 use super::placement::{Placement, world_area};
 use super::{Shape, ShapeSample};
 use crate::geometry::{Bounds3, Ray, Transform};
-use crate::interaction::SurfaceInteraction;
+use crate::interaction::{HitDetail, SurfaceInteraction};
 
 /// A disk or annulus.
 #[derive(Clone, Debug)]
@@ -87,10 +87,20 @@ impl Shape for Disk {
     }
 
     fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        self.intersect_with(ray, HitDetail::ALL)
+    }
+
+    fn intersect_with(&self, ray: &Ray, detail: HitDetail) -> Option<SurfaceInteraction> {
         let (p, t) = self.hit(ray)?;
         let r_hit = (p.x * p.x + p.y * p.y).sqrt();
-        let u = phi_of(p) / self.phi_max;
-        let v = (self.radius - r_hit) / (self.radius - self.inner_radius);
+        let uv = if detail.uv {
+            [
+                phi_of(p) / self.phi_max,
+                (self.radius - r_hit) / (self.radius - self.inner_radius),
+            ]
+        } else {
+            [0.0; 2]
+        };
         let dpdu = DVec3::new(-self.phi_max * p.y, self.phi_max * p.x, 0.0);
         let dpdv = if r_hit > 0.0 {
             DVec3::new(p.x, p.y, 0.0) * ((self.inner_radius - self.radius) / r_hit)
@@ -99,7 +109,7 @@ impl Shape for Disk {
         };
         Some(
             self.placement
-                .interaction(p, DVec3::Z, dpdu, dpdv, [DVec3::ZERO; 2], [u, v], t, ray),
+                .interaction(p, DVec3::Z, dpdu, dpdv, [DVec3::ZERO; 2], uv, t, ray),
         )
     }
 

@@ -14,7 +14,7 @@ use std::sync::Arc;
 use glam::Vec3;
 
 use crate::geometry::{Bounds3, Ray};
-use crate::interaction::SurfaceInteraction;
+use crate::interaction::{HitDetail, SurfaceInteraction};
 
 pub use cylinder::Cylinder;
 pub use disk::Disk;
@@ -43,11 +43,10 @@ pub trait Shape: Send + Sync {
     fn bounds(&self) -> Bounds3;
     /// The nearest hit with `0 < t < ray.t_max`.
     fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction>;
-    /// [`Shape::intersect`] with the normal's derivatives `dndu`, `dndv`
-    /// (which only bump mapping reads) left zero unless
-    /// `normal_derivatives`; every other field the same.
-    fn intersect_with(&self, ray: &Ray, normal_derivatives: bool) -> Option<SurfaceInteraction> {
-        let _ = normal_derivatives;
+    /// [`Shape::intersect`] with only the optional parts `detail` asks for
+    /// (the others zero); every other field the same.
+    fn intersect_with(&self, ray: &Ray, detail: HitDetail) -> Option<SurfaceInteraction> {
+        let _ = detail;
         self.intersect(ray)
     }
     /// True if the ray hits the shape at some `0 < t < ray.t_max`.

@@ -7,7 +7,7 @@ use glam::{DVec3, Vec3};
 use super::placement::{Placement, world_area};
 use super::{Shape, ShapeSample, area_to_solid_angle};
 use crate::geometry::{Bounds3, Ray, Transform};
-use crate::interaction::SurfaceInteraction;
+use crate::interaction::{HitDetail, SurfaceInteraction};
 use crate::warp::{coordinate_system, uniform_cone_pdf};
 
 /// A (possibly partial) sphere centred on the object-space origin.
@@ -121,34 +121,32 @@ impl Sphere {
         self.phi_max >= 2.0 * PI || phi_of(p) <= self.phi_max
     }
 
-    /// The interaction at the hit `p`, `t`; its normal derivatives zero
-    /// unless `normal_derivatives`.
-    fn interaction(
-        &self,
-        p: DVec3,
-        t: f64,
-        ray: &Ray,
-        normal_derivatives: bool,
-    ) -> SurfaceInteraction {
-        let phi = phi_of(p);
-        let u = phi / self.phi_max;
+    /// The interaction at the hit `p`, `t`, with the optional parts
+    /// `detail` asks for.
+    fn interaction(&self, p: DVec3, t: f64, ray: &Ray, detail: HitDetail) -> SurfaceInteraction {
         let cos_theta = (p.z / self.radius).clamp(-1.0, 1.0);
-        let theta = cos_theta.acos();
         let dtheta = self.theta_z_max - self.theta_z_min;
-        let v = (theta - self.theta_z_min) / dtheta;
+        // The angles φ and θ give only (u, v).
+        let uv = if detail.uv {
+            let u = phi_of(p) / self.phi_max;
+            let v = (cos_theta.acos() - self.theta_z_min) / dtheta;
+            [u, v]
+        } else {
+            [0.0; 2]
+        };
         let z_radius = (p.x * p.x + p.y * p.y).sqrt();
         let (cos_phi, sin_phi) = (p.x / z_radius, p.y / z_radius);
         let dpdu = DVec3::new(-self.phi_max * p.y, self.phi_max * p.x, 0.0);
         let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
         let dpdv = dtheta * DVec3::new(p.z * cos_phi, p.z * sin_phi, -self.radius * sin_theta);
         // n = p / r: its derivatives are the position's over r.
-        let dn = if normal_derivatives {
+        let dn = if detail.normal_derivatives {
             [dpdu / self.radius, dpdv / self.radius]
         } else {
             [DVec3::ZERO; 2]
         };
         self.placement
-            .interaction(p, p / self.radius, dpdu, dpdv, dn, [u, v], t, ray)
+            .interaction(p, p / self.radius, dpdu, dpdv, dn, uv, t, ray)
     }
 
     /// World centre and radius if the sphere is whole and uniformly scaled.
@@ -175,12 +173,12 @@ impl Shape for Sphere {
     }
 
     fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        self.intersect_with(ray, true)
+        self.intersect_with(ray, HitDetail::ALL)
     }
 
-    fn intersect_with(&self, ray: &Ray, normal_derivatives: bool) -> Option<SurfaceInteraction> {
+    fn intersect_with(&self, ray: &Ray, detail: HitDetail) -> Option<SurfaceInteraction> {
         let (p, t) = self.hit(ray)?;
-        Some(self.interaction(p, t, ray, normal_derivatives))
+        Some(self.interaction(p, t, ray, detail))
     }
 
     fn intersect_p(&self, ray: &Ray) -> bool {

@@ -9,7 +9,7 @@ use nyquist_scene::mesh::{MeshData, obj::read_obj, ply::read_ply};
 use nyquist_scene::shapes::{
     BuiltShape, Disk, Shape, Sphere, TriRay, TriangleMesh, intersect_triangle,
 };
-use nyquist_scene::{Bvh, Ray, SurfaceInteraction, Transform};
+use nyquist_scene::{Bvh, HitDetail, Ray, SurfaceInteraction, Transform};
 
 /// Nearest hit over every part of every shape.
 fn brute(shapes: &[BuiltShape], ray: &Ray) -> Option<SurfaceInteraction> {
@@ -56,18 +56,37 @@ fn check_against_brute(shapes: &[BuiltShape], rays: &[Ray]) -> usize {
         let a = bvh.intersect(ray);
         // The 8-wide traversal finds exactly the binary one's hit.
         assert_eq!(a, bvh.intersect_binary(ray), "8-wide vs binary for {ray:?}");
-        // Without the normal derivatives: the same interaction otherwise.
-        assert_eq!(bvh.intersect_with(ray, true), a);
-        let lean = bvh.intersect_with(ray, false);
-        // Meshes and whole shapes alike (the spheres here) leave them zero.
-        assert_eq!(
-            lean.map(|h| (h.dndu, h.dndv)),
-            a.map(|_| (Vec3::ZERO, Vec3::ZERO))
-        );
-        assert_eq!(
-            lean.map(|h| (h.t, h.p, h.n, h.shading_n, h.uv, h.dpdu, h.dpdv, h.p_error)),
-            a.map(|h| (h.t, h.p, h.n, h.shading_n, h.uv, h.dpdu, h.dpdv, h.p_error))
-        );
+        // Without the normal derivatives or the quadrics' (u, v): those
+        // zero (meshes and whole shapes alike leave out the derivatives;
+        // meshes keep their (u, v)), the same interaction otherwise.
+        assert_eq!(bvh.intersect_with(ray, HitDetail::ALL), a);
+        for normal_derivatives in [false, true] {
+            for uv in [false, true] {
+                let detail = HitDetail {
+                    normal_derivatives,
+                    uv,
+                };
+                let lean = bvh.intersect_with(ray, detail);
+                let want = a.map(|h| {
+                    let whole_shape = matches!(shapes[h.shape_id as usize], BuiltShape::Single(_));
+                    SurfaceInteraction {
+                        dndu: if normal_derivatives {
+                            h.dndu
+                        } else {
+                            Vec3::ZERO
+                        },
+                        dndv: if normal_derivatives {
+                            h.dndv
+                        } else {
+                            Vec3::ZERO
+                        },
+                        uv: if uv || !whole_shape { h.uv } else { [0.0; 2] },
+                        ..h
+                    }
+                });
+                assert_eq!(lean, want, "{detail:?} for {ray:?}");
+            }
+        }
         // The hit without its interaction is the same hit.
         let h = bvh.intersect_hit(ray);
         assert_eq!(

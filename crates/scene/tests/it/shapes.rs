@@ -672,7 +672,15 @@ fn normal_derivatives_match_finite_differences() {
     let bvh = nyquist_scene::Bvh::build(std::slice::from_ref(&mesh));
     let ray = Ray::new(Vec3::new(0.7, 0.5, 3.0), Vec3::new(0.0, 0.0, -1.0));
     let full = bvh.intersect(&ray).unwrap();
-    let lean = bvh.intersect_with(&ray, false).unwrap();
+    let lean = bvh
+        .intersect_with(
+            &ray,
+            nyquist_scene::HitDetail {
+                normal_derivatives: false,
+                uv: true,
+            },
+        )
+        .unwrap();
     assert!(full.dndu != Vec3::ZERO && full.dndv != Vec3::ZERO);
     assert_eq!((lean.dndu, lean.dndv), (Vec3::ZERO, Vec3::ZERO));
     assert_eq!(
@@ -689,4 +697,51 @@ fn normal_derivatives_match_finite_differences() {
         .intersect(&Ray::new(Vec3::new(0.3, 0.2, 1.0), -Vec3::Z))
         .unwrap();
     assert_eq!((h.dndu, h.dndv), (Vec3::ZERO, Vec3::ZERO));
+}
+
+/// A query may leave out what no material reads (`HitDetail`): the normal
+/// derivatives and the quadrics' (u, v) are then zero, and every other
+/// field is what the full query gives, bit for bit, for every shape under
+/// every transform and orientation.
+#[test]
+fn hit_detail_leaves_out_only_what_it_skips() {
+    let mut rng = Pcg::new(21);
+    for (xf, xname) in transforms() {
+        for reverse in [false, true] {
+            for (kind, name, ps) in shapes() {
+                let s = build(kind, ps, xf, reverse);
+                let scale = s.bounds().diagonal().length();
+                let mut hits = 0;
+                for _ in 0..200 {
+                    let q = s.sample_area(rng.u2());
+                    let o = q.p + q.n * scale;
+                    let ray = Ray::new(o, q.p - o);
+                    let Some(full) = s.intersect(&ray) else {
+                        continue;
+                    };
+                    assert_eq!(
+                        s.intersect_with(&ray, nyquist_scene::HitDetail::ALL),
+                        Some(full)
+                    );
+                    let lean = s
+                        .intersect_with(&ray, nyquist_scene::HitDetail::NONE)
+                        .unwrap();
+                    let quadric = kind != "trianglemesh";
+                    assert_eq!(
+                        lean,
+                        nyquist_scene::SurfaceInteraction {
+                            uv: if quadric { [0.0; 2] } else { full.uv },
+                            dndu: lean.dndu,
+                            dndv: lean.dndv,
+                            ..full
+                        },
+                        "{name} ({xname}, rev {reverse})"
+                    );
+                    assert_eq!((lean.dndu, lean.dndv), (Vec3::ZERO, Vec3::ZERO), "{name}");
+                    hits += 1;
+                }
+                assert!(hits > 100, "{name} ({xname}): only {hits} hits");
+            }
+        }
+    }
 }
