@@ -8,12 +8,20 @@ use std::path::PathBuf;
 pub const SHARED_ENV: &str = "NYQUIST_SHARED";
 
 /// The shared folder: `$NYQUIST_SHARED` if set, else `shared` beside the
-/// workspace this crate was built in (`<clone>/../shared`). The folder may
-/// not exist; callers say what they need from it.
+/// workspace this crate was built in (`<clone>/../shared`, written without
+/// `..` so that messages name it plainly). The folder may not exist;
+/// callers say what they need from it.
 pub fn shared_folder() -> PathBuf {
     std::env::var_os(SHARED_ENV)
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared")))
+        .unwrap_or_else(|| {
+            // This crate is `<clone>/crates/scene`.
+            let crate_dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+            match crate_dir.ancestors().nth(3) {
+                Some(holder) => holder.join("shared"),
+                None => crate_dir.join("../../../shared"),
+            }
+        })
 }
 
 #[cfg(test)]
@@ -39,6 +47,12 @@ mod tests {
                     .to_path_buf();
                 assert_eq!(got.parent().unwrap().canonicalize().unwrap(), beside);
                 assert_eq!(got.file_name().unwrap(), "shared");
+                assert!(
+                    !got.components()
+                        .any(|c| c == std::path::Component::ParentDir),
+                    "{}",
+                    got.display()
+                );
             }
         }
     }
