@@ -236,11 +236,14 @@ def compare(name, a, variants, threads):
     images[v3] = np.array(mi.Bitmap(ny3_out))
     print(f"\n{scene_file}: {a.resolution}x{a.resolution}, {spp} spp, independent sampler, "
           f"path depth {a.maxdepth}, box filter, {threads} thread(s); Mitsuba {mi.__version__}; {a.runs} run(s)\n")
-    print("| renderer | render s, median (min-max) | ratio to nyquist (median) |")
-    print("|---|---:|---:|")
+    # A busy host only ever slows a run down, so the fastest runs' ratio is
+    # the one its noise disturbs least; the medians' is printed beside it.
+    print("| renderer | render s, median (min-max) | ratio to nyquist (median) | ratio to nyquist (fastest runs) |")
+    print("|---|---:|---:|---:|")
     base = statistics.median(times["nyquist"])
+    fastest = min(times["nyquist"])
     for who, v in times.items():
-        print(f"| {who} | {spread(v)} | {statistics.median(v) / base:.2f} |")
+        print(f"| {who} | {spread(v)} | {statistics.median(v) / base:.2f} | {min(v) / fastest:.2f} |")
     print("\n| image | mean R | mean G | mean B | mean (grey) | difference to nyquist |")
     print("|---|---:|---:|---:|---:|---:|")
     ny_mean = ny.mean()
