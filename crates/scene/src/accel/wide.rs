@@ -62,6 +62,48 @@ impl Pending {
     }
 }
 
+/// `$body` with the const `$k` equal to `$octant` (0 to 7): a traversal
+/// below the root compiled once per ray octant, whose node tests then read
+/// each axis's near and far slabs at fixed places.
+macro_rules! by_octant {
+    ($octant:expr, |$k:ident| $body:expr) => {
+        match $octant {
+            0 => {
+                const $k: usize = 0;
+                $body
+            }
+            1 => {
+                const $k: usize = 1;
+                $body
+            }
+            2 => {
+                const $k: usize = 2;
+                $body
+            }
+            3 => {
+                const $k: usize = 3;
+                $body
+            }
+            4 => {
+                const $k: usize = 4;
+                $body
+            }
+            5 => {
+                const $k: usize = 5;
+                $body
+            }
+            6 => {
+                const $k: usize = 6;
+                $body
+            }
+            _ => {
+                const $k: usize = 7;
+                $body
+            }
+        }
+    };
+}
+
 thread_local! {
     /// The traversal stack of this thread, reused by every query (any-hit
     /// queries through [`super::with_stack`], nearest-hit ones through
@@ -349,6 +391,23 @@ impl WideRay {
     /// `(0, t_max)` (far distances widened by 2γ₃), and the entry distances.
     #[inline(always)]
     fn test(&self, n: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
+        self.test_signs(n, t_max, self.neg)
+    }
+
+    /// [`WideRay::test`] for the ray octant `OCTANT`, known when compiled.
+    #[inline(always)]
+    fn test_octant<const OCTANT: usize>(&self, n: &WideNode, t_max: f32) -> (u32, [f32; WIDTH]) {
+        self.test_signs(
+            n,
+            t_max,
+            [OCTANT & 1 != 0, OCTANT & 2 != 0, OCTANT & 4 != 0],
+        )
+    }
+
+    /// [`WideRay::test`] with the direction's signs `neg` (the ray's own,
+    /// or its octant's as constants).
+    #[inline(always)]
+    fn test_signs(&self, n: &WideNode, t_max: f32, neg: [bool; 3]) -> (u32, [f32; WIDTH]) {
         let mut mask = 0;
         let mut nears = [0.0; WIDTH];
         for (h, lanes) in nears.chunks_exact_mut(4).enumerate() {
@@ -359,11 +418,14 @@ impl WideRay {
             }
             let mut near = Vec4::ZERO;
             let mut far = Vec4::splat(t_max);
+            // By index: `neg` indexed with the slabs' axis compiles to fewer
+            // instructions than an iterator over it (measured, `max` build).
+            #[allow(clippy::needless_range_loop)]
             for a in 0..3 {
                 // Indices below 6 by construction (a bool is 0 or 1): no
                 // bounds check, no select.
-                let nb = n.bounds[a + 3 * self.neg[a] as usize][h];
-                let fb = n.bounds[a + 3 * !self.neg[a] as usize][h];
+                let nb = n.bounds[a + 3 * neg[a] as usize][h];
+                let fb = n.bounds[a + 3 * !neg[a] as usize][h];
                 near = near.max((nb - self.o[a]) * self.inv[a]);
                 far = far.min((fb - self.o[a]) * self.inv_far[a]);
             }
@@ -396,7 +458,8 @@ impl Bvh {
         if self.wide.is_empty() {
             return;
         }
-        let wr = WideRay::new(&BoxRay::new(ray));
+        let br = BoxRay::new(ray);
+        let wr = WideRay::new(&br);
         let t_max = ray.t_max;
         // The root first: a ray that enters none of its children costs one
         // node test, without the stack.
@@ -408,41 +471,58 @@ impl Bvh {
             leaf(first, count);
             return;
         }
-        let mut root = Some(mask);
+        let octant = br.neg[0] as usize | (br.neg[1] as usize) << 1 | (br.neg[2] as usize) << 2;
         super::with_stack(&WIDE_STACK_SLOT, |stack| {
-            let mut sp = 0usize;
-            let mut cur = Pending::ROOT;
-            loop {
-                if cur.count() == 0 {
-                    let n = &self.wide[cur.child() as usize];
-                    let mut mask = match root.take() {
-                        Some(m) => m,
-                        None => wr.test(n, t_max).0,
-                    };
-                    if mask != 0 {
-                        // Any-hit queries need no order: visit the last
-                        // child entered now and push the others.
-                        let last = 31 - mask.leading_zeros() as usize;
-                        mask &= !(1 << last);
-                        while mask != 0 {
-                            let c = mask.trailing_zeros() as usize;
-                            mask &= mask - 1;
-                            stack[sp & (WIDE_STACK - 1)] = n.pending(c, 0.0);
-                            sp += 1;
-                        }
-                        cur = n.pending(last, 0.0);
-                        continue;
-                    }
-                } else if leaf(cur.child() as usize, cur.count() as usize) {
-                    return;
-                }
-                if sp == 0 {
-                    return;
-                }
-                sp -= 1;
-                cur = stack[sp & (WIDE_STACK - 1)];
-            }
+            by_octant!(octant, |K| self
+                .any_from::<K>(&wr, t_max, mask, &mut leaf, stack))
         })
+    }
+
+    /// [`Bvh::traverse_wide`] below the root (whose test entered `root`)
+    /// for a ray of octant `OCTANT` (known when compiled: its node tests
+    /// read their slabs at fixed places).
+    #[inline(always)]
+    fn any_from<const OCTANT: usize>(
+        &self,
+        wr: &WideRay,
+        t_max: f32,
+        root: u32,
+        leaf: &mut impl FnMut(usize, usize) -> bool,
+        stack: &mut [Pending; WIDE_STACK],
+    ) {
+        let mut root = Some(root);
+        let mut sp = 0usize;
+        let mut cur = Pending::ROOT;
+        loop {
+            if cur.count() == 0 {
+                let n = &self.wide[cur.child() as usize];
+                let mut mask = match root.take() {
+                    Some(m) => m,
+                    None => wr.test_octant::<OCTANT>(n, t_max).0,
+                };
+                if mask != 0 {
+                    // Any-hit queries need no order: visit the last
+                    // child entered now and push the others.
+                    let last = 31 - mask.leading_zeros() as usize;
+                    mask &= !(1 << last);
+                    while mask != 0 {
+                        let c = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        stack[sp & (WIDE_STACK - 1)] = n.pending(c, 0.0);
+                        sp += 1;
+                    }
+                    cur = n.pending(last, 0.0);
+                    continue;
+                }
+            } else if leaf(cur.child() as usize, cur.count() as usize) {
+                return;
+            }
+            if sp == 0 {
+                return;
+            }
+            sp -= 1;
+            cur = stack[sp & (WIDE_STACK - 1)];
+        }
     }
 
     /// The nearest hit with `0 < t < near.t_max` through the 8-wide tree
@@ -477,20 +557,26 @@ impl Bvh {
         // query (as profile-guided builds chose), and the query's caller does
         // not reload through a pointer what a separate function wrote.
         let mut stack = super::take_stack(&WIDE_STACK_SLOT);
-        self.nearest_from(ray, &wr, &r4, octant, Some(root), near, &mut stack);
+        by_octant!(octant, |K| self.nearest_from::<K>(
+            ray,
+            &wr,
+            &r4,
+            Some(root),
+            near,
+            &mut stack
+        ));
         WIDE_STACK_SLOT.set(Some(stack));
     }
 
     /// [`Bvh::nearest_wide`]'s traversal below the root (whose test is
-    /// `root`) with the thread's stack.
+    /// `root`) with the thread's stack, for a ray of octant `OCTANT` (known
+    /// when compiled: see `by_octant!`).
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
-    fn nearest_from(
+    fn nearest_from<const OCTANT: usize>(
         &self,
         ray: &Ray,
         wr: &WideRay,
         r4: &TriRay4,
-        octant: usize,
         mut root: Option<(u32, [f32; WIDTH])>,
         near: &mut Nearest,
         stack: &mut [Pending; WIDE_STACK],
@@ -504,7 +590,7 @@ impl Bvh {
                 let n = &self.wide[cur.child() as usize];
                 let (mask, t_near) = match root.take() {
                     Some(tested) => tested,
-                    None => wr.test(n, near.t_max),
+                    None => wr.test_octant::<OCTANT>(n, near.t_max),
                 };
                 if mask & (mask.wrapping_sub(1)) == 0 {
                     if mask != 0 {
@@ -518,7 +604,7 @@ impl Bvh {
                     // ray enters it (no branch per child). The first
                     // child popped needs no distance test: the ray
                     // entered its box within the current `t_max`.
-                    let order = n.order[octant & 7];
+                    let order = n.order[OCTANT & 7];
                     for j in (0..WIDTH).rev() {
                         let c = ((order >> (ORDER_BITS * j)) as usize) % WIDTH;
                         stack[sp & (WIDE_STACK - 1)] = n.pending(c, t_near[c]);
