@@ -563,6 +563,13 @@ struct BoxRay {
 }
 
 impl BoxRay {
+    /// The ray's octant: bit `a` set where the direction's component `a`
+    /// is negative (the 8-wide nodes' per-octant child order).
+    #[inline(always)]
+    fn octant(&self) -> usize {
+        self.neg[0] as usize | (self.neg[1] as usize) << 1 | (self.neg[2] as usize) << 2
+    }
+
     #[inline(always)]
     fn new(ray: &Ray) -> BoxRay {
         // One SIMD division (the same quotients as three scalar ones).

@@ -471,7 +471,7 @@ impl Bvh {
             leaf(first, count);
             return;
         }
-        let octant = br.neg[0] as usize | (br.neg[1] as usize) << 1 | (br.neg[2] as usize) << 2;
+        let octant = br.octant();
         super::with_stack(&WIDE_STACK_SLOT, |stack| {
             by_octant!(octant, |K| self
                 .any_from::<K>(&wr, t_max, mask, &mut leaf, stack))
@@ -538,7 +538,7 @@ impl Bvh {
             return;
         }
         let br = BoxRay::new(ray);
-        let octant = br.neg[0] as usize | (br.neg[1] as usize) << 1 | (br.neg[2] as usize) << 2;
+        let octant = br.octant();
         let wr = WideRay::new(&br);
         // The root first: a ray that enters none of its children (most rays
         // leaving a ground plane for the sky) costs one node test, without
@@ -642,7 +642,7 @@ impl Bvh {
             return (0, 0);
         }
         let br = BoxRay::new(ray);
-        let octant = br.neg[0] as usize | (br.neg[1] as usize) << 1 | (br.neg[2] as usize) << 2;
+        let octant = br.octant();
         let wr = WideRay::new(&br);
         let r4 = TriRay4::new(TriRay::new(ray));
         let mut near = Nearest::new(ray, HitDetail::NONE);
