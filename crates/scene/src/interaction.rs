@@ -252,9 +252,11 @@ mod tests {
         f32::from_bits(if v > 0.0 { bits - 1 } else { bits + 1 })
     }
 
-    #[test]
-    fn step_away_is_next_float_up_or_down_by_the_offset_sign() {
-        let mut vs = vec![
+    /// Zeros of both signs, ±1, the smallest normal and subnormal values,
+    /// the largest finite ones and the infinities: where a step's rule has
+    /// its cases.
+    fn edge_values() -> Vec<f32> {
+        vec![
             0.0,
             -0.0,
             1.0,
@@ -267,7 +269,12 @@ mod tests {
             f32::MIN,
             f32::INFINITY,
             f32::NEG_INFINITY,
-        ];
+        ]
+    }
+
+    #[test]
+    fn step_away_is_next_float_up_or_down_by_the_offset_sign() {
+        let mut vs = edge_values();
         let mut u = 0x9e37_79b9u32;
         for _ in 0..20_000 {
             u = u.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
@@ -294,20 +301,8 @@ mod tests {
 
     #[test]
     fn lane_steps_are_the_scalar_steps() {
-        let mut vs = vec![
-            0.0,
-            -0.0,
-            1.0,
-            -1.0,
-            f32::from_bits(1),
-            f32::from_bits(0x8000_0001),
-            f32::MAX,
-            f32::MIN,
-            f32::INFINITY,
-            f32::NEG_INFINITY,
-            f32::NAN,
-            -f32::NAN,
-        ];
+        let mut vs = edge_values();
+        vs.extend([f32::NAN, -f32::NAN]);
         let mut u = 0x2545_f491u32;
         for _ in 0..30_000 {
             u ^= u << 13;
