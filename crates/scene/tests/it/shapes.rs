@@ -117,6 +117,37 @@ fn shapes() -> Vec<(&'static str, &'static str, ParamSet)> {
         ),
     ]
 }
+/// One shape under test: a shape of [`shapes`] under a transform of
+/// [`transforms`] in one orientation.
+struct Case {
+    shape: Arc<dyn Shape>,
+    kind: &'static str,
+    name: &'static str,
+    xf: Transform,
+    xname: &'static str,
+    reverse: bool,
+}
+
+/// Every shape under every transform, in each of `orientations` (reverse
+/// orientation or not): transforms outermost, then orientations, then shapes.
+fn cases(orientations: &[bool]) -> Vec<Case> {
+    let mut out = Vec::new();
+    for (xf, xname) in transforms() {
+        for &reverse in orientations {
+            for (kind, name, ps) in shapes() {
+                out.push(Case {
+                    shape: build(kind, ps, xf, reverse),
+                    kind,
+                    name,
+                    xf,
+                    xname,
+                    reverse,
+                });
+            }
+        }
+    }
+    out
+}
 
 /// The side of the tangent plane at `p` (object-space quantities mapped
 /// through `xf`) from which a ray leaving cannot come back to the shape.
@@ -133,52 +164,55 @@ fn outward(kind: &str, xf: &Transform, p: Vec3) -> Option<Vec3> {
 #[test]
 fn rays_toward_sampled_points_hit_them() {
     let mut rng = Pcg::new(1);
-    for (xf, xname) in transforms() {
-        for reverse in [false, true] {
-            for (kind, name, ps) in shapes() {
-                let s = build(kind, ps, xf, reverse);
-                let scale = s.bounds().diagonal().length();
-                for _ in 0..2000 {
-                    let q = s.sample_area(rng.u2());
-                    // Origin on the outer side of the tangent plane (curved
-                    // shapes are convex there); either side for planar ones.
-                    let mut w = rng.dir();
-                    let side = outward(kind, &xf, q.p).unwrap_or(q.n);
-                    if w.dot(side) < 0.0 && outward(kind, &xf, q.p).is_some() {
-                        w = -w;
-                    }
-                    if w.dot(side).abs() < 0.05 {
-                        continue;
-                    }
-                    let o = q.p + w * scale * rng.range(0.1, 3.0);
-                    let ray = Ray::new(o, q.p - o);
-                    let hit = s.intersect(&ray).unwrap_or_else(|| {
-                        panic!(
-                            "{name} ({xname}, rev {reverse}): ray toward {:?} missed",
-                            q.p
-                        )
-                    });
-                    assert!(
-                        (hit.p - q.p).length() <= 2e-4 * scale,
-                        "{name} ({xname}): hit {:?} vs {:?}",
-                        hit.p,
-                        q.p
-                    );
-                    assert!((hit.t - 1.0).abs() < 1e-3, "{name}: t = {}", hit.t);
-                    assert!(
-                        hit.n.dot(q.n) > 0.99,
-                        "{name} ({xname}, rev {reverse}): normals disagree"
-                    );
-                    assert!(((hit.p - q.p).abs().cmple(hit.p_error + 2e-4 * scale)).all());
-                    assert!(s.intersect_p(&ray));
-                    // Stopping short of the point misses it.
-                    let short = Ray {
-                        t_max: 0.999,
-                        ..ray
-                    };
-                    assert!(!s.intersect_p(&short), "{name}: hit before the point");
-                }
+    for Case {
+        shape: s,
+        kind,
+        name,
+        xf,
+        xname,
+        reverse,
+    } in cases(&[false, true])
+    {
+        let scale = s.bounds().diagonal().length();
+        for _ in 0..2000 {
+            let q = s.sample_area(rng.u2());
+            // Origin on the outer side of the tangent plane (curved
+            // shapes are convex there); either side for planar ones.
+            let mut w = rng.dir();
+            let side = outward(kind, &xf, q.p).unwrap_or(q.n);
+            if w.dot(side) < 0.0 && outward(kind, &xf, q.p).is_some() {
+                w = -w;
             }
+            if w.dot(side).abs() < 0.05 {
+                continue;
+            }
+            let o = q.p + w * scale * rng.range(0.1, 3.0);
+            let ray = Ray::new(o, q.p - o);
+            let hit = s.intersect(&ray).unwrap_or_else(|| {
+                panic!(
+                    "{name} ({xname}, rev {reverse}): ray toward {:?} missed",
+                    q.p
+                )
+            });
+            assert!(
+                (hit.p - q.p).length() <= 2e-4 * scale,
+                "{name} ({xname}): hit {:?} vs {:?}",
+                hit.p,
+                q.p
+            );
+            assert!((hit.t - 1.0).abs() < 1e-3, "{name}: t = {}", hit.t);
+            assert!(
+                hit.n.dot(q.n) > 0.99,
+                "{name} ({xname}, rev {reverse}): normals disagree"
+            );
+            assert!(((hit.p - q.p).abs().cmple(hit.p_error + 2e-4 * scale)).all());
+            assert!(s.intersect_p(&ray));
+            // Stopping short of the point misses it.
+            let short = Ray {
+                t_max: 0.999,
+                ..ray
+            };
+            assert!(!s.intersect_p(&short), "{name}: hit before the point");
         }
     }
 }
@@ -186,35 +220,40 @@ fn rays_toward_sampled_points_hit_them() {
 #[test]
 fn rays_leaving_the_surface_do_not_rehit_it() {
     let mut rng = Pcg::new(2);
-    for (xf, xname) in transforms() {
-        for (kind, name, ps) in shapes() {
-            let s = build(kind, ps, xf, false);
-            for _ in 0..3000 {
-                let q = s.sample_area(rng.u2());
-                let o = q.p + rng.dir() * s.bounds().diagonal().length() * 2.0;
-                let Some(hit) = s.intersect(&Ray::new(o, q.p - o)) else {
-                    continue;
-                };
-                let mut d = rng.dir();
-                // Planar shapes: both sides must be clean.
-                if let Some(out) = outward(kind, &xf, hit.p)
-                    && d.dot(out) < 0.0
-                {
-                    d = -d;
-                }
-                let r = hit.spawn_ray(d);
-                assert!(
-                    !s.intersect_p(&r),
-                    "{name} ({xname}): spawned ray re-hit at {:?}",
-                    s.intersect(&r).map(|h| h.t)
-                );
-                // And towards a point off the surface (shadow-ray form).
-                let target = hit.p + d * 3.0;
-                assert!(
-                    !s.intersect_p(&hit.spawn_ray_to(target)),
-                    "{name}: shadow ray re-hit"
-                );
+    for Case {
+        shape: s,
+        kind,
+        name,
+        xf,
+        xname,
+        ..
+    } in cases(&[false])
+    {
+        for _ in 0..3000 {
+            let q = s.sample_area(rng.u2());
+            let o = q.p + rng.dir() * s.bounds().diagonal().length() * 2.0;
+            let Some(hit) = s.intersect(&Ray::new(o, q.p - o)) else {
+                continue;
+            };
+            let mut d = rng.dir();
+            // Planar shapes: both sides must be clean.
+            if let Some(out) = outward(kind, &xf, hit.p)
+                && d.dot(out) < 0.0
+            {
+                d = -d;
             }
+            let r = hit.spawn_ray(d);
+            assert!(
+                !s.intersect_p(&r),
+                "{name} ({xname}): spawned ray re-hit at {:?}",
+                s.intersect(&r).map(|h| h.t)
+            );
+            // And towards a point off the surface (shadow-ray form).
+            let target = hit.p + d * 3.0;
+            assert!(
+                !s.intersect_p(&hit.spawn_ray_to(target)),
+                "{name}: shadow ray re-hit"
+            );
         }
     }
 }
@@ -262,37 +301,40 @@ fn closed_form_area(name: &str) -> f32 {
 #[test]
 fn areas_match_closed_forms_and_area_pdfs_integrate() {
     let mut rng = Pcg::new(4);
-    for (xf, xname) in transforms() {
-        for (kind, name, ps) in shapes() {
-            let s = build(kind, ps, xf, false);
-            let want_obj = closed_form_area(name);
-            if xname == "identity" {
-                assert!(
-                    (s.area() - want_obj).abs() < 1e-5 * want_obj,
-                    "{name}: {} vs {want_obj}",
-                    s.area()
-                );
-            }
-            if xname == "rigid+scale" || xname == "mirror" {
-                let want = want_obj * 2.5 * 2.5;
-                assert!(
-                    (s.area() - want).abs() < 1e-4 * want,
-                    "{name} ({xname}): {}",
-                    s.area()
-                );
-            }
-            // E[1/pdf] over area samples is the world area, for any transform.
-            let n = 20000;
-            let est: f64 = (0..n)
-                .map(|_| 1.0 / s.sample_area(rng.u2()).pdf as f64)
-                .sum::<f64>()
-                / n as f64;
-            let a = s.area() as f64;
+    for Case {
+        shape: s,
+        name,
+        xname,
+        ..
+    } in cases(&[false])
+    {
+        let want_obj = closed_form_area(name);
+        if xname == "identity" {
             assert!(
-                (est - a).abs() < 0.02 * a,
-                "{name} ({xname}): E[1/pdf] {est} vs area {a}"
+                (s.area() - want_obj).abs() < 1e-5 * want_obj,
+                "{name}: {} vs {want_obj}",
+                s.area()
             );
         }
+        if xname == "rigid+scale" || xname == "mirror" {
+            let want = want_obj * 2.5 * 2.5;
+            assert!(
+                (s.area() - want).abs() < 1e-4 * want,
+                "{name} ({xname}): {}",
+                s.area()
+            );
+        }
+        // E[1/pdf] over area samples is the world area, for any transform.
+        let n = 20000;
+        let est: f64 = (0..n)
+            .map(|_| 1.0 / s.sample_area(rng.u2()).pdf as f64)
+            .sum::<f64>()
+            / n as f64;
+        let a = s.area() as f64;
+        assert!(
+            (est - a).abs() < 0.02 * a,
+            "{name} ({xname}): E[1/pdf] {est} vs area {a}"
+        );
     }
 }
 
@@ -636,17 +678,19 @@ fn normal_derivatives_match_finite_differences() {
         }
         assert!(checked > 100, "{name}: only {checked} pairs checked");
     };
-    for (xf, xname) in transforms() {
-        for reverse in [false, true] {
-            for (kind, name, ps) in shapes() {
-                let s = build(kind, ps, xf, reverse);
-                check(
-                    s.as_ref(),
-                    &format!("{name} ({xname}, rev {reverse})"),
-                    &mut rng,
-                );
-            }
-        }
+    for Case {
+        shape: s,
+        name,
+        xname,
+        reverse,
+        ..
+    } in cases(&[false, true])
+    {
+        check(
+            s.as_ref(),
+            &format!("{name} ({xname}, rev {reverse})"),
+            &mut rng,
+        );
     }
     // A triangle with vertex normals: the interpolated normal's derivative.
     let ps = ParamSet::new()
@@ -706,42 +750,45 @@ fn normal_derivatives_match_finite_differences() {
 #[test]
 fn hit_detail_leaves_out_only_what_it_skips() {
     let mut rng = Pcg::new(21);
-    for (xf, xname) in transforms() {
-        for reverse in [false, true] {
-            for (kind, name, ps) in shapes() {
-                let s = build(kind, ps, xf, reverse);
-                let scale = s.bounds().diagonal().length();
-                let mut hits = 0;
-                for _ in 0..200 {
-                    let q = s.sample_area(rng.u2());
-                    let o = q.p + q.n * scale;
-                    let ray = Ray::new(o, q.p - o);
-                    let Some(full) = s.intersect(&ray) else {
-                        continue;
-                    };
-                    assert_eq!(
-                        s.intersect_with(&ray, nyquist_scene::HitDetail::ALL),
-                        Some(full)
-                    );
-                    let lean = s
-                        .intersect_with(&ray, nyquist_scene::HitDetail::NONE)
-                        .unwrap();
-                    let quadric = kind != "trianglemesh";
-                    assert_eq!(
-                        lean,
-                        nyquist_scene::SurfaceInteraction {
-                            uv: if quadric { [0.0; 2] } else { full.uv },
-                            dndu: lean.dndu,
-                            dndv: lean.dndv,
-                            ..full
-                        },
-                        "{name} ({xname}, rev {reverse})"
-                    );
-                    assert_eq!((lean.dndu, lean.dndv), (Vec3::ZERO, Vec3::ZERO), "{name}");
-                    hits += 1;
-                }
-                assert!(hits > 100, "{name} ({xname}): only {hits} hits");
-            }
+    for Case {
+        shape: s,
+        kind,
+        name,
+        xname,
+        reverse,
+        ..
+    } in cases(&[false, true])
+    {
+        let scale = s.bounds().diagonal().length();
+        let mut hits = 0;
+        for _ in 0..200 {
+            let q = s.sample_area(rng.u2());
+            let o = q.p + q.n * scale;
+            let ray = Ray::new(o, q.p - o);
+            let Some(full) = s.intersect(&ray) else {
+                continue;
+            };
+            assert_eq!(
+                s.intersect_with(&ray, nyquist_scene::HitDetail::ALL),
+                Some(full)
+            );
+            let lean = s
+                .intersect_with(&ray, nyquist_scene::HitDetail::NONE)
+                .unwrap();
+            let quadric = kind != "trianglemesh";
+            assert_eq!(
+                lean,
+                nyquist_scene::SurfaceInteraction {
+                    uv: if quadric { [0.0; 2] } else { full.uv },
+                    dndu: lean.dndu,
+                    dndv: lean.dndv,
+                    ..full
+                },
+                "{name} ({xname}, rev {reverse})"
+            );
+            assert_eq!((lean.dndu, lean.dndv), (Vec3::ZERO, Vec3::ZERO), "{name}");
+            hits += 1;
         }
+        assert!(hits > 100, "{name} ({xname}): only {hits} hits");
     }
 }
