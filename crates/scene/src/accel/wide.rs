@@ -490,38 +490,37 @@ impl Bvh {
         leaf: &mut impl FnMut(usize, usize) -> bool,
         stack: &mut [Pending; WIDE_STACK],
     ) {
-        let mut root = Some(root);
         let mut sp = 0usize;
-        let mut cur = Pending::ROOT;
+        // The node being expanded and the children its test entered.
+        let (mut n, mut mask) = (&self.wide[0], root);
         loop {
-            if cur.count() == 0 {
-                let n = &self.wide[cur.child() as usize];
-                let mut mask = match root.take() {
-                    Some(m) => m,
-                    None => wr.test_octant::<OCTANT>(n, t_max).0,
-                };
-                if mask != 0 {
-                    // Any-hit queries need no order: visit the last
-                    // child entered now and push the others.
-                    let last = 31 - mask.leading_zeros() as usize;
-                    mask &= !(1 << last);
-                    while mask != 0 {
-                        let c = mask.trailing_zeros() as usize;
-                        mask &= mask - 1;
-                        stack[sp & (WIDE_STACK - 1)] = n.pending(c, 0.0);
-                        sp += 1;
-                    }
-                    cur = n.pending(last, 0.0);
-                    continue;
+            let mut cur = if mask != 0 {
+                // Any-hit queries need no order: visit the last child
+                // entered now and push the others.
+                let last = 31 - mask.leading_zeros() as usize;
+                mask &= !(1 << last);
+                while mask != 0 {
+                    let c = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    stack[sp & (WIDE_STACK - 1)] = n.pending(c, 0.0);
+                    sp += 1;
                 }
-            } else if leaf(cur.child() as usize, cur.count() as usize) {
+                n.pending(last, 0.0)
+            } else if sp == 0 {
                 return;
+            } else {
+                sp -= 1;
+                stack[sp & (WIDE_STACK - 1)]
+            };
+            while cur.count() != 0 {
+                if leaf(cur.child() as usize, cur.count() as usize) || sp == 0 {
+                    return;
+                }
+                sp -= 1;
+                cur = stack[sp & (WIDE_STACK - 1)];
             }
-            if sp == 0 {
-                return;
-            }
-            sp -= 1;
-            cur = stack[sp & (WIDE_STACK - 1)];
+            n = &self.wide[cur.child() as usize];
+            mask = wr.test_octant::<OCTANT>(n, t_max).0;
         }
     }
 
@@ -557,14 +556,8 @@ impl Bvh {
         // query (as profile-guided builds chose), and the query's caller does
         // not reload through a pointer what a separate function wrote.
         let mut stack = super::take_stack(&WIDE_STACK_SLOT);
-        by_octant!(octant, |K| self.nearest_from::<K>(
-            ray,
-            &wr,
-            &r4,
-            Some(root),
-            near,
-            &mut stack
-        ));
+        by_octant!(octant, |K| self
+            .nearest_from::<K>(ray, &wr, &r4, root, near, &mut stack));
         WIDE_STACK_SLOT.set(Some(stack));
     }
 
@@ -577,59 +570,59 @@ impl Bvh {
         ray: &Ray,
         wr: &WideRay,
         r4: &TriRay4,
-        mut root: Option<(u32, [f32; WIDTH])>,
+        root: (u32, [f32; WIDTH]),
         near: &mut Nearest,
         stack: &mut [Pending; WIDE_STACK],
     ) {
         let mut sp = 0usize;
-        // The child being visited: the root, then the first entered
-        // child of each node, without a trip through the stack.
-        let mut cur = Pending::ROOT;
+        // The next pending child the ray enters before the nearest hit
+        // found since it was pushed (`None`: the query is done).
+        let pop = |sp: &mut usize, stack: &[Pending; WIDE_STACK], t_max: f32| loop {
+            if *sp == 0 {
+                return None;
+            }
+            *sp -= 1;
+            let p = stack[*sp & (WIDE_STACK - 1)];
+            if p.near <= t_max {
+                return Some(p);
+            }
+        };
+        // The node being expanded and its test (children entered, distances).
+        let (mut n, (mut mask, mut t_near)) = (&self.wide[0], root);
         loop {
-            if cur.count() == 0 {
-                let n = &self.wide[cur.child() as usize];
-                let (mask, t_near) = match root.take() {
-                    Some(tested) => tested,
-                    None => wr.test_octant::<OCTANT>(n, near.t_max),
-                };
-                if mask & (mask.wrapping_sub(1)) == 0 {
-                    if mask != 0 {
-                        // One child entered: visit it next.
-                        cur = n.pending(mask.trailing_zeros() as usize, 0.0);
-                        continue;
-                    }
+            // The child to visit next: the one entered child without a trip
+            // through the stack, else the first of those pushed.
+            let next = if mask & (mask.wrapping_sub(1)) == 0 {
+                if mask != 0 {
+                    Some(n.pending(mask.trailing_zeros() as usize, 0.0))
                 } else {
-                    // Push in reverse order so that the first pops
-                    // first; each slot is written and kept only if the
-                    // ray enters it (no branch per child). The first
-                    // child popped needs no distance test: the ray
-                    // entered its box within the current `t_max`.
-                    let order = n.order[OCTANT & 7];
-                    for j in (0..WIDTH).rev() {
-                        let c = ((order >> (ORDER_BITS * j)) as usize) % WIDTH;
-                        stack[sp & (WIDE_STACK - 1)] = n.pending(c, t_near[c]);
-                        sp += ((mask >> c) & 1) as usize;
-                    }
-                    sp -= 1;
-                    cur = stack[sp & (WIDE_STACK - 1)];
-                    continue;
+                    pop(&mut sp, stack, near.t_max)
                 }
             } else {
-                self.leaf_nearest_wide(ray, r4, cur.child() as usize, cur.count() as usize, near);
-            }
-            // Next: the last pending child the ray enters before the
-            // nearest hit found since it was pushed.
-            loop {
-                if sp == 0 {
-                    return;
+                // Push in reverse order so that the first pops first; each
+                // slot is written and kept only if the ray enters it (no
+                // branch per child). The first child popped needs no
+                // distance test: the ray entered its box within the
+                // current `t_max`.
+                let order = n.order[OCTANT & 7];
+                for j in (0..WIDTH).rev() {
+                    let c = ((order >> (ORDER_BITS * j)) as usize) % WIDTH;
+                    stack[sp & (WIDE_STACK - 1)] = n.pending(c, t_near[c]);
+                    sp += ((mask >> c) & 1) as usize;
                 }
                 sp -= 1;
-                let p = stack[sp & (WIDE_STACK - 1)];
-                if p.near <= near.t_max {
-                    cur = p;
-                    break;
-                }
+                Some(stack[sp & (WIDE_STACK - 1)])
+            };
+            let Some(mut cur) = next else { return };
+            while cur.count() != 0 {
+                self.leaf_nearest_wide(ray, r4, cur.child() as usize, cur.count() as usize, near);
+                let Some(p) = pop(&mut sp, stack, near.t_max) else {
+                    return;
+                };
+                cur = p;
             }
+            n = &self.wide[cur.child() as usize];
+            (mask, t_near) = wr.test_octant::<OCTANT>(n, near.t_max);
         }
     }
 
