@@ -210,7 +210,17 @@ impl Bxdf {
     }
 
     /// `f(wo, wi)` (0 for specular lobes).
+    #[inline]
     pub fn f(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        // The commonest lobe where its caller is; the others out of line.
+        match self {
+            Bxdf::Lambertian(b) => b.f(wo, wi),
+            _ => self.f_other(wo, wi),
+        }
+    }
+
+    #[inline(never)]
+    fn f_other(&self, wo: Vec3, wi: Vec3) -> Rgb {
         match self {
             Bxdf::Lambertian(b) => b.f(wo, wi),
             Bxdf::OrenNayar(b) => b.f(wo, wi),
@@ -250,7 +260,19 @@ impl Bxdf {
     }
 
     /// Density of [`Bxdf::sample_f`] (0 for specular lobes).
+    #[inline]
     pub fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        // The cosine lobes where their caller is; the others out of line.
+        match self {
+            Bxdf::Lambertian(_) | Bxdf::OrenNayar(_) | Bxdf::Lafortune(_) => {
+                cosine_lobe_pdf(wo, wi)
+            }
+            _ => self.pdf_other(wo, wi),
+        }
+    }
+
+    #[inline(never)]
+    fn pdf_other(&self, wo: Vec3, wi: Vec3) -> f32 {
         match self {
             Bxdf::Lambertian(_) | Bxdf::OrenNayar(_) | Bxdf::Lafortune(_) => {
                 cosine_lobe_pdf(wo, wi)
