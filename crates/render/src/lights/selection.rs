@@ -249,10 +249,25 @@ impl LightSampler {
         if n == 0 {
             return None;
         }
+        // The uniform choice where the caller is; the tables out of line.
+        match &self.strategy {
+            Strategy::Uniform => Some(self.uniform_choice(u)),
+            _ => self.sample_by_table(p, u),
+        }
+    }
+
+    /// The uniform strategy's choice for `u` (with `n` > 0 lights).
+    #[inline(always)]
+    fn uniform_choice(&self, u: f32) -> (usize, f32) {
+        let n = self.n;
+        (((u * n as f32) as usize).min(n - 1), n as f32)
+    }
+
+    /// [`LightSampler::sample`] by the power or spatial strategy's table.
+    #[inline(never)]
+    fn sample_by_table(&self, p: Vec3, u: f32) -> Option<(usize, f32)> {
         let (i, pmf, inv_pmf) = match &self.strategy {
-            Strategy::Uniform => {
-                return Some((((u * n as f32) as usize).min(n - 1), n as f32));
-            }
+            Strategy::Uniform => return Some(self.uniform_choice(u)),
             Strategy::Power(d) => d.sample(u),
             Strategy::Spatial(s) => s.distribution(p).sample(u),
         };
