@@ -25,7 +25,8 @@ use crate::error::RenderError;
 use crate::film::{Film, FilmLimits, FilmTile, PixelBounds, check_crop, check_resolution};
 use crate::filter::create_filter;
 use crate::image_io::Image;
-use crate::integrators::{RayCounts, create_integrator};
+use crate::integrators::{LANES, PathIntegrator, RayCounts, create_integrator};
+use nyquist_scene::Rgb;
 use crate::sampler_params::make_sampler;
 use crate::scene::Scene;
 
@@ -271,7 +272,88 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
     // Without filtering textures the camera rays' differentials are not needed.
     let differentials = scene.uses_differentials();
 
+    // The lane path tracer where it handles the scene (`integrators::lanes`).
+    let lane_tracer = integrator_ref
+        .as_path()
+        .filter(|p| !differentials && p.lanes_qualify(scene));
+    // A sample's radiance clamped and splatted as the scalar loop does.
+    let splat = |out: &mut TileOut<'_>, p_film: [f32; 2], mut l: Rgb| {
+        if !l.is_finite() {
+            out.discarded += 1;
+            return;
+        }
+        if max_lum.is_finite() {
+            let y = l.luminance();
+            if y > max_lum {
+                l *= max_lum / y;
+            }
+        }
+        if max_comp.is_finite() {
+            let m = l.max_component();
+            if m > max_comp {
+                l *= max_comp / m;
+            }
+        }
+        out.film.add_sample(p_film, l);
+    };
+
+    let render_tile_lanes = |tile: &PixelBounds, path: &PathIntegrator| -> Option<TileOut<'_>> {
+        if cancelled() {
+            return None;
+        }
+        let mut samplers: [Box<dyn nyquist_sampling::Sampler>; LANES] =
+            std::array::from_fn(|_| proto_ref.clone_box());
+        let mut out = TileOut {
+            film: film_ref.tile(*tile),
+            rays: RayCounts::default(),
+            samples: 0,
+            discarded: 0,
+        };
+        for py in tile.min[1]..tile.max[1] {
+            if cancelled() {
+                return None;
+            }
+            for px in tile.min[0]..tile.max[0] {
+                for s in samplers.iter_mut() {
+                    s.start_pixel([px, py]);
+                }
+                let n = samplers[0].pixel_sample_count();
+                let mut first = 0;
+                while first < n {
+                    let mut rays = [None; LANES];
+                    let mut p_films = [[0.0f32; 2]; LANES];
+                    for (k, s) in samplers.iter_mut().enumerate() {
+                        let i = first + k as u32;
+                        if i >= n {
+                            break;
+                        }
+                        s.start_sample(i);
+                        let cs = s.camera_sample();
+                        p_films[k] = [px as f32 + cs.film[0], py as f32 + cs.film[1]];
+                        out.samples += 1;
+                        rays[k] = camera_ref.generate_ray_only(p_films[k], cs.lens, cs.time);
+                        if rays[k].is_some() {
+                            out.rays.camera += 1;
+                        }
+                    }
+                    let ls = path.li_lanes(&rays, scene, &mut samplers, &mut out.rays);
+                    for k in 0..LANES {
+                        if rays[k].is_some() {
+                            splat(&mut out, p_films[k], ls[k]);
+                        }
+                    }
+                    first += LANES as u32;
+                }
+            }
+        }
+        progress.inc(1);
+        Some(out)
+    };
+
     let render_tile = |tile: &PixelBounds| -> Option<TileOut<'_>> {
+        if let Some(path) = lane_tracer {
+            return render_tile_lanes(tile, path);
+        }
         if cancelled() {
             return None;
         }
@@ -309,30 +391,14 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
                         (ray, None)
                     };
                     out.rays.camera += 1;
-                    let mut l = integrator_ref.li(
+                    let l = integrator_ref.li(
                         &ray,
                         rd.as_ref(),
                         scene,
                         sampler.as_mut(),
                         &mut out.rays,
                     );
-                    if !l.is_finite() {
-                        out.discarded += 1;
-                        continue;
-                    }
-                    if max_lum.is_finite() {
-                        let y = l.luminance();
-                        if y > max_lum {
-                            l *= max_lum / y;
-                        }
-                    }
-                    if max_comp.is_finite() {
-                        let m = l.max_component();
-                        if m > max_comp {
-                            l *= max_comp / m;
-                        }
-                    }
-                    out.film.add_sample(p_film, l);
+                    splat(&mut out, p_film, l);
                 }
             }
         }

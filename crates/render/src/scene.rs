@@ -368,6 +368,17 @@ impl Scene {
         self.materials[i].bsdf(si, &ctx)
     }
 
+    /// Index into [`Scene::materials`] of the hit surface's material.
+    #[inline]
+    pub fn material_index(&self, si: &SurfaceInteraction) -> usize {
+        self.shape_material[si.shape_id as usize] as usize
+    }
+
+    /// The materials, indexed by [`Scene::material_index`].
+    pub fn materials(&self) -> &[Arc<dyn Material>] {
+        &self.materials
+    }
+
     /// True if some material's BSDF depends on texture differentials (so
     /// camera rays need theirs).
     pub fn uses_differentials(&self) -> bool {

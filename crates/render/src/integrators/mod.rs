@@ -49,11 +49,13 @@
 //! (the BSDF sample) and `get_1d` (roulette), as pbrt-v4's path tracer.
 
 mod direct_lighting;
+mod lanes;
 mod path;
 mod volpath;
 mod whitted;
 
 pub use direct_lighting::{DirectLighting, LightStrategy, SampleLayout};
+pub use lanes::LANES;
 pub use path::{DirectMis, PathIntegrator, Roulette};
 pub use volpath::VolPathIntegrator;
 pub use whitted::Whitted;
@@ -121,6 +123,11 @@ pub trait Integrator: Send + Sync + std::fmt::Debug {
         sampler: &mut dyn Sampler,
         counts: &mut RayCounts,
     ) -> Rgb;
+    /// The path tracer behind this integrator, if it is one (the render
+    /// loop asks it whether its lane tracer handles the scene).
+    fn as_path(&self) -> Option<&PathIntegrator> {
+        None
+    }
 }
 
 const MAXDEPTH: IntParam = IntParam::new("maxdepth", 5, "specular bounces");

@@ -55,13 +55,13 @@ pub enum Roulette {
 /// What a path vertex samples for its BSDF-side MIS under [`DirectMis::PbrtV4`]:
 /// the density of the continuation direction and where it left from.
 #[derive(Clone, Copy)]
-struct PrevVertex {
+pub(super) struct PrevVertex {
     /// The vertex (for the light selection's probability).
-    p: Vec3,
+    pub(super) p: Vec3,
     /// The continuation ray's (offset) origin (for the light's density).
-    o: Vec3,
+    pub(super) o: Vec3,
     /// The BSDF's density of the continuation direction.
-    pdf: f32,
+    pub(super) pdf: f32,
 }
 
 /// Unidirectional path tracing: at each vertex, next-event estimation of
@@ -76,13 +76,13 @@ struct PrevVertex {
 /// `rrthreshold`.
 #[derive(Debug)]
 pub struct PathIntegrator {
-    max_depth: u32,
-    mis: DirectMis,
-    roulette: Roulette,
+    pub(super) max_depth: u32,
+    pub(super) mis: DirectMis,
+    pub(super) roulette: Roulette,
     /// The requested strategy; `None`: [`LightStrategyKind::automatic`].
     strategy: Option<LightStrategyKind>,
     /// Built in `preprocess` for the scene.
-    lights: Option<LightSampler>,
+    pub(super) lights: Option<LightSampler>,
 }
 
 impl PathIntegrator {
@@ -157,6 +157,9 @@ impl Integrator for PathIntegrator {
             DirectMis::PbrtV3 => self.li_pbrt_v3(ray, rd, scene, lights, sampler, counts),
             DirectMis::PbrtV4 => self.li_pbrt_v4(ray, rd, scene, lights, sampler, counts),
         }
+    }
+    fn as_path(&self) -> Option<&PathIntegrator> {
+        Some(self)
     }
 }
 
@@ -330,7 +333,7 @@ impl PathIntegrator {
     /// `eta_scale`, the squared relative indices of refraction crossed): the
     /// throughput to go on with, or `None` if the path ends here.
     #[inline]
-    fn survive_roulette(
+    pub(super) fn survive_roulette(
         &self,
         beta: Rgb,
         eta_scale: f32,
@@ -371,7 +374,7 @@ impl PathIntegrator {
 /// ends there (no sample, a black value or a zero density). Its 1D value
 /// (`get_1d`, then `get_2d`) is drawn if the BSDF holds a pbrt-v4 lobe, or
 /// always when `always_uc` (pbrt-v4's sample layout).
-fn continuation(
+pub(super) fn continuation(
     bsdf: &Bsdf,
     wo: Vec3,
     sampler: &mut dyn Sampler,
@@ -388,7 +391,7 @@ fn continuation(
 
 /// pbrt-v4's factor of a transmission to the roulette's scale: the squared
 /// relative index of refraction (η² entering, 1/η² leaving); 1 otherwise.
-fn transmission_eta_scale(bsdf: &Bsdf, bs: &BsdfSample, wo: Vec3) -> f32 {
+pub(super) fn transmission_eta_scale(bsdf: &Bsdf, bs: &BsdfSample, wo: Vec3) -> f32 {
     if bs.sampled & flags::TRANSMISSION == 0 {
         return 1.0;
     }
@@ -407,7 +410,7 @@ fn transmission_eta_scale(bsdf: &Bsdf, bs: &BsdfSample, wo: Vec3) -> f32 {
 /// [`DirectMis::PbrtV4`]'s light sample at `si`: a light chosen by `lights`
 /// (`get_1d`), a point on it (`get_2d`), weighted by the power heuristic
 /// against the BSDF's density of sampling the same direction.
-fn light_sample_v4(
+pub(super) fn light_sample_v4(
     si: &SurfaceInteraction,
     bsdf: &Bsdf,
     wo: Vec3,

@@ -53,6 +53,9 @@ impl<S: Shape + ?Sized> Light for DiffuseAreaLight<S> {
     fn is_delta(&self) -> bool {
         false
     }
+    fn is_diffuse_area(&self) -> bool {
+        true
+    }
     fn n_samples(&self) -> u32 {
         self.n_samples
     }

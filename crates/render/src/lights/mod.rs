@@ -107,6 +107,11 @@ pub trait Light: Send + Sync + std::fmt::Debug {
     /// Total emitted power Φ (pbrt-v3's `Light::Power`); lights at infinity
     /// use the disc of the scene's bounding sphere, of radius `scene_radius`.
     fn power(&self, scene_radius: f32) -> Rgb;
+    /// True for a [`DiffuseAreaLight`] (of any shape): the lights the lane
+    /// path tracer ([`crate::integrators::PathIntegrator`]'s lanes) handles.
+    fn is_diffuse_area(&self) -> bool {
+        false
+    }
 }
 
 const SCALE: RgbParam = RgbParam::new("scale", [1.0; 3], "factor on the emission (pbrt-v3)");

@@ -59,4 +59,9 @@ impl Material for Matte {
     fn uses_differentials(&self) -> bool {
         any_varies(&[&self.kd, &self.sigma])
     }
+    fn constant_lambertian(&self) -> Option<Rgb> {
+        let sigma = self.sigma.constant_value()?.clamp(0.0, 90.0);
+        let r = self.kd.constant_value()?.map(|c| c.clamp(0.0, f32::INFINITY));
+        (sigma == 0.0).then_some(r)
+    }
 }

@@ -78,7 +78,7 @@ pub use uber::Uber;
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use nyquist_scene::SurfaceInteraction;
+use nyquist_scene::{Rgb, SurfaceInteraction};
 use nyquist_scene::info::{
     BoolParam, ComponentInfo, FloatParam, IntParam, ParamDoc, RgbParam, StrParam,
 };
@@ -106,6 +106,13 @@ pub trait Material: Send + Sync + std::fmt::Debug {
     /// texture constant): the hit's differentials are then not computed.
     fn uses_differentials(&self) -> bool {
         true
+    }
+    /// `Some(R)` if the BSDF is one Lambertian lobe of the constant
+    /// reflectance `R` at every hit, or no lobe when `R` is black (`matte`
+    /// with a constant `Kd` and `sigma` 0, no bump map): the materials the
+    /// lane path tracer handles.
+    fn constant_lambertian(&self) -> Option<Rgb> {
+        None
     }
     /// True if the BSDF reads the shading normal's derivatives (`dndu`,
     /// `dndv`: bump mapping); otherwise hits leave them zero.
