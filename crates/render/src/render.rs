@@ -25,7 +25,7 @@ use crate::error::RenderError;
 use crate::film::{Film, FilmLimits, FilmTile, PixelBounds, check_crop, check_resolution};
 use crate::filter::create_filter;
 use crate::image_io::Image;
-use crate::integrators::{LANES, PathIntegrator, RayCounts, create_integrator};
+use crate::integrators::{LANES, LaneTracer, RayCounts, create_integrator};
 use nyquist_scene::Rgb;
 use crate::sampler_params::make_sampler;
 use crate::scene::Scene;
@@ -275,7 +275,9 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
     // The lane path tracer where it handles the scene (`integrators::lanes`).
     let lane_tracer = integrator_ref
         .as_path()
-        .filter(|p| !differentials && p.lanes_qualify(scene));
+        .filter(|_| !differentials)
+        .and_then(|p| p.lane_tracer(scene));
+    let lane_tracer = lane_tracer.as_ref();
     // A sample's radiance clamped and splatted as the scalar loop does.
     let splat = |out: &mut TileOut<'_>, p_film: [f32; 2], mut l: Rgb| {
         if !l.is_finite() {
@@ -297,7 +299,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
         out.film.add_sample(p_film, l);
     };
 
-    let render_tile_lanes = |tile: &PixelBounds, path: &PathIntegrator| -> Option<TileOut<'_>> {
+    let render_tile_lanes = |tile: &PixelBounds, lanes: &LaneTracer<'_>| -> Option<TileOut<'_>> {
         if cancelled() {
             return None;
         }
@@ -336,7 +338,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
                             out.rays.camera += 1;
                         }
                     }
-                    let ls = path.li_lanes(&rays, scene, &mut samplers, &mut out.rays);
+                    let ls = lanes.li(&rays, &mut samplers, &mut out.rays);
                     for k in 0..LANES {
                         if rays[k].is_some() {
                             splat(&mut out, p_films[k], ls[k]);
@@ -351,8 +353,8 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
     };
 
     let render_tile = |tile: &PixelBounds| -> Option<TileOut<'_>> {
-        if let Some(path) = lane_tracer {
-            return render_tile_lanes(tile, path);
+        if let Some(lanes) = lane_tracer {
+            return render_tile_lanes(tile, lanes);
         }
         if cancelled() {
             return None;

@@ -133,7 +133,17 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
 /// lanes).
 #[inline(always)]
 fn step_away_lanes(v: Vec3A, o: Vec3A) -> Vec3A {
-    let (v, o) = (v.extend(0.0).to_array(), o.extend(0.0).to_array());
+    let out = step_away4(v.extend(0.0).to_array(), o.extend(0.0).to_array());
+    Vec3A::new(out[0], out[1], out[2])
+}
+
+/// [`next_float_up`] of each lane of `v` where the same lane of `o` is
+/// positive, [`next_float_down`] where it is negative, the value itself
+/// where it is zero or NaN: the ray-offset rounding of four values at once,
+/// branch-free (the lane path tracer rounds one component of four rays'
+/// origins with one call).
+#[inline(always)]
+pub fn step_away4(v: [f32; 4], o: [f32; 4]) -> [f32; 4] {
     let mut out = [0u32; 4];
     for l in 0..4 {
         let bits = v[l].to_bits();
@@ -150,11 +160,7 @@ fn step_away_lanes(v: Vec3A, o: Vec3A) -> Vec3A {
         let moved = (zero & from_zero) | (!zero & bits.wrapping_add(step));
         out[l] = (offset & moved) | (!offset & bits);
     }
-    Vec3A::new(
-        f32::from_bits(out[0]),
-        f32::from_bits(out[1]),
-        f32::from_bits(out[2]),
-    )
+    out.map(f32::from_bits)
 }
 
 /// `v` moved to the next `f32` in the direction of `o`'s sign (kept if `o`

@@ -4,186 +4,492 @@
 //! Each lane has its own sampler (a clone of the tile's, started on the
 //! same pixel and on its own sample index), so each lane draws the same
 //! values in the same order as the scalar path tracer ([`PathIntegrator`]'s
-//! `li_pbrt_v4`) does for that sample, and the radiance of each lane is
-//! bit-identical to the scalar result. Used by the render loop only for the
-//! scenes [`PathIntegrator::lanes_qualify`] accepts.
+//! `li_pbrt_v4`) does for that sample. Traversal, intersection, the light
+//! choice and the light's sample, shadow rays and the roulette stay scalar
+//! per lane; the shading arithmetic (the BSDF frame, the Lambertian lobe's
+//! value, density and sample, the power heuristic, the throughput and the
+//! continuation ray's offset origin) runs on the four lanes at once in
+//! structure-of-arrays form ([`Vec4`] per component), each operation the
+//! same one, in the same order, as the scalar code's, so that each lane's
+//! radiance is bit-identical to the scalar result. Used by the render loop
+//! only for the scenes [`PathIntegrator::lane_tracer`] accepts.
 
+use glam::{BVec4A, Vec3, Vec4};
 use nyquist_sampling::Sampler;
+use nyquist_scene::interaction::step_away4;
+use nyquist_scene::warp::coordinate_system;
 use nyquist_scene::{Ray, Rgb, SurfaceInteraction};
 
-use super::path::{
-    DirectMis, PathIntegrator, PrevVertex, continuation, light_sample_v4, transmission_eta_scale,
-};
-use super::{RayCounts, pass_through, power_heuristic};
-use crate::bxdf::{Bsdf, flags};
-use crate::lights::LightSampler;
+use super::path::{DirectMis, PathIntegrator};
+use super::{RayCounts, power_heuristic, unoccluded};
+use crate::bxdf::cosine_sample_hemisphere;
+use crate::lights::{LightSampler, Visibility};
 use crate::scene::Scene;
 
-/// Paths traced in lockstep by [`PathIntegrator::li_lanes`].
+/// Paths traced in lockstep by [`LaneTracer::li`].
 pub const LANES: usize = 4;
 
+/// `1/π` as the Lambertian lobe uses it.
+const INV_PI: f32 = std::f32::consts::FRAC_1_PI;
+
+/// Three components of four lanes.
+#[derive(Clone, Copy, Debug)]
+struct V3 {
+    x: Vec4,
+    y: Vec4,
+    z: Vec4,
+}
+
+impl V3 {
+    const ZERO: V3 = V3 {
+        x: Vec4::ZERO,
+        y: Vec4::ZERO,
+        z: Vec4::ZERO,
+    };
+    #[inline(always)]
+    fn set(&mut self, k: usize, v: Vec3) {
+        self.x[k] = v.x;
+        self.y[k] = v.y;
+        self.z[k] = v.z;
+    }
+    #[inline(always)]
+    fn get(&self, k: usize) -> Vec3 {
+        Vec3::new(self.x[k], self.y[k], self.z[k])
+    }
+    /// `(x·x' + y·y') + z·z'`: glam's order for `Vec3` and `Vec3A`.
+    #[inline(always)]
+    fn dot(self, o: V3) -> Vec4 {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    #[inline(always)]
+    fn scale(self, s: Vec4) -> V3 {
+        V3 {
+            x: self.x * s,
+            y: self.y * s,
+            z: self.z * s,
+        }
+    }
+    #[inline(always)]
+    fn add(self, o: V3) -> V3 {
+        V3 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
+    }
+    #[inline(always)]
+    fn sub(self, o: V3) -> V3 {
+        V3 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
+    }
+    #[inline(always)]
+    fn neg(self) -> V3 {
+        V3 {
+            x: -self.x,
+            y: -self.y,
+            z: -self.z,
+        }
+    }
+    #[inline(always)]
+    fn abs(self) -> V3 {
+        V3 {
+            x: self.x.abs(),
+            y: self.y.abs(),
+            z: self.z.abs(),
+        }
+    }
+    /// glam's cross product: `x = a.y·b.z − a.z·b.y`, …
+    #[inline(always)]
+    fn cross(self, b: V3) -> V3 {
+        V3 {
+            x: self.y * b.z - self.z * b.y,
+            y: self.z * b.x - self.x * b.z,
+            z: self.x * b.y - self.y * b.x,
+        }
+    }
+    #[inline(always)]
+    fn select(m: BVec4A, a: V3, b: V3) -> V3 {
+        V3 {
+            x: Vec4::select(m, a.x, b.x),
+            y: Vec4::select(m, a.y, b.y),
+            z: Vec4::select(m, a.z, b.z),
+        }
+    }
+}
+
+/// RGB of four lanes.
+#[derive(Clone, Copy, Debug)]
+struct C3 {
+    r: Vec4,
+    g: Vec4,
+    b: Vec4,
+}
+
+impl C3 {
+    const ZERO: C3 = C3 {
+        r: Vec4::ZERO,
+        g: Vec4::ZERO,
+        b: Vec4::ZERO,
+    };
+    #[inline(always)]
+    fn splat(c: Rgb) -> C3 {
+        C3 {
+            r: Vec4::splat(c.r),
+            g: Vec4::splat(c.g),
+            b: Vec4::splat(c.b),
+        }
+    }
+    #[inline(always)]
+    fn set(&mut self, k: usize, c: Rgb) {
+        self.r[k] = c.r;
+        self.g[k] = c.g;
+        self.b[k] = c.b;
+    }
+    #[inline(always)]
+    fn get(&self, k: usize) -> Rgb {
+        Rgb::new(self.r[k], self.g[k], self.b[k])
+    }
+    #[inline(always)]
+    fn mul(self, o: C3) -> C3 {
+        C3 {
+            r: self.r * o.r,
+            g: self.g * o.g,
+            b: self.b * o.b,
+        }
+    }
+    #[inline(always)]
+    fn scale(self, s: Vec4) -> C3 {
+        C3 {
+            r: self.r * s,
+            g: self.g * s,
+            b: self.b * s,
+        }
+    }
+    #[inline(always)]
+    fn add(self, o: C3) -> C3 {
+        C3 {
+            r: self.r + o.r,
+            g: self.g + o.g,
+            b: self.b + o.b,
+        }
+    }
+    #[inline(always)]
+    fn is_black(self) -> BVec4A {
+        self.r.cmpeq(Vec4::ZERO) & self.g.cmpeq(Vec4::ZERO) & self.b.cmpeq(Vec4::ZERO)
+    }
+    #[inline(always)]
+    fn select(m: BVec4A, a: C3, b: C3) -> C3 {
+        C3 {
+            r: Vec4::select(m, a.r, b.r),
+            g: Vec4::select(m, a.g, b.g),
+            b: Vec4::select(m, a.b, b.b),
+        }
+    }
+}
+
+/// A lane mask from booleans.
+#[inline(always)]
+fn mask(b: [bool; LANES]) -> BVec4A {
+    BVec4A::new(b[0], b[1], b[2], b[3])
+}
+
+/// The lanes of a mask.
+#[inline(always)]
+fn lanes_of(m: BVec4A) -> [bool; LANES] {
+    let b = m.bitmask();
+    [b & 1 != 0, b & 2 != 0, b & 4 != 0, b & 8 != 0]
+}
+
+/// `sqrt` per lane (glam's `Vec4` has none).
+#[inline(always)]
+fn sqrt4(v: Vec4) -> Vec4 {
+    Vec4::from_array(v.to_array().map(f32::sqrt))
+}
+
+/// [`PathIntegrator`]'s lane tracer for one scene (see the module notes).
+#[derive(Debug)]
+pub struct LaneTracer<'a> {
+    path: &'a PathIntegrator,
+    scene: &'a Scene,
+    lights: &'a LightSampler,
+    /// Per material ([`Scene::material_index`]): its constant reflectance.
+    albedo: Vec<Rgb>,
+}
+
 impl PathIntegrator {
-    /// True if the lane path tracer handles `scene` with this integrator:
-    /// [`DirectMis::PbrtV4`], no participating media, no infinite lights,
-    /// every light a diffuse area light, every material a constant
-    /// Lambertian ([`crate::materials::Material::constant_lambertian`]) and
-    /// no texture differentials.
-    pub fn lanes_qualify(&self, scene: &Scene) -> bool {
-        self.mis == DirectMis::PbrtV4
+    /// The lane tracer for `scene` if it handles it with this integrator
+    /// (after `preprocess`): [`DirectMis::PbrtV4`], no participating media,
+    /// no infinite lights, every light a diffuse area light, every material a
+    /// constant Lambertian ([`crate::materials::Material::constant_lambertian`])
+    /// and no texture differentials.
+    pub fn lane_tracer<'a>(&'a self, scene: &'a Scene) -> Option<LaneTracer<'a>> {
+        let ok = self.mis == DirectMis::PbrtV4
             && !scene.has_media()
             && scene.infinite_lights.is_empty()
-            && scene.lights.iter().all(|l| l.is_diffuse_area())
             && scene
-                .materials()
+                .lights
                 .iter()
-                .all(|m| m.constant_lambertian().is_some())
-            && !scene.uses_differentials()
+                .all(|l| l.is_diffuse_area() && !l.is_delta() && !l.is_infinite())
+            && !scene.uses_differentials();
+        if !ok {
+            return None;
+        }
+        let albedo = scene
+            .materials()
+            .iter()
+            .map(|m| m.constant_lambertian())
+            .collect::<Option<Vec<Rgb>>>()?;
+        Some(LaneTracer {
+            path: self,
+            scene,
+            lights: self.lights.as_ref()?,
+            albedo,
+        })
     }
+}
 
+impl LaneTracer<'_> {
     /// The radiance along each lane's camera ray (`None`: an inactive lane,
     /// black), each lane drawing from its own sampler: for each lane the
-    /// same value as `li` with that lane's ray and sampler.
-    pub fn li_lanes(
+    /// same value as the scalar `li` with that lane's ray and sampler.
+    pub fn li(
         &self,
         rays: &[Option<Ray>; LANES],
-        scene: &Scene,
         samplers: &mut [Box<dyn Sampler>; LANES],
         counts: &mut RayCounts,
     ) -> [Rgb; LANES] {
-        let uniform;
-        let lights = match &self.lights {
-            Some(l) => l,
-            None => {
-                uniform = LightSampler::uniform(scene.lights.len());
-                &uniform
-            }
-        };
-        let mut l = [Rgb::BLACK; LANES];
-        let mut beta = [Rgb::WHITE; LANES];
-        let mut eta_scale = [1.0f32; LANES];
+        let scene = self.scene;
+        let lights = self.lights;
+        let max_depth = self.path.max_depth;
+        let mut l = C3::ZERO;
+        let mut beta = C3::splat(Rgb::WHITE);
         let mut active = rays.map(|r| r.is_some());
-        let mut ray = rays.map(|r| r.unwrap_or(Ray::new(glam::Vec3::ZERO, glam::Vec3::Z)));
-        let mut prev: [Option<PrevVertex>; LANES] = [None; LANES];
+        let mut ray = rays.map(|r| r.unwrap_or(Ray::new(Vec3::ZERO, Vec3::Z)));
+        // The previous vertex (for the MIS weight of emission found): its
+        // point, the continuation ray's origin, the BSDF's density; none
+        // at the camera vertex.
+        let mut has_prev = [false; LANES];
+        let mut prev_p = V3::ZERO;
+        let mut prev_o = V3::ZERO;
+        let mut prev_pdf = Vec4::ZERO;
         let mut bounces = [0u32; LANES];
-        let mut passes = [0u32; LANES];
         let mut hits: [Option<SurfaceInteraction>; LANES] = [None; LANES];
-        let mut bsdfs: [Option<Bsdf>; LANES] = [None; LANES];
-        // The emission `le` of light `i` found along the ray, MIS-weighted.
-        let weighted = |le: Rgb, i: usize, d: glam::Vec3, prev: &Option<PrevVertex>| -> Rgb {
-            match prev {
-                None => le,
-                Some(v) => {
-                    let p_l = lights.pmf(v.p, i) * scene.lights[i].pdf_li(v.o, d);
-                    le * power_heuristic(1.0, v.pdf, 1.0, p_l)
-                }
-            }
-        };
         while active.iter().any(|&a| a) {
-            // Nearest hits.
             for k in 0..LANES {
                 if active[k] {
                     hits[k] = scene.intersect(&ray[k]);
                 }
             }
-            // Emission found, the depth limit, the BSDFs. `shade[k]`: the
-            // lane scatters at this hit (false after a pass-through).
+            // Emission found and the depth limit (scalar per lane), then the
+            // hit's geometry gathered into lanes.
             let mut shade = [false; LANES];
+            let (mut p, mut p_error, mut ng, mut ns, mut dpdu, mut wo) =
+                (V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO);
+            let mut r = C3::ZERO;
             for k in 0..LANES {
                 if !active[k] {
                     continue;
                 }
+                // No infinite lights: an escaping ray ends the path.
                 let Some(si) = &hits[k] else {
-                    for &i in &scene.infinite_lights {
-                        let le = scene.lights[i].le(ray[k].d);
-                        if !le.is_black() {
-                            l[k] += beta[k] * weighted(le, i, ray[k].d, &prev[k]);
-                        }
-                    }
                     active[k] = false;
                     continue;
                 };
                 if let Some(i) = scene.area_light_index(si) {
                     let le = scene.lights[i].l_emit(si.n, si.wo);
                     if !le.is_black() {
-                        l[k] += beta[k] * weighted(le, i, ray[k].d, &prev[k]);
+                        let w = if has_prev[k] {
+                            let p_l = lights.pmf(prev_p.get(k), i)
+                                * scene.lights[i].pdf_li(prev_o.get(k), ray[k].d);
+                            le * power_heuristic(1.0, prev_pdf[k], 1.0, p_l)
+                        } else {
+                            le
+                        };
+                        l.set(k, l.get(k) + beta.get(k) * w);
                     }
                 }
-                if bounces[k] >= self.max_depth && !scene.is_pass_through(si) {
+                // No pass-through surfaces (every material is matte).
+                if bounces[k] >= max_depth {
                     active[k] = false;
-                    continue;
-                }
-                bsdfs[k] = scene.bsdf(si, None);
-                if bsdfs[k].is_none() {
-                    if !pass_through(si, &mut ray[k], &mut passes[k], counts) {
-                        active[k] = false;
-                    }
                     continue;
                 }
                 shade[k] = true;
+                p.set(k, si.p);
+                p_error.set(k, si.p_error);
+                ng.set(k, si.n);
+                ns.set(k, si.shading_n);
+                dpdu.set(k, si.shading_dpdu);
+                wo.set(k, si.wo);
+                r.set(k, self.albedo[scene.material_index(si)]);
             }
-            // Next-event estimation.
+            if !shade.iter().any(|&s| s) {
+                break;
+            }
+            // The BSDF frame (`Bsdf::new`): Gram–Schmidt of the tangent.
+            let t = dpdu.sub(ns.scale(ns.dot(dpdu)));
+            let rcp = Vec4::ONE / sqrt4(t.dot(t));
+            let normal = rcp.is_finite_mask() & rcp.cmpgt(Vec4::ZERO);
+            let mut ss = t.scale(rcp);
+            for (k, ok) in lanes_of(normal).into_iter().enumerate() {
+                if shade[k] && !ok {
+                    ss.set(k, coordinate_system(ns.get(k)).0);
+                }
+            }
+            let ts = ns.cross(ss);
+            let wo_l = V3 {
+                x: wo.dot(ss),
+                y: wo.dot(ts),
+                z: wo.dot(ns),
+            };
+            let wo_ng = wo.dot(ng);
+            let wo_z_zero = wo_l.z.cmpeq(Vec4::ZERO);
+            // `R/π` (the lone Lambertian lobe's value), 0 + it as the BSDF sums.
+            let f_lobe = C3::ZERO.add(r.scale(Vec4::splat(INV_PI)));
+            let lobe = !r.is_black();
+            let shading = mask(shade) & lobe;
+
+            // Next-event estimation: light choice and sample scalar per lane.
+            let mut vis = [None::<Visibility>; LANES];
+            let (mut wi, mut li, mut ls_pdf) = (V3::ZERO, C3::ZERO, Vec4::ONE);
+            let mut inv_pmf = Vec4::ONE;
+            for (k, on) in lanes_of(shading).into_iter().enumerate() {
+                if !on {
+                    continue;
+                }
+                let s = samplers[k].as_mut();
+                let u = s.get_1d();
+                let ul = s.get_2d();
+                let pk = p.get(k);
+                let Some((i, ip)) = lights.sample(pk, u) else {
+                    continue;
+                };
+                let Some(ls) = scene.lights[i].sample_li(pk, ul) else {
+                    continue;
+                };
+                if ls.pdf == 0.0 || ls.li.is_black() {
+                    continue;
+                }
+                wi.set(k, ls.wi);
+                li.set(k, ls.li);
+                ls_pdf[k] = ls.pdf;
+                inv_pmf[k] = ip;
+                vis[k] = Some(ls.vis);
+            }
+            let wi_l = V3 {
+                x: wi.dot(ss),
+                y: wi.dot(ts),
+                z: wi.dot(ns),
+            };
+            let reflect = (wi.dot(ng) * wo_ng).cmpgt(Vec4::ZERO);
+            let f_of = C3::select(!wo_z_zero & reflect, f_lobe, C3::ZERO);
+            let f = f_of.scale(wi.dot(ns).abs());
+            let f_black = f.is_black();
+            let mut visible = [false; LANES];
+            for k in 0..LANES {
+                let Some(v) = &vis[k] else { continue };
+                if f_black.test(k) {
+                    continue;
+                }
+                let Some(si) = &hits[k] else { continue };
+                visible[k] = unoccluded(si, wi.get(k), v, scene, counts);
+            }
+            let p_l = ls_pdf / inv_pmf;
+            // `pdf_of`: the cosine density on wo's side (0 + it, / 1 lobe:
+            // both exact, left out).
+            let same = (wo_l.z * wi_l.z).cmpgt(Vec4::ZERO);
+            let bsdf_pdf = Vec4::select(
+                !wo_z_zero & same,
+                wi_l.z.abs() * Vec4::splat(INV_PI),
+                Vec4::ZERO,
+            );
+            // The power heuristic with one sample each (1 · pdf is exact).
+            let d = p_l * p_l + bsdf_pdf * bsdf_pdf;
+            let w = Vec4::select(
+                !p_l.is_finite_mask() & !p_l.is_nan_mask(),
+                Vec4::ONE,
+                Vec4::select(d.cmpeq(Vec4::ZERO), Vec4::ZERO, p_l * p_l / d),
+            );
+            let ld = f.mul(li).scale(w / p_l);
+            let ld = C3::select(mask(visible), ld, C3::ZERO);
+            l = C3::select(shading, l.add(beta.mul(ld)), l);
+
+            // The continuation: the BSDF sample (1D and 2D values drawn
+            // also where the BSDF has no lobe, as the scalar path).
+            let mut disk = V3::ZERO;
             for k in 0..LANES {
                 if !shade[k] {
                     continue;
                 }
-                let (Some(si), Some(bsdf)) = (&hits[k], &bsdfs[k]) else {
-                    continue;
-                };
-                if bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
-                    l[k] += beta[k]
-                        * light_sample_v4(
-                            si,
-                            bsdf,
-                            si.wo,
-                            scene,
-                            lights,
-                            samplers[k].as_mut(),
-                            counts,
-                        );
+                let s = samplers[k].as_mut();
+                let _uc = s.get_1d();
+                let u = s.get_2d();
+                if shading.test(k) {
+                    let u = [u[0].min(1.0 - f32::EPSILON / 2.0), u[1]];
+                    disk.set(k, cosine_sample_hemisphere(u));
                 }
             }
-            // Continuation, throughput, roulette.
-            for k in 0..LANES {
+            let wi_l = V3 {
+                x: disk.x,
+                y: disk.y,
+                z: Vec4::select(wo_l.z.cmplt(Vec4::ZERO), -disk.z, disk.z),
+            };
+            let same = (wo_l.z * wi_l.z).cmpgt(Vec4::ZERO);
+            let pdf = Vec4::select(same, wi_l.z.abs() * Vec4::splat(INV_PI), Vec4::ZERO);
+            let pdf_ok = !(pdf.is_nan_mask() | pdf.cmple(Vec4::ZERO));
+            let wi_w = ss.scale(wi_l.x).add(ts.scale(wi_l.y)).add(ns.scale(wi_l.z));
+            let reflect = (wi_w.dot(ng) * wo_ng).cmpgt(Vec4::ZERO);
+            let f = C3::select(reflect, f_lobe, C3::ZERO);
+            let go_on = shading & !wo_z_zero & pdf_ok & !f.is_black() & pdf.cmpne(Vec4::ZERO);
+            beta = C3::select(go_on, beta.mul(f.scale(wi_w.dot(ns).abs() / pdf)), beta);
+            // The continuation ray's origin (`offset_ray_origin`).
+            let dn = ng.abs().dot(p_error);
+            let mut offset = ng.scale(dn);
+            offset = V3::select(wi_w.dot(ng).cmplt(Vec4::ZERO), offset.neg(), offset);
+            let po = p.add(offset);
+            let o = V3 {
+                x: Vec4::from_array(step_away4(po.x.to_array(), offset.x.to_array())),
+                y: Vec4::from_array(step_away4(po.y.to_array(), offset.y.to_array())),
+                z: Vec4::from_array(step_away4(po.z.to_array(), offset.z.to_array())),
+            };
+            prev_p = V3::select(go_on, p, prev_p);
+            prev_o = V3::select(go_on, o, prev_o);
+            prev_pdf = Vec4::select(go_on, pdf, prev_pdf);
+            for (k, on) in lanes_of(go_on).into_iter().enumerate() {
                 if !shade[k] {
                     continue;
                 }
-                let (Some(si), Some(bsdf)) = (&hits[k], &bsdfs[k]) else {
-                    continue;
-                };
-                let wo = si.wo;
-                let sample = continuation(bsdf, wo, samplers[k].as_mut(), true);
-                let Some(bs) = &sample else {
+                if !on {
                     active[k] = false;
                     continue;
+                }
+                let time = hits[k].as_ref().map_or(0.0, |si| si.time);
+                ray[k] = Ray {
+                    o: o.get(k),
+                    d: wi_w.get(k),
+                    t_max: f32::INFINITY,
+                    time,
                 };
-                let ns = bsdf.shading_normal();
-                beta[k] *= bs.f * (bs.wi.dot(ns).abs() / bs.pdf);
-                eta_scale[k] *= transmission_eta_scale(bsdf, bs, wo);
-                ray[k] = si.spawn_ray(bs.wi);
-                prev[k] = (bs.sampled & flags::SPECULAR == 0).then(|| PrevVertex {
-                    p: si.p,
-                    o: ray[k].o,
-                    pdf: if bs.proportional {
-                        bsdf.pdf(wo, bs.wi, flags::ALL)
-                    } else {
-                        bs.pdf
-                    },
-                });
+                has_prev[k] = true;
                 counts.secondary += 1;
                 bounces[k] += 1;
-                match self.survive_roulette(beta[k], eta_scale[k], bounces[k], samplers[k].as_mut())
+                // No transmission: the roulette's η scale stays 1.
+                match self
+                    .path
+                    .survive_roulette(beta.get(k), 1.0, bounces[k], samplers[k].as_mut())
                 {
-                    Some(b) => beta[k] = b,
-                    None => {
-                        active[k] = false;
-                        continue;
+                    Some(b) => {
+                        if b.is_black() {
+                            active[k] = false;
+                        }
+                        beta.set(k, b);
                     }
-                }
-                if beta[k].is_black() {
-                    active[k] = false;
+                    None => active[k] = false,
                 }
             }
         }
-        l
+        std::array::from_fn(|k| l.get(k))
     }
 }
