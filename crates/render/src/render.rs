@@ -311,6 +311,9 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
             samples: 0,
             discarded: 0,
         };
+        // A pixel's samples (film position, radiance if a camera ray),
+        // splatted in sample order once the pixel is done.
+        let mut results: Vec<([f32; 2], Option<Rgb>)> = Vec::new();
         for py in tile.min[1]..tile.max[1] {
             if cancelled() {
                 return None;
@@ -320,31 +323,24 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
                     s.start_pixel([px, py]);
                 }
                 let n = samplers[0].pixel_sample_count();
-                let mut first = 0;
-                while first < n {
-                    let mut rays = [None; LANES];
-                    let mut p_films = [[0.0f32; 2]; LANES];
-                    for (k, s) in samplers.iter_mut().enumerate() {
-                        let i = first + k as u32;
-                        if i >= n {
-                            break;
-                        }
+                results.resize(n as usize, ([0.0; 2], None));
+                lanes.pixel(
+                    n,
+                    &mut samplers,
+                    |s, i| {
                         s.start_sample(i);
                         let cs = s.camera_sample();
-                        p_films[k] = [px as f32 + cs.film[0], py as f32 + cs.film[1]];
-                        out.samples += 1;
-                        rays[k] = camera_ref.generate_ray_only(p_films[k], cs.lens, cs.time);
-                        if rays[k].is_some() {
-                            out.rays.camera += 1;
-                        }
+                        let p_film = [px as f32 + cs.film[0], py as f32 + cs.film[1]];
+                        (p_film, camera_ref.generate_ray_only(p_film, cs.lens, cs.time))
+                    },
+                    &mut out.rays,
+                    &mut results,
+                );
+                out.samples += n as u64;
+                for &(p_film, l) in &results[..n as usize] {
+                    if let Some(l) = l {
+                        splat(&mut out, p_film, l);
                     }
-                    let ls = lanes.li(&rays, &mut samplers, &mut out.rays);
-                    for k in 0..LANES {
-                        if rays[k].is_some() {
-                            splat(&mut out, p_films[k], ls[k]);
-                        }
-                    }
-                    first += LANES as u32;
                 }
             }
         }

@@ -26,7 +26,7 @@ use crate::bxdf::cosine_sample_hemisphere;
 use crate::lights::{LightSampler, Visibility};
 use crate::scene::Scene;
 
-/// Paths traced in lockstep by [`LaneTracer::li`].
+/// Paths traced in lockstep by [`LaneTracer::pixel`].
 pub const LANES: usize = 4;
 
 /// `1/π` as the Lambertian lobe uses it.
@@ -252,22 +252,28 @@ impl PathIntegrator {
 }
 
 impl LaneTracer<'_> {
-    /// The radiance along each lane's camera ray (`None`: an inactive lane,
-    /// black), each lane drawing from its own sampler: for each lane the
-    /// same value as the scalar `li` with that lane's ray and sampler.
-    pub fn li(
+    /// Traces the `n` samples of one pixel, each sample `i` in the next
+    /// free lane: `camera_ray(sampler, i)` starts sample `i` on that lane's
+    /// sampler (which must have started the pixel) and gives its film
+    /// position and camera ray; `out[i]` receives them with the radiance
+    /// (`None` without a camera ray). A lane whose path ends takes the next
+    /// sample, so the lanes stay busy while samples remain. Each sample's
+    /// radiance is bit-identical to the scalar `li` of its ray and sampler.
+    pub fn pixel(
         &self,
-        rays: &[Option<Ray>; LANES],
+        n: u32,
         samplers: &mut [Box<dyn Sampler>; LANES],
+        mut camera_ray: impl FnMut(&mut dyn Sampler, u32) -> ([f32; 2], Option<Ray>),
         counts: &mut RayCounts,
-    ) -> [Rgb; LANES] {
+        out: &mut [([f32; 2], Option<Rgb>)],
+    ) {
         let scene = self.scene;
         let lights = self.lights;
         let max_depth = self.path.max_depth;
         let mut l = C3::ZERO;
         let mut beta = C3::splat(Rgb::WHITE);
-        let mut active = rays.map(|r| r.is_some());
-        let mut ray = rays.map(|r| r.unwrap_or(Ray::new(Vec3::ZERO, Vec3::Z)));
+        let mut active = [false; LANES];
+        let mut ray = [Ray::new(Vec3::ZERO, Vec3::Z); LANES];
         // The previous vertex (for the MIS weight of emission found): its
         // point, the continuation ray's origin, the BSDF's density; none
         // at the camera vertex.
@@ -277,7 +283,37 @@ impl LaneTracer<'_> {
         let mut prev_pdf = Vec4::ZERO;
         let mut bounces = [0u32; LANES];
         let mut hits: [Option<SurfaceInteraction>; LANES] = [None; LANES];
-        while active.iter().any(|&a| a) {
+        // Each lane's sample index; the next sample to start; the lanes
+        // active when the last step began.
+        let mut sample = [0u32; LANES];
+        let mut next = 0u32;
+        let mut was_active = [false; LANES];
+        loop {
+            for k in 0..LANES {
+                if was_active[k] && !active[k] {
+                    out[sample[k] as usize].1 = Some(l.get(k));
+                }
+                while !active[k] && next < n {
+                    let i = next;
+                    next += 1;
+                    let (p_film, r) = camera_ray(samplers[k].as_mut(), i);
+                    out[i as usize] = (p_film, None);
+                    if let Some(r) = r {
+                        counts.camera += 1;
+                        active[k] = true;
+                        ray[k] = r;
+                        l.set(k, Rgb::BLACK);
+                        beta.set(k, Rgb::WHITE);
+                        has_prev[k] = false;
+                        bounces[k] = 0;
+                        sample[k] = i;
+                    }
+                }
+            }
+            if !active.iter().any(|&a| a) {
+                break;
+            }
+            was_active = active;
             for k in 0..LANES {
                 if active[k] {
                     hits[k] = scene.intersect(&ray[k]);
@@ -326,7 +362,7 @@ impl LaneTracer<'_> {
                 r.set(k, self.albedo[scene.material_index(si)]);
             }
             if !shade.iter().any(|&s| s) {
-                break;
+                continue;
             }
             // The BSDF frame (`Bsdf::new`): Gram–Schmidt of the tangent.
             let t = dpdu.sub(ns.scale(ns.dot(dpdu)));
@@ -490,6 +526,5 @@ impl LaneTracer<'_> {
                 }
             }
         }
-        std::array::from_fn(|k| l.get(k))
     }
 }
