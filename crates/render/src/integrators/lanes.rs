@@ -5,23 +5,27 @@
 //! same pixel and on its own sample index), so each lane draws the same
 //! values in the same order as the scalar path tracer ([`PathIntegrator`]'s
 //! `li_pbrt_v4`) does for that sample. Traversal, intersection, the light
-//! choice and the light's sample, shadow rays and the roulette stay scalar
-//! per lane; the shading arithmetic (the BSDF frame, the Lambertian lobe's
-//! value, density and sample, the power heuristic, the throughput and the
-//! continuation ray's offset origin) runs on the four lanes at once in
+//! choice and the light's sample, the shadow rays' traversal and the
+//! roulette stay scalar per lane; the shading arithmetic (the BSDF frame,
+//! the Lambertian lobe's value, density and sample, the power heuristic,
+//! the throughput, the shadow and continuation rays' offset origins) runs
+//! on the four lanes at once in
 //! structure-of-arrays form ([`Vec4`] per component), each operation the
 //! same one, in the same order, as the scalar code's, so that each lane's
-//! radiance is bit-identical to the scalar result. Used by the render loop
-//! only for the scenes [`PathIntegrator::lane_tracer`] accepts.
+//! radiance is bit-identical to the scalar result. A lane whose path ends
+//! takes the pixel's next sample ([`LaneTracer::pixel`]); the render loop
+//! splats a pixel's samples in sample order once all are done. Used by the
+//! render loop only for the scenes [`PathIntegrator::lane_tracer`] accepts.
 
 use glam::{BVec4A, Vec3, Vec4};
 use nyquist_sampling::Sampler;
-use nyquist_scene::interaction::step_away4;
+use nyquist_scene::interaction::{SHADOW_EPSILON, offset_ray_origin, step_away4};
 use nyquist_scene::warp::coordinate_system;
-use nyquist_scene::{Ray, Rgb, SurfaceInteraction};
+use nyquist_scene::{Ray, Rgb};
 
+use super::RayCounts;
 use super::path::{DirectMis, PathIntegrator};
-use super::{RayCounts, power_heuristic, unoccluded};
+use super::power_heuristic;
 use crate::bxdf::cosine_sample_hemisphere;
 use crate::lights::{LightSampler, Visibility};
 use crate::scene::Scene;
@@ -32,20 +36,19 @@ pub const LANES: usize = 4;
 /// `1/π` as the Lambertian lobe uses it.
 const INV_PI: f32 = std::f32::consts::FRAC_1_PI;
 
-/// Three components of four lanes.
-#[derive(Clone, Copy, Debug)]
+/// One value per lane, in memory (written lane by lane).
+type L = [f32; LANES];
+
+/// Three components of four lanes in memory: what per-lane code writes
+/// and reads ([`V3::w`] loads it into SIMD registers).
+#[derive(Clone, Copy, Debug, Default)]
 struct V3 {
-    x: Vec4,
-    y: Vec4,
-    z: Vec4,
+    x: L,
+    y: L,
+    z: L,
 }
 
 impl V3 {
-    const ZERO: V3 = V3 {
-        x: Vec4::ZERO,
-        y: Vec4::ZERO,
-        z: Vec4::ZERO,
-    };
     #[inline(always)]
     fn set(&mut self, k: usize, v: Vec3) {
         self.x[k] = v.x;
@@ -56,46 +59,73 @@ impl V3 {
     fn get(&self, k: usize) -> Vec3 {
         Vec3::new(self.x[k], self.y[k], self.z[k])
     }
+    #[inline(always)]
+    fn w(&self) -> W3 {
+        W3 {
+            x: Vec4::from_array(self.x),
+            y: Vec4::from_array(self.y),
+            z: Vec4::from_array(self.z),
+        }
+    }
+}
+
+/// Three components of four lanes in SIMD registers.
+#[derive(Clone, Copy, Debug)]
+struct W3 {
+    x: Vec4,
+    y: Vec4,
+    z: Vec4,
+}
+
+impl W3 {
+    #[inline(always)]
+    fn store(self) -> V3 {
+        V3 {
+            x: self.x.to_array(),
+            y: self.y.to_array(),
+            z: self.z.to_array(),
+        }
+    }
     /// `(x·x' + y·y') + z·z'`: glam's order for `Vec3` and `Vec3A`.
     #[inline(always)]
-    fn dot(self, o: V3) -> Vec4 {
+    fn dot(self, o: W3) -> Vec4 {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
     #[inline(always)]
-    fn scale(self, s: Vec4) -> V3 {
-        V3 {
+    fn scale(self, s: Vec4) -> W3 {
+        W3 {
             x: self.x * s,
             y: self.y * s,
             z: self.z * s,
         }
     }
     #[inline(always)]
-    fn add(self, o: V3) -> V3 {
-        V3 {
+    fn add(self, o: W3) -> W3 {
+        W3 {
             x: self.x + o.x,
             y: self.y + o.y,
             z: self.z + o.z,
         }
     }
     #[inline(always)]
-    fn sub(self, o: V3) -> V3 {
-        V3 {
+    fn sub(self, o: W3) -> W3 {
+        W3 {
             x: self.x - o.x,
             y: self.y - o.y,
             z: self.z - o.z,
         }
     }
     #[inline(always)]
-    fn neg(self) -> V3 {
-        V3 {
+    fn neg(self) -> W3 {
+        W3 {
             x: -self.x,
             y: -self.y,
             z: -self.z,
         }
     }
     #[inline(always)]
-    fn abs(self) -> V3 {
-        V3 {
+    fn abs(self) -> W3 {
+        W3 {
             x: self.x.abs(),
             y: self.y.abs(),
             z: self.z.abs(),
@@ -103,45 +133,37 @@ impl V3 {
     }
     /// glam's cross product: `x = a.y·b.z − a.z·b.y`, …
     #[inline(always)]
-    fn cross(self, b: V3) -> V3 {
-        V3 {
+    fn cross(self, b: W3) -> W3 {
+        W3 {
             x: self.y * b.z - self.z * b.y,
             y: self.z * b.x - self.x * b.z,
             z: self.x * b.y - self.y * b.x,
         }
     }
     #[inline(always)]
-    fn select(m: BVec4A, a: V3, b: V3) -> V3 {
-        V3 {
+    fn select(m: BVec4A, a: W3, b: W3) -> W3 {
+        W3 {
             x: Vec4::select(m, a.x, b.x),
             y: Vec4::select(m, a.y, b.y),
             z: Vec4::select(m, a.z, b.z),
         }
     }
+    /// True where all three components are zero (`== Vec3::ZERO`).
+    #[inline(always)]
+    fn is_zero(self) -> BVec4A {
+        self.x.cmpeq(Vec4::ZERO) & self.y.cmpeq(Vec4::ZERO) & self.z.cmpeq(Vec4::ZERO)
+    }
 }
 
-/// RGB of four lanes.
-#[derive(Clone, Copy, Debug)]
+/// RGB of four lanes in memory.
+#[derive(Clone, Copy, Debug, Default)]
 struct C3 {
-    r: Vec4,
-    g: Vec4,
-    b: Vec4,
+    r: L,
+    g: L,
+    b: L,
 }
 
 impl C3 {
-    const ZERO: C3 = C3 {
-        r: Vec4::ZERO,
-        g: Vec4::ZERO,
-        b: Vec4::ZERO,
-    };
-    #[inline(always)]
-    fn splat(c: Rgb) -> C3 {
-        C3 {
-            r: Vec4::splat(c.r),
-            g: Vec4::splat(c.g),
-            b: Vec4::splat(c.b),
-        }
-    }
     #[inline(always)]
     fn set(&mut self, k: usize, c: Rgb) {
         self.r[k] = c.r;
@@ -153,24 +175,56 @@ impl C3 {
         Rgb::new(self.r[k], self.g[k], self.b[k])
     }
     #[inline(always)]
-    fn mul(self, o: C3) -> C3 {
+    fn w(&self) -> WC3 {
+        WC3 {
+            r: Vec4::from_array(self.r),
+            g: Vec4::from_array(self.g),
+            b: Vec4::from_array(self.b),
+        }
+    }
+}
+
+/// RGB of four lanes in SIMD registers.
+#[derive(Clone, Copy, Debug)]
+struct WC3 {
+    r: Vec4,
+    g: Vec4,
+    b: Vec4,
+}
+
+impl WC3 {
+    const ZERO: WC3 = WC3 {
+        r: Vec4::ZERO,
+        g: Vec4::ZERO,
+        b: Vec4::ZERO,
+    };
+    #[inline(always)]
+    fn store(self) -> C3 {
         C3 {
+            r: self.r.to_array(),
+            g: self.g.to_array(),
+            b: self.b.to_array(),
+        }
+    }
+    #[inline(always)]
+    fn mul(self, o: WC3) -> WC3 {
+        WC3 {
             r: self.r * o.r,
             g: self.g * o.g,
             b: self.b * o.b,
         }
     }
     #[inline(always)]
-    fn scale(self, s: Vec4) -> C3 {
-        C3 {
+    fn scale(self, s: Vec4) -> WC3 {
+        WC3 {
             r: self.r * s,
             g: self.g * s,
             b: self.b * s,
         }
     }
     #[inline(always)]
-    fn add(self, o: C3) -> C3 {
-        C3 {
+    fn add(self, o: WC3) -> WC3 {
+        WC3 {
             r: self.r + o.r,
             g: self.g + o.g,
             b: self.b + o.b,
@@ -181,8 +235,8 @@ impl C3 {
         self.r.cmpeq(Vec4::ZERO) & self.g.cmpeq(Vec4::ZERO) & self.b.cmpeq(Vec4::ZERO)
     }
     #[inline(always)]
-    fn select(m: BVec4A, a: C3, b: C3) -> C3 {
-        C3 {
+    fn select(m: BVec4A, a: WC3, b: WC3) -> WC3 {
+        WC3 {
             r: Vec4::select(m, a.r, b.r),
             g: Vec4::select(m, a.g, b.g),
             b: Vec4::select(m, a.b, b.b),
@@ -207,6 +261,21 @@ fn lanes_of(m: BVec4A) -> [bool; LANES] {
 #[inline(always)]
 fn sqrt4(v: Vec4) -> Vec4 {
     Vec4::from_array(v.to_array().map(f32::sqrt))
+}
+
+/// `offset_ray_origin` of four lanes: `p` moved off its surface (normal
+/// `n`, error bound `p_error`) to the side of `w`, then rounded away.
+#[inline(always)]
+fn offset_origin4(p: W3, p_error: W3, n: W3, w: W3) -> W3 {
+    let d = n.abs().dot(p_error);
+    let offset = n.scale(d);
+    let offset = W3::select(w.dot(n).cmplt(Vec4::ZERO), offset.neg(), offset);
+    let po = p.add(offset);
+    W3 {
+        x: Vec4::from_array(step_away4(po.x.to_array(), offset.x.to_array())),
+        y: Vec4::from_array(step_away4(po.y.to_array(), offset.y.to_array())),
+        z: Vec4::from_array(step_away4(po.z.to_array(), offset.z.to_array())),
+    }
 }
 
 /// [`PathIntegrator`]'s lane tracer for one scene (see the module notes).
@@ -270,24 +339,42 @@ impl LaneTracer<'_> {
         let scene = self.scene;
         let lights = self.lights;
         let max_depth = self.path.max_depth;
-        let mut l = C3::ZERO;
-        let mut beta = C3::splat(Rgb::WHITE);
+        // Per lane: radiance, throughput, the ray, the previous vertex (for
+        // the MIS weight of emission found: its point, the continuation
+        // ray's origin, the BSDF's density; none at the camera vertex).
+        let mut l = C3::default();
+        let mut beta = C3::default();
         let mut active = [false; LANES];
         let mut ray = [Ray::new(Vec3::ZERO, Vec3::Z); LANES];
-        // The previous vertex (for the MIS weight of emission found): its
-        // point, the continuation ray's origin, the BSDF's density; none
-        // at the camera vertex.
         let mut has_prev = [false; LANES];
-        let mut prev_p = V3::ZERO;
-        let mut prev_o = V3::ZERO;
-        let mut prev_pdf = Vec4::ZERO;
+        let mut prev_p = V3::default();
+        let mut prev_o = V3::default();
+        let mut prev_pdf: L = [0.0; LANES];
         let mut bounces = [0u32; LANES];
-        let mut hits: [Option<SurfaceInteraction>; LANES] = [None; LANES];
         // Each lane's sample index; the next sample to start; the lanes
         // active when the last step began.
         let mut sample = [0u32; LANES];
         let mut next = 0u32;
         let mut was_active = [false; LANES];
+        // The hits' data gathered per lane (stale in lanes that do not
+        // shade, which every use masks out).
+        let (mut g_p, mut g_pe, mut g_ng, mut g_ns, mut g_dpdu, mut g_wo) = (
+            V3::default(),
+            V3::default(),
+            V3::default(),
+            V3::default(),
+            V3::default(),
+            V3::default(),
+        );
+        let mut g_r = C3::default();
+        let mut time: L = [0.0; LANES];
+        // The light samples gathered per lane.
+        let (mut g_wi, mut g_tp, mut g_tpe, mut g_tn) =
+            (V3::default(), V3::default(), V3::default(), V3::default());
+        let mut g_li = C3::default();
+        let mut g_pdf: L = [1.0; LANES];
+        let mut g_inv_pmf: L = [1.0; LANES];
+        let mut disk = V3::default();
         loop {
             for k in 0..LANES {
                 if was_active[k] && !active[k] {
@@ -314,27 +401,19 @@ impl LaneTracer<'_> {
                 break;
             }
             was_active = active;
-            for k in 0..LANES {
-                if active[k] {
-                    hits[k] = scene.intersect(&ray[k]);
-                }
-            }
-            // Emission found and the depth limit (scalar per lane), then the
-            // hit's geometry gathered into lanes.
+            // Nearest hits, emission found and the depth limit (scalar per
+            // lane), the hits' data gathered into lanes.
             let mut shade = [false; LANES];
-            let (mut p, mut p_error, mut ng, mut ns, mut dpdu, mut wo) =
-                (V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO, V3::ZERO);
-            let mut r = C3::ZERO;
             for k in 0..LANES {
                 if !active[k] {
                     continue;
                 }
                 // No infinite lights: an escaping ray ends the path.
-                let Some(si) = &hits[k] else {
+                let Some(si) = scene.intersect(&ray[k]) else {
                     active[k] = false;
                     continue;
                 };
-                if let Some(i) = scene.area_light_index(si) {
+                if let Some(i) = scene.area_light_index(&si) {
                     let le = scene.lights[i].l_emit(si.n, si.wo);
                     if !le.is_black() {
                         let w = if has_prev[k] {
@@ -353,52 +432,56 @@ impl LaneTracer<'_> {
                     continue;
                 }
                 shade[k] = true;
-                p.set(k, si.p);
-                p_error.set(k, si.p_error);
-                ng.set(k, si.n);
-                ns.set(k, si.shading_n);
-                dpdu.set(k, si.shading_dpdu);
-                wo.set(k, si.wo);
-                r.set(k, self.albedo[scene.material_index(si)]);
+                g_p.set(k, si.p);
+                g_pe.set(k, si.p_error);
+                g_ng.set(k, si.n);
+                g_ns.set(k, si.shading_n);
+                g_dpdu.set(k, si.shading_dpdu);
+                g_wo.set(k, si.wo);
+                g_r.set(k, self.albedo[scene.material_index(&si)]);
+                time[k] = si.time;
             }
             if !shade.iter().any(|&s| s) {
                 continue;
             }
+            let (p, ng, ns, wo) = (g_p.w(), g_ng.w(), g_ns.w(), g_wo.w());
             // The BSDF frame (`Bsdf::new`): Gram–Schmidt of the tangent.
+            let dpdu = g_dpdu.w();
             let t = dpdu.sub(ns.scale(ns.dot(dpdu)));
             let rcp = Vec4::ONE / sqrt4(t.dot(t));
             let normal = rcp.is_finite_mask() & rcp.cmpgt(Vec4::ZERO);
-            let mut ss = t.scale(rcp);
-            for (k, ok) in lanes_of(normal).into_iter().enumerate() {
-                if shade[k] && !ok {
-                    ss.set(k, coordinate_system(ns.get(k)).0);
+            let ss = if (mask(shade) & !normal).any() {
+                let mut ss = t.scale(rcp).store();
+                for (k, ok) in lanes_of(normal).into_iter().enumerate() {
+                    if shade[k] && !ok {
+                        ss.set(k, coordinate_system(g_ns.get(k)).0);
+                    }
                 }
-            }
-            let ts = ns.cross(ss);
-            let wo_l = V3 {
-                x: wo.dot(ss),
-                y: wo.dot(ts),
-                z: wo.dot(ns),
+                ss.w()
+            } else {
+                t.scale(rcp)
             };
+            let ts = ns.cross(ss);
+            let wo_lz = wo.dot(ns);
             let wo_ng = wo.dot(ng);
-            let wo_z_zero = wo_l.z.cmpeq(Vec4::ZERO);
+            let wo_z_zero = wo_lz.cmpeq(Vec4::ZERO);
             // `R/π` (the lone Lambertian lobe's value), 0 + it as the BSDF sums.
-            let f_lobe = C3::ZERO.add(r.scale(Vec4::splat(INV_PI)));
-            let lobe = !r.is_black();
-            let shading = mask(shade) & lobe;
+            let r = g_r.w();
+            let f_lobe = WC3::ZERO.add(r.scale(Vec4::splat(INV_PI)));
+            let shading = mask(shade) & !r.is_black();
+            let shading_l = lanes_of(shading);
 
             // Next-event estimation: light choice and sample scalar per lane.
-            let mut vis = [None::<Visibility>; LANES];
-            let (mut wi, mut li, mut ls_pdf) = (V3::ZERO, C3::ZERO, Vec4::ONE);
-            let mut inv_pmf = Vec4::ONE;
-            for (k, on) in lanes_of(shading).into_iter().enumerate() {
-                if !on {
+            let mut lit = [false; LANES];
+            let mut vis_inf = [false; LANES];
+            for k in 0..LANES {
+                if !shading_l[k] {
                     continue;
                 }
                 let s = samplers[k].as_mut();
                 let u = s.get_1d();
                 let ul = s.get_2d();
-                let pk = p.get(k);
+                let pk = g_p.get(k);
                 let Some((i, ip)) = lights.sample(pk, u) else {
                     continue;
                 };
@@ -408,37 +491,67 @@ impl LaneTracer<'_> {
                 if ls.pdf == 0.0 || ls.li.is_black() {
                     continue;
                 }
-                wi.set(k, ls.wi);
-                li.set(k, ls.li);
-                ls_pdf[k] = ls.pdf;
-                inv_pmf[k] = ip;
-                vis[k] = Some(ls.vis);
-            }
-            let wi_l = V3 {
-                x: wi.dot(ss),
-                y: wi.dot(ts),
-                z: wi.dot(ns),
-            };
-            let reflect = (wi.dot(ng) * wo_ng).cmpgt(Vec4::ZERO);
-            let f_of = C3::select(!wo_z_zero & reflect, f_lobe, C3::ZERO);
-            let f = f_of.scale(wi.dot(ns).abs());
-            let f_black = f.is_black();
-            let mut visible = [false; LANES];
-            for k in 0..LANES {
-                let Some(v) = &vis[k] else { continue };
-                if f_black.test(k) {
-                    continue;
+                lit[k] = true;
+                g_wi.set(k, ls.wi);
+                g_li.set(k, ls.li);
+                g_pdf[k] = ls.pdf;
+                g_inv_pmf[k] = ip;
+                match ls.vis {
+                    Visibility::Point { p, p_error, n } => {
+                        g_tp.set(k, p);
+                        g_tpe.set(k, p_error);
+                        g_tn.set(k, n);
+                    }
+                    // Not from area lights; shadow-tested below by lane.
+                    Visibility::Infinite => vis_inf[k] = true,
                 }
-                let Some(si) = &hits[k] else { continue };
-                visible[k] = unoccluded(si, wi.get(k), v, scene, counts);
             }
-            let p_l = ls_pdf / inv_pmf;
+            let wi = g_wi.w();
+            let wi_lz = wi.dot(ns);
+            let reflect = (wi.dot(ng) * wo_ng).cmpgt(Vec4::ZERO);
+            let f_of = WC3::select(!wo_z_zero & reflect, f_lobe, WC3::ZERO);
+            let f = f_of.scale(wi_lz.abs());
+            let test = mask(lit) & !f.is_black();
+            // Shadow rays (`spawn_ray_to_surface`, or `spawn_ray_to` for a
+            // target without a normal).
+            let mut visible = [false; LANES];
+            if test.any() {
+                let pe = g_pe.w();
+                let (tp, tn) = (g_tp.w(), g_tn.w());
+                let o = offset_origin4(p, pe, ng, tp.sub(p));
+                let to = offset_origin4(tp, g_tpe.w(), tn, o.sub(tp));
+                let d = W3::select(tn.is_zero(), tp.sub(o), to.sub(o)).store();
+                let o = o.store();
+                for (k, on) in lanes_of(test).into_iter().enumerate() {
+                    if !on {
+                        continue;
+                    }
+                    counts.shadow += 1;
+                    let mut shadow = Ray {
+                        o: o.get(k),
+                        d: d.get(k),
+                        t_max: 1.0 - SHADOW_EPSILON,
+                        time: time[k],
+                    };
+                    if vis_inf[k] {
+                        let wik = g_wi.get(k);
+                        shadow = Ray {
+                            o: offset_ray_origin(g_p.get(k), g_pe.get(k), g_ng.get(k), wik),
+                            d: wik,
+                            t_max: f32::INFINITY,
+                            time: time[k],
+                        };
+                    }
+                    visible[k] = !scene.intersect_p(&shadow);
+                }
+            }
+            let p_l = Vec4::from_array(g_pdf) / Vec4::from_array(g_inv_pmf);
             // `pdf_of`: the cosine density on wo's side (0 + it, / 1 lobe:
             // both exact, left out).
-            let same = (wo_l.z * wi_l.z).cmpgt(Vec4::ZERO);
+            let same = (wo_lz * wi_lz).cmpgt(Vec4::ZERO);
             let bsdf_pdf = Vec4::select(
                 !wo_z_zero & same,
-                wi_l.z.abs() * Vec4::splat(INV_PI),
+                wi_lz.abs() * Vec4::splat(INV_PI),
                 Vec4::ZERO,
             );
             // The power heuristic with one sample each (1 · pdf is exact).
@@ -448,13 +561,13 @@ impl LaneTracer<'_> {
                 Vec4::ONE,
                 Vec4::select(d.cmpeq(Vec4::ZERO), Vec4::ZERO, p_l * p_l / d),
             );
-            let ld = f.mul(li).scale(w / p_l);
-            let ld = C3::select(mask(visible), ld, C3::ZERO);
-            l = C3::select(shading, l.add(beta.mul(ld)), l);
+            let ld = f.mul(g_li.w()).scale(w / p_l);
+            let ld = WC3::select(mask(visible), ld, WC3::ZERO);
+            let mut beta_w = beta.w();
+            l = WC3::select(shading, l.w().add(beta_w.mul(ld)), l.w()).store();
 
             // The continuation: the BSDF sample (1D and 2D values drawn
             // also where the BSDF has no lobe, as the scalar path).
-            let mut disk = V3::ZERO;
             for k in 0..LANES {
                 if !shade[k] {
                     continue;
@@ -462,37 +575,36 @@ impl LaneTracer<'_> {
                 let s = samplers[k].as_mut();
                 let _uc = s.get_1d();
                 let u = s.get_2d();
-                if shading.test(k) {
+                if shading_l[k] {
                     let u = [u[0].min(1.0 - f32::EPSILON / 2.0), u[1]];
                     disk.set(k, cosine_sample_hemisphere(u));
                 }
             }
-            let wi_l = V3 {
-                x: disk.x,
-                y: disk.y,
-                z: Vec4::select(wo_l.z.cmplt(Vec4::ZERO), -disk.z, disk.z),
+            let disk_w = disk.w();
+            let wi_l = W3 {
+                x: disk_w.x,
+                y: disk_w.y,
+                z: Vec4::select(wo_lz.cmplt(Vec4::ZERO), -disk_w.z, disk_w.z),
             };
-            let same = (wo_l.z * wi_l.z).cmpgt(Vec4::ZERO);
+            let same = (wo_lz * wi_l.z).cmpgt(Vec4::ZERO);
             let pdf = Vec4::select(same, wi_l.z.abs() * Vec4::splat(INV_PI), Vec4::ZERO);
             let pdf_ok = !(pdf.is_nan_mask() | pdf.cmple(Vec4::ZERO));
             let wi_w = ss.scale(wi_l.x).add(ts.scale(wi_l.y)).add(ns.scale(wi_l.z));
             let reflect = (wi_w.dot(ng) * wo_ng).cmpgt(Vec4::ZERO);
-            let f = C3::select(reflect, f_lobe, C3::ZERO);
+            let f = WC3::select(reflect, f_lobe, WC3::ZERO);
             let go_on = shading & !wo_z_zero & pdf_ok & !f.is_black() & pdf.cmpne(Vec4::ZERO);
-            beta = C3::select(go_on, beta.mul(f.scale(wi_w.dot(ns).abs() / pdf)), beta);
-            // The continuation ray's origin (`offset_ray_origin`).
-            let dn = ng.abs().dot(p_error);
-            let mut offset = ng.scale(dn);
-            offset = V3::select(wi_w.dot(ng).cmplt(Vec4::ZERO), offset.neg(), offset);
-            let po = p.add(offset);
-            let o = V3 {
-                x: Vec4::from_array(step_away4(po.x.to_array(), offset.x.to_array())),
-                y: Vec4::from_array(step_away4(po.y.to_array(), offset.y.to_array())),
-                z: Vec4::from_array(step_away4(po.z.to_array(), offset.z.to_array())),
-            };
-            prev_p = V3::select(go_on, p, prev_p);
-            prev_o = V3::select(go_on, o, prev_o);
-            prev_pdf = Vec4::select(go_on, pdf, prev_pdf);
+            beta_w = WC3::select(
+                go_on,
+                beta_w.mul(f.scale(wi_w.dot(ns).abs() / pdf)),
+                beta_w,
+            );
+            beta = beta_w.store();
+            // The continuation ray's origin (`spawn_ray`).
+            let o = offset_origin4(p, g_pe.w(), ng, wi_w);
+            prev_p = W3::select(go_on, p, prev_p.w()).store();
+            prev_o = W3::select(go_on, o, prev_o.w()).store();
+            prev_pdf = Vec4::select(go_on, pdf, Vec4::from_array(prev_pdf)).to_array();
+            let (o, wi_w) = (o.store(), wi_w.store());
             for (k, on) in lanes_of(go_on).into_iter().enumerate() {
                 if !shade[k] {
                     continue;
@@ -501,12 +613,11 @@ impl LaneTracer<'_> {
                     active[k] = false;
                     continue;
                 }
-                let time = hits[k].as_ref().map_or(0.0, |si| si.time);
                 ray[k] = Ray {
                     o: o.get(k),
                     d: wi_w.get(k),
                     t_max: f32::INFINITY,
-                    time,
+                    time: time[k],
                 };
                 has_prev[k] = true;
                 counts.secondary += 1;
