@@ -19,6 +19,7 @@
 
 use glam::{BVec4A, Vec3, Vec4};
 use nyquist_sampling::Sampler;
+use nyquist_scene::fp::gamma;
 use nyquist_scene::interaction::{SHADOW_EPSILON, offset_ray_origin, step_away4};
 use nyquist_scene::warp::coordinate_system;
 use nyquist_scene::{Ray, Rgb};
@@ -113,6 +114,14 @@ impl W3 {
             x: self.x - o.x,
             y: self.y - o.y,
             z: self.z - o.z,
+        }
+    }
+    #[inline(always)]
+    fn div(self, s: Vec4) -> W3 {
+        W3 {
+            x: self.x / s,
+            y: self.y / s,
+            z: self.z / s,
         }
     }
     #[inline(always)]
@@ -286,6 +295,24 @@ pub struct LaneTracer<'a> {
     lights: &'a LightSampler,
     /// Per material ([`Scene::material_index`]): its constant reflectance.
     albedo: Vec<Rgb>,
+    /// Per light: its triangle's sampling data, if it is a mesh triangle of
+    /// fixed orientation (the lanes sample it); other lights are sampled
+    /// by their own `sample_li`, lane by lane.
+    triangles: Vec<Option<LaneTriangle>>,
+}
+
+/// What sampling a triangle light reads ([`Light::sample_li`] of a
+/// [`crate::lights::DiffuseAreaLight`] on a [`nyquist_scene::shapes::Triangle`]).
+///
+/// [`Light::sample_li`]: crate::lights::Light::sample_li
+#[derive(Clone, Copy, Debug)]
+struct LaneTriangle {
+    p: [Vec3; 3],
+    n: Vec3,
+    /// `1 / area`: the area density.
+    inv_area: f32,
+    l: Rgb,
+    two_sided: bool,
 }
 
 impl PathIntegrator {
@@ -311,11 +338,27 @@ impl PathIntegrator {
             .iter()
             .map(|m| m.constant_lambertian())
             .collect::<Option<Vec<Rgb>>>()?;
+        let triangles = scene
+            .lights
+            .iter()
+            .map(|light| {
+                let (t, l, two_sided) = light.emitting_triangle()?;
+                let (p, n, area) = t.fixed_sampling_data()?;
+                Some(LaneTriangle {
+                    p,
+                    n,
+                    inv_area: 1.0 / area,
+                    l,
+                    two_sided,
+                })
+            })
+            .collect();
         Some(LaneTracer {
             path: self,
             scene,
             lights: self.lights.as_ref()?,
             albedo,
+            triangles,
         })
     }
 }
@@ -375,6 +418,10 @@ impl LaneTracer<'_> {
         let mut g_pdf: L = [1.0; LANES];
         let mut g_inv_pmf: L = [1.0; LANES];
         let mut disk = V3::default();
+        // The triangle lights' samples gathered per lane.
+        let (mut g_v0, mut g_v1, mut g_v2) = (V3::default(), V3::default(), V3::default());
+        let (mut g_u0, mut g_u1, mut g_inv_area): (L, L, L) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let mut g_le = C3::default();
         loop {
             for k in 0..LANES {
                 if was_active[k] && !active[k] {
@@ -474,6 +521,8 @@ impl LaneTracer<'_> {
             // Next-event estimation: light choice and sample scalar per lane.
             let mut lit = [false; LANES];
             let mut vis_inf = [false; LANES];
+            let mut tri = [false; LANES];
+            let mut two_sided = [false; LANES];
             for k in 0..LANES {
                 if !shading_l[k] {
                     continue;
@@ -485,6 +534,20 @@ impl LaneTracer<'_> {
                 let Some((i, ip)) = lights.sample(pk, u) else {
                     continue;
                 };
+                if let Some(t) = &self.triangles[i] {
+                    tri[k] = true;
+                    g_v0.set(k, t.p[0]);
+                    g_v1.set(k, t.p[1]);
+                    g_v2.set(k, t.p[2]);
+                    g_tn.set(k, t.n);
+                    g_inv_area[k] = t.inv_area;
+                    g_le.set(k, t.l);
+                    two_sided[k] = t.two_sided;
+                    g_u0[k] = ul[0];
+                    g_u1[k] = ul[1];
+                    g_inv_pmf[k] = ip;
+                    continue;
+                }
                 let Some(ls) = scene.lights[i].sample_li(pk, ul) else {
                     continue;
                 };
@@ -504,6 +567,48 @@ impl LaneTracer<'_> {
                     }
                     // Not from area lights; shadow-tested below by lane.
                     Visibility::Infinite => vis_inf[k] = true,
+                }
+            }
+            let tri_m = mask(tri);
+            if tri_m.any() {
+                // The triangle's area sample (`sample_prepared`), its solid-
+                // angle density (`area_to_solid_angle`), then `sample_li`'s
+                // direction, emission and checks.
+                let su0 = sqrt4(Vec4::from_array(g_u0));
+                let b0 = Vec4::ONE - su0;
+                let b1 = Vec4::from_array(g_u1) * su0;
+                let b2 = (Vec4::ONE - b0 - b1).max(Vec4::ZERO);
+                let t0 = g_v0.w().scale(b0);
+                let t1 = g_v1.w().scale(b1);
+                let t2 = g_v2.w().scale(b2);
+                let q = t0.add(t1).add(t2);
+                let q_error = t0
+                    .abs()
+                    .add(t1.abs())
+                    .add(t2.abs())
+                    .scale(Vec4::splat(gamma(6)));
+                let tn = g_tn.w();
+                let d = q.sub(p);
+                let dist2 = d.dot(d);
+                let len = sqrt4(dist2);
+                let cos = tn.dot(d).abs() / len;
+                let pdf = Vec4::from_array(g_inv_area) * dist2 / cos;
+                let ok = !dist2.cmpeq(Vec4::ZERO)
+                    & !cos.cmpeq(Vec4::ZERO)
+                    & pdf.is_finite_mask()
+                    & !pdf.cmple(Vec4::ZERO)
+                    & !len.cmpeq(Vec4::ZERO);
+                let wi = d.div(len);
+                let emits = mask(two_sided) | tn.dot(wi.neg()).cmpgt(Vec4::ZERO);
+                let le = WC3::select(emits, g_le.w(), WC3::ZERO);
+                let ok = tri_m & ok & !pdf.cmpeq(Vec4::ZERO) & !le.is_black();
+                g_wi = W3::select(tri_m, wi, g_wi.w()).store();
+                g_li = WC3::select(tri_m, le, g_li.w()).store();
+                g_pdf = Vec4::select(tri_m, pdf, Vec4::from_array(g_pdf)).to_array();
+                g_tp = W3::select(tri_m, q, g_tp.w()).store();
+                g_tpe = W3::select(tri_m, q_error, g_tpe.w()).store();
+                for (k, on) in lanes_of(ok).into_iter().enumerate() {
+                    lit[k] |= on;
                 }
             }
             let wi = g_wi.w();

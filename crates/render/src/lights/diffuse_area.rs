@@ -56,6 +56,11 @@ impl<S: Shape + ?Sized> Light for DiffuseAreaLight<S> {
     fn is_diffuse_area(&self) -> bool {
         true
     }
+    fn emitting_triangle(&self) -> Option<(&nyquist_scene::shapes::Triangle, Rgb, bool)> {
+        self.shape
+            .as_triangle()
+            .map(|t| (t, self.l, self.two_sided))
+    }
     fn n_samples(&self) -> u32 {
         self.n_samples
     }

@@ -112,6 +112,11 @@ pub trait Light: Send + Sync + std::fmt::Debug {
     fn is_diffuse_area(&self) -> bool {
         false
     }
+    /// For a [`DiffuseAreaLight`] on a mesh triangle: the triangle, the
+    /// emitted radiance and whether it emits on both sides.
+    fn emitting_triangle(&self) -> Option<(&nyquist_scene::shapes::Triangle, Rgb, bool)> {
+        None
+    }
 }
 
 const SCALE: RgbParam = RgbParam::new("scale", [1.0; 3], "factor on the emission (pbrt-v3)");

@@ -69,6 +69,12 @@ pub trait Shape: Send + Sync {
     fn pdf_toward(&self, p: Vec3, wi: Vec3) -> f32 {
         pdf_toward_by_area(self, p, wi)
     }
+
+    /// The shape as a mesh [`Triangle`], if it is one (for code that
+    /// samples triangles itself, such as the lane path tracer).
+    fn as_triangle(&self) -> Option<&Triangle> {
+        None
+    }
 }
 
 /// Converts an area density at `q` (normal `n`) to a solid-angle density as

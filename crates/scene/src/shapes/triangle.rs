@@ -586,9 +586,21 @@ impl Triangle {
     pub fn index(&self) -> u32 {
         self.index
     }
+
+    /// What [`Shape::sample_area`] uses when the triangle's orientation is
+    /// the same at every point: the vertices, the oriented unit normal and
+    /// the area; `None` if the normal must be found per sample point.
+    pub fn fixed_sampling_data(&self) -> Option<([Vec3; 3], Vec3, f32)> {
+        let t = &self.prepared;
+        t.oriented.map(|n| (t.p, n, t.area))
+    }
 }
 
 impl Shape for Triangle {
+    fn as_triangle(&self) -> Option<&Triangle> {
+        Some(self)
+    }
+
     fn bounds(&self) -> Bounds3 {
         let [a, b, c] = self.prepared.p;
         Bounds3::from_point(a).union_point(b).union_point(c)
