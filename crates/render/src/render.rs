@@ -26,9 +26,9 @@ use crate::film::{Film, FilmLimits, FilmTile, PixelBounds, check_crop, check_res
 use crate::filter::create_filter;
 use crate::image_io::Image;
 use crate::integrators::{LANES, LaneTracer, RayCounts, create_integrator};
-use nyquist_scene::Rgb;
 use crate::sampler_params::make_sampler;
 use crate::scene::Scene;
+use nyquist_scene::Rgb;
 
 /// What to render, overriding the scene's own settings where given.
 #[derive(Clone, Debug)]
@@ -59,6 +59,10 @@ pub struct RenderOptions {
     pub limits: FilmLimits,
     /// Tile edge in pixels.
     pub tile_size: u32,
+    /// Use the lane path tracer ([`crate::integrators::LaneTracer`]) where it
+    /// handles the scene (the default); false always takes the scalar loop.
+    /// The image is the same either way.
+    pub lanes: bool,
 }
 
 impl Default for RenderOptions {
@@ -76,6 +80,7 @@ impl Default for RenderOptions {
             progress: false,
             limits: FilmLimits::default(),
             tile_size: 16,
+            lanes: true,
         }
     }
 }
@@ -97,6 +102,9 @@ pub struct RenderStats {
     pub tiles_total: usize,
     /// Threads used.
     pub threads: usize,
+    /// True if the lane path tracer ([`crate::integrators::LaneTracer`])
+    /// rendered the image, false for the scalar loop.
+    pub lanes: bool,
 }
 
 impl RenderStats {
@@ -275,7 +283,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
     // The lane path tracer where it handles the scene (`integrators::lanes`).
     let lane_tracer = integrator_ref
         .as_path()
-        .filter(|_| !differentials)
+        .filter(|_| opts.lanes && !differentials)
         .and_then(|p| p.lane_tracer(scene));
     let lane_tracer = lane_tracer.as_ref();
     // A sample's radiance clamped and splatted as the scalar loop does.
@@ -331,7 +339,10 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
                         s.start_sample(i);
                         let cs = s.camera_sample();
                         let p_film = [px as f32 + cs.film[0], py as f32 + cs.film[1]];
-                        (p_film, camera_ref.generate_ray_only(p_film, cs.lens, cs.time))
+                        (
+                            p_film,
+                            camera_ref.generate_ray_only(p_film, cs.lens, cs.time),
+                        )
                     },
                     &mut out.rays,
                     &mut results,
@@ -428,6 +439,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
         time,
         tiles_total: tiles.len(),
         threads,
+        lanes: lane_tracer.is_some(),
         ..Default::default()
     };
     for r in results.iter().flatten() {

@@ -420,7 +420,8 @@ impl LaneTracer<'_> {
         let mut disk = V3::default();
         // The triangle lights' samples gathered per lane.
         let (mut g_v0, mut g_v1, mut g_v2) = (V3::default(), V3::default(), V3::default());
-        let (mut g_u0, mut g_u1, mut g_inv_area): (L, L, L) = ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
+        let (mut g_u0, mut g_u1, mut g_inv_area): (L, L, L) =
+            ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
         let mut g_le = C3::default();
         loop {
             for k in 0..LANES {
@@ -698,11 +699,7 @@ impl LaneTracer<'_> {
             let reflect = (wi_w.dot(ng) * wo_ng).cmpgt(Vec4::ZERO);
             let f = WC3::select(reflect, f_lobe, WC3::ZERO);
             let go_on = shading & !wo_z_zero & pdf_ok & !f.is_black() & pdf.cmpne(Vec4::ZERO);
-            beta_w = WC3::select(
-                go_on,
-                beta_w.mul(f.scale(wi_w.dot(ns).abs() / pdf)),
-                beta_w,
-            );
+            beta_w = WC3::select(go_on, beta_w.mul(f.scale(wi_w.dot(ns).abs() / pdf)), beta_w);
             beta = beta_w.store();
             // The continuation ray's origin (`spawn_ray`).
             let o = offset_origin4(p, g_pe.w(), ng, wi_w);

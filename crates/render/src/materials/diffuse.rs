@@ -36,4 +36,11 @@ impl Material for Diffuse {
     fn uses_differentials(&self) -> bool {
         any_varies(&[&self.reflectance])
     }
+    fn constant_lambertian(&self) -> Option<Rgb> {
+        Some(
+            self.reflectance
+                .constant_value()?
+                .map(|c| c.clamp(0.0, 1.0)),
+        )
+    }
 }

@@ -61,7 +61,10 @@ impl Material for Matte {
     }
     fn constant_lambertian(&self) -> Option<Rgb> {
         let sigma = self.sigma.constant_value()?.clamp(0.0, 90.0);
-        let r = self.kd.constant_value()?.map(|c| c.clamp(0.0, f32::INFINITY));
+        let r = self
+            .kd
+            .constant_value()?
+            .map(|c| c.clamp(0.0, f32::INFINITY));
         (sigma == 0.0).then_some(r)
     }
 }

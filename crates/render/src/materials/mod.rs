@@ -78,13 +78,13 @@ pub use uber::Uber;
 use std::collections::HashMap;
 use std::sync::Arc;
 
-use nyquist_scene::{Rgb, SurfaceInteraction};
 use nyquist_scene::info::{
     BoolParam, ComponentInfo, FloatParam, IntParam, ParamDoc, RgbParam, StrParam,
 };
 use nyquist_scene::params::ParamSet;
 use nyquist_scene::scene_desc::MaterialDesc;
 use nyquist_scene::suggest::did_you_mean;
+use nyquist_scene::{Rgb, SurfaceInteraction};
 
 use crate::bxdf::{Bsdf, MicrofacetDistribution, roughness_to_alpha};
 use crate::error::{RenderError, warn_at};
@@ -109,8 +109,9 @@ pub trait Material: Send + Sync + std::fmt::Debug {
     }
     /// `Some(R)` if the BSDF is one Lambertian lobe of the constant
     /// reflectance `R` at every hit, or no lobe when `R` is black (`matte`
-    /// with a constant `Kd` and `sigma` 0, no bump map): the materials the
-    /// lane path tracer handles.
+    /// with a constant `Kd` and `sigma` 0, pbrt-v4's `diffuse` with a
+    /// constant `reflectance`; no bump map): the materials the lane path
+    /// tracer handles.
     fn constant_lambertian(&self) -> Option<Rgb> {
         None
     }

@@ -5,6 +5,7 @@ mod analytic;
 mod common;
 mod declarations;
 mod differentials;
+mod lanes;
 mod light_selection;
 mod media;
 mod pbrt_v4;

@@ -1,0 +1,146 @@
+//! The lane path tracer gives the scalar path tracer's image bit for bit:
+//! each scene is rendered with the lanes (the default) and with
+//! `RenderOptions::lanes` off, and the pixels' bits and the ray counts are
+//! compared. The scenes cover both ways of sampling a light (mesh triangles
+//! by the lanes, a sphere by its own `sample_li`), one- and two-sided
+//! emitters, black matte (no lobe), the light strategies and sample counts
+//! that leave a pixel's last lanes idle.
+
+use std::path::PathBuf;
+
+use nyquist_render::{RenderOptions, Scene, render};
+
+fn same_image(scene: &Scene, what: &str, spp: u32, threads: usize) {
+    let opts = RenderOptions {
+        resolution: Some([24, 20]),
+        spp: Some(spp),
+        threads: Some(threads),
+        ..Default::default()
+    };
+    let lanes = render(scene, &opts).unwrap();
+    let scalar = render(
+        scene,
+        &RenderOptions {
+            lanes: false,
+            ..opts.clone()
+        },
+    )
+    .unwrap();
+    assert!(lanes.stats.lanes && !scalar.stats.lanes, "{what}");
+    assert_eq!(lanes.stats.rays, scalar.stats.rays, "{what}");
+    assert_eq!(lanes.stats.samples, scalar.stats.samples, "{what}");
+    assert!(
+        lanes.image.pixels.iter().any(|p| p[0] > 0.0),
+        "{what}: black"
+    );
+    for (i, (a, b)) in lanes
+        .image
+        .pixels
+        .iter()
+        .zip(&scalar.image.pixels)
+        .enumerate()
+    {
+        assert_eq!(
+            a.map(f32::to_bits),
+            b.map(f32::to_bits),
+            "{what}: pixel {i}"
+        );
+    }
+}
+
+#[test]
+fn shipped_scenes_match_the_scalar_path_tracer() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    for name in ["simple-open", "mesh-open", "closed-box"] {
+        let parsed =
+            nyquist_pbrt::parse_file(dir.join(format!("{name}.pbrt")), &Default::default())
+                .unwrap();
+        let scene = Scene::build(&parsed.scene).unwrap();
+        for (spp, threads) in [(8, 2), (7, 1)] {
+            same_image(&scene, &format!("{name} spp {spp}"), spp, threads);
+        }
+    }
+}
+
+#[test]
+fn sphere_and_two_sided_lights_match_the_scalar_path_tracer() {
+    for strategy in ["uniform", "power", "spatial"] {
+        let text = format!(
+            r#"
+LookAt 0 2 6  0 1 0  0 1 0
+Camera "perspective" "float fov" [40]
+Sampler "random" "integer pixelsamples" [4]
+Integrator "path" "integer maxdepth" [6] "string mis" ["pbrt-v4"]
+    "string lightsamplestrategy" ["{strategy}"] "string roulette" ["pbrt-v4"]
+WorldBegin
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [4 4 4]
+  Translate 1.5 3 0
+  Shape "sphere" "float radius" [0.4]
+AttributeEnd
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [3 2 1] "bool twosided" true
+  Material "matte" "rgb Kd" [0 0 0]
+  Shape "trianglemesh" "integer indices" [0 1 2]
+      "point P" [-2 1 -1  -1 3 -1  -2.5 3 0]
+AttributeEnd
+Material "matte" "rgb Kd" [0.6 0.5 0.4]
+Shape "trianglemesh" "integer indices" [0 1 2 0 2 3]
+    "point P" [-5 0 -5  5 0 -5  5 0 5  -5 0 5]
+AttributeBegin
+  Material "matte" "rgb Kd" [0.2 0.7 0.3]
+  Translate 0 1 0
+  Shape "sphere" "float radius" [1]
+AttributeEnd
+WorldEnd
+"#
+        );
+        let parsed =
+            nyquist_pbrt::parse_str(&text, "/virtual/lanes.pbrt", &Default::default()).unwrap();
+        let scene = Scene::build(&parsed.scene).unwrap();
+        for (spp, threads) in [(4, 2), (6, 1), (1, 1)] {
+            same_image(&scene, &format!("{strategy} spp {spp}"), spp, threads);
+        }
+    }
+}
+
+#[test]
+fn scenes_outside_the_subset_take_the_scalar_loop() {
+    for (what, material, mis) in [
+        ("plastic", r#""plastic""#, "pbrt-v4"),
+        ("textured", r#""matte" "texture Kd" "checks""#, "pbrt-v4"),
+        ("oren-nayar", r#""matte" "float sigma" [20]"#, "pbrt-v4"),
+        ("pbrt-v3 mis", r#""matte""#, "pbrt-v3"),
+    ] {
+        let text = format!(
+            r#"
+LookAt 0 2 6  0 1 0  0 1 0
+Camera "perspective" "float fov" [40]
+Integrator "path" "string mis" ["{mis}"]
+WorldBegin
+Texture "checks" "spectrum" "checkerboard"
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [4 4 4]
+  Translate 0 3 0
+  Shape "sphere" "float radius" [0.4]
+AttributeEnd
+Material {material}
+Shape "sphere" "float radius" [1]
+WorldEnd
+"#
+        );
+        let parsed =
+            nyquist_pbrt::parse_str(&text, "/virtual/scalar.pbrt", &Default::default()).unwrap();
+        let scene = Scene::build(&parsed.scene).unwrap();
+        let r = render(
+            &scene,
+            &RenderOptions {
+                resolution: Some([8, 8]),
+                spp: Some(1),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert!(!r.stats.lanes, "{what}");
+    }
+}
