@@ -55,13 +55,13 @@ pub enum Roulette {
 /// What a path vertex samples for its BSDF-side MIS under [`DirectMis::PbrtV4`]:
 /// the density of the continuation direction and where it left from.
 #[derive(Clone, Copy)]
-pub(super) struct PrevVertex {
+struct PrevVertex {
     /// The vertex (for the light selection's probability).
-    pub(super) p: Vec3,
+    p: Vec3,
     /// The continuation ray's (offset) origin (for the light's density).
-    pub(super) o: Vec3,
+    o: Vec3,
     /// The BSDF's density of the continuation direction.
-    pub(super) pdf: f32,
+    pdf: f32,
 }
 
 /// Unidirectional path tracing: at each vertex, next-event estimation of
@@ -78,7 +78,7 @@ pub(super) struct PrevVertex {
 pub struct PathIntegrator {
     pub(super) max_depth: u32,
     pub(super) mis: DirectMis,
-    pub(super) roulette: Roulette,
+    roulette: Roulette,
     /// The requested strategy; `None`: [`LightStrategyKind::automatic`].
     strategy: Option<LightStrategyKind>,
     /// Built in `preprocess` for the scene.
@@ -374,7 +374,7 @@ impl PathIntegrator {
 /// ends there (no sample, a black value or a zero density). Its 1D value
 /// (`get_1d`, then `get_2d`) is drawn if the BSDF holds a pbrt-v4 lobe, or
 /// always when `always_uc` (pbrt-v4's sample layout).
-pub(super) fn continuation(
+fn continuation(
     bsdf: &Bsdf,
     wo: Vec3,
     sampler: &mut dyn Sampler,
@@ -391,7 +391,7 @@ pub(super) fn continuation(
 
 /// pbrt-v4's factor of a transmission to the roulette's scale: the squared
 /// relative index of refraction (η² entering, 1/η² leaving); 1 otherwise.
-pub(super) fn transmission_eta_scale(bsdf: &Bsdf, bs: &BsdfSample, wo: Vec3) -> f32 {
+fn transmission_eta_scale(bsdf: &Bsdf, bs: &BsdfSample, wo: Vec3) -> f32 {
     if bs.sampled & flags::TRANSMISSION == 0 {
         return 1.0;
     }
@@ -410,7 +410,7 @@ pub(super) fn transmission_eta_scale(bsdf: &Bsdf, bs: &BsdfSample, wo: Vec3) -> 
 /// [`DirectMis::PbrtV4`]'s light sample at `si`: a light chosen by `lights`
 /// (`get_1d`), a point on it (`get_2d`), weighted by the power heuristic
 /// against the BSDF's density of sampling the same direction.
-pub(super) fn light_sample_v4(
+fn light_sample_v4(
     si: &SurfaceInteraction,
     bsdf: &Bsdf,
     wo: Vec3,

@@ -8,10 +8,24 @@
 
 use std::path::PathBuf;
 
+use nyquist_render::nyquist_scene::scene_desc::NamedDesc;
 use nyquist_render::{RenderOptions, Scene, render};
 
 fn same_image(scene: &Scene, what: &str, spp: u32, threads: usize) {
+    same_image_with(scene, what, None, spp, threads);
+}
+
+/// The lane and scalar renders of `scene` (with `sampler` instead of the
+/// scene's, if given) compared bit for bit.
+fn same_image_with(
+    scene: &Scene,
+    what: &str,
+    sampler: Option<NamedDesc>,
+    spp: u32,
+    threads: usize,
+) {
     let opts = RenderOptions {
+        sampler,
         resolution: Some([24, 20]),
         spp: Some(spp),
         threads: Some(threads),
@@ -58,6 +72,30 @@ fn shipped_scenes_match_the_scalar_path_tracer() {
         let scene = Scene::build(&parsed.scene).unwrap();
         for (spp, threads) in [(8, 2), (7, 1)] {
             same_image(&scene, &format!("{name} spp {spp}"), spp, threads);
+        }
+    }
+}
+
+/// Every sampler of the registry: each lane's clone starts the pixel and
+/// its own sample index, so pixel-pattern samplers (best candidate,
+/// stratified, (0,2)), sequence samplers (Halton, Sobol, Z-Sobol) and the
+/// tables (pmj02bn) must all draw each sample's values as the scalar loop.
+#[test]
+fn every_sampler_matches_the_scalar_path_tracer() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let parsed = nyquist_pbrt::parse_file(dir.join("mesh-open.pbrt"), &Default::default()).unwrap();
+    let scene = Scene::build(&parsed.scene).unwrap();
+    let infos = nyquist_sampling::sampler_infos();
+    assert!(infos.len() >= 14, "{} samplers", infos.len());
+    for info in infos {
+        for spp in [4, 6] {
+            same_image_with(
+                &scene,
+                &format!("{} spp {spp}", info.name),
+                Some(NamedDesc::new(info.name)),
+                spp,
+                2,
+            );
         }
     }
 }
