@@ -102,6 +102,7 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
             max_axis: args.max_pixels_per_axis,
             max_pixels: args.max_pixels,
         },
+        lanes: !args.no_lanes,
         ..RenderOptions::default()
     };
     // Switching sampler keeps the scene's sample count unless --spp (or a --set of a

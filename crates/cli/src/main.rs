@@ -158,6 +158,10 @@ struct RenderArgs {
     /// Largest film pixel count accepted (refused before allocating).
     #[arg(long, default_value_t = 1 << 28)]
     max_pixels: u64,
+    /// Trace one sample at a time even where the lane path tracer applies
+    /// (the same image; for timing the two against each other).
+    #[arg(long)]
+    no_lanes: bool,
     /// No progress bar and no summary.
     #[arg(short, long)]
     quiet: bool,

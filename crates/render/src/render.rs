@@ -121,9 +121,10 @@ impl RenderStats {
     /// A one-paragraph summary for the end of a render.
     pub fn summary(&self) -> String {
         format!(
-            "{:.2} s on {} thread(s), {} samples, {} camera + {} secondary + {} shadow rays ({:.2} Mrays/s){}{}",
+            "{:.2} s on {} thread(s){}, {} samples, {} camera + {} secondary + {} shadow rays ({:.2} Mrays/s){}{}",
             self.time.as_secs_f64(),
             self.threads,
+            if self.lanes { " in 4 lanes" } else { "" },
             self.samples,
             self.rays.camera,
             self.rays.secondary,

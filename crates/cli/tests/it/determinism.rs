@@ -95,3 +95,32 @@ fn images_do_not_depend_on_glibcs_cpu_specific_libm() {
         );
     }
 }
+
+/// `--no-lanes` takes the scalar loop and writes the same bytes as the lane
+/// path tracer (the default), on the shipped scenes it handles; the summary
+/// says which ran.
+#[test]
+fn no_lanes_writes_the_same_image() {
+    let d = tempfile::tempdir().unwrap();
+    for scene in ["scenes/simple-open.pbrt", "scenes/closed-box.pbrt"] {
+        let run = |extra: &[&str], name: &str| {
+            let out = d.path().join(name);
+            let o = Command::new(env!("CARGO_BIN_EXE_nyquist"))
+                .args(["render", "--resolution", "48x32", "--spp", "5"])
+                .args(extra)
+                .arg("-o")
+                .arg(&out)
+                .arg(format!("{}/../../{scene}", env!("CARGO_MANIFEST_DIR")))
+                .output()
+                .expect("run nyquist");
+            let err = String::from_utf8_lossy(&o.stderr).into_owned();
+            assert!(o.status.success(), "{scene}: {err}");
+            (std::fs::read(out).unwrap(), err)
+        };
+        let (lanes, lanes_err) = run(&[], "lanes.exr");
+        let (scalar, scalar_err) = run(&["--no-lanes"], "scalar.exr");
+        assert!(lanes_err.contains("thread(s) in 4 lanes,"), "{lanes_err}");
+        assert!(!scalar_err.contains("lanes"), "{scalar_err}");
+        assert!(lanes == scalar, "{scene}: --no-lanes changed the image");
+    }
+}
