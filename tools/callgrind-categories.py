@@ -54,7 +54,7 @@ for line in out.splitlines():
     total += n
     # Code inlined into the integrator or the render loop: go by its source file.
     file, _, func = name.partition(":")
-    if re.search(r"Integrator>?::li|FnMut<A> for &F", func):
+    if re.search(r"Integrator>?::li|LaneTracer>?::pixel|FnMut<A> for &F", func):
         for c, rx in path_rules:
             if re.search(rx, file):
                 name = c

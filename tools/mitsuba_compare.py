@@ -165,6 +165,40 @@ def spread(v):
     return f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})"
 
 
+def llvm_backend(width):
+    """Dr.Jit's LLVM target as (cpu, vector width); with `width`, first narrows it to that many
+    lanes (AVX-512 turned off at 8 or fewer), so that hosts with different vector units can be
+    compared at the same width. Dr.Jit exports these functions from libdrjit-core.so under C++
+    names (jit.h: jit_llvm_set_target, jit_llvm_target_cpu, jit_llvm_vector_width)."""
+    import ctypes
+    import drjit as dr
+
+    lib = ctypes.CDLL(os.path.join(dr.__path__[0], "libdrjit-core.so"))
+
+    def fn(plain, mangled):
+        for n in (plain, mangled):
+            try:
+                return getattr(lib, n)
+            except AttributeError:
+                pass
+        sys.exit(f"--llvm-width: this Dr.Jit exports no {plain}")
+
+    cpu = fn("jit_llvm_target_cpu", "_Z19jit_llvm_target_cpuv")
+    cpu.restype = ctypes.c_char_p
+    vw = fn("jit_llvm_vector_width", "_Z21jit_llvm_vector_widthv")
+    vw.restype = ctypes.c_uint32
+    if width:
+        features = fn("jit_llvm_target_features", "_Z24jit_llvm_target_featuresv")
+        features.restype = ctypes.c_char_p
+        feats = (features() or b"").decode()
+        if width <= 8:
+            feats = ",".join(f if not f.startswith("+avx512") else "-" + f[1:] for f in feats.split(",") if f)
+        set_target = fn("jit_llvm_set_target", "_Z19jit_llvm_set_targetPKcS0_j")
+        set_target.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_uint32]
+        set_target(cpu(), feats.encode(), width)
+    return cpu().decode(), vw()
+
+
 def compare(name, a, variants, threads):
     """Renders scene `name` a.runs times with each renderer; prints its tables; True if the
     images agree."""
@@ -175,11 +209,15 @@ def compare(name, a, variants, threads):
     # The files say maxdepth 5; another depth is set on nyquist's command line.
     depth = [] if a.maxdepth == 5 else ["--set", f"integrator.maxdepth={a.maxdepth}"]
     scenes = {}
+    llvm_note = ""
     for v in list(variants):
         try:
             mi.set_variant(v)
             if v.startswith("llvm"):
                 dr.set_thread_count(threads)
+                cpu, width = llvm_backend(a.llvm_width)
+                print(f"{name}: {v} compiles for {cpu}, {width} lanes", file=sys.stderr)
+                llvm_note = f"; {v}: {cpu}, {width} lanes"
             scenes[v] = mi.load_dict(scene_dict(name, spp, a.resolution, a.maxdepth))
             print(f"{name}: warming up {v} ...", file=sys.stderr)
             mi.render(scenes[v], spp=spp)
@@ -235,7 +273,7 @@ def compare(name, a, variants, threads):
     ny = np.array(mi.Bitmap(ny_out))[:, :, :3].astype(np.float64)
     images[v3] = np.array(mi.Bitmap(ny3_out))
     print(f"\n{scene_file}: {a.resolution}x{a.resolution}, {spp} spp, independent sampler, "
-          f"path depth {a.maxdepth}, box filter, {threads} thread(s); Mitsuba {mi.__version__}; {a.runs} run(s)\n")
+          f"path depth {a.maxdepth}, box filter, {threads} thread(s); Mitsuba {mi.__version__}{llvm_note}; {a.runs} run(s)\n")
     # A busy host only ever slows a run down, so the fastest runs' ratio is
     # the one its noise disturbs least; the medians' is printed beside it.
     print("| renderer | render s, median (min-max) | ratio to nyquist (median) | ratio to nyquist (fastest runs) |")
@@ -280,6 +318,9 @@ def main():
                     "and 5 split the render time into stages")
     ap.add_argument("--threads", type=int, default=0, help="threads for all renderers (default: all cores)")
     ap.add_argument("--variants", default="scalar_rgb,llvm_ad_rgb")
+    ap.add_argument("--llvm-width", type=int, default=0,
+                    help="Dr.Jit's LLVM vector width (4, 8 or 16; AVX-512 off at 8 or fewer), to compare "
+                    "hosts with different vector units at one width (default: the host's own)")
     ap.add_argument("--tolerance", type=float, default=0.01, help="largest relative difference of the means")
     a = ap.parse_args()
     if a.maxdepth < 0:
