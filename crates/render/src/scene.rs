@@ -379,6 +379,11 @@ impl Scene {
         &self.materials
     }
 
+    /// True if some shape has material `i` (an index into [`Scene::materials`]).
+    pub fn material_in_use(&self, i: usize) -> bool {
+        self.shape_material.iter().any(|&m| m as usize == i)
+    }
+
     /// True if some material's BSDF depends on texture differentials (so
     /// camera rays need theirs).
     pub fn uses_differentials(&self) -> bool {

@@ -5,17 +5,20 @@
 //! same pixel and on its own sample index), so each lane draws the same
 //! values in the same order as the scalar path tracer ([`PathIntegrator`]'s
 //! `li_pbrt_v4`) does for that sample. Traversal, intersection, the light
-//! choice and the light's sample, the shadow rays' traversal and the
-//! roulette stay scalar per lane; the shading arithmetic (the BSDF frame,
-//! the Lambertian lobe's value, density and sample, the power heuristic,
-//! the throughput, the shadow and continuation rays' offset origins) runs
-//! on the four lanes at once in
-//! structure-of-arrays form ([`Vec4`] per component), each operation the
-//! same one, in the same order, as the scalar code's, so that each lane's
+//! choice, the sample of a light other than a mesh triangle, the shadow
+//! rays' traversal and the roulette stay scalar per lane. A vertex on a
+//! constant Lambertian material is shaded on the four lanes at once in
+//! structure-of-arrays form ([`Vec4`] per component): the BSDF frame, the
+//! Lambertian lobe's value, density and sample, a triangle light's area
+//! sample and density, the power heuristic, the throughput, the shadow and
+//! continuation rays' offset origins; each operation the same one, in the
+//! same order, as the scalar code's. Any other vertex (an escaped ray,
+//! another material) is the scalar path tracer's own
+//! [`PathIntegrator::vertex_v4`] on that lane's state. So each lane's
 //! radiance is bit-identical to the scalar result. A lane whose path ends
 //! takes the pixel's next sample ([`LaneTracer::pixel`]); the render loop
 //! splats a pixel's samples in sample order once all are done. Used by the
-//! render loop only for the scenes [`PathIntegrator::lane_tracer`] accepts.
+//! render loop for the scenes [`PathIntegrator::lane_tracer`] accepts.
 
 use glam::{BVec4A, Vec3, Vec4};
 use nyquist_sampling::Sampler;
@@ -25,8 +28,9 @@ use nyquist_scene::warp::coordinate_system;
 use nyquist_scene::{Ray, Rgb};
 
 use super::RayCounts;
-use super::path::{DirectMis, PathIntegrator};
-use super::power_heuristic;
+use super::path::{
+    DirectMis, PathIntegrator, PathV4, PrevVertex, add_escaped_v4, weighted_emission,
+};
 use crate::bxdf::cosine_sample_hemisphere;
 use crate::lights::{LightSampler, Visibility};
 use crate::scene::Scene;
@@ -293,12 +297,18 @@ pub struct LaneTracer<'a> {
     path: &'a PathIntegrator,
     scene: &'a Scene,
     lights: &'a LightSampler,
-    /// Per material ([`Scene::material_index`]): its constant reflectance.
-    albedo: Vec<Rgb>,
+    /// Per material ([`Scene::material_index`]): its constant reflectance
+    /// if it is a constant Lambertian (shaded in the lanes); `None` for the
+    /// others (shaded by the scalar [`PathIntegrator::vertex_v4`], lane by
+    /// lane).
+    albedo: Vec<Option<Rgb>>,
     /// Per light: its triangle's sampling data, if it is a mesh triangle of
     /// fixed orientation (the lanes sample it); other lights are sampled
     /// by their own `sample_li`, lane by lane.
     triangles: Vec<Option<LaneTriangle>>,
+    /// True if some shape's material is not a constant Lambertian (so some
+    /// vertices are the scalar path tracer's).
+    mixed: bool,
 }
 
 /// What sampling a triangle light reads ([`Light::sample_li`] of a
@@ -318,26 +328,23 @@ struct LaneTriangle {
 impl PathIntegrator {
     /// The lane tracer for `scene` if it handles it with this integrator
     /// (after `preprocess`): [`DirectMis::PbrtV4`], no participating media,
-    /// no infinite lights, every light a diffuse area light, every material a
-    /// constant Lambertian ([`crate::materials::Material::constant_lambertian`])
-    /// and no texture differentials.
+    /// no texture differentials, and some material a constant Lambertian
+    /// ([`crate::materials::Material::constant_lambertian`]), whose hits
+    /// the lanes shade; any lights.
     pub fn lane_tracer<'a>(&'a self, scene: &'a Scene) -> Option<LaneTracer<'a>> {
-        let ok = self.mis == DirectMis::PbrtV4
-            && !scene.has_media()
-            && scene.infinite_lights.is_empty()
-            && scene
-                .lights
-                .iter()
-                .all(|l| l.is_diffuse_area() && !l.is_delta() && !l.is_infinite())
-            && !scene.uses_differentials();
+        let ok = self.mis == DirectMis::PbrtV4 && !scene.has_media() && !scene.uses_differentials();
         if !ok {
             return None;
         }
-        let albedo = scene
+        let albedo: Vec<Option<Rgb>> = scene
             .materials()
             .iter()
             .map(|m| m.constant_lambertian())
-            .collect::<Option<Vec<Rgb>>>()?;
+            .collect();
+        let shaded_here = |(i, a): (usize, &Option<Rgb>)| a.is_some() && scene.material_in_use(i);
+        if !albedo.iter().enumerate().any(shaded_here) {
+            return None;
+        }
         let triangles = scene
             .lights
             .iter()
@@ -353,17 +360,44 @@ impl PathIntegrator {
                 })
             })
             .collect();
+        let mixed = albedo
+            .iter()
+            .enumerate()
+            .any(|(i, a)| a.is_none() && scene.material_in_use(i));
         Some(LaneTracer {
             path: self,
             scene,
             lights: self.lights.as_ref()?,
             albedo,
             triangles,
+            mixed,
         })
     }
 }
 
 impl LaneTracer<'_> {
+    /// The scalar path tracer's vertex at `si` (a material the lanes do
+    /// not shade) on one lane's `path`; false if the path ends there. Out of
+    /// line, so that the lanes' loop keeps its registers.
+    #[inline(never)]
+    fn scalar_vertex(
+        &self,
+        path: &mut PathV4,
+        si: &nyquist_scene::SurfaceInteraction,
+        sampler: &mut dyn Sampler,
+        counts: &mut RayCounts,
+    ) -> bool {
+        self.path.vertex_v4(
+            path,
+            Some(si),
+            None,
+            self.scene,
+            self.lights,
+            sampler,
+            counts,
+        )
+    }
+
     /// Traces the `n` samples of one pixel, each sample `i` in the next
     /// free lane: `camera_ray(sampler, i)` starts sample `i` on that lane's
     /// sampler (which must have started the pixel) and gives its film
@@ -372,6 +406,26 @@ impl LaneTracer<'_> {
     /// sample, so the lanes stay busy while samples remain. Each sample's
     /// radiance is bit-identical to the scalar `li` of its ray and sampler.
     pub fn pixel(
+        &self,
+        n: u32,
+        samplers: &mut [Box<dyn Sampler>; LANES],
+        camera_ray: impl FnMut(&mut dyn Sampler, u32) -> ([f32; 2], Option<Ray>),
+        counts: &mut RayCounts,
+        out: &mut [([f32; 2], Option<Rgb>)],
+    ) {
+        // Compiled twice: without the scalar vertices' call where every
+        // material is a constant Lambertian (the call alone, never made,
+        // cost the lanes' loop 1-2 % of its instructions in registers).
+        if self.mixed {
+            self.pixel_of::<true>(n, samplers, camera_ray, counts, out);
+        } else {
+            self.pixel_of::<false>(n, samplers, camera_ray, counts, out);
+        }
+    }
+
+    /// [`LaneTracer::pixel`]; `MIXED`: some materials are not constant
+    /// Lambertian.
+    fn pixel_of<const MIXED: bool>(
         &self,
         n: u32,
         samplers: &mut [Box<dyn Sampler>; LANES],
@@ -394,6 +448,10 @@ impl LaneTracer<'_> {
         let mut prev_o = V3::default();
         let mut prev_pdf: L = [0.0; LANES];
         let mut bounces = [0u32; LANES];
+        // The scalar vertices' share of the state (constant on the lanes'
+        // Lambertian vertices): the roulette's η scale, pass-throughs.
+        let mut eta: L = [1.0; LANES];
+        let mut passes = [0u32; LANES];
         // Each lane's sample index; the next sample to start; the lanes
         // active when the last step began.
         let mut sample = [0u32; LANES];
@@ -441,6 +499,8 @@ impl LaneTracer<'_> {
                         beta.set(k, Rgb::WHITE);
                         has_prev[k] = false;
                         bounces[k] = 0;
+                        eta[k] = 1.0;
+                        passes[k] = 0;
                         sample[k] = i;
                     }
                 }
@@ -449,32 +509,68 @@ impl LaneTracer<'_> {
                 break;
             }
             was_active = active;
-            // Nearest hits, emission found and the depth limit (scalar per
-            // lane), the hits' data gathered into lanes.
+            // Nearest hits (scalar per lane). Hits on constant Lambertian
+            // materials: the emission found and the depth limit, then the
+            // hits' data gathered into lanes. The others (escaped rays, other
+            // materials): the scalar path tracer's vertex, on the lane's state.
             let mut shade = [false; LANES];
             for k in 0..LANES {
                 if !active[k] {
                     continue;
                 }
-                // No infinite lights: an escaping ray ends the path.
-                let Some(si) = scene.intersect(&ray[k]) else {
+                let hit = scene.intersect(&ray[k]);
+                let prev = || {
+                    has_prev[k].then(|| PrevVertex {
+                        p: prev_p.get(k),
+                        o: prev_o.get(k),
+                        pdf: prev_pdf[k],
+                    })
+                };
+                let Some(si) = &hit else {
+                    let mut lk = l.get(k);
+                    add_escaped_v4(&mut lk, beta.get(k), ray[k].d, &prev(), scene, lights);
+                    l.set(k, lk);
                     active[k] = false;
                     continue;
                 };
-                if let Some(i) = scene.area_light_index(&si) {
+                let Some(albedo) = self.albedo[scene.material_index(si)] else {
+                    if !MIXED {
+                        // Not reached: every material in use is a constant Lambertian.
+                        active[k] = false;
+                        continue;
+                    }
+                    let mut path = PathV4 {
+                        l: l.get(k),
+                        beta: beta.get(k),
+                        eta_scale: eta[k],
+                        ray: ray[k],
+                        prev: prev(),
+                        bounces: bounces[k],
+                        passes: passes[k],
+                    };
+                    active[k] = self.scalar_vertex(&mut path, si, samplers[k].as_mut(), counts);
+                    l.set(k, path.l);
+                    beta.set(k, path.beta);
+                    eta[k] = path.eta_scale;
+                    ray[k] = path.ray;
+                    has_prev[k] = path.prev.is_some();
+                    if let Some(v) = path.prev {
+                        prev_p.set(k, v.p);
+                        prev_o.set(k, v.o);
+                        prev_pdf[k] = v.pdf;
+                    }
+                    bounces[k] = path.bounces;
+                    passes[k] = path.passes;
+                    continue;
+                };
+                if let Some(i) = scene.area_light_index(si) {
                     let le = scene.lights[i].l_emit(si.n, si.wo);
                     if !le.is_black() {
-                        let w = if has_prev[k] {
-                            let p_l = lights.pmf(prev_p.get(k), i)
-                                * scene.lights[i].pdf_li(prev_o.get(k), ray[k].d);
-                            le * power_heuristic(1.0, prev_pdf[k], 1.0, p_l)
-                        } else {
-                            le
-                        };
+                        let w = weighted_emission(le, i, ray[k].d, &prev(), scene, lights);
                         l.set(k, l.get(k) + beta.get(k) * w);
                     }
                 }
-                // No pass-through surfaces (every material is matte).
+                // A Lambertian surface is never passed through.
                 if bounces[k] >= max_depth {
                     active[k] = false;
                     continue;
@@ -486,7 +582,7 @@ impl LaneTracer<'_> {
                 g_ns.set(k, si.shading_n);
                 g_dpdu.set(k, si.shading_dpdu);
                 g_wo.set(k, si.wo);
-                g_r.set(k, self.albedo[scene.material_index(&si)]);
+                g_r.set(k, albedo);
                 time[k] = si.time;
             }
             if !shade.iter().any(|&s| s) {
@@ -524,6 +620,7 @@ impl LaneTracer<'_> {
             let mut vis_inf = [false; LANES];
             let mut tri = [false; LANES];
             let mut two_sided = [false; LANES];
+            let mut delta = [false; LANES];
             for k in 0..LANES {
                 if !shading_l[k] {
                     continue;
@@ -556,6 +653,7 @@ impl LaneTracer<'_> {
                     continue;
                 }
                 lit[k] = true;
+                delta[k] = scene.lights[i].is_delta();
                 g_wi.set(k, ls.wi);
                 g_li.set(k, ls.li);
                 g_pdf[k] = ls.pdf;
@@ -667,7 +765,18 @@ impl LaneTracer<'_> {
                 Vec4::ONE,
                 Vec4::select(d.cmpeq(Vec4::ZERO), Vec4::ZERO, p_l * p_l / d),
             );
-            let ld = f.mul(g_li.w()).scale(w / p_l);
+            let fl = f.mul(g_li.w());
+            // A delta light's sample is not weighted: `f · Li · (1/pmf) / pdf`.
+            let delta = mask(delta);
+            let ld = if delta.any() {
+                WC3::select(
+                    delta,
+                    fl.scale(Vec4::from_array(g_inv_pmf) / Vec4::from_array(g_pdf)),
+                    fl.scale(w / p_l),
+                )
+            } else {
+                fl.scale(w / p_l)
+            };
             let ld = WC3::select(mask(visible), ld, WC3::ZERO);
             let mut beta_w = beta.w();
             l = WC3::select(shading, l.w().add(beta_w.mul(ld)), l.w()).store();
@@ -724,11 +833,13 @@ impl LaneTracer<'_> {
                 has_prev[k] = true;
                 counts.secondary += 1;
                 bounces[k] += 1;
-                // No transmission: the roulette's η scale stays 1.
-                match self
-                    .path
-                    .survive_roulette(beta.get(k), 1.0, bounces[k], samplers[k].as_mut())
-                {
+                // No transmission: the roulette's η scale stays the same.
+                match self.path.survive_roulette(
+                    beta.get(k),
+                    eta[k],
+                    bounces[k],
+                    samplers[k].as_mut(),
+                ) {
                     Some(b) => {
                         if b.is_black() {
                             active[k] = false;

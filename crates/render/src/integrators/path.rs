@@ -55,13 +55,89 @@ pub enum Roulette {
 /// What a path vertex samples for its BSDF-side MIS under [`DirectMis::PbrtV4`]:
 /// the density of the continuation direction and where it left from.
 #[derive(Clone, Copy)]
-struct PrevVertex {
+pub(super) struct PrevVertex {
     /// The vertex (for the light selection's probability).
-    p: Vec3,
+    pub(super) p: Vec3,
     /// The continuation ray's (offset) origin (for the light's density).
-    o: Vec3,
+    pub(super) o: Vec3,
     /// The BSDF's density of the continuation direction.
-    pdf: f32,
+    pub(super) pdf: f32,
+}
+
+/// A [`DirectMis::PbrtV4`] path between two vertices: what
+/// [`PathIntegrator::vertex_v4`] reads and updates.
+#[derive(Clone, Copy)]
+pub(super) struct PathV4 {
+    /// Radiance gathered so far.
+    pub(super) l: Rgb,
+    /// Throughput.
+    pub(super) beta: Rgb,
+    /// The squared relative indices of refraction crossed (for the roulette).
+    pub(super) eta_scale: f32,
+    /// The ray to the next vertex.
+    pub(super) ray: Ray,
+    /// The vertex the ray left (`None` at the camera and after specular bounces).
+    pub(super) prev: Option<PrevVertex>,
+    /// Scattering bounces so far.
+    pub(super) bounces: u32,
+    /// Surfaces without a BSDF passed through so far.
+    pub(super) passes: u32,
+}
+
+impl PathV4 {
+    /// A path starting with the camera ray `ray`.
+    pub(super) fn new(ray: Ray) -> Self {
+        PathV4 {
+            l: Rgb::BLACK,
+            beta: Rgb::WHITE,
+            eta_scale: 1.0,
+            ray,
+            prev: None,
+            bounces: 0,
+            passes: 0,
+        }
+    }
+}
+
+/// The emission `le` of light `i`, found along direction `d` from the
+/// vertex `prev` (none: the camera or a specular bounce), weighted by the
+/// power heuristic against `prev`'s light sample finding it.
+#[inline(always)]
+pub(super) fn weighted_emission(
+    le: Rgb,
+    i: usize,
+    d: Vec3,
+    prev: &Option<PrevVertex>,
+    scene: &Scene,
+    lights: &LightSampler,
+) -> Rgb {
+    match prev {
+        None => le,
+        Some(v) => {
+            let p_l = lights.pmf(v.p, i) * scene.lights[i].pdf_li(v.o, d);
+            le * power_heuristic(1.0, v.pdf, 1.0, p_l)
+        }
+    }
+}
+
+/// Adds to `l` the infinite lights' emission along `d` (a ray that left
+/// `prev` and escaped), each weighted by [`weighted_emission`] and times
+/// the throughput `beta`, light by light.
+#[inline(always)]
+pub(super) fn add_escaped_v4(
+    l: &mut Rgb,
+    beta: Rgb,
+    d: Vec3,
+    prev: &Option<PrevVertex>,
+    scene: &Scene,
+    lights: &LightSampler,
+) {
+    for &i in &scene.infinite_lights {
+        let le = scene.lights[i].le(d);
+        if !le.is_black() {
+            *l += beta * weighted_emission(le, i, d, prev, scene, lights);
+        }
+    }
 }
 
 /// Unidirectional path tracing: at each vertex, next-event estimation of
@@ -245,88 +321,91 @@ impl PathIntegrator {
         sampler: &mut dyn Sampler,
         counts: &mut RayCounts,
     ) -> Rgb {
-        let mut l = Rgb::BLACK;
-        let mut beta = Rgb::WHITE;
-        let mut eta_scale = 1.0f32;
-        let mut ray = *ray;
-        // None at the camera vertex and after specular bounces.
-        let mut prev: Option<PrevVertex> = None;
-        let mut bounces = 0u32;
-        let mut passes = 0u32;
-        // The emission `le` of light `i` found along the ray, MIS-weighted.
-        let weighted = |le: Rgb, i: usize, d: Vec3, prev: &Option<PrevVertex>| -> Rgb {
-            match prev {
-                None => le,
-                Some(v) => {
-                    let p_l = lights.pmf(v.p, i) * scene.lights[i].pdf_li(v.o, d);
-                    le * power_heuristic(1.0, v.pdf, 1.0, p_l)
-                }
-            }
-        };
+        let mut path = PathV4::new(*ray);
         loop {
-            let hit = scene.intersect(&ray);
-            let Some(si) = &hit else {
-                for &i in &scene.infinite_lights {
-                    let le = scene.lights[i].le(ray.d);
-                    if !le.is_black() {
-                        l += beta * weighted(le, i, ray.d, &prev);
-                    }
-                }
-                break;
-            };
-            if let Some(i) = scene.area_light_index(si) {
-                let le = scene.lights[i].l_emit(si.n, si.wo);
-                if !le.is_black() {
-                    l += beta * weighted(le, i, ray.d, &prev);
-                }
-            }
-            // pbrt-v4 passes through surfaces without a BSDF even at the
-            // last depth.
-            if bounces >= self.max_depth && !scene.is_pass_through(si) {
-                break;
-            }
-            let bsdf = scene.bsdf(si, if bounces == 0 { rd } else { None });
-            let Some(bsdf) = &bsdf else {
-                if pass_through(si, &mut ray, &mut passes, counts) {
-                    continue;
-                }
-                break;
-            };
-            let wo = si.wo;
-            if bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
-                l += beta * light_sample_v4(si, bsdf, wo, scene, lights, sampler, counts);
-            }
-            // By reference, as the hit and the BSDF: the sample is read where
-            // the BSDF wrote it, not copied out of that slot first.
-            let sample = continuation(bsdf, wo, sampler, true);
-            let Some(bs) = &sample else {
-                break;
-            };
-            let ns = bsdf.shading_normal();
-            beta *= bs.f * (bs.wi.dot(ns).abs() / bs.pdf);
-            eta_scale *= transmission_eta_scale(bsdf, bs, wo);
-            ray = si.spawn_ray(bs.wi);
-            prev = (bs.sampled & flags::SPECULAR == 0).then(|| PrevVertex {
-                p: si.p,
-                o: ray.o,
-                // A layered sample's density is only proportional: MIS uses the BSDF's.
-                pdf: if bs.proportional {
-                    bsdf.pdf(wo, bs.wi, flags::ALL)
-                } else {
-                    bs.pdf
-                },
-            });
-            counts.secondary += 1;
-            bounces += 1;
-            match self.survive_roulette(beta, eta_scale, bounces, sampler) {
-                Some(b) => beta = b,
-                None => break,
-            }
-            if beta.is_black() {
+            let hit = scene.intersect(&path.ray);
+            if !self.vertex_v4(&mut path, hit.as_ref(), rd, scene, lights, sampler, counts) {
                 break;
             }
         }
-        l
+        path.l
+    }
+
+    /// One vertex of a [`DirectMis::PbrtV4`] path: the emission `path.ray`
+    /// found at `hit` (or, escaped, the infinite lights'), then the light
+    /// sample and the continuation from `hit`, which become `path`'s next
+    /// ray. False when the path ends here. `rd`: the camera ray's
+    /// differentials, used at the first vertex.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub(super) fn vertex_v4(
+        &self,
+        path: &mut PathV4,
+        hit: Option<&SurfaceInteraction>,
+        rd: Option<&RayDifferential>,
+        scene: &Scene,
+        lights: &LightSampler,
+        sampler: &mut dyn Sampler,
+        counts: &mut RayCounts,
+    ) -> bool {
+        let Some(si) = hit else {
+            add_escaped_v4(
+                &mut path.l,
+                path.beta,
+                path.ray.d,
+                &path.prev,
+                scene,
+                lights,
+            );
+            return false;
+        };
+        if let Some(i) = scene.area_light_index(si) {
+            let le = scene.lights[i].l_emit(si.n, si.wo);
+            if !le.is_black() {
+                path.l +=
+                    path.beta * weighted_emission(le, i, path.ray.d, &path.prev, scene, lights);
+            }
+        }
+        // pbrt-v4 passes through surfaces without a BSDF even at the
+        // last depth.
+        if path.bounces >= self.max_depth && !scene.is_pass_through(si) {
+            return false;
+        }
+        let bsdf = scene.bsdf(si, if path.bounces == 0 { rd } else { None });
+        let Some(bsdf) = &bsdf else {
+            return pass_through(si, &mut path.ray, &mut path.passes, counts);
+        };
+        let wo = si.wo;
+        if bsdf.num_components(flags::ALL & !flags::SPECULAR) > 0 {
+            path.l += path.beta * light_sample_v4(si, bsdf, wo, scene, lights, sampler, counts);
+        }
+        // By reference, as the hit and the BSDF: the sample is read where
+        // the BSDF wrote it, not copied out of that slot first.
+        let sample = continuation(bsdf, wo, sampler, true);
+        let Some(bs) = &sample else {
+            return false;
+        };
+        let ns = bsdf.shading_normal();
+        path.beta *= bs.f * (bs.wi.dot(ns).abs() / bs.pdf);
+        path.eta_scale *= transmission_eta_scale(bsdf, bs, wo);
+        path.ray = si.spawn_ray(bs.wi);
+        path.prev = (bs.sampled & flags::SPECULAR == 0).then(|| PrevVertex {
+            p: si.p,
+            o: path.ray.o,
+            // A layered sample's density is only proportional: MIS uses the BSDF's.
+            pdf: if bs.proportional {
+                bsdf.pdf(wo, bs.wi, flags::ALL)
+            } else {
+                bs.pdf
+            },
+        });
+        counts.secondary += 1;
+        path.bounces += 1;
+        match self.survive_roulette(path.beta, path.eta_scale, path.bounces, sampler) {
+            Some(b) => path.beta = b,
+            None => return false,
+        }
+        !path.beta.is_black()
     }
 
     /// Russian roulette after `bounces` bounces with throughput `beta` (and

@@ -53,9 +53,6 @@ impl<S: Shape + ?Sized> Light for DiffuseAreaLight<S> {
     fn is_delta(&self) -> bool {
         false
     }
-    fn is_diffuse_area(&self) -> bool {
-        true
-    }
     fn emitting_triangle(&self) -> Option<(&nyquist_scene::shapes::Triangle, Rgb, bool)> {
         self.shape
             .as_triangle()

@@ -107,11 +107,6 @@ pub trait Light: Send + Sync + std::fmt::Debug {
     /// Total emitted power Φ (pbrt-v3's `Light::Power`); lights at infinity
     /// use the disc of the scene's bounding sphere, of radius `scene_radius`.
     fn power(&self, scene_radius: f32) -> Rgb;
-    /// True for a [`DiffuseAreaLight`] (of any shape): the lights the lane
-    /// path tracer ([`crate::integrators::PathIntegrator`]'s lanes) handles.
-    fn is_diffuse_area(&self) -> bool {
-        false
-    }
     /// For a [`DiffuseAreaLight`] on a mesh triangle: the triangle, the
     /// emitted radiance and whether it emits on both sides.
     fn emitting_triangle(&self) -> Option<(&nyquist_scene::shapes::Triangle, Rgb, bool)> {

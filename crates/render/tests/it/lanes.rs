@@ -142,11 +142,115 @@ WorldEnd
     }
 }
 
+/// Scenes that mix constant Lambertian surfaces (shaded in the lanes) with
+/// others (plastic, glass, mirror, metal, Oren–Nayar,
+/// pbrt-v4's coated and conductor materials: each lane's scalar vertex) and
+/// every kind of light (point, spot, distant, infinite, area spheres and
+/// triangles), so that paths switch between the two kinds of vertex; a lone
+/// glass pane leaves the roulette's η scale other than 1 on the lanes.
+#[test]
+fn mixed_materials_and_lights_match_the_scalar_path_tracer() {
+    let v3 = r#"
+LookAt 0 2 6  0 1 0  0 1 0
+Camera "perspective" "float fov" [45]
+Sampler "halton" "integer pixelsamples" [4]
+Integrator "path" "integer maxdepth" [7] "string mis" ["pbrt-v4"]
+WorldBegin
+LightSource "point" "point from" [2 4 2] "rgb I" [6 6 6]
+LightSource "spot" "point from" [-2 4 2] "point to" [0 0 0] "rgb I" [9 7 5]
+    "float coneangle" [30]
+LightSource "distant" "point from" [1 3 1] "point to" [0 0 0] "rgb L" [0.5 0.5 0.6]
+LightSource "infinite" "rgb L" [0.2 0.25 0.3]
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [4 4 4]
+  Translate 1.5 3 -1
+  Shape "sphere" "float radius" [0.3]
+AttributeEnd
+Material "matte" "rgb Kd" [0.6 0.5 0.4]
+Shape "trianglemesh" "integer indices" [0 1 2 0 2 3]
+    "point P" [-5 0 -5  5 0 -5  5 0 5  -5 0 5]
+AttributeBegin
+  Material "plastic" "rgb Kd" [0.2 0.2 0.6] "rgb Ks" [0.4 0.4 0.4] "float roughness" [0.05]
+  Translate -1.6 0.6 0
+  Shape "sphere" "float radius" [0.6]
+AttributeEnd
+AttributeBegin
+  Material "glass"
+  Translate 0 0.6 0.8
+  Shape "sphere" "float radius" [0.6]
+AttributeEnd
+AttributeBegin
+  Material "mirror"
+  Translate 1.6 0.6 0
+  Shape "sphere" "float radius" [0.6]
+AttributeEnd
+AttributeBegin
+  Material "matte" "float sigma" [25] "rgb Kd" [0.7 0.3 0.3]
+  Translate 0 0.5 -1.5
+  Shape "sphere" "float radius" [0.5]
+AttributeEnd
+AttributeBegin
+  Material "metal" "float roughness" [0.1]
+  Translate 0.8 1.8 -1
+  Shape "sphere" "float radius" [0.3]
+AttributeEnd
+WorldEnd
+"#;
+    let v4 = r#"
+LookAt 0 2 6  0 1 0  0 1 0
+Camera "perspective" "float fov" [45]
+Sampler "zsobol" "integer pixelsamples" [4]
+Integrator "path" "integer maxdepth" [6]
+WorldBegin
+LightSource "distant" "point3 from" [1 3 1] "point3 to" [0 0 0] "rgb L" [1 1 1]
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [3 3 3] "bool twosided" true
+  Shape "trianglemesh" "integer indices" [0 1 2]
+      "point3 P" [-2 2.5 -1  -1 3.5 -1  -2.5 3.5 0]
+AttributeEnd
+Material "diffuse" "rgb reflectance" [0.5 0.5 0.5]
+Shape "trianglemesh" "integer indices" [0 1 2 0 2 3]
+    "point3 P" [-5 0 -5  5 0 -5  5 0 5  -5 0 5]
+AttributeBegin
+  Material "coateddiffuse" "rgb reflectance" [0.3 0.5 0.2] "float roughness" [0.1]
+  Translate -1.2 0.6 0
+  Shape "sphere" "float radius" [0.6]
+AttributeEnd
+AttributeBegin
+  Material "conductor" "float roughness" [0.05]
+  Translate 1.2 0.6 0
+  Shape "sphere" "float radius" [0.6]
+AttributeEnd
+AttributeBegin
+  Material "dielectric" "float eta" [1.5]
+  Translate 0 0.5 1.2
+  Shape "sphere" "float radius" [0.5]
+AttributeEnd
+# A lone glass pane: paths beyond it have crossed one interface, so the
+# roulette's η scale is not 1 at the Lambertian vertices behind it.
+AttributeBegin
+  Material "dielectric" "float eta" [1.5]
+  Shape "trianglemesh" "integer indices" [0 1 2 0 2 3]
+      "point3 P" [-1.5 0.2 2.5  1.5 0.2 2.5  1.5 1.6 2.5  -1.5 1.6 2.5]
+AttributeEnd
+WorldEnd
+"#;
+    for (what, text) in [("pbrt-v3 file, pbrt-v4 mis", v3), ("pbrt-v4 file", v4)] {
+        let parsed =
+            nyquist_pbrt::parse_str(text, "/virtual/mixed.pbrt", &Default::default()).unwrap();
+        let scene = Scene::build(&parsed.scene).unwrap();
+        for (spp, threads) in [(4, 2), (5, 1)] {
+            same_image(&scene, &format!("{what} spp {spp}"), spp, threads);
+        }
+    }
+}
+
 #[test]
 fn scenes_outside_the_subset_take_the_scalar_loop() {
+    // No constant Lambertian material anywhere (the light's included), or
+    // pbrt-v3's MIS.
     for (what, material, mis) in [
         ("plastic", r#""plastic""#, "pbrt-v4"),
-        ("textured", r#""matte" "texture Kd" "checks""#, "pbrt-v4"),
         ("oren-nayar", r#""matte" "float sigma" [20]"#, "pbrt-v4"),
         ("pbrt-v3 mis", r#""matte""#, "pbrt-v3"),
     ] {
@@ -156,13 +260,12 @@ LookAt 0 2 6  0 1 0  0 1 0
 Camera "perspective" "float fov" [40]
 Integrator "path" "string mis" ["{mis}"]
 WorldBegin
-Texture "checks" "spectrum" "checkerboard"
+Material {material}
 AttributeBegin
   AreaLightSource "diffuse" "rgb L" [4 4 4]
   Translate 0 3 0
   Shape "sphere" "float radius" [0.4]
 AttributeEnd
-Material {material}
 Shape "sphere" "float radius" [1]
 WorldEnd
 "#
@@ -180,5 +283,25 @@ WorldEnd
         )
         .unwrap();
         assert!(!r.stats.lanes, "{what}");
+    }
+}
+
+/// The shared pbrt-v4 scenes the lanes take (the Cornell boxes with their
+/// conductor and dielectric variants, Veach's MIS scene with its coated
+/// plates) give the scalar loop's image bit for bit.
+#[test]
+fn shared_pbrt_v4_scenes_match_the_scalar_path_tracer() {
+    for rel in [
+        "scenes/pbrt-v4/cornell-box/cornell-box.pbrt",
+        "scenes/pbrt-v4/cornell-box/cornell-box-silver.pbrt",
+        "scenes/pbrt-v4/cornell-box/cornell-box-specular.pbrt",
+        "scenes/pbrt-v4/cornell-box/smallpt.pbrt",
+        "scenes/pbrt-v4/veach-mis/veach-mis.pbrt",
+        "scenes/pbrt-v4/veach-mis/veach-mis-colorized.pbrt",
+    ] {
+        let parsed =
+            nyquist_pbrt::parse_file(crate::common::shared_file(rel), &Default::default()).unwrap();
+        let scene = Scene::build(&parsed.scene).unwrap();
+        same_image(&scene, rel, 5, 2);
     }
 }
