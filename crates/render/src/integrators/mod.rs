@@ -123,8 +123,10 @@ pub trait Integrator: Send + Sync + std::fmt::Debug {
         sampler: &mut dyn Sampler,
         counts: &mut RayCounts,
     ) -> Rgb;
-    /// The path tracer behind this integrator, if it is one (the render
-    /// loop asks it whether its lane tracer handles the scene).
+    /// The path tracer that renders scenes without participating media for
+    /// this integrator, if there is one: `path` itself, `volpath`'s own (the
+    /// render loop asks it whether its lane tracer, which takes no media,
+    /// handles the scene).
     fn as_path(&self) -> Option<&PathIntegrator> {
         None
     }

@@ -448,6 +448,10 @@ impl Integrator for VolPathIntegrator {
     fn preprocess(&mut self, scene: &Scene, sampler: &mut dyn Sampler) {
         self.path.preprocess(scene, sampler)
     }
+    fn as_path(&self) -> Option<&PathIntegrator> {
+        // What renders scenes without media (the lanes take no media).
+        Some(&self.path)
+    }
     fn li(
         &self,
         ray: &Ray,

@@ -245,6 +245,62 @@ WorldEnd
     }
 }
 
+/// pbrt-v4's default integrator, `volpath`, renders a scene without media
+/// with its path tracer, so the lanes take it; with a medium it does not.
+#[test]
+fn volpath_without_media_takes_the_lanes() {
+    let scene_text = |medium: &str| {
+        format!(
+            r#"
+LookAt 0 2 6  0 1 0  0 1 0
+Camera "perspective" "float fov" [40]
+{medium}
+WorldBegin
+AttributeBegin
+  AreaLightSource "diffuse" "rgb L" [4 4 4]
+  Translate 0 3 0
+  Shape "sphere" "float radius" [0.4]
+AttributeEnd
+Material "diffuse" "rgb reflectance" [0.5 0.4 0.3]
+Shape "sphere" "float radius" [1]
+Material "conductor"
+Translate 1.5 0 0
+Shape "sphere" "float radius" [0.5]
+WorldEnd
+"#
+        )
+    };
+    let parse = |text: &str| {
+        let parsed = nyquist_pbrt::parse_str(
+            text,
+            "/virtual/volpath.pbrt",
+            &nyquist_pbrt::ParseOptions {
+                version: Some(nyquist_pbrt::PbrtVersion::V4),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        Scene::build(&parsed.scene).unwrap()
+    };
+    let scene = parse(&scene_text(""));
+    same_image(&scene, "volpath, no media", 5, 2);
+    let fog = parse(&scene_text(
+        r#"MakeNamedMedium "fog" "string type" "homogeneous" "rgb sigma_a" [0.05 0.05 0.05]
+    "rgb sigma_s" [0.1 0.1 0.1]
+MediumInterface "" "fog""#,
+    ));
+    let r = render(
+        &fog,
+        &RenderOptions {
+            resolution: Some([8, 8]),
+            spp: Some(1),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert!(!r.stats.lanes, "volpath with a medium");
+}
+
 #[test]
 fn scenes_outside_the_subset_take_the_scalar_loop() {
     // No constant Lambertian material anywhere (the light's included), or
@@ -288,7 +344,8 @@ WorldEnd
 
 /// The shared pbrt-v4 scenes the lanes take (the Cornell boxes with their
 /// conductor and dielectric variants, Veach's MIS scene with its coated
-/// plates) give the scalar loop's image bit for bit.
+/// plates, the killeroos under pbrt-v4's default `volpath`, one with motion
+/// blur) give the scalar loop's image bit for bit.
 #[test]
 fn shared_pbrt_v4_scenes_match_the_scalar_path_tracer() {
     for rel in [
@@ -298,6 +355,8 @@ fn shared_pbrt_v4_scenes_match_the_scalar_path_tracer() {
         "scenes/pbrt-v4/cornell-box/smallpt.pbrt",
         "scenes/pbrt-v4/veach-mis/veach-mis.pbrt",
         "scenes/pbrt-v4/veach-mis/veach-mis-colorized.pbrt",
+        "scenes/pbrt-v4/killeroos/killeroo-simple.pbrt",
+        "scenes/pbrt-v4/killeroos/killeroo-moving.pbrt",
     ] {
         let parsed =
             nyquist_pbrt::parse_file(crate::common::shared_file(rel), &Default::default()).unwrap();
