@@ -62,6 +62,16 @@ fn same_image_with(
     }
 }
 
+/// True if the render loop renders `scene` in lanes (an 8×8 render at 1 spp).
+fn takes_the_lanes(scene: &Scene) -> bool {
+    let opts = RenderOptions {
+        resolution: Some([8, 8]),
+        spp: Some(1),
+        ..Default::default()
+    };
+    render(scene, &opts).unwrap().stats.lanes
+}
+
 #[test]
 fn shipped_scenes_match_the_scalar_path_tracer() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
@@ -289,16 +299,7 @@ WorldEnd
     "rgb sigma_s" [0.1 0.1 0.1]
 MediumInterface "" "fog""#,
     ));
-    let r = render(
-        &fog,
-        &RenderOptions {
-            resolution: Some([8, 8]),
-            spp: Some(1),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    assert!(!r.stats.lanes, "volpath with a medium");
+    assert!(!takes_the_lanes(&fog), "volpath with a medium");
 }
 
 #[test]
@@ -329,16 +330,7 @@ WorldEnd
         let parsed =
             nyquist_pbrt::parse_str(&text, "/virtual/scalar.pbrt", &Default::default()).unwrap();
         let scene = Scene::build(&parsed.scene).unwrap();
-        let r = render(
-            &scene,
-            &RenderOptions {
-                resolution: Some([8, 8]),
-                spp: Some(1),
-                ..Default::default()
-            },
-        )
-        .unwrap();
-        assert!(!r.stats.lanes, "{what}");
+        assert!(!takes_the_lanes(&scene), "{what}");
     }
 }
 
