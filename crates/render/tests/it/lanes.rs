@@ -155,7 +155,7 @@ WorldEnd
 /// Scenes that mix constant Lambertian surfaces (shaded in the lanes) with
 /// others (plastic, glass, mirror, metal, Oren–Nayar,
 /// pbrt-v4's coated and conductor materials: each lane's scalar vertex) and
-/// every kind of light (point, spot, distant, infinite, area spheres and
+/// point, spot, distant, infinite and area lights (spheres and
 /// triangles), so that paths switch between the two kinds of vertex; a lone
 /// glass pane leaves the roulette's η scale other than 1 on the lanes.
 #[test]
