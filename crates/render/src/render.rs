@@ -284,7 +284,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
     // The lane path tracer where it handles the scene (`integrators::lanes`).
     let lane_tracer = integrator_ref
         .as_path()
-        .filter(|_| opts.lanes && !differentials)
+        .filter(|_| opts.lanes && !differentials && !proto_ref.builds_pixel_tables())
         .and_then(|p| p.lane_tracer(scene));
     let lane_tracer = lane_tracer.as_ref();
     // A sample's radiance clamped and splatted as the scalar loop does.

@@ -290,6 +290,9 @@ impl BestCandidatePattern {
 }
 
 impl PixelPattern for BestCandidatePattern {
+    fn builds_pixel_tables(&self) -> bool {
+        true
+    }
     fn name(&self) -> &'static str {
         "bestcandidate"
     }

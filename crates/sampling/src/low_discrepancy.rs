@@ -171,6 +171,9 @@ impl LowDiscrepancyPattern {
 }
 
 impl PixelPattern for LowDiscrepancyPattern {
+    fn builds_pixel_tables(&self) -> bool {
+        true
+    }
     fn name(&self) -> &'static str {
         self.name
     }

@@ -64,6 +64,9 @@ impl PaddedSobolPattern {
 }
 
 impl PixelPattern for PaddedSobolPattern {
+    fn builds_pixel_tables(&self) -> bool {
+        true
+    }
     fn name(&self) -> &'static str {
         "paddedsobol"
     }

@@ -45,6 +45,10 @@ pub trait PixelPattern: Clone + Send + Sync + 'static {
     fn round_count(&self, n: u32) -> u32 {
         n
     }
+    /// See [`Sampler::builds_pixel_tables`].
+    fn builds_pixel_tables(&self) -> bool {
+        false
+    }
     /// Dimensions an array of `n` values occupies (default 1 for 1D, 2 for 2D).
     fn array_width(&self, two_d: bool, n: u32) -> u32 {
         let _ = n;
@@ -186,6 +190,10 @@ impl<P: PixelPattern> Sampler for PatternSampler<P> {
 
     fn pixel_sample_count(&self) -> u32 {
         self.pattern.pixel_sample_count()
+    }
+
+    fn builds_pixel_tables(&self) -> bool {
+        self.pattern.builds_pixel_tables()
     }
 
     fn start_sample(&mut self, index: u32) {

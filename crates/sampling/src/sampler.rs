@@ -106,6 +106,15 @@ pub trait Sampler: Send + Sync {
         self.samples_per_pixel()
     }
 
+    /// True if the sampler builds tables for each pixel (the pixel's
+    /// pattern, or a shuffle or cache per dimension on its first use), work
+    /// that several copies started on the same pixel would each repeat. The
+    /// lane path tracer, which traces a pixel's samples on four copies,
+    /// leaves such samplers to the one-sample loop.
+    fn builds_pixel_tables(&self) -> bool {
+        false
+    }
+
     /// Begins sample `index` (0 ≤ index < samples_per_pixel) of the current
     /// pixel and resets the dimension counter to 0.
     fn start_sample(&mut self, index: u32);

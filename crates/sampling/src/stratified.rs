@@ -76,6 +76,9 @@ impl StratifiedPattern {
 }
 
 impl PixelPattern for StratifiedPattern {
+    fn builds_pixel_tables(&self) -> bool {
+        true
+    }
     fn name(&self) -> &'static str {
         self.name
     }

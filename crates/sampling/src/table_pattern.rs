@@ -71,6 +71,9 @@ impl<T: PointTable> TablePattern<T> {
 }
 
 impl<T: PointTable> PixelPattern for TablePattern<T> {
+    fn builds_pixel_tables(&self) -> bool {
+        true
+    }
     fn name(&self) -> &'static str {
         T::NAME
     }

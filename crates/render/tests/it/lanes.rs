@@ -87,9 +87,11 @@ fn shipped_scenes_match_the_scalar_path_tracer() {
 }
 
 /// Every sampler of the registry: each lane's clone starts the pixel and
-/// its own sample index, so pixel-pattern samplers (best candidate,
-/// stratified, (0,2)), sequence samplers (Halton, Sobol, Z-Sobol) and the
-/// tables (pmj02bn) must all draw each sample's values as the scalar loop.
+/// its own sample index, so sequence samplers (Halton, Sobol, Z-Sobol,
+/// Hammersley, blue-noise Sobol) and the random sampler must draw each
+/// sample's values as the scalar loop. Samplers that build tables per pixel
+/// (`Sampler::builds_pixel_tables`: four copies would build them four
+/// times, 1.1-1.35x the scalar loop's instructions) take the scalar loop.
 #[test]
 fn every_sampler_matches_the_scalar_path_tracer() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
@@ -97,17 +99,38 @@ fn every_sampler_matches_the_scalar_path_tracer() {
     let scene = Scene::build(&parsed.scene).unwrap();
     let infos = nyquist_sampling::sampler_infos();
     assert!(infos.len() >= 14, "{} samplers", infos.len());
+    let mut scalar = Vec::new();
     for info in infos {
+        let sampler = Some(NamedDesc::new(info.name));
+        let opts = RenderOptions {
+            sampler: sampler.clone(),
+            resolution: Some([8, 8]),
+            spp: Some(4),
+            ..Default::default()
+        };
+        if !render(&scene, &opts).unwrap().stats.lanes {
+            scalar.push(info.name);
+            continue;
+        }
         for spp in [4, 6] {
-            same_image_with(
-                &scene,
-                &format!("{} spp {spp}", info.name),
-                Some(NamedDesc::new(info.name)),
-                spp,
-                2,
-            );
+            let what = format!("{} spp {spp}", info.name);
+            same_image_with(&scene, &what, sampler.clone(), spp, 2);
         }
     }
+    scalar.sort_unstable();
+    assert_eq!(
+        scalar,
+        [
+            "bestcandidate",
+            "lowdiscrepancy",
+            "maxmindist",
+            "paddedsobol",
+            "pmj02",
+            "pmj02bn",
+            "stratified",
+            "uniform"
+        ]
+    );
 }
 
 #[test]
