@@ -308,18 +308,21 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
         out.film.add_sample(p_film, l);
     };
 
+    // A tile's film and counts, empty.
+    let tile_out = |tile: &PixelBounds| TileOut {
+        film: film_ref.tile(*tile),
+        rays: RayCounts::default(),
+        samples: 0,
+        discarded: 0,
+    };
+
     let render_tile_lanes = |tile: &PixelBounds, lanes: &LaneTracer<'_>| -> Option<TileOut<'_>> {
         if cancelled() {
             return None;
         }
         let mut samplers: [Box<dyn nyquist_sampling::Sampler>; LANES] =
             std::array::from_fn(|_| proto_ref.clone_box());
-        let mut out = TileOut {
-            film: film_ref.tile(*tile),
-            rays: RayCounts::default(),
-            samples: 0,
-            discarded: 0,
-        };
+        let mut out = tile_out(tile);
         // A pixel's samples (film position, radiance if a camera ray),
         // splatted in sample order once the pixel is done.
         let mut results: Vec<([f32; 2], Option<Rgb>)> = Vec::new();
@@ -368,12 +371,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
             return None;
         }
         let mut sampler = proto_ref.clone_box();
-        let mut out = TileOut {
-            film: film_ref.tile(*tile),
-            rays: RayCounts::default(),
-            samples: 0,
-            discarded: 0,
-        };
+        let mut out = tile_out(tile);
         for py in tile.min[1]..tile.max[1] {
             if cancelled() {
                 return None;

@@ -379,9 +379,13 @@ impl Scene {
         &self.materials
     }
 
-    /// True if some shape has material `i` (an index into [`Scene::materials`]).
-    pub fn material_in_use(&self, i: usize) -> bool {
-        self.shape_material.iter().any(|&m| m as usize == i)
+    /// Per material (as [`Scene::materials`]): true if some shape has it.
+    pub fn materials_in_use(&self) -> Vec<bool> {
+        let mut used = vec![false; self.materials.len()];
+        for &m in &self.shape_material {
+            used[m as usize] = true;
+        }
+        used
     }
 
     /// True if some material's BSDF depends on texture differentials (so

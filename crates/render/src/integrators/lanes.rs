@@ -64,6 +64,16 @@ impl V3 {
     fn get(&self, k: usize) -> Vec3 {
         Vec3::new(self.x[k], self.y[k], self.z[k])
     }
+    /// Lane `k` set to a colour (r, g, b as x, y, z).
+    #[inline(always)]
+    fn set_rgb(&mut self, k: usize, c: Rgb) {
+        self.set(k, Vec3::new(c.r, c.g, c.b));
+    }
+    /// Lane `k` as a colour.
+    #[inline(always)]
+    fn get_rgb(&self, k: usize) -> Rgb {
+        Rgb::new(self.x[k], self.y[k], self.z[k])
+    }
     #[inline(always)]
     fn w(&self) -> W3 {
         W3 {
@@ -83,6 +93,11 @@ struct W3 {
 }
 
 impl W3 {
+    const ZERO: W3 = W3 {
+        x: Vec4::ZERO,
+        y: Vec4::ZERO,
+        z: Vec4::ZERO,
+    };
     #[inline(always)]
     fn store(self) -> V3 {
         V3 {
@@ -95,6 +110,15 @@ impl W3 {
     #[inline(always)]
     fn dot(self, o: W3) -> Vec4 {
         self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    /// Component by component (a colour's product).
+    #[inline(always)]
+    fn mul(self, o: W3) -> W3 {
+        W3 {
+            x: self.x * o.x,
+            y: self.y * o.y,
+            z: self.z * o.z,
+        }
     }
     #[inline(always)]
     fn scale(self, s: Vec4) -> W3 {
@@ -161,99 +185,11 @@ impl W3 {
             z: Vec4::select(m, a.z, b.z),
         }
     }
-    /// True where all three components are zero (`== Vec3::ZERO`).
+    /// True where all three components are zero (`== Vec3::ZERO`, or a
+    /// black colour).
     #[inline(always)]
     fn is_zero(self) -> BVec4A {
         self.x.cmpeq(Vec4::ZERO) & self.y.cmpeq(Vec4::ZERO) & self.z.cmpeq(Vec4::ZERO)
-    }
-}
-
-/// RGB of four lanes in memory.
-#[derive(Clone, Copy, Debug, Default)]
-struct C3 {
-    r: L,
-    g: L,
-    b: L,
-}
-
-impl C3 {
-    #[inline(always)]
-    fn set(&mut self, k: usize, c: Rgb) {
-        self.r[k] = c.r;
-        self.g[k] = c.g;
-        self.b[k] = c.b;
-    }
-    #[inline(always)]
-    fn get(&self, k: usize) -> Rgb {
-        Rgb::new(self.r[k], self.g[k], self.b[k])
-    }
-    #[inline(always)]
-    fn w(&self) -> WC3 {
-        WC3 {
-            r: Vec4::from_array(self.r),
-            g: Vec4::from_array(self.g),
-            b: Vec4::from_array(self.b),
-        }
-    }
-}
-
-/// RGB of four lanes in SIMD registers.
-#[derive(Clone, Copy, Debug)]
-struct WC3 {
-    r: Vec4,
-    g: Vec4,
-    b: Vec4,
-}
-
-impl WC3 {
-    const ZERO: WC3 = WC3 {
-        r: Vec4::ZERO,
-        g: Vec4::ZERO,
-        b: Vec4::ZERO,
-    };
-    #[inline(always)]
-    fn store(self) -> C3 {
-        C3 {
-            r: self.r.to_array(),
-            g: self.g.to_array(),
-            b: self.b.to_array(),
-        }
-    }
-    #[inline(always)]
-    fn mul(self, o: WC3) -> WC3 {
-        WC3 {
-            r: self.r * o.r,
-            g: self.g * o.g,
-            b: self.b * o.b,
-        }
-    }
-    #[inline(always)]
-    fn scale(self, s: Vec4) -> WC3 {
-        WC3 {
-            r: self.r * s,
-            g: self.g * s,
-            b: self.b * s,
-        }
-    }
-    #[inline(always)]
-    fn add(self, o: WC3) -> WC3 {
-        WC3 {
-            r: self.r + o.r,
-            g: self.g + o.g,
-            b: self.b + o.b,
-        }
-    }
-    #[inline(always)]
-    fn is_black(self) -> BVec4A {
-        self.r.cmpeq(Vec4::ZERO) & self.g.cmpeq(Vec4::ZERO) & self.b.cmpeq(Vec4::ZERO)
-    }
-    #[inline(always)]
-    fn select(m: BVec4A, a: WC3, b: WC3) -> WC3 {
-        WC3 {
-            r: Vec4::select(m, a.r, b.r),
-            g: Vec4::select(m, a.g, b.g),
-            b: Vec4::select(m, a.b, b.b),
-        }
     }
 }
 
@@ -341,8 +277,17 @@ impl PathIntegrator {
             .iter()
             .map(|m| m.constant_lambertian())
             .collect();
-        let shaded_here = |(i, a): (usize, &Option<Rgb>)| a.is_some() && scene.material_in_use(i);
-        if !albedo.iter().enumerate().any(shaded_here) {
+        // Over the materials some shape has: does any take the lanes, does
+        // any not (one pass over the shapes, not one per material).
+        let used = scene.materials_in_use();
+        let in_use = || {
+            albedo
+                .iter()
+                .zip(&used)
+                .filter(|(_, u)| **u)
+                .map(|(a, _)| a)
+        };
+        if !in_use().any(Option::is_some) {
             return None;
         }
         let triangles = scene
@@ -360,10 +305,7 @@ impl PathIntegrator {
                 })
             })
             .collect();
-        let mixed = albedo
-            .iter()
-            .enumerate()
-            .any(|(i, a)| a.is_none() && scene.material_in_use(i));
+        let mixed = in_use().any(Option::is_none);
         Some(LaneTracer {
             path: self,
             scene,
@@ -439,8 +381,8 @@ impl LaneTracer<'_> {
         // Per lane: radiance, throughput, the ray, the previous vertex (for
         // the MIS weight of emission found: its point, the continuation
         // ray's origin, the BSDF's density; none at the camera vertex).
-        let mut l = C3::default();
-        let mut beta = C3::default();
+        let mut l = V3::default();
+        let mut beta = V3::default();
         let mut active = [false; LANES];
         let mut ray = [Ray::new(Vec3::ZERO, Vec3::Z); LANES];
         let mut has_prev = [false; LANES];
@@ -467,12 +409,12 @@ impl LaneTracer<'_> {
             V3::default(),
             V3::default(),
         );
-        let mut g_r = C3::default();
+        let mut g_r = V3::default();
         let mut time: L = [0.0; LANES];
         // The light samples gathered per lane.
         let (mut g_wi, mut g_tp, mut g_tpe, mut g_tn) =
             (V3::default(), V3::default(), V3::default(), V3::default());
-        let mut g_li = C3::default();
+        let mut g_li = V3::default();
         let mut g_pdf: L = [1.0; LANES];
         let mut g_inv_pmf: L = [1.0; LANES];
         let mut disk = V3::default();
@@ -480,11 +422,11 @@ impl LaneTracer<'_> {
         let (mut g_v0, mut g_v1, mut g_v2) = (V3::default(), V3::default(), V3::default());
         let (mut g_u0, mut g_u1, mut g_inv_area): (L, L, L) =
             ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        let mut g_le = C3::default();
+        let mut g_le = V3::default();
         loop {
             for k in 0..LANES {
                 if was_active[k] && !active[k] {
-                    out[sample[k] as usize].1 = Some(l.get(k));
+                    out[sample[k] as usize].1 = Some(l.get_rgb(k));
                 }
                 while !active[k] && next < n {
                     let i = next;
@@ -495,8 +437,8 @@ impl LaneTracer<'_> {
                         counts.camera += 1;
                         active[k] = true;
                         ray[k] = r;
-                        l.set(k, Rgb::BLACK);
-                        beta.set(k, Rgb::WHITE);
+                        l.set_rgb(k, Rgb::BLACK);
+                        beta.set_rgb(k, Rgb::WHITE);
                         has_prev[k] = false;
                         bounces[k] = 0;
                         eta[k] = 1.0;
@@ -527,9 +469,9 @@ impl LaneTracer<'_> {
                     })
                 };
                 let Some(si) = &hit else {
-                    let mut lk = l.get(k);
-                    add_escaped_v4(&mut lk, beta.get(k), ray[k].d, &prev(), scene, lights);
-                    l.set(k, lk);
+                    let mut lk = l.get_rgb(k);
+                    add_escaped_v4(&mut lk, beta.get_rgb(k), ray[k].d, &prev(), scene, lights);
+                    l.set_rgb(k, lk);
                     active[k] = false;
                     continue;
                 };
@@ -540,8 +482,8 @@ impl LaneTracer<'_> {
                         continue;
                     }
                     let mut path = PathV4 {
-                        l: l.get(k),
-                        beta: beta.get(k),
+                        l: l.get_rgb(k),
+                        beta: beta.get_rgb(k),
                         eta_scale: eta[k],
                         ray: ray[k],
                         prev: prev(),
@@ -549,8 +491,8 @@ impl LaneTracer<'_> {
                         passes: passes[k],
                     };
                     active[k] = self.scalar_vertex(&mut path, si, samplers[k].as_mut(), counts);
-                    l.set(k, path.l);
-                    beta.set(k, path.beta);
+                    l.set_rgb(k, path.l);
+                    beta.set_rgb(k, path.beta);
                     eta[k] = path.eta_scale;
                     ray[k] = path.ray;
                     has_prev[k] = path.prev.is_some();
@@ -567,7 +509,7 @@ impl LaneTracer<'_> {
                     let le = scene.lights[i].l_emit(si.n, si.wo);
                     if !le.is_black() {
                         let w = weighted_emission(le, i, ray[k].d, &prev(), scene, lights);
-                        l.set(k, l.get(k) + beta.get(k) * w);
+                        l.set_rgb(k, l.get_rgb(k) + beta.get_rgb(k) * w);
                     }
                 }
                 // A Lambertian surface is never passed through.
@@ -582,7 +524,7 @@ impl LaneTracer<'_> {
                 g_ns.set(k, si.shading_n);
                 g_dpdu.set(k, si.shading_dpdu);
                 g_wo.set(k, si.wo);
-                g_r.set(k, albedo);
+                g_r.set_rgb(k, albedo);
                 time[k] = si.time;
             }
             if !shade.iter().any(|&s| s) {
@@ -611,8 +553,8 @@ impl LaneTracer<'_> {
             let wo_z_zero = wo_lz.cmpeq(Vec4::ZERO);
             // `R/π` (the lone Lambertian lobe's value), 0 + it as the BSDF sums.
             let r = g_r.w();
-            let f_lobe = WC3::ZERO.add(r.scale(Vec4::splat(INV_PI)));
-            let shading = mask(shade) & !r.is_black();
+            let f_lobe = W3::ZERO.add(r.scale(Vec4::splat(INV_PI)));
+            let shading = mask(shade) & !r.is_zero();
             let shading_l = lanes_of(shading);
 
             // Next-event estimation: light choice and sample scalar per lane.
@@ -639,7 +581,7 @@ impl LaneTracer<'_> {
                     g_v2.set(k, t.p[2]);
                     g_tn.set(k, t.n);
                     g_inv_area[k] = t.inv_area;
-                    g_le.set(k, t.l);
+                    g_le.set_rgb(k, t.l);
                     two_sided[k] = t.two_sided;
                     g_u0[k] = ul[0];
                     g_u1[k] = ul[1];
@@ -655,7 +597,7 @@ impl LaneTracer<'_> {
                 lit[k] = true;
                 delta[k] = scene.lights[i].is_delta();
                 g_wi.set(k, ls.wi);
-                g_li.set(k, ls.li);
+                g_li.set_rgb(k, ls.li);
                 g_pdf[k] = ls.pdf;
                 g_inv_pmf[k] = ip;
                 match ls.vis {
@@ -699,10 +641,10 @@ impl LaneTracer<'_> {
                     & !len.cmpeq(Vec4::ZERO);
                 let wi = d.div(len);
                 let emits = mask(two_sided) | tn.dot(wi.neg()).cmpgt(Vec4::ZERO);
-                let le = WC3::select(emits, g_le.w(), WC3::ZERO);
-                let ok = tri_m & ok & !pdf.cmpeq(Vec4::ZERO) & !le.is_black();
+                let le = W3::select(emits, g_le.w(), W3::ZERO);
+                let ok = tri_m & ok & !pdf.cmpeq(Vec4::ZERO) & !le.is_zero();
                 g_wi = W3::select(tri_m, wi, g_wi.w()).store();
-                g_li = WC3::select(tri_m, le, g_li.w()).store();
+                g_li = W3::select(tri_m, le, g_li.w()).store();
                 g_pdf = Vec4::select(tri_m, pdf, Vec4::from_array(g_pdf)).to_array();
                 g_tp = W3::select(tri_m, q, g_tp.w()).store();
                 g_tpe = W3::select(tri_m, q_error, g_tpe.w()).store();
@@ -713,9 +655,9 @@ impl LaneTracer<'_> {
             let wi = g_wi.w();
             let wi_lz = wi.dot(ns);
             let reflect = (wi.dot(ng) * wo_ng).cmpgt(Vec4::ZERO);
-            let f_of = WC3::select(!wo_z_zero & reflect, f_lobe, WC3::ZERO);
+            let f_of = W3::select(!wo_z_zero & reflect, f_lobe, W3::ZERO);
             let f = f_of.scale(wi_lz.abs());
-            let test = mask(lit) & !f.is_black();
+            let test = mask(lit) & !f.is_zero();
             // Shadow rays (`spawn_ray_to_surface`, or `spawn_ray_to` for a
             // target without a normal).
             let mut visible = [false; LANES];
@@ -769,7 +711,7 @@ impl LaneTracer<'_> {
             // A delta light's sample is not weighted: `f · Li · (1/pmf) / pdf`.
             let delta = mask(delta);
             let ld = if delta.any() {
-                WC3::select(
+                W3::select(
                     delta,
                     fl.scale(Vec4::from_array(g_inv_pmf) / Vec4::from_array(g_pdf)),
                     fl.scale(w / p_l),
@@ -777,9 +719,9 @@ impl LaneTracer<'_> {
             } else {
                 fl.scale(w / p_l)
             };
-            let ld = WC3::select(mask(visible), ld, WC3::ZERO);
+            let ld = W3::select(mask(visible), ld, W3::ZERO);
             let mut beta_w = beta.w();
-            l = WC3::select(shading, l.w().add(beta_w.mul(ld)), l.w()).store();
+            l = W3::select(shading, l.w().add(beta_w.mul(ld)), l.w()).store();
 
             // The continuation: the BSDF sample (1D and 2D values drawn
             // also where the BSDF has no lobe, as the scalar path).
@@ -806,9 +748,9 @@ impl LaneTracer<'_> {
             let pdf_ok = !(pdf.is_nan_mask() | pdf.cmple(Vec4::ZERO));
             let wi_w = ss.scale(wi_l.x).add(ts.scale(wi_l.y)).add(ns.scale(wi_l.z));
             let reflect = (wi_w.dot(ng) * wo_ng).cmpgt(Vec4::ZERO);
-            let f = WC3::select(reflect, f_lobe, WC3::ZERO);
-            let go_on = shading & !wo_z_zero & pdf_ok & !f.is_black() & pdf.cmpne(Vec4::ZERO);
-            beta_w = WC3::select(go_on, beta_w.mul(f.scale(wi_w.dot(ns).abs() / pdf)), beta_w);
+            let f = W3::select(reflect, f_lobe, W3::ZERO);
+            let go_on = shading & !wo_z_zero & pdf_ok & !f.is_zero() & pdf.cmpne(Vec4::ZERO);
+            beta_w = W3::select(go_on, beta_w.mul(f.scale(wi_w.dot(ns).abs() / pdf)), beta_w);
             beta = beta_w.store();
             // The continuation ray's origin (`spawn_ray`).
             let o = offset_origin4(p, g_pe.w(), ng, wi_w);
@@ -835,7 +777,7 @@ impl LaneTracer<'_> {
                 bounces[k] += 1;
                 // No transmission: the roulette's η scale stays the same.
                 match self.path.survive_roulette(
-                    beta.get(k),
+                    beta.get_rgb(k),
                     eta[k],
                     bounces[k],
                     samplers[k].as_mut(),
@@ -844,7 +786,7 @@ impl LaneTracer<'_> {
                         if b.is_black() {
                             active[k] = false;
                         }
-                        beta.set(k, b);
+                        beta.set_rgb(k, b);
                     }
                     None => active[k] = false,
                 }
