@@ -75,6 +75,18 @@ pub fn morton2(x: u32, y: u32) -> u64 {
     spread(x) | (spread(y) << 1)
 }
 
+/// Dimensions whose hashes ([`DimKeys`]) and per-pixel digits are kept;
+/// higher ones (and the extra rounds' dimensions) are computed per value.
+const CACHED_DIMS: usize = 128;
+
+/// The hashes of one dimension: the key of its digit permutations and the
+/// seeds of its randomisations (Sobol' dimension 0, 1) and array shuffle.
+#[derive(Clone, Copy, Debug)]
+struct DimKeys {
+    key: u64,
+    seeds: [u32; 3],
+}
+
 /// pbrt-v4-style ZSobol' pattern.
 #[derive(Clone, Debug)]
 pub struct ZSobolPattern {
@@ -82,9 +94,19 @@ pub struct ZSobolPattern {
     log2_spp: u32,
     log2_res: u32,
     n_base4_digits: u32,
+    /// The base-4 digits below this one hold sample-index bits; it and
+    /// those above hold only the pixel's.
+    n_sample_digits: u32,
     randomization: Randomization,
     seed: u64,
     morton_pixel: u64,
+    /// [`DimKeys`] of the dimensions below [`CACHED_DIMS`].
+    keys: Vec<DimKeys>,
+    /// Per dimension below [`CACHED_DIMS`]: the permuted pixel digits of the
+    /// current pixel, valid where `stamps[d] == generation`.
+    pixel_digits: Vec<u64>,
+    stamps: Vec<u32>,
+    generation: u32,
     /// The permutation table of the longest array (filled per sample).
     scratch: Vec<u32>,
 }
@@ -99,30 +121,51 @@ impl ZSobolPattern {
             .clamp(1, 1 << 16)
             .next_power_of_two();
         let log2_res = side.trailing_zeros();
-        ZSobolPattern {
+        let mut z = ZSobolPattern {
             spp,
             log2_spp,
             log2_res,
             n_base4_digits: log2_res + log2_spp.div_ceil(2),
+            n_sample_digits: log2_spp.div_ceil(2),
             randomization,
             seed,
             morton_pixel: 0,
+            keys: Vec::new(),
+            pixel_digits: vec![0; CACHED_DIMS],
+            stamps: vec![0; CACHED_DIMS],
+            generation: 1,
             scratch: Vec::new(),
+        };
+        z.keys = (0..CACHED_DIMS as u32).map(|d| z.compute_keys(d)).collect();
+        z
+    }
+
+    /// The hashes of dimension `dim`, computed.
+    fn compute_keys(&self, dim: u32) -> DimKeys {
+        let seed = |k: u64| (hash_keys(self.seed ^ 0x05a5_0b01, &[dim as u64, k]) >> 32) as u32;
+        DimKeys {
+            key: hash_keys(self.seed, &[dim as u64]),
+            seeds: [seed(0), seed(1), seed(2)],
         }
     }
 
-    /// The permuted Sobol' index of sample `i` for dimension `dim`.
+    /// The hashes of dimension `dim`, from the table where it has them.
     #[inline]
-    pub fn sample_index(&self, i: u32, dim: u32) -> u64 {
-        let z = (self.morton_pixel << self.log2_spp) | (i & (self.spp - 1)) as u64;
-        let odd = self.log2_spp & 1 == 1;
+    fn keys_of(&self, dim: u32) -> DimKeys {
+        match self.keys.get(dim as usize) {
+            Some(&k) => k,
+            None => self.compute_keys(dim),
+        }
+    }
+
+    /// The permuted base-4 digits `lo … hi − 1` of Morton index `z` for the
+    /// dimension of key `dim_key`, each in its place (the others zero).
+    #[inline]
+    fn permuted_digits(&self, z: u64, dim_key: u64, lo: u32, hi: u32) -> u64 {
+        let odd = self.log2_spp & 1;
         let mut out = 0u64;
-        let last = if odd { 1 } else { 0 };
-        let dim_key = hash_keys(self.seed, &[dim as u64]);
-        let mut digit_pos = self.n_base4_digits;
-        while digit_pos > last {
-            digit_pos -= 1;
-            let shift = 2 * digit_pos - odd as u32;
+        for digit_pos in (lo..hi).rev() {
+            let shift = 2 * digit_pos - odd;
             let digit = (z >> shift) & 3;
             // The digits above this one, tagged with their count so that
             // different levels draw different permutations.
@@ -131,11 +174,55 @@ impl ZSobolPattern {
             let p = &PERMUTATIONS_4[((h >> 32) % 24) as usize];
             out |= (p[digit as usize] as u64) << shift;
         }
+        out
+    }
+
+    /// The permuted low digits of `z` (those holding sample-index bits),
+    /// with the binary last digit if `log2 spp` is odd.
+    #[inline]
+    fn sample_digits(&self, z: u64, dim_key: u64) -> u64 {
+        let odd = self.log2_spp & 1 == 1;
+        let mut out = self.permuted_digits(z, dim_key, odd as u32, self.n_sample_digits);
         if odd {
             let h = mix64((z >> 1).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ dim_key ^ 0xff);
             out |= (z & 1) ^ (h >> 63);
         }
         out
+    }
+
+    /// The Morton index of sample `i` of the current pixel.
+    #[inline]
+    fn morton_index(&self, i: u32) -> u64 {
+        (self.morton_pixel << self.log2_spp) | (i & (self.spp - 1)) as u64
+    }
+
+    /// The permuted Sobol' index of sample `i` for dimension `dim`.
+    pub fn sample_index(&self, i: u32, dim: u32) -> u64 {
+        let z = self.morton_index(i);
+        let key = self.keys_of(dim).key;
+        self.permuted_digits(z, key, self.n_sample_digits, self.n_base4_digits)
+            | self.sample_digits(z, key)
+    }
+
+    /// [`ZSobolPattern::sample_index`] and the dimension's hashes; the pixel
+    /// digits of a dimension below [`CACHED_DIMS`] are computed once per
+    /// pixel (they do not depend on the sample).
+    #[inline]
+    fn cached_index(&mut self, i: u32, dim: u32) -> (u64, DimKeys) {
+        let z = self.morton_index(i);
+        let keys = self.keys_of(dim);
+        let d = dim as usize;
+        let pixel = if d < CACHED_DIMS {
+            if self.stamps[d] != self.generation {
+                self.pixel_digits[d] =
+                    self.permuted_digits(z, keys.key, self.n_sample_digits, self.n_base4_digits);
+                self.stamps[d] = self.generation;
+            }
+            self.pixel_digits[d]
+        } else {
+            self.permuted_digits(z, keys.key, self.n_sample_digits, self.n_base4_digits)
+        };
+        (pixel | self.sample_digits(z, keys.key), keys)
     }
 
     /// Sample indices beyond `spp` start new rounds: the same pixel block of
@@ -145,11 +232,6 @@ impl ZSobolPattern {
     fn round_dim(&self, index: u32, dim: u32) -> u32 {
         let round = index >> self.log2_spp;
         dim ^ round.wrapping_mul(0x9e37_79b9)
-    }
-
-    #[inline]
-    fn dim_seed(&self, dim: u32, k: u64) -> u32 {
-        (hash_keys(self.seed ^ 0x05a5_0b01, &[dim as u64, k]) >> 32) as u32
     }
 
     #[inline]
@@ -177,6 +259,11 @@ impl PixelPattern for ZSobolPattern {
     }
 
     fn start_pixel(&mut self, pixel: [i32; 2]) {
+        if self.generation == u32::MAX {
+            self.stamps.fill(0);
+            self.generation = 0;
+        }
+        self.generation += 1;
         let side = 1i64 << self.log2_res;
         self.morton_pixel = morton2(
             (pixel[0] as i64).rem_euclid(side) as u32,
@@ -185,25 +272,24 @@ impl PixelPattern for ZSobolPattern {
     }
 
     fn value_1d(&mut self, index: u32, dim: u32) -> f32 {
-        let dim = self.round_dim(index, dim);
-        self.sobol(self.sample_index(index, dim), 0, self.dim_seed(dim, 0))
+        let (s, keys) = self.cached_index(index, self.round_dim(index, dim));
+        self.sobol(s, 0, keys.seeds[0])
     }
 
     fn value_2d(&mut self, index: u32, dim: u32) -> [f32; 2] {
-        let dim = self.round_dim(index, dim);
-        let s = self.sample_index(index, dim);
+        let (s, keys) = self.cached_index(index, self.round_dim(index, dim));
         [
-            self.sobol(s, 0, self.dim_seed(dim, 0)),
-            self.sobol(s, 1, self.dim_seed(dim, 1)),
+            self.sobol(s, 0, keys.seeds[0]),
+            self.sobol(s, 1, keys.seeds[1]),
         ]
     }
 
     fn fill_array_1d(&mut self, index: u32, array: &ArrayLayout, out: &mut [f32]) {
-        let d = self.round_dim(index, array.first_dim);
-        let base = self.sample_index(index, d) * out.len() as u64;
+        let (s, keys) = self.cached_index(index, self.round_dim(index, array.first_dim));
+        let base = s * out.len() as u64;
         let n = out.len() as u32;
-        let shuffle = self.dim_seed(d, 2) ^ index;
-        let s0 = self.dim_seed(d, 0);
+        let shuffle = keys.seeds[2] ^ index;
+        let s0 = keys.seeds[0];
         let mut perm = std::mem::take(&mut self.scratch);
         Permutation::new(n, shuffle).fill(&mut perm);
         for (&t, v) in perm.iter().zip(out.iter_mut()) {
@@ -213,11 +299,11 @@ impl PixelPattern for ZSobolPattern {
     }
 
     fn fill_array_2d(&mut self, index: u32, array: &ArrayLayout, out: &mut [[f32; 2]]) {
-        let d = self.round_dim(index, array.first_dim);
-        let base = self.sample_index(index, d) * out.len() as u64;
+        let (s, keys) = self.cached_index(index, self.round_dim(index, array.first_dim));
+        let base = s * out.len() as u64;
         let n = out.len() as u32;
-        let shuffle = self.dim_seed(d, 2) ^ index;
-        let (s0, s1) = (self.dim_seed(d, 0), self.dim_seed(d, 1));
+        let shuffle = keys.seeds[2] ^ index;
+        let [s0, s1, _] = keys.seeds;
         let mut perm = std::mem::take(&mut self.scratch);
         Permutation::new(n, shuffle).fill(&mut perm);
         for (&t, v) in perm.iter().zip(out.iter_mut()) {
@@ -225,5 +311,56 @@ impl PixelPattern for ZSobolPattern {
             *v = [self.sobol(t, 0, s0), self.sobol(t, 1, s1)];
         }
         self.scratch = perm;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cached_pixel_digits_give_the_computed_indices_in_any_order() {
+        for spp in [1u32, 2, 8, 16, 32] {
+            let mut z = ZSobolPattern::new(spp, [40, 24], Randomization::FastOwen, 9);
+            for pixel in [[0, 0], [39, 23], [5, 17], [0, 0], [-3, 70]] {
+                z.start_pixel(pixel);
+                // Dimensions in and beyond the table, sample indices in and
+                // beyond the first round, each asked twice.
+                for _ in 0..2 {
+                    for dim in [0u32, 7, 127, 128, 1000, 7] {
+                        for i in (0..3 * spp).rev() {
+                            let d = z.round_dim(i, dim);
+                            let (s, keys) = z.cached_index(i, d);
+                            assert_eq!(
+                                s,
+                                z.sample_index(i, d),
+                                "spp {spp} {pixel:?} dim {dim} i {i}"
+                            );
+                            assert_eq!(keys.seeds, z.compute_keys(d).seeds);
+                            assert_eq!(keys.key, hash_keys(z.seed, &[d as u64]));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_pixels_samples_fill_one_aligned_block_of_indices() {
+        // The permuted indices of one pixel's samples are one aligned block
+        // of spp indices (the pixel's digits permuted), each index once.
+        for spp in [4u32, 8, 64] {
+            let mut z = ZSobolPattern::new(spp, [16, 16], Randomization::FastOwen, 3);
+            z.start_pixel([5, 9]);
+            let mut got: Vec<u64> = (0..spp).map(|i| z.cached_index(i, 4).0).collect();
+            got.sort_unstable();
+            let base = got[0];
+            assert_eq!(base % spp as u64, 0, "spp {spp}");
+            assert_eq!(
+                got,
+                (base..base + spp as u64).collect::<Vec<_>>(),
+                "spp {spp}"
+            );
+        }
     }
 }
