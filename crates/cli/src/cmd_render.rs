@@ -103,6 +103,7 @@ pub fn run(args: RenderArgs) -> Result<(), Failure> {
             max_pixels: args.max_pixels,
         },
         lanes: !args.no_lanes,
+        avx2: !args.no_avx2,
         ..RenderOptions::default()
     };
     // Switching sampler keeps the scene's sample count unless --spp (or a --set of a

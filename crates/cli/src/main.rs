@@ -162,6 +162,10 @@ struct RenderArgs {
     /// (the same image; for timing the two against each other).
     #[arg(long)]
     no_lanes: bool,
+    /// Keep the baseline x86-64 code even where the CPU has AVX2 (the same
+    /// image; for timing the two against each other).
+    #[arg(long)]
+    no_avx2: bool,
     /// No progress bar and no summary.
     #[arg(short, long)]
     quiet: bool,

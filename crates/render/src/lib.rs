@@ -46,7 +46,7 @@
 //! `directlighting` (strategy `all`) the first light's samples use
 //! dimensions 5–6 (position on the light) and 7–8 (BSDF), reported per
 //! render in [`RenderResult::array_dimensions`].
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 #![warn(missing_docs)]
 
 pub use nyquist_scene;
@@ -67,6 +67,7 @@ pub mod render;
 pub mod sampler_params;
 pub mod scene;
 pub mod textures;
+pub mod tile_loop;
 
 pub use error::RenderError;
 pub use film::{Film, FilmLimits, FilmSettings};

@@ -3,7 +3,7 @@
 //!
 //! The sample pixels (the crop window grown by the filter radius) are cut
 //! into square tiles (16×16 by default) numbered row by row. Each tile gets
-//! its own clone of the prototype sampler and its own [`FilmTile`]; the
+//! its own clone of the prototype sampler and its own [`crate::film::FilmTile`]; the
 //! sampler's values depend only on (seed, pixel, sample index), so a tile's
 //! result does not depend on which thread renders it, and the tiles are
 //! added to the film in tile order after all are done: the image is
@@ -13,22 +13,22 @@
 //! interrupted render returns the tiles finished so far, marked partial.
 
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 use nyquist_sampling::SamplerContext;
+use nyquist_scene::create_camera;
 use nyquist_scene::scene_desc::NamedDesc;
-use nyquist_scene::{Camera, create_camera};
 use rayon::prelude::*;
 
 use crate::error::RenderError;
-use crate::film::{Film, FilmLimits, FilmTile, PixelBounds, check_crop, check_resolution};
+use crate::film::{Film, FilmLimits, PixelBounds, check_crop, check_resolution};
 use crate::filter::create_filter;
 use crate::image_io::Image;
-use crate::integrators::{LANES, LaneTracer, RayCounts, create_integrator};
+use crate::integrators::{RayCounts, create_integrator};
 use crate::sampler_params::make_sampler;
 use crate::scene::Scene;
-use nyquist_scene::Rgb;
+use crate::tile_loop::{TileLoop, TileOut, avx2_available};
 
 /// What to render, overriding the scene's own settings where given.
 #[derive(Clone, Debug)]
@@ -63,6 +63,10 @@ pub struct RenderOptions {
     /// handles the scene (the default); false always takes the scalar loop.
     /// The image is the same either way.
     pub lanes: bool,
+    /// Run the tile loop as AVX2 code where the CPU has it ([`crate::tile_loop`]:
+    /// the default); false keeps the baseline code. The image is the same
+    /// either way.
+    pub avx2: bool,
 }
 
 impl Default for RenderOptions {
@@ -81,6 +85,7 @@ impl Default for RenderOptions {
             limits: FilmLimits::default(),
             tile_size: 16,
             lanes: true,
+            avx2: true,
         }
     }
 }
@@ -105,6 +110,8 @@ pub struct RenderStats {
     /// True if the lane path tracer ([`crate::integrators::LaneTracer`])
     /// rendered the image, false for the scalar loop.
     pub lanes: bool,
+    /// True if the tile loop ran as AVX2 code ([`crate::tile_loop`]).
+    pub avx2: bool,
 }
 
 impl RenderStats {
@@ -121,10 +128,11 @@ impl RenderStats {
     /// A one-paragraph summary for the end of a render.
     pub fn summary(&self) -> String {
         format!(
-            "{:.2} s on {} thread(s){}, {} samples, {} camera + {} secondary + {} shadow rays ({:.2} Mrays/s){}{}",
+            "{:.2} s on {} thread(s){}{}, {} samples, {} camera + {} secondary + {} shadow rays ({:.2} Mrays/s){}{}",
             self.time.as_secs_f64(),
             self.threads,
             if self.lanes { " in 4 lanes" } else { "" },
+            if self.avx2 { " (AVX2)" } else { "" },
             self.samples,
             self.rays.camera,
             self.rays.secondary,
@@ -186,13 +194,6 @@ impl RenderResult {
             origin: self.pixel_bounds.min,
         }
     }
-}
-
-struct TileOut<'f> {
-    film: FilmTile<'f>,
-    rays: RayCounts,
-    samples: u64,
-    discarded: u64,
 }
 
 /// Renders `scene` with `opts`.
@@ -265,155 +266,30 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
         indicatif::ProgressBar::hidden()
     };
 
-    let cancel_flag = opts.cancel.clone();
-    let cancelled = || {
-        cancel_flag
-            .as_ref()
-            .is_some_and(|c| c.load(Ordering::Relaxed))
-    };
-    let max_lum = scene.film.max_sample_luminance;
-    let max_comp = scene.film.max_component_value;
-    let film_ref = &film;
-    let integrator_ref = integrator.as_ref();
-    let camera_ref = &camera;
-    let proto_ref = &prototype;
-    let diff_scale = (1.0 / (spp as f32).sqrt()).max(0.125);
     // Without filtering textures the camera rays' differentials are not needed.
     let differentials = scene.uses_differentials();
-
     // The lane path tracer where it handles the scene (`integrators::lanes`).
-    let lane_tracer = integrator_ref
+    let lane_tracer = integrator
         .as_path()
-        .filter(|_| opts.lanes && !differentials && !proto_ref.builds_pixel_tables())
+        .filter(|_| opts.lanes && !differentials && !prototype.builds_pixel_tables())
         .and_then(|p| p.lane_tracer(scene));
-    let lane_tracer = lane_tracer.as_ref();
-    // A sample's radiance clamped and splatted as the scalar loop does.
-    let splat = |out: &mut TileOut<'_>, p_film: [f32; 2], mut l: Rgb| {
-        if !l.is_finite() {
-            out.discarded += 1;
-            return;
-        }
-        if max_lum.is_finite() {
-            let y = l.luminance();
-            if y > max_lum {
-                l *= max_lum / y;
-            }
-        }
-        if max_comp.is_finite() {
-            let m = l.max_component();
-            if m > max_comp {
-                l *= max_comp / m;
-            }
-        }
-        out.film.add_sample(p_film, l);
+    let avx2 = opts.avx2 && avx2_available();
+    let tile_loop = TileLoop {
+        scene,
+        integrator: integrator.as_ref(),
+        prototype: prototype.as_ref(),
+        camera: &camera,
+        film: &film,
+        lanes: lane_tracer.as_ref(),
+        differentials,
+        diff_scale: (1.0 / (spp as f32).sqrt()).max(0.125),
+        max_lum: scene.film.max_sample_luminance,
+        max_comp: scene.film.max_component_value,
+        cancel: opts.cancel.as_deref(),
+        progress: &progress,
+        avx2,
     };
-
-    // A tile's film and counts, empty.
-    let tile_out = |tile: &PixelBounds| TileOut {
-        film: film_ref.tile(*tile),
-        rays: RayCounts::default(),
-        samples: 0,
-        discarded: 0,
-    };
-
-    let render_tile_lanes = |tile: &PixelBounds, lanes: &LaneTracer<'_>| -> Option<TileOut<'_>> {
-        if cancelled() {
-            return None;
-        }
-        let mut samplers: [Box<dyn nyquist_sampling::Sampler>; LANES] =
-            std::array::from_fn(|_| proto_ref.clone_box());
-        let mut out = tile_out(tile);
-        // A pixel's samples (film position, radiance if a camera ray),
-        // splatted in sample order once the pixel is done.
-        let mut results: Vec<([f32; 2], Option<Rgb>)> = Vec::new();
-        for py in tile.min[1]..tile.max[1] {
-            if cancelled() {
-                return None;
-            }
-            for px in tile.min[0]..tile.max[0] {
-                for s in samplers.iter_mut() {
-                    s.start_pixel([px, py]);
-                }
-                let n = samplers[0].pixel_sample_count();
-                results.resize(n as usize, ([0.0; 2], None));
-                lanes.pixel(
-                    n,
-                    &mut samplers,
-                    |s, i| {
-                        s.start_sample(i);
-                        let cs = s.camera_sample();
-                        let p_film = [px as f32 + cs.film[0], py as f32 + cs.film[1]];
-                        (
-                            p_film,
-                            camera_ref.generate_ray_only(p_film, cs.lens, cs.time),
-                        )
-                    },
-                    &mut out.rays,
-                    &mut results,
-                );
-                out.samples += n as u64;
-                for &(p_film, l) in &results[..n as usize] {
-                    if let Some(l) = l {
-                        splat(&mut out, p_film, l);
-                    }
-                }
-            }
-        }
-        progress.inc(1);
-        Some(out)
-    };
-
-    let render_tile = |tile: &PixelBounds| -> Option<TileOut<'_>> {
-        if let Some(lanes) = lane_tracer {
-            return render_tile_lanes(tile, lanes);
-        }
-        if cancelled() {
-            return None;
-        }
-        let mut sampler = proto_ref.clone_box();
-        let mut out = tile_out(tile);
-        for py in tile.min[1]..tile.max[1] {
-            if cancelled() {
-                return None;
-            }
-            for px in tile.min[0]..tile.max[0] {
-                sampler.start_pixel([px, py]);
-                // A best-candidate pixel receives the samples of the tiled
-                // pattern that fall into it: spp on average, not exactly.
-                for i in 0..sampler.pixel_sample_count() {
-                    sampler.start_sample(i);
-                    let cs = sampler.camera_sample();
-                    let p_film = [px as f32 + cs.film[0], py as f32 + cs.film[1]];
-                    out.samples += 1;
-                    let (ray, rd) = if differentials {
-                        let Some((ray, rd)) = camera_ref.generate_ray(p_film, cs.lens, cs.time)
-                        else {
-                            continue;
-                        };
-                        (ray, Some(rd.scaled(&ray, diff_scale)))
-                    } else {
-                        let Some(ray) = camera_ref.generate_ray_only(p_film, cs.lens, cs.time)
-                        else {
-                            continue;
-                        };
-                        (ray, None)
-                    };
-                    out.rays.camera += 1;
-                    let l = integrator_ref.li(
-                        &ray,
-                        rd.as_ref(),
-                        scene,
-                        sampler.as_mut(),
-                        &mut out.rays,
-                    );
-                    splat(&mut out, p_film, l);
-                }
-            }
-        }
-        progress.inc(1);
-        Some(out)
-    };
-
+    let render_tile = |tile: &PixelBounds| tile_loop.run(tile);
     let start = Instant::now();
     let (results, threads): (Vec<Option<TileOut<'_>>>, usize) = match opts.threads {
         Some(n) => {
@@ -438,7 +314,8 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
         time,
         tiles_total: tiles.len(),
         threads,
-        lanes: lane_tracer.is_some(),
+        lanes: tile_loop.lanes.is_some(),
+        avx2,
         ..Default::default()
     };
     for r in results.iter().flatten() {

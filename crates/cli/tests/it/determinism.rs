@@ -96,11 +96,12 @@ fn images_do_not_depend_on_glibcs_cpu_specific_libm() {
     }
 }
 
-/// `--no-lanes` takes the scalar loop and writes the same bytes as the lane
-/// path tracer (the default), on the shipped scenes it handles; the summary
-/// says which ran.
+/// `--no-lanes` takes the scalar loop and `--no-avx2` the baseline code,
+/// and both write the same bytes as the default (the lane path tracer, as
+/// AVX2 code where the CPU has it), on the shipped scenes the lanes handle;
+/// the summary says which ran.
 #[test]
-fn no_lanes_writes_the_same_image() {
+fn no_lanes_and_no_avx2_write_the_same_image() {
     let d = tempfile::tempdir().unwrap();
     for scene in ["scenes/simple-open.pbrt", "scenes/closed-box.pbrt"] {
         let run = |extra: &[&str], name: &str| {
@@ -119,8 +120,12 @@ fn no_lanes_writes_the_same_image() {
         };
         let (lanes, lanes_err) = run(&[], "lanes.exr");
         let (scalar, scalar_err) = run(&["--no-lanes"], "scalar.exr");
-        assert!(lanes_err.contains("thread(s) in 4 lanes,"), "{lanes_err}");
+        let (baseline, baseline_err) = run(&["--no-avx2"], "baseline.exr");
+        assert!(lanes_err.contains("thread(s) in 4 lanes"), "{lanes_err}");
         assert!(!scalar_err.contains("lanes"), "{scalar_err}");
+        assert!(!baseline_err.contains("AVX2"), "{baseline_err}");
+        assert!(baseline_err.contains("in 4 lanes,"), "{baseline_err}");
         assert!(lanes == scalar, "{scene}: --no-lanes changed the image");
+        assert!(lanes == baseline, "{scene}: --no-avx2 changed the image");
     }
 }

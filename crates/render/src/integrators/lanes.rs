@@ -347,6 +347,7 @@ impl LaneTracer<'_> {
     /// (`None` without a camera ray). A lane whose path ends takes the next
     /// sample, so the lanes stay busy while samples remain. Each sample's
     /// radiance is bit-identical to the scalar `li` of its ray and sampler.
+    #[inline(always)]
     pub fn pixel(
         &self,
         n: u32,
@@ -367,6 +368,7 @@ impl LaneTracer<'_> {
 
     /// [`LaneTracer::pixel`]; `MIXED`: some materials are not constant
     /// Lambertian.
+    #[inline(always)]
     fn pixel_of<const MIXED: bool>(
         &self,
         n: u32,

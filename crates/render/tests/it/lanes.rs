@@ -4,7 +4,9 @@
 //! compared. The scenes cover both ways of sampling a light (mesh triangles
 //! by the lanes, a sphere by its own `sample_li`), one- and two-sided
 //! emitters, black matte (no lobe), the light strategies and sample counts
-//! that leave a pixel's last lanes idle.
+//! that leave a pixel's last lanes idle. Where the CPU has AVX2, the lanes
+//! run as AVX2 code and the scalar reference as baseline code, so the
+//! comparison also checks that the instruction set does not change a bit.
 
 use std::path::PathBuf;
 
@@ -36,11 +38,17 @@ fn same_image_with(
         scene,
         &RenderOptions {
             lanes: false,
+            avx2: false,
             ..opts.clone()
         },
     )
     .unwrap();
     assert!(lanes.stats.lanes && !scalar.stats.lanes, "{what}");
+    assert_eq!(
+        (lanes.stats.avx2, scalar.stats.avx2),
+        (nyquist_render::tile_loop::avx2_available(), false),
+        "{what}"
+    );
     assert_eq!(lanes.stats.rays, scalar.stats.rays, "{what}");
     assert_eq!(lanes.stats.samples, scalar.stats.samples, "{what}");
     assert!(
