@@ -133,19 +133,19 @@ pub fn offset_ray_origin(p: Vec3, p_error: Vec3, n: Vec3, w: Vec3) -> Vec3 {
 /// lanes).
 #[inline(always)]
 fn step_away_lanes(v: Vec3A, o: Vec3A) -> Vec3A {
-    let out = step_away4(v.extend(0.0).to_array(), o.extend(0.0).to_array());
+    let out = step_away_each(v.extend(0.0).to_array(), o.extend(0.0).to_array());
     Vec3A::new(out[0], out[1], out[2])
 }
 
 /// [`next_float_up`] of each lane of `v` where the same lane of `o` is
 /// positive, [`next_float_down`] where it is negative, the value itself
-/// where it is zero or NaN: the ray-offset rounding of four values at once,
-/// branch-free (the lane path tracer rounds one component of four rays'
+/// where it is zero or NaN: the ray-offset rounding of `N` values at once,
+/// branch-free (the lane path tracer rounds one component of its rays'
 /// origins with one call).
 #[inline(always)]
-pub fn step_away4(v: [f32; 4], o: [f32; 4]) -> [f32; 4] {
-    let mut out = [0u32; 4];
-    for l in 0..4 {
+pub fn step_away_each<const N: usize>(v: [f32; N], o: [f32; N]) -> [f32; N] {
+    let mut out = [0u32; N];
+    for l in 0..N {
         let bits = v[l].to_bits();
         // All ones where true, as a SIMD comparison gives.
         let mask = |c: bool| 0u32.wrapping_sub(c as u32);

@@ -8,7 +8,7 @@
 //! choice, the sample of a light other than a mesh triangle, the shadow
 //! rays' traversal and the roulette stay scalar per lane. A vertex on a
 //! constant Lambertian material is shaded on the four lanes at once in
-//! structure-of-arrays form ([`Vec4`] per component): the BSDF frame, the
+//! structure-of-arrays form (an `N`-lane vector per component): the BSDF frame, the
 //! Lambertian lobe's value, density and sample, a triangle light's area
 //! sample and density, the power heuristic, the throughput, the shadow and
 //! continuation rays' offset origins; each operation the same one, in the
@@ -20,14 +20,15 @@
 //! splats a pixel's samples in sample order once all are done. Used by the
 //! render loop for the scenes [`PathIntegrator::lane_tracer`] accepts.
 
-use glam::{BVec4A, Vec3, Vec4};
+use glam::Vec3;
 use nyquist_sampling::Sampler;
 use nyquist_scene::fp::gamma;
-use nyquist_scene::interaction::{SHADOW_EPSILON, offset_ray_origin, step_away4};
+use nyquist_scene::interaction::{SHADOW_EPSILON, offset_ray_origin, step_away_each};
 use nyquist_scene::warp::coordinate_system;
 use nyquist_scene::{Ray, Rgb};
 
 use super::RayCounts;
+use super::lane_simd::{F, M};
 use super::path::{
     DirectMis, PathIntegrator, PathV4, PrevVertex, add_escaped_v4, weighted_emission,
 };
@@ -41,19 +42,21 @@ pub const LANES: usize = 4;
 /// `1/π` as the Lambertian lobe uses it.
 const INV_PI: f32 = std::f32::consts::FRAC_1_PI;
 
-/// One value per lane, in memory (written lane by lane).
-type L = [f32; LANES];
-
-/// Three components of four lanes in memory: what per-lane code writes
+/// Three components of `N` lanes in memory: what per-lane code writes
 /// and reads ([`V3::w`] loads it into SIMD registers).
-#[derive(Clone, Copy, Debug, Default)]
-struct V3 {
-    x: L,
-    y: L,
-    z: L,
+#[derive(Clone, Copy, Debug)]
+struct V3<const N: usize> {
+    x: [f32; N],
+    y: [f32; N],
+    z: [f32; N],
 }
 
-impl V3 {
+impl<const N: usize> V3<N> {
+    const ZERO: Self = V3 {
+        x: [0.0; N],
+        y: [0.0; N],
+        z: [0.0; N],
+    };
     #[inline(always)]
     fn set(&mut self, k: usize, v: Vec3) {
         self.x[k] = v.x;
@@ -75,45 +78,45 @@ impl V3 {
         Rgb::new(self.x[k], self.y[k], self.z[k])
     }
     #[inline(always)]
-    fn w(&self) -> W3 {
+    fn w(&self) -> W3<N> {
         W3 {
-            x: Vec4::from_array(self.x),
-            y: Vec4::from_array(self.y),
-            z: Vec4::from_array(self.z),
+            x: F(self.x),
+            y: F(self.y),
+            z: F(self.z),
         }
     }
 }
 
-/// Three components of four lanes in SIMD registers.
+/// Three components of `N` lanes in SIMD registers.
 #[derive(Clone, Copy, Debug)]
-struct W3 {
-    x: Vec4,
-    y: Vec4,
-    z: Vec4,
+struct W3<const N: usize> {
+    x: F<N>,
+    y: F<N>,
+    z: F<N>,
 }
 
-impl W3 {
-    const ZERO: W3 = W3 {
-        x: Vec4::ZERO,
-        y: Vec4::ZERO,
-        z: Vec4::ZERO,
+impl<const N: usize> W3<N> {
+    const ZERO: Self = W3 {
+        x: F::ZERO,
+        y: F::ZERO,
+        z: F::ZERO,
     };
     #[inline(always)]
-    fn store(self) -> V3 {
+    fn store(self) -> V3<N> {
         V3 {
-            x: self.x.to_array(),
-            y: self.y.to_array(),
-            z: self.z.to_array(),
+            x: self.x.0,
+            y: self.y.0,
+            z: self.z.0,
         }
     }
     /// `(x·x' + y·y') + z·z'`: glam's order for `Vec3` and `Vec3A`.
     #[inline(always)]
-    fn dot(self, o: W3) -> Vec4 {
+    fn dot(self, o: Self) -> F<N> {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
     /// Component by component (a colour's product).
     #[inline(always)]
-    fn mul(self, o: W3) -> W3 {
+    fn mul(self, o: Self) -> Self {
         W3 {
             x: self.x * o.x,
             y: self.y * o.y,
@@ -121,7 +124,7 @@ impl W3 {
         }
     }
     #[inline(always)]
-    fn scale(self, s: Vec4) -> W3 {
+    fn scale(self, s: F<N>) -> Self {
         W3 {
             x: self.x * s,
             y: self.y * s,
@@ -129,7 +132,7 @@ impl W3 {
         }
     }
     #[inline(always)]
-    fn add(self, o: W3) -> W3 {
+    fn add(self, o: Self) -> Self {
         W3 {
             x: self.x + o.x,
             y: self.y + o.y,
@@ -137,7 +140,7 @@ impl W3 {
         }
     }
     #[inline(always)]
-    fn sub(self, o: W3) -> W3 {
+    fn sub(self, o: Self) -> Self {
         W3 {
             x: self.x - o.x,
             y: self.y - o.y,
@@ -145,7 +148,7 @@ impl W3 {
         }
     }
     #[inline(always)]
-    fn div(self, s: Vec4) -> W3 {
+    fn div(self, s: F<N>) -> Self {
         W3 {
             x: self.x / s,
             y: self.y / s,
@@ -153,7 +156,7 @@ impl W3 {
         }
     }
     #[inline(always)]
-    fn neg(self) -> W3 {
+    fn neg(self) -> Self {
         W3 {
             x: -self.x,
             y: -self.y,
@@ -161,7 +164,7 @@ impl W3 {
         }
     }
     #[inline(always)]
-    fn abs(self) -> W3 {
+    fn abs(self) -> Self {
         W3 {
             x: self.x.abs(),
             y: self.y.abs(),
@@ -170,7 +173,7 @@ impl W3 {
     }
     /// glam's cross product: `x = a.y·b.z − a.z·b.y`, …
     #[inline(always)]
-    fn cross(self, b: W3) -> W3 {
+    fn cross(self, b: Self) -> Self {
         W3 {
             x: self.y * b.z - self.z * b.y,
             y: self.z * b.x - self.x * b.z,
@@ -178,52 +181,33 @@ impl W3 {
         }
     }
     #[inline(always)]
-    fn select(m: BVec4A, a: W3, b: W3) -> W3 {
+    fn select(m: M<N>, a: Self, b: Self) -> Self {
         W3 {
-            x: Vec4::select(m, a.x, b.x),
-            y: Vec4::select(m, a.y, b.y),
-            z: Vec4::select(m, a.z, b.z),
+            x: F::select(m, a.x, b.x),
+            y: F::select(m, a.y, b.y),
+            z: F::select(m, a.z, b.z),
         }
     }
     /// True where all three components are zero (`== Vec3::ZERO`, or a
     /// black colour).
     #[inline(always)]
-    fn is_zero(self) -> BVec4A {
-        self.x.cmpeq(Vec4::ZERO) & self.y.cmpeq(Vec4::ZERO) & self.z.cmpeq(Vec4::ZERO)
+    fn is_zero(self) -> M<N> {
+        self.x.cmpeq(F::ZERO) & self.y.cmpeq(F::ZERO) & self.z.cmpeq(F::ZERO)
     }
 }
 
-/// A lane mask from booleans.
-#[inline(always)]
-fn mask(b: [bool; LANES]) -> BVec4A {
-    BVec4A::new(b[0], b[1], b[2], b[3])
-}
-
-/// The lanes of a mask.
-#[inline(always)]
-fn lanes_of(m: BVec4A) -> [bool; LANES] {
-    let b = m.bitmask();
-    [b & 1 != 0, b & 2 != 0, b & 4 != 0, b & 8 != 0]
-}
-
-/// `sqrt` per lane (glam's `Vec4` has none).
-#[inline(always)]
-fn sqrt4(v: Vec4) -> Vec4 {
-    Vec4::from_array(v.to_array().map(f32::sqrt))
-}
-
-/// `offset_ray_origin` of four lanes: `p` moved off its surface (normal
+/// `offset_ray_origin` of `N` lanes: `p` moved off its surface (normal
 /// `n`, error bound `p_error`) to the side of `w`, then rounded away.
 #[inline(always)]
-fn offset_origin4(p: W3, p_error: W3, n: W3, w: W3) -> W3 {
+fn offset_origin<const N: usize>(p: W3<N>, p_error: W3<N>, n: W3<N>, w: W3<N>) -> W3<N> {
     let d = n.abs().dot(p_error);
     let offset = n.scale(d);
-    let offset = W3::select(w.dot(n).cmplt(Vec4::ZERO), offset.neg(), offset);
+    let offset = W3::select(w.dot(n).cmplt(F::ZERO), offset.neg(), offset);
     let po = p.add(offset);
     W3 {
-        x: Vec4::from_array(step_away4(po.x.to_array(), offset.x.to_array())),
-        y: Vec4::from_array(step_away4(po.y.to_array(), offset.y.to_array())),
-        z: Vec4::from_array(step_away4(po.z.to_array(), offset.z.to_array())),
+        x: F(step_away_each(po.x.0, offset.x.0)),
+        y: F(step_away_each(po.y.0, offset.y.0)),
+        z: F(step_away_each(po.z.0, offset.z.0)),
     }
 }
 
@@ -348,10 +332,10 @@ impl LaneTracer<'_> {
     /// sample, so the lanes stay busy while samples remain. Each sample's
     /// radiance is bit-identical to the scalar `li` of its ray and sampler.
     #[inline(always)]
-    pub fn pixel(
+    pub fn pixel<const N: usize>(
         &self,
         n: u32,
-        samplers: &mut [Box<dyn Sampler>; LANES],
+        samplers: &mut [Box<dyn Sampler>; N],
         camera_ray: impl FnMut(&mut dyn Sampler, u32) -> ([f32; 2], Option<Ray>),
         counts: &mut RayCounts,
         out: &mut [([f32; 2], Option<Rgb>)],
@@ -360,19 +344,19 @@ impl LaneTracer<'_> {
         // material is a constant Lambertian (the call alone, never made,
         // cost the lanes' loop 1-2 % of its instructions in registers).
         if self.mixed {
-            self.pixel_of::<true>(n, samplers, camera_ray, counts, out);
+            self.pixel_of::<true, N>(n, samplers, camera_ray, counts, out);
         } else {
-            self.pixel_of::<false>(n, samplers, camera_ray, counts, out);
+            self.pixel_of::<false, N>(n, samplers, camera_ray, counts, out);
         }
     }
 
     /// [`LaneTracer::pixel`]; `MIXED`: some materials are not constant
     /// Lambertian.
     #[inline(always)]
-    fn pixel_of<const MIXED: bool>(
+    fn pixel_of<const MIXED: bool, const N: usize>(
         &self,
         n: u32,
-        samplers: &mut [Box<dyn Sampler>; LANES],
+        samplers: &mut [Box<dyn Sampler>; N],
         mut camera_ray: impl FnMut(&mut dyn Sampler, u32) -> ([f32; 2], Option<Ray>),
         counts: &mut RayCounts,
         out: &mut [([f32; 2], Option<Rgb>)],
@@ -383,50 +367,50 @@ impl LaneTracer<'_> {
         // Per lane: radiance, throughput, the ray, the previous vertex (for
         // the MIS weight of emission found: its point, the continuation
         // ray's origin, the BSDF's density; none at the camera vertex).
-        let mut l = V3::default();
-        let mut beta = V3::default();
-        let mut active = [false; LANES];
-        let mut ray = [Ray::new(Vec3::ZERO, Vec3::Z); LANES];
-        let mut has_prev = [false; LANES];
-        let mut prev_p = V3::default();
-        let mut prev_o = V3::default();
-        let mut prev_pdf: L = [0.0; LANES];
-        let mut bounces = [0u32; LANES];
+        let mut l = V3::<N>::ZERO;
+        let mut beta = V3::<N>::ZERO;
+        let mut active = [false; N];
+        let mut ray = [Ray::new(Vec3::ZERO, Vec3::Z); N];
+        let mut has_prev = [false; N];
+        let mut prev_p = V3::<N>::ZERO;
+        let mut prev_o = V3::<N>::ZERO;
+        let mut prev_pdf: [f32; N] = [0.0; N];
+        let mut bounces = [0u32; N];
         // The scalar vertices' share of the state (constant on the lanes'
         // Lambertian vertices): the roulette's η scale, pass-throughs.
-        let mut eta: L = [1.0; LANES];
-        let mut passes = [0u32; LANES];
+        let mut eta: [f32; N] = [1.0; N];
+        let mut passes = [0u32; N];
         // Each lane's sample index; the next sample to start; the lanes
         // active when the last step began.
-        let mut sample = [0u32; LANES];
+        let mut sample = [0u32; N];
         let mut next = 0u32;
-        let mut was_active = [false; LANES];
+        let mut was_active = [false; N];
         // The hits' data gathered per lane (stale in lanes that do not
         // shade, which every use masks out).
         let (mut g_p, mut g_pe, mut g_ng, mut g_ns, mut g_dpdu, mut g_wo) = (
-            V3::default(),
-            V3::default(),
-            V3::default(),
-            V3::default(),
-            V3::default(),
-            V3::default(),
+            V3::<N>::ZERO,
+            V3::<N>::ZERO,
+            V3::<N>::ZERO,
+            V3::<N>::ZERO,
+            V3::<N>::ZERO,
+            V3::<N>::ZERO,
         );
-        let mut g_r = V3::default();
-        let mut time: L = [0.0; LANES];
+        let mut g_r = V3::<N>::ZERO;
+        let mut time: [f32; N] = [0.0; N];
         // The light samples gathered per lane.
         let (mut g_wi, mut g_tp, mut g_tpe, mut g_tn) =
-            (V3::default(), V3::default(), V3::default(), V3::default());
-        let mut g_li = V3::default();
-        let mut g_pdf: L = [1.0; LANES];
-        let mut g_inv_pmf: L = [1.0; LANES];
-        let mut disk = V3::default();
+            (V3::<N>::ZERO, V3::<N>::ZERO, V3::<N>::ZERO, V3::<N>::ZERO);
+        let mut g_li = V3::<N>::ZERO;
+        let mut g_pdf: [f32; N] = [1.0; N];
+        let mut g_inv_pmf: [f32; N] = [1.0; N];
+        let mut disk = V3::<N>::ZERO;
         // The triangle lights' samples gathered per lane.
-        let (mut g_v0, mut g_v1, mut g_v2) = (V3::default(), V3::default(), V3::default());
-        let (mut g_u0, mut g_u1, mut g_inv_area): (L, L, L) =
-            ([0.0; LANES], [0.0; LANES], [0.0; LANES]);
-        let mut g_le = V3::default();
+        let (mut g_v0, mut g_v1, mut g_v2) = (V3::<N>::ZERO, V3::<N>::ZERO, V3::<N>::ZERO);
+        let (mut g_u0, mut g_u1, mut g_inv_area): ([f32; N], [f32; N], [f32; N]) =
+            ([0.0; N], [0.0; N], [0.0; N]);
+        let mut g_le = V3::<N>::ZERO;
         loop {
-            for k in 0..LANES {
+            for k in 0..N {
                 if was_active[k] && !active[k] {
                     out[sample[k] as usize].1 = Some(l.get_rgb(k));
                 }
@@ -457,8 +441,8 @@ impl LaneTracer<'_> {
             // materials: the emission found and the depth limit, then the
             // hits' data gathered into lanes. The others (escaped rays, other
             // materials): the scalar path tracer's vertex, on the lane's state.
-            let mut shade = [false; LANES];
-            for k in 0..LANES {
+            let mut shade = [false; N];
+            for k in 0..N {
                 if !active[k] {
                     continue;
                 }
@@ -536,11 +520,11 @@ impl LaneTracer<'_> {
             // The BSDF frame (`Bsdf::new`): Gram–Schmidt of the tangent.
             let dpdu = g_dpdu.w();
             let t = dpdu.sub(ns.scale(ns.dot(dpdu)));
-            let rcp = Vec4::ONE / sqrt4(t.dot(t));
-            let normal = rcp.is_finite_mask() & rcp.cmpgt(Vec4::ZERO);
-            let ss = if (mask(shade) & !normal).any() {
+            let rcp = F::ONE / t.dot(t).sqrt();
+            let normal = rcp.is_finite_mask() & rcp.cmpgt(F::ZERO);
+            let ss = if (M::from_bools(shade) & !normal).any() {
                 let mut ss = t.scale(rcp).store();
-                for (k, ok) in lanes_of(normal).into_iter().enumerate() {
+                for (k, ok) in M::to_bools(normal).into_iter().enumerate() {
                     if shade[k] && !ok {
                         ss.set(k, coordinate_system(g_ns.get(k)).0);
                     }
@@ -552,20 +536,20 @@ impl LaneTracer<'_> {
             let ts = ns.cross(ss);
             let wo_lz = wo.dot(ns);
             let wo_ng = wo.dot(ng);
-            let wo_z_zero = wo_lz.cmpeq(Vec4::ZERO);
+            let wo_z_zero = wo_lz.cmpeq(F::ZERO);
             // `R/π` (the lone Lambertian lobe's value), 0 + it as the BSDF sums.
             let r = g_r.w();
-            let f_lobe = W3::ZERO.add(r.scale(Vec4::splat(INV_PI)));
-            let shading = mask(shade) & !r.is_zero();
-            let shading_l = lanes_of(shading);
+            let f_lobe = W3::ZERO.add(r.scale(F::splat(INV_PI)));
+            let shading = M::from_bools(shade) & !r.is_zero();
+            let shading_l = M::to_bools(shading);
 
             // Next-event estimation: light choice and sample scalar per lane.
-            let mut lit = [false; LANES];
-            let mut vis_inf = [false; LANES];
-            let mut tri = [false; LANES];
-            let mut two_sided = [false; LANES];
-            let mut delta = [false; LANES];
-            for k in 0..LANES {
+            let mut lit = [false; N];
+            let mut vis_inf = [false; N];
+            let mut tri = [false; N];
+            let mut two_sided = [false; N];
+            let mut delta = [false; N];
+            for k in 0..N {
                 if !shading_l[k] {
                     continue;
                 }
@@ -612,15 +596,15 @@ impl LaneTracer<'_> {
                     Visibility::Infinite => vis_inf[k] = true,
                 }
             }
-            let tri_m = mask(tri);
+            let tri_m = M::from_bools(tri);
             if tri_m.any() {
                 // The triangle's area sample (`sample_prepared`), its solid-
                 // angle density (`area_to_solid_angle`), then `sample_li`'s
                 // direction, emission and checks.
-                let su0 = sqrt4(Vec4::from_array(g_u0));
-                let b0 = Vec4::ONE - su0;
-                let b1 = Vec4::from_array(g_u1) * su0;
-                let b2 = (Vec4::ONE - b0 - b1).max(Vec4::ZERO);
+                let su0 = F(g_u0).sqrt();
+                let b0 = F::ONE - su0;
+                let b1 = F(g_u1) * su0;
+                let b2 = (F::ONE - b0 - b1).max(F::ZERO);
                 let t0 = g_v0.w().scale(b0);
                 let t1 = g_v1.w().scale(b1);
                 let t2 = g_v2.w().scale(b2);
@@ -629,48 +613,48 @@ impl LaneTracer<'_> {
                     .abs()
                     .add(t1.abs())
                     .add(t2.abs())
-                    .scale(Vec4::splat(gamma(6)));
+                    .scale(F::splat(gamma(6)));
                 let tn = g_tn.w();
                 let d = q.sub(p);
                 let dist2 = d.dot(d);
-                let len = sqrt4(dist2);
+                let len = dist2.sqrt();
                 let cos = tn.dot(d).abs() / len;
-                let pdf = Vec4::from_array(g_inv_area) * dist2 / cos;
-                let ok = !dist2.cmpeq(Vec4::ZERO)
-                    & !cos.cmpeq(Vec4::ZERO)
+                let pdf = F(g_inv_area) * dist2 / cos;
+                let ok = !dist2.cmpeq(F::ZERO)
+                    & !cos.cmpeq(F::ZERO)
                     & pdf.is_finite_mask()
-                    & !pdf.cmple(Vec4::ZERO)
-                    & !len.cmpeq(Vec4::ZERO);
+                    & !pdf.cmple(F::ZERO)
+                    & !len.cmpeq(F::ZERO);
                 let wi = d.div(len);
-                let emits = mask(two_sided) | tn.dot(wi.neg()).cmpgt(Vec4::ZERO);
+                let emits = M::from_bools(two_sided) | tn.dot(wi.neg()).cmpgt(F::ZERO);
                 let le = W3::select(emits, g_le.w(), W3::ZERO);
-                let ok = tri_m & ok & !pdf.cmpeq(Vec4::ZERO) & !le.is_zero();
+                let ok = tri_m & ok & !pdf.cmpeq(F::ZERO) & !le.is_zero();
                 g_wi = W3::select(tri_m, wi, g_wi.w()).store();
                 g_li = W3::select(tri_m, le, g_li.w()).store();
-                g_pdf = Vec4::select(tri_m, pdf, Vec4::from_array(g_pdf)).to_array();
+                g_pdf = F::select(tri_m, pdf, F(g_pdf)).0;
                 g_tp = W3::select(tri_m, q, g_tp.w()).store();
                 g_tpe = W3::select(tri_m, q_error, g_tpe.w()).store();
-                for (k, on) in lanes_of(ok).into_iter().enumerate() {
+                for (k, on) in M::to_bools(ok).into_iter().enumerate() {
                     lit[k] |= on;
                 }
             }
             let wi = g_wi.w();
             let wi_lz = wi.dot(ns);
-            let reflect = (wi.dot(ng) * wo_ng).cmpgt(Vec4::ZERO);
+            let reflect = (wi.dot(ng) * wo_ng).cmpgt(F::ZERO);
             let f_of = W3::select(!wo_z_zero & reflect, f_lobe, W3::ZERO);
             let f = f_of.scale(wi_lz.abs());
-            let test = mask(lit) & !f.is_zero();
+            let test = M::from_bools(lit) & !f.is_zero();
             // Shadow rays (`spawn_ray_to_surface`, or `spawn_ray_to` for a
             // target without a normal).
-            let mut visible = [false; LANES];
+            let mut visible = [false; N];
             if test.any() {
                 let pe = g_pe.w();
                 let (tp, tn) = (g_tp.w(), g_tn.w());
-                let o = offset_origin4(p, pe, ng, tp.sub(p));
-                let to = offset_origin4(tp, g_tpe.w(), tn, o.sub(tp));
+                let o = offset_origin(p, pe, ng, tp.sub(p));
+                let to = offset_origin(tp, g_tpe.w(), tn, o.sub(tp));
                 let d = W3::select(tn.is_zero(), tp.sub(o), to.sub(o)).store();
                 let o = o.store();
-                for (k, on) in lanes_of(test).into_iter().enumerate() {
+                for (k, on) in M::to_bools(test).into_iter().enumerate() {
                     if !on {
                         continue;
                     }
@@ -693,41 +677,33 @@ impl LaneTracer<'_> {
                     visible[k] = !scene.intersect_p(&shadow);
                 }
             }
-            let p_l = Vec4::from_array(g_pdf) / Vec4::from_array(g_inv_pmf);
+            let p_l = F(g_pdf) / F(g_inv_pmf);
             // `pdf_of`: the cosine density on wo's side (0 + it, / 1 lobe:
             // both exact, left out).
-            let same = (wo_lz * wi_lz).cmpgt(Vec4::ZERO);
-            let bsdf_pdf = Vec4::select(
-                !wo_z_zero & same,
-                wi_lz.abs() * Vec4::splat(INV_PI),
-                Vec4::ZERO,
-            );
+            let same = (wo_lz * wi_lz).cmpgt(F::ZERO);
+            let bsdf_pdf = F::select(!wo_z_zero & same, wi_lz.abs() * F::splat(INV_PI), F::ZERO);
             // The power heuristic with one sample each (1 · pdf is exact).
             let d = p_l * p_l + bsdf_pdf * bsdf_pdf;
-            let w = Vec4::select(
+            let w = F::select(
                 !p_l.is_finite_mask() & !p_l.is_nan_mask(),
-                Vec4::ONE,
-                Vec4::select(d.cmpeq(Vec4::ZERO), Vec4::ZERO, p_l * p_l / d),
+                F::ONE,
+                F::select(d.cmpeq(F::ZERO), F::ZERO, p_l * p_l / d),
             );
             let fl = f.mul(g_li.w());
             // A delta light's sample is not weighted: `f · Li · (1/pmf) / pdf`.
-            let delta = mask(delta);
+            let delta = M::from_bools(delta);
             let ld = if delta.any() {
-                W3::select(
-                    delta,
-                    fl.scale(Vec4::from_array(g_inv_pmf) / Vec4::from_array(g_pdf)),
-                    fl.scale(w / p_l),
-                )
+                W3::select(delta, fl.scale(F(g_inv_pmf) / F(g_pdf)), fl.scale(w / p_l))
             } else {
                 fl.scale(w / p_l)
             };
-            let ld = W3::select(mask(visible), ld, W3::ZERO);
+            let ld = W3::select(M::from_bools(visible), ld, W3::ZERO);
             let mut beta_w = beta.w();
             l = W3::select(shading, l.w().add(beta_w.mul(ld)), l.w()).store();
 
             // The continuation: the BSDF sample (1D and 2D values drawn
             // also where the BSDF has no lobe, as the scalar path).
-            for k in 0..LANES {
+            for k in 0..N {
                 if !shade[k] {
                     continue;
                 }
@@ -743,24 +719,24 @@ impl LaneTracer<'_> {
             let wi_l = W3 {
                 x: disk_w.x,
                 y: disk_w.y,
-                z: Vec4::select(wo_lz.cmplt(Vec4::ZERO), -disk_w.z, disk_w.z),
+                z: F::select(wo_lz.cmplt(F::ZERO), -disk_w.z, disk_w.z),
             };
-            let same = (wo_lz * wi_l.z).cmpgt(Vec4::ZERO);
-            let pdf = Vec4::select(same, wi_l.z.abs() * Vec4::splat(INV_PI), Vec4::ZERO);
-            let pdf_ok = !(pdf.is_nan_mask() | pdf.cmple(Vec4::ZERO));
+            let same = (wo_lz * wi_l.z).cmpgt(F::ZERO);
+            let pdf = F::select(same, wi_l.z.abs() * F::splat(INV_PI), F::ZERO);
+            let pdf_ok = !(pdf.is_nan_mask() | pdf.cmple(F::ZERO));
             let wi_w = ss.scale(wi_l.x).add(ts.scale(wi_l.y)).add(ns.scale(wi_l.z));
-            let reflect = (wi_w.dot(ng) * wo_ng).cmpgt(Vec4::ZERO);
+            let reflect = (wi_w.dot(ng) * wo_ng).cmpgt(F::ZERO);
             let f = W3::select(reflect, f_lobe, W3::ZERO);
-            let go_on = shading & !wo_z_zero & pdf_ok & !f.is_zero() & pdf.cmpne(Vec4::ZERO);
+            let go_on = shading & !wo_z_zero & pdf_ok & !f.is_zero() & pdf.cmpne(F::ZERO);
             beta_w = W3::select(go_on, beta_w.mul(f.scale(wi_w.dot(ns).abs() / pdf)), beta_w);
             beta = beta_w.store();
             // The continuation ray's origin (`spawn_ray`).
-            let o = offset_origin4(p, g_pe.w(), ng, wi_w);
+            let o = offset_origin(p, g_pe.w(), ng, wi_w);
             prev_p = W3::select(go_on, p, prev_p.w()).store();
             prev_o = W3::select(go_on, o, prev_o.w()).store();
-            prev_pdf = Vec4::select(go_on, pdf, Vec4::from_array(prev_pdf)).to_array();
+            prev_pdf = F::select(go_on, pdf, F(prev_pdf)).0;
             let (o, wi_w) = (o.store(), wi_w.store());
-            for (k, on) in lanes_of(go_on).into_iter().enumerate() {
+            for (k, on) in M::to_bools(go_on).into_iter().enumerate() {
                 if !shade[k] {
                     continue;
                 }

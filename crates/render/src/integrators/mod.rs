@@ -49,6 +49,7 @@
 //! (the BSDF sample) and `get_1d` (roulette), as pbrt-v4's path tracer.
 
 mod direct_lighting;
+mod lane_simd;
 mod lanes;
 mod path;
 mod volpath;
