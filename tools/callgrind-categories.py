@@ -25,7 +25,7 @@ rules = [
     ("sampler", r"nyquist_sampling|Sampler|Pcg|hash_keys|rng::"),
     ("film splat + filter", r"film::|Film|filter::|Filter"),
     ("integrator logic", r"integrators::|Integrator"),
-    ("render loop", r"render::|render\.rs|FnMut<A> for &F"),
+    ("render loop", r"render::|render\.rs|tile_loop|FnMut<A> for &F"),
     ("struct copies/zeroing (memcpy/memset)", r"memcpy|memset|memmove"),
     ("libm", r"libm|floorf|ceilf|sinf|cosf|expf|logf|powf"),
     ("image output (exr/png)", r"exr::|png::|image::"),
@@ -41,7 +41,7 @@ path_rules = [
     ("sampler", r"sampling/"),
     ("film splat + filter", r"film|filter"),
     ("integrator logic", r"integrators/|spectrum\.rs|glam|core/src"),
-    ("render loop", r"render\.rs"),
+    ("render loop", r"render\.rs|tile_loop\.rs"),
 ]
 cat = {}
 total = 0
@@ -54,7 +54,7 @@ for line in out.splitlines():
     total += n
     # Code inlined into the integrator or the render loop: go by its source file.
     file, _, func = name.partition(":")
-    if re.search(r"Integrator>?::li|LaneTracer>?::pixel|FnMut<A> for &F", func):
+    if re.search(r"Integrator>?::li|LaneTracer>?::pixel|TileLoop>?::tile|FnMut<A> for &F", func):
         for c, rx in path_rules:
             if re.search(rx, file):
                 name = c
