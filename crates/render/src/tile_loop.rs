@@ -63,10 +63,10 @@ pub(crate) struct TileLoop<'a, 'f> {
 impl<'f> TileLoop<'_, 'f> {
     /// Renders `tile`; `None` if the render was cancelled.
     pub fn run(&self, tile: &PixelBounds) -> Option<TileOut<'f>> {
-        #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: `avx2` is set only where `avx2_available()` said the
             // CPU has AVX2, all that `tile_avx2`'s target feature requires.
+            #[cfg(target_arch = "x86_64")]
             #[allow(unsafe_code)]
             return unsafe { self.tile_avx2(tile) };
         }
