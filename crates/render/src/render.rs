@@ -271,7 +271,12 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
     // The lane path tracer where it handles the scene (`integrators::lanes`).
     let lane_tracer = integrator
         .as_path()
-        .filter(|_| opts.lanes && !differentials && !prototype.builds_pixel_tables())
+        .filter(|_| {
+            // A sampler with pixel tables is shared by the lanes, by cursor.
+            let sampler_ok =
+                !prototype.builds_pixel_tables() || prototype.sample_cursor().is_some();
+            opts.lanes && !differentials && sampler_ok
+        })
         .and_then(|p| p.lane_tracer(scene));
     let avx2 = opts.avx2 && avx2_available();
     let tile_loop = TileLoop {

@@ -19,7 +19,7 @@ use nyquist_sampling::Sampler;
 use nyquist_scene::{Camera, Rgb, SceneCamera};
 
 use crate::film::{Film, FilmTile, PixelBounds};
-use crate::integrators::{Integrator, LANES, LaneTracer, RayCounts};
+use crate::integrators::{Integrator, LANES, LaneSamplers, LaneTracer, RayCounts};
 use crate::scene::Scene;
 
 /// What one tile gives: its film and counts.
@@ -133,8 +133,16 @@ impl<'f> TileLoop<'_, 'f> {
     /// The tile by the lane path tracer.
     #[inline(always)]
     fn tile_lanes(&self, tile: &PixelBounds, lanes: &LaneTracer<'_>) -> Option<TileOut<'f>> {
-        let mut samplers: [Box<dyn Sampler>; LANES] =
-            std::array::from_fn(|_| self.prototype.clone_box());
+        // A sampler with per-pixel tables is shared by the lanes (the
+        // tables built once per pixel); others are copied per lane.
+        let mut shared = self.prototype.clone_box();
+        let mut copies: [Box<dyn Sampler>; LANES];
+        let mut samplers = if self.prototype.builds_pixel_tables() {
+            LaneSamplers::shared(shared.as_mut())
+        } else {
+            copies = std::array::from_fn(|_| self.prototype.clone_box());
+            LaneSamplers::Copies(&mut copies)
+        };
         let mut out = self.tile_out(tile);
         // A pixel's samples (film position, radiance if a camera ray),
         // splatted in sample order once the pixel is done.
@@ -144,10 +152,8 @@ impl<'f> TileLoop<'_, 'f> {
                 return None;
             }
             for px in tile.min[0]..tile.max[0] {
-                for s in samplers.iter_mut() {
-                    s.start_pixel([px, py]);
-                }
-                let n = samplers[0].pixel_sample_count();
+                samplers.start_pixel([px, py]);
+                let n = samplers.pixel_sample_count();
                 results.resize(n as usize, ([0.0; 2], None));
                 lanes.pixel(
                     n,

@@ -88,7 +88,7 @@ pub use registry::{
     SampleCountRule, SampleLayout, SamplerContext, SamplerError, SamplerInfo, create_sampler,
     find_sampler, most_square_grid, sampler_infos, set_spp,
 };
-pub use sampler::{ArrayId, CameraSample, Sampler, dims};
+pub use sampler::{ArrayId, CameraSample, SampleCursor, Sampler, dims};
 
 /// The crate README's examples, compiled and run as doctests.
 #[cfg(doctest)]

@@ -20,7 +20,7 @@
 //! the current one.
 
 use crate::rng::{ONE_MINUS_EPSILON_F32, hash_keys};
-use crate::sampler::{ArrayId, Sampler, dims};
+use crate::sampler::{ArrayId, SampleCursor, Sampler, dims};
 /// Where a requested array lives in the dimension numbering.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ArrayLayout {
@@ -199,6 +199,22 @@ impl<P: PixelPattern> Sampler for PatternSampler<P> {
     fn start_sample(&mut self, index: u32) {
         self.index = index;
         self.dimension = 0;
+        self.stamp += 1;
+    }
+
+    /// A pattern's values depend only on (pixel, sample, dimension): the
+    /// index and the next dimension are the whole position.
+    fn sample_cursor(&self) -> Option<SampleCursor> {
+        Some(SampleCursor {
+            index: self.index,
+            dimension: self.dimension,
+        })
+    }
+
+    fn resume_sample(&mut self, cursor: &SampleCursor) {
+        self.index = cursor.index;
+        self.dimension = cursor.dimension;
+        // The arrays are those of another sample now: refilled when read.
         self.stamp += 1;
     }
 

@@ -52,6 +52,16 @@ pub mod dims {
     pub const CAMERA: u32 = 5;
 }
 
+/// The position of a sample in its pixel: what [`Sampler::resume_sample`]
+/// needs to continue it after the sampler took other samples.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SampleCursor {
+    /// The sample's index in the pixel.
+    pub index: u32,
+    /// The dimension its next value takes.
+    pub dimension: u32,
+}
+
 /// The values a camera needs for one sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraSample {
@@ -109,10 +119,33 @@ pub trait Sampler: Send + Sync {
     /// True if the sampler builds tables for each pixel (the pixel's
     /// pattern, or a shuffle or cache per dimension on its first use), work
     /// that several copies started on the same pixel would each repeat. The
-    /// lane path tracer, which traces a pixel's samples on four copies,
-    /// leaves such samplers to the one-sample loop.
+    /// lane path tracer, which traces several samples of a pixel at once,
+    /// gives each lane its own copy of a sampler without tables; a sampler
+    /// with tables it shares among the lanes, switching between their
+    /// samples with [`Sampler::sample_cursor`] and [`Sampler::resume_sample`]
+    /// (or, if it cannot resume samples, leaves it to the one-sample loop).
     fn builds_pixel_tables(&self) -> bool {
         false
+    }
+
+    /// Where the current sample stands, for [`Sampler::resume_sample`]:
+    /// `None` if this sampler cannot resume samples (the default).
+    fn sample_cursor(&self) -> Option<SampleCursor> {
+        None
+    }
+
+    /// Continues, in the current pixel, the sample `cursor` was taken from
+    /// (by [`Sampler::sample_cursor`] of this sampler), as if no other
+    /// sample had begun since: the next values are the ones it would have
+    /// given then. Only called on samplers that give cursors; the default
+    /// begins the sample again and steps over its used dimensions, which is
+    /// right for samplers whose values depend only on (pixel, sample,
+    /// dimension).
+    fn resume_sample(&mut self, cursor: &SampleCursor) {
+        self.start_sample(cursor.index);
+        while self.current_dimension() < cursor.dimension {
+            self.get_1d();
+        }
     }
 
     /// Begins sample `index` (0 ≤ index < samples_per_pixel) of the current

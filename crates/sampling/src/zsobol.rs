@@ -253,6 +253,12 @@ impl PixelPattern for ZSobolPattern {
         n.max(1).next_power_of_two()
     }
 
+    /// The pixel's permuted digits are kept per dimension (computed on the
+    /// dimension's first use in the pixel).
+    fn builds_pixel_tables(&self) -> bool {
+        true
+    }
+
     fn set_layout(&mut self, arrays: &[ArrayLayout]) {
         let longest = arrays.iter().map(|a| a.len).max().unwrap_or(1);
         self.scratch.resize(scratch_len(longest), 0);

@@ -21,7 +21,7 @@
 //! render loop for the scenes [`PathIntegrator::lane_tracer`] accepts.
 
 use glam::Vec3;
-use nyquist_sampling::Sampler;
+use nyquist_sampling::{SampleCursor, Sampler};
 use nyquist_scene::fp::gamma;
 use nyquist_scene::interaction::{SHADOW_EPSILON, offset_ray_origin, step_away_each};
 use nyquist_scene::warp::coordinate_system;
@@ -211,6 +211,115 @@ fn offset_origin<const N: usize>(p: W3<N>, p_error: W3<N>, n: W3<N>, w: W3<N>) -
     }
 }
 
+/// The lanes' samplers: a copy per lane (for samplers without per-pixel
+/// tables: each copy starts the pixel cheaply), or one sampler shared by
+/// all lanes, which builds the pixel's tables once and switches between
+/// the lanes' samples with [`Sampler::sample_cursor`] and
+/// [`Sampler::resume_sample`]. Either way each lane draws its own sample's
+/// values in order.
+pub enum LaneSamplers<'s, const N: usize> {
+    /// One sampler per lane.
+    Copies(&'s mut [Box<dyn Sampler>; N]),
+    /// One sampler; `holds`: the lane whose sample it is at (`N`: none);
+    /// `cursors`: where the other lanes' samples stand.
+    Shared {
+        /// The sampler.
+        sampler: &'s mut dyn Sampler,
+        /// Per lane, its sample's position when the lane last let go.
+        cursors: [SampleCursor; N],
+        /// The lane the sampler is positioned for (`N`: none).
+        holds: usize,
+    },
+}
+
+impl<'s, const N: usize> LaneSamplers<'s, N> {
+    /// One sampler shared by the lanes (it must give cursors).
+    pub fn shared(sampler: &'s mut dyn Sampler) -> Self {
+        LaneSamplers::Shared {
+            sampler,
+            cursors: [SampleCursor::default(); N],
+            holds: N,
+        }
+    }
+
+    /// Every lane's sampler (one or all) begins `pixel`.
+    pub fn start_pixel(&mut self, pixel: [i32; 2]) {
+        match self {
+            LaneSamplers::Copies(c) => c.iter_mut().for_each(|s| s.start_pixel(pixel)),
+            LaneSamplers::Shared { sampler, holds, .. } => {
+                sampler.start_pixel(pixel);
+                *holds = N;
+            }
+        }
+    }
+
+    /// The samples the current pixel receives.
+    pub fn pixel_sample_count(&self) -> u32 {
+        match self {
+            LaneSamplers::Copies(c) => c[0].pixel_sample_count(),
+            LaneSamplers::Shared { sampler, .. } => sampler.pixel_sample_count(),
+        }
+    }
+
+    /// Lane `k`'s sampler, at lane `k`'s sample.
+    #[inline(always)]
+    fn lane(&mut self, k: usize) -> &mut dyn Sampler {
+        match self {
+            LaneSamplers::Copies(c) => c[k].as_mut(),
+            LaneSamplers::Shared {
+                sampler,
+                cursors,
+                holds,
+            } => {
+                if *holds != k {
+                    Self::switch(&mut **sampler, cursors, holds, k, true);
+                }
+                &mut **sampler
+            }
+        }
+    }
+
+    /// Lane `k`'s sampler, to begin a new sample on.
+    #[inline(always)]
+    fn fresh(&mut self, k: usize) -> &mut dyn Sampler {
+        match self {
+            LaneSamplers::Copies(c) => c[k].as_mut(),
+            LaneSamplers::Shared {
+                sampler,
+                cursors,
+                holds,
+            } => {
+                if *holds != k {
+                    Self::switch(&mut **sampler, cursors, holds, k, false);
+                }
+                &mut **sampler
+            }
+        }
+    }
+
+    /// The shared sampler handed from lane `holds` (its sample's position
+    /// kept, if a lane holds it) to lane `k` (its sample resumed if
+    /// `resume`).
+    #[inline(always)]
+    fn switch(
+        sampler: &mut dyn Sampler,
+        cursors: &mut [SampleCursor; N],
+        holds: &mut usize,
+        k: usize,
+        resume: bool,
+    ) {
+        if *holds < N
+            && let Some(c) = sampler.sample_cursor()
+        {
+            cursors[*holds] = c;
+        }
+        if resume {
+            sampler.resume_sample(&cursors[k]);
+        }
+        *holds = k;
+    }
+}
+
 /// [`PathIntegrator`]'s lane tracer for one scene (see the module notes).
 #[derive(Debug)]
 pub struct LaneTracer<'a> {
@@ -326,7 +435,7 @@ impl LaneTracer<'_> {
 
     /// Traces the `n` samples of one pixel, each sample `i` in the next
     /// free lane: `camera_ray(sampler, i)` starts sample `i` on that lane's
-    /// sampler (which must have started the pixel) and gives its film
+    /// sampler (`samplers` must have started the pixel) and gives its film
     /// position and camera ray; `out[i]` receives them with the radiance
     /// (`None` without a camera ray). A lane whose path ends takes the next
     /// sample, so the lanes stay busy while samples remain. Each sample's
@@ -335,7 +444,7 @@ impl LaneTracer<'_> {
     pub fn pixel<const N: usize>(
         &self,
         n: u32,
-        samplers: &mut [Box<dyn Sampler>; N],
+        samplers: &mut LaneSamplers<'_, N>,
         camera_ray: impl FnMut(&mut dyn Sampler, u32) -> ([f32; 2], Option<Ray>),
         counts: &mut RayCounts,
         out: &mut [([f32; 2], Option<Rgb>)],
@@ -356,7 +465,7 @@ impl LaneTracer<'_> {
     fn pixel_of<const MIXED: bool, const N: usize>(
         &self,
         n: u32,
-        samplers: &mut [Box<dyn Sampler>; N],
+        samplers: &mut LaneSamplers<'_, N>,
         mut camera_ray: impl FnMut(&mut dyn Sampler, u32) -> ([f32; 2], Option<Ray>),
         counts: &mut RayCounts,
         out: &mut [([f32; 2], Option<Rgb>)],
@@ -417,7 +526,7 @@ impl LaneTracer<'_> {
                 while !active[k] && next < n {
                     let i = next;
                     next += 1;
-                    let (p_film, r) = camera_ray(samplers[k].as_mut(), i);
+                    let (p_film, r) = camera_ray(samplers.fresh(k), i);
                     out[i as usize] = (p_film, None);
                     if let Some(r) = r {
                         counts.camera += 1;
@@ -476,7 +585,7 @@ impl LaneTracer<'_> {
                         bounces: bounces[k],
                         passes: passes[k],
                     };
-                    active[k] = self.scalar_vertex(&mut path, si, samplers[k].as_mut(), counts);
+                    active[k] = self.scalar_vertex(&mut path, si, samplers.lane(k), counts);
                     l.set_rgb(k, path.l);
                     beta.set_rgb(k, path.beta);
                     eta[k] = path.eta_scale;
@@ -553,7 +662,7 @@ impl LaneTracer<'_> {
                 if !shading_l[k] {
                     continue;
                 }
-                let s = samplers[k].as_mut();
+                let s = samplers.lane(k);
                 let u = s.get_1d();
                 let ul = s.get_2d();
                 let pk = g_p.get(k);
@@ -707,7 +816,7 @@ impl LaneTracer<'_> {
                 if !shade[k] {
                     continue;
                 }
-                let s = samplers[k].as_mut();
+                let s = samplers.lane(k);
                 let _uc = s.get_1d();
                 let u = s.get_2d();
                 if shading_l[k] {
@@ -758,7 +867,7 @@ impl LaneTracer<'_> {
                     beta.get_rgb(k),
                     eta[k],
                     bounces[k],
-                    samplers[k].as_mut(),
+                    samplers.lane(k),
                 ) {
                     Some(b) => {
                         if b.is_black() {

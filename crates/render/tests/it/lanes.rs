@@ -94,12 +94,13 @@ fn shipped_scenes_match_the_scalar_path_tracer() {
     }
 }
 
-/// Every sampler of the registry: each lane's clone starts the pixel and
-/// its own sample index, so sequence samplers (Halton, Sobol, Z-Sobol,
-/// Hammersley, blue-noise Sobol) and the random sampler must draw each
-/// sample's values as the scalar loop. Samplers that build tables per pixel
-/// (`Sampler::builds_pixel_tables`: four copies would build them four
-/// times, 1.1-1.35x the scalar loop's instructions) take the scalar loop.
+/// Every sampler of the registry takes the lanes and draws each sample's
+/// values as the scalar loop: sequence samplers (Halton, Sobol, Hammersley,
+/// blue-noise Sobol) and the random sampler on a copy per lane
+/// (each starts the pixel and its own sample index); samplers that build
+/// tables per pixel (`Sampler::builds_pixel_tables`) on one sampler shared
+/// by the lanes, which switch between their samples by cursor
+/// (`Sampler::sample_cursor`, `resume_sample`).
 #[test]
 fn every_sampler_matches_the_scalar_path_tracer() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
@@ -107,27 +108,25 @@ fn every_sampler_matches_the_scalar_path_tracer() {
     let scene = Scene::build(&parsed.scene).unwrap();
     let infos = nyquist_sampling::sampler_infos();
     assert!(infos.len() >= 14, "{} samplers", infos.len());
-    let mut scalar = Vec::new();
+    let mut shared = Vec::new();
     for info in infos {
         let sampler = Some(NamedDesc::new(info.name));
-        let opts = RenderOptions {
-            sampler: sampler.clone(),
-            resolution: Some([8, 8]),
-            spp: Some(4),
-            ..Default::default()
-        };
-        if !render(&scene, &opts).unwrap().stats.lanes {
-            scalar.push(info.name);
-            continue;
+        let params = nyquist_sampling::SamplerParams::new();
+        let ctx = nyquist_sampling::SamplerContext::default();
+        if nyquist_sampling::create_sampler(info.name, &params, ctx)
+            .unwrap()
+            .builds_pixel_tables()
+        {
+            shared.push(info.name);
         }
         for spp in [4, 6] {
             let what = format!("{} spp {spp}", info.name);
             same_image_with(&scene, &what, sampler.clone(), spp, 2);
         }
     }
-    scalar.sort_unstable();
+    shared.sort_unstable();
     assert_eq!(
-        scalar,
+        shared,
         [
             "bestcandidate",
             "lowdiscrepancy",
@@ -136,7 +135,8 @@ fn every_sampler_matches_the_scalar_path_tracer() {
             "pmj02",
             "pmj02bn",
             "stratified",
-            "uniform"
+            "uniform",
+            "zsobol"
         ]
     );
 }

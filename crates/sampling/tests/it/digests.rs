@@ -439,3 +439,72 @@ fn lazy_arrays_and_cached_shuffles_do_not_depend_on_the_call_order() {
         assert_eq!(c.array_2d(ArrayId(2)), &want[1][3].a3[..], "{lbl}");
     }
 }
+
+/// A sampler that gives cursors can trace several samples of a pixel
+/// interleaved (as the lane path tracer does with one sampler for all its
+/// lanes): switching samples with `sample_cursor` / `resume_sample` after
+/// every value gives each sample exactly its values in sequence, arrays
+/// included. Every sampler that builds pixel tables gives cursors.
+#[test]
+fn resumed_samples_give_the_values_of_uninterrupted_ones() {
+    // Step `k` of a sample: camera values, the array, then 1D and 2D values.
+    fn step(s: &mut dyn Sampler, k: usize) -> Vec<f32> {
+        match k {
+            0 => {
+                let c = s.camera_sample();
+                vec![c.film[0], c.film[1], c.time, c.lens[0], c.lens[1]]
+            }
+            1 => s.array_2d(ArrayId(0)).iter().flatten().copied().collect(),
+            k if k % 2 == 0 => vec![s.get_1d()],
+            _ => s.get_2d().to_vec(),
+        }
+    }
+    const STEPS: usize = 9;
+    let mut resuming = 0;
+    for (name, params) in &common::configurations() {
+        let lbl = common::label(name, params);
+        let make = || {
+            let mut s = common::make(name, params, 6, [32, 32], 5);
+            s.request_2d_array(4);
+            s
+        };
+        let mut probe = make();
+        probe.start_pixel([0, 0]);
+        probe.start_sample(0);
+        if probe.sample_cursor().is_none() {
+            assert!(!probe.builds_pixel_tables(), "{lbl}: tables but no cursor");
+            continue;
+        }
+        resuming += 1;
+        for pixel in [[0, 0], [5, 3]] {
+            let mut a = make();
+            a.start_pixel(pixel);
+            let n = a.pixel_sample_count() as usize;
+            let want: Vec<Vec<Vec<f32>>> = (0..n)
+                .map(|i| {
+                    a.start_sample(i as u32);
+                    (0..STEPS).map(|k| step(&mut *a, k)).collect()
+                })
+                .collect();
+            // Round robin over the samples (last first), one step each.
+            let mut b = make();
+            b.start_pixel(pixel);
+            let mut cursors: Vec<_> = (0..n as u32)
+                .map(|i| {
+                    b.start_sample(i);
+                    b.sample_cursor().unwrap()
+                })
+                .collect();
+            let mut got = vec![Vec::new(); n];
+            for k in 0..STEPS {
+                for i in (0..n).rev() {
+                    b.resume_sample(&cursors[i]);
+                    got[i].push(step(&mut *b, k));
+                    cursors[i] = b.sample_cursor().unwrap();
+                }
+            }
+            assert_eq!(got, want, "{lbl} pixel {pixel:?}");
+        }
+    }
+    assert!(resuming >= 8, "only {resuming} samplers resume samples");
+}
