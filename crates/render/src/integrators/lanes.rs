@@ -264,24 +264,20 @@ impl<'s, const N: usize> LaneSamplers<'s, N> {
     /// Lane `k`'s sampler, at lane `k`'s sample.
     #[inline(always)]
     fn lane(&mut self, k: usize) -> &mut dyn Sampler {
-        match self {
-            LaneSamplers::Copies(c) => c[k].as_mut(),
-            LaneSamplers::Shared {
-                sampler,
-                cursors,
-                holds,
-            } => {
-                if *holds != k {
-                    Self::switch(&mut **sampler, cursors, holds, k, true);
-                }
-                &mut **sampler
-            }
-        }
+        self.take(k, true)
     }
 
     /// Lane `k`'s sampler, to begin a new sample on.
     #[inline(always)]
     fn fresh(&mut self, k: usize) -> &mut dyn Sampler {
+        self.take(k, false)
+    }
+
+    /// Lane `k`'s sampler. A shared one is handed over from the lane that
+    /// holds it (whose sample's position is kept) and, if `resume`, put
+    /// back at lane `k`'s sample.
+    #[inline(always)]
+    fn take(&mut self, k: usize, resume: bool) -> &mut dyn Sampler {
         match self {
             LaneSamplers::Copies(c) => c[k].as_mut(),
             LaneSamplers::Shared {
@@ -290,33 +286,19 @@ impl<'s, const N: usize> LaneSamplers<'s, N> {
                 holds,
             } => {
                 if *holds != k {
-                    Self::switch(&mut **sampler, cursors, holds, k, false);
+                    if *holds < N
+                        && let Some(c) = sampler.sample_cursor()
+                    {
+                        cursors[*holds] = c;
+                    }
+                    if resume {
+                        sampler.resume_sample(&cursors[k]);
+                    }
+                    *holds = k;
                 }
                 &mut **sampler
             }
         }
-    }
-
-    /// The shared sampler handed from lane `holds` (its sample's position
-    /// kept, if a lane holds it) to lane `k` (its sample resumed if
-    /// `resume`).
-    #[inline(always)]
-    fn switch(
-        sampler: &mut dyn Sampler,
-        cursors: &mut [SampleCursor; N],
-        holds: &mut usize,
-        k: usize,
-        resume: bool,
-    ) {
-        if *holds < N
-            && let Some(c) = sampler.sample_cursor()
-        {
-            cursors[*holds] = c;
-        }
-        if resume {
-            sampler.resume_sample(&cursors[k]);
-        }
-        *holds = k;
     }
 }
 
