@@ -4,7 +4,7 @@
 //!
 //! The workspace is built for the baseline x86-64 instruction set (SSE2),
 //! so that one binary runs on every x86-64 machine. Where the CPU has AVX2
-//! (and the render allows it), [`TileLoop::run`] enters the tile through a
+//! (and the render allows it), the tile loop enters each tile through a
 //! function compiled for AVX2: what is inlined into it — the loop, the
 //! lanes' four-wide arithmetic, the traversal inlined into the lanes — is
 //! then encoded with VEX three-operand instructions, which spare the
@@ -30,7 +30,7 @@ pub(crate) struct TileOut<'f> {
     pub discarded: u64,
 }
 
-/// True if [`TileLoop::run`] can run AVX2 code on this machine.
+/// True if the tile loop can run AVX2 code on this machine.
 pub fn avx2_available() -> bool {
     #[cfg(target_arch = "x86_64")]
     return std::arch::is_x86_feature_detected!("avx2");

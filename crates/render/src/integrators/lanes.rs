@@ -1,15 +1,17 @@
 //! The lane path tracer: [`PathIntegrator`]'s [`DirectMis::PbrtV4`] paths
 //! of several camera samples of one pixel traced in lockstep "lanes".
 //!
-//! Each lane has its own sampler (a clone of the tile's, started on the
-//! same pixel and on its own sample index), so each lane draws the same
-//! values in the same order as the scalar path tracer ([`PathIntegrator`]'s
-//! `li_pbrt_v4`) does for that sample. Traversal, intersection, the light
+//! Each lane draws its own sample's values in the same order as the scalar
+//! path tracer ([`PathIntegrator`]'s `li_pbrt_v4`) does for that sample
+//! ([`LaneSamplers`]: a copy of the tile's sampler per lane, started on the
+//! same pixel and its own sample index, or, for a sampler that builds
+//! per-pixel tables, one sampler that the lanes hand round, each resuming
+//! its own sample by cursor). Traversal, intersection, the light
 //! choice, the sample of a light other than a mesh triangle, the shadow
 //! rays' traversal and the roulette stay scalar per lane. A vertex on a
 //! constant Lambertian material is shaded on the four lanes at once in
-//! structure-of-arrays form (an `N`-lane vector per component): the BSDF frame, the
-//! Lambertian lobe's value, density and sample, a triangle light's area
+//! structure-of-arrays form (an `N`-lane vector per component,
+//! [`super::lane_simd`]): the BSDF frame, the Lambertian lobe's value, density and sample, a triangle light's area
 //! sample and density, the power heuristic, the throughput, the shadow and
 //! continuation rays' offset origins; each operation the same one, in the
 //! same order, as the scalar code's. Any other vertex (an escaped ray,
