@@ -25,7 +25,7 @@ use crate::error::RenderError;
 use crate::film::{Film, FilmLimits, PixelBounds, check_crop, check_resolution};
 use crate::filter::create_filter;
 use crate::image_io::Image;
-use crate::integrators::{RayCounts, create_integrator};
+use crate::integrators::{LaneSampling, RayCounts, create_integrator};
 use crate::sampler_params::make_sampler;
 use crate::scene::Scene;
 use crate::tile_loop::{TileLoop, TileOut, avx2_available};
@@ -271,12 +271,7 @@ pub fn render(scene: &Scene, opts: &RenderOptions) -> Result<RenderResult, Rende
     // The lane path tracer where it handles the scene (`integrators::lanes`).
     let lane_tracer = integrator
         .as_path()
-        .filter(|_| {
-            // A sampler with pixel tables is shared by the lanes, by cursor.
-            let sampler_ok =
-                !prototype.builds_pixel_tables() || prototype.sample_cursor().is_some();
-            opts.lanes && !differentials && sampler_ok
-        })
+        .filter(|_| opts.lanes && !differentials && LaneSampling::of(prototype.as_ref()).is_some())
         .and_then(|p| p.lane_tracer(scene));
     let avx2 = opts.avx2 && avx2_available();
     let tile_loop = TileLoop {

@@ -19,7 +19,7 @@ use nyquist_sampling::Sampler;
 use nyquist_scene::{Camera, Rgb, SceneCamera};
 
 use crate::film::{Film, FilmTile, PixelBounds};
-use crate::integrators::{Integrator, LANES, LaneSamplers, LaneTracer, RayCounts};
+use crate::integrators::{Integrator, LANES, LaneSamplers, LaneSampling, LaneTracer, RayCounts};
 use crate::scene::Scene;
 
 /// What one tile gives: its film and counts.
@@ -135,9 +135,10 @@ impl<'f> TileLoop<'_, 'f> {
     fn tile_lanes(&self, tile: &PixelBounds, lanes: &LaneTracer<'_>) -> Option<TileOut<'f>> {
         // A sampler with per-pixel tables is shared by the lanes (the
         // tables built once per pixel); others are copied per lane.
-        let mut shared = self.prototype.clone_box();
+        let mut shared: Box<dyn Sampler>;
         let mut copies: [Box<dyn Sampler>; LANES];
-        let mut samplers = if self.prototype.builds_pixel_tables() {
+        let mut samplers = if LaneSampling::of(self.prototype) == Some(LaneSampling::Shared) {
+            shared = self.prototype.clone_box();
             LaneSamplers::shared(shared.as_mut())
         } else {
             copies = std::array::from_fn(|_| self.prototype.clone_box());

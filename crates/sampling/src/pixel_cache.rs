@@ -1,4 +1,5 @@
-//! Per-pixel caches of the sample-index shuffles.
+//! Per-pixel caches of the sample-index shuffles, and the per-slot marks
+//! ([`PixelStamps`]) that every per-pixel cache of the samplers uses.
 //!
 //! A stratified or (0,2)-sequence pixel hands its `spp` strata (points) to
 //! the sample indices through one random permutation per pixel and
@@ -29,9 +30,8 @@ pub struct ShuffleCache {
     n: u32,
     stride: usize,
     max_slots: usize,
-    generation: u32,
-    /// `stamps[s] == generation`: slot `s` holds the current pixel's table.
-    stamps: Vec<u32>,
+    /// Which slots hold the current pixel's table.
+    stamps: PixelStamps,
     table: Vec<u32>,
     /// One more than the highest slot asked for since the buffers last grew.
     wanted: usize,
@@ -47,8 +47,7 @@ impl ShuffleCache {
             n,
             stride,
             max_slots,
-            generation: 1,
-            stamps: vec![0; slots],
+            stamps: PixelStamps::new(slots),
             table: vec![0; slots * stride],
             wanted: 0,
         }
@@ -60,14 +59,10 @@ impl ShuffleCache {
         let slots = self.stamps.len();
         if self.wanted > slots && slots < self.max_slots {
             let grown = self.wanted.next_power_of_two().min(self.max_slots);
-            self.stamps.resize(grown, 0);
+            self.stamps.grow(grown);
             self.table.resize(grown * self.stride, 0);
         }
-        if self.generation == u32::MAX {
-            self.stamps.fill(0);
-            self.generation = 0;
-        }
-        self.generation += 1;
+        self.stamps.start_pixel();
     }
 
     /// Element `i` (modulo `n`) of the permutation chosen by `seed`, kept in
@@ -84,11 +79,63 @@ impl ShuffleCache {
             return Permutation::new(n, seed).element(i);
         }
         let row = &mut self.table[slot * self.stride..(slot + 1) * self.stride];
-        if self.stamps[slot] != self.generation {
+        if self.stamps.claim(slot) {
             Permutation::new(n, seed).fill(row);
-            self.stamps[slot] = self.generation;
         }
         row[if i < n { i } else { i % n } as usize]
+    }
+}
+
+/// Per slot, whether it was filled since the current pixel began: a
+/// pixel starts in O(1) (a generation count; the marks are cleared only
+/// when the count wraps). Shared by the per-pixel caches of the samplers.
+#[derive(Clone, Debug)]
+pub struct PixelStamps {
+    generation: u32,
+    /// `stamps[s] == generation`: slot `s` is filled for the current pixel.
+    stamps: Vec<u32>,
+}
+
+impl PixelStamps {
+    /// `slots` slots, none filled.
+    pub fn new(slots: usize) -> Self {
+        PixelStamps {
+            generation: 1,
+            stamps: vec![0; slots],
+        }
+    }
+
+    /// The number of slots.
+    pub fn len(&self) -> usize {
+        self.stamps.len()
+    }
+
+    /// True if there are no slots.
+    pub fn is_empty(&self) -> bool {
+        self.stamps.is_empty()
+    }
+
+    /// Grows to `slots` slots (the new ones not filled).
+    pub fn grow(&mut self, slots: usize) {
+        self.stamps.resize(slots.max(self.stamps.len()), 0);
+    }
+
+    /// Begins a pixel: no slot is filled.
+    pub fn start_pixel(&mut self) {
+        if self.generation == u32::MAX {
+            self.stamps.fill(0);
+            self.generation = 0;
+        }
+        self.generation += 1;
+    }
+
+    /// True if `slot` was not filled yet in this pixel, and marks it filled
+    /// (the caller fills it now).
+    #[inline]
+    pub fn claim(&mut self, slot: usize) -> bool {
+        let fresh = self.stamps[slot] != self.generation;
+        self.stamps[slot] = self.generation;
+        fresh
     }
 }
 

@@ -30,6 +30,7 @@
 use crate::owen::Randomization;
 use crate::pattern::{ArrayLayout, PixelPattern};
 use crate::permute::{Permutation, scratch_len};
+use crate::pixel_cache::PixelStamps;
 use crate::radical_inverse::bits_to_f32;
 use crate::rng::{hash_keys, mix64};
 
@@ -103,10 +104,9 @@ pub struct ZSobolPattern {
     /// [`DimKeys`] of the dimensions below [`CACHED_DIMS`].
     keys: Vec<DimKeys>,
     /// Per dimension below [`CACHED_DIMS`]: the permuted pixel digits of the
-    /// current pixel, valid where `stamps[d] == generation`.
+    /// current pixel, valid where `stamps` says it was filled.
     pixel_digits: Vec<u64>,
-    stamps: Vec<u32>,
-    generation: u32,
+    stamps: PixelStamps,
     /// The permutation table of the longest array (filled per sample).
     scratch: Vec<u32>,
 }
@@ -132,8 +132,7 @@ impl ZSobolPattern {
             morton_pixel: 0,
             keys: Vec::new(),
             pixel_digits: vec![0; CACHED_DIMS],
-            stamps: vec![0; CACHED_DIMS],
-            generation: 1,
+            stamps: PixelStamps::new(CACHED_DIMS),
             scratch: Vec::new(),
         };
         z.keys = (0..CACHED_DIMS as u32).map(|d| z.compute_keys(d)).collect();
@@ -196,12 +195,18 @@ impl ZSobolPattern {
         (self.morton_pixel << self.log2_spp) | (i & (self.spp - 1)) as u64
     }
 
+    /// The permuted high digits of `z` (those holding only the pixel's
+    /// bits), the same for every sample of a pixel.
+    #[inline]
+    fn pixel_part(&self, z: u64, dim_key: u64) -> u64 {
+        self.permuted_digits(z, dim_key, self.n_sample_digits, self.n_base4_digits)
+    }
+
     /// The permuted Sobol' index of sample `i` for dimension `dim`.
     pub fn sample_index(&self, i: u32, dim: u32) -> u64 {
         let z = self.morton_index(i);
         let key = self.keys_of(dim).key;
-        self.permuted_digits(z, key, self.n_sample_digits, self.n_base4_digits)
-            | self.sample_digits(z, key)
+        self.pixel_part(z, key) | self.sample_digits(z, key)
     }
 
     /// [`ZSobolPattern::sample_index`] and the dimension's hashes; the pixel
@@ -213,14 +218,12 @@ impl ZSobolPattern {
         let keys = self.keys_of(dim);
         let d = dim as usize;
         let pixel = if d < CACHED_DIMS {
-            if self.stamps[d] != self.generation {
-                self.pixel_digits[d] =
-                    self.permuted_digits(z, keys.key, self.n_sample_digits, self.n_base4_digits);
-                self.stamps[d] = self.generation;
+            if self.stamps.claim(d) {
+                self.pixel_digits[d] = self.pixel_part(z, keys.key);
             }
             self.pixel_digits[d]
         } else {
-            self.permuted_digits(z, keys.key, self.n_sample_digits, self.n_base4_digits)
+            self.pixel_part(z, keys.key)
         };
         (pixel | self.sample_digits(z, keys.key), keys)
     }
@@ -265,11 +268,7 @@ impl PixelPattern for ZSobolPattern {
     }
 
     fn start_pixel(&mut self, pixel: [i32; 2]) {
-        if self.generation == u32::MAX {
-            self.stamps.fill(0);
-            self.generation = 0;
-        }
-        self.generation += 1;
+        self.stamps.start_pixel();
         let side = 1i64 << self.log2_res;
         self.morton_pixel = morton2(
             (pixel[0] as i64).rem_euclid(side) as u32,

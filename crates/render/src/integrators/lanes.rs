@@ -11,9 +11,10 @@
 //! rays' traversal and the roulette stay scalar per lane. A vertex on a
 //! constant Lambertian material is shaded on the four lanes at once in
 //! structure-of-arrays form (an `N`-lane vector per component,
-//! [`super::lane_simd`]): the BSDF frame, the Lambertian lobe's value, density and sample, a triangle light's area
-//! sample and density, the power heuristic, the throughput, the shadow and
-//! continuation rays' offset origins; each operation the same one, in the
+//! [`super::lane_simd`]): the BSDF frame, the Lambertian lobe's value,
+//! density and sample, a triangle light's area sample and density, the
+//! power heuristic, the throughput, the shadow and continuation rays'
+//! offset origins; each operation the same one, in the
 //! same order, as the scalar code's. Any other vertex (an escaped ray,
 //! another material) is the scalar path tracer's own
 //! [`PathIntegrator::vertex_v4`] on that lane's state. So each lane's
@@ -210,6 +211,30 @@ fn offset_origin<const N: usize>(p: W3<N>, p_error: W3<N>, n: W3<N>, w: W3<N>) -
         x: F(step_away_each(po.x.0, offset.x.0)),
         y: F(step_away_each(po.y.0, offset.y.0)),
         z: F(step_away_each(po.z.0, offset.z.0)),
+    }
+}
+
+/// How the lanes take a sampler ([`LaneSamplers`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LaneSampling {
+    /// A copy per lane: the sampler builds no per-pixel tables.
+    Copies,
+    /// One sampler shared by the lanes, by cursor: it builds per-pixel
+    /// tables and can resume samples.
+    Shared,
+}
+
+impl LaneSampling {
+    /// How the lanes take `sampler`; `None` if they cannot (it builds
+    /// per-pixel tables but gives no cursors: the one-sample loop renders).
+    pub fn of(sampler: &dyn Sampler) -> Option<Self> {
+        if !sampler.builds_pixel_tables() {
+            Some(LaneSampling::Copies)
+        } else if sampler.sample_cursor().is_some() {
+            Some(LaneSampling::Shared)
+        } else {
+            None
+        }
     }
 }
 
@@ -617,7 +642,7 @@ impl LaneTracer<'_> {
             let normal = rcp.is_finite_mask() & rcp.cmpgt(F::ZERO);
             let ss = if (M::from_bools(shade) & !normal).any() {
                 let mut ss = t.scale(rcp).store();
-                for (k, ok) in M::to_bools(normal).into_iter().enumerate() {
+                for (k, ok) in normal.to_bools().into_iter().enumerate() {
                     if shade[k] && !ok {
                         ss.set(k, coordinate_system(g_ns.get(k)).0);
                     }
@@ -634,7 +659,7 @@ impl LaneTracer<'_> {
             let r = g_r.w();
             let f_lobe = W3::ZERO.add(r.scale(F::splat(INV_PI)));
             let shading = M::from_bools(shade) & !r.is_zero();
-            let shading_l = M::to_bools(shading);
+            let shading_l = shading.to_bools();
 
             // Next-event estimation: light choice and sample scalar per lane.
             let mut lit = [false; N];
@@ -727,7 +752,7 @@ impl LaneTracer<'_> {
                 g_pdf = F::select(tri_m, pdf, F(g_pdf)).0;
                 g_tp = W3::select(tri_m, q, g_tp.w()).store();
                 g_tpe = W3::select(tri_m, q_error, g_tpe.w()).store();
-                for (k, on) in M::to_bools(ok).into_iter().enumerate() {
+                for (k, on) in ok.to_bools().into_iter().enumerate() {
                     lit[k] |= on;
                 }
             }
@@ -747,7 +772,7 @@ impl LaneTracer<'_> {
                 let to = offset_origin(tp, g_tpe.w(), tn, o.sub(tp));
                 let d = W3::select(tn.is_zero(), tp.sub(o), to.sub(o)).store();
                 let o = o.store();
-                for (k, on) in M::to_bools(test).into_iter().enumerate() {
+                for (k, on) in test.to_bools().into_iter().enumerate() {
                     if !on {
                         continue;
                     }
@@ -829,7 +854,7 @@ impl LaneTracer<'_> {
             prev_o = W3::select(go_on, o, prev_o.w()).store();
             prev_pdf = F::select(go_on, pdf, F(prev_pdf)).0;
             let (o, wi_w) = (o.store(), wi_w.store());
-            for (k, on) in M::to_bools(go_on).into_iter().enumerate() {
+            for (k, on) in go_on.to_bools().into_iter().enumerate() {
                 if !shade[k] {
                     continue;
                 }

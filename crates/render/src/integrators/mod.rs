@@ -56,7 +56,7 @@ mod volpath;
 mod whitted;
 
 pub use direct_lighting::{DirectLighting, LightStrategy, SampleLayout};
-pub use lanes::{LANES, LaneSamplers, LaneTracer};
+pub use lanes::{LANES, LaneSamplers, LaneSampling, LaneTracer};
 pub use path::{DirectMis, PathIntegrator, Roulette};
 pub use volpath::VolPathIntegrator;
 pub use whitted::Whitted;
