@@ -11,8 +11,15 @@ use crate::geometry::Bounds3;
 const TRAVERSAL_COST: f32 = 0.25;
 /// SAH bins per axis.
 const BINS: usize = 16;
-/// Largest leaf the SAH may choose.
-pub(super) const MAX_LEAF: usize = 16;
+/// Largest leaf the SAH may choose: one group of four triangles
+/// ([`super::leaf4`]). The SAH weighs a box by its surface area, the chance
+/// that a ray from outside enters it; rays that start inside a room enter
+/// every box spanning it, so a leaf of two or more groups there (the floor,
+/// ceiling and side walls of `scenes/closed-box.pbrt`, whose box is the
+/// room's: 16 before this cap) is tested by nearly every ray. Capped at one
+/// group, the walls get boxes of their own: closed-box renders with 5.9 %
+/// fewer instructions; the shared meshes within 0.1 %.
+pub(super) const MAX_LEAF: usize = 4;
 /// Depth beyond which splits are by count (keeps the traversal stack bounded).
 const MAX_SAH_DEPTH: usize = 48;
 /// A primitive being sorted into the tree; `id` is carried along.

@@ -93,6 +93,13 @@ impl Sphere {
         let a = d.length_squared();
         let b = 2.0 * d.dot(o);
         let c = o.length_squared() - self.radius * self.radius;
+        // An origin outside (c > 0) with the ray heading away (b > 0): both
+        // roots are negative (product c/a > 0, sum −b/a < 0; so are their
+        // rounded quotients below), no hit — as the roots' test concludes,
+        // without the square root and divisions (rays leaving the sphere).
+        if c > 0.0 && b > 0.0 {
+            return None;
+        }
         let (t0, t1) = solve_quadratic(a, b, c)?;
         let t_max = ray.t_max as f64;
         for t in [t0, t1] {

@@ -285,6 +285,32 @@ fn rays_into_a_sphere_hit_the_far_side_not_the_start() {
     }
 }
 
+/// Rays from outside a sphere heading away from its centre miss it (the
+/// case the sphere's test settles before solving its quadratic); the same
+/// rays reversed, aimed through it, hit it on the side they come from.
+#[test]
+fn rays_heading_away_from_a_sphere_miss_it() {
+    let mut rng = Pcg::new(5);
+    let s = build(
+        "sphere",
+        ParamSet::new().with("radius", f(&[2.0])),
+        transforms()[1].0,
+        false,
+    );
+    let (c, r) = (Vec3::new(3.0, -1.0, 2.0), 5.0);
+    for i in 0..2000 {
+        // From 1.001 to 3 radii out (the first ones just off the surface).
+        let dist = if i < 200 { 1.001 } else { 1.0 + 2.0 * rng.f32() };
+        let p0 = c + rng.dir() * (dist * r);
+        let toward = c + rng.dir() * (0.5 * r) - p0;
+        assert!(s.intersect(&Ray::new(p0, -toward)).is_none(), "{p0} {toward}");
+        assert!(!s.intersect_p(&Ray::new(p0, -toward)));
+        let hit = s.intersect(&Ray::new(p0, toward)).expect("aimed through");
+        assert!(((hit.p - c).length() - r).abs() < 1e-4 * r);
+        assert!((hit.p - p0).length() < (c - p0).length());
+    }
+}
+
 fn closed_form_area(name: &str) -> f32 {
     match name {
         "sphere" => 4.0 * PI * 1.3 * 1.3,
