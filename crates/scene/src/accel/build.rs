@@ -6,9 +6,14 @@ use glam::Vec3;
 use super::Node;
 use crate::geometry::Bounds3;
 
-/// Cost of a node visit relative to one test of a group of four triangles
-/// (measured against Embree on the shared meshes: 0.25 beat 0.5, 1 and 2).
-const TRAVERSAL_COST: f32 = 0.25;
+/// Cost of a node visit relative to one test of a group of four triangles.
+/// Measured against Embree on the shared meshes, 0.25 beat 0.5, 1 and 2
+/// (session 6); 0.125 renders them with the same instructions (the tile
+/// loop's, within 0.1 %) and splits the leaf of `scenes/closed-box.pbrt`'s
+/// floor and ceiling, whose box is the whole room (2 × 16 of the box's 40
+/// units of area: a split costs 0.125 + 0.8 against the leaf's 1): 13.5 %
+/// fewer instructions there.
+const TRAVERSAL_COST: f32 = 0.125;
 /// SAH bins per axis.
 const BINS: usize = 16;
 /// Largest leaf the SAH may choose: one group of four triangles
@@ -17,8 +22,8 @@ const BINS: usize = 16;
 /// every box spanning it, so a leaf of two or more groups there (the floor,
 /// ceiling and side walls of `scenes/closed-box.pbrt`, whose box is the
 /// room's: 16 before this cap) is tested by nearly every ray. Capped at one
-/// group, the walls get boxes of their own: closed-box renders with 5.9 %
-/// fewer instructions; the shared meshes within 0.1 %.
+/// group, the side walls get boxes of their own: closed-box renders with
+/// 5.9 % fewer instructions; the shared meshes within 0.1 %.
 pub(super) const MAX_LEAF: usize = 4;
 /// Depth beyond which splits are by count (keeps the traversal stack bounded).
 const MAX_SAH_DEPTH: usize = 48;
