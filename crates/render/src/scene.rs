@@ -355,6 +355,13 @@ impl Scene {
         self.bvh.intersect_p(ray)
     }
 
+    /// [`Scene::intersect_p`] inlined into its caller (the lane tracer:
+    /// compiled with the tile loop's instruction set).
+    #[inline(always)]
+    pub fn intersect_p_inline(&self, ray: &Ray) -> bool {
+        self.bvh.intersect_p_inline(ray)
+    }
+
     /// The BSDF at a hit (`None` for pass-through surfaces); textures are
     /// filtered with the footprint of `rd` when given.
     #[inline]

@@ -792,7 +792,7 @@ impl LaneTracer<'_> {
                             time: time[k],
                         };
                     }
-                    visible[k] = !scene.intersect_p(&shadow);
+                    visible[k] = !scene.intersect_p_inline(&shadow);
                 }
             }
             let p_l = F(g_pdf) / F(g_inv_pmf);

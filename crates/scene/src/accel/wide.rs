@@ -105,9 +105,8 @@ macro_rules! by_octant {
 }
 
 thread_local! {
-    /// The traversal stack of this thread, reused by every query (any-hit
-    /// queries through [`super::with_stack`], nearest-hit ones through
-    /// [`super::take_stack`]).
+    /// The traversal stack of this thread, reused by every query (taken
+    /// with [`super::take_stack`] and put back by the query).
     static WIDE_STACK_SLOT: std::cell::Cell<Option<Box<[Pending; WIDE_STACK]>>> =
         const { std::cell::Cell::new(None) };
 }
@@ -472,10 +471,12 @@ impl Bvh {
             return;
         }
         let octant = br.octant();
-        super::with_stack(&WIDE_STACK_SLOT, |stack| {
-            by_octant!(octant, |K| self
-                .any_from::<K>(&wr, t_max, mask, &mut leaf, stack))
-        })
+        // Not through `with_stack`'s closure, which stays a call of its own
+        // (baseline code even inside the AVX2 tile loop): see `nearest_wide`.
+        let mut stack = super::take_stack(&WIDE_STACK_SLOT);
+        by_octant!(octant, |K| self
+            .any_from::<K>(&wr, t_max, mask, &mut leaf, &mut stack));
+        WIDE_STACK_SLOT.set(Some(stack));
     }
 
     /// [`Bvh::traverse_wide`] below the root (whose test entered `root`)
@@ -671,6 +672,14 @@ impl Bvh {
     /// True if anything is hit with `0 < t < ray.t_max` (shadow rays),
     /// through the 8-wide tree in no particular order.
     pub fn intersect_p(&self, ray: &Ray) -> bool {
+        self.intersect_p_inline(ray)
+    }
+
+    /// [`Bvh::intersect_p`] inlined into its caller: for the lane tracer,
+    /// so that the shadow rays' traversal is compiled with the caller's
+    /// instruction set (the tile loop's AVX2), not called as baseline code.
+    #[inline(always)]
+    pub fn intersect_p_inline(&self, ray: &Ray) -> bool {
         // Prepared at the first leaf: most shadow rays reach none.
         let mut r4 = None;
         let mut blocked = false;

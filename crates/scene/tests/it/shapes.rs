@@ -300,10 +300,17 @@ fn rays_heading_away_from_a_sphere_miss_it() {
     let (c, r) = (Vec3::new(3.0, -1.0, 2.0), 5.0);
     for i in 0..2000 {
         // From 1.001 to 3 radii out (the first ones just off the surface).
-        let dist = if i < 200 { 1.001 } else { 1.0 + 2.0 * rng.f32() };
+        let dist = if i < 200 {
+            1.001
+        } else {
+            1.0 + 2.0 * rng.f32()
+        };
         let p0 = c + rng.dir() * (dist * r);
         let toward = c + rng.dir() * (0.5 * r) - p0;
-        assert!(s.intersect(&Ray::new(p0, -toward)).is_none(), "{p0} {toward}");
+        assert!(
+            s.intersect(&Ray::new(p0, -toward)).is_none(),
+            "{p0} {toward}"
+        );
         assert!(!s.intersect_p(&Ray::new(p0, -toward)));
         let hit = s.intersect(&Ray::new(p0, toward)).expect("aimed through");
         assert!(((hit.p - c).length() - r).abs() < 1e-4 * r);
