@@ -6,14 +6,12 @@ use glam::Vec3;
 use super::Node;
 use crate::geometry::Bounds3;
 
-/// Cost of a node visit relative to one test of a group of four triangles.
-/// Measured against Embree on the shared meshes, 0.25 beat 0.5, 1 and 2
-/// (session 6); 0.125 renders them with the same instructions (the tile
-/// loop's, within 0.1 %) and splits the leaf of `scenes/closed-box.pbrt`'s
-/// floor and ceiling, whose box is the whole room (2 × 16 of the box's 40
-/// units of area: a split costs 0.125 + 0.8 against the leaf's 1): 13.5 %
-/// fewer instructions there.
-const TRAVERSAL_COST: f32 = 0.125;
+/// Cost of a node visit relative to one test of a group of four triangles
+/// (measured against Embree on the shared meshes: 0.25 beat 0.5, 1 and 2).
+const TRAVERSAL_COST: f32 = 0.25;
+/// How much of a split's cost an empty gap between its two children saves
+/// when the split competes with a leaf ([`split_discount`]).
+const GAP_DISCOUNT: f32 = 0.5;
 /// SAH bins per axis.
 const BINS: usize = 16;
 /// Largest leaf the SAH may choose: one group of four triangles
@@ -22,8 +20,9 @@ const BINS: usize = 16;
 /// every box spanning it, so a leaf of two or more groups there (the floor,
 /// ceiling and side walls of `scenes/closed-box.pbrt`, whose box is the
 /// room's: 16 before this cap) is tested by nearly every ray. Capped at one
-/// group, the side walls get boxes of their own: closed-box renders with
-/// 5.9 % fewer instructions; the shared meshes within 0.1 %.
+/// group, the side walls get boxes of their own (the floor and the ceiling
+/// too, by [`split_discount`]): closed-box renders with 19 % fewer
+/// instructions; the shared meshes within 0.1 %.
 pub(super) const MAX_LEAF: usize = 4;
 /// Depth beyond which splits are by count (keeps the traversal stack bounded).
 const MAX_SAH_DEPTH: usize = 48;
@@ -48,6 +47,25 @@ struct Bin {
 /// ([`super::leaf4`]), and each other shape one test of its own.
 fn leaf_cost(n: usize, singles: usize) -> f32 {
     ((n - singles).div_ceil(4) + singles) as f32
+}
+
+/// The factor on a split's cost, against making `bounds` one leaf, for
+/// children `left` and `right` split along `axis`: 1 less [`GAP_DISCOUNT`]
+/// times the share of the box's extent along `axis` that lies empty between
+/// them. The SAH weighs a box by its area, the chance that a ray from
+/// outside enters it; rays that start inside a room enter every box that
+/// spans it, so a leaf of two far-apart parts (a room's floor and ceiling:
+/// its box is the room) is tested by nearly every ray, while its children's
+/// thin boxes are entered only by the rays that reach them. Children that
+/// touch or overlap (neighbouring triangles of a mesh) get no discount.
+fn split_discount(bounds: Bounds3, left: Bounds3, right: Bounds3, axis: usize) -> f32 {
+    let extent = bounds.max[axis] - bounds.min[axis];
+    let gap = (right.min[axis] - left.max[axis]).max(left.min[axis] - right.max[axis]);
+    if extent > 0.0 && gap > 0.0 {
+        1.0 - GAP_DISCOUNT * (gap / extent).min(1.0)
+    } else {
+        1.0
+    }
 }
 
 fn push_leaf(nodes: &mut Vec<Node>, bounds: Bounds3, start: usize, count: usize) {
@@ -76,8 +94,9 @@ pub(super) fn build_recursive(
     let extent = cbounds.diagonal();
     let mut split: Option<(usize, usize)> = None; // (axis, mid)
     if depth < MAX_SAH_DEPTH {
-        // Binned SAH over all three axes.
+        // Binned SAH over all three axes; the best split's children's bounds.
         let mut best = (f32::INFINITY, 0usize, 0usize);
+        let mut best_children = (Bounds3::EMPTY, Bounds3::EMPTY);
         for axis in 0..3 {
             if extent[axis] <= 0.0 {
                 continue;
@@ -91,6 +110,7 @@ pub(super) fn build_recursive(
                 bins[b].bounds = bins[b].bounds.union(p.bounds);
             }
             // Sweep from the right to get suffix areas, then from the left.
+            let mut right_bounds = [Bounds3::EMPTY; BINS];
             let mut right_area = [0.0f32; BINS];
             let mut right_count = [(0usize, 0usize); BINS];
             let mut acc = Bounds3::EMPTY;
@@ -98,6 +118,7 @@ pub(super) fn build_recursive(
             for b in (1..BINS).rev() {
                 acc = acc.union(bins[b].bounds);
                 cnt = (cnt.0 + bins[b].count, cnt.1 + bins[b].singles);
+                right_bounds[b] = acc;
                 right_area[b] = acc.surface_area();
                 right_count[b] = cnt;
             }
@@ -114,6 +135,7 @@ pub(super) fn build_recursive(
                     + leaf_cost(right.0, right.1) * right_area[b + 1];
                 if cost < best.0 {
                     best = (cost, axis, b);
+                    best_children = (acc, right_bounds[b + 1]);
                 }
             }
         }
@@ -126,6 +148,8 @@ pub(super) fn build_recursive(
                 } else {
                     leaf_cost(n, singles)
                 };
+            let (left, right) = best_children;
+            let cost = cost * split_discount(bounds, left, right, best.1);
             if n <= MAX_LEAF && cost >= leaf_cost(n, singles) {
                 push_leaf(nodes, bounds, start, n);
                 return;

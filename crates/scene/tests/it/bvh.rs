@@ -160,14 +160,19 @@ fn unit_grid(n: u32) -> Vec<BuiltShape> {
             indices.extend_from_slice(&[v, v + 1, v + n + 2, v, v + n + 2, v + n + 1]);
         }
     }
-    vec![mesh(
+    vec![triangles(positions, indices)]
+}
+
+/// A mesh of `positions` and triangle `indices`, in world space.
+fn triangles(positions: Vec<Vec3>, indices: Vec<u32>) -> BuiltShape {
+    mesh(
         MeshData {
             positions,
             indices,
             ..Default::default()
         },
         Transform::IDENTITY,
-    )]
+    )
 }
 
 #[test]
@@ -587,4 +592,53 @@ fn traversal_work_counts_nodes_and_leaves() {
     let (nodes, leaves) = bvh.nearest_work(&down, false);
     assert!(nodes >= 2 && leaves >= 1, "{nodes} nodes {leaves} leaves");
     assert_eq!(bvh.nearest_work(&down, true), (nodes, leaves));
+}
+
+/// Quads (two triangles each) as one mesh: the corners of each quad in order.
+fn quads(corners: &[[Vec3; 4]]) -> BuiltShape {
+    let mut positions = Vec::new();
+    let mut indices = Vec::new();
+    for q in corners {
+        let v = positions.len() as u32;
+        positions.extend_from_slice(q);
+        indices.extend_from_slice(&[v, v + 1, v + 2, v, v + 2, v + 3]);
+    }
+    triangles(positions, indices)
+}
+
+/// Four triangles fit one leaf, but a room's floor and ceiling (whose box
+/// is the room) get a leaf each, so that a ray between them tests neither;
+/// four neighbouring triangles of a strip stay one leaf.
+#[test]
+fn far_apart_parts_get_leaves_of_their_own() {
+    let plane = |y: f32| {
+        [
+            Vec3::new(-1.0, y, -1.0),
+            Vec3::new(1.0, y, -1.0),
+            Vec3::new(1.0, y, 3.0),
+            Vec3::new(-1.0, y, 3.0),
+        ]
+    };
+    let room = Bvh::build(&[quads(&[plane(0.0), plane(2.0)])]);
+    assert_eq!(room.node_count(), 3);
+    let mut up = Ray::new(Vec3::new(0.3, 0.01, 0.4), Vec3::Y);
+    up.t_max = 1.5;
+    assert_eq!(room.nearest_work(&up, false), (1, 0));
+    up.t_max = f32::INFINITY;
+    assert!(
+        room.intersect(&up)
+            .is_some_and(|h| (h.t - 1.99).abs() < 1e-5)
+    );
+    let square = |x: f32| {
+        [
+            Vec3::new(x, 0.0, 0.0),
+            Vec3::new(x + 1.0, 0.0, 0.0),
+            Vec3::new(x + 1.0, 1.0, 0.0),
+            Vec3::new(x, 1.0, 0.0),
+        ]
+    };
+    assert_eq!(
+        Bvh::build(&[quads(&[square(0.0), square(1.0)])]).node_count(),
+        1
+    );
 }

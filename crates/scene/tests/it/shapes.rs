@@ -258,16 +258,22 @@ fn rays_leaving_the_surface_do_not_rehit_it() {
     }
 }
 
-#[test]
-fn rays_into_a_sphere_hit_the_far_side_not_the_start() {
-    let mut rng = Pcg::new(3);
+/// A sphere of radius 2 under `transforms()[1]`, with its world centre and
+/// radius.
+fn placed_sphere() -> (Arc<dyn Shape>, Vec3, f32) {
     let s = build(
         "sphere",
         ParamSet::new().with("radius", f(&[2.0])),
         transforms()[1].0,
         false,
     );
-    let (c, r) = (Vec3::new(3.0, -1.0, 2.0), 5.0);
+    (s, Vec3::new(3.0, -1.0, 2.0), 5.0)
+}
+
+#[test]
+fn rays_into_a_sphere_hit_the_far_side_not_the_start() {
+    let mut rng = Pcg::new(3);
+    let (s, c, r) = placed_sphere();
     for _ in 0..2000 {
         let p0 = c + rng.dir() * (3.0 * r);
         let hit = s
@@ -291,13 +297,7 @@ fn rays_into_a_sphere_hit_the_far_side_not_the_start() {
 #[test]
 fn rays_heading_away_from_a_sphere_miss_it() {
     let mut rng = Pcg::new(5);
-    let s = build(
-        "sphere",
-        ParamSet::new().with("radius", f(&[2.0])),
-        transforms()[1].0,
-        false,
-    );
-    let (c, r) = (Vec3::new(3.0, -1.0, 2.0), 5.0);
+    let (s, c, r) = placed_sphere();
     for i in 0..2000 {
         // From 1.001 to 3 radii out (the first ones just off the surface).
         let dist = if i < 200 {
