@@ -19,7 +19,10 @@
 //! another material) is the scalar path tracer's own
 //! [`PathIntegrator::vertex_v4`] on that lane's state. So each lane's
 //! radiance is bit-identical to the scalar result. A lane whose path ends
-//! takes the pixel's next sample ([`LaneTracer::pixel`]); the render loop
+//! takes the pixel's next sample at once, and traces it to its first hit
+//! before the step shades ([`LaneTracer::pixel`]: 97 % of the lanes shade
+//! in each step on the open scenes, 67–70 % when a freed lane waited for the
+//! next step); the render loop
 //! splats a pixel's samples in sample order once all are done. Used by the
 //! render loop for the scenes [`PathIntegrator::lane_tracer`] accepts.
 
@@ -498,11 +501,9 @@ impl LaneTracer<'_> {
         // Lambertian vertices): the roulette's η scale, pass-throughs.
         let mut eta: [f32; N] = [1.0; N];
         let mut passes = [0u32; N];
-        // Each lane's sample index; the next sample to start; the lanes
-        // active when the last step began.
+        // Each lane's sample index; the next sample to start.
         let mut sample = [0u32; N];
         let mut next = 0u32;
-        let mut was_active = [false; N];
         // The hits' data gathered per lane (stale in lanes that do not
         // shade, which every use masks out).
         let (mut g_p, mut g_pe, mut g_ng, mut g_ns, mut g_dpdu, mut g_wo) = (
@@ -527,17 +528,37 @@ impl LaneTracer<'_> {
         let (mut g_u0, mut g_u1, mut g_inv_area): ([f32; N], [f32; N], [f32; N]) =
             ([0.0; N], [0.0; N], [0.0; N]);
         let mut g_le = V3::<N>::ZERO;
+        // A lane's path ended: its radiance is the sample's.
+        macro_rules! end {
+            ($k:expr) => {{
+                let k = $k;
+                active[k] = false;
+                out[sample[k] as usize].1 = Some(l.get_rgb(k));
+            }};
+        }
         loop {
+            // Per lane, until it holds a hit on a constant Lambertian
+            // material to shade or no samples remain: start the next sample
+            // if the lane is free, find its ray's nearest hit (scalar per
+            // lane), and follow it through whatever the lanes do not shade.
+            // Escaped rays and other materials are the scalar path tracer's
+            // vertex on the lane's state; a path that ends there frees the
+            // lane for the next sample at once, so every step shades as
+            // many lanes as samples remain for. Lambertian hits: the emission
+            // found and the depth limit, then the hit's data gathered into
+            // lanes.
+            let mut shade = [false; N];
             for k in 0..N {
-                if was_active[k] && !active[k] {
-                    out[sample[k] as usize].1 = Some(l.get_rgb(k));
-                }
-                while !active[k] && next < n {
-                    let i = next;
-                    next += 1;
-                    let (p_film, r) = camera_ray(samplers.fresh(k), i);
-                    out[i as usize] = (p_film, None);
-                    if let Some(r) = r {
+                while !shade[k] {
+                    if !active[k] {
+                        if next >= n {
+                            break;
+                        }
+                        let i = next;
+                        next += 1;
+                        let (p_film, r) = camera_ray(samplers.fresh(k), i);
+                        out[i as usize] = (p_film, None);
+                        let Some(r) = r else { continue };
                         counts.camera += 1;
                         active[k] = true;
                         ray[k] = r;
@@ -549,90 +570,80 @@ impl LaneTracer<'_> {
                         passes[k] = 0;
                         sample[k] = i;
                     }
-                }
-            }
-            if !active.iter().any(|&a| a) {
-                break;
-            }
-            was_active = active;
-            // Nearest hits (scalar per lane). Hits on constant Lambertian
-            // materials: the emission found and the depth limit, then the
-            // hits' data gathered into lanes. The others (escaped rays, other
-            // materials): the scalar path tracer's vertex, on the lane's state.
-            let mut shade = [false; N];
-            for k in 0..N {
-                if !active[k] {
-                    continue;
-                }
-                let hit = scene.intersect(&ray[k]);
-                let prev = || {
-                    has_prev[k].then(|| PrevVertex {
-                        p: prev_p.get(k),
-                        o: prev_o.get(k),
-                        pdf: prev_pdf[k],
-                    })
-                };
-                let Some(si) = &hit else {
-                    let mut lk = l.get_rgb(k);
-                    add_escaped_v4(&mut lk, beta.get_rgb(k), ray[k].d, &prev(), scene, lights);
-                    l.set_rgb(k, lk);
-                    active[k] = false;
-                    continue;
-                };
-                let Some(albedo) = self.albedo[scene.material_index(si)] else {
-                    if !MIXED {
-                        // Not reached: every material in use is a constant Lambertian.
-                        active[k] = false;
+                    let hit = scene.intersect(&ray[k]);
+                    let prev = || {
+                        has_prev[k].then(|| PrevVertex {
+                            p: prev_p.get(k),
+                            o: prev_o.get(k),
+                            pdf: prev_pdf[k],
+                        })
+                    };
+                    let Some(si) = &hit else {
+                        let mut lk = l.get_rgb(k);
+                        add_escaped_v4(&mut lk, beta.get_rgb(k), ray[k].d, &prev(), scene, lights);
+                        l.set_rgb(k, lk);
+                        end!(k);
+                        continue;
+                    };
+                    let Some(albedo) = self.albedo[scene.material_index(si)] else {
+                        if !MIXED {
+                            // Not reached: every material in use is a constant Lambertian.
+                            end!(k);
+                            continue;
+                        }
+                        let mut path = PathV4 {
+                            l: l.get_rgb(k),
+                            beta: beta.get_rgb(k),
+                            eta_scale: eta[k],
+                            ray: ray[k],
+                            prev: prev(),
+                            bounces: bounces[k],
+                            passes: passes[k],
+                        };
+                        let more = self.scalar_vertex(&mut path, si, samplers.lane(k), counts);
+                        l.set_rgb(k, path.l);
+                        beta.set_rgb(k, path.beta);
+                        eta[k] = path.eta_scale;
+                        ray[k] = path.ray;
+                        has_prev[k] = path.prev.is_some();
+                        if let Some(v) = path.prev {
+                            prev_p.set(k, v.p);
+                            prev_o.set(k, v.o);
+                            prev_pdf[k] = v.pdf;
+                        }
+                        bounces[k] = path.bounces;
+                        passes[k] = path.passes;
+                        if !more {
+                            end!(k);
+                        }
+                        continue;
+                    };
+                    if let Some(i) = scene.area_light_index(si) {
+                        let le = scene.lights[i].l_emit(si.n, si.wo);
+                        if !le.is_black() {
+                            let w = weighted_emission(le, i, ray[k].d, &prev(), scene, lights);
+                            l.set_rgb(k, l.get_rgb(k) + beta.get_rgb(k) * w);
+                        }
+                    }
+                    // A Lambertian surface is never passed through.
+                    if bounces[k] >= max_depth {
+                        end!(k);
                         continue;
                     }
-                    let mut path = PathV4 {
-                        l: l.get_rgb(k),
-                        beta: beta.get_rgb(k),
-                        eta_scale: eta[k],
-                        ray: ray[k],
-                        prev: prev(),
-                        bounces: bounces[k],
-                        passes: passes[k],
-                    };
-                    active[k] = self.scalar_vertex(&mut path, si, samplers.lane(k), counts);
-                    l.set_rgb(k, path.l);
-                    beta.set_rgb(k, path.beta);
-                    eta[k] = path.eta_scale;
-                    ray[k] = path.ray;
-                    has_prev[k] = path.prev.is_some();
-                    if let Some(v) = path.prev {
-                        prev_p.set(k, v.p);
-                        prev_o.set(k, v.o);
-                        prev_pdf[k] = v.pdf;
-                    }
-                    bounces[k] = path.bounces;
-                    passes[k] = path.passes;
-                    continue;
-                };
-                if let Some(i) = scene.area_light_index(si) {
-                    let le = scene.lights[i].l_emit(si.n, si.wo);
-                    if !le.is_black() {
-                        let w = weighted_emission(le, i, ray[k].d, &prev(), scene, lights);
-                        l.set_rgb(k, l.get_rgb(k) + beta.get_rgb(k) * w);
-                    }
+                    shade[k] = true;
+                    g_p.set(k, si.p);
+                    g_pe.set(k, si.p_error);
+                    g_ng.set(k, si.n);
+                    g_ns.set(k, si.shading_n);
+                    g_dpdu.set(k, si.shading_dpdu);
+                    g_wo.set(k, si.wo);
+                    g_r.set_rgb(k, albedo);
+                    time[k] = si.time;
                 }
-                // A Lambertian surface is never passed through.
-                if bounces[k] >= max_depth {
-                    active[k] = false;
-                    continue;
-                }
-                shade[k] = true;
-                g_p.set(k, si.p);
-                g_pe.set(k, si.p_error);
-                g_ng.set(k, si.n);
-                g_ns.set(k, si.shading_n);
-                g_dpdu.set(k, si.shading_dpdu);
-                g_wo.set(k, si.wo);
-                g_r.set_rgb(k, albedo);
-                time[k] = si.time;
             }
+            // No lane to shade: every path has ended and no samples remain.
             if !shade.iter().any(|&s| s) {
-                continue;
+                break;
             }
             let (p, ng, ns, wo) = (g_p.w(), g_ng.w(), g_ns.w(), g_wo.w());
             // The BSDF frame (`Bsdf::new`): Gram–Schmidt of the tangent.
@@ -859,7 +870,7 @@ impl LaneTracer<'_> {
                     continue;
                 }
                 if !on {
-                    active[k] = false;
+                    end!(k);
                     continue;
                 }
                 ray[k] = Ray {
@@ -880,11 +891,11 @@ impl LaneTracer<'_> {
                 ) {
                     Some(b) => {
                         if b.is_black() {
-                            active[k] = false;
+                            end!(k);
                         }
                         beta.set_rgb(k, b);
                     }
-                    None => active[k] = false,
+                    None => end!(k),
                 }
             }
         }
