@@ -26,6 +26,13 @@ use crate::shapes::TriRay;
 /// changes it) stands in for a bounds check.
 const WIDE_STACK: usize = ((WIDTH - 1) * STACK + WIDTH + 1).next_power_of_two();
 
+/// Where a ray's entry distance into a box starts: the smallest positive
+/// `f32` (a subnormal), so that a box whose far distance is 0 is not
+/// entered (see [`WideRay::test`]). A hit closer than it (`t` below
+/// 1.4·10⁻⁴⁵) would be missed: the triangle test's own error bound rejects
+/// such distances, and no quadric reaches its padded box's face.
+const ENTRY_FLOOR: f32 = f32::from_bits(1);
+
 /// Children per node of the wide tree.
 const WIDTH: usize = 8;
 /// SIMD vectors (of four lanes) per coordinate of a node's boxes.
@@ -415,7 +422,12 @@ impl WideRay {
             if h > 0 && n.bounds[0][h].x == f32::INFINITY {
                 break;
             }
-            let mut near = Vec4::ZERO;
+            // Entry distances start just above 0, so that a box the ray
+            // leaves at distance 0 (`far` = 0: the origin on the box's far
+            // slab, as for a ray leaving a ground quad at y = 0, whose
+            // origin's error bound along the normal is zero) is not
+            // entered: every hit inside it is at t ≤ 0, none valid.
+            let mut near = Vec4::splat(ENTRY_FLOOR);
             let mut far = Vec4::splat(t_max);
             // By index: `neg` indexed with the slabs' axis compiles to fewer
             // instructions than an iterator over it (measured, `max` build).

@@ -642,3 +642,48 @@ fn far_apart_parts_get_leaves_of_their_own() {
         1
     );
 }
+
+/// A ray leaving a ground quad at y = 0 starts exactly on the plane (the
+/// hit point's error bound along the normal is zero, so the offset is
+/// zero): the leaf holding the quad, whose box it leaves at distance 0, is
+/// not tested, by nearest-hit or shadow queries — and the hits are those of
+/// the binary tree, which still tests it.
+#[test]
+fn rays_leaving_a_plane_at_zero_do_not_test_its_leaf() {
+    let plane = |y: f32, size: f32| {
+        [
+            Vec3::new(-size, y, -size),
+            Vec3::new(size, y, -size),
+            Vec3::new(size, y, size),
+            Vec3::new(-size, y, size),
+        ]
+    };
+    // The ground and a small quad far above it: a root and two leaves.
+    let scene = Bvh::build(&[quads(&[plane(0.0, 10.0), plane(4.0, 0.8)])]);
+    let down = Ray::new(Vec3::new(0.3, 2.0, 0.7), Vec3::new(0.1, -1.0, 0.2));
+    let ground = scene.intersect(&down).expect("the ground is hit");
+    assert_eq!((ground.p.y, ground.p_error.y), (0.0, 0.0));
+    for d in [Vec3::new(0.2, 1.0, -0.1), Vec3::new(0.0, 1.0, 0.0)] {
+        let up = ground.spawn_ray(d);
+        assert_eq!(up.o.y, 0.0, "the offset along the normal is zero");
+        assert_eq!(scene.nearest_work(&up, false), (1, 0));
+        assert!(scene.intersect(&up).is_none());
+        assert!(scene.intersect_binary(&up).is_none());
+        assert!(!scene.intersect_p(&up));
+    }
+    // Towards the small quad: only its leaf, and its hit.
+    let to_light = ground.spawn_ray(Vec3::new(-0.3, 4.0, -0.7) - ground.p);
+    assert_eq!(scene.nearest_work(&to_light, false), (1, 1));
+    let hit = scene.intersect(&to_light).expect("the small quad is hit");
+    assert_eq!(hit.sub_index / 2, 1);
+    assert_eq!(
+        scene
+            .intersect_binary(&to_light)
+            .map(|h| (h.t, h.sub_index)),
+        Some((hit.t, hit.sub_index))
+    );
+    let mut shadow = ground.spawn_ray_to(Vec3::new(-0.3, 4.0, -0.7));
+    assert!(!scene.intersect_p(&shadow));
+    shadow.t_max = 1.5;
+    assert!(scene.intersect_p(&shadow));
+}
