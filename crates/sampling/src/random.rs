@@ -2,7 +2,7 @@
 //! from a PCG32 stream seeded by (seed, pixel, sample index).
 
 use crate::rng::{Pcg32, hash_extend, hash_keys};
-use crate::sampler::{ArrayId, Sampler, dims};
+use crate::sampler::{ArrayId, CameraSample, Sampler, dims};
 
 /// Bookkeeping shared by samplers for requested arrays: sizes, request
 /// order, and the dimensions each array occupies in the default layout.
@@ -132,6 +132,26 @@ impl Sampler for RandomSampler {
         self.skip_arrays();
         self.dimension += 2;
         [self.rng.uniform_f32(), self.rng.uniform_f32()]
+    }
+
+    /// The five camera values from the stream in one pass (the default's
+    /// values and order: film, time, lens), where the sample starts; else
+    /// the default's calls.
+    fn camera_sample(&mut self) -> CameraSample {
+        if self.dimension != dims::FILM {
+            let film = self.get_2d();
+            let time = self.get_1d();
+            let lens = self.get_2d();
+            return CameraSample { film, time, lens };
+        }
+        let mut rng = self.rng.clone();
+        let mut u = || rng.uniform_f32();
+        let film = [u(), u()];
+        let time = u();
+        let lens = [u(), u()];
+        self.rng = rng;
+        self.dimension = dims::CAMERA;
+        CameraSample { film, time, lens }
     }
 
     fn array_1d(&mut self, id: ArrayId) -> &[f32] {

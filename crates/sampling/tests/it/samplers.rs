@@ -581,3 +581,37 @@ fn global_sobol_neighbours_share_their_error() {
     }
     assert!(r > 0.5, "sobol spp {spp}: r = {r:.3}");
 }
+
+/// `camera_sample` (which a sampler may override, as `random` does) gives
+/// the values and leaves the dimension that its definition's calls —
+/// `get_2d`, `get_1d`, `get_2d` — give, at a sample's start and elsewhere.
+#[test]
+fn camera_samples_are_the_calls_they_stand_for() {
+    for (name, params) in configurations() {
+        let lbl = label(name, &params);
+        let mut a = make(name, &params, 16, [32, 32], 3);
+        let n = a.round_count(4);
+        let arr = a.request_2d_array(n);
+        for pixel in [[0, 0], [5, 9]] {
+            for index in [0, 1, 7] {
+                for skip in [0, 1, 5] {
+                    let mut b = a.clone_box();
+                    for s in [&mut a, &mut b] {
+                        s.start_pixel(pixel);
+                        s.start_sample(index);
+                        for _ in 0..skip {
+                            s.get_1d();
+                        }
+                    }
+                    let cs = a.camera_sample();
+                    let (film, time, lens) = (b.get_2d(), b.get_1d(), b.get_2d());
+                    let at = format!("{lbl}: pixel {pixel:?} sample {index} after {skip}");
+                    assert_eq!((cs.film, cs.time, cs.lens), (film, time, lens), "{at}");
+                    assert_eq!(a.current_dimension(), b.current_dimension(), "{at}");
+                    assert_eq!(a.get_2d(), b.get_2d(), "{at}: the next value");
+                    assert_eq!(a.array_2d(arr), b.array_2d(arr), "{at}: the array");
+                }
+            }
+        }
+    }
+}
