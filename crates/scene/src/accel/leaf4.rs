@@ -67,6 +67,11 @@ impl Tri4 {
     pub(super) fn others(&self) -> u32 {
         self.others as u32
     }
+
+    /// Lanes holding mesh triangles.
+    pub(super) fn triangles(&self) -> u32 {
+        self.triangles as u32
+    }
 }
 
 /// Groups every leaf of the binary tree `leaves` (primitive start and

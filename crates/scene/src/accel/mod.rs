@@ -426,25 +426,42 @@ impl Bvh {
     }
 
     /// True if a primitive of the 8-wide tree's leaf (`count` primitives in
-    /// the groups from `first`) is hit with `0 < t < ray.t_max`.
+    /// the groups from `first`) is hit with `0 < t < ray.t_max` (in any
+    /// order: the answer is the same). `r4` is the ray prepared for the
+    /// triangle test, prepared here at the first group that holds
+    /// triangles (a leaf of other shapes only, such as a sphere's, does not
+    /// need it).
     #[inline(always)]
-    fn leaf_any_wide(&self, ray: &Ray, r4: &TriRay4, first: usize, count: usize) -> bool {
+    fn leaf_any_wide(
+        &self,
+        ray: &Ray,
+        r4: &mut Option<TriRay4>,
+        first: usize,
+        count: usize,
+    ) -> bool {
         for g in self.leaf_groups(first, count) {
-            let lanes = intersect4(r4, ray.t_max, g);
-            if lanes.hit != 0 {
-                return true;
+            if g.triangles() != 0 {
+                let r4 = r4.get_or_insert_with(|| TriRay4::new(TriRay::new(ray)));
+                let lanes = intersect4(r4, ray.t_max, g);
+                if lanes.hit != 0 {
+                    return true;
+                }
+                let mut exact = lanes.exact;
+                while exact != 0 {
+                    let lane = exact.trailing_zeros() as usize;
+                    exact &= exact - 1;
+                    if intersect_lane(r4, ray.t_max, g, lane).is_some() {
+                        return true;
+                    }
+                }
             }
-            let mut todo = lanes.exact | g.others();
-            while todo != 0 {
-                let lane = todo.trailing_zeros() as usize;
-                todo &= todo - 1;
-                let hit = if lanes.exact >> lane & 1 != 0 {
-                    intersect_lane(r4, ray.t_max, g, lane).is_some()
-                } else {
-                    let id = self.prims[g.prim(lane)];
-                    matches!(&self.shapes[id.shape as usize], BuiltShape::Single(s) if s.intersect_p(ray))
-                };
-                if hit {
+            let mut others = g.others();
+            while others != 0 {
+                let lane = others.trailing_zeros() as usize;
+                others &= others - 1;
+                let id = self.prims[g.prim(lane)];
+                if matches!(&self.shapes[id.shape as usize], BuiltShape::Single(s) if s.intersect_p(ray))
+                {
                     return true;
                 }
             }

@@ -692,12 +692,12 @@ impl Bvh {
     /// instruction set (the tile loop's AVX2), not called as baseline code.
     #[inline(always)]
     pub fn intersect_p_inline(&self, ray: &Ray) -> bool {
-        // Prepared at the first leaf: most shadow rays reach none.
+        // The ray prepared for the triangle test at the first leaf with
+        // triangles: most shadow rays reach none.
         let mut r4 = None;
         let mut blocked = false;
         self.traverse_wide(ray, |first, count| {
-            let r4 = r4.get_or_insert_with(|| TriRay4::new(TriRay::new(ray)));
-            blocked = self.leaf_any_wide(ray, r4, first, count);
+            blocked = self.leaf_any_wide(ray, &mut r4, first, count);
             blocked
         });
         blocked
