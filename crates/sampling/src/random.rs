@@ -139,10 +139,7 @@ impl Sampler for RandomSampler {
     /// the default's calls.
     fn camera_sample(&mut self) -> CameraSample {
         if self.dimension != dims::FILM {
-            let film = self.get_2d();
-            let time = self.get_1d();
-            let lens = self.get_2d();
-            return CameraSample { film, time, lens };
+            return CameraSample::by_calls(self);
         }
         let mut rng = self.rng.clone();
         let mut u = || rng.uniform_f32();

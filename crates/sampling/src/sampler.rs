@@ -177,9 +177,19 @@ pub trait Sampler: Send + Sync {
     /// The camera sample: film offset (dims 0–1), time (dim 2), lens
     /// (dims 3–4). Call right after [`Sampler::start_sample`].
     fn camera_sample(&mut self) -> CameraSample {
-        let film = self.get_2d();
-        let time = self.get_1d();
-        let lens = self.get_2d();
+        CameraSample::by_calls(self)
+    }
+}
+
+impl CameraSample {
+    /// The camera sample as [`Sampler::camera_sample`] defines it: the
+    /// sampler's `get_2d` (film), `get_1d` (time) and `get_2d` (lens), in
+    /// that order. What an override falls back to where its shortcut does
+    /// not apply.
+    pub(crate) fn by_calls<S: Sampler + ?Sized>(s: &mut S) -> CameraSample {
+        let film = s.get_2d();
+        let time = s.get_1d();
+        let lens = s.get_2d();
         CameraSample { film, time, lens }
     }
 }
