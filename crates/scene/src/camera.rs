@@ -43,6 +43,10 @@ struct Projection {
     /// Screen window (x0, x1, y0, y1).
     window: [f32; 4],
     resolution: [f32; 2],
+    /// `1 / resolution` where both sides are powers of two (then
+    /// `x / r == x · (1 / r)` exactly: both are the rounding of the same
+    /// real number), else `None` (a division).
+    inv_resolution: Option<[f32; 2]>,
     lens_radius: f32,
     focal_distance: f32,
     shutter: [f32; 2],
@@ -53,10 +57,11 @@ impl Projection {
     #[inline]
     fn screen(&self, film: [f32; 2]) -> [f32; 2] {
         let [x0, x1, y0, y1] = self.window;
-        [
-            x0 + film[0] / self.resolution[0] * (x1 - x0),
-            y1 - film[1] / self.resolution[1] * (y1 - y0),
-        ]
+        let unit = match self.inv_resolution {
+            Some([ix, iy]) => [film[0] * ix, film[1] * iy],
+            None => [film[0] / self.resolution[0], film[1] / self.resolution[1]],
+        };
+        [x0 + unit[0] * (x1 - x0), y1 - unit[1] * (y1 - y0)]
     }
 
     /// Screen units per raster pixel in x and y.
@@ -333,6 +338,10 @@ fn read_projection(
         eye: desc.camera_to_world.point(Vec3::ZERO),
         window,
         resolution: res,
+        inv_resolution: full_resolution
+            .iter()
+            .all(|r| r.is_power_of_two())
+            .then(|| res.map(|r| 1.0 / r)),
         lens_radius,
         focal_distance,
         shutter,
@@ -409,5 +418,45 @@ pub fn create_camera(
             loc: desc.desc.loc.clone().or_else(|| ps.loc.clone()),
             message: crate::info::unknown_component("camera", other, camera_infos()),
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A power-of-two film's multiplications by `1 / resolution` give the
+    /// divisions' screen points, bit for bit, over the film and beyond.
+    #[test]
+    fn power_of_two_films_multiply_with_the_divisions_bits() {
+        for full in [[512u32, 512], [64, 1024], [1, 2]] {
+            let res = full.map(|r| r as f32);
+            let divide = Projection {
+                camera_to_world: Transform::IDENTITY,
+                eye: Vec3::ZERO,
+                window: [-1.3, 1.3, -0.7, 0.7],
+                resolution: res,
+                inv_resolution: None,
+                lens_radius: 0.0,
+                focal_distance: 1e6,
+                shutter: [0.0, 1.0],
+            };
+            let multiply = Projection {
+                inv_resolution: Some(res.map(|r| 1.0 / r)),
+                ..divide.clone()
+            };
+            let mut u = 0x9e37_79b9u32;
+            for i in 0..100_000 {
+                u = u.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+                let x = (u >> 8) as f32 / (1 << 24) as f32 * res[0] * 1.5 - 0.25 * res[0];
+                let film = if i % 2 == 0 {
+                    [x, x * 0.5]
+                } else {
+                    [f32::from_bits(u), x]
+                };
+                let bits = |p: &Projection| p.screen(film).map(f32::to_bits);
+                assert_eq!(bits(&multiply), bits(&divide), "{full:?} {film:?}");
+            }
+        }
     }
 }
