@@ -270,9 +270,15 @@ impl Scene {
             bvh,
             shape_material,
             material_differentials: materials.iter().map(|m| m.uses_differentials()).collect(),
-            hit_detail: HitDetail {
-                normal_derivatives: materials.iter().any(|m| m.uses_normal_derivatives()),
-                uv: materials.iter().any(|m| m.uses_differentials()),
+            hit_detail: {
+                let normal_derivatives = materials.iter().any(|m| m.uses_normal_derivatives());
+                let differentials = materials.iter().any(|m| m.uses_differentials());
+                HitDetail {
+                    normal_derivatives,
+                    uv: differentials,
+                    // Read by bump mapping and the texture differentials.
+                    dpdv: normal_derivatives || differentials,
+                }
             },
             materials,
             lights,

@@ -74,7 +74,10 @@ impl Default for SurfaceInteraction {
 /// Which optional parts of a hit's [`SurfaceInteraction`] a nearest-hit
 /// query computes (what the scene's materials read); the others are left
 /// zero. Every other field is the same either way.
+// Four bytes aligned: passed as one 32-bit register (three bare bytes took
+// shifts and ors to assemble on every query).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(C, align(4))]
 pub struct HitDetail {
     /// The normal's derivatives `dndu`, `dndv` (only bump mapping reads them).
     pub normal_derivatives: bool,
@@ -82,6 +85,10 @@ pub struct HitDetail {
     /// them; their angles cost an `atan2` and an `acos`). Meshes' `uv` are
     /// always computed: they cost a few multiplies.
     pub uv: bool,
+    /// The sphere's `dpdv` (two square roots and two divisions; only bump
+    /// mapping and ray differentials read it). Other shapes' `dpdv` are
+    /// always computed: a constant or a few multiplies.
+    pub dpdv: bool,
 }
 
 impl HitDetail {
@@ -89,11 +96,13 @@ impl HitDetail {
     pub const ALL: HitDetail = HitDetail {
         normal_derivatives: true,
         uv: true,
+        dpdv: true,
     };
     /// Nothing optional (a query that reads only the hit's distance).
     pub const NONE: HitDetail = HitDetail {
         normal_derivatives: false,
         uv: false,
+        dpdv: false,
     };
 }
 

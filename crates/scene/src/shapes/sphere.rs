@@ -141,11 +141,15 @@ impl Sphere {
         } else {
             [0.0; 2]
         };
-        let z_radius = (p.x * p.x + p.y * p.y).sqrt();
-        let (cos_phi, sin_phi) = (p.x / z_radius, p.y / z_radius);
         let dpdu = DVec3::new(-self.phi_max * p.y, self.phi_max * p.x, 0.0);
-        let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
-        let dpdv = dtheta * DVec3::new(p.z * cos_phi, p.z * sin_phi, -self.radius * sin_theta);
+        let dpdv = if detail.dpdv || detail.normal_derivatives {
+            let z_radius = (p.x * p.x + p.y * p.y).sqrt();
+            let (cos_phi, sin_phi) = (p.x / z_radius, p.y / z_radius);
+            let sin_theta = (1.0 - cos_theta * cos_theta).max(0.0).sqrt();
+            dtheta * DVec3::new(p.z * cos_phi, p.z * sin_phi, -self.radius * sin_theta)
+        } else {
+            DVec3::ZERO
+        };
         // n = p / r: its derivatives are the position's over r.
         let dn = if detail.normal_derivatives {
             [dpdu / self.radius, dpdv / self.radius]

@@ -60,32 +60,42 @@ fn check_against_brute(shapes: &[BuiltShape], rays: &[Ray]) -> usize {
         // zero (meshes and whole shapes alike leave out the derivatives;
         // meshes keep their (u, v)), the same interaction otherwise.
         assert_eq!(bvh.intersect_with(ray, HitDetail::ALL), a);
-        for normal_derivatives in [false, true] {
-            for uv in [false, true] {
-                let detail = HitDetail {
-                    normal_derivatives,
-                    uv,
-                };
-                let lean = bvh.intersect_with(ray, detail);
-                let want = a.map(|h| {
-                    let whole_shape = matches!(shapes[h.shape_id as usize], BuiltShape::Single(_));
-                    SurfaceInteraction {
-                        dndu: if normal_derivatives {
-                            h.dndu
-                        } else {
-                            Vec3::ZERO
-                        },
-                        dndv: if normal_derivatives {
-                            h.dndv
-                        } else {
-                            Vec3::ZERO
-                        },
-                        uv: if uv || !whole_shape { h.uv } else { [0.0; 2] },
-                        ..h
-                    }
-                });
-                assert_eq!(lean, want, "{detail:?} for {ray:?}");
+        for (normal_derivatives, uv, dpdv) in (0..8).map(|i| (i & 1 != 0, i & 2 != 0, i & 4 != 0)) {
+            let detail = HitDetail {
+                normal_derivatives,
+                uv,
+                dpdv,
+            };
+            let lean = bvh.intersect_with(ray, detail);
+            // A sphere's dpdv is left out (zero) unless asked for or
+            // needed by the normal derivatives (the shapes' own test
+            // checks which shape); every other shape's is kept.
+            if let (Some(l), Some(h)) = (&lean, &a) {
+                let kept = dpdv || normal_derivatives;
+                assert!(
+                    l.dpdv == h.dpdv || (!kept && l.dpdv == Vec3::ZERO),
+                    "{detail:?} for {ray:?}"
+                );
             }
+            let want = a.map(|h| {
+                let whole_shape = matches!(shapes[h.shape_id as usize], BuiltShape::Single(_));
+                SurfaceInteraction {
+                    dndu: if normal_derivatives {
+                        h.dndu
+                    } else {
+                        Vec3::ZERO
+                    },
+                    dndv: if normal_derivatives {
+                        h.dndv
+                    } else {
+                        Vec3::ZERO
+                    },
+                    uv: if uv || !whole_shape { h.uv } else { [0.0; 2] },
+                    dpdv: lean.as_ref().map_or(h.dpdv, |l| l.dpdv),
+                    ..h
+                }
+            });
+            assert_eq!(lean, want, "{detail:?} for {ray:?}");
         }
         // The hit without its interaction is the same hit.
         let h = bvh.intersect_hit(ray);

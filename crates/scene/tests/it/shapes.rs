@@ -755,6 +755,7 @@ fn normal_derivatives_match_finite_differences() {
             nyquist_scene::HitDetail {
                 normal_derivatives: false,
                 uv: true,
+                dpdv: true,
             },
         )
         .unwrap();
@@ -777,7 +778,8 @@ fn normal_derivatives_match_finite_differences() {
 }
 
 /// A query may leave out what no material reads (`HitDetail`): the normal
-/// derivatives and the quadrics' (u, v) are then zero, and every other
+/// derivatives, the quadrics' (u, v) and the sphere's dpdv are then zero
+/// (each part back when asked for alone), and every other
 /// field is what the full query gives, bit for bit, for every shape under
 /// every transform and orientation.
 #[test]
@@ -813,6 +815,11 @@ fn hit_detail_leaves_out_only_what_it_skips() {
                 lean,
                 nyquist_scene::SurfaceInteraction {
                     uv: if quadric { [0.0; 2] } else { full.uv },
+                    dpdv: if kind == "sphere" {
+                        Vec3::ZERO
+                    } else {
+                        full.dpdv
+                    },
                     dndu: lean.dndu,
                     dndv: lean.dndv,
                     ..full
@@ -820,6 +827,12 @@ fn hit_detail_leaves_out_only_what_it_skips() {
                 "{name} ({xname}, rev {reverse})"
             );
             assert_eq!((lean.dndu, lean.dndv), (Vec3::ZERO, Vec3::ZERO), "{name}");
+            let only_dpdv = nyquist_scene::HitDetail {
+                dpdv: true,
+                ..nyquist_scene::HitDetail::NONE
+            };
+            let with_dpdv = s.intersect_with(&ray, only_dpdv).unwrap();
+            assert_eq!(with_dpdv.dpdv, full.dpdv, "{name} ({xname}, rev {reverse})");
             hits += 1;
         }
         assert!(hits > 100, "{name} ({xname}): only {hits} hits");
