@@ -536,7 +536,40 @@ impl LaneTracer<'_> {
                 out[sample[k] as usize].1 = Some(l.get_rgb(k));
             }};
         }
+        // Lane `k` (free) starts the next sample; it stays free if the
+        // sample has no camera ray.
+        macro_rules! start {
+            ($k:expr) => {{
+                let k = $k;
+                let i = next;
+                next += 1;
+                let (p_film, r) = camera_ray(samplers.fresh(k), i);
+                out[i as usize] = (p_film, None);
+                if let Some(r) = r {
+                    counts.camera += 1;
+                    active[k] = true;
+                    ray[k] = r;
+                    l.set_rgb(k, Rgb::BLACK);
+                    beta.set_rgb(k, Rgb::WHITE);
+                    has_prev[k] = false;
+                    bounces[k] = 0;
+                    eta[k] = 1.0;
+                    passes[k] = 0;
+                    sample[k] = i;
+                }
+            }};
+        }
         loop {
+            // The lanes freed in the last step start their samples together
+            // first: their camera rays' chains of divisions and square roots
+            // then overlap, where each would otherwise wait for the one
+            // before it and its traversal. (Which lane takes which sample
+            // changes nothing: each sample draws its own values.)
+            for k in 0..N {
+                if !active[k] && next < n {
+                    start!(k);
+                }
+            }
             // Per lane, until it holds a hit on a constant Lambertian
             // material to shade or no samples remain: start the next sample
             // if the lane is free, find its ray's nearest hit (scalar per
@@ -554,21 +587,10 @@ impl LaneTracer<'_> {
                         if next >= n {
                             break;
                         }
-                        let i = next;
-                        next += 1;
-                        let (p_film, r) = camera_ray(samplers.fresh(k), i);
-                        out[i as usize] = (p_film, None);
-                        let Some(r) = r else { continue };
-                        counts.camera += 1;
-                        active[k] = true;
-                        ray[k] = r;
-                        l.set_rgb(k, Rgb::BLACK);
-                        beta.set_rgb(k, Rgb::WHITE);
-                        has_prev[k] = false;
-                        bounces[k] = 0;
-                        eta[k] = 1.0;
-                        passes[k] = 0;
-                        sample[k] = i;
+                        start!(k);
+                        if !active[k] {
+                            continue;
+                        }
                     }
                     let hit = scene.intersect(&ray[k]);
                     let prev = || {
