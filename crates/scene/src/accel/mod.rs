@@ -406,10 +406,7 @@ impl Bvh {
     ) {
         for g in self.leaf_groups(first, count) {
             let lanes = intersect4(r4, near.t_max, g);
-            let mut todo = lanes.hit | lanes.exact | g.others();
-            while todo != 0 {
-                let lane = todo.trailing_zeros() as usize;
-                todo &= todo - 1;
+            for lane in set_bits(lanes.hit | lanes.exact | g.others()) {
                 let k = g.prim(lane);
                 if lanes.exact >> lane & 1 != 0 {
                     if let Some((t, b)) = intersect_lane(r4, near.t_max, g, lane) {
@@ -446,19 +443,13 @@ impl Bvh {
                 if lanes.hit != 0 {
                     return true;
                 }
-                let mut exact = lanes.exact;
-                while exact != 0 {
-                    let lane = exact.trailing_zeros() as usize;
-                    exact &= exact - 1;
+                for lane in set_bits(lanes.exact) {
                     if intersect_lane(r4, ray.t_max, g, lane).is_some() {
                         return true;
                     }
                 }
             }
-            let mut others = g.others();
-            while others != 0 {
-                let lane = others.trailing_zeros() as usize;
-                others &= others - 1;
+            for lane in set_bits(g.others()) {
                 let id = self.prims[g.prim(lane)];
                 if matches!(&self.shapes[id.shape as usize], BuiltShape::Single(s) if s.intersect_p(ray))
                 {
@@ -522,6 +513,19 @@ impl Bvh {
         }
         out
     }
+}
+
+/// The set bits of `mask`, lowest first: the lanes of a leaf group or the
+/// children of a wide node that a test's mask selects.
+#[inline(always)]
+pub(super) fn set_bits(mut mask: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let bit = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            bit
+        })
+    })
 }
 
 /// A nearest hit before its surface interaction is built.

@@ -13,7 +13,7 @@
 use glam::Vec4;
 
 use super::leaf4::TriRay4;
-use super::{BoxRay, Bvh, Nearest, Node, STACK};
+use super::{BoxRay, Bvh, Nearest, Node, STACK, set_bits};
 use crate::fp::gamma;
 use crate::geometry::{Bounds3, Ray};
 use crate::interaction::HitDetail;
@@ -512,9 +512,7 @@ impl Bvh {
                 // entered now and push the others.
                 let last = 31 - mask.leading_zeros() as usize;
                 mask &= !(1 << last);
-                while mask != 0 {
-                    let c = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
+                for c in set_bits(mask) {
                     stack[sp & (WIDE_STACK - 1)] = n.pending(c, 0.0);
                     sp += 1;
                 }
