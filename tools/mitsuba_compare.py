@@ -161,6 +161,12 @@ def run_nyquist(exe, scene, out, spp, res, threads, extra=()):
     return float(m.group(1)), wall
 
 
+def ratio(x, base):
+    """`x / base` as the table prints it; "-" where the base rounds to 0 s (nyquist's summary gives
+    hundredths: a CI-sized render can take less than 5 ms)."""
+    return f"{x / base:.2f}" if base > 0 else "-"
+
+
 def spread(v):
     return f"{statistics.median(v):.3f} ({min(v):.3f}-{max(v):.3f})"
 
@@ -281,7 +287,7 @@ def compare(name, a, variants, threads):
     base = statistics.median(times["nyquist"])
     fastest = min(times["nyquist"])
     for who, v in times.items():
-        print(f"| {who} | {spread(v)} | {statistics.median(v) / base:.2f} | {min(v) / fastest:.2f} |")
+        print(f"| {who} | {spread(v)} | {ratio(statistics.median(v), base)} | {ratio(min(v), fastest)} |")
     print("\n| image | mean R | mean G | mean B | mean (grey) | difference to nyquist |")
     print("|---|---:|---:|---:|---:|---:|")
     ny_mean = ny.mean()
