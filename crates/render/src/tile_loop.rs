@@ -16,6 +16,7 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use nyquist_sampling::Sampler;
+use nyquist_sampling::random::RandomSampler;
 use nyquist_scene::{Camera, Rgb, SceneCamera};
 
 use crate::film::{Film, FilmTile, PixelBounds};
@@ -137,12 +138,20 @@ impl<'f> TileLoop<'_, 'f> {
         // tables built once per pixel); others are copied per lane.
         let mut shared: Box<dyn Sampler>;
         let mut copies: [Box<dyn Sampler>; LANES];
-        let mut samplers = if LaneSampling::of(self.prototype) == Some(LaneSampling::Shared) {
-            shared = self.prototype.clone_box();
-            LaneSamplers::shared(shared.as_mut())
-        } else {
-            copies = std::array::from_fn(|_| self.prototype.clone_box());
-            LaneSamplers::Copies(&mut copies)
+        let mut random: [RandomSampler; LANES];
+        let mut samplers = match (LaneSampling::of(self.prototype), self.prototype.as_random()) {
+            (Some(LaneSampling::Random), Some(r)) => {
+                random = std::array::from_fn(|_| r.clone());
+                LaneSamplers::Random(&mut random)
+            }
+            (Some(LaneSampling::Shared), _) => {
+                shared = self.prototype.clone_box();
+                LaneSamplers::shared(shared.as_mut())
+            }
+            _ => {
+                copies = std::array::from_fn(|_| self.prototype.clone_box());
+                LaneSamplers::Copies(&mut copies)
+            }
         };
         let mut out = self.tile_out(tile);
         // A pixel's samples (film position, radiance if a camera ray),
@@ -159,9 +168,7 @@ impl<'f> TileLoop<'_, 'f> {
                 lanes.pixel(
                     n,
                     &mut samplers,
-                    |s, i| {
-                        s.start_sample(i);
-                        let cs = s.camera_sample();
+                    |cs| {
                         let p_film = [px as f32 + cs.film[0], py as f32 + cs.film[1]];
                         (
                             p_film,

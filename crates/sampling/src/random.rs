@@ -109,6 +109,7 @@ impl Sampler for RandomSampler {
         self.pixel_key = hash_keys(self.seed, &[pixel[0] as u32 as u64, pixel[1] as u32 as u64]);
     }
 
+    #[inline]
     fn start_sample(&mut self, index: u32) {
         // hash_keys(seed, [x, y, index]), the pixel's part hashed once.
         let key = hash_extend(self.pixel_key, index as u64);
@@ -122,12 +123,14 @@ impl Sampler for RandomSampler {
         }
     }
 
+    #[inline]
     fn get_1d(&mut self) -> f32 {
         self.skip_arrays();
         self.dimension += 1;
         self.rng.uniform_f32()
     }
 
+    #[inline]
     fn get_2d(&mut self) -> [f32; 2] {
         self.skip_arrays();
         self.dimension += 2;
@@ -137,6 +140,7 @@ impl Sampler for RandomSampler {
     /// The five camera values from the stream in one pass (the default's
     /// values and order: film, time, lens), where the sample starts; else
     /// the default's calls.
+    #[inline]
     fn camera_sample(&mut self) -> CameraSample {
         if self.dimension != dims::FILM {
             return CameraSample::by_calls(self);
@@ -157,6 +161,10 @@ impl Sampler for RandomSampler {
 
     fn array_2d(&mut self, id: ArrayId) -> &[[f32; 2]] {
         &self.values_2d[id.0]
+    }
+
+    fn as_random(&self) -> Option<&RandomSampler> {
+        Some(self)
     }
 
     fn current_dimension(&self) -> u32 {

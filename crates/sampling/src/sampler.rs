@@ -174,6 +174,16 @@ pub trait Sampler: Send + Sync {
     /// tile or thread.
     fn clone_box(&self) -> Box<dyn Sampler>;
 
+    /// This sampler as the independent [`RandomSampler`], if it is one: a
+    /// caller that draws many values (the render crate's lane tracer) then
+    /// calls the concrete type's methods, inlined, instead of one dynamic
+    /// call per value. The values are the same either way.
+    ///
+    /// [`RandomSampler`]: crate::random::RandomSampler
+    fn as_random(&self) -> Option<&crate::random::RandomSampler> {
+        None
+    }
+
     /// The camera sample: film offset (dims 0–1), time (dim 2), lens
     /// (dims 3–4). Call right after [`Sampler::start_sample`].
     fn camera_sample(&mut self) -> CameraSample {

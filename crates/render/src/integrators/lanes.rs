@@ -27,7 +27,8 @@
 //! render loop for the scenes [`PathIntegrator::lane_tracer`] accepts.
 
 use glam::Vec3;
-use nyquist_sampling::{SampleCursor, Sampler};
+use nyquist_sampling::random::RandomSampler;
+use nyquist_sampling::{CameraSample, SampleCursor, Sampler};
 use nyquist_scene::fp::gamma;
 use nyquist_scene::interaction::{SHADOW_EPSILON, offset_ray_origin, step_away_each};
 use nyquist_scene::warp::coordinate_system;
@@ -220,6 +221,9 @@ fn offset_origin<const N: usize>(p: W3<N>, p_error: W3<N>, n: W3<N>, w: W3<N>) -
 /// How the lanes take a sampler ([`LaneSamplers`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LaneSampling {
+    /// A copy per lane of the independent random sampler, called as its
+    /// concrete type.
+    Random,
     /// A copy per lane: the sampler builds no per-pixel tables.
     Copies,
     /// One sampler shared by the lanes, by cursor: it builds per-pixel
@@ -231,7 +235,9 @@ impl LaneSampling {
     /// How the lanes take `sampler`; `None` if they cannot (it builds
     /// per-pixel tables but gives no cursors: the one-sample loop renders).
     pub fn of(sampler: &dyn Sampler) -> Option<Self> {
-        if !sampler.builds_pixel_tables() {
+        if sampler.as_random().is_some() {
+            Some(LaneSampling::Random)
+        } else if !sampler.builds_pixel_tables() {
             Some(LaneSampling::Copies)
         } else if sampler.sample_cursor().is_some() {
             Some(LaneSampling::Shared)
@@ -242,12 +248,15 @@ impl LaneSampling {
 }
 
 /// The lanes' samplers: a copy per lane (for samplers without per-pixel
-/// tables: each copy starts the pixel cheaply), or one sampler shared by
-/// all lanes, which builds the pixel's tables once and switches between
-/// the lanes' samples with [`Sampler::sample_cursor`] and
+/// tables: each copy starts the pixel cheaply; the random sampler's copies
+/// by their concrete type, so that its draws inline), or one sampler
+/// shared by all lanes, which builds the pixel's tables once and switches
+/// between the lanes' samples with [`Sampler::sample_cursor`] and
 /// [`Sampler::resume_sample`]. Either way each lane draws its own sample's
 /// values in order.
 pub enum LaneSamplers<'s, const N: usize> {
+    /// One random sampler per lane.
+    Random(&'s mut [RandomSampler; N]),
     /// One sampler per lane.
     Copies(&'s mut [Box<dyn Sampler>; N]),
     /// One sampler; `holds`: the lane whose sample it is at (`N`: none);
@@ -275,6 +284,7 @@ impl<'s, const N: usize> LaneSamplers<'s, N> {
     /// Every lane's sampler (one or all) begins `pixel`.
     pub fn start_pixel(&mut self, pixel: [i32; 2]) {
         match self {
+            LaneSamplers::Random(c) => c.iter_mut().for_each(|s| s.start_pixel(pixel)),
             LaneSamplers::Copies(c) => c.iter_mut().for_each(|s| s.start_pixel(pixel)),
             LaneSamplers::Shared { sampler, holds, .. } => {
                 sampler.start_pixel(pixel);
@@ -286,6 +296,7 @@ impl<'s, const N: usize> LaneSamplers<'s, N> {
     /// The samples the current pixel receives.
     pub fn pixel_sample_count(&self) -> u32 {
         match self {
+            LaneSamplers::Random(c) => c[0].pixel_sample_count(),
             LaneSamplers::Copies(c) => c[0].pixel_sample_count(),
             LaneSamplers::Shared { sampler, .. } => sampler.pixel_sample_count(),
         }
@@ -309,6 +320,7 @@ impl<'s, const N: usize> LaneSamplers<'s, N> {
     #[inline(always)]
     fn take(&mut self, k: usize, resume: bool) -> &mut dyn Sampler {
         match self {
+            LaneSamplers::Random(c) => &mut c[k],
             LaneSamplers::Copies(c) => c[k].as_mut(),
             LaneSamplers::Shared {
                 sampler,
@@ -329,6 +341,49 @@ impl<'s, const N: usize> LaneSamplers<'s, N> {
                 &mut **sampler
             }
         }
+    }
+
+    /// Lane `k` begins sample `index`: its camera sample.
+    #[inline(always)]
+    fn camera_sample(&mut self, k: usize, index: u32) -> CameraSample {
+        match self {
+            LaneSamplers::Random(c) => {
+                c[k].start_sample(index);
+                c[k].camera_sample()
+            }
+            _ => {
+                let s = self.fresh(k);
+                s.start_sample(index);
+                s.camera_sample()
+            }
+        }
+    }
+
+    /// Each lane of `lanes` draws a 1D then a 2D value (unset in the
+    /// others).
+    #[inline(always)]
+    fn get_1d_2d(&mut self, lanes: [bool; N]) -> ([f32; N], [[f32; 2]; N]) {
+        let (mut u1, mut u2) = ([0.0; N], [[0.0; 2]; N]);
+        match self {
+            LaneSamplers::Random(c) => {
+                for k in 0..N {
+                    if lanes[k] {
+                        u1[k] = c[k].get_1d();
+                        u2[k] = c[k].get_2d();
+                    }
+                }
+            }
+            _ => {
+                for k in 0..N {
+                    if lanes[k] {
+                        let s = self.lane(k);
+                        u1[k] = s.get_1d();
+                        u2[k] = s.get_2d();
+                    }
+                }
+            }
+        }
+        (u1, u2)
     }
 }
 
@@ -446,9 +501,9 @@ impl LaneTracer<'_> {
     }
 
     /// Traces the `n` samples of one pixel, each sample `i` in the next
-    /// free lane: `camera_ray(sampler, i)` starts sample `i` on that lane's
-    /// sampler (`samplers` must have started the pixel) and gives its film
-    /// position and camera ray; `out[i]` receives them with the radiance
+    /// free lane, which starts it on its sampler (`samplers` must have
+    /// started the pixel); `camera_ray` maps the sample's camera sample to
+    /// its film position and camera ray; `out[i]` receives them with the radiance
     /// (`None` without a camera ray). A lane whose path ends takes the next
     /// sample, so the lanes stay busy while samples remain. Each sample's
     /// radiance is bit-identical to the scalar `li` of its ray and sampler.
@@ -457,7 +512,7 @@ impl LaneTracer<'_> {
         &self,
         n: u32,
         samplers: &mut LaneSamplers<'_, N>,
-        camera_ray: impl FnMut(&mut dyn Sampler, u32) -> ([f32; 2], Option<Ray>),
+        camera_ray: impl FnMut(CameraSample) -> ([f32; 2], Option<Ray>),
         counts: &mut RayCounts,
         out: &mut [([f32; 2], Option<Rgb>)],
     ) {
@@ -478,7 +533,7 @@ impl LaneTracer<'_> {
         &self,
         n: u32,
         samplers: &mut LaneSamplers<'_, N>,
-        mut camera_ray: impl FnMut(&mut dyn Sampler, u32) -> ([f32; 2], Option<Ray>),
+        mut camera_ray: impl FnMut(CameraSample) -> ([f32; 2], Option<Ray>),
         counts: &mut RayCounts,
         out: &mut [([f32; 2], Option<Rgb>)],
     ) {
@@ -543,7 +598,7 @@ impl LaneTracer<'_> {
                 let k = $k;
                 let i = next;
                 next += 1;
-                let (p_film, r) = camera_ray(samplers.fresh(k), i);
+                let (p_film, r) = camera_ray(samplers.camera_sample(k, i));
                 out[i as usize] = (p_film, None);
                 if let Some(r) = r {
                     counts.camera += 1;
@@ -700,13 +755,12 @@ impl LaneTracer<'_> {
             let mut tri = [false; N];
             let mut two_sided = [false; N];
             let mut delta = [false; N];
+            let (u_light, u_li) = samplers.get_1d_2d(shading_l);
             for k in 0..N {
                 if !shading_l[k] {
                     continue;
                 }
-                let s = samplers.lane(k);
-                let u = s.get_1d();
-                let ul = s.get_2d();
+                let (u, ul) = (u_light[k], u_li[k]);
                 let pk = g_p.get(k);
                 let Some((i, ip)) = lights.sample(pk, u) else {
                     continue;
@@ -854,15 +908,10 @@ impl LaneTracer<'_> {
 
             // The continuation: the BSDF sample (1D and 2D values drawn
             // also where the BSDF has no lobe, as the scalar path).
+            let (_uc, u_bsdf) = samplers.get_1d_2d(shade);
             for k in 0..N {
-                if !shade[k] {
-                    continue;
-                }
-                let s = samplers.lane(k);
-                let _uc = s.get_1d();
-                let u = s.get_2d();
                 if shading_l[k] {
-                    let u = [u[0].min(1.0 - f32::EPSILON / 2.0), u[1]];
+                    let u = [u_bsdf[k][0].min(1.0 - f32::EPSILON / 2.0), u_bsdf[k][1]];
                     disk.set(k, cosine_sample_hemisphere(u));
                 }
             }
