@@ -73,6 +73,17 @@ impl RandomSampler {
         }
     }
 
+    /// [`Sampler::get_1d`] then [`Sampler::get_2d`] (the same values and
+    /// state after) in one call: the random sampler's draws per path vertex,
+    /// for a caller that holds the concrete type (the render crate's lanes).
+    #[inline(always)]
+    pub fn get_1d_2d(&mut self) -> (f32, [f32; 2]) {
+        self.skip_arrays();
+        self.dimension += 3;
+        let u = self.rng.uniform_f32();
+        (u, [self.rng.uniform_f32(), self.rng.uniform_f32()])
+    }
+
     fn skip_arrays(&mut self) {
         if self.dimension == dims::CAMERA {
             self.dimension = self.arrays.end_dimension();

@@ -31,10 +31,8 @@ impl Pcg32 {
     #[inline]
     pub fn next_u32(&mut self) -> u32 {
         let old = self.state;
-        self.state = old.wrapping_mul(PCG_MULT).wrapping_add(self.inc);
-        let xorshifted = (((old >> 18) ^ old) >> 27) as u32;
-        let rot = (old >> 59) as u32;
-        xorshifted.rotate_right(rot)
+        self.state = pcg_step(old, self.inc);
+        pcg_output(old)
     }
 
     /// Uniform integer in `0..bound` (unbiased, by rejection). `bound > 0`.
@@ -53,7 +51,7 @@ impl Pcg32 {
     /// Uniform `f32` in [0, 1) (24 random bits; never 1.0).
     #[inline]
     pub fn uniform_f32(&mut self) -> f32 {
-        (self.next_u32() >> 8) as f32 * (1.0 / (1u32 << 24) as f32)
+        unit_f32(self.next_u32())
     }
 
     /// Uniform `f64` in [0, 1) (53 random bits; never 1.0).
@@ -63,6 +61,26 @@ impl Pcg32 {
         let lo = (self.next_u32() >> 11) as u64;
         (hi | lo) as f64 * (1.0 / (1u64 << 53) as f64)
     }
+}
+
+/// The state after `state` (the LCG step).
+#[inline(always)]
+fn pcg_step(state: u64, inc: u64) -> u64 {
+    state.wrapping_mul(PCG_MULT).wrapping_add(inc)
+}
+
+/// The output of `state` (XSH-RR: xorshift high, random rotation).
+#[inline(always)]
+fn pcg_output(state: u64) -> u32 {
+    let xorshifted = (((state >> 18) ^ state) >> 27) as u32;
+    let rot = (state >> 59) as u32;
+    xorshifted.rotate_right(rot)
+}
+
+/// A 32-bit output's top 24 bits as an `f32` in [0, 1).
+#[inline(always)]
+fn unit_f32(bits: u32) -> f32 {
+    (bits >> 8) as f32 * (1.0 / (1u32 << 24) as f32)
 }
 
 /// SplitMix64 finaliser: a bijective 64-bit mix with good avalanche.

@@ -368,8 +368,7 @@ impl<'s, const N: usize> LaneSamplers<'s, N> {
             LaneSamplers::Random(c) => {
                 for k in 0..N {
                     if lanes[k] {
-                        u1[k] = c[k].get_1d();
-                        u2[k] = c[k].get_2d();
+                        (u1[k], u2[k]) = c[k].get_1d_2d();
                     }
                 }
             }

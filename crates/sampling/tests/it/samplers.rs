@@ -615,3 +615,35 @@ fn camera_samples_are_the_calls_they_stand_for() {
         }
     }
 }
+
+/// The random sampler's `get_1d_2d` (the lanes' draw per path vertex) is
+/// `get_1d` then `get_2d`: the same values, dimension and next value, with
+/// and without arrays, at the camera dimensions' end and later.
+#[test]
+fn random_get_1d_2d_is_the_two_calls() {
+    use nyquist_sampling::random::RandomSampler;
+    for arrays in [false, true] {
+        let mut a = RandomSampler::new(16, 7);
+        if arrays {
+            a.request_1d_array(3);
+            a.request_2d_array(2);
+        }
+        for index in [0, 5] {
+            for skip in [0, 1, 4] {
+                let mut b = a.clone();
+                for s in [&mut a, &mut b] {
+                    s.start_pixel([3, 11]);
+                    s.start_sample(index);
+                    s.camera_sample();
+                    for _ in 0..skip {
+                        s.get_1d();
+                    }
+                }
+                let at = format!("arrays {arrays}, sample {index}, after {skip}");
+                assert_eq!(a.get_1d_2d(), (b.get_1d(), b.get_2d()), "{at}");
+                assert_eq!(a.current_dimension(), b.current_dimension(), "{at}");
+                assert_eq!(a.get_1d(), b.get_1d(), "{at}: the next value");
+            }
+        }
+    }
+}
