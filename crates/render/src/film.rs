@@ -562,10 +562,19 @@ impl<'f> FilmTile<'f> {
     }
 
     /// Splats radiance `l` taken at continuous raster position `p`.
+    #[inline]
     pub fn add_sample(&mut self, p: [f32; 2], l: Rgb) {
         if self.pixel_box && self.add_inside_pixel(p, l) {
             return;
         }
+        self.add_sample_spread(p, l);
+    }
+
+    /// [`FilmTile::add_sample`] for any filter: the pixels within its
+    /// radius, each with its weight. Out of line, so that the one-pixel
+    /// box filter's path inlines into the render loop alone.
+    #[inline(never)]
+    fn add_sample_spread(&mut self, p: [f32; 2], l: Rgb) {
         let r = self.radius;
         let pd = [p[0] - 0.5, p[1] - 0.5];
         let x0 = ceil_i32(pd[0] - r[0]).max(self.bounds.min[0]);
