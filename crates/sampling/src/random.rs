@@ -120,7 +120,7 @@ impl Sampler for RandomSampler {
         self.pixel_key = hash_keys(self.seed, &[pixel[0] as u32 as u64, pixel[1] as u32 as u64]);
     }
 
-    #[inline]
+    #[inline(always)]
     fn start_sample(&mut self, index: u32) {
         // hash_keys(seed, [x, y, index]), the pixel's part hashed once.
         let key = hash_extend(self.pixel_key, index as u64);
@@ -151,7 +151,7 @@ impl Sampler for RandomSampler {
     /// The five camera values from the stream in one pass (the default's
     /// values and order: film, time, lens), where the sample starts; else
     /// the default's calls.
-    #[inline]
+    #[inline(always)]
     fn camera_sample(&mut self) -> CameraSample {
         if self.dimension != dims::FILM {
             return CameraSample::by_calls(self);
