@@ -86,8 +86,9 @@ impl Sphere {
         DVec3::new(rr * phi.cos(), rr * phi.sin(), z)
     }
 
-    /// Nearest valid hit (object-space point and t).
-    #[inline]
+    /// Nearest valid hit (object-space point and t). Always inlined into
+    /// its two callers (the nearest-hit and the any-hit query).
+    #[inline(always)]
     fn hit(&self, ray: &Ray) -> Option<(DVec3, f64)> {
         let (o, d) = self.placement.ray_to_object(ray);
         let a = d.length_squared();
