@@ -135,7 +135,8 @@ impl<'f> TileLoop<'_, 'f> {
     #[inline(always)]
     fn tile_lanes(&self, tile: &PixelBounds, lanes: &LaneTracer<'_>) -> Option<TileOut<'f>> {
         // A sampler with per-pixel tables is shared by the lanes (the
-        // tables built once per pixel); others are copied per lane.
+        // tables built once per pixel); others are copied per lane, the
+        // random sampler as its concrete type (its draws inline).
         let mut shared: Box<dyn Sampler>;
         let mut copies: [Box<dyn Sampler>; LANES];
         let mut random: [RandomSampler; LANES];
