@@ -265,14 +265,16 @@ impl Scene {
             limit: None,
         })?;
         let bvh = Bvh::build(&shapes);
+        let material_differentials: Vec<bool> =
+            materials.iter().map(|m| m.uses_differentials()).collect();
         Ok(Scene {
             shapes,
             bvh,
             shape_material,
-            material_differentials: materials.iter().map(|m| m.uses_differentials()).collect(),
             hit_detail: {
                 let normal_derivatives = materials.iter().any(|m| m.uses_normal_derivatives());
-                let differentials = materials.iter().any(|m| m.uses_differentials());
+                // What `Scene::uses_differentials` answers.
+                let differentials = material_differentials.iter().any(|&d| d);
                 HitDetail {
                     normal_derivatives,
                     uv: differentials,
@@ -280,6 +282,7 @@ impl Scene {
                     dpdv: normal_derivatives || differentials,
                 }
             },
+            material_differentials,
             materials,
             lights,
             infinite_lights,
